@@ -1,0 +1,77 @@
+#include "bench.h"
+
+#include <chrono>
+#include <iostream>
+
+#include <fmt/format.h>
+
+#include "engine.h"
+
+namespace wetsim {
+namespace {
+
+struct Scene {
+  std::string name;
+  double L;
+  bool capillary;
+};
+
+RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
+  RunSpec s;
+  s.model.L = sc.L;
+  s.model.capillary = sc.capillary;
+  s.numerics.integrator = opt.integrator;
+  s.preparation.inflation_time = 20;
+  s.preparation.relax_max_time = 500;
+  ForcingStage f;
+  f.schedule = "fixed";
+  f.F_e = 0.01;
+  f.duration = duration;
+  s.forcing.stages = {f};
+  s.output.sample_every = 0.05;
+  return s;
+}
+
+}  // namespace
+
+int bench(const BenchOptions& opt) {
+  std::vector<Scene> scenes;
+  for (double L : opt.sizes) scenes.push_back({"capillary", L, true});
+  if (opt.repulsion_only_all_sizes) {
+    for (double L : opt.sizes) scenes.push_back({"repulsion-only", L, false});
+  } else {
+    scenes.push_back({"repulsion-only", 40, false});
+  }
+  std::cout << fmt::format("wetsim bench: integrator {}, one core, warm-up {} tau\n",
+                           opt.integrator, opt.warmup_tau);
+  std::cout << fmt::format("{:<15} {:>5} {:>6} {:>9} {:>8} {:>9} {:>14}\n", "scene", "L", "N",
+                           "steps", "wall_s", "bridges", "particle-steps/s");
+  for (const Scene& sc : scenes) {
+    using Clock = std::chrono::steady_clock;
+    const int n = Engine::disk_count(scene_spec(sc, opt, 1).model);
+    Engine probe(scene_spec(sc, opt, 1));
+    const auto timed_steps = static_cast<std::uint64_t>(std::max(1000.0, opt.particle_steps / n));
+    const double duration = opt.warmup_tau + 2.0 * static_cast<double>(timed_steps) * probe.dt();
+    Engine e(scene_spec(sc, opt, duration));
+    e.initialise();
+    const std::uint64_t warm = steps_for(opt.warmup_tau, e.dt());
+    e.advance([&] {
+      e.state().pending.clear();
+      return e.state().phase == Phase::kForcing && e.state().forcing_step >= warm;
+    });
+    const std::uint64_t start_step = e.state().step;
+    const auto t0 = Clock::now();
+    e.advance([&] {
+      e.state().pending.clear();
+      return e.state().step >= start_step + timed_steps;
+    });
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    const std::uint64_t steps = e.state().step - start_step;
+    std::cout << fmt::format("{:<15} {:>5} {:>6} {:>9} {:>8.2f} {:>9} {:>14.3e}\n", sc.name,
+                             sc.L, n, steps, wall, e.state().pairs.bridge_count(),
+                             static_cast<double>(steps) * n / wall);
+  }
+  return 0;
+}
+
+}  // namespace wetsim

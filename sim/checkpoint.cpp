@@ -1,0 +1,237 @@
+#include "checkpoint.h"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+
+#include <fmt/format.h>
+
+#include "byte_stream.h"
+#include "file_util.h"
+#include "fnv_hash.h"
+
+namespace wetsim {
+namespace {
+
+constexpr char kMagic[8] = {'W', 'E', 'T', 'S', 'I', 'M', 'C', 'K'};
+constexpr std::uint32_t kByteOrderMark = 0x01020304;
+constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
+
+void put_bins(ByteWriter& w, const BinSums& b) {
+  w.put_vector(b.vy_sum);
+  w.put_vector(b.small_count);
+  w.put_vector(b.large_count);
+  w.put(b.harmonic_sum);
+  w.put(b.samples);
+}
+
+BinSums get_bins(ByteReader& r) {
+  BinSums b;
+  b.vy_sum = r.get_vector<double>();
+  b.small_count = r.get_vector<double>();
+  b.large_count = r.get_vector<double>();
+  b.harmonic_sum = r.get<double>();
+  b.samples = r.get<std::uint64_t>();
+  return b;
+}
+
+// The State, field by field. Reading mirrors writing line by line.
+void put_state(ByteWriter& w, const State& s) {
+  w.put_vector(s.id);
+  w.put_vector(s.species);
+  for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.field_fy}) w.put_vector(*v);
+  w.put_vector(s.image_x);
+  w.put_vector(s.image_y);
+  for (const auto& g : s.gear_x) w.put_vector(g);
+  for (const auto& g : s.gear_y) w.put_vector(g);
+  w.put_vector(s.ref_x);
+  w.put_vector(s.ref_y);
+  std::vector<std::int32_t> bridges;
+  for (const IdPair& p : s.pairs.bridge_table(s.id)) {
+    bridges.push_back(p.lo);
+    bridges.push_back(p.hi);
+  }
+  w.put_vector(bridges);
+  w.put(static_cast<std::uint8_t>(s.phase));
+  for (std::uint64_t v : {s.step, s.phase_step, s.forcing_start}) w.put(v);
+  w.put(s.forcing_index);
+  w.put(s.forcing_step);
+  w.put(s.forcing_steps_done);
+  w.put(s.rng.words());
+  put_bins(w, s.interval);
+  put_bins(w, s.half);
+  for (std::uint64_t v : {s.ruptures, s.ruptures_interval, s.ruptures_half}) w.put(v);
+  w.put(s.injected);
+  w.put(s.drag_work);
+  w.put(s.quiet_since);
+  w.put(s.quiet_dvy_sum);
+  w.put(s.quiet_samples);
+  w.put_vector(s.finished_steps);
+  w.put(s.max_overlap_seen);
+  for (std::uint64_t v : {s.written.series, s.written.steps, s.written.snapshots}) w.put(v);
+  w.put(s.wall_seconds);
+}
+
+State get_state(ByteReader& r, std::vector<IdPair>& bridges) {
+  State s;
+  s.id = r.get_vector<std::int32_t>();
+  s.species = r.get_vector<std::uint8_t>();
+  for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.field_fy}) {
+    *v = r.get_vector<double>();
+  }
+  s.image_x = r.get_vector<std::int32_t>();
+  s.image_y = r.get_vector<std::int32_t>();
+  for (auto& g : s.gear_x) g = r.get_vector<double>();
+  for (auto& g : s.gear_y) g = r.get_vector<double>();
+  s.ref_x = r.get_vector<double>();
+  s.ref_y = r.get_vector<double>();
+  const auto b = r.get_vector<std::int32_t>();
+  for (std::size_t k = 0; k + 1 < b.size(); k += 2) bridges.push_back({b[k], b[k + 1]});
+  s.phase = static_cast<Phase>(r.get<std::uint8_t>());
+  s.step = r.get<std::uint64_t>();
+  s.phase_step = r.get<std::uint64_t>();
+  s.forcing_start = r.get<std::uint64_t>();
+  s.forcing_index = r.get<std::uint32_t>();
+  s.forcing_step = r.get<std::uint64_t>();
+  s.forcing_steps_done = r.get<std::uint64_t>();
+  s.rng.set_words(r.get<std::array<std::uint64_t, 4>>());
+  s.interval = get_bins(r);
+  s.half = get_bins(r);
+  s.ruptures = r.get<std::uint64_t>();
+  s.ruptures_interval = r.get<std::uint64_t>();
+  s.ruptures_half = r.get<std::uint64_t>();
+  s.injected = r.get<double>();
+  s.drag_work = r.get<double>();
+  s.quiet_since = r.get<std::uint64_t>();
+  s.quiet_dvy_sum = r.get<double>();
+  s.quiet_samples = r.get<std::uint64_t>();
+  s.finished_steps = r.get_vector<StepSummary>();
+  s.max_overlap_seen = r.get<double>();
+  s.written.series = r.get<std::uint64_t>();
+  s.written.steps = r.get<std::uint64_t>();
+  s.written.snapshots = r.get<std::uint64_t>();
+  s.wall_seconds = r.get<double>();
+  const std::size_t n = s.id.size();
+  for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.field_fy, &s.ref_x}) {
+    if (v->size() != n) throw std::runtime_error("per-disk arrays of different lengths");
+  }
+  if (static_cast<std::uint8_t>(s.phase) > static_cast<std::uint8_t>(Phase::kDone)) {
+    throw std::runtime_error("unknown phase");
+  }
+  return s;
+}
+
+}  // namespace
+
+void write_checkpoint(const std::string& dir, const State& s, std::uint64_t spec_hash) {
+  if (!s.pending.empty()) {
+    throw CheckpointError("internal: checkpoint requested with output rows not yet written");
+  }
+  ByteWriter payload;
+  put_state(payload, s);
+  ByteWriter file;
+  for (char c : kMagic) file.put(c);
+  file.put(kCheckpointVersion);
+  file.put(kByteOrderMark);
+  file.put(spec_hash);
+  file.put(s.step);
+  file.put<std::uint64_t>(payload.bytes().size());
+  auto& bytes = file.bytes();
+  bytes.insert(bytes.end(), payload.bytes().begin(), payload.bytes().end());
+  file.put(fnv1a(bytes.data(), bytes.size()));
+
+  namespace fs = std::filesystem;
+  const fs::path d(dir);
+  try {
+    write_file_atomically((d / kNewCheckpointFile).string(), bytes.data(), bytes.size());
+    std::error_code ec;
+    if (fs::exists(d / kCheckpointFile)) {
+      fs::rename(d / kCheckpointFile, d / kPreviousCheckpointFile, ec);
+      if (ec) throw IoError((d / kCheckpointFile).string() + ": rename failed: " + ec.message());
+    }
+    fs::rename(d / kNewCheckpointFile, d / kCheckpointFile, ec);
+    if (ec) throw IoError((d / kCheckpointFile).string() + ": rename failed: " + ec.message());
+    fsync_path(dir);
+  } catch (const IoError& e) {
+    throw CheckpointError(e.what());
+  }
+}
+
+LoadedCheckpoint read_checkpoint(const std::string& path, std::uint64_t expected_hash) {
+  std::vector<unsigned char> bytes;
+  try {
+    bytes = read_file(path);
+  } catch (const IoError& e) {
+    throw CheckpointError(e.what());
+  }
+  auto refuse = [&](const std::string& why) {
+    return CheckpointError(fmt::format("{}: refused: {}", path, why));
+  };
+  constexpr std::size_t kHeader = 8 + 4 + 4 + 8 + 8 + 8;
+  if (bytes.size() < kHeader + 8) throw refuse("truncated (shorter than the header)");
+  if (std::memcmp(bytes.data(), kMagic, 8) != 0) throw refuse("not a wetsim checkpoint (bad magic)");
+  ByteReader head(bytes.data() + 8, kHeader - 8);
+  const auto version = head.get<std::uint32_t>();
+  const auto bom = head.get<std::uint32_t>();
+  const auto hash = head.get<std::uint64_t>();
+  const auto step = head.get<std::uint64_t>();
+  const auto size = head.get<std::uint64_t>();
+  if (bom != kByteOrderMark) throw refuse("written on a machine of another byte order");
+  if (version != kCheckpointVersion) {
+    throw refuse(fmt::format("format version {} (this wetsim reads {})", version,
+                             kCheckpointVersion));
+  }
+  if (size != bytes.size() - kHeader - 8) {
+    throw refuse(fmt::format("truncated or padded: payload should be {} bytes, file holds {}",
+                             size, bytes.size() - kHeader - 8));
+  }
+  std::uint64_t stored;
+  std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
+  if (stored != fnv1a(bytes.data(), bytes.size() - 8)) {
+    throw refuse("checksum mismatch (the file is corrupt)");
+  }
+  if (expected_hash != 0 && hash != expected_hash) {
+    throw refuse(fmt::format("written by another run (spec hash {:016x}, this run is {:016x})",
+                             hash, expected_hash));
+  }
+  LoadedCheckpoint out;
+  out.file = path;
+  out.spec_hash = hash;
+  try {
+    ByteReader r(bytes.data() + kHeader, size);
+    out.state = get_state(r, out.bridges);
+    if (!r.at_end()) throw std::runtime_error("trailing bytes after the state");
+  } catch (const std::runtime_error& e) {
+    throw refuse(std::string("malformed state: ") + e.what());
+  }
+  if (out.state.step != step) throw refuse("header step disagrees with the state");
+  return out;
+}
+
+LoadedCheckpoint load_latest_checkpoint(const std::string& dir, std::uint64_t expected_hash,
+                                        std::vector<std::string>& refused) {
+  namespace fs = std::filesystem;
+  LoadedCheckpoint best;
+  bool found = false;
+  for (const char* name : {kCheckpointFile, kNewCheckpointFile, kPreviousCheckpointFile}) {
+    const fs::path p = fs::path(dir) / name;
+    if (!fs::exists(p)) continue;
+    try {
+      LoadedCheckpoint c = read_checkpoint(p.string(), expected_hash);
+      if (!found || c.state.step > best.state.step) {
+        best = std::move(c);
+        found = true;
+      }
+    } catch (const CheckpointError& e) {
+      refused.push_back(e.what());
+    }
+  }
+  if (!found) {
+    std::string msg = dir + ": no valid checkpoint";
+    for (const auto& r : refused) msg += "\n  " + r;
+    throw CheckpointError(msg);
+  }
+  return best;
+}
+
+}  // namespace wetsim

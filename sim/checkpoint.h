@@ -1,0 +1,45 @@
+// Binary checkpoints (DESIGN section 7). Layout:
+//   "WETSIMCK" | u32 format version | u32 byte-order mark | u64 spec hash | u64 step |
+//   u64 payload size | payload (the whole State) | u64 FNV-1a checksum of all bytes before it
+// Written to checkpoint.bin.tmp, fsynced, the current checkpoint.bin renamed to
+// checkpoint.prev.bin, the new one renamed into place and the folder fsynced: a crash at any
+// instant leaves at least one valid checkpoint. Loading verifies everything and names the
+// file and the reason when it refuses one; the previous checkpoint is tried next.
+#pragma once
+
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "state.h"
+
+namespace wetsim {
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";
+inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
+
+class CheckpointError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct LoadedCheckpoint {
+  State state;  // with an empty neighbour list: rebuild it with ForceField::restore_list
+  std::vector<IdPair> bridges;
+  std::string file;
+  std::uint64_t spec_hash = 0;
+};
+
+// Writes DIR/checkpoint.bin as described (throws CheckpointError on an I/O failure).
+void write_checkpoint(const std::string& dir, const State& s, std::uint64_t spec_hash);
+
+// Reads and verifies one file; expected_hash = 0 accepts any spec (for `wetsim inspect`).
+LoadedCheckpoint read_checkpoint(const std::string& path, std::uint64_t expected_hash);
+
+// The newest valid checkpoint of DIR; each refused file's reason is appended to `refused`.
+LoadedCheckpoint load_latest_checkpoint(const std::string& dir, std::uint64_t expected_hash,
+                                        std::vector<std::string>& refused);
+
+}  // namespace wetsim

@@ -1,0 +1,83 @@
+// One run's physics, start to finish, without any file: preparation (protocols I, II or a
+// stored snapshot), the forcing plan, observables and guards. Output rows accumulate in
+// State::pending for the caller (run_folder.cpp) to write; the caller decides when to pause
+// for a checkpoint. Separating the two keeps the engine testable in memory and bit-exact:
+// pausing, saving and restoring never touch the arithmetic.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "column_bins.h"
+#include "force_field.h"
+#include "forcing_plan.h"
+#include "h5_run_file.h"
+#include "integrator.h"
+#include "run_spec.h"
+#include "state.h"
+
+namespace wetsim {
+
+// The run went numerically wrong (or preparation cannot succeed): exit 3, never a result.
+class InstabilityError : public std::runtime_error {
+ public:
+  InstabilityError(std::uint64_t step, double t, const std::string& cause, double suggested_dt);
+  std::uint64_t step;
+  std::string cause;
+  double suggested_dt;
+};
+
+class Engine {
+ public:
+  explicit Engine(const RunSpec& spec);
+
+  void initialise();  // fresh run from the spec's protocol (I, II, or snapshot: call below)
+  void initialise_from_snapshot(const StoredSnapshot& snap);
+  void restore(State s, const std::vector<IdPair>& bridges);  // from a checkpoint
+
+  enum class Stop { kDone, kPaused };
+  // Steps until the run is done or should_pause() (asked every kPauseCheck steps) says so.
+  Stop advance(const std::function<bool()>& should_pause);
+  static constexpr std::uint64_t kPauseCheck = 64;
+
+  State& state() { return s_; }
+  const State& state() const { return s_; }
+  const RunSpec& spec() const { return spec_; }
+  double dt() const { return dt_; }
+  double phi_actual() const;
+  const ColumnBins& bins() const { return bins_; }
+  const ForceField& forces() const { return ff_; }
+  const std::vector<ForcingStep>& plan() const { return plan_; }
+  RunFileHeader header(const std::string& spec_json) const;
+  SnapshotFrame snapshot() const;
+  Environment environment() const;  // of the step about to be taken
+
+  static int disk_count(const ModelParams& m);
+
+ private:
+  void place_disks();
+  void enter_forcing();
+  void begin_forcing_step();
+  void after_step(const PairForceSums& sums);
+  void forcing_bookkeeping(const PairForceSums& sums);
+  void finish_forcing_step(bool early);
+  void emit_series_row();
+  void check_guards(const PairForceSums& sums);
+  [[noreturn]] void fail(const std::string& cause) const;
+  bool in_second_half() const;
+
+  RunSpec spec_;
+  double dt_;
+  ForceField ff_;
+  std::unique_ptr<Integrator> integrator_;
+  std::vector<ForcingStep> plan_;
+  ColumnBins bins_;
+  std::uint64_t inflate_steps_, relax_check_steps_, relax_max_steps_, temper_steps_;
+  std::uint64_t sample_steps_, series_steps_, snapshot_steps_;
+  State s_;
+};
+
+}  // namespace wetsim

@@ -1,0 +1,103 @@
+#include "inspect.h"
+
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "checkpoint.h"
+#include "file_util.h"
+#include "h5_run_file.h"
+#include "spec_json.h"
+
+namespace wetsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+const char* phase_name(Phase p) {
+  switch (p) {
+    case Phase::kInflate: return "inflate";
+    case Phase::kRelax: return "relax";
+    case Phase::kTemper: return "temper";
+    case Phase::kForcing: return "forcing";
+    case Phase::kDone: return "done";
+  }
+  return "?";
+}
+
+bool show_checkpoint(const std::string& path) {
+  try {
+    const LoadedCheckpoint c = read_checkpoint(path, 0);
+    const State& s = c.state;
+    double ke = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) ke += 0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+    std::cout << fmt::format(
+        "{}: OK (checksum verified)\n  spec hash {:016x}, step {}, phase {}, disks {}, "
+        "bridges {}\n  forcing step {} ({} finished), ruptures {}, rows in run.h5: series {}, "
+        "steps {}, snapshots {}\n  wall seconds so far {:.1f}, sum v^2/2 {:.6g}\n",
+        path, c.spec_hash, s.step, phase_name(s.phase), s.size(), c.bridges.size(),
+        s.forcing_index, s.finished_steps.size(), s.ruptures, s.written.series, s.written.steps,
+        s.written.snapshots, s.wall_seconds, ke);
+    return true;
+  } catch (const CheckpointError& e) {
+    std::cout << e.what() << "\n";
+    return false;
+  }
+}
+
+bool show_h5(const std::string& path) {
+  try {
+    const RowCounts n = h5_counts(path);
+    std::cout << fmt::format("{}: OK: {} series rows, {} steps, {} snapshots\n", path, n.series,
+                             n.steps, n.snapshots);
+    return true;
+  } catch (const std::exception& e) {
+    std::cout << e.what() << "\n";
+    return false;
+  }
+}
+
+}  // namespace
+
+int inspect(const std::string& path) {
+  if (!fs::exists(path)) {
+    std::cout << path << ": does not exist\n";
+    return 4;
+  }
+  if (!fs::is_directory(path)) {
+    const bool ok = path.ends_with(".h5") ? show_h5(path) : show_checkpoint(path);
+    return ok ? 0 : 4;
+  }
+  bool ok = true;
+  const fs::path d(path);
+  if (fs::exists(d / "spec.json")) {
+    try {
+      const RunSpec spec = spec_from_file((d / "spec.json").string());
+      std::cout << fmt::format("{}: OK, run id {}\n", (d / "spec.json").string(),
+                               spec_hash_hex(spec));
+    } catch (const SpecError& e) {
+      std::cout << e.what() << "\n";
+      ok = false;
+    }
+  }
+  for (const char* name : {kCheckpointFile, kPreviousCheckpointFile}) {
+    if (fs::exists(d / name)) ok = show_checkpoint((d / name).string()) && ok;
+  }
+  if (fs::exists(d / "run.h5")) ok = show_h5((d / "run.h5").string()) && ok;
+  if (fs::exists(d / "result.json")) {
+    try {
+      const auto j = nlohmann::json::parse(read_text_file((d / "result.json").string()));
+      std::cout << fmt::format("{}: status {}\n", (d / "result.json").string(),
+                               j.value("status", "?"));
+      if (j.contains("critical")) std::cout << "  critical: " << j["critical"].dump() << "\n";
+    } catch (const std::exception& e) {
+      std::cout << (d / "result.json").string() << ": unreadable: " << e.what() << "\n";
+      ok = false;
+    }
+  }
+  return ok ? 0 : 4;
+}
+
+}  // namespace wetsim

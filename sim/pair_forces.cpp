@@ -1,0 +1,181 @@
+#include "pair_forces.h"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "repulsion_law.h"
+
+namespace wetsim {
+namespace {
+
+// Force (f > 0 repulsive) and bookkeeping for one pair at squared distance r2.
+template <class Law, bool kBridges, bool kEnergy>
+struct PairEval {
+  static inline double eval(double r2, double sigma, double C_ij, bool& bridged,
+                            const CapillaryBridge& bridge, PairForceSums& sums, double& r_out) {
+    const double sigma2 = sigma * sigma;
+    const bool touching = r2 <= sigma2;
+    if (!touching && !(kBridges && bridged)) return 0.0;  // the common case: nothing to do
+    const double r = std::sqrt(r2);
+    r_out = r;
+    const double s = r - sigma;
+    double f = 0.0;
+    if (kBridges) {
+      const BridgeTransition t = bridge.next(bridged, touching, s);
+      if (t == BridgeTransition::kRuptured) ++sums.ruptures;
+      if (t == BridgeTransition::kFormed) ++sums.formed;
+      bridged = CapillaryBridge::exists_after(t);
+      if (bridged) {
+        f -= kCapillaryForce;
+        if (kEnergy) sums.potential += kCapillaryForce * s;
+      }
+    }
+    const double delta = -s;
+    if (delta > 0.0) {  // r2 <= sigma2 with r rounding to sigma gives delta = 0: no force
+      f += Law::force(C_ij, delta);
+      sums.max_overlap = std::max(sums.max_overlap, delta / sigma);
+      if (kEnergy) sums.potential += Law::energy(C_ij, delta);
+    }
+    return f;
+  }
+};
+
+template <class Law, bool kBridges, bool kCommit, bool kEnergy>
+PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
+                   std::vector<double>& fxv, std::vector<double>& fyv, NeighbourList& list,
+                   const Box& box, const DiskSpecies& sp, const CapillaryBridge& bridge,
+                   double scale) {
+  PairForceSums sums;
+  const std::size_t n = xv.size();
+  const double* x = xv.data();
+  const double* y = yv.data();
+  double* fx = fxv.data();
+  double* fy = fyv.data();
+  std::fill(fx, fx + n, 0.0);
+  std::fill(fy, fy + n, 0.0);
+  const std::uint32_t* start = list.row_start().data();
+  const std::int32_t* partner = list.partner().data();
+  const std::uint8_t* kind = list.kind().data();
+  std::uint8_t* flag = list.bridge().data();
+  double sigma[3], C[3];
+  for (int k = 0; k < 3; ++k) {
+    sigma[k] = scale * sp.pair_by_index(k).sigma;
+    C[k] = sp.pair_by_index(k).C_ij;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const double xi = x[i], yi = y[i];
+    double fxi = 0.0, fyi = 0.0;
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::int32_t j = partner[k];
+      const double dx = box.min_image(x[j] - xi);
+      const double dy = box.min_image(y[j] - yi);
+      const double r2 = dx * dx + dy * dy;
+      bool bridged = kBridges && flag[k];
+      double r = 0.0;
+      const double f = PairEval<Law, kBridges, kEnergy>::eval(r2, sigma[kind[k]], C[kind[k]],
+                                                              bridged, bridge, sums, r);
+      if (kBridges && kCommit) flag[k] = bridged;
+      if (f == 0.0) continue;
+      const double fr = f / r;
+      const double fxp = fr * dx, fyp = fr * dy;
+      fxi -= fxp;
+      fyi -= fyp;
+      fx[j] += fxp;
+      fy[j] += fyp;
+    }
+    fx[i] += fxi;
+    fy[i] += fyi;
+  }
+  return sums;
+}
+
+template <class Law>
+PairForceSums dispatch_law(const std::vector<double>& x, const std::vector<double>& y,
+                           std::vector<double>& fx, std::vector<double>& fy, NeighbourList& l,
+                           const Box& b, const DiskSpecies& sp, const CapillaryBridge& br,
+                           const PairForceOptions& o) {
+  const double s = o.radius_scale;
+  if (!o.bridges) {
+    return o.energy ? loop<Law, false, false, true>(x, y, fx, fy, l, b, sp, br, s)
+                    : loop<Law, false, false, false>(x, y, fx, fy, l, b, sp, br, s);
+  }
+  if (o.commit) {
+    return o.energy ? loop<Law, true, true, true>(x, y, fx, fy, l, b, sp, br, s)
+                    : loop<Law, true, true, false>(x, y, fx, fy, l, b, sp, br, s);
+  }
+  return o.energy ? loop<Law, true, false, true>(x, y, fx, fy, l, b, sp, br, s)
+                  : loop<Law, true, false, false>(x, y, fx, fy, l, b, sp, br, s);
+}
+
+template <class Law, bool kBridges>
+PairForceSums brute_force(const std::vector<double>& x, const std::vector<double>& y,
+                          std::vector<double>& fx, std::vector<double>& fy,
+                          const std::vector<std::uint8_t>& species,
+                          const std::vector<std::pair<int, int>>& bridged_pairs, const Box& box,
+                          const DiskSpecies& sp, const CapillaryBridge& bridge, double scale) {
+  PairForceSums sums;
+  const int n = static_cast<int>(x.size());
+  fx.assign(n, 0.0);
+  fy.assign(n, 0.0);
+  std::vector<std::pair<int, int>> sorted = bridged_pairs;
+  std::sort(sorted.begin(), sorted.end());
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double dx = box.min_image(x[j] - x[i]);
+      const double dy = box.min_image(y[j] - y[i]);
+      const PairConstants& pc = sp.pair(species[i], species[j]);
+      bool bridged = std::binary_search(sorted.begin(), sorted.end(), std::make_pair(i, j));
+      double r = 0.0;
+      const double f = PairEval<Law, kBridges, true>::eval(dx * dx + dy * dy, scale * pc.sigma,
+                                                       pc.C_ij, bridged, bridge, sums, r);
+      if (f == 0.0) continue;
+      fx[i] -= f * dx / r;
+      fy[i] -= f * dy / r;
+      fx[j] += f * dx / r;
+      fy[j] += f * dy / r;
+    }
+  }
+  return sums;
+}
+
+}  // namespace
+
+PairForceSums pair_forces(double exponent, const std::vector<double>& x,
+                          const std::vector<double>& y, std::vector<double>& fx,
+                          std::vector<double>& fy, NeighbourList& list, const Box& box,
+                          const DiskSpecies& sp, const CapillaryBridge& bridge,
+                          const PairForceOptions& opt) {
+  if (exponent == RepulsionHalf::kExponent) {
+    return dispatch_law<RepulsionHalf>(x, y, fx, fy, list, box, sp, bridge, opt);
+  }
+  if (exponent == RepulsionThreeHalves::kExponent) {
+    return dispatch_law<RepulsionThreeHalves>(x, y, fx, fy, list, box, sp, bridge, opt);
+  }
+  throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
+}
+
+PairForceSums brute_force_pair_forces(double exponent, const std::vector<double>& x,
+                                      const std::vector<double>& y, std::vector<double>& fx,
+                                      std::vector<double>& fy,
+                                      const std::vector<std::uint8_t>& species,
+                                      const std::vector<std::pair<int, int>>& bridged,
+                                      const Box& box, const DiskSpecies& sp,
+                                      const CapillaryBridge& bridge, bool bridges,
+                                      double radius_scale) {
+  const auto& b = bridged;
+  const double s = radius_scale;
+  if (exponent == RepulsionHalf::kExponent) {
+    return bridges ? brute_force<RepulsionHalf, true>(x, y, fx, fy, species, b, box, sp, bridge, s)
+                   : brute_force<RepulsionHalf, false>(x, y, fx, fy, species, b, box, sp, bridge, s);
+  }
+  if (exponent == RepulsionThreeHalves::kExponent) {
+    return bridges
+               ? brute_force<RepulsionThreeHalves, true>(x, y, fx, fy, species, b, box, sp, bridge, s)
+               : brute_force<RepulsionThreeHalves, false>(x, y, fx, fy, species, b, box, sp, bridge,
+                                                          s);
+  }
+  throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
+}
+
+}  // namespace wetsim

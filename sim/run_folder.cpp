@@ -1,0 +1,171 @@
+#include "run_folder.h"
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "checkpoint.h"
+#include "engine.h"
+#include "file_util.h"
+#include "h5_run_file.h"
+#include "result_json.h"
+#include "spec_json.h"
+
+namespace wetsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::atomic<int> g_signal{0};
+
+void on_signal(int sig) { g_signal.store(sig); }
+
+struct Paths {
+  explicit Paths(const std::string& d)
+      : dir(d),
+        spec((fs::path(d) / "spec.json").string()),
+        h5((fs::path(d) / "run.h5").string()),
+        result((fs::path(d) / "result.json").string()) {}
+  std::string dir, spec, h5, result;
+};
+
+// Writes the buffered rows to run.h5, then the checkpoint, in that order: the checkpoint's
+// row counts then never exceed what run.h5 holds.
+void save(Engine& e, const Paths& p, std::uint64_t hash, double& session_wall) {
+  State& s = e.state();
+  s.wall_seconds += session_wall;
+  session_wall = 0;
+  s.written = h5_append(p.h5, s.pending, s.written);
+  s.pending.clear();
+  write_checkpoint(p.dir, s, hash);
+}
+
+int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t hash,
+          const RunOptions& opt) {
+  using Clock = std::chrono::steady_clock;
+  const double every = e.spec().checkpoint.every_seconds;
+  auto session_start = Clock::now();
+  auto last_save = session_start;
+  double session_wall = 0;
+  auto account = [&] {
+    const auto now = Clock::now();
+    session_wall += std::chrono::duration<double>(now - session_start).count();
+    session_start = now;
+  };
+  bool interrupt = false;
+  auto should_pause = [&] {
+    if (g_signal.load() != 0) return interrupt = true;
+    if (opt.interrupt_after_steps > 0 && e.state().step >= opt.interrupt_after_steps) {
+      return interrupt = true;
+    }
+    return std::chrono::duration<double>(Clock::now() - last_save).count() >= every;
+  };
+  try {
+    for (;;) {
+      const Engine::Stop stop = e.advance(should_pause);
+      account();
+      save(e, p, hash, session_wall);
+      last_save = Clock::now();
+      if (stop == Engine::Stop::kDone) break;
+      if (!opt.quiet) {
+        std::cerr << fmt::format("wetsim: checkpoint at step {} in {}\n", e.state().step, p.dir);
+      }
+      if (interrupt) {
+        std::cerr << fmt::format(
+            "wetsim: interrupted{}; checkpoint written at step {}. Resume with: wetsim run "
+            "--resume {}\n",
+            g_signal.load() ? fmt::format(" by signal {}", g_signal.load()) : "",
+            e.state().step, p.dir);
+        return kExitInterrupted;
+      }
+    }
+  } catch (const InstabilityError& err) {
+    std::cerr << "wetsim: " << err.what() << "\n";
+    // Keep what was measured up to here for diagnosis; no checkpoint of a broken state.
+    try {
+      e.state().written = h5_append(p.h5, e.state().pending, e.state().written);
+    } catch (const std::exception&) {
+    }
+    write_file_atomically(p.result, failure_json(e, hash_hex, err.what(), kExitUnstable).dump(2));
+    return kExitUnstable;
+  }
+  write_file_atomically(p.result, result_json(e, hash_hex).dump(2));
+  if (!opt.quiet) std::cerr << fmt::format("wetsim: finished; {}\n", p.result);
+  return kExitOk;
+}
+
+}  // namespace
+
+void install_checkpoint_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &sa, nullptr);
+}
+
+int run_new(const std::string& spec_path, const std::string& out_dir, const RunOptions& opt) {
+  const RunSpec spec = spec_from_file(spec_path);  // SpecError: exit 2 in main
+  const std::string canonical = canonical_spec_string(spec);
+  const Paths p(out_dir);
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) throw IoError(out_dir + ": cannot create the run folder: " + ec.message());
+  if (fs::exists(p.spec)) {
+    const RunSpec existing = spec_from_file(p.spec);
+    if (canonical_spec_string(existing) == canonical) {
+      throw SpecError(fmt::format("{} already holds this run; continue it with: wetsim run "
+                                  "--resume {}",
+                                  out_dir, out_dir));
+    }
+    throw SpecError(fmt::format("{} holds another run (its spec.json differs); choose another "
+                                "--out folder",
+                                out_dir));
+  }
+  Engine e(spec);
+  if (spec.preparation.protocol == "snapshot") {
+    StoredSnapshot snap;
+    try {
+      snap = h5_read_snapshot(spec.preparation.snapshot_file, spec.preparation.snapshot_frame);
+    } catch (const H5Error& err) {
+      throw SpecError(fmt::format("spec: preparation.snapshot_file: {}", err.what()));
+    }
+    e.initialise_from_snapshot(snap);
+  } else {
+    e.initialise();
+  }
+  write_file_atomically(p.spec, spec_to_json(spec).dump(2) + "\n");
+  h5_create_run_file(p.h5, e.header(canonical));
+  if (!opt.quiet) {
+    std::cerr << fmt::format("wetsim: run {} in {}: N = {}, phi = {:.4f}, dt = {}, {}\n",
+                             spec_hash_hex(spec), out_dir, e.state().size(), e.phi_actual(),
+                             e.dt(), spec.numerics.integrator);
+  }
+  return drive(e, p, spec_hash_hex(spec), spec_hash(spec), opt);
+}
+
+int run_resume(const std::string& dir, const RunOptions& opt) {
+  const Paths p(dir);
+  if (!fs::exists(p.spec)) throw IoError(p.spec + ": missing; is " + dir + " a run folder?");
+  const RunSpec spec = spec_from_file(p.spec);
+  const std::uint64_t hash = spec_hash(spec);
+  std::vector<std::string> refused;
+  LoadedCheckpoint c = load_latest_checkpoint(dir, hash, refused);
+  for (const auto& r : refused) std::cerr << "wetsim: " << r << "; trying an older one\n";
+  Engine e(spec);
+  e.restore(std::move(c.state), c.bridges);
+  // run.h5 may hold rows written after this checkpoint (a crash between the two writes, or
+  // an older checkpoint chosen): cut them so the file matches the state exactly.
+  h5_truncate(p.h5, e.state().written);
+  if (!opt.quiet) {
+    std::cerr << fmt::format("wetsim: resuming {} from {} at step {}\n", dir, c.file,
+                             e.state().step);
+  }
+  return drive(e, p, spec_hash_hex(spec), hash, opt);
+}
+
+}  // namespace wetsim

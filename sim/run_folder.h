@@ -1,0 +1,29 @@
+// `wetsim run`: one run in its folder (DESIGN section 7). spec.json in, then run.h5,
+// checkpoint.bin (+ the previous one) and, last, result.json out. Checkpoints every
+// checkpoint.every_seconds of wall time and on SIGINT, SIGTERM or SIGUSR1 (exit 75).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace wetsim {
+
+// Exit codes of wetsim (DESIGN section 9).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitUnstable = 3;
+inline constexpr int kExitIo = 4;
+inline constexpr int kExitInterrupted = 75;
+
+struct RunOptions {
+  std::uint64_t interrupt_after_steps = 0;  // fault injection: act as if signalled at this step
+  bool quiet = false;                       // no progress lines on stderr
+};
+
+int run_new(const std::string& spec_path, const std::string& out_dir, const RunOptions& opt);
+int run_resume(const std::string& dir, const RunOptions& opt);
+
+// Installs the SIGINT/SIGTERM/SIGUSR1 handlers that request a checkpoint and exit 75.
+void install_checkpoint_signals();
+
+}  // namespace wetsim

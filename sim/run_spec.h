@@ -1,0 +1,107 @@
+// The run specification: every parameter of one run, as typed values with their defaults.
+// This is what `wetsim run SPEC.json` reads (DESIGN section 9). Parsing and validation live in
+// spec_json.cpp so that no physics header sees JSON.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace wetsim {
+
+// Bump when the meaning of a field changes: it is part of the canonical spec and so of the hash.
+inline constexpr int kSpecVersion = 1;
+
+struct ModelParams {
+  double phi = 0.70;           // target area fraction
+  double epsilon = 0.01;       // rupture energy eps = F_c s_c (Eq. 1); s_c = eps since F_c = 1
+  double L = 18.0;             // box side = forcing wavelength lambda
+  double exponent = 0.5;       // repulsion exponent a of Eq. (2a): 0.5 or 1.5 (DESIGN 2.1)
+  double C = 100.0;            // hardness C of Eq. (2b)
+  double radius_ratio = 1.4;   // R_l / R_s, with R_s + R_l = 1
+  bool capillary = true;       // false: repulsion-only scene (no bridges at all)
+  bool operator==(const ModelParams&) const = default;
+};
+
+struct NumericsParams {
+  std::string integrator = "verlet";  // "verlet" or "gear5"
+  double dt = 0.0;                    // 0: derived from the stiffest contact (see time_step.h)
+  double skin = 0.3;                  // Verlet-list skin beyond R_i + R_j + s_c
+  bool check_neighbours = false;      // compare the list against O(N^2) every step (slow)
+  bool operator==(const NumericsParams&) const = default;
+};
+
+// Guards that stop a run that went numerically wrong (exit 3) instead of producing garbage.
+struct GuardParams {
+  double max_overlap = 0.25;        // largest allowed overlap, in units of R_i + R_j
+  double max_kinetic_per_disk = 10;  // kinetic energy per disk beyond which the run has blown up
+  bool operator==(const GuardParams&) const = default;
+};
+
+struct PreparationParams {
+  std::string protocol = "I";   // "I", "II" or "snapshot"
+  std::uint64_t seed = 1;
+  double drag = 1.0;            // b of Eq. (5) during inflation, relaxation and tempering
+  double initial_scale = 0.2;   // radii start at this fraction of their final value
+  double inflation_time = 100;  // tau to grow the radii to their final value
+  double relax_max_overlap = 1e-3;   // relaxation ends once the largest overlap / (R_i+R_j) <
+  double relax_max_kinetic = 1e-8;   // ... and the kinetic energy per disk < this
+  double relax_max_time = 2000;      // give up (error) after this long
+  double temper_time = 200;          // protocol II: tempering with bridges and drag on
+  std::string snapshot_file;         // protocol "snapshot": an H5MD run.h5 of another run
+  std::int64_t snapshot_frame = -1;  // frame index; -1 = the last one
+  bool operator==(const PreparationParams&) const = default;
+};
+
+// One stage of the forcing schedule. A list of stages runs in order.
+struct ForcingStage {
+  std::string schedule = "ramp";  // "fixed", "ramp" or "quench"
+  // fixed
+  double F_e = 0.0;
+  double duration = 0.0;
+  bool early_stop = false;        // stop once arrested for `arrested_time`
+  double arrested_time = 200.0;   // tau without any rupture and with |<dvy>| below threshold
+  // ramp (down when stop < start, up when stop > start)
+  double start = 0.02;
+  double stop = 0.004;
+  double step = 0.0005;
+  double hold = 300.0;
+  double initial_hold = 1000.0;
+  bool stop_at_transition = false;  // end the ramp at the first step that changes state
+  // quench: drag on for `duration` at force F_e (usually 0)
+  double drag = 1.0;
+  bool operator==(const ForcingStage&) const = default;
+};
+
+struct ForcingParams {
+  std::vector<ForcingStage> stages{ForcingStage{}};  // never empty: default one ramp
+  double arrest_rupture_rate = 1.0;      // arrested: fewer ruptures per tau (whole system) ...
+  double arrest_dvy = 0.01;              // ... and |<Delta v_y>| below this, over a step's 2nd half
+  bool operator==(const ForcingParams&) const = default;
+};
+
+struct OutputParams {
+  double series_every = 1.0;     // tau between time-series rows
+  double bin_width = 1.0;        // column-bin width (rounded so that an even number fits L)
+  double sample_every = 0.05;    // tau between samples of the bins
+  double snapshot_every = 0.0;   // tau between extra snapshots; 0 = only at step ends
+  bool operator==(const OutputParams&) const = default;
+};
+
+struct CheckpointParams {
+  double every_seconds = 600;  // wall-clock seconds between checkpoints
+  bool operator==(const CheckpointParams&) const = default;
+};
+
+struct RunSpec {
+  ModelParams model;
+  NumericsParams numerics;
+  GuardParams guards;
+  PreparationParams preparation;
+  ForcingParams forcing;
+  OutputParams output;
+  CheckpointParams checkpoint;
+  bool operator==(const RunSpec&) const = default;
+};
+
+}  // namespace wetsim

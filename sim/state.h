@@ -1,0 +1,89 @@
+// Everything a checkpoint must restore, in one place (STYLE: nothing checkpointable lives in
+// statics or law objects). What is not here is derived: the species constants, the box, the
+// forcing plan (from the spec) and the neighbour list's layout (rebuilt from ref_x/ref_y).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "neighbour_list.h"
+#include "output_rows.h"
+#include "rng.h"
+
+namespace wetsim {
+
+enum class Phase : std::uint8_t { kInflate = 0, kRelax = 1, kTemper = 2, kForcing = 3, kDone = 4 };
+
+// Column-bin sums over a window of samples (DESIGN section 5).
+struct BinSums {
+  std::vector<double> vy_sum;       // sum over samples of sum over disks in the bin of v_y
+  std::vector<double> small_count;  // sum over samples of the number of small disks in the bin
+  std::vector<double> large_count;
+  double harmonic_sum = 0;          // sum over samples of (2/N) sum_i v_y,i cos(2 pi x_i / L)
+  std::uint64_t samples = 0;
+  void reset(std::size_t bins) {
+    vy_sum.assign(bins, 0.0);
+    small_count.assign(bins, 0.0);
+    large_count.assign(bins, 0.0);
+    harmonic_sum = 0;
+    samples = 0;
+  }
+};
+
+// Summary of a finished forcing step, kept for result.json.
+struct StepSummary {
+  std::int32_t stage = 0, kind = 0;
+  double F_e = 0, t_start = 0, t_end = 0, dvy = 0, dvy_harmonic = 0, rupture_rate = 0;
+  std::int32_t arrested = 0;
+};
+
+struct State {
+  // Disks, in memory order; id is the stable identity (snapshots and bridges use it).
+  std::vector<std::int32_t> id;
+  std::vector<std::uint8_t> species;
+  std::vector<double> x, y, vx, vy;  // positions (wrapped at each list rebuild), velocities
+  std::vector<double> fx, fy;        // pair + field force at the current positions
+  std::vector<double> field_fy;      // the field's part of fy (for the injected work)
+  std::vector<std::int32_t> image_x, image_y;
+  // Gear: scaled derivatives r_k = dt^k / k! d^k r / dt^k, k = 1..5 (empty for Verlet).
+  std::array<std::vector<double>, 5> gear_x, gear_y;
+
+  // Neighbour list: the positions it was built from, and the list with its bridge flags.
+  std::vector<double> ref_x, ref_y;
+  NeighbourList pairs;
+
+  // Protocol progress.
+  Phase phase = Phase::kInflate;
+  std::uint64_t step = 0;           // steps since the run began
+  std::uint64_t phase_step = 0;     // steps into the current phase
+  std::uint64_t forcing_start = 0;  // step at which the forcing began
+  std::uint32_t forcing_index = 0;  // index into the forcing plan
+  std::uint64_t forcing_step = 0;   // steps into the current forcing step
+  std::uint64_t forcing_steps_done = 0;  // (plan steps may be skipped: stop_at_transition)
+  Rng rng;
+
+  // Observable accumulators.
+  BinSums interval;                 // since the last series row
+  BinSums half;                     // over the current forcing step's second half
+  std::uint64_t ruptures = 0;       // since the forcing began
+  std::uint64_t ruptures_interval = 0, ruptures_half = 0;
+  double injected = 0;              // work of the field since the forcing began
+  double drag_work = 0;             // work against drag since the forcing began
+  std::uint64_t quiet_since = 0;    // early stop: step of the last rupture (or step start)
+  double quiet_dvy_sum = 0;         // ... sum of sampled Delta v_y since then
+  std::uint64_t quiet_samples = 0;
+  std::vector<StepSummary> finished_steps;
+  double max_overlap_seen = 0;      // largest overlap / (R_i + R_j) during the forcing
+
+  // Output: rows not yet in run.h5 (always empty at a checkpoint) and rows already there.
+  OutputBuffer pending;
+  RowCounts written;
+
+  // Performance bookkeeping (not physics; excluded from bitwise comparisons).
+  double wall_seconds = 0;
+
+  std::size_t size() const { return x.size(); }
+};
+
+}  // namespace wetsim

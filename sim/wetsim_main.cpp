@@ -1,0 +1,96 @@
+// wetsim: runs ONE simulation of a sheared wet granulate (DESIGN section 9).
+//   wetsim run SPEC.json --out DIR     a new run
+//   wetsim run --resume DIR            continue from DIR's newest valid checkpoint
+//   wetsim inspect DIR|FILE            verify checksums, print a summary
+//   wetsim spec SPEC.json              print the canonical spec and its hash (the run id)
+//   wetsim bench                       particle-steps per second
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "bench.h"
+#include "checkpoint.h"
+#include "file_util.h"
+#include "h5_run_file.h"
+#include "inspect.h"
+#include "run_folder.h"
+#include "spec_json.h"
+
+int main(int argc, char** argv) {
+  using namespace wetsim;
+  CLI::App app{"wetsim: one run of sheared bidisperse wet disks (capillary bridges, cosine "
+               "body force)"};
+  app.require_subcommand(1);
+
+  auto* run = app.add_subcommand("run", "run a spec into a folder, or resume a folder");
+  std::string spec_path, out_dir, resume_dir;
+  RunOptions ropt;
+  run->add_option("spec", spec_path, "run specification (JSON)");
+  run->add_option("--out", out_dir, "run folder to create");
+  run->add_option("--resume", resume_dir, "run folder to continue from its last checkpoint");
+  run->add_option("--interrupt-after-steps", ropt.interrupt_after_steps,
+                  "fault injection for tests: checkpoint and exit 75 at this step");
+  run->add_flag("--quiet", ropt.quiet, "no progress lines");
+
+  auto* insp = app.add_subcommand("inspect", "verify and summarise a run folder or file");
+  std::string insp_path;
+  insp->add_option("path", insp_path, "run folder, checkpoint file or run.h5")->required();
+
+  auto* spec = app.add_subcommand("spec", "print the canonical spec and its hash");
+  std::string spec_only;
+  spec->add_option("spec", spec_only, "run specification (JSON)")->required();
+
+  auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the test scenes");
+  BenchOptions bopt;
+  bench_cmd->add_option("--L", bopt.sizes, "box sizes")->delimiter(',');
+  bench_cmd->add_option("--integrator", bopt.integrator, "verlet or gear5")
+      ->check(CLI::IsMember({"verlet", "gear5"}));
+  bench_cmd->add_option("--particle-steps", bopt.particle_steps, "timed work per scene");
+  bench_cmd->add_option("--warmup", bopt.warmup_tau, "tau of forcing before timing");
+  bench_cmd->add_flag("--repulsion-all-sizes", bopt.repulsion_only_all_sizes,
+                      "repulsion-only scene at every size, not only L = 40");
+
+  CLI11_PARSE(app, argc, argv);
+
+  try {
+    if (*run) {
+      install_checkpoint_signals();
+      if (!resume_dir.empty()) {
+        if (!spec_path.empty() || !out_dir.empty()) {
+          std::cerr << "wetsim run: --resume DIR takes no spec and no --out\n";
+          return kExitBadInput;
+        }
+        return run_resume(resume_dir, ropt);
+      }
+      if (spec_path.empty() || out_dir.empty()) {
+        std::cerr << "wetsim run: give SPEC.json --out DIR, or --resume DIR\n";
+        return kExitBadInput;
+      }
+      return run_new(spec_path, out_dir, ropt);
+    }
+    if (*insp) return inspect(insp_path);
+    if (*spec) {
+      const RunSpec s = spec_from_file(spec_only);
+      std::cout << spec_to_json(s).dump(2) << "\n" << "hash " << spec_hash_hex(s) << "\n";
+      return kExitOk;
+    }
+    if (*bench_cmd) return bench(bopt);
+  } catch (const SpecError& e) {
+    std::cerr << "wetsim: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const CheckpointError& e) {
+    std::cerr << "wetsim: " << e.what() << "\n";
+    return kExitIo;
+  } catch (const IoError& e) {
+    std::cerr << "wetsim: " << e.what() << "\n";
+    return kExitIo;
+  } catch (const H5Error& e) {
+    std::cerr << "wetsim: " << e.what() << "\n";
+    return kExitIo;
+  } catch (const std::exception& e) {
+    std::cerr << "wetsim: error: " << e.what() << "\n";
+    return 1;
+  }
+  return kExitOk;
+}
