@@ -63,6 +63,8 @@ void put_state(ByteWriter& w, const State& s) {
   for (std::uint64_t v : {s.ruptures, s.ruptures_interval, s.ruptures_half}) w.put(v);
   w.put(s.injected);
   w.put(s.drag_work);
+  w.put(s.bridge_loss);
+  w.put(s.energy_reference);
   w.put(s.quiet_since);
   w.put(s.quiet_dvy_sum);
   w.put(s.quiet_samples);
@@ -102,6 +104,8 @@ State get_state(ByteReader& r, std::vector<IdPair>& bridges) {
   s.ruptures_half = r.get<std::uint64_t>();
   s.injected = r.get<double>();
   s.drag_work = r.get<double>();
+  s.bridge_loss = r.get<double>();
+  s.energy_reference = r.get<double>();
   s.quiet_since = r.get<std::uint64_t>();
   s.quiet_dvy_sum = r.get<double>();
   s.quiet_samples = r.get<std::uint64_t>();
@@ -168,8 +172,10 @@ LoadedCheckpoint read_checkpoint(const std::string& path, std::uint64_t expected
     return CheckpointError(fmt::format("{}: refused: {}", path, why));
   };
   constexpr std::size_t kHeader = 8 + 4 + 4 + 8 + 8 + 8;
+  if (bytes.size() >= 8 && std::memcmp(bytes.data(), kMagic, 8) != 0) {
+    throw refuse("not a wetsim checkpoint (bad magic)");
+  }
   if (bytes.size() < kHeader + 8) throw refuse("truncated (shorter than the header)");
-  if (std::memcmp(bytes.data(), kMagic, 8) != 0) throw refuse("not a wetsim checkpoint (bad magic)");
   ByteReader head(bytes.data() + 8, kHeader - 8);
   const auto version = head.get<std::uint32_t>();
   const auto bom = head.get<std::uint32_t>();

@@ -272,6 +272,9 @@ void Engine::enter_forcing() {
   s_.ruptures = 0;
   s_.injected = 0;
   s_.drag_work = 0;
+  s_.bridge_loss = 0;
+  s_.energy_reference =
+      kinetic_energy(s_, ff_.inv_mass()) + ff_.measure(s_, environment()).potential;
   s_.interval.reset(bins_.count());
   s_.ruptures_interval = 0;
   s_.pending.snapshots.push_back(snapshot());
@@ -296,6 +299,7 @@ void Engine::forcing_bookkeeping(const PairForceSums& sums) {
   ++s_.forcing_step;
   const bool second_half = in_second_half();
   s_.ruptures += sums.ruptures;
+  s_.bridge_loss += sums.bridge_loss;
   s_.ruptures_interval += sums.ruptures;
   if (second_half) s_.ruptures_half += sums.ruptures;
   if (sums.ruptures > 0) {
@@ -336,7 +340,16 @@ void Engine::emit_series_row() {
   r.injected = s_.injected;
   r.dissipated = spec_.model.epsilon * static_cast<double>(s_.ruptures);
   r.drag_dissipated = s_.drag_work;
+  r.bridge_loss = s_.bridge_loss;
+  r.energy_residual = r.kinetic + r.potential + s_.bridge_loss + s_.drag_work - s_.injected -
+                      s_.energy_reference;
   s_.pending.series.push_back(r);
+  const double per_disk = std::fabs(r.energy_residual) / static_cast<double>(s_.size());
+  if (!(per_disk <= spec_.guards.max_energy_error_per_disk)) {
+    fail(fmt::format("energy runaway: the energy balance is off by {:.3g} per disk (guard "
+                     "guards.max_energy_error_per_disk = {})",
+                     per_disk, spec_.guards.max_energy_error_per_disk));
+  }
   s_.interval.reset(bins_.count());
   s_.ruptures_interval = 0;
 }

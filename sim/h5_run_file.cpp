@@ -45,6 +45,8 @@ void series_columns(F&& f) {
   f("injected", &SeriesRow::injected);
   f("dissipated", &SeriesRow::dissipated);
   f("drag_dissipated", &SeriesRow::drag_dissipated);
+  f("bridge_loss", &SeriesRow::bridge_loss);
+  f("energy_residual", &SeriesRow::energy_residual);
 }
 template <class F>
 void step_columns(F&& f) {  // under kSteps

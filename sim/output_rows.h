@@ -20,6 +20,10 @@ struct SeriesRow {  // one row every output.series_every tau during forcing
   double injected = 0;        // work done by the field since the forcing started
   double dissipated = 0;      // eps x ruptures since the forcing started
   double drag_dissipated = 0; // work done against drag since the forcing started
+  double bridge_loss = 0;     // mechanical energy lost at bridge events (F_c s at rupture,
+                              // -F_c s at formation) since the forcing started: ~ eps each
+  double energy_residual = 0; // E_kin + E_pot + bridge_loss + drag - injected, minus its
+                              // value when the forcing started: the integration error
 };
 
 struct StepRow {  // one row per forcing step (ramp step, fixed run, quench)

@@ -23,8 +23,16 @@ struct PairEval {
     double f = 0.0;
     if (kBridges) {
       const BridgeTransition t = bridge.next(bridged, touching, s);
-      if (t == BridgeTransition::kRuptured) ++sums.ruptures;
-      if (t == BridgeTransition::kFormed) ++sums.formed;
+      // The bridge potential F_c s vanishes at rupture (s just above s_c: ~eps lost) and
+      // appears at formation (s <= 0: a tiny loss); both leave the mechanical energy.
+      if (t == BridgeTransition::kRuptured) {
+        ++sums.ruptures;
+        sums.bridge_loss += kCapillaryForce * s;
+      }
+      if (t == BridgeTransition::kFormed) {
+        ++sums.formed;
+        sums.bridge_loss -= kCapillaryForce * s;
+      }
       bridged = CapillaryBridge::exists_after(t);
       if (bridged) {
         f -= kCapillaryForce;

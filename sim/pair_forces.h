@@ -26,6 +26,7 @@ struct PairForceSums {
   std::uint64_t formed = 0;
   double max_overlap = 0;      // largest delta / (R_i + R_j)
   double potential = 0;        // repulsion + bridges (if energy was asked for)
+  double bridge_loss = 0;      // mechanical energy removed by bridge events this evaluation
 };
 
 // Overwrites fx, fy with the pair forces.

@@ -35,6 +35,7 @@ struct NumericsParams {
 struct GuardParams {
   double max_overlap = 0.25;        // largest allowed overlap, in units of R_i + R_j
   double max_kinetic_per_disk = 10;  // kinetic energy per disk beyond which the run has blown up
+  double max_energy_error_per_disk = 0.05;  // |energy balance residual| / N (eps = 0.01 units)
   bool operator==(const GuardParams&) const = default;
 };
 

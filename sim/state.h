@@ -70,6 +70,8 @@ struct State {
   std::uint64_t ruptures_interval = 0, ruptures_half = 0;
   double injected = 0;              // work of the field since the forcing began
   double drag_work = 0;             // work against drag since the forcing began
+  double bridge_loss = 0;           // energy lost at bridge events since the forcing began
+  double energy_reference = 0;      // E_kin + E_pot when the forcing began
   std::uint64_t quiet_since = 0;    // early stop: step of the last rupture (or step start)
   double quiet_dvy_sum = 0;         // ... sum of sampled Delta v_y since then
   std::uint64_t quiet_samples = 0;

@@ -9,7 +9,7 @@ import h5py
 import numpy as np
 
 SERIES = ["t", "F_e", "dvy", "dvy_harmonic", "bridges", "rupture_rate", "kinetic", "potential",
-          "injected", "dissipated", "drag_dissipated"]
+          "injected", "dissipated", "drag_dissipated", "bridge_loss", "energy_residual"]
 STEPS = ["stage", "kind", "F_e", "t_start", "t_end", "dvy", "dvy_harmonic", "rupture_rate",
          "arrested"]
 PROFILES = ["v_y", "dvy_dx", "n_small", "n_large"]

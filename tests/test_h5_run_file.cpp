@@ -63,6 +63,8 @@ OutputBuffer batch(int b, int series, int steps, int frames) {
     s.injected = value(b, r, 8);
     s.dissipated = value(b, r, 9);
     s.drag_dissipated = value(b, r, 10);
+    s.bridge_loss = value(b, r, 11);
+    s.energy_residual = -value(b, r, 12);
     o.series.push_back(s);
   }
   for (int r = 0; r < steps; ++r) {
@@ -254,6 +256,8 @@ TEST_F(H5RunFile, AppendedValuesReadBackBitwise) {
   series("injected", &SeriesRow::injected);
   series("dissipated", &SeriesRow::dissipated);
   series("drag_dissipated", &SeriesRow::drag_dissipated);
+  series("bridge_loss", &SeriesRow::bridge_loss);
+  series("energy_residual", &SeriesRow::energy_residual);
   const auto steps = [&](const char* name, auto m) {
     using T = std::remove_cvref_t<decltype(StepRow{}.*m)>;
     expect_bits(column<T>(d, std::string("observables/steps/") + name),

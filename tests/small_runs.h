@@ -1,0 +1,46 @@
+// Small run specs shared by the engine-level tests: a few hundred disks, short phases, so
+// that a whole run with preparation and a ramp takes well under a second.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "run_spec.h"
+
+namespace wetsim::testing {
+
+// phi = 0.7, eps = 0.01, L = 12 (124 disks), quick preparation, a short ramp down then up
+// (so the run crosses stage boundaries with bridges alive).
+inline RunSpec small_ramp_spec(const std::string& integrator) {
+  RunSpec s;
+  s.model.L = 12;
+  s.numerics.integrator = integrator;
+  s.preparation.inflation_time = 5;
+  s.preparation.relax_max_overlap = 1e-2;
+  s.preparation.relax_max_kinetic = 1e-4;
+  ForcingStage down;
+  down.schedule = "ramp";
+  down.start = 0.04;
+  down.stop = 0.02;
+  down.step = 0.01;
+  down.hold = 4;
+  down.initial_hold = 4;
+  ForcingStage up = down;
+  up.start = 0.02;
+  up.stop = 0.03;
+  up.initial_hold = 0;
+  s.forcing.stages = {down, up};
+  s.output.series_every = 0.5;
+  s.output.sample_every = 0.05;
+  s.output.snapshot_every = 3;
+  return s;
+}
+
+inline std::string fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("wetsim_test_" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d.string();
+}
+
+}  // namespace wetsim::testing

@@ -1,0 +1,500 @@
+// Pair forces (DESIGN section 2): soft-core repulsion, capillary bridge state machine, the
+// list-based loop against the O(N^2) reference, permutation invariance and Newton's third law.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <numeric>
+#include <utility>
+#include <vector>
+
+#include "box.h"
+#include "capillary_bridge.h"
+#include "disk_species.h"
+#include "neighbour_list.h"
+#include "pair_forces.h"
+#include "rng.h"
+
+namespace wetsim {
+namespace {
+
+constexpr double kC = 100.0;
+constexpr double kRatio = 1.4;
+const double kRadius[2] = {1.0 / 2.4, 1.4 / 2.4};  // independent of DiskSpecies
+
+double C_ij(int si, int sj) {
+  const double ri = kRadius[si], rj = kRadius[sj];
+  return kC * std::sqrt(ri * rj / (ri + rj));
+}
+double expected_force(double a, int si, int sj, double delta) {
+  return C_ij(si, sj) * std::pow(delta, a);
+}
+double expected_energy(double a, int si, int sj, double delta) {
+  return C_ij(si, sj) * std::pow(delta, a + 1.0) / (a + 1.0);
+}
+void expect_rel(double got, double want, double tol = 1e-12) {
+  EXPECT_NEAR(got, want, tol * std::max(std::abs(want), 1e-300)) << "want " << want;
+}
+
+// A small scene: disks, list, species constants.
+struct Scene {
+  Box box;
+  DiskSpecies sp;
+  CapillaryBridge br;
+  NeighbourList list;
+  std::vector<double> x, y, fx, fy;
+  std::vector<std::uint8_t> species;
+  std::vector<std::int32_t> id;
+
+  Scene(double L, double eps, double skin = 0.3)
+      : box(L), sp(kRatio, kC, eps, skin), br{eps} {}
+  void set(std::vector<double> xs, std::vector<double> ys, std::vector<std::uint8_t> s) {
+    x = std::move(xs);
+    y = std::move(ys);
+    species = std::move(s);
+    fx.assign(x.size(), 7.0);  // garbage: pair_forces must overwrite
+    fy.assign(x.size(), -7.0);
+    id.resize(x.size());
+    std::iota(id.begin(), id.end(), 0);
+  }
+  void rebuild(bool carry) { list.rebuild(x, y, species, box, sp, carry); }
+  PairForceSums forces(double a, bool bridges, bool commit = true, bool energy = false) {
+    PairForceOptions o;
+    o.bridges = bridges;
+    o.commit = commit;
+    o.energy = energy;
+    return pair_forces(a, x, y, fx, fy, list, box, sp, br, o);
+  }
+};
+
+const double kExponents[2] = {0.5, 1.5};
+const std::pair<int, int> kKinds[3] = {{0, 1}, {0, 0}, {1, 1}};
+
+// 1. Repulsion only: magnitude, direction, Newton's third law, periodic boundary.
+TEST(PairForces, RepulsionTwoDisksAlongX) {
+  for (double a : kExponents) {
+    for (auto [si, sj] : kKinds) {
+      for (double delta : {1e-6, 1e-3, 0.05, 0.3}) {
+        SCOPED_TRACE(testing::Message() << "a=" << a << " si=" << si << " sj=" << sj
+                                        << " delta=" << delta);
+        Scene sc(18.0, 0.01);
+        const double sigma = kRadius[si] + kRadius[sj];
+        sc.set({9.0, 9.0 + sigma - delta}, {7.0, 7.0}, {std::uint8_t(si), std::uint8_t(sj)});
+        sc.rebuild(false);
+        sc.forces(a, false);
+        const double d = sc.x[1] - sc.x[0];  // the separation as the engine sees it
+        const double f = expected_force(a, si, sj, sigma - d);
+        expect_rel(sc.fx[1], f);  // j sits at +x of i: pushed towards +x
+        EXPECT_GT(sc.fx[1], 0.0);
+        EXPECT_EQ(sc.fx[0], -sc.fx[1]);
+        EXPECT_EQ(sc.fy[0], 0.0);
+        EXPECT_EQ(sc.fy[1], 0.0);
+      }
+    }
+  }
+}
+
+TEST(PairForces, RepulsionObliqueDirection) {
+  for (double a : kExponents) {
+    for (auto [si, sj] : kKinds) {
+      Scene sc(18.0, 0.01);
+      const double sigma = kRadius[si] + kRadius[sj];
+      const double r = sigma - 0.02, th = 0.7;
+      sc.set({5.0, 5.0 + r * std::cos(th)}, {6.0, 6.0 + r * std::sin(th)},
+             {std::uint8_t(si), std::uint8_t(sj)});
+      sc.rebuild(false);
+      sc.forces(a, false);
+      const double dx = sc.x[1] - sc.x[0], dy = sc.y[1] - sc.y[0];
+      const double rr = std::sqrt(dx * dx + dy * dy);
+      const double f = expected_force(a, si, sj, sigma - rr);
+      expect_rel(sc.fx[1], f * dx / rr);
+      expect_rel(sc.fy[1], f * dy / rr);
+      expect_rel(std::hypot(sc.fx[0], sc.fy[0]), f);
+      EXPECT_EQ(sc.fx[0], -sc.fx[1]);
+      EXPECT_EQ(sc.fy[0], -sc.fy[1]);
+    }
+  }
+}
+
+TEST(PairForces, RepulsionAcrossPeriodicBoundary) {
+  const double L = 18.0;
+  for (double a : kExponents) {
+    for (auto [si, sj] : kKinds) {
+      SCOPED_TRACE(testing::Message() << "a=" << a << " si=" << si << " sj=" << sj);
+      const std::vector<std::uint8_t> s = {std::uint8_t(si), std::uint8_t(sj)};
+      const double sigma = kRadius[si] + kRadius[sj];
+      // Across x: i at 0.1, j at L - 0.3 (0.4 to the left of i through the boundary).
+      Scene edge(L, 0.01), mid(L, 0.01);
+      edge.set({0.1, L - 0.3}, {5.0, 5.0}, s);
+      mid.set({9.1, 8.7}, {5.0, 5.0}, s);
+      for (Scene* sc : {&edge, &mid}) {
+        sc->rebuild(false);
+        sc->forces(a, false);
+      }
+      expect_rel(edge.fx[0], expected_force(a, si, sj, sigma - 0.4));
+      expect_rel(edge.fx[0], mid.fx[0]);
+      EXPECT_GT(edge.fx[0], 0.0);  // i is pushed away from j, i.e. towards +x
+      EXPECT_EQ(edge.fx[1], -edge.fx[0]);
+      EXPECT_EQ(edge.fy[0], 0.0);
+      // Across the corner: i at (0.1, 0.2), j at (L - 0.2, L - 0.1).
+      Scene corner(L, 0.01), cmid(L, 0.01);
+      corner.set({0.1, L - 0.2}, {0.2, L - 0.1}, s);
+      cmid.set({9.1, 8.8}, {9.2, 8.9}, s);
+      for (Scene* sc : {&corner, &cmid}) {
+        sc->rebuild(false);
+        sc->forces(a, false);
+      }
+      expect_rel(corner.fx[0], cmid.fx[0]);
+      expect_rel(corner.fy[0], cmid.fy[0]);
+      EXPECT_GT(corner.fx[0], 0.0);
+      EXPECT_GT(corner.fy[0], 0.0);
+      expect_rel(std::hypot(corner.fx[0], corner.fy[0]),
+                 expected_force(a, si, sj, sigma - 0.3 * std::sqrt(2.0)));
+    }
+  }
+}
+
+// 2. Bridges on: net force and potential.
+TEST(PairForces, BridgeOnOverlappingAndStretched) {
+  for (double a : kExponents) {
+    for (auto [si, sj] : kKinds) {
+      SCOPED_TRACE(testing::Message() << "a=" << a << " si=" << si << " sj=" << sj);
+      const std::vector<std::uint8_t> s = {std::uint8_t(si), std::uint8_t(sj)};
+      const double sigma = kRadius[si] + kRadius[sj];
+      const double eps = 0.01;
+      {  // overlapping: a bridge forms at once and pulls while the disks overlap
+        Scene sc(18.0, eps);
+        sc.set({9.0, 9.0 + sigma - 0.01}, {4.0, 4.0}, s);
+        sc.rebuild(false);
+        const double delta = sigma - (sc.x[1] - sc.x[0]);
+        const PairForceSums sums = sc.forces(a, true, true, true);
+        expect_rel(sc.fx[1], expected_force(a, si, sj, delta) - 1.0);
+        EXPECT_EQ(sc.fx[0], -sc.fx[1]);
+        EXPECT_EQ(sums.formed, 1u);
+        EXPECT_EQ(sc.list.bridge_count(), 1);
+        expect_rel(sums.potential, expected_energy(a, si, sj, delta) - delta);
+        expect_rel(sums.max_overlap, delta / sigma, 1e-10);
+        sc.forces(a, false, true, true);  // bridges off: repulsion and its potential only
+        expect_rel(sc.fx[1], expected_force(a, si, sj, delta));
+        expect_rel(sc.forces(a, false, true, true).potential, expected_energy(a, si, sj, delta));
+      }
+      {  // separated by s in (0, s_c] with a live bridge: pure attraction F_c = 1
+        Scene sc(18.0, eps);
+        sc.set({9.0, 9.0 + sigma + 0.5 * eps}, {4.0, 4.0}, s);
+        sc.rebuild(false);
+        const double gap = (sc.x[1] - sc.x[0]) - sc.sp.pair(si, sj).sigma;
+        PairForceSums sums = sc.forces(a, true, true, true);  // no bridge yet: nothing
+        EXPECT_EQ(sc.fx[1], 0.0);
+        EXPECT_EQ(sums.potential, 0.0);
+        EXPECT_EQ(sums.formed, 0u);
+        sc.list.set_bridges({{0, 1}}, sc.id);
+        sums = sc.forces(a, true, true, true);
+        expect_rel(sc.fx[1], -1.0);  // j pulled back towards i (-x)
+        EXPECT_EQ(sc.fx[0], -sc.fx[1]);
+        EXPECT_EQ(sc.fy[1], 0.0);
+        EXPECT_DOUBLE_EQ(sums.potential, kCapillaryForce * gap);
+        EXPECT_EQ(sums.formed + sums.ruptures, 0u);
+        EXPECT_EQ(sums.max_overlap, 0.0);
+        EXPECT_EQ(sc.list.bridge_count(), 1);
+      }
+    }
+  }
+}
+
+// Largest x1 with (x1 - x0) - sigma <= s, i.e. the engine's surface separation just <= s.
+double x_at_gap(double x0, double sigma, double s) {
+  double x1 = x0 + sigma + s;
+  const double inf = std::numeric_limits<double>::infinity();
+  while ((x1 - x0) - sigma > s) x1 = std::nextafter(x1, -inf);
+  while ((std::nextafter(x1, inf) - x0) - sigma <= s) x1 = std::nextafter(x1, inf);
+  return x1;
+}
+
+// 3. The state machine through the list, with commit.
+TEST(PairForces, BridgeStateMachine) {
+  for (double eps : {0.01, 1e-4}) {
+    for (auto [si, sj] : kKinds) {
+      for (double a : kExponents) {
+        SCOPED_TRACE(testing::Message() << "eps=" << eps << " si=" << si << " sj=" << sj
+                                        << " a=" << a);
+        Scene sc(18.0, eps);
+        const double x0 = 0.0625;  // chosen so that x0 + sigma - x0 == sigma exactly
+        const double sigma = sc.sp.pair(si, sj).sigma;
+        ASSERT_EQ((x0 + sigma) - x0, sigma);
+        sc.set({x0, x0 + sigma + 5 * eps + 0.02}, {3.0, 3.0},
+               {std::uint8_t(si), std::uint8_t(sj)});
+        auto move_to = [&](double x1) {
+          sc.x[1] = x1;
+          sc.rebuild(true);
+          return sc.forces(a, true, true);
+        };
+        sc.rebuild(false);
+        PairForceSums sums = sc.forces(a, true);  // apart: no bridge, no force
+        EXPECT_EQ(sums.formed, 0u);
+        EXPECT_EQ(sc.fx[0], 0.0);
+        EXPECT_EQ(sc.fx[1], 0.0);
+        EXPECT_EQ(sc.list.bridge_count(), 0);
+
+        sums = move_to(x0 + sigma);  // exactly touching
+        EXPECT_EQ(sums.formed, 1u);
+        EXPECT_EQ(sc.list.bridge_count(), 1);
+        expect_rel(sc.fx[1], -1.0);  // delta = 0: the bridge alone
+
+        sums = move_to(std::nextafter(x0 + sigma, 0.0) - 1e-9);  // slightly overlapping
+        EXPECT_EQ(sums.formed, 0u);
+        EXPECT_EQ(sc.list.bridge_count(), 1);
+        expect_rel(sc.fx[1], expected_force(a, si, sj, sigma - (sc.x[1] - x0)) - 1.0, 1e-9);
+
+        const double at_sc = x_at_gap(x0, sigma, eps);
+        sums = move_to(at_sc);  // s = s_c: still held
+        EXPECT_EQ(sums.ruptures, 0u);
+        EXPECT_EQ(sc.list.bridge_count(), 1);
+        expect_rel(sc.fx[1], -1.0);
+
+        sums = move_to(std::nextafter(at_sc, 1e9));  // s just above s_c: ruptured
+        EXPECT_EQ(sums.ruptures, 1u);
+        EXPECT_EQ(sc.list.bridge_count(), 0);
+        EXPECT_EQ(sc.fx[1], 0.0);
+        EXPECT_EQ(sc.fx[0], 0.0);
+
+        sums = move_to(x0 + sigma + 0.5 * eps);  // back within s_c: no re-forming
+        EXPECT_EQ(sums.formed, 0u);
+        EXPECT_EQ(sc.list.bridge_count(), 0);
+        EXPECT_EQ(sc.fx[1], 0.0);
+
+        sums = move_to(x0 + sigma);  // touch again: formed again
+        EXPECT_EQ(sums.formed, 1u);
+        EXPECT_EQ(sc.list.bridge_count(), 1);
+        expect_rel(sc.fx[1], -1.0);
+      }
+    }
+  }
+}
+
+TEST(PairForces, NoCommitLeavesFlagsAlone) {
+  const double eps = 0.01;
+  Scene sc(18.0, eps);
+  const double sigma = sc.sp.pair(0, 1).sigma;
+  sc.set({9.0, 9.0 + sigma - 0.01}, {3.0, 3.0}, {0, 1});
+  sc.rebuild(false);
+  PairForceSums sums = sc.forces(0.5, true, false);  // touching, commit off
+  EXPECT_EQ(sums.formed, 1u);                        // the transition is reported ...
+  expect_rel(sc.fx[1], expected_force(0.5, 0, 1, sigma - (sc.x[1] - sc.x[0])) - 1.0);
+  EXPECT_EQ(sc.list.bridge_count(), 0);  // ... but not written
+  sc.list.set_bridges({{0, 1}}, sc.id);
+  sc.x[1] = 9.0 + sigma + 2 * eps;  // beyond s_c
+  sums = sc.forces(0.5, true, false);
+  EXPECT_EQ(sums.ruptures, 1u);
+  EXPECT_EQ(sc.fx[1], 0.0);
+  EXPECT_EQ(sc.list.bridge_count(), 1);
+  sums = sc.forces(0.5, false, true);  // bridges off: commit must not touch the flags either
+  EXPECT_EQ(sc.list.bridge_count(), 1);
+}
+
+TEST(PairForces, RejectsUnknownExponent) {
+  Scene sc(18.0, 0.01);
+  sc.set({1.0, 5.0}, {1.0, 5.0}, {0, 1});
+  sc.rebuild(false);
+  EXPECT_THROW(sc.forces(1.0, true), std::invalid_argument);
+}
+
+// 4./5. Many disks.
+struct Config {
+  std::vector<double> x, y;
+  std::vector<std::uint8_t> species;
+  std::vector<std::int32_t> id;
+};
+
+// Random sequential placement, half small half large, no overlap beyond 25 % of R_i + R_j.
+Config random_packing(int n, double L, std::uint64_t seed) {
+  Rng rng(seed);
+  Box box(L);
+  Config c;
+  for (int i = 0; i < n; ++i) {
+    const int s = i % 2;
+    for (;;) {
+      const double x = rng.uniform() * L, y = rng.uniform() * L;
+      bool ok = true;
+      for (int j = 0; j < i && ok; ++j) {
+        const double dx = box.min_image(c.x[j] - x), dy = box.min_image(c.y[j] - y);
+        const double sigma = kRadius[s] + kRadius[c.species[j]];
+        ok = dx * dx + dy * dy >= 0.5625 * sigma * sigma;
+      }
+      if (!ok) continue;
+      c.x.push_back(x);
+      c.y.push_back(y);
+      c.species.push_back(std::uint8_t(s));
+      c.id.push_back(i);
+      break;
+    }
+  }
+  return c;
+}
+
+// Bridges on about half of the pairs closer than R_i + R_j + 2 s_c (memory indices, i < j).
+std::vector<std::pair<int, int>> random_bridges(const Config& c, const Box& box,
+                                                const DiskSpecies& sp, double s_c, Rng& rng) {
+  std::vector<std::pair<int, int>> b;
+  const int n = static_cast<int>(c.x.size());
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const double dx = box.min_image(c.x[j] - c.x[i]), dy = box.min_image(c.y[j] - c.y[i]);
+      const double far = sp.pair(c.species[i], c.species[j]).sigma + 2 * s_c;
+      if (dx * dx + dy * dy <= far * far && rng.uniform() < 0.5) b.emplace_back(i, j);
+    }
+  }
+  return b;
+}
+
+std::vector<IdPair> to_ids(const std::vector<std::pair<int, int>>& b,
+                           const std::vector<std::int32_t>& id) {
+  std::vector<IdPair> t;
+  for (auto [i, j] : b) t.push_back({std::min(id[i], id[j]), std::max(id[i], id[j])});
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+TEST(PairForces, ListMatchesBruteForceAndPermutation) {
+  const double L = 18.0, eps = 0.01;
+  const Config c = random_packing(300, L, 20240611);
+  Box box(L);
+  DiskSpecies sp(kRatio, kC, eps, 0.3);
+  CapillaryBridge br{eps};
+  Rng rng(7);
+  const auto bridged = random_bridges(c, box, sp, eps, rng);
+  const auto table = to_ids(bridged, c.id);
+  ASSERT_GT(bridged.size(), 100u);
+  const int n = static_cast<int>(c.x.size());
+
+  // Permutation: slot k of the permuted copy holds disk perm[k].
+  std::vector<int> perm(n);
+  std::iota(perm.begin(), perm.end(), 0);
+  for (int k = n - 1; k > 0; --k) std::swap(perm[k], perm[rng.next() % (k + 1)]);
+  Config p;
+  for (int k = 0; k < n; ++k) {
+    p.x.push_back(c.x[perm[k]]);
+    p.y.push_back(c.y[perm[k]]);
+    p.species.push_back(c.species[perm[k]]);
+    p.id.push_back(c.id[perm[k]]);
+  }
+
+  for (double a : kExponents) {
+    for (bool bridges : {true, false}) {
+      SCOPED_TRACE(testing::Message() << "a=" << a << " bridges=" << bridges);
+      std::vector<double> bfx, bfy, fx(n), fy(n), pfx(n), pfy(n);
+      const PairForceSums ref = brute_force_pair_forces(a, c.x, c.y, bfx, bfy, c.species,
+                                                        bridged, box, sp, br, bridges);
+      NeighbourList list, plist;
+      list.rebuild(c.x, c.y, c.species, box, sp, false);
+      list.set_bridges(table, c.id);
+      plist.rebuild(p.x, p.y, p.species, box, sp, false);
+      plist.set_bridges(table, p.id);
+      PairForceOptions o;
+      o.bridges = bridges;
+      o.commit = false;
+      o.energy = true;
+      const PairForceSums got = pair_forces(a, c.x, c.y, fx, fy, list, box, sp, br, o);
+      const PairForceSums pgot = pair_forces(a, p.x, p.y, pfx, pfy, plist, box, sp, br, o);
+      EXPECT_EQ(list.bridge_table(c.id), table);  // commit = false left the flags alone
+      EXPECT_EQ(plist.bridge_table(p.id), table);
+      double worst = 0, pworst = 0, fmax = 0;
+      for (int i = 0; i < n; ++i) {
+        worst = std::max({worst, std::abs(fx[i] - bfx[i]), std::abs(fy[i] - bfy[i])});
+        fmax = std::max(fmax, std::abs(bfx[i]));
+      }
+      for (int k = 0; k < n; ++k) {
+        const int i = perm[k];
+        pworst = std::max({pworst, std::abs(pfx[k] - fx[i]), std::abs(pfy[k] - fy[i])});
+      }
+      EXPECT_LT(worst, 1e-12) << "largest force " << fmax;
+      EXPECT_LT(pworst, 1e-12);
+      EXPECT_GT(fmax, 1.0);  // the configuration does carry real contacts
+      EXPECT_EQ(got.formed, ref.formed);
+      EXPECT_EQ(got.ruptures, ref.ruptures);
+      EXPECT_EQ(pgot.formed, ref.formed);
+      EXPECT_EQ(pgot.ruptures, ref.ruptures);
+      if (bridges) {
+        EXPECT_GT(ref.formed, 0u);
+        EXPECT_GT(ref.ruptures, 0u);
+      }
+      EXPECT_EQ(got.max_overlap, ref.max_overlap);
+      EXPECT_EQ(pgot.max_overlap, ref.max_overlap);
+      expect_rel(got.potential, ref.potential);
+      expect_rel(pgot.potential, ref.potential);
+
+      if (!bridges) continue;
+      // Commit: both orderings must arrive at the same bridge set, the one Eq. (1) predicts.
+      std::vector<std::pair<int, int>> after;
+      for (int i = 0; i < n; ++i) {
+        for (int j = i + 1; j < n; ++j) {
+          const double dx = box.min_image(c.x[j] - c.x[i]), dy = box.min_image(c.y[j] - c.y[i]);
+          const double r2 = dx * dx + dy * dy, sigma = sp.pair(c.species[i], c.species[j]).sigma;
+          const bool was = std::binary_search(bridged.begin(), bridged.end(), std::pair{i, j});
+          if (was ? std::sqrt(r2) - sigma <= eps : r2 <= sigma * sigma) after.emplace_back(i, j);
+        }
+      }
+      o.commit = true;
+      pair_forces(a, c.x, c.y, fx, fy, list, box, sp, br, o);
+      pair_forces(a, p.x, p.y, pfx, pfy, plist, box, sp, br, o);
+      EXPECT_EQ(list.bridge_table(c.id), to_ids(after, c.id));
+      EXPECT_EQ(plist.bridge_table(p.id), to_ids(after, c.id));
+    }
+  }
+}
+
+TEST(PairForces, ListMatchesBruteForceWithInflation) {
+  const double L = 18.0, eps = 0.01;
+  const Config c = random_packing(300, L, 99);
+  Box box(L);
+  DiskSpecies sp(kRatio, kC, eps, 0.3);
+  CapillaryBridge br{eps};
+  const int n = static_cast<int>(c.x.size());
+  for (double a : kExponents) {
+    std::vector<double> bfx, bfy, fx(n), fy(n);
+    brute_force_pair_forces(a, c.x, c.y, bfx, bfy, c.species, {}, box, sp, br, false, 0.9);
+    NeighbourList list;
+    list.rebuild(c.x, c.y, c.species, box, sp, false);
+    PairForceOptions o;
+    o.bridges = false;
+    o.radius_scale = 0.9;
+    pair_forces(a, c.x, c.y, fx, fy, list, box, sp, br, o);
+    for (int i = 0; i < n; ++i) {
+      EXPECT_NEAR(fx[i], bfx[i], 1e-12);
+      EXPECT_NEAR(fy[i], bfy[i], 1e-12);
+    }
+  }
+}
+
+TEST(PairForces, TotalForceVanishes) {
+  const double L = 18.0, eps = 0.01;
+  const Config c = random_packing(300, L, 4242);
+  Box box(L);
+  DiskSpecies sp(kRatio, kC, eps, 0.3);
+  CapillaryBridge br{eps};
+  Rng rng(11);
+  const auto bridged = random_bridges(c, box, sp, eps, rng);
+  const int n = static_cast<int>(c.x.size());
+  for (double a : kExponents) {
+    NeighbourList list;
+    list.rebuild(c.x, c.y, c.species, box, sp, false);
+    list.set_bridges(to_ids(bridged, c.id), c.id);
+    std::vector<double> fx(n), fy(n);
+    const auto contacts = brute_force_pairs(c.x, c.y, c.species, box, sp).size();
+    ASSERT_GT(contacts, 100u);
+    pair_forces(a, c.x, c.y, fx, fy, list, box, sp, br, PairForceOptions{});
+    double sx = 0, sy = 0, mag = 0;
+    for (int i = 0; i < n; ++i) {
+      sx += fx[i];
+      sy += fy[i];
+      mag += std::abs(fx[i]) + std::abs(fy[i]);
+    }
+    EXPECT_GT(mag, 10.0);
+    EXPECT_NEAR(sx, 0.0, 1e-12 * contacts);
+    EXPECT_NEAR(sy, 0.0, 1e-12 * contacts);
+  }
+}
+
+}  // namespace
+}  // namespace wetsim

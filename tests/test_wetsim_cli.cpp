@@ -1,0 +1,168 @@
+// wetsim as a user and the driver meet it: exit codes, messages that name the field or the
+// file, and resume through the files after an interruption (--interrupt-after-steps, SIGTERM,
+// SIGKILL) that ends with exactly the datasets of an uninterrupted run.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
+
+#include "small_runs.h"
+#include "spec_json.h"
+
+namespace wetsim {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::fresh_dir;
+
+struct Outcome {
+  int rc = -1;
+  std::string output;  // stdout and stderr
+};
+
+Outcome sh(const std::string& cmd) {
+  Outcome o;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) o.output += buf.data();
+  const int status = p ? pclose(p) : -1;
+  o.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+const std::string kExe = WETSIM_EXE;
+
+std::string write_spec(const std::string& dir, const nlohmann::json& j) {
+  const std::string path = dir + "/spec_in.json";
+  std::ofstream(path) << j.dump(2);
+  return path;
+}
+
+// The small ramp of small_runs.h, longer holds so an interruption has something to hit.
+nlohmann::json long_ramp(const std::string& integrator, double hold) {
+  RunSpec s = testing::small_ramp_spec(integrator);
+  for (auto& st : s.forcing.stages) {
+    st.hold = hold;
+    if (st.initial_hold > 0) st.initial_hold = hold;
+  }
+  s.checkpoint.every_seconds = 0.05;
+  return spec_to_json(s);
+}
+
+bool h5py_available() { return sh("/usr/bin/python3 -c 'import h5py'").rc == 0; }
+
+void expect_same_runs(const std::string& a, const std::string& b) {
+  const auto ja = nlohmann::json::parse(std::ifstream(a + "/result.json"));
+  const auto jb = nlohmann::json::parse(std::ifstream(b + "/result.json"));
+  EXPECT_EQ(ja["steps"], jb["steps"]);
+  EXPECT_EQ(ja["critical"], jb["critical"]);
+  EXPECT_EQ(ja["steps_taken"], jb["steps_taken"]);
+  if (!h5py_available()) GTEST_SKIP() << "h5py missing: run.h5 comparison skipped";
+  const Outcome cmp = sh("/usr/bin/python3 " TEST_SOURCE_DIR "/h5_compare.py " + a +
+                         "/run.h5 " + b + "/run.h5");
+  EXPECT_EQ(cmp.rc, 0) << cmp.output;
+}
+
+TEST(WetsimCli, BadSpecNamesTheFieldAndExits2) {
+  const std::string dir = fresh_dir("cli_bad");
+  nlohmann::json j = {{"model", {{"phi", 0.95}}}};
+  Outcome o = sh(kExe + " run " + write_spec(dir, j) + " --out " + dir + "/r");
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_NE(o.output.find("model.phi"), std::string::npos) << o.output;
+  j = {{"numerics", {{"skni", 0.3}}}};
+  o = sh(kExe + " run " + write_spec(dir, j) + " --out " + dir + "/r");
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_NE(o.output.find("numerics.skni"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(dir + "/r/result.json"));
+}
+
+TEST(WetsimCli, InterruptedAndResumedRunEqualsStraightRun) {
+  const std::string dir = fresh_dir("cli_resume");
+  for (const std::string integ : {"verlet", "gear5"}) {
+    const std::string spec = write_spec(dir, long_ramp(integ, 4));
+    const std::string a = dir + "/a_" + integ, b = dir + "/b_" + integ;
+    ASSERT_EQ(sh(kExe + " run " + spec + " --out " + a + " --quiet").rc, 0);
+    const Outcome stop = sh(kExe + " run " + spec + " --out " + b + " --interrupt-after-steps " +
+                            "15040 --quiet");
+    ASSERT_EQ(stop.rc, 75) << stop.output;
+    EXPECT_NE(stop.output.find("--resume"), std::string::npos);
+    EXPECT_FALSE(fs::exists(b + "/result.json"));
+    const Outcome go = sh(kExe + " run --resume " + b + " --quiet");
+    ASSERT_EQ(go.rc, 0) << go.output;
+    expect_same_runs(a, b);
+  }
+}
+
+TEST(WetsimCli, SigtermCheckpointsAndSigkillLosesNothing) {
+  const std::string dir = fresh_dir("cli_signals");
+  const std::string spec = write_spec(dir, long_ramp("verlet", 100));
+  const std::string a = dir + "/a", t = dir + "/term", k = dir + "/kill";
+  ASSERT_EQ(sh(kExe + " run " + spec + " --out " + a + " --quiet").rc, 0);
+  // SIGTERM: checkpoint, exit 75.
+  Outcome o = sh("timeout --preserve-status -s TERM 0.6 " + kExe + " run " + spec + " --out " +
+                 t + " --quiet");
+  ASSERT_EQ(o.rc, 75) << o.output;
+  ASSERT_EQ(sh(kExe + " run --resume " + t + " --quiet").rc, 0);
+  expect_same_runs(a, t);
+  // SIGKILL at an arbitrary instant: whatever checkpoint survived is valid, and resuming from
+  // it gives the same datasets.
+  o = sh("timeout -s KILL 0.7 " + kExe + " run " + spec + " --out " + k + " --quiet");
+  ASSERT_NE(o.rc, 0);
+  ASSERT_TRUE(fs::exists(k + "/checkpoint.bin")) << "no checkpoint within 0.7 s";
+  o = sh(kExe + " run --resume " + k + " --quiet");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  expect_same_runs(a, k);
+}
+
+TEST(WetsimCli, ForeignOrCorruptCheckpointIsRefusedNamingTheFile) {
+  const std::string dir = fresh_dir("cli_foreign");
+  nlohmann::json j1 = long_ramp("verlet", 4), j2 = j1;
+  j2["preparation"]["seed"] = 2;
+  const std::string r1 = dir + "/r1", r2 = dir + "/r2";
+  ASSERT_EQ(sh(kExe + " run " + write_spec(dir, j1) + " --out " + r1 +
+               " --interrupt-after-steps 20000 --quiet").rc, 75);
+  ASSERT_EQ(sh(kExe + " run " + write_spec(dir, j2) + " --out " + r2 +
+               " --interrupt-after-steps 20000 --quiet").rc, 75);
+  for (const char* f : {"checkpoint.bin", "checkpoint.prev.bin"}) fs::remove(fs::path(r2) / f);
+  fs::copy_file(fs::path(r1) / "checkpoint.bin", fs::path(r2) / "checkpoint.bin");
+  Outcome o = sh(kExe + " run --resume " + r2 + " --quiet");
+  EXPECT_EQ(o.rc, 4);
+  EXPECT_NE(o.output.find(r2 + "/checkpoint.bin"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("another run"), std::string::npos) << o.output;
+  // inspect verifies the checksum of a good file and flags a damaged one.
+  EXPECT_EQ(sh(kExe + " inspect " + r1).rc, 0);
+  fs::resize_file(fs::path(r1) / "checkpoint.bin", 100);
+  o = sh(kExe + " inspect " + r1 + "/checkpoint.bin");
+  EXPECT_EQ(o.rc, 4);
+  EXPECT_NE(o.output.find("truncated"), std::string::npos) << o.output;
+}
+
+TEST(WetsimCli, TooLargeTimeStepStopsWithExit3AndAdvice) {
+  const std::string dir = fresh_dir("cli_unstable");
+  nlohmann::json j = long_ramp("verlet", 4);
+  j["numerics"]["dt"] = 0.05;
+  const Outcome o = sh(kExe + " run " + write_spec(dir, j) + " --out " + dir + "/r --quiet");
+  EXPECT_EQ(o.rc, 3) << o.output;
+  EXPECT_NE(o.output.find("numerical instability at step"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("try numerics.dt"), std::string::npos) << o.output;
+  const auto r = nlohmann::json::parse(std::ifstream(dir + "/r/result.json"));
+  EXPECT_EQ(r["status"], "failed");
+  EXPECT_FALSE(r.contains("critical"));
+}
+
+TEST(WetsimCli, ExistingRunFolderIsNotOverwritten) {
+  const std::string dir = fresh_dir("cli_exists");
+  const std::string spec = write_spec(dir, long_ramp("verlet", 4));
+  ASSERT_EQ(sh(kExe + " run " + spec + " --out " + dir + "/r --quiet").rc, 0);
+  const Outcome o = sh(kExe + " run " + spec + " --out " + dir + "/r --quiet");
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_NE(o.output.find("already holds this run"), std::string::npos) << o.output;
+}
+
+}  // namespace
+}  // namespace wetsim
