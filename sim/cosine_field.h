@@ -8,32 +8,29 @@
 
 namespace wetsim {
 
-// cos(2 pi u) for any finite u.
+// cos(2 pi u) for |u| < 2^50. Written without library calls or branches so that the
+// per-disk loops vectorise: with w = |u - round(u)| in [0, 1/2] and v = 1/4 - w in
+// [-1/4, 1/4], cos(2 pi u) = cos(2 pi w) = sin(2 pi v), and sin on [-pi/2, pi/2] is its
+// odd Taylor series to theta^21 (remainder below 2e-18).
 inline double cos_2pi(double u) {
-  double w = u - std::nearbyint(u);  // [-1/2, 1/2]
-  w = std::fabs(w);                  // [0, 1/2]
-  double sign = 1.0;
-  if (w > 0.25) {  // cos(2 pi w) = -cos(2 pi (1/2 - w))
-    w = 0.5 - w;
-    sign = -1.0;
-  }
-  // w in [0, 1/4]: theta in [0, pi/2]. Taylor series in theta^2 to theta^22 (remainder
-  // below 2e-17).
-  const double t = 6.283185307179586476925286766559 * w;
+  // Round to nearest by adding and removing 1.5 * 2^52 (exact in IEEE double arithmetic,
+  // which this project never relaxes: no -ffast-math).
+  constexpr double kRound = 6755399441055744.0;
+  const double w = std::fabs(u - ((u + kRound) - kRound));
+  const double t = 6.283185307179586476925286766559 * (0.25 - w);
   const double t2 = t * t;
-  double p = -1.0 / 1124000727777607680000.0;      // -1/22!
-  p = p * t2 + 1.0 / 2432902008176640000.0;         // 1/20!
-  p = p * t2 - 1.0 / 6402373705728000.0;            // -1/18!
-  p = p * t2 + 1.0 / 20922789888000.0;              // 1/16!
-  p = p * t2 - 1.0 / 87178291200.0;                 // -1/14!
-  p = p * t2 + 1.0 / 479001600.0;                   // 1/12!
-  p = p * t2 - 1.0 / 3628800.0;                     // -1/10!
-  p = p * t2 + 1.0 / 40320.0;                       // 1/8!
-  p = p * t2 - 1.0 / 720.0;                         // -1/6!
-  p = p * t2 + 1.0 / 24.0;                          // 1/4!
-  p = p * t2 - 0.5;                                 // -1/2!
-  p = p * t2 + 1.0;
-  return sign * p;
+  double p = -1.0 / 51090942171709440000.0;  // -1/21!
+  p = p * t2 + 1.0 / 121645100408832000.0;   // 1/19!
+  p = p * t2 - 1.0 / 355687428096000.0;      // -1/17!
+  p = p * t2 + 1.0 / 1307674368000.0;        // 1/15!
+  p = p * t2 - 1.0 / 6227020800.0;           // -1/13!
+  p = p * t2 + 1.0 / 39916800.0;             // 1/11!
+  p = p * t2 - 1.0 / 362880.0;               // -1/9!
+  p = p * t2 + 1.0 / 5040.0;                 // 1/7!
+  p = p * t2 - 1.0 / 120.0;                  // -1/5!
+  p = p * t2 + 1.0 / 6.0;                    // 1/3!
+  p = p * t2 - 1.0;
+  return -t * p;
 }
 
 struct CosineField {

@@ -193,7 +193,7 @@ Environment Engine::environment() const {
 
 Engine::Stop Engine::advance(const std::function<bool()>& should_pause) {
   while (s_.phase != Phase::kDone) {
-    if (s_.step % kPauseCheck == 0 && should_pause && should_pause()) return Stop::kPaused;
+    if (should_pause && should_pause()) return Stop::kPaused;
     const PairForceSums sums = integrator_->step(s_, ff_, environment());
     ++s_.step;
     ++s_.phase_step;
@@ -344,11 +344,13 @@ void Engine::emit_series_row() {
   r.energy_residual = r.kinetic + r.potential + s_.bridge_loss + s_.drag_work - s_.injected -
                       s_.energy_reference;
   s_.pending.series.push_back(r);
-  const double per_disk = std::fabs(r.energy_residual) / static_cast<double>(s_.size());
-  if (!(per_disk <= spec_.guards.max_energy_error_per_disk)) {
-    fail(fmt::format("energy runaway: the energy balance is off by {:.3g} per disk (guard "
-                     "guards.max_energy_error_per_disk = {})",
-                     per_disk, spec_.guards.max_energy_error_per_disk));
+  const double throughput = s_.injected + s_.drag_work + std::fabs(s_.bridge_loss) +
+                            spec_.model.epsilon * static_cast<double>(s_.size());
+  const double relative = std::fabs(r.energy_residual) / throughput;
+  if (!(relative <= spec_.guards.max_energy_error)) {
+    fail(fmt::format("energy runaway: the energy balance is off by {:.3g} of the energy that "
+                     "went through the system (guard guards.max_energy_error = {})",
+                     relative, spec_.guards.max_energy_error));
   }
   s_.interval.reset(bins_.count());
   s_.ruptures_interval = 0;

@@ -39,9 +39,8 @@ class Engine {
   void restore(State s, const std::vector<IdPair>& bridges);  // from a checkpoint
 
   enum class Stop { kDone, kPaused };
-  // Steps until the run is done or should_pause() (asked every kPauseCheck steps) says so.
+  // Steps until the run is done or should_pause() (asked before every step) says so.
   Stop advance(const std::function<bool()>& should_pause);
-  static constexpr std::uint64_t kPauseCheck = 64;
 
   State& state() { return s_; }
   const State& state() const { return s_; }

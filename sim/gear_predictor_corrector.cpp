@@ -70,8 +70,12 @@ PairForceSums GearPredictorCorrector::step(State& s, ForceField& ff, const Envir
   const double* im = ff.inv_mass();
   const double h2 = 0.5 * dt_ * dt_, inv_dt = 1.0 / dt_, b = env.drag;
   double work = 0.0, drag_work = 0.0;
+  g_.assign(n, 0.0);
+  if (field_on) {  // a loop of its own so that it vectorises
+    for (std::size_t i = 0; i < n; ++i) g_[i] = field.at(s.x[i]);
+  }
   for (std::size_t i = 0; i < n; ++i) {
-    const double g = field_on ? field.at(s.x[i]) : 0.0;
+    const double g = g_[i];
     s.fy[i] += g;
     // Drag on the predicted velocity r1 / dt.
     const double ax = (s.fx[i] - b * gx[0][i] * inv_dt) * im[i];
@@ -79,10 +83,12 @@ PairForceSums GearPredictorCorrector::step(State& s, ForceField& ff, const Envir
     correct(c, h2 * ax - gx[1][i], s.x[i], gx[0][i], gx[1][i], gx[2][i], gx[3][i], gx[4][i]);
     const double d_y = h2 * ay - gy[1][i];
     correct(c, d_y, s.y[i], gy[0][i], gy[1][i], gy[2][i], gy[3][i], gy[4][i]);
+    const double v2_before = s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i];
     s.vx[i] = gx[0][i] * inv_dt;
     s.vy[i] = gy[0][i] * inv_dt;
     work += 0.5 * (s.field_fy[i] + g) * (dy_pred_[i] + c.c0 * d_y);
-    drag_work += b * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) * dt_;
+    // Trapezoid of b v^2 over the step (second order, like Verlet's half-step velocity).
+    drag_work += 0.5 * b * (v2_before + s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) * dt_;
     s.field_fy[i] = g;
   }
   s.injected += work;

@@ -21,6 +21,7 @@ class GearPredictorCorrector final : public Integrator {
 
  private:
   std::vector<double> dy_pred_;  // scratch within one step (for the field's work)
+  std::vector<double> g_;        // scratch: the field at the predicted positions
 };
 
 }  // namespace wetsim

@@ -12,8 +12,9 @@ namespace {
 // Force (f > 0 repulsive) and bookkeeping for one pair at squared distance r2.
 template <class Law, bool kBridges, bool kEnergy>
 struct PairEval {
-  static inline double eval(double r2, double sigma, double C_ij, bool& bridged,
-                            const CapillaryBridge& bridge, PairForceSums& sums, double& r_out) {
+  static inline double eval(double r2, double sigma, double inv_sigma, double C_ij,
+                            bool& bridged, const CapillaryBridge& bridge, PairForceSums& sums,
+                            double& r_out) {
     const double sigma2 = sigma * sigma;
     const bool touching = r2 <= sigma2;
     if (!touching && !(kBridges && bridged)) return 0.0;  // the common case: nothing to do
@@ -42,7 +43,7 @@ struct PairEval {
     const double delta = -s;
     if (delta > 0.0) {  // r2 <= sigma2 with r rounding to sigma gives delta = 0: no force
       f += Law::force(C_ij, delta);
-      sums.max_overlap = std::max(sums.max_overlap, delta / sigma);
+      sums.max_overlap = std::max(sums.max_overlap, delta * inv_sigma);
       if (kEnergy) sums.potential += Law::energy(C_ij, delta);
     }
     return f;
@@ -66,9 +67,10 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
   const std::int32_t* partner = list.partner().data();
   const std::uint8_t* kind = list.kind().data();
   std::uint8_t* flag = list.bridge().data();
-  double sigma[3], C[3];
+  double sigma[3], inv_sigma[3], C[3];
   for (int k = 0; k < 3; ++k) {
     sigma[k] = scale * sp.pair_by_index(k).sigma;
+    inv_sigma[k] = 1.0 / sigma[k];
     C[k] = sp.pair_by_index(k).C_ij;
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -81,7 +83,8 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
       const double r2 = dx * dx + dy * dy;
       bool bridged = kBridges && flag[k];
       double r = 0.0;
-      const double f = PairEval<Law, kBridges, kEnergy>::eval(r2, sigma[kind[k]], C[kind[k]],
+      const int kk = kind[k];
+      const double f = PairEval<Law, kBridges, kEnergy>::eval(r2, sigma[kk], inv_sigma[kk], C[kk],
                                                               bridged, bridge, sums, r);
       if (kBridges && kCommit) flag[k] = bridged;
       if (f == 0.0) continue;
@@ -135,8 +138,9 @@ PairForceSums brute_force(const std::vector<double>& x, const std::vector<double
       const PairConstants& pc = sp.pair(species[i], species[j]);
       bool bridged = std::binary_search(sorted.begin(), sorted.end(), std::make_pair(i, j));
       double r = 0.0;
-      const double f = PairEval<Law, kBridges, true>::eval(dx * dx + dy * dy, scale * pc.sigma,
-                                                       pc.C_ij, bridged, bridge, sums, r);
+      const double sigma = scale * pc.sigma;
+      const double f = PairEval<Law, kBridges, true>::eval(dx * dx + dy * dy, sigma, 1.0 / sigma,
+                                                           pc.C_ij, bridged, bridge, sums, r);
       if (f == 0.0) continue;
       fx[i] -= f * dx / r;
       fy[i] -= f * dy / r;

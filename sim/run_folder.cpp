@@ -22,6 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::atomic<int> g_signal{0};
+constexpr std::uint64_t kPauseCheck = 64;  // steps between looks at signals and the clock
 
 void on_signal(int sig) { g_signal.store(sig); }
 
@@ -59,6 +60,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
   };
   bool interrupt = false;
   auto should_pause = [&] {
+    if (e.state().step % kPauseCheck != 0) return false;  // keeps the clock off the hot path
     if (g_signal.load() != 0) return interrupt = true;
     if (opt.interrupt_after_steps > 0 && e.state().step >= opt.interrupt_after_steps) {
       return interrupt = true;

@@ -35,7 +35,9 @@ struct NumericsParams {
 struct GuardParams {
   double max_overlap = 0.25;        // largest allowed overlap, in units of R_i + R_j
   double max_kinetic_per_disk = 10;  // kinetic energy per disk beyond which the run has blown up
-  double max_energy_error_per_disk = 0.05;  // |energy balance residual| / N (eps = 0.01 units)
+  // |energy balance residual| / (energy that went through the system + N eps). Fixed steps
+  // make bridge events first order in dt: about 1 % at dt = 1e-3, phi = 0.7; garbage is >> 10 %.
+  double max_energy_error = 0.1;
   bool operator==(const GuardParams&) const = default;
 };
 

@@ -265,7 +265,7 @@ template <class V>
 void visit_guards(V& v, GuardParams& g) {
   v.number("max_overlap", g.max_overlap, positive());
   v.number("max_kinetic_per_disk", g.max_kinetic_per_disk, positive());
-  v.number("max_energy_error_per_disk", g.max_energy_error_per_disk, positive());
+  v.number("max_energy_error", g.max_energy_error, positive());
 }
 
 template <class V>

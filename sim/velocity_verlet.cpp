@@ -3,6 +3,50 @@
 #include "cosine_field.h"
 
 namespace wetsim {
+namespace {
+
+// The closing half kick with the field at the new positions. Drag and field are template
+// switches so that each scene's loop has no branch and vectorises.
+template <bool kDrag, bool kField>
+void close_step(State& s, const double* im, const CosineField& field, double dt, double b,
+                std::vector<double>& g_new, double& work, double& drag_work) {
+  const std::size_t n = s.size();
+  // The field first, in a loop of its own: without a reduction in it, it vectorises (strict
+  // IEEE arithmetic forbids vectorising the sums below).
+  g_new.resize(n);
+  if constexpr (kField) {
+    const double* xs = s.x.data();
+    double* gn = g_new.data();
+    for (std::size_t i = 0; i < n; ++i) gn[i] = field.at(xs[i]);
+  }
+  const double h = 0.5 * dt;
+  double* vx = s.vx.data();
+  double* vy = s.vy.data();
+  const double* fx = s.fx.data();
+  double* fy = s.fy.data();
+  double* gy = s.field_fy.data();
+  double w = 0.0, dw = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double g = kField ? g_new[i] : 0.0;
+    w += 0.5 * (gy[i] + g) * dt * vy[i];  // trapezoid over the drift (vy is v_half here)
+    gy[i] = g;
+    const double fyi = fy[i] + g;
+    fy[i] = fyi;
+    if constexpr (kDrag) {
+      dw += b * (vx[i] * vx[i] + vy[i] * vy[i]) * dt;
+      const double den = 1.0 / (1.0 + h * b * im[i]);
+      vx[i] = (vx[i] + h * fx[i] * im[i]) * den;
+      vy[i] = (vy[i] + h * fyi * im[i]) * den;
+    } else {
+      vx[i] += h * fx[i] * im[i];
+      vy[i] += h * fyi * im[i];
+    }
+  }
+  work += w;
+  drag_work += dw;
+}
+
+}  // namespace
 
 void VelocityVerlet::start(State& s, ForceField& ff, const Environment& env) {
   ff.compute(s, env);
@@ -21,9 +65,8 @@ PairForceSums VelocityVerlet::step(State& s, ForceField& ff, const Environment& 
   double* y = s.y.data();
   double* vx = s.vx.data();
   double* vy = s.vy.data();
-  double* fx = s.fx.data();
-  double* fy = s.fy.data();
-
+  const double* fx = s.fx.data();
+  const double* fy = s.fy.data();
   for (std::size_t i = 0; i < n; ++i) {  // half kick (drag explicit here), drift
     vx[i] += h * (fx[i] - b * vx[i]) * im[i];
     vy[i] += h * (fy[i] - b * vy[i]) * im[i];
@@ -34,24 +77,12 @@ PairForceSums VelocityVerlet::step(State& s, ForceField& ff, const Environment& 
   const PairForceSums sums = ff.compute(s, env);
 
   const CosineField field{env.F_e, ff.box().inv_L()};
-  double* gy = s.field_fy.data();
   double work = 0.0, drag_work = 0.0;
-  const bool field_on = env.F_e != 0.0;
-  for (std::size_t i = 0; i < n; ++i) {  // field at the new positions, closing half kick
-    const double g = field_on ? field.at(x[i]) : 0.0;
-    work += 0.5 * (gy[i] + g) * dt * vy[i];  // trapezoid over the drift (vy is v_half here)
-    gy[i] = g;
-    fy[i] += g;
-    if (b != 0.0) {
-      drag_work += b * (vx[i] * vx[i] + vy[i] * vy[i]) * dt;
-      const double den = 1.0 / (1.0 + h * b * im[i]);
-      vx[i] = (vx[i] + h * fx[i] * im[i]) * den;
-      vy[i] = (vy[i] + h * fy[i] * im[i]) * den;
-    } else {
-      vx[i] += h * fx[i] * im[i];
-      vy[i] += h * fy[i] * im[i];
-    }
-  }
+  const bool drag = b != 0.0, field_on = env.F_e != 0.0;
+  if (drag && field_on) close_step<true, true>(s, im, field, dt, b, g_, work, drag_work);
+  if (drag && !field_on) close_step<true, false>(s, im, field, dt, b, g_, work, drag_work);
+  if (!drag && field_on) close_step<false, true>(s, im, field, dt, b, g_, work, drag_work);
+  if (!drag && !field_on) close_step<false, false>(s, im, field, dt, b, g_, work, drag_work);
   s.injected += work;
   s.drag_work += drag_work;
   return sums;

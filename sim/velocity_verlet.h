@@ -3,6 +3,8 @@
 // any b dt / m and exact for a constant force.
 #pragma once
 
+#include <vector>
+
 #include "integrator.h"
 
 namespace wetsim {
@@ -13,6 +15,9 @@ class VelocityVerlet final : public Integrator {
   const char* name() const override { return "verlet"; }
   void start(State& s, ForceField& ff, const Environment& env) override;
   PairForceSums step(State& s, ForceField& ff, const Environment& env) override;
+
+ private:
+  std::vector<double> g_;  // scratch within one step: the field at the new positions
 };
 
 }  // namespace wetsim

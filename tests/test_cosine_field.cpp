@@ -99,9 +99,10 @@ TEST(CosineField, SpecialPoints) {
   EXPECT_LT(cos_2pi(std::nextafter(0.25, 1.0)), 0.0);
   EXPECT_LT(cos_2pi(std::nextafter(0.75, 0.0)), 0.0);
   EXPECT_GT(cos_2pi(std::nextafter(0.75, 1.0)), 0.0);
-  // Bounded by 1 in magnitude near the extrema.
-  for (double u : {std::nextafter(0.0, 1.0), std::nextafter(0.5, 0.0), std::nextafter(1.0, 0.0)}) {
-    EXPECT_LE(std::fabs(cos_2pi(u)), 1.0) << u;
+  // Near the extrema |cos_2pi| may round to one ulp above 1 (2^-52), never more.
+  for (double u : {std::nextafter(0.0, 1.0), std::nextafter(0.5, 0.0), std::nextafter(1.0, 0.0),
+                   std::nextafter(0.5, 1.0), std::nextafter(-1.0, 0.0), 1e-9, 0.5 - 1e-9}) {
+    EXPECT_LE(std::fabs(cos_2pi(u)), 1.0 + 0x1.0p-52) << u;
   }
 }
 

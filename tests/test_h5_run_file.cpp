@@ -318,7 +318,7 @@ TEST_F(H5RunFile, TruncateThenReappendEqualsUninterrupted) {
   EXPECT_EQ(h5_read_snapshot(path_, -1).frame.step, b1_.snapshots.back().step);
   EXPECT_TRUE(same(h5_append(path_, b2_, c1), c2));
   const Dump a = dump(direct), b = dump(path_);
-  EXPECT_EQ(a.size(), 42u);  // every dataset of the layout
+  EXPECT_EQ(a.size(), 44u);  // every dataset of the layout
   ASSERT_EQ(a.size(), b.size());
   for (const auto& [name, ds] : a) {
     ASSERT_TRUE(b.count(name)) << name;

@@ -46,18 +46,14 @@ struct Scene {
   NeighbourList list;
   std::vector<double> x, y, fx, fy;
   std::vector<std::uint8_t> species;
-  std::vector<std::int32_t> id;
+  std::vector<std::int32_t> id = {0, 1};
 
-  Scene(double L, double eps, double skin = 0.3)
-      : box(L), sp(kRatio, kC, eps, skin), br{eps} {}
-  void set(std::vector<double> xs, std::vector<double> ys, std::vector<std::uint8_t> s) {
-    x = std::move(xs);
-    y = std::move(ys);
-    species = std::move(s);
-    fx.assign(x.size(), 7.0);  // garbage: pair_forces must overwrite
-    fy.assign(x.size(), -7.0);
-    id.resize(x.size());
-    std::iota(id.begin(), id.end(), 0);
+  // Two disks of species si, sj at (x0, y0), (x1, y1), list built.
+  Scene(int si, int sj, double x0, double x1, double y0, double y1, double eps = 0.01)
+      : box(18.0), sp(kRatio, kC, eps, 0.3), br{eps}, x{x0, x1}, y{y0, y1},
+        fx(2, 7.0), fy(2, -7.0),  // garbage: pair_forces must overwrite
+        species{std::uint8_t(si), std::uint8_t(sj)} {
+    rebuild(false);
   }
   void rebuild(bool carry) { list.rebuild(x, y, species, box, sp, carry); }
   PairForceSums forces(double a, bool bridges, bool commit = true, bool energy = false) {
@@ -73,47 +69,31 @@ const double kExponents[2] = {0.5, 1.5};
 const std::pair<int, int> kKinds[3] = {{0, 1}, {0, 0}, {1, 1}};
 
 // 1. Repulsion only: magnitude, direction, Newton's third law, periodic boundary.
-TEST(PairForces, RepulsionTwoDisksAlongX) {
+TEST(PairForces, RepulsionTwoDisks) {
   for (double a : kExponents) {
     for (auto [si, sj] : kKinds) {
       for (double delta : {1e-6, 1e-3, 0.05, 0.3}) {
-        SCOPED_TRACE(testing::Message() << "a=" << a << " si=" << si << " sj=" << sj
-                                        << " delta=" << delta);
-        Scene sc(18.0, 0.01);
-        const double sigma = kRadius[si] + kRadius[sj];
-        sc.set({9.0, 9.0 + sigma - delta}, {7.0, 7.0}, {std::uint8_t(si), std::uint8_t(sj)});
-        sc.rebuild(false);
-        sc.forces(a, false);
-        const double d = sc.x[1] - sc.x[0];  // the separation as the engine sees it
-        const double f = expected_force(a, si, sj, sigma - d);
-        expect_rel(sc.fx[1], f);  // j sits at +x of i: pushed towards +x
-        EXPECT_GT(sc.fx[1], 0.0);
-        EXPECT_EQ(sc.fx[0], -sc.fx[1]);
-        EXPECT_EQ(sc.fy[0], 0.0);
-        EXPECT_EQ(sc.fy[1], 0.0);
+        for (double th : {0.0, 0.7}) {  // along x, and oblique
+          SCOPED_TRACE(testing::Message() << "a=" << a << " si=" << si << " sj=" << sj
+                                          << " delta=" << delta << " theta=" << th);
+          const double sigma = kRadius[si] + kRadius[sj], r = sigma - delta;
+          Scene sc(si, sj, 9.0, 9.0 + r * std::cos(th), 7.0, 7.0 + r * std::sin(th));
+          sc.forces(a, false);
+          const double dx = sc.x[1] - sc.x[0], dy = sc.y[1] - sc.y[0];  // as the engine sees it
+          const double rr = std::sqrt(dx * dx + dy * dy);
+          const double f = expected_force(a, si, sj, sigma - rr);
+          expect_rel(sc.fx[1], f * dx / rr);  // j sits at +x of i: pushed towards +x
+          expect_rel(std::hypot(sc.fx[0], sc.fy[0]), f);
+          EXPECT_GT(sc.fx[1], 0.0);
+          EXPECT_EQ(sc.fx[0], -sc.fx[1]);
+          EXPECT_EQ(sc.fy[0], -sc.fy[1]);
+          if (th == 0.0) {
+            EXPECT_EQ(sc.fy[1], 0.0);
+          } else {
+            expect_rel(sc.fy[1], f * dy / rr);
+          }
+        }
       }
-    }
-  }
-}
-
-TEST(PairForces, RepulsionObliqueDirection) {
-  for (double a : kExponents) {
-    for (auto [si, sj] : kKinds) {
-      Scene sc(18.0, 0.01);
-      const double sigma = kRadius[si] + kRadius[sj];
-      const double r = sigma - 0.02, th = 0.7;
-      sc.set({5.0, 5.0 + r * std::cos(th)}, {6.0, 6.0 + r * std::sin(th)},
-             {std::uint8_t(si), std::uint8_t(sj)});
-      sc.rebuild(false);
-      sc.forces(a, false);
-      const double dx = sc.x[1] - sc.x[0], dy = sc.y[1] - sc.y[0];
-      const double rr = std::sqrt(dx * dx + dy * dy);
-      const double f = expected_force(a, si, sj, sigma - rr);
-      expect_rel(sc.fx[1], f * dx / rr);
-      expect_rel(sc.fy[1], f * dy / rr);
-      expect_rel(std::hypot(sc.fx[0], sc.fy[0]), f);
-      EXPECT_EQ(sc.fx[0], -sc.fx[1]);
-      EXPECT_EQ(sc.fy[0], -sc.fy[1]);
     }
   }
 }
@@ -123,51 +103,43 @@ TEST(PairForces, RepulsionAcrossPeriodicBoundary) {
   for (double a : kExponents) {
     for (auto [si, sj] : kKinds) {
       SCOPED_TRACE(testing::Message() << "a=" << a << " si=" << si << " sj=" << sj);
-      const std::vector<std::uint8_t> s = {std::uint8_t(si), std::uint8_t(sj)};
       const double sigma = kRadius[si] + kRadius[sj];
+      auto on_0 = [&](double x0, double x1, double y0, double y1) {
+        Scene sc(si, sj, x0, x1, y0, y1);
+        sc.forces(a, false);
+        EXPECT_EQ(sc.fx[1], -sc.fx[0]);
+        EXPECT_EQ(sc.fy[1], -sc.fy[0]);
+        return std::pair{sc.fx[0], sc.fy[0]};
+      };
       // Across x: i at 0.1, j at L - 0.3 (0.4 to the left of i through the boundary).
-      Scene edge(L, 0.01), mid(L, 0.01);
-      edge.set({0.1, L - 0.3}, {5.0, 5.0}, s);
-      mid.set({9.1, 8.7}, {5.0, 5.0}, s);
-      for (Scene* sc : {&edge, &mid}) {
-        sc->rebuild(false);
-        sc->forces(a, false);
-      }
-      expect_rel(edge.fx[0], expected_force(a, si, sj, sigma - 0.4));
-      expect_rel(edge.fx[0], mid.fx[0]);
-      EXPECT_GT(edge.fx[0], 0.0);  // i is pushed away from j, i.e. towards +x
-      EXPECT_EQ(edge.fx[1], -edge.fx[0]);
-      EXPECT_EQ(edge.fy[0], 0.0);
+      const auto edge = on_0(0.1, L - 0.3, 5.0, 5.0), mid = on_0(9.1, 8.7, 5.0, 5.0);
+      expect_rel(edge.first, expected_force(a, si, sj, sigma - 0.4));
+      expect_rel(edge.first, mid.first);
+      EXPECT_GT(edge.first, 0.0);  // i is pushed away from j, i.e. towards +x
+      EXPECT_EQ(edge.second, 0.0);
       // Across the corner: i at (0.1, 0.2), j at (L - 0.2, L - 0.1).
-      Scene corner(L, 0.01), cmid(L, 0.01);
-      corner.set({0.1, L - 0.2}, {0.2, L - 0.1}, s);
-      cmid.set({9.1, 8.8}, {9.2, 8.9}, s);
-      for (Scene* sc : {&corner, &cmid}) {
-        sc->rebuild(false);
-        sc->forces(a, false);
-      }
-      expect_rel(corner.fx[0], cmid.fx[0]);
-      expect_rel(corner.fy[0], cmid.fy[0]);
-      EXPECT_GT(corner.fx[0], 0.0);
-      EXPECT_GT(corner.fy[0], 0.0);
-      expect_rel(std::hypot(corner.fx[0], corner.fy[0]),
+      const auto corner = on_0(0.1, L - 0.2, 0.2, L - 0.1), cmid = on_0(9.1, 8.8, 9.2, 8.9);
+      expect_rel(corner.first, cmid.first);
+      expect_rel(corner.second, cmid.second);
+      EXPECT_GT(corner.first, 0.0);
+      EXPECT_GT(corner.second, 0.0);
+      expect_rel(std::hypot(corner.first, corner.second),
                  expected_force(a, si, sj, sigma - 0.3 * std::sqrt(2.0)));
     }
   }
 }
+
+// R_i + R_j exactly as the engine computes it (for geometry that must hit it to the bit).
+double engine_sigma(int si, int sj) { return DiskSpecies(kRatio, kC, 0.0, 0.0).pair(si, sj).sigma; }
 
 // 2. Bridges on: net force and potential.
 TEST(PairForces, BridgeOnOverlappingAndStretched) {
   for (double a : kExponents) {
     for (auto [si, sj] : kKinds) {
       SCOPED_TRACE(testing::Message() << "a=" << a << " si=" << si << " sj=" << sj);
-      const std::vector<std::uint8_t> s = {std::uint8_t(si), std::uint8_t(sj)};
-      const double sigma = kRadius[si] + kRadius[sj];
-      const double eps = 0.01;
+      const double sigma = engine_sigma(si, sj), eps = 0.01;
       {  // overlapping: a bridge forms at once and pulls while the disks overlap
-        Scene sc(18.0, eps);
-        sc.set({9.0, 9.0 + sigma - 0.01}, {4.0, 4.0}, s);
-        sc.rebuild(false);
+        Scene sc(si, sj, 9.0, 9.0 + sigma - 0.01, 4.0, 4.0, eps);
         const double delta = sigma - (sc.x[1] - sc.x[0]);
         const PairForceSums sums = sc.forces(a, true, true, true);
         expect_rel(sc.fx[1], expected_force(a, si, sj, delta) - 1.0);
@@ -175,16 +147,14 @@ TEST(PairForces, BridgeOnOverlappingAndStretched) {
         EXPECT_EQ(sums.formed, 1u);
         EXPECT_EQ(sc.list.bridge_count(), 1);
         expect_rel(sums.potential, expected_energy(a, si, sj, delta) - delta);
-        expect_rel(sums.max_overlap, delta / sigma, 1e-10);
-        sc.forces(a, false, true, true);  // bridges off: repulsion and its potential only
-        expect_rel(sc.fx[1], expected_force(a, si, sj, delta));
+        expect_rel(sums.max_overlap, delta / sigma);
+        // bridges off: repulsion and its potential only
         expect_rel(sc.forces(a, false, true, true).potential, expected_energy(a, si, sj, delta));
+        expect_rel(sc.fx[1], expected_force(a, si, sj, delta));
       }
       {  // separated by s in (0, s_c] with a live bridge: pure attraction F_c = 1
-        Scene sc(18.0, eps);
-        sc.set({9.0, 9.0 + sigma + 0.5 * eps}, {4.0, 4.0}, s);
-        sc.rebuild(false);
-        const double gap = (sc.x[1] - sc.x[0]) - sc.sp.pair(si, sj).sigma;
+        Scene sc(si, sj, 9.0, 9.0 + sigma + 0.5 * eps, 4.0, 4.0, eps);
+        const double gap = (sc.x[1] - sc.x[0]) - sigma;
         PairForceSums sums = sc.forces(a, true, true, true);  // no bridge yet: nothing
         EXPECT_EQ(sc.fx[1], 0.0);
         EXPECT_EQ(sums.potential, 0.0);
@@ -214,23 +184,21 @@ double x_at_gap(double x0, double sigma, double s) {
 
 // 3. The state machine through the list, with commit.
 TEST(PairForces, BridgeStateMachine) {
-  for (double eps : {0.01, 1e-4}) {
+  // 2^-7: a dyadic s_c that the separation can hit exactly (0.01 and 1e-4 cannot be hit).
+  for (double eps : {0.01, 1e-4, 0.0078125}) {
     for (auto [si, sj] : kKinds) {
       for (double a : kExponents) {
         SCOPED_TRACE(testing::Message() << "eps=" << eps << " si=" << si << " sj=" << sj
                                         << " a=" << a);
-        Scene sc(18.0, eps);
         const double x0 = 0.0625;  // chosen so that x0 + sigma - x0 == sigma exactly
-        const double sigma = sc.sp.pair(si, sj).sigma;
+        const double sigma = engine_sigma(si, sj);
         ASSERT_EQ((x0 + sigma) - x0, sigma);
-        sc.set({x0, x0 + sigma + 5 * eps + 0.02}, {3.0, 3.0},
-               {std::uint8_t(si), std::uint8_t(sj)});
+        Scene sc(si, sj, x0, x0 + sigma + 5 * eps + 0.02, 3.0, 3.0, eps);
         auto move_to = [&](double x1) {
           sc.x[1] = x1;
           sc.rebuild(true);
           return sc.forces(a, true, true);
         };
-        sc.rebuild(false);
         PairForceSums sums = sc.forces(a, true);  // apart: no bridge, no force
         EXPECT_EQ(sums.formed, 0u);
         EXPECT_EQ(sc.fx[0], 0.0);
@@ -248,6 +216,7 @@ TEST(PairForces, BridgeStateMachine) {
         expect_rel(sc.fx[1], expected_force(a, si, sj, sigma - (sc.x[1] - x0)) - 1.0, 1e-9);
 
         const double at_sc = x_at_gap(x0, sigma, eps);
+        if (eps == 0.0078125) ASSERT_EQ((at_sc - x0) - sigma, eps);
         sums = move_to(at_sc);  // s = s_c: still held
         EXPECT_EQ(sums.ruptures, 0u);
         EXPECT_EQ(sc.list.bridge_count(), 1);
@@ -274,11 +243,8 @@ TEST(PairForces, BridgeStateMachine) {
 }
 
 TEST(PairForces, NoCommitLeavesFlagsAlone) {
-  const double eps = 0.01;
-  Scene sc(18.0, eps);
-  const double sigma = sc.sp.pair(0, 1).sigma;
-  sc.set({9.0, 9.0 + sigma - 0.01}, {3.0, 3.0}, {0, 1});
-  sc.rebuild(false);
+  const double eps = 0.01, sigma = engine_sigma(0, 1);
+  Scene sc(0, 1, 9.0, 9.0 + sigma - 0.01, 3.0, 3.0, eps);
   PairForceSums sums = sc.forces(0.5, true, false);  // touching, commit off
   EXPECT_EQ(sums.formed, 1u);                        // the transition is reported ...
   expect_rel(sc.fx[1], expected_force(0.5, 0, 1, sigma - (sc.x[1] - sc.x[0])) - 1.0);
@@ -289,15 +255,9 @@ TEST(PairForces, NoCommitLeavesFlagsAlone) {
   EXPECT_EQ(sums.ruptures, 1u);
   EXPECT_EQ(sc.fx[1], 0.0);
   EXPECT_EQ(sc.list.bridge_count(), 1);
-  sums = sc.forces(0.5, false, true);  // bridges off: commit must not touch the flags either
+  sc.forces(0.5, false, true);  // bridges off: commit must not touch the flags either
   EXPECT_EQ(sc.list.bridge_count(), 1);
-}
-
-TEST(PairForces, RejectsUnknownExponent) {
-  Scene sc(18.0, 0.01);
-  sc.set({1.0, 5.0}, {1.0, 5.0}, {0, 1});
-  sc.rebuild(false);
-  EXPECT_THROW(sc.forces(1.0, true), std::invalid_argument);
+  EXPECT_THROW(sc.forces(1.0, true), std::invalid_argument);  // only a = 1/2 and 3/2 exist
 }
 
 // 4./5. Many disks.

@@ -144,4 +144,26 @@ inline void place_lattice(Scene& sc, int n, double jitter, double vmax, std::uin
   }
 }
 
+// Gear's update of the total momentum is linear in the summed force (the pair forces cancel),
+// so sum_i m_i r_k,i evolves as Gear on one particle of unit mass driven by F(t) = sum of the
+// field at the predicted positions. This replays that recursion.
+struct GearMomentum {
+  double dt, p[5];  // p[k] = sum m r_(k+1)
+  GearMomentum(double dt_, double p0, double f0)
+      : dt(dt_), p{dt_ * p0, 0.5 * dt_ * dt_ * f0, 0, 0, 0} {}
+  void step(double f) {
+    p[0] += 2 * p[1] + 3 * p[2] + 4 * p[3] + 5 * p[4];
+    p[1] += 3 * p[2] + 6 * p[3] + 10 * p[4];
+    p[2] += 4 * p[3] + 10 * p[4];
+    p[3] += 5 * p[4];
+    const double d = 0.5 * dt * dt * f - p[1];
+    p[0] += 251.0 / 360.0 * d;
+    p[1] += d;
+    p[2] += 11.0 / 18.0 * d;
+    p[3] += 1.0 / 6.0 * d;
+    p[4] += 1.0 / 60.0 * d;
+  }
+  double momentum() const { return p[0] / dt; }
+};
+
 }  // namespace wetsim::testing
