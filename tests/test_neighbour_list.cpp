@@ -65,7 +65,9 @@ Config random_config(int n, double L, std::uint64_t seed) {
   return c;
 }
 
-int disks_for(double L) { return static_cast<int>(0.75 * L * L / DiskSpecies(kRatio, kC, kEps, 0).mean_area()); }
+int disks_for(double L) {
+  return static_cast<int>(0.75 * L * L / DiskSpecies(kRatio, kC, kEps, 0).mean_area());
+}
 
 // Every pair (i < j) with r^2 < list_cut2, computed the way the list defines it.
 std::set<std::pair<int, int>> pairs_within_cut(const Config& c, const Box& box,
@@ -133,7 +135,8 @@ TEST(NeighbourList, CompleteAndWellFormed) {
         // The reference itself: brute_force_pairs are those within R_i + R_j + s_c.
         for (auto [i, j] : brute_force_pairs(c.x, c.y, c.species, box, sp)) {
           const double dx = box.min_image(c.x[j] - c.x[i]), dy = box.min_image(c.y[j] - c.y[i]);
-          ASSERT_LE(std::sqrt(dx * dx + dy * dy), sp.pair(c.species[i], c.species[j]).reach + 1e-12);
+          ASSERT_LE(std::sqrt(dx * dx + dy * dy),
+                    sp.pair(c.species[i], c.species[j]).reach + 1e-12);
         }
       }
     }
@@ -212,7 +215,8 @@ TEST(NeighbourList, LosingABridgeThrows) {
   list.rebuild(c0.x, c0.y, c0.species, box, sp, false);
   list.set_bridges(table, c0.id);
   // Send one disk of a bridged pair to the far side of the box.
-  const int k = static_cast<int>(std::find(c0.id.begin(), c0.id.end(), table[0].hi) - c0.id.begin());
+  const int k =
+      static_cast<int>(std::find(c0.id.begin(), c0.id.end(), table[0].hi) - c0.id.begin());
   Config c = c0;
   c.x[k] += 0.5 * L;
   c.y[k] += 0.5 * L;
@@ -266,7 +270,8 @@ TEST(NeighbourList, BridgeTableRoundTrip) {
   for (int i = 0; i + 1 < static_cast<int>(list.row_start().size()); ++i) {
     for (std::uint32_t k = list.row_start()[i]; k < list.row_start()[i + 1]; ++k) {
       const std::int32_t u = c.id[i], v = c.id[list.partner()[k]];
-      const bool want = std::binary_search(a.begin(), a.end(), IdPair{std::min(u, v), std::max(u, v)});
+      const bool want =
+          std::binary_search(a.begin(), a.end(), IdPair{std::min(u, v), std::max(u, v)});
       EXPECT_EQ(list.bridge()[k] != 0, want);
       flagged += want;
     }

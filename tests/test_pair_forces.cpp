@@ -50,8 +50,13 @@ struct Scene {
 
   // Two disks of species si, sj at (x0, y0), (x1, y1), list built.
   Scene(int si, int sj, double x0, double x1, double y0, double y1, double eps = 0.01)
-      : box(18.0), sp(kRatio, kC, eps, 0.3), br{eps}, x{x0, x1}, y{y0, y1},
-        fx(2, 7.0), fy(2, -7.0),  // garbage: pair_forces must overwrite
+      : box(18.0),
+        sp(kRatio, kC, eps, 0.3),
+        br{eps},
+        x{x0, x1},
+        y{y0, y1},
+        fx(2, 7.0),
+        fy(2, -7.0),  // garbage: pair_forces must overwrite
         species{std::uint8_t(si), std::uint8_t(sj)} {
     rebuild(false);
   }
@@ -188,55 +193,38 @@ TEST(PairForces, BridgeStateMachine) {
   for (double eps : {0.01, 1e-4, 0.0078125}) {
     for (auto [si, sj] : kKinds) {
       for (double a : kExponents) {
-        SCOPED_TRACE(testing::Message() << "eps=" << eps << " si=" << si << " sj=" << sj
-                                        << " a=" << a);
+        SCOPED_TRACE(testing::Message()
+                     << "eps=" << eps << " si=" << si << " sj=" << sj << " a=" << a);
         const double x0 = 0.0625;  // chosen so that x0 + sigma - x0 == sigma exactly
         const double sigma = engine_sigma(si, sj);
         ASSERT_EQ((x0 + sigma) - x0, sigma);
         Scene sc(si, sj, x0, x0 + sigma + 5 * eps + 0.02, 3.0, 3.0, eps);
-        auto move_to = [&](double x1) {
+        // Move j to x1, rebuild carrying the flags, evaluate with commit, and check the
+        // transitions counted, the bridges left and the force on j (0 = exactly zero).
+        auto step = [&](double x1, unsigned formed, unsigned ruptures, int bridges, double f1,
+                        double tol = 1e-12) {
           sc.x[1] = x1;
           sc.rebuild(true);
-          return sc.forces(a, true, true);
+          const PairForceSums sums = sc.forces(a, true, true);
+          EXPECT_EQ(sums.formed, formed);
+          EXPECT_EQ(sums.ruptures, ruptures);
+          EXPECT_EQ(sc.list.bridge_count(), bridges);
+          EXPECT_EQ(sc.fx[0], -sc.fx[1]);
+          // expect_rel with want = 0 demands an exact zero
+          expect_rel(sc.fx[1], f1, tol);
         };
-        PairForceSums sums = sc.forces(a, true);  // apart: no bridge, no force
-        EXPECT_EQ(sums.formed, 0u);
-        EXPECT_EQ(sc.fx[0], 0.0);
-        EXPECT_EQ(sc.fx[1], 0.0);
-        EXPECT_EQ(sc.list.bridge_count(), 0);
-
-        sums = move_to(x0 + sigma);  // exactly touching
-        EXPECT_EQ(sums.formed, 1u);
-        EXPECT_EQ(sc.list.bridge_count(), 1);
-        expect_rel(sc.fx[1], -1.0);  // delta = 0: the bridge alone
-
-        sums = move_to(std::nextafter(x0 + sigma, 0.0) - 1e-9);  // slightly overlapping
-        EXPECT_EQ(sums.formed, 0u);
-        EXPECT_EQ(sc.list.bridge_count(), 1);
-        expect_rel(sc.fx[1], expected_force(a, si, sj, sigma - (sc.x[1] - x0)) - 1.0, 1e-9);
-
+        step(sc.x[1], 0, 0, 0, 0.0);      // apart: no bridge, no force
+        step(x0 + sigma, 1, 0, 1, -1.0);  // exactly touching: formed; delta = 0, the bridge alone
+        const double below = std::nextafter(x0 + sigma, 0.0) - 1e-9;  // slightly overlapping
+        step(below, 0, 0, 1, expected_force(a, si, sj, sigma - (below - x0)) - 1.0, 1e-9);
         const double at_sc = x_at_gap(x0, sigma, eps);
-        if (eps == 0.0078125) ASSERT_EQ((at_sc - x0) - sigma, eps);
-        sums = move_to(at_sc);  // s = s_c: still held
-        EXPECT_EQ(sums.ruptures, 0u);
-        EXPECT_EQ(sc.list.bridge_count(), 1);
-        expect_rel(sc.fx[1], -1.0);
-
-        sums = move_to(std::nextafter(at_sc, 1e9));  // s just above s_c: ruptured
-        EXPECT_EQ(sums.ruptures, 1u);
-        EXPECT_EQ(sc.list.bridge_count(), 0);
-        EXPECT_EQ(sc.fx[1], 0.0);
-        EXPECT_EQ(sc.fx[0], 0.0);
-
-        sums = move_to(x0 + sigma + 0.5 * eps);  // back within s_c: no re-forming
-        EXPECT_EQ(sums.formed, 0u);
-        EXPECT_EQ(sc.list.bridge_count(), 0);
-        EXPECT_EQ(sc.fx[1], 0.0);
-
-        sums = move_to(x0 + sigma);  // touch again: formed again
-        EXPECT_EQ(sums.formed, 1u);
-        EXPECT_EQ(sc.list.bridge_count(), 1);
-        expect_rel(sc.fx[1], -1.0);
+        if (eps == 0.0078125) {
+          ASSERT_EQ((at_sc - x0) - sigma, eps);
+        }
+        step(at_sc, 0, 0, 1, -1.0);                      // s = s_c: still held
+        step(std::nextafter(at_sc, 1e9), 0, 1, 0, 0.0);  // s just above s_c: ruptured
+        step(x0 + sigma + 0.5 * eps, 0, 0, 0, 0.0);      // back within s_c: no re-forming
+        step(x0 + sigma, 1, 0, 1, -1.0);                 // touch again: formed again
       }
     }
   }
@@ -270,30 +258,28 @@ struct Config {
 // Random sequential placement, half small half large, no overlap beyond 25 % of R_i + R_j.
 Config random_packing(int n, double L, std::uint64_t seed) {
   Rng rng(seed);
-  Box box(L);
+  const Box box(L);
   Config c;
-  for (int i = 0; i < n; ++i) {
-    const int s = i % 2;
-    for (;;) {
-      const double x = rng.uniform() * L, y = rng.uniform() * L;
-      bool ok = true;
-      for (int j = 0; j < i && ok; ++j) {
-        const double dx = box.min_image(c.x[j] - x), dy = box.min_image(c.y[j] - y);
-        const double sigma = kRadius[s] + kRadius[c.species[j]];
-        ok = dx * dx + dy * dy >= 0.5625 * sigma * sigma;
-      }
-      if (!ok) continue;
-      c.x.push_back(x);
-      c.y.push_back(y);
-      c.species.push_back(std::uint8_t(s));
-      c.id.push_back(i);
-      break;
+  while (static_cast<int>(c.x.size()) < n) {
+    const int i = static_cast<int>(c.x.size()), s = i % 2;
+    const double x = rng.uniform() * L, y = rng.uniform() * L;
+    bool ok = true;
+    for (int j = 0; j < i && ok; ++j) {
+      const double dx = box.min_image(c.x[j] - x), dy = box.min_image(c.y[j] - y);
+      const double sigma = kRadius[s] + kRadius[c.species[j]];
+      ok = dx * dx + dy * dy >= 0.5625 * sigma * sigma;
     }
+    if (!ok) continue;
+    c.x.push_back(x);
+    c.y.push_back(y);
+    c.species.push_back(std::uint8_t(s));
+    c.id.push_back(i);
   }
   return c;
 }
 
-// Bridges on about half of the pairs closer than R_i + R_j + 2 s_c (memory indices, i < j).
+// Bridges on about half of the pairs closer than R_i + R_j + 2 s_c (memory indices, i < j):
+// some of them are stretched beyond s_c and rupture.
 std::vector<std::pair<int, int>> random_bridges(const Config& c, const Box& box,
                                                 const DiskSpecies& sp, double s_c, Rng& rng) {
   std::vector<std::pair<int, int>> b;
@@ -316,134 +302,117 @@ std::vector<IdPair> to_ids(const std::vector<std::pair<int, int>>& b,
   return t;
 }
 
-TEST(PairForces, ListMatchesBruteForceAndPermutation) {
-  const double L = 18.0, eps = 0.01;
-  const Config c = random_packing(300, L, 20240611);
-  Box box(L);
-  DiskSpecies sp(kRatio, kC, eps, 0.3);
+struct ManyDisks {
+  double eps = 0.01;
+  Box box{18.0};
+  DiskSpecies sp{kRatio, kC, eps, 0.3};
   CapillaryBridge br{eps};
-  Rng rng(7);
-  const auto bridged = random_bridges(c, box, sp, eps, rng);
-  const auto table = to_ids(bridged, c.id);
-  ASSERT_GT(bridged.size(), 100u);
-  const int n = static_cast<int>(c.x.size());
+  Config c;
+  std::vector<std::pair<int, int>> bridged;
+  explicit ManyDisks(std::uint64_t seed) : c(random_packing(300, 18.0, seed)) {
+    Rng rng(seed + 1);
+    bridged = random_bridges(c, box, sp, eps, rng);
+  }
+  NeighbourList list_for(const Config& k) const {  // built, with the same bridges (by id)
+    NeighbourList l;
+    l.rebuild(k.x, k.y, k.species, box, sp, false);
+    l.set_bridges(to_ids(bridged, c.id), k.id);
+    return l;
+  }
+};
 
+TEST(PairForces, ListMatchesBruteForceAndPermutation) {
+  const ManyDisks m(20240611);
+  const Config& c = m.c;
+  const int n = static_cast<int>(c.x.size());
+  const auto table = to_ids(m.bridged, c.id);
+  ASSERT_GT(m.bridged.size(), 100u);
   // Permutation: slot k of the permuted copy holds disk perm[k].
+  Rng rng(7);
   std::vector<int> perm(n);
   std::iota(perm.begin(), perm.end(), 0);
   for (int k = n - 1; k > 0; --k) std::swap(perm[k], perm[rng.next() % (k + 1)]);
   Config p;
-  for (int k = 0; k < n; ++k) {
-    p.x.push_back(c.x[perm[k]]);
-    p.y.push_back(c.y[perm[k]]);
-    p.species.push_back(c.species[perm[k]]);
-    p.id.push_back(c.id[perm[k]]);
+  for (int k : perm) {
+    p.x.push_back(c.x[k]);
+    p.y.push_back(c.y[k]);
+    p.species.push_back(c.species[k]);
+    p.id.push_back(c.id[k]);
   }
-
   for (double a : kExponents) {
     for (bool bridges : {true, false}) {
-      SCOPED_TRACE(testing::Message() << "a=" << a << " bridges=" << bridges);
-      std::vector<double> bfx, bfy, fx(n), fy(n), pfx(n), pfy(n);
-      const PairForceSums ref = brute_force_pair_forces(a, c.x, c.y, bfx, bfy, c.species,
-                                                        bridged, box, sp, br, bridges);
-      NeighbourList list, plist;
-      list.rebuild(c.x, c.y, c.species, box, sp, false);
-      list.set_bridges(table, c.id);
-      plist.rebuild(p.x, p.y, p.species, box, sp, false);
-      plist.set_bridges(table, p.id);
-      PairForceOptions o;
-      o.bridges = bridges;
-      o.commit = false;
-      o.energy = true;
-      const PairForceSums got = pair_forces(a, c.x, c.y, fx, fy, list, box, sp, br, o);
-      const PairForceSums pgot = pair_forces(a, p.x, p.y, pfx, pfy, plist, box, sp, br, o);
-      EXPECT_EQ(list.bridge_table(c.id), table);  // commit = false left the flags alone
-      EXPECT_EQ(plist.bridge_table(p.id), table);
-      double worst = 0, pworst = 0, fmax = 0;
-      for (int i = 0; i < n; ++i) {
-        worst = std::max({worst, std::abs(fx[i] - bfx[i]), std::abs(fy[i] - bfy[i])});
-        fmax = std::max(fmax, std::abs(bfx[i]));
-      }
-      for (int k = 0; k < n; ++k) {
-        const int i = perm[k];
-        pworst = std::max({pworst, std::abs(pfx[k] - fx[i]), std::abs(pfy[k] - fy[i])});
-      }
-      EXPECT_LT(worst, 1e-12) << "largest force " << fmax;
-      EXPECT_LT(pworst, 1e-12);
-      EXPECT_GT(fmax, 1.0);  // the configuration does carry real contacts
-      EXPECT_EQ(got.formed, ref.formed);
-      EXPECT_EQ(got.ruptures, ref.ruptures);
-      EXPECT_EQ(pgot.formed, ref.formed);
-      EXPECT_EQ(pgot.ruptures, ref.ruptures);
-      if (bridges) {
-        EXPECT_GT(ref.formed, 0u);
-        EXPECT_GT(ref.ruptures, 0u);
-      }
-      EXPECT_EQ(got.max_overlap, ref.max_overlap);
-      EXPECT_EQ(pgot.max_overlap, ref.max_overlap);
-      expect_rel(got.potential, ref.potential);
-      expect_rel(pgot.potential, ref.potential);
-
-      if (!bridges) continue;
-      // Commit: both orderings must arrive at the same bridge set, the one Eq. (1) predicts.
-      std::vector<std::pair<int, int>> after;
-      for (int i = 0; i < n; ++i) {
-        for (int j = i + 1; j < n; ++j) {
-          const double dx = box.min_image(c.x[j] - c.x[i]), dy = box.min_image(c.y[j] - c.y[i]);
-          const double r2 = dx * dx + dy * dy, sigma = sp.pair(c.species[i], c.species[j]).sigma;
-          const bool was = std::binary_search(bridged.begin(), bridged.end(), std::pair{i, j});
-          if (was ? std::sqrt(r2) - sigma <= eps : r2 <= sigma * sigma) after.emplace_back(i, j);
+      for (double scale : {1.0, 0.9}) {  // 0.9: radii shrunk as during inflation
+        SCOPED_TRACE(testing::Message()
+                     << "a=" << a << " bridges=" << bridges << " scale=" << scale);
+        std::vector<double> bfx, bfy, fx(n), fy(n), pfx(n), pfy(n);
+        const PairForceSums ref = brute_force_pair_forces(
+            a, c.x, c.y, bfx, bfy, c.species, m.bridged, m.box, m.sp, m.br, bridges, scale);
+        NeighbourList list = m.list_for(c), plist = m.list_for(p);
+        PairForceOptions o;
+        o.bridges = bridges;
+        o.commit = false;
+        o.energy = true;
+        o.radius_scale = scale;
+        const PairForceSums got = pair_forces(a, c.x, c.y, fx, fy, list, m.box, m.sp, m.br, o);
+        const PairForceSums pgot = pair_forces(a, p.x, p.y, pfx, pfy, plist, m.box, m.sp, m.br, o);
+        EXPECT_EQ(list.bridge_table(c.id), table);  // commit = false left the flags alone
+        EXPECT_EQ(plist.bridge_table(p.id), table);
+        double worst = 0, pworst = 0, fmax = 0;
+        for (int i = 0; i < n; ++i) {
+          worst = std::max({worst, std::abs(fx[i] - bfx[i]), std::abs(fy[i] - bfy[i])});
+          fmax = std::max(fmax, std::abs(bfx[i]));
         }
+        for (int k = 0; k < n; ++k) {
+          pworst =
+              std::max({pworst, std::abs(pfx[k] - fx[perm[k]]), std::abs(pfy[k] - fy[perm[k]])});
+        }
+        EXPECT_LT(worst, 1e-12) << "largest force " << fmax;
+        EXPECT_LT(pworst, 1e-12);
+        EXPECT_GT(fmax, 1.0);  // the configuration does carry real contacts
+        for (const PairForceSums* g : {&got, &pgot}) {
+          EXPECT_EQ(g->formed, ref.formed);
+          EXPECT_EQ(g->ruptures, ref.ruptures);
+          EXPECT_EQ(g->max_overlap, ref.max_overlap);
+          expect_rel(g->potential, ref.potential);
+        }
+        if (bridges) {
+          EXPECT_GT(ref.formed, 0u);
+          EXPECT_GT(ref.ruptures, 0u);
+        }
+        if (!bridges || scale != 1.0) continue;
+        // Commit: both orderings must arrive at the same bridge set, the one Eq. (1) predicts.
+        std::vector<std::pair<int, int>> after;
+        for (int i = 0; i < n; ++i) {
+          for (int j = i + 1; j < n; ++j) {
+            const double dx = m.box.min_image(c.x[j] - c.x[i]);
+            const double dy = m.box.min_image(c.y[j] - c.y[i]);
+            const double r2 = dx * dx + dy * dy,
+                         sigma = m.sp.pair(c.species[i], c.species[j]).sigma;
+            const bool was =
+                std::binary_search(m.bridged.begin(), m.bridged.end(), std::pair{i, j});
+            if (was ? std::sqrt(r2) - sigma <= m.eps : r2 <= sigma * sigma)
+              after.emplace_back(i, j);
+          }
+        }
+        o.commit = true;
+        pair_forces(a, c.x, c.y, fx, fy, list, m.box, m.sp, m.br, o);
+        pair_forces(a, p.x, p.y, pfx, pfy, plist, m.box, m.sp, m.br, o);
+        EXPECT_EQ(list.bridge_table(c.id), to_ids(after, c.id));
+        EXPECT_EQ(plist.bridge_table(p.id), to_ids(after, c.id));
       }
-      o.commit = true;
-      pair_forces(a, c.x, c.y, fx, fy, list, box, sp, br, o);
-      pair_forces(a, p.x, p.y, pfx, pfy, plist, box, sp, br, o);
-      EXPECT_EQ(list.bridge_table(c.id), to_ids(after, c.id));
-      EXPECT_EQ(plist.bridge_table(p.id), to_ids(after, c.id));
-    }
-  }
-}
-
-TEST(PairForces, ListMatchesBruteForceWithInflation) {
-  const double L = 18.0, eps = 0.01;
-  const Config c = random_packing(300, L, 99);
-  Box box(L);
-  DiskSpecies sp(kRatio, kC, eps, 0.3);
-  CapillaryBridge br{eps};
-  const int n = static_cast<int>(c.x.size());
-  for (double a : kExponents) {
-    std::vector<double> bfx, bfy, fx(n), fy(n);
-    brute_force_pair_forces(a, c.x, c.y, bfx, bfy, c.species, {}, box, sp, br, false, 0.9);
-    NeighbourList list;
-    list.rebuild(c.x, c.y, c.species, box, sp, false);
-    PairForceOptions o;
-    o.bridges = false;
-    o.radius_scale = 0.9;
-    pair_forces(a, c.x, c.y, fx, fy, list, box, sp, br, o);
-    for (int i = 0; i < n; ++i) {
-      EXPECT_NEAR(fx[i], bfx[i], 1e-12);
-      EXPECT_NEAR(fy[i], bfy[i], 1e-12);
     }
   }
 }
 
 TEST(PairForces, TotalForceVanishes) {
-  const double L = 18.0, eps = 0.01;
-  const Config c = random_packing(300, L, 4242);
-  Box box(L);
-  DiskSpecies sp(kRatio, kC, eps, 0.3);
-  CapillaryBridge br{eps};
-  Rng rng(11);
-  const auto bridged = random_bridges(c, box, sp, eps, rng);
-  const int n = static_cast<int>(c.x.size());
+  const ManyDisks m(4242);
+  const int n = static_cast<int>(m.c.x.size());
+  const auto contacts = brute_force_pairs(m.c.x, m.c.y, m.c.species, m.box, m.sp).size();
+  ASSERT_GT(contacts, 100u);
   for (double a : kExponents) {
-    NeighbourList list;
-    list.rebuild(c.x, c.y, c.species, box, sp, false);
-    list.set_bridges(to_ids(bridged, c.id), c.id);
+    NeighbourList list = m.list_for(m.c);
     std::vector<double> fx(n), fy(n);
-    const auto contacts = brute_force_pairs(c.x, c.y, c.species, box, sp).size();
-    ASSERT_GT(contacts, 100u);
-    pair_forces(a, c.x, c.y, fx, fy, list, box, sp, br, PairForceOptions{});
+    pair_forces(a, m.c.x, m.c.y, fx, fy, list, m.box, m.sp, m.br, PairForceOptions{});
     double sx = 0, sy = 0, mag = 0;
     for (int i = 0; i < n; ++i) {
       sx += fx[i];

@@ -1,0 +1,139 @@
+// Preparation protocols and forcing stages (DESIGN section 4): protocol II tempers with
+// bridges and drag before the field; a run can start from another run's stored snapshot
+// exactly; a drag quench removes the thermal motion; the stages run in order.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+
+#include "engine.h"
+#include "h5_run_file.h"
+#include "small_runs.h"
+#include "spec_json.h"
+
+namespace wetsim {
+namespace {
+
+void run_all(Engine& e, OutputBuffer* keep = nullptr) {
+  e.advance([&] {
+    if (keep) {
+      auto& p = e.state().pending;
+      keep->series.insert(keep->series.end(), p.series.begin(), p.series.end());
+      keep->steps.insert(keep->steps.end(), p.steps.begin(), p.steps.end());
+      keep->snapshots.insert(keep->snapshots.end(), p.snapshots.begin(), p.snapshots.end());
+    }
+    e.state().pending.clear();
+    return false;
+  });
+}
+
+TEST(Protocols, ProtocolTwoTempersWithBridgesBeforeTheField) {
+  RunSpec s = testing::small_ramp_spec("verlet");
+  s.preparation.protocol = "II";
+  s.preparation.temper_time = 20;
+  Engine e(s);
+  e.initialise();
+  std::uint64_t tempered = 0;
+  e.advance([&] {
+    e.state().pending.clear();
+    if (e.state().phase == Phase::kTemper) {
+      ++tempered;
+      const Environment env = e.environment();
+      EXPECT_TRUE(env.bridges);
+      EXPECT_GT(env.drag, 0.0);
+      EXPECT_EQ(env.F_e, 0.0);
+    }
+    return e.state().phase == Phase::kForcing;
+  });
+  ASSERT_EQ(e.state().phase, Phase::kForcing);
+  EXPECT_EQ(tempered, steps_for(20, e.dt()));  // exactly temper_time with bridges and drag
+  EXPECT_EQ(e.state().step - e.state().forcing_start, 0u);
+}
+
+TEST(Protocols, ProtocolOneSwitchesBridgesAndFieldOnTogether) {
+  Engine e(testing::small_ramp_spec("verlet"));
+  e.initialise();
+  e.advance([&] {
+    e.state().pending.clear();
+    if (e.state().phase != Phase::kForcing) {
+      EXPECT_FALSE(e.environment().bridges);
+    }
+    return e.state().phase == Phase::kForcing;
+  });
+  const Environment env = e.environment();
+  EXPECT_TRUE(env.bridges);
+  EXPECT_DOUBLE_EQ(env.F_e, 0.04);
+  EXPECT_EQ(env.drag, 0.0);
+}
+
+TEST(Protocols, StartFromStoredSnapshotIsExact) {
+  const std::string dir = testing::fresh_dir("snapshot_start");
+  const RunSpec a_spec = testing::small_ramp_spec("verlet");
+  Engine a(a_spec);
+  a.initialise();
+  OutputBuffer rows;
+  run_all(a, &rows);
+  const std::string file = dir + "/run.h5";
+  h5_create_run_file(file, a.header(canonical_spec_string(a_spec)));
+  h5_append(file, rows, RowCounts{});
+
+  RunSpec b_spec = a_spec;
+  b_spec.preparation.protocol = "snapshot";
+  b_spec.preparation.snapshot_file = file;
+  b_spec.preparation.snapshot_frame = -1;
+  Engine b(b_spec);
+  b.initialise_from_snapshot(h5_read_snapshot(file, -1));
+  EXPECT_EQ(b.state().phase, Phase::kForcing);
+  const SnapshotFrame fa = rows.snapshots.back(), fb = b.snapshot();
+  ASSERT_EQ(fa.position.size(), fb.position.size());
+  EXPECT_EQ(std::memcmp(fa.position.data(), fb.position.data(), 8 * fa.position.size()), 0);
+  EXPECT_EQ(std::memcmp(fa.velocity.data(), fb.velocity.data(), 8 * fa.velocity.size()), 0);
+  EXPECT_EQ(fa.bridges, fb.bridges);
+  EXPECT_FALSE(fa.bridges.empty());
+  run_all(b);
+  EXPECT_EQ(b.state().phase, Phase::kDone);
+
+  // A snapshot of another box size is refused, naming the file.
+  RunSpec c_spec = b_spec;
+  c_spec.model.L = 14;
+  Engine c(c_spec);
+  try {
+    c.initialise_from_snapshot(h5_read_snapshot(file, -1));
+    ADD_FAILURE() << "snapshot of another box accepted";
+  } catch (const std::runtime_error& err) {
+    EXPECT_NE(std::string(err.what()).find(file), std::string::npos) << err.what();
+  }
+}
+
+TEST(Protocols, DragQuenchRemovesTheMotionAndStagesRunInOrder) {
+  RunSpec s = testing::small_ramp_spec("gear5");
+  ForcingStage fluid;
+  fluid.schedule = "fixed";
+  fluid.F_e = 0.05;
+  fluid.duration = 10;
+  ForcingStage quench;
+  quench.schedule = "quench";
+  quench.duration = 15;
+  quench.drag = 2.0;
+  s.forcing.stages = {fluid, quench};
+  Engine e(s);
+  e.initialise();
+  OutputBuffer rows;
+  run_all(e, &rows);
+  ASSERT_EQ(e.state().finished_steps.size(), 2u);
+  EXPECT_EQ(e.state().finished_steps[0].kind, static_cast<int>(StepKind::kFixed));
+  EXPECT_EQ(e.state().finished_steps[1].kind, static_cast<int>(StepKind::kQuench));
+  // Kinetic energy at the end of the fluid stage vs after the quench.
+  double ke_fluid = 0, ke_end = 0;
+  for (const SeriesRow& r : rows.series) {
+    if (std::fabs(r.t - 10.0) < 1e-9) ke_fluid = r.kinetic;
+    ke_end = r.kinetic;
+  }
+  EXPECT_GT(ke_fluid, 0.0);
+  EXPECT_LT(ke_end, 1e-4 * ke_fluid);
+  EXPECT_GT(rows.series.back().drag_dissipated, 0.0);
+}
+
+}  // namespace
+}  // namespace wetsim
