@@ -15,6 +15,10 @@ double chosen_dt(const RunSpec& spec) {
   return default_time_step(sp, spec.model.exponent);
 }
 
+// Tau between spatial sorts of the disks in memory: disks move about one diameter per tau in
+// the fluidized state, so the order decays slowly; a sort costs about one list rebuild.
+constexpr double kSortEvery = 20.0;
+
 }  // namespace
 
 InstabilityError::InstabilityError(std::uint64_t step_, double t, const std::string& cause_,
@@ -40,6 +44,7 @@ Engine::Engine(const RunSpec& spec)
   temper_steps_ = p.protocol == "II" ? steps_for(p.temper_time, dt_) : 0;
   sample_steps_ = steps_for(spec.output.sample_every, dt_);
   series_steps_ = steps_for(spec.output.series_every, dt_);
+  sort_steps_ = steps_for(kSortEvery, dt_);
   snapshot_steps_ = spec.output.snapshot_every > 0 ? steps_for(spec.output.snapshot_every, dt_)
                                                    : 0;
 }
@@ -204,6 +209,7 @@ Engine::Stop Engine::advance(const std::function<bool()>& should_pause) {
 
 void Engine::after_step(const PairForceSums& sums) {
   check_guards(sums);
+  if (s_.step % sort_steps_ == 0) ff_.reorder(s_);
   switch (s_.phase) {
     case Phase::kInflate:
       if (s_.phase_step >= inflate_steps_) {

@@ -75,7 +75,7 @@ class Engine {
   std::vector<ForcingStep> plan_;
   ColumnBins bins_;
   std::uint64_t inflate_steps_, relax_check_steps_, relax_max_steps_, temper_steps_;
-  std::uint64_t sample_steps_, series_steps_, snapshot_steps_;
+  std::uint64_t sample_steps_, series_steps_, snapshot_steps_, sort_steps_;
   State s_;
 };
 

@@ -1,5 +1,8 @@
 #include "force_field.h"
 
+#include "spatial_order.h"
+
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -39,6 +42,19 @@ void ForceField::rebuild(State& s, bool carry) const {
   s.ref_x = s.x;
   s.ref_y = s.y;
   s.pairs.rebuild(s.x, s.y, s.species, box_, species_, carry);
+}
+
+void ForceField::reorder(State& s) {
+  const std::vector<IdPair> bridges = s.pairs.bridge_table(s.id);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.image_x[i] += box_.wrap(s.x[i]);
+    s.image_y[i] += box_.wrap(s.y[i]);
+  }
+  const int nc = static_cast<int>(std::floor(box_.L() / species_.max_list_cut()));
+  permute_disks(s, cell_order(s, box_, nc));
+  bind(s);
+  rebuild(s, false);
+  s.pairs.set_bridges(bridges, s.id);
 }
 
 void ForceField::restore_list(State& s, const std::vector<IdPair>& bridges) const {

@@ -38,6 +38,9 @@ class ForceField {
 
   // Wraps positions into the box and rebuilds the list (carrying bridges if asked).
   void rebuild(State& s, bool carry) const;
+  // Sorts the disks in memory by cell (spatial_order.h) and rebuilds the list, keeping the
+  // bridges by disk id. Called between steps, at times that depend only on the step count.
+  void reorder(State& s);
   // Rebuilds the list from s.ref_x/ref_y exactly as it was (for a resumed run), then sets
   // the bridges from the table.
   void restore_list(State& s, const std::vector<IdPair>& bridges) const;
