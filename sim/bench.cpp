@@ -1,9 +1,9 @@
 #include "bench.h"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <iostream>
-
-#include <fmt/format.h>
 
 #include "engine.h"
 
@@ -67,8 +67,8 @@ int bench(const BenchOptions& opt) {
     });
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     const std::uint64_t steps = e.state().step - start_step;
-    std::cout << fmt::format("{:<15} {:>5} {:>6} {:>9} {:>8.2f} {:>9} {:>14.3e}\n", sc.name,
-                             sc.L, n, steps, wall, e.state().pairs.bridge_count(),
+    std::cout << fmt::format("{:<15} {:>5} {:>6} {:>9} {:>8.2f} {:>9} {:>14.3e}\n", sc.name, sc.L,
+                             n, steps, wall, e.state().pairs.bridge_count(),
                              static_cast<double>(steps) * n / wall);
   }
   return 0;

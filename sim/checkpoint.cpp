@@ -1,10 +1,10 @@
 #include "checkpoint.h"
 
+#include <fmt/format.h>
+
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-
-#include <fmt/format.h>
 
 #include "byte_stream.h"
 #include "file_util.h"
@@ -184,12 +184,12 @@ LoadedCheckpoint read_checkpoint(const std::string& path, std::uint64_t expected
   const auto size = head.get<std::uint64_t>();
   if (bom != kByteOrderMark) throw refuse("written on a machine of another byte order");
   if (version != kCheckpointVersion) {
-    throw refuse(fmt::format("format version {} (this wetsim reads {})", version,
-                             kCheckpointVersion));
+    throw refuse(
+        fmt::format("format version {} (this wetsim reads {})", version, kCheckpointVersion));
   }
   if (size != bytes.size() - kHeader - 8) {
-    throw refuse(fmt::format("truncated or padded: payload should be {} bytes, file holds {}",
-                             size, bytes.size() - kHeader - 8));
+    throw refuse(fmt::format("truncated or padded: payload should be {} bytes, file holds {}", size,
+                             bytes.size() - kHeader - 8));
   }
   std::uint64_t stored;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);

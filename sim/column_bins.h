@@ -21,8 +21,8 @@ class ColumnBins {
   // Adds one sample of the disks to both windows; returns this sample's own Delta v_y.
   double sample(const State& s, BinSums& a, BinSums* b) const;
 
-  std::vector<double> mean_vy(const BinSums& w) const;   // NaN in a bin never visited
-  double delta_vy(const BinSums& w) const;                 // Eq. (6) from the window
+  std::vector<double> mean_vy(const BinSums& w) const;  // NaN in a bin never visited
+  double delta_vy(const BinSums& w) const;              // Eq. (6) from the window
   std::vector<double> shear_rate(const std::vector<double>& vy) const;  // dv_y/dx, central
   std::vector<double> density(const std::vector<double>& counts, std::uint64_t samples) const;
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 
 namespace wetsim {
 
@@ -32,6 +33,10 @@ inline double cos_2pi(double u) {
   p = p * t2 - 1.0;
   return -t * p;
 }
+
+// out[i] = amplitude * cos_2pi(x[i] * inv_L) for i < n. Compiled twice (AVX2 and baseline,
+// chosen at run time); without FMA contraction (ISO C++ mode) both give the same bits.
+void evaluate_field(const double* x, std::size_t n, double amplitude, double inv_L, double* out);
 
 struct CosineField {
   double amplitude = 0;  // F_e

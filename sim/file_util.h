@@ -15,7 +15,7 @@ class IoError : public std::runtime_error {  // message names the file and the r
 
 void write_file_atomically(const std::string& path, const void* data, std::size_t size);
 void write_file_atomically(const std::string& path, const std::string& text);
-void fsync_path(const std::string& path);       // a file or a folder
+void fsync_path(const std::string& path);  // a file or a folder
 std::vector<unsigned char> read_file(const std::string& path);
 std::string read_text_file(const std::string& path);
 std::string parent_dir(const std::string& path);

@@ -1,10 +1,11 @@
 #include "force_field.h"
 
-#include "spatial_order.h"
-
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "lane_sums.h"
+#include "spatial_order.h"
 
 namespace wetsim {
 
@@ -25,13 +26,7 @@ void ForceField::bind(const State& s) {
 bool ForceField::needs_rebuild(const State& s) const {
   const std::size_t n = s.size();
   if (s.ref_x.size() != n) return true;
-  double worst = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double dx = s.x[i] - s.ref_x[i], dy = s.y[i] - s.ref_y[i];
-    const double d2 = dx * dx + dy * dy;
-    worst = d2 > worst ? d2 : worst;
-  }
-  return worst > half_skin2_;
+  return max_displacement2(s.x.data(), s.y.data(), s.ref_x.data(), s.ref_y.data(), n) > half_skin2_;
 }
 
 void ForceField::rebuild(State& s, bool carry) const {
@@ -91,8 +86,8 @@ PairForceSums ForceField::measure(const State& s, const Environment& env) const 
   scratch_fy_.resize(s.size());
   // The loop's signature takes a mutable list for committing; with commit off it only reads.
   auto& list = const_cast<NeighbourList&>(s.pairs);
-  return pair_forces(exponent_, s.x, s.y, scratch_fx_, scratch_fy_, list, box_, species_,
-                     bridge_, opt);
+  return pair_forces(exponent_, s.x, s.y, scratch_fx_, scratch_fy_, list, box_, species_, bridge_,
+                     opt);
 }
 
 }  // namespace wetsim

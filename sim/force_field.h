@@ -16,10 +16,10 @@
 
 namespace wetsim {
 
-struct Environment {  // what the protocol switches on for a step
-  double F_e = 0;            // field amplitude (Eq. 3)
-  double drag = 0;           // b of Eq. (5); 0 = off
-  double radius_scale = 1;   // inflation
+struct Environment {        // what the protocol switches on for a step
+  double F_e = 0;           // field amplitude (Eq. 3)
+  double drag = 0;          // b of Eq. (5); 0 = off
+  double radius_scale = 1;  // inflation
   bool bridges = true;
 };
 

@@ -11,10 +11,14 @@ std::uint64_t steps_for(double duration, double dt) {
 
 const char* step_kind_name(StepKind k) {
   switch (k) {
-    case StepKind::kFixed: return "fixed";
-    case StepKind::kInitialHold: return "initial_hold";
-    case StepKind::kRampStep: return "ramp_step";
-    case StepKind::kQuench: return "quench";
+    case StepKind::kFixed:
+      return "fixed";
+    case StepKind::kInitialHold:
+      return "initial_hold";
+    case StepKind::kRampStep:
+      return "ramp_step";
+    case StepKind::kQuench:
+      return "quench";
   }
   return "?";
 }
@@ -51,8 +55,8 @@ std::vector<ForcingStep> make_forcing_plan(const ForcingParams& forcing, double 
       }
       // Values from the integer k, not by repeated addition, so 0.02 - 32 * 0.0005 is 0.004
       // to rounding; the small tolerance keeps `stop` itself in the ramp.
-      const auto K = static_cast<std::int64_t>(
-          std::floor(std::fabs(st.stop - st.start) / st.step + 1e-9));
+      const auto K =
+          static_cast<std::int64_t>(std::floor(std::fabs(st.stop - st.start) / st.step + 1e-9));
       for (std::int64_t k = 1; k <= K; ++k) {
         ForcingStep r = base;
         r.kind = StepKind::kRampStep;

@@ -19,11 +19,11 @@ struct ForcingStep {
   StepKind kind = StepKind::kFixed;
   double F_e = 0;
   double drag = 0;
-  std::uint64_t steps = 0;      // duration in time steps
-  bool early_stop = false;      // fixed stages: stop once arrested for arrested_steps
+  std::uint64_t steps = 0;  // duration in time steps
+  bool early_stop = false;  // fixed stages: stop once arrested for arrested_steps
   std::uint64_t arrested_steps = 0;
   bool stop_at_transition = false;
-  int ramp_direction = 0;       // -1 down, +1 up, 0 not a ramp
+  int ramp_direction = 0;  // -1 down, +1 up, 0 not a ramp
 };
 
 std::vector<ForcingStep> make_forcing_plan(const ForcingParams& forcing, double dt);

@@ -19,8 +19,8 @@ inline void predict(double& r0, double& r1, double& r2, double& r3, double& r4, 
   r4 += 5.0 * r5;
 }
 
-inline void correct(const Coefficients& c, double d, double& r0, double& r1, double& r2,
-                    double& r3, double& r4, double& r5) {
+inline void correct(const Coefficients& c, double d, double& r0, double& r1, double& r2, double& r3,
+                    double& r4, double& r5) {
   r0 += c.c0 * d;
   r1 += c.c1 * d;
   r2 += d;
@@ -71,9 +71,7 @@ PairForceSums GearPredictorCorrector::step(State& s, ForceField& ff, const Envir
   const double h2 = 0.5 * dt_ * dt_, inv_dt = 1.0 / dt_, b = env.drag;
   double work = 0.0, drag_work = 0.0;
   g_.assign(n, 0.0);
-  if (field_on) {  // a loop of its own so that it vectorises
-    for (std::size_t i = 0; i < n; ++i) g_[i] = field.at(s.x[i]);
-  }
+  if (field_on) evaluate_field(s.x.data(), n, field.amplitude, field.inv_L, g_.data());
   for (std::size_t i = 0; i < n; ++i) {
     const double g = g_[i];
     s.fy[i] += g;

@@ -21,10 +21,10 @@ class H5Error : public std::runtime_error {  // message names the file and the r
 
 struct RunFileHeader {  // written once at creation; time independent
   double L = 0;
-  std::vector<double> radius;          // by id
-  std::vector<std::int32_t> species;   // by id: 0 small, 1 large
-  std::vector<double> bin_centres;     // x of each column bin
-  std::string spec_json;               // canonical spec, stored as an attribute
+  std::vector<double> radius;         // by id
+  std::vector<std::int32_t> species;  // by id: 0 small, 1 large
+  std::vector<double> bin_centres;    // x of each column bin
+  std::string spec_json;              // canonical spec, stored as an attribute
 };
 
 // Creates a fresh run.h5 (atomically) with empty extendible datasets.

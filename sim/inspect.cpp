@@ -1,9 +1,9 @@
 #include "inspect.h"
 
+#include <fmt/format.h>
+
 #include <filesystem>
 #include <iostream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "checkpoint.h"
@@ -18,11 +18,16 @@ namespace fs = std::filesystem;
 
 const char* phase_name(Phase p) {
   switch (p) {
-    case Phase::kInflate: return "inflate";
-    case Phase::kRelax: return "relax";
-    case Phase::kTemper: return "temper";
-    case Phase::kForcing: return "forcing";
-    case Phase::kDone: return "done";
+    case Phase::kInflate:
+      return "inflate";
+    case Phase::kRelax:
+      return "relax";
+    case Phase::kTemper:
+      return "temper";
+    case Phase::kForcing:
+      return "forcing";
+    case Phase::kDone:
+      return "done";
   }
   return "?";
 }
@@ -37,9 +42,9 @@ bool show_checkpoint(const std::string& path) {
         "{}: OK (checksum verified)\n  spec hash {:016x}, step {}, phase {}, disks {}, "
         "bridges {}\n  forcing step {} ({} finished), ruptures {}, rows in run.h5: series {}, "
         "steps {}, snapshots {}\n  wall seconds so far {:.1f}, sum v^2/2 {:.6g}\n",
-        path, c.spec_hash, s.step, phase_name(s.phase), s.size(), c.bridges.size(),
-        s.forcing_index, s.finished_steps.size(), s.ruptures, s.written.series, s.written.steps,
-        s.written.snapshots, s.wall_seconds, ke);
+        path, c.spec_hash, s.step, phase_name(s.phase), s.size(), c.bridges.size(), s.forcing_index,
+        s.finished_steps.size(), s.ruptures, s.written.series, s.written.steps, s.written.snapshots,
+        s.wall_seconds, ke);
     return true;
   } catch (const CheckpointError& e) {
     std::cout << e.what() << "\n";

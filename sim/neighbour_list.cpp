@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 #include <stdexcept>
 #include <string>
 
@@ -60,18 +59,18 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
       }
     }
     // Sorted rows make the list a function of the positions alone (and allow the merge below).
-    std::vector<std::size_t> order(partner_.size() - row_begin);
-    std::iota(order.begin(), order.end(), row_begin);
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t a, std::size_t b) { return partner_[a] < partner_[b]; });
-    std::vector<std::int32_t> p(order.size());
-    std::vector<std::uint8_t> kk(order.size());
-    for (std::size_t m = 0; m < order.size(); ++m) {
-      p[m] = partner_[order[m]];
-      kk[m] = kind_[order[m]];
+    // Rows hold a handful of partners: insertion sort, in place.
+    for (std::size_t a = row_begin + 1; a < partner_.size(); ++a) {
+      const std::int32_t p = partner_[a];
+      const std::uint8_t kk = kind_[a];
+      std::size_t b = a;
+      for (; b > row_begin && partner_[b - 1] > p; --b) {
+        partner_[b] = partner_[b - 1];
+        kind_[b] = kind_[b - 1];
+      }
+      partner_[b] = p;
+      kind_[b] = kk;
     }
-    std::copy(p.begin(), p.end(), partner_.begin() + row_begin);
-    std::copy(kk.begin(), kk.end(), kind_.begin() + row_begin);
     row_start_[i + 1] = static_cast<std::uint32_t>(partner_.size());
   }
   bridge_.assign(partner_.size(), 0);
@@ -86,8 +85,8 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
       if (!old_bridge[a]) continue;
       while (b < b_end && partner_[b] < old_partner[a]) ++b;
       if (b == b_end || partner_[b] != old_partner[a]) {
-        throw std::runtime_error("neighbour list: live bridge between disks " +
-                                 std::to_string(i) + " and " + std::to_string(old_partner[a]) +
+        throw std::runtime_error("neighbour list: live bridge between disks " + std::to_string(i) +
+                                 " and " + std::to_string(old_partner[a]) +
                                  " fell out of the list (a disk moved more than half the skin"
                                  " in one step)");
       }

@@ -25,8 +25,8 @@ class NeighbourList {
   // Builds from positions already wrapped into [0, L). If `carry` is true, bridge flags of the
   // current list are carried into the new one (throws std::runtime_error if one is lost).
   void rebuild(const std::vector<double>& x, const std::vector<double>& y,
-               const std::vector<std::uint8_t>& species, const Box& box,
-               const DiskSpecies& sp, bool carry);
+               const std::vector<std::uint8_t>& species, const Box& box, const DiskSpecies& sp,
+               bool carry);
 
   std::size_t size() const { return partner_.size(); }
   const std::vector<std::uint32_t>& row_start() const { return row_start_; }
@@ -44,8 +44,8 @@ class NeighbourList {
  private:
   std::vector<std::uint32_t> row_start_;
   std::vector<std::int32_t> partner_;
-  std::vector<std::uint8_t> kind_;    // species pair index (0 ss, 1 sl, 2 ll)
-  std::vector<std::uint8_t> bridge_;  // 1 = live bridge
+  std::vector<std::uint8_t> kind_;                   // species pair index (0 ss, 1 sl, 2 ll)
+  std::vector<std::uint8_t> bridge_;                 // 1 = live bridge
   std::vector<std::int32_t> cell_head_, cell_next_;  // scratch, kept to avoid reallocation
 };
 

@@ -8,31 +8,31 @@
 
 namespace wetsim {
 
-struct SeriesRow {  // one row every output.series_every tau during forcing
-  double t = 0;               // time since the forcing started
-  double F_e = 0;             // field amplitude
-  double dvy = 0;             // Delta v_y (Eq. 6) from the column bins, over the last interval
-  double dvy_harmonic = 0;    // (2/N) sum v_y cos(2 pi x / L), averaged over the interval
-  std::int64_t bridges = 0;   // live bridges now
-  double rupture_rate = 0;    // ruptures per tau over the interval
-  double kinetic = 0;         // kinetic energy now
-  double potential = 0;       // repulsion + bridge potential energy now
-  double injected = 0;        // work done by the field since the forcing started
-  double dissipated = 0;      // eps x ruptures since the forcing started
-  double drag_dissipated = 0; // work done against drag since the forcing started
-  double bridge_loss = 0;     // mechanical energy lost at bridge events (F_c s at rupture,
-                              // -F_c s at formation) since the forcing started: ~ eps each
-  double energy_residual = 0; // E_kin + E_pot + bridge_loss + drag - injected, minus its
-                              // value when the forcing started: the integration error
+struct SeriesRow {             // one row every output.series_every tau during forcing
+  double t = 0;                // time since the forcing started
+  double F_e = 0;              // field amplitude
+  double dvy = 0;              // Delta v_y (Eq. 6) from the column bins, over the last interval
+  double dvy_harmonic = 0;     // (2/N) sum v_y cos(2 pi x / L), averaged over the interval
+  std::int64_t bridges = 0;    // live bridges now
+  double rupture_rate = 0;     // ruptures per tau over the interval
+  double kinetic = 0;          // kinetic energy now
+  double potential = 0;        // repulsion + bridge potential energy now
+  double injected = 0;         // work done by the field since the forcing started
+  double dissipated = 0;       // eps x ruptures since the forcing started
+  double drag_dissipated = 0;  // work done against drag since the forcing started
+  double bridge_loss = 0;      // mechanical energy lost at bridge events (F_c s at rupture,
+                               // -F_c s at formation) since the forcing started: ~ eps each
+  double energy_residual = 0;  // E_kin + E_pot + bridge_loss + drag - injected, minus its
+                               // value when the forcing started: the integration error
 };
 
-struct StepRow {  // one row per forcing step (ramp step, fixed run, quench)
-  std::int32_t stage = 0;     // index of the stage in the schedule
-  std::int32_t kind = 0;      // 0 fixed, 1 initial hold, 2 ramp step, 3 quench
+struct StepRow {           // one row per forcing step (ramp step, fixed run, quench)
+  std::int32_t stage = 0;  // index of the stage in the schedule
+  std::int32_t kind = 0;   // 0 fixed, 1 initial hold, 2 ramp step, 3 quench
   double F_e = 0;
   double t_start = 0;
   double t_end = 0;
-  double dvy = 0;             // over the step's second half
+  double dvy = 0;  // over the step's second half
   double dvy_harmonic = 0;
   double rupture_rate = 0;    // ruptures per tau, whole system, over the second half
   std::int32_t arrested = 0;  // 1 if arrested by the criterion of the spec
@@ -46,9 +46,9 @@ struct StepRow {  // one row per forcing step (ramp step, fixed run, quench)
 struct SnapshotFrame {  // particles ordered by id, so frames of one run line up
   std::int64_t step = 0;
   double time = 0;
-  std::vector<double> position;    // 2N: x0 y0 x1 y1 ..., wrapped into [0, L)
-  std::vector<double> velocity;    // 2N
-  std::vector<std::int32_t> image;  // 2N: periodic image counters
+  std::vector<double> position;       // 2N: x0 y0 x1 y1 ..., wrapped into [0, L)
+  std::vector<double> velocity;       // 2N
+  std::vector<std::int32_t> image;    // 2N: periodic image counters
   std::vector<std::int32_t> bridges;  // 2M: pairs of ids (lower id first), sorted
 };
 

@@ -12,9 +12,8 @@ namespace {
 // Force (f > 0 repulsive) and bookkeeping for one pair at squared distance r2.
 template <class Law, bool kBridges, bool kEnergy>
 struct PairEval {
-  static inline double eval(double r2, double sigma, double inv_sigma, double C_ij,
-                            bool& bridged, const CapillaryBridge& bridge, PairForceSums& sums,
-                            double& r_out) {
+  static inline double eval(double r2, double sigma, double inv_sigma, double C_ij, bool& bridged,
+                            const CapillaryBridge& bridge, PairForceSums& sums, double& r_out) {
     const double sigma2 = sigma * sigma;
     const bool touching = r2 <= sigma2;
     if (!touching && !(kBridges && bridged)) return 0.0;  // the common case: nothing to do
@@ -167,25 +166,23 @@ PairForceSums pair_forces(double exponent, const std::vector<double>& x,
   throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
 }
 
-PairForceSums brute_force_pair_forces(double exponent, const std::vector<double>& x,
-                                      const std::vector<double>& y, std::vector<double>& fx,
-                                      std::vector<double>& fy,
-                                      const std::vector<std::uint8_t>& species,
-                                      const std::vector<std::pair<int, int>>& bridged,
-                                      const Box& box, const DiskSpecies& sp,
-                                      const CapillaryBridge& bridge, bool bridges,
-                                      double radius_scale) {
+PairForceSums brute_force_pair_forces(
+    double exponent, const std::vector<double>& x, const std::vector<double>& y,
+    std::vector<double>& fx, std::vector<double>& fy, const std::vector<std::uint8_t>& species,
+    const std::vector<std::pair<int, int>>& bridged, const Box& box, const DiskSpecies& sp,
+    const CapillaryBridge& bridge, bool bridges, double radius_scale) {
   const auto& b = bridged;
   const double s = radius_scale;
   if (exponent == RepulsionHalf::kExponent) {
-    return bridges ? brute_force<RepulsionHalf, true>(x, y, fx, fy, species, b, box, sp, bridge, s)
-                   : brute_force<RepulsionHalf, false>(x, y, fx, fy, species, b, box, sp, bridge, s);
+    return bridges
+               ? brute_force<RepulsionHalf, true>(x, y, fx, fy, species, b, box, sp, bridge, s)
+               : brute_force<RepulsionHalf, false>(x, y, fx, fy, species, b, box, sp, bridge, s);
   }
   if (exponent == RepulsionThreeHalves::kExponent) {
-    return bridges
-               ? brute_force<RepulsionThreeHalves, true>(x, y, fx, fy, species, b, box, sp, bridge, s)
-               : brute_force<RepulsionThreeHalves, false>(x, y, fx, fy, species, b, box, sp, bridge,
-                                                          s);
+    return bridges ? brute_force<RepulsionThreeHalves, true>(x, y, fx, fy, species, b, box, sp,
+                                                             bridge, s)
+                   : brute_force<RepulsionThreeHalves, false>(x, y, fx, fy, species, b, box, sp,
+                                                              bridge, s);
   }
   throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
 }

@@ -15,18 +15,18 @@
 namespace wetsim {
 
 struct PairForceOptions {
-  bool bridges = true;         // capillary bridges on (off in preparation / repulsion-only)
-  bool commit = true;          // write the new bridge states into the list (once per step!)
-  bool energy = false;         // also sum the potential energy
-  double radius_scale = 1.0;   // < 1 while the disks inflate
+  bool bridges = true;        // capillary bridges on (off in preparation / repulsion-only)
+  bool commit = true;         // write the new bridge states into the list (once per step!)
+  bool energy = false;        // also sum the potential energy
+  double radius_scale = 1.0;  // < 1 while the disks inflate
 };
 
 struct PairForceSums {
   std::uint64_t ruptures = 0;
   std::uint64_t formed = 0;
-  double max_overlap = 0;      // largest delta / (R_i + R_j)
-  double potential = 0;        // repulsion + bridges (if energy was asked for)
-  double bridge_loss = 0;      // mechanical energy removed by bridge events this evaluation
+  double max_overlap = 0;  // largest delta / (R_i + R_j)
+  double potential = 0;    // repulsion + bridges (if energy was asked for)
+  double bridge_loss = 0;  // mechanical energy removed by bridge events this evaluation
 };
 
 // Overwrites fx, fy with the pair forces.
@@ -38,13 +38,10 @@ PairForceSums pair_forces(double exponent, const std::vector<double>& x,
 
 // The reference implementation the list-based loop is tested against: all pairs, O(N^2),
 // bridges given as a set of memory-index pairs (i < j) and left unchanged.
-PairForceSums brute_force_pair_forces(double exponent, const std::vector<double>& x,
-                                      const std::vector<double>& y, std::vector<double>& fx,
-                                      std::vector<double>& fy,
-                                      const std::vector<std::uint8_t>& species,
-                                      const std::vector<std::pair<int, int>>& bridged,
-                                      const Box& box, const DiskSpecies& sp,
-                                      const CapillaryBridge& bridge, bool bridges = true,
-                                      double radius_scale = 1.0);
+PairForceSums brute_force_pair_forces(
+    double exponent, const std::vector<double>& x, const std::vector<double>& y,
+    std::vector<double>& fx, std::vector<double>& fy, const std::vector<std::uint8_t>& species,
+    const std::vector<std::pair<int, int>>& bridged, const Box& box, const DiskSpecies& sp,
+    const CapillaryBridge& bridge, bool bridges = true, double radius_scale = 1.0);
 
 }  // namespace wetsim

@@ -45,8 +45,10 @@ nlohmann::json result_json(const Engine& e, const std::string& hash) {
   j["steps"] = steps;
   const CriticalForces c = critical_forces(s.finished_steps, e.plan());
   nlohmann::json crit = nlohmann::json::object();
-  if (c.F_s) crit["F_s"] = {{"estimate", c.F_s->estimate}, {"low", c.F_s->low}, {"high", c.F_s->high}};
-  if (c.F_f) crit["F_f"] = {{"estimate", c.F_f->estimate}, {"low", c.F_f->low}, {"high", c.F_f->high}};
+  if (c.F_s)
+    crit["F_s"] = {{"estimate", c.F_s->estimate}, {"low", c.F_s->low}, {"high", c.F_s->high}};
+  if (c.F_f)
+    crit["F_f"] = {{"estimate", c.F_f->estimate}, {"low", c.F_f->low}, {"high", c.F_f->high}};
   j["critical"] = crit;
   const bool final_arrested = !s.finished_steps.empty() && s.finished_steps.back().arrested;
   j["final_state"] = final_arrested ? "arrested" : "fluid";

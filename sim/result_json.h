@@ -2,9 +2,8 @@
 // atomically: its presence means the run folder is complete.
 #pragma once
 
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "engine.h"
 

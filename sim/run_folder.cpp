@@ -1,12 +1,12 @@
 #include "run_folder.h"
 
+#include <fmt/format.h>
+
 #include <atomic>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
-
-#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "checkpoint.h"
@@ -81,8 +81,8 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
         std::cerr << fmt::format(
             "wetsim: interrupted{}; checkpoint written at step {}. Resume with: wetsim run "
             "--resume {}\n",
-            g_signal.load() ? fmt::format(" by signal {}", g_signal.load()) : "",
-            e.state().step, p.dir);
+            g_signal.load() ? fmt::format(" by signal {}", g_signal.load()) : "", e.state().step,
+            p.dir);
         return kExitInterrupted;
       }
     }
@@ -120,13 +120,15 @@ int run_new(const std::string& spec_path, const std::string& out_dir, const RunO
   if (fs::exists(p.spec)) {
     const RunSpec existing = spec_from_file(p.spec);
     if (canonical_spec_string(existing) == canonical) {
-      throw SpecError(fmt::format("{} already holds this run; continue it with: wetsim run "
-                                  "--resume {}",
-                                  out_dir, out_dir));
+      throw SpecError(
+          fmt::format("{} already holds this run; continue it with: wetsim run "
+                      "--resume {}",
+                      out_dir, out_dir));
     }
-    throw SpecError(fmt::format("{} holds another run (its spec.json differs); choose another "
-                                "--out folder",
-                                out_dir));
+    throw SpecError(
+        fmt::format("{} holds another run (its spec.json differs); choose another "
+                    "--out folder",
+                    out_dir));
   }
   Engine e(spec);
   if (spec.preparation.protocol == "snapshot") {
@@ -144,8 +146,8 @@ int run_new(const std::string& spec_path, const std::string& out_dir, const RunO
   h5_create_run_file(p.h5, e.header(canonical));
   if (!opt.quiet) {
     std::cerr << fmt::format("wetsim: run {} in {}: N = {}, phi = {:.4f}, dt = {}, {}\n",
-                             spec_hash_hex(spec), out_dir, e.state().size(), e.phi_actual(),
-                             e.dt(), spec.numerics.integrator);
+                             spec_hash_hex(spec), out_dir, e.state().size(), e.phi_actual(), e.dt(),
+                             spec.numerics.integrator);
   }
   return drive(e, p, spec_hash_hex(spec), spec_hash(spec), opt);
 }

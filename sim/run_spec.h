@@ -13,13 +13,13 @@ namespace wetsim {
 inline constexpr int kSpecVersion = 1;
 
 struct ModelParams {
-  double phi = 0.70;           // target area fraction
-  double epsilon = 0.01;       // rupture energy eps = F_c s_c (Eq. 1); s_c = eps since F_c = 1
-  double L = 18.0;             // box side = forcing wavelength lambda
-  double exponent = 0.5;       // repulsion exponent a of Eq. (2a): 0.5 or 1.5 (DESIGN 2.1)
-  double C = 100.0;            // hardness C of Eq. (2b)
-  double radius_ratio = 1.4;   // R_l / R_s, with R_s + R_l = 1
-  bool capillary = true;       // false: repulsion-only scene (no bridges at all)
+  double phi = 0.70;          // target area fraction
+  double epsilon = 0.01;      // rupture energy eps = F_c s_c (Eq. 1); s_c = eps since F_c = 1
+  double L = 18.0;            // box side = forcing wavelength lambda
+  double exponent = 0.5;      // repulsion exponent a of Eq. (2a): 0.5 or 1.5 (DESIGN 2.1)
+  double C = 100.0;           // hardness C of Eq. (2b)
+  double radius_ratio = 1.4;  // R_l / R_s, with R_s + R_l = 1
+  bool capillary = true;      // false: repulsion-only scene (no bridges at all)
   bool operator==(const ModelParams&) const = default;
 };
 
@@ -33,7 +33,7 @@ struct NumericsParams {
 
 // Guards that stop a run that went numerically wrong (exit 3) instead of producing garbage.
 struct GuardParams {
-  double max_overlap = 0.25;        // largest allowed overlap, in units of R_i + R_j
+  double max_overlap = 0.25;         // largest allowed overlap, in units of R_i + R_j
   double max_kinetic_per_disk = 10;  // kinetic energy per disk beyond which the run has blown up
   // |energy balance residual| / (energy that went through the system + N eps). Fixed steps
   // make bridge events first order in dt: about 1 % at dt = 1e-3, phi = 0.7; garbage is >> 10 %.
@@ -42,11 +42,11 @@ struct GuardParams {
 };
 
 struct PreparationParams {
-  std::string protocol = "I";   // "I", "II" or "snapshot"
+  std::string protocol = "I";  // "I", "II" or "snapshot"
   std::uint64_t seed = 1;
-  double drag = 1.0;            // b of Eq. (5) during inflation, relaxation and tempering
-  double initial_scale = 0.2;   // radii start at this fraction of their final value
-  double inflation_time = 100;  // tau to grow the radii to their final value
+  double drag = 1.0;                 // b of Eq. (5) during inflation, relaxation and tempering
+  double initial_scale = 0.2;        // radii start at this fraction of their final value
+  double inflation_time = 100;       // tau to grow the radii to their final value
   double relax_max_overlap = 1e-3;   // relaxation ends once the largest overlap / (R_i+R_j) <
   double relax_max_kinetic = 1e-8;   // ... and the kinetic energy per disk < this
   double relax_max_time = 2000;      // give up (error) after this long
@@ -62,8 +62,8 @@ struct ForcingStage {
   // fixed
   double F_e = 0.0;
   double duration = 0.0;
-  bool early_stop = false;        // stop once arrested for `arrested_time`
-  double arrested_time = 200.0;   // tau without any rupture and with |<dvy>| below threshold
+  bool early_stop = false;       // stop once arrested for `arrested_time`
+  double arrested_time = 200.0;  // tau without any rupture and with |<dvy>| below threshold
   // ramp (down when stop < start, up when stop > start)
   double start = 0.02;
   double stop = 0.004;
@@ -78,16 +78,16 @@ struct ForcingStage {
 
 struct ForcingParams {
   std::vector<ForcingStage> stages{ForcingStage{}};  // never empty: default one ramp
-  double arrest_rupture_rate = 1.0;      // arrested: fewer ruptures per tau (whole system) ...
-  double arrest_dvy = 0.01;              // ... and |<Delta v_y>| below this, over a step's 2nd half
+  double arrest_rupture_rate = 1.0;  // arrested: fewer ruptures per tau (whole system) ...
+  double arrest_dvy = 0.01;          // ... and |<Delta v_y>| below this, over a step's 2nd half
   bool operator==(const ForcingParams&) const = default;
 };
 
 struct OutputParams {
-  double series_every = 1.0;     // tau between time-series rows
-  double bin_width = 1.0;        // column-bin width (rounded so that an even number fits L)
-  double sample_every = 0.05;    // tau between samples of the bins
-  double snapshot_every = 0.0;   // tau between extra snapshots; 0 = only at step ends
+  double series_every = 1.0;    // tau between time-series rows
+  double bin_width = 1.0;       // column-bin width (rounded so that an even number fits L)
+  double sample_every = 0.05;   // tau between samples of the bins
+  double snapshot_every = 0.0;  // tau between extra snapshots; 0 = only at step ends
   bool operator==(const OutputParams&) const = default;
 };
 

@@ -20,7 +20,7 @@ struct BinSums {
   std::vector<double> vy_sum;       // sum over samples of sum over disks in the bin of v_y
   std::vector<double> small_count;  // sum over samples of the number of small disks in the bin
   std::vector<double> large_count;
-  double harmonic_sum = 0;          // sum over samples of (2/N) sum_i v_y,i cos(2 pi x_i / L)
+  double harmonic_sum = 0;  // sum over samples of (2/N) sum_i v_y,i cos(2 pi x_i / L)
   std::uint64_t samples = 0;
   void reset(std::size_t bins) {
     vy_sum.assign(bins, 0.0);
@@ -55,28 +55,28 @@ struct State {
 
   // Protocol progress.
   Phase phase = Phase::kInflate;
-  std::uint64_t step = 0;           // steps since the run began
-  std::uint64_t phase_step = 0;     // steps into the current phase
-  std::uint64_t forcing_start = 0;  // step at which the forcing began
-  std::uint32_t forcing_index = 0;  // index into the forcing plan
-  std::uint64_t forcing_step = 0;   // steps into the current forcing step
+  std::uint64_t step = 0;                // steps since the run began
+  std::uint64_t phase_step = 0;          // steps into the current phase
+  std::uint64_t forcing_start = 0;       // step at which the forcing began
+  std::uint32_t forcing_index = 0;       // index into the forcing plan
+  std::uint64_t forcing_step = 0;        // steps into the current forcing step
   std::uint64_t forcing_steps_done = 0;  // (plan steps may be skipped: stop_at_transition)
   Rng rng;
 
   // Observable accumulators.
-  BinSums interval;                 // since the last series row
-  BinSums half;                     // over the current forcing step's second half
-  std::uint64_t ruptures = 0;       // since the forcing began
+  BinSums interval;            // since the last series row
+  BinSums half;                // over the current forcing step's second half
+  std::uint64_t ruptures = 0;  // since the forcing began
   std::uint64_t ruptures_interval = 0, ruptures_half = 0;
-  double injected = 0;              // work of the field since the forcing began
-  double drag_work = 0;             // work against drag since the forcing began
-  double bridge_loss = 0;           // energy lost at bridge events since the forcing began
-  double energy_reference = 0;      // E_kin + E_pot when the forcing began
-  std::uint64_t quiet_since = 0;    // early stop: step of the last rupture (or step start)
-  double quiet_dvy_sum = 0;         // ... sum of sampled Delta v_y since then
+  double injected = 0;            // work of the field since the forcing began
+  double drag_work = 0;           // work against drag since the forcing began
+  double bridge_loss = 0;         // energy lost at bridge events since the forcing began
+  double energy_reference = 0;    // E_kin + E_pot when the forcing began
+  std::uint64_t quiet_since = 0;  // early stop: step of the last rupture (or step start)
+  double quiet_dvy_sum = 0;       // ... sum of sampled Delta v_y since then
   std::uint64_t quiet_samples = 0;
   std::vector<StepSummary> finished_steps;
-  double max_overlap_seen = 0;      // largest overlap / (R_i + R_j) during the forcing
+  double max_overlap_seen = 0;  // largest overlap / (R_i + R_j) during the forcing
 
   // Output: rows not yet in run.h5 (always empty at a checkpoint) and rows already there.
   OutputBuffer pending;

@@ -17,7 +17,8 @@ class VelocityVerlet final : public Integrator {
   PairForceSums step(State& s, ForceField& ff, const Environment& env) override;
 
  private:
-  std::vector<double> g_;  // scratch within one step: the field at the new positions
+  // Scratch within one step: the field at the new positions, per-disk work terms.
+  std::vector<double> g_, w_, dw_;
 };
 
 }  // namespace wetsim

@@ -4,9 +4,8 @@
 //   wetsim inspect DIR|FILE            verify checksums, print a summary
 //   wetsim spec SPEC.json              print the canonical spec and its hash (the run id)
 //   wetsim bench                       particle-steps per second
-#include <iostream>
-
 #include <CLI/CLI.hpp>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "bench.h"
@@ -19,8 +18,9 @@
 
 int main(int argc, char** argv) {
   using namespace wetsim;
-  CLI::App app{"wetsim: one run of sheared bidisperse wet disks (capillary bridges, cosine "
-               "body force)"};
+  CLI::App app{
+      "wetsim: one run of sheared bidisperse wet disks (capillary bridges, cosine "
+      "body force)"};
   app.require_subcommand(1);
 
   auto* run = app.add_subcommand("run", "run a spec into a folder, or resume a folder");
@@ -72,7 +72,8 @@ int main(int argc, char** argv) {
     if (*insp) return inspect(insp_path);
     if (*spec) {
       const RunSpec s = spec_from_file(spec_only);
-      std::cout << spec_to_json(s).dump(2) << "\n" << "hash " << spec_hash_hex(s) << "\n";
+      std::cout << spec_to_json(s).dump(2) << "\n"
+                << "hash " << spec_hash_hex(s) << "\n";
       return kExitOk;
     }
     if (*bench_cmd) return bench(bopt);

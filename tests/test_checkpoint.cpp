@@ -168,8 +168,8 @@ TEST(CheckpointFile, FlippedByteIsDetected) {
   const std::string file = dir + "/checkpoint.bin";
   EXPECT_NO_THROW(read_checkpoint(file, 7));
   const auto size = std::filesystem::file_size(file);
-  for (std::size_t offset : {std::size_t{100}, static_cast<std::size_t>(size / 2),
-                             static_cast<std::size_t>(size - 3)}) {
+  for (std::size_t offset :
+       {std::size_t{100}, static_cast<std::size_t>(size / 2), static_cast<std::size_t>(size - 3)}) {
     flip_byte(file, offset);
     try {
       read_checkpoint(file, 7);

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <limits>
 #include <numbers>
@@ -31,9 +32,10 @@ double error_at(double u) {
 }
 
 std::vector<double> special_points() {
-  std::vector<double> u = {0.0, 0.25, 0.5, 0.75, 1.0, -0.25, -0.5, -0.75, -1.0, 2.0, -3.0, 3.0,
-                           0.125, 1.0 / 3.0, 1.0 / 6.0, 1e-300, -1e-300, 1e3 + 0.1, -1e3 - 0.1,
-                           1e3 + 0.25, 12345.678, 1e6 + 0.3};
+  std::vector<double> u = {0.0,        0.25,       0.5,       0.75,     1.0,     -0.25,
+                           -0.5,       -0.75,      -1.0,      2.0,      -3.0,    3.0,
+                           0.125,      1.0 / 3.0,  1.0 / 6.0, 1e-300,   -1e-300, 1e3 + 0.1,
+                           -1e3 - 0.1, 1e3 + 0.25, 12345.678, 1e6 + 0.3};
   for (double q : {0.25, 0.5, 0.75, -0.25, -0.5, -0.75, 1.25, 2.75}) {
     double below = q, above = q;
     for (int k = 0; k < 4; ++k) {  // the first few representable values either side
@@ -137,6 +139,20 @@ TEST(CosineField, AtIsAmplitudeTimesCosine) {
   EXPECT_EQ(off.at(3.0), 0.0);
   const CosineField other{-2.0, 1.0 / 7.0};  // sign and wavelength carried through
   EXPECT_NEAR(other.at(7.0 / 3.0), 1.0, 1e-15);
+}
+
+// The per-disk loop is compiled for AVX2 and for the baseline, picked at run time: whichever
+// runs, it must give the bits of the scalar function, or runs on two machines would differ.
+TEST(CosineField, VectorisedLoopGivesTheScalarBits) {
+  Rng rng(11);
+  const double L = 40.0, F_e = 0.0125;
+  std::vector<double> x(1003), out(x.size());
+  for (double& v : x) v = -L + 3.0 * L * rng.uniform();
+  evaluate_field(x.data(), x.size(), F_e, 1.0 / L, out.data());
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double scalar = F_e * cos_2pi(x[i] * (1.0 / L));
+    ASSERT_EQ(std::memcmp(&out[i], &scalar, sizeof scalar), 0) << "x = " << x[i];
+  }
 }
 
 }  // namespace

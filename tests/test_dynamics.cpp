@@ -33,8 +33,8 @@ void note(const std::string& key, double value) {
 // ---- 1. An isolated colliding pair with a bridge ---------------------------------------------
 
 struct CollisionResult {
-  double lost = 0;      // E_rel before - E_rel after the pair has separated
-  double max_gap = 0;   // largest surface separation after first contact
+  double lost = 0;     // E_rel before - E_rel after the pair has separated
+  double max_gap = 0;  // largest surface separation after first contact
   double max_overlap = 0;
   std::uint64_t formed = 0, ruptured = 0;
   double close_speed = 0;  // closing speed before the collision (for the O(v dt) tolerance)
@@ -42,8 +42,8 @@ struct CollisionResult {
 
 // Disks of species a and b head-on in a box L = 20, for at most t_max; stops 0.5 tau after
 // the first rupture.
-CollisionResult collide(const std::string& integ, double eps, double E_rel, double dt,
-                        double t_max, int a = kSmall, int b = kLarge) {
+CollisionResult collide(const std::string& integ, double eps, double E_rel, double dt, double t_max,
+                        int a = kSmall, int b = kLarge) {
   Scene sc(20.0, eps, 0.5, true);
   place_head_on(sc, a, b, 0.05, E_rel);
   sc.start(integ, dt);
@@ -305,7 +305,9 @@ TEST(Drag, GearDecaysExponentially) {
 class FieldWork : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FieldWork, InjectedEqualsKineticGain) {
-  struct Case { double vx, vy, L, T; };
+  struct Case {
+    double vx, vy, L, T;
+  };
   // Slow drift near the field's maximum (large gain), and fast crossings with wrap-around.
   for (const Case c : {Case{0.05, 0.0, 20.0, 20.0}, Case{0.7, 0.5, 5.0, 40.0}}) {
     Scene sc(c.L, 0.01, 0.5, true);

@@ -8,7 +8,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-
 #include <nlohmann/json.hpp>
 
 #include "small_runs.h"
@@ -63,8 +62,8 @@ void expect_same_runs(const std::string& a, const std::string& b) {
   EXPECT_EQ(ja["critical"], jb["critical"]);
   EXPECT_EQ(ja["steps_taken"], jb["steps_taken"]);
   if (!h5py_available()) GTEST_SKIP() << "h5py missing: run.h5 comparison skipped";
-  const Outcome cmp = sh("/usr/bin/python3 " TEST_SOURCE_DIR "/h5_compare.py " + a +
-                         "/run.h5 " + b + "/run.h5");
+  const Outcome cmp =
+      sh("/usr/bin/python3 " TEST_SOURCE_DIR "/h5_compare.py " + a + "/run.h5 " + b + "/run.h5");
   EXPECT_EQ(cmp.rc, 0) << cmp.output;
 }
 
@@ -87,8 +86,8 @@ TEST(WetsimCli, InterruptedAndResumedRunEqualsStraightRun) {
     const std::string spec = write_spec(dir, long_ramp(integ, 4));
     const std::string a = dir + "/a_" + integ, b = dir + "/b_" + integ;
     ASSERT_EQ(sh(kExe + " run " + spec + " --out " + a + " --quiet").rc, 0);
-    const Outcome stop = sh(kExe + " run " + spec + " --out " + b + " --interrupt-after-steps " +
-                            "15040 --quiet");
+    const Outcome stop =
+        sh(kExe + " run " + spec + " --out " + b + " --interrupt-after-steps " + "15040 --quiet");
     ASSERT_EQ(stop.rc, 75) << stop.output;
     EXPECT_NE(stop.output.find("--resume"), std::string::npos);
     EXPECT_FALSE(fs::exists(b + "/result.json"));
@@ -104,8 +103,8 @@ TEST(WetsimCli, SigtermCheckpointsAndSigkillLosesNothing) {
   const std::string a = dir + "/a", t = dir + "/term", k = dir + "/kill";
   ASSERT_EQ(sh(kExe + " run " + spec + " --out " + a + " --quiet").rc, 0);
   // SIGTERM: checkpoint, exit 75.
-  Outcome o = sh("timeout --preserve-status -s TERM 0.6 " + kExe + " run " + spec + " --out " +
-                 t + " --quiet");
+  Outcome o = sh("timeout --preserve-status -s TERM 0.6 " + kExe + " run " + spec + " --out " + t +
+                 " --quiet");
   ASSERT_EQ(o.rc, 75) << o.output;
   ASSERT_EQ(sh(kExe + " run --resume " + t + " --quiet").rc, 0);
   expect_same_runs(a, t);
@@ -125,9 +124,13 @@ TEST(WetsimCli, ForeignOrCorruptCheckpointIsRefusedNamingTheFile) {
   j2["preparation"]["seed"] = 2;
   const std::string r1 = dir + "/r1", r2 = dir + "/r2";
   ASSERT_EQ(sh(kExe + " run " + write_spec(dir, j1) + " --out " + r1 +
-               " --interrupt-after-steps 20000 --quiet").rc, 75);
+               " --interrupt-after-steps 20000 --quiet")
+                .rc,
+            75);
   ASSERT_EQ(sh(kExe + " run " + write_spec(dir, j2) + " --out " + r2 +
-               " --interrupt-after-steps 20000 --quiet").rc, 75);
+               " --interrupt-after-steps 20000 --quiet")
+                .rc,
+            75);
   for (const char* f : {"checkpoint.bin", "checkpoint.prev.bin"}) fs::remove(fs::path(r2) / f);
   fs::copy_file(fs::path(r1) / "checkpoint.bin", fs::path(r2) / "checkpoint.bin");
   Outcome o = sh(kExe + " run --resume " + r2 + " --quiet");

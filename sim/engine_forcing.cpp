@@ -1,0 +1,153 @@
+// Engine, part three: the forcing steps. Samples the column bins, writes series rows,
+// classifies each step (arrested or fluid over its second half, or by the early-stop test),
+// and moves through the plan (stop_at_transition included).
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "engine.h"
+
+namespace wetsim {
+
+void Engine::enter_forcing() {
+  s_.phase = Phase::kForcing;
+  s_.phase_step = 0;
+  s_.forcing_start = s_.step;
+  s_.forcing_index = 0;
+  s_.ruptures = 0;
+  s_.injected = 0;
+  s_.drag_work = 0;
+  s_.bridge_loss = 0;
+  s_.energy_reference =
+      kinetic_energy(s_, ff_.inv_mass()) + ff_.measure(s_, environment()).potential;
+  s_.interval.reset(bins_.count());
+  s_.ruptures_interval = 0;
+  s_.pending.snapshots.push_back(snapshot());
+  begin_forcing_step();
+}
+
+void Engine::begin_forcing_step() {
+  s_.forcing_step = 0;
+  s_.half.reset(bins_.count());
+  s_.ruptures_half = 0;
+  s_.quiet_since = s_.step;
+  s_.quiet_dvy_sum = 0;
+  s_.quiet_samples = 0;
+}
+
+bool Engine::in_second_half() const { return s_.forcing_step > plan_[s_.forcing_index].steps / 2; }
+
+void Engine::forcing_bookkeeping(const PairForceSums& sums) {
+  const ForcingStep& fs = plan_[s_.forcing_index];
+  ++s_.forcing_step;
+  const bool second_half = in_second_half();
+  s_.ruptures += sums.ruptures;
+  s_.bridge_loss += sums.bridge_loss;
+  s_.ruptures_interval += sums.ruptures;
+  if (second_half) s_.ruptures_half += sums.ruptures;
+  if (sums.ruptures > 0) {
+    s_.quiet_since = s_.step;
+    s_.quiet_dvy_sum = 0;
+    s_.quiet_samples = 0;
+  }
+  const std::uint64_t t_steps = s_.step - s_.forcing_start;
+  if (t_steps % sample_steps_ == 0) {
+    const double dvy = bins_.sample(s_, s_.interval, second_half ? &s_.half : nullptr);
+    s_.quiet_dvy_sum += dvy;
+    ++s_.quiet_samples;
+  }
+  if (t_steps % series_steps_ == 0) emit_series_row();
+  if (snapshot_steps_ > 0 && t_steps % snapshot_steps_ == 0) {
+    s_.pending.snapshots.push_back(snapshot());
+  }
+  const bool quiet = fs.early_stop && s_.step - s_.quiet_since >= fs.arrested_steps &&
+                     s_.quiet_samples > 0 &&
+                     std::fabs(s_.quiet_dvy_sum / static_cast<double>(s_.quiet_samples)) <
+                         spec_.forcing.arrest_dvy;
+  if (s_.forcing_step >= fs.steps || quiet) finish_forcing_step(quiet);
+}
+
+void Engine::emit_series_row() {
+  SeriesRow r;
+  r.t = static_cast<double>(s_.step - s_.forcing_start) * dt_;
+  r.F_e = plan_[s_.forcing_index].F_e;
+  r.dvy = bins_.delta_vy(s_.interval);
+  r.dvy_harmonic = s_.interval.samples > 0
+                       ? s_.interval.harmonic_sum / static_cast<double>(s_.interval.samples)
+                       : 0.0;
+  r.bridges = s_.pairs.bridge_count();
+  r.rupture_rate =
+      static_cast<double>(s_.ruptures_interval) / (static_cast<double>(series_steps_) * dt_);
+  r.kinetic = kinetic_energy(s_, ff_.inv_mass());
+  r.potential = ff_.measure(s_, environment()).potential;
+  r.injected = s_.injected;
+  r.dissipated = spec_.model.epsilon * static_cast<double>(s_.ruptures);
+  r.drag_dissipated = s_.drag_work;
+  r.bridge_loss = s_.bridge_loss;
+  r.energy_residual =
+      r.kinetic + r.potential + s_.bridge_loss + s_.drag_work - s_.injected - s_.energy_reference;
+  s_.pending.series.push_back(r);
+  const double throughput = s_.injected + s_.drag_work + std::fabs(s_.bridge_loss) +
+                            spec_.model.epsilon * static_cast<double>(s_.size());
+  const double relative = std::fabs(r.energy_residual) / throughput;
+  if (!(relative <= spec_.guards.max_energy_error)) {
+    fail(
+        fmt::format("energy runaway: the energy balance is off by {:.3g} of the energy that "
+                    "went through the system (guard guards.max_energy_error = {})",
+                    relative, spec_.guards.max_energy_error));
+  }
+  s_.interval.reset(bins_.count());
+  s_.ruptures_interval = 0;
+}
+
+void Engine::finish_forcing_step(bool early) {
+  const ForcingStep& fs = plan_[s_.forcing_index];
+  StepRow row;
+  row.stage = fs.stage;
+  row.kind = static_cast<std::int32_t>(fs.kind);
+  row.F_e = fs.F_e;
+  row.t_end = static_cast<double>(s_.step - s_.forcing_start) * dt_;
+  row.t_start = row.t_end - static_cast<double>(s_.forcing_step) * dt_;
+  const double half_tau = static_cast<double>(fs.steps - fs.steps / 2) * dt_;
+  row.dvy_harmonic = s_.half.samples > 0
+                         ? s_.half.harmonic_sum / static_cast<double>(s_.half.samples)
+                         : std::nan("");
+  if (early) {  // arrested by the quiet-period test: no rupture for arrested_time
+    row.dvy = s_.quiet_dvy_sum / static_cast<double>(s_.quiet_samples);
+    row.rupture_rate = 0.0;
+    row.arrested = 1;
+  } else {
+    row.dvy = bins_.delta_vy(s_.half);
+    row.rupture_rate = static_cast<double>(s_.ruptures_half) / half_tau;
+    row.arrested = row.rupture_rate < spec_.forcing.arrest_rupture_rate &&
+                   std::fabs(row.dvy) < spec_.forcing.arrest_dvy;
+  }
+  row.v_y = bins_.mean_vy(s_.half);
+  row.dvy_dx = bins_.shear_rate(row.v_y);
+  row.n_small = bins_.density(s_.half.small_count, s_.half.samples);
+  row.n_large = bins_.density(s_.half.large_count, s_.half.samples);
+  s_.finished_steps.push_back({row.stage, row.kind, row.F_e, row.t_start, row.t_end, row.dvy,
+                               row.dvy_harmonic, row.rupture_rate, row.arrested});
+  s_.pending.steps.push_back(std::move(row));
+  s_.pending.snapshots.push_back(snapshot());
+
+  // Next step; a ramp with stop_at_transition ends at its first change of state.
+  std::size_t next = s_.forcing_index + 1;
+  const auto& done = s_.finished_steps;
+  if (fs.stop_at_transition && done.size() >= 2 && done[done.size() - 2].stage == fs.stage) {
+    const bool was = done[done.size() - 2].arrested, now = done.back().arrested;
+    const bool transition = fs.ramp_direction < 0 ? (!was && now) : (was && !now);
+    if (transition) {
+      while (next < plan_.size() && plan_[next].stage == fs.stage) ++next;
+    }
+  }
+  ++s_.forcing_steps_done;
+  if (next >= plan_.size()) {
+    s_.phase = Phase::kDone;
+    return;
+  }
+  s_.forcing_index = static_cast<std::uint32_t>(next);
+  begin_forcing_step();
+}
+
+}  // namespace wetsim
