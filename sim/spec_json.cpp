@@ -3,8 +3,8 @@
 // Each section is described once, by a `visit_*` template that lists its keys with their rules.
 // The same description is walked by a Reader (validates and fills a struct) and by a Writer
 // (emits the canonical JSON), so the writer can never emit a key the reader rejects or forget
-// one it accepts. Checks that relate several fields live in the `check_*` functions, which
-// only the parser runs.
+// one it accepts (both in json_fields.h). Checks that relate several fields live in the `check_*`
+// functions, which only the parser runs.
 #include "spec_json.h"
 
 #include <fmt/format.h>
@@ -18,11 +18,11 @@
 #include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <span>
 #include <string_view>
 #include <utility>
 
 #include "fnv_hash.h"
+#include "json_fields.h"
 
 namespace wetsim {
 namespace {
