@@ -51,6 +51,12 @@ Engine::Engine(const RunSpec& spec)
   snapshot_steps_ = spec.output.snapshot_every > 0 ? steps_for(spec.output.snapshot_every, dt_) : 0;
 }
 
+std::uint64_t Engine::planned_steps() const {
+  std::uint64_t n = spec_.preparation.protocol == "snapshot" ? 0 : inflate_steps_ + temper_steps_;
+  for (const ForcingStep& f : plan_) n += f.steps;
+  return n;
+}
+
 Environment Engine::environment() const {
   Environment env;
   const double b = spec_.preparation.drag;

@@ -55,6 +55,10 @@ class Engine {
   Environment environment() const;  // of the step about to be taken
 
   static int disk_count(const ModelParams& m);
+  // Steps the run takes at most: inflation, tempering and the whole forcing plan (the
+  // relaxation, early stops and stop_at_transition are not known in advance). For costs
+  // and ETAs.
+  std::uint64_t planned_steps() const;
 
  private:
   void place_disks();

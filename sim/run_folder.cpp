@@ -6,6 +6,7 @@
 #include <chrono>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -31,8 +32,9 @@ struct Paths {
       : dir(d),
         spec((fs::path(d) / "spec.json").string()),
         h5((fs::path(d) / "run.h5").string()),
-        result((fs::path(d) / "result.json").string()) {}
-  std::string dir, spec, h5, result;
+        result((fs::path(d) / "result.json").string()),
+        progress((fs::path(d) / "progress.json").string()) {}
+  std::string dir, spec, h5, result, progress;
 };
 
 // Writes the buffered rows to run.h5, then the checkpoint, in that order: the checkpoint's
@@ -44,6 +46,37 @@ void save(Engine& e, const Paths& p, std::uint64_t hash, double& session_wall) {
   s.written = h5_append(p.h5, s.pending, s.written);
   s.pending.clear();
   write_checkpoint(p.dir, s, hash);
+}
+
+// Advisory, so not fsynced: a torn or stale progress.json costs nothing.
+void write_progress(const Paths& p, const Engine& e, std::uint64_t first_step,
+                    std::uint64_t planned, double session_seconds) {
+  const State& s = e.state();
+  const double rate = session_seconds > 0
+                          ? static_cast<double>(s.step - first_step) / session_seconds
+                          : 0.0;
+  const double left = planned > s.step ? static_cast<double>(planned - s.step) : 0.0;
+  const bool forcing = s.phase == Phase::kForcing || s.phase == Phase::kDone;
+  const nlohmann::json j = {
+      {"step", s.step},
+      {"planned_steps", planned},
+      {"phase", static_cast<int>(s.phase)},
+      {"forcing_time", forcing ? static_cast<double>(s.step - s.forcing_start) * e.dt() : 0.0},
+      {"forcing_step", s.forcing_index},
+      {"forcing_steps", e.plan().size()},
+      {"F_e", forcing ? e.environment().F_e : 0.0},
+      {"particle_steps_per_second", rate * static_cast<double>(s.size())},
+      {"eta_seconds_at_most", rate > 0 ? left / rate : -1.0},
+      {"updated", std::chrono::duration<double>(
+                      std::chrono::system_clock::now().time_since_epoch()).count()}};
+  const std::string tmp = p.progress + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << j.dump() << "\n";
+    if (!out) return;
+  }
+  std::error_code ec;
+  fs::rename(tmp, p.progress, ec);
 }
 
 int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t hash,
@@ -59,9 +92,21 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
     session_start = now;
   };
   bool interrupt = false;
+  const auto drive_start = session_start;
+  auto last_progress = session_start;
+  auto since_start = [&] {
+    return std::chrono::duration<double>(Clock::now() - drive_start).count();
+  };
+  const std::uint64_t first_step = e.state().step;
+  const std::uint64_t planned = e.planned_steps();
   auto should_pause = [&] {
     if (e.state().step % kPauseCheck != 0) return false;  // keeps the clock off the hot path
     if (g_signal.load() != 0) return interrupt = true;
+    const auto now = Clock::now();
+    if (std::chrono::duration<double>(now - last_progress).count() >= opt.progress_every) {
+      write_progress(p, e, first_step, planned, since_start());
+      last_progress = now;
+    }
     if (opt.interrupt_after_steps > 0 && e.state().step >= opt.interrupt_after_steps) {
       return interrupt = true;
     }
@@ -73,6 +118,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
       account();
       save(e, p, hash, session_wall);
       last_save = Clock::now();
+      write_progress(p, e, first_step, planned, since_start());
       if (stop == Engine::Stop::kDone) break;
       if (!opt.quiet) {
         std::cerr << fmt::format("wetsim: checkpoint at step {} in {}\n", e.state().step, p.dir);

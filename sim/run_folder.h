@@ -1,6 +1,8 @@
 // `wetsim run`: one run in its folder (DESIGN section 7). spec.json in, then run.h5,
 // checkpoint.bin (+ the previous one) and, last, result.json out. Checkpoints every
 // checkpoint.every_seconds of wall time and on SIGINT, SIGTERM or SIGUSR1 (exit 75).
+// progress.json (step, simulated time, speed, ETA) is refreshed every few seconds for
+// `wetsweep status`; it is advisory and never read back by wetsim.
 #pragma once
 
 #include <cstdint>
@@ -18,6 +20,7 @@ inline constexpr int kExitInterrupted = 75;
 struct RunOptions {
   std::uint64_t interrupt_after_steps = 0;  // fault injection: act as if signalled at this step
   bool quiet = false;                       // no progress lines on stderr
+  double progress_every = 5;                // seconds between progress.json updates
 };
 
 int run_new(const std::string& spec_path, const std::string& out_dir, const RunOptions& opt);

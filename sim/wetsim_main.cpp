@@ -2,7 +2,7 @@
 //   wetsim run SPEC.json --out DIR     a new run
 //   wetsim run --resume DIR            continue from DIR's newest valid checkpoint
 //   wetsim inspect DIR|FILE            verify checksums, print a summary
-//   wetsim spec SPEC.json              print the canonical spec and its hash (the run id)
+//   wetsim spec SPEC.json | --batch    canonical spec, hash (the run id), disks, planned steps
 //   wetsim bench                       particle-steps per second
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -14,6 +14,7 @@
 #include "h5_run_file.h"
 #include "inspect.h"
 #include "run_folder.h"
+#include "spec_command.h"
 #include "spec_json.h"
 
 int main(int argc, char** argv) {
@@ -32,6 +33,8 @@ int main(int argc, char** argv) {
   run->add_option("--interrupt-after-steps", ropt.interrupt_after_steps,
                   "fault injection for tests: checkpoint and exit 75 at this step");
   run->add_flag("--quiet", ropt.quiet, "no progress lines");
+  run->add_option("--progress-every", ropt.progress_every,
+                  "seconds between updates of DIR/progress.json (default 5)");
 
   auto* insp = app.add_subcommand("inspect", "verify and summarise a run folder or file");
   std::string insp_path;
@@ -39,7 +42,10 @@ int main(int argc, char** argv) {
 
   auto* spec = app.add_subcommand("spec", "print the canonical spec and its hash");
   std::string spec_only;
-  spec->add_option("spec", spec_only, "run specification (JSON)")->required();
+  bool batch = false;
+  spec->add_option("spec", spec_only, "run specification (JSON)");
+  spec->add_flag("--batch", batch,
+                 "read one JSON spec per line on stdin, write one JSON answer per line");
 
   auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the test scenes");
   BenchOptions bopt;
@@ -71,10 +77,12 @@ int main(int argc, char** argv) {
     }
     if (*insp) return inspect(insp_path);
     if (*spec) {
-      const RunSpec s = spec_from_file(spec_only);
-      std::cout << spec_to_json(s).dump(2) << "\n"
-                << "hash " << spec_hash_hex(s) << "\n";
-      return kExitOk;
+      if (batch) return spec_batch(std::cin, std::cout);
+      if (spec_only.empty()) {
+        std::cerr << "wetsim spec: give SPEC.json or --batch\n";
+        return kExitBadInput;
+      }
+      return print_spec(spec_only);
     }
     if (*bench_cmd) return bench(bopt);
   } catch (const SpecError& e) {

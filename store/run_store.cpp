@@ -1,0 +1,154 @@
+// Opening a store (refusals, pragmas, migrations), transactions, and studies. Runs live in
+// run_store_runs.cpp, results and state points in run_store_results.cpp.
+#include "run_store.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+
+#include "schema.h"
+#include "store_impl.h"
+
+namespace wetstore {
+namespace {
+
+// The pragmas that make every commit durable and every write checked. Each one is read back:
+// SQLite ignores a pragma it cannot honour rather than failing, and a store that silently
+// fell back to a rollback journal or lost its foreign keys would be worse than no store.
+void configure(Db& db) {
+  {
+    Statement st(db, "PRAGMA journal_mode = WAL");
+    const std::string mode = st.step() ? st.column_text(0) : "";
+    if (mode != "wal") {
+      throw StoreError(fmt::format(
+          "{}: cannot switch to WAL journal mode (SQLite answered \"{}\"); the store needs a "
+          "local file system with shared-memory support",
+          db.path(), mode));
+    }
+  }
+  db.exec("PRAGMA synchronous = FULL");
+  db.exec("PRAGMA foreign_keys = ON");
+  Statement fk(db, "PRAGMA foreign_keys");
+  if (!fk.step() || fk.column_int64(0) != 1) {
+    throw StoreError(fmt::format("{}: this SQLite does not enforce foreign keys", db.path()));
+  }
+}
+
+// Opens path and brings it to schema version target (kSchemaVersion but in tests).
+std::unique_ptr<Store::Impl> open_at(const std::string& path, int target) {
+  std::string fs;
+  if (on_network_file_system(path, &fs)) {
+    throw StoreError(fmt::format(
+        "{}: refusing a database on a network file system ({}): SQLite locking is unreliable "
+        "there; put the store on a local disk (--db PATH)",
+        path, fs));
+  }
+  auto impl = std::make_unique<Store::Impl>(path);
+  Db& db = impl->db;
+  // First, so that reading the version and switching the journal mode wait up to 5 s for
+  // another connection's lock instead of failing at once with SQLITE_BUSY.
+  db.exec("PRAGMA busy_timeout = 5000");
+  // The version is judged before anything is written: a database we refuse stays untouched,
+  // journal mode included.
+  const int found = user_version(db);
+  if (found > kSchemaVersion) {
+    throw StoreError(fmt::format(
+        "{}: schema version {} is newer than this program's ({}); use a newer wetsweep", path,
+        found, kSchemaVersion));
+  }
+  if (found > target) {
+    throw StoreError(fmt::format("{}: schema version {} is past the version {} asked for", path,
+                                 found, target));
+  }
+  configure(db);
+  migrate(db, target);
+  return impl;
+}
+
+}  // namespace
+
+double unix_now() {
+  using namespace std::chrono;
+  return duration<double>(system_clock::now().time_since_epoch()).count();
+}
+
+std::unique_ptr<Store> Store::open(const std::string& path) {
+  return std::unique_ptr<Store>(new Store(path, open_at(path, kSchemaVersion)));
+}
+
+std::unique_ptr<Store> Store::create_at_version(const std::string& path, int version) {
+  if (version < 0 || version > kSchemaVersion) {
+    throw StoreError(fmt::format("{}: no schema version {} (this program knows 0 to {})", path,
+                                 version, kSchemaVersion));
+  }
+  return std::unique_ptr<Store>(new Store(path, open_at(path, version)));
+}
+
+Store::Store(std::string path, std::unique_ptr<Impl> impl)
+    : path_(std::move(path)), impl_(std::move(impl)) {}
+
+Store::~Store() = default;
+
+int Store::schema_version() const { return user_version(impl_->db); }
+
+void Store::transaction(const std::function<void()>& body) {
+  // Nested calls join the outer transaction: a failure anywhere inside rolls back the whole
+  // outermost body, which is what a caller composing writes expects. (A body that catches an
+  // inner failure and carries on commits what the inner call wrote before it threw.)
+  if (impl_->depth > 0) {
+    body();
+    return;
+  }
+  Db& db = impl_->db;
+  // IMMEDIATE takes the write lock now, so a busy database shows up here (after the busy
+  // timeout) and never halfway through the body.
+  db.exec("BEGIN IMMEDIATE");
+  impl_->depth = 1;
+  try {
+    body();
+  } catch (...) {
+    impl_->depth = 0;
+    db.rollback_quietly();
+    throw;
+  }
+  impl_->depth = 0;
+  try {
+    db.exec("COMMIT");
+  } catch (...) {
+    db.rollback_quietly();  // a failed COMMIT may leave the transaction open
+    throw;
+  }
+}
+
+std::int64_t Store::upsert_study(const std::string& name, const std::string& definition_json) {
+  std::int64_t id = 0;
+  transaction([&] {
+    const double now = unix_now();
+    // updated_at moves only when the definition changes: relaunching the same study is not
+    // an edit.
+    Statement up(impl_->db,
+                 "INSERT INTO studies (name, definition, created_at, updated_at) "
+                 "VALUES (?1, ?2, ?3, ?3) ON CONFLICT (name) DO UPDATE SET "
+                 "definition = excluded.definition, updated_at = excluded.updated_at "
+                 "WHERE definition IS NOT excluded.definition");
+    up.bind_all(name, definition_json, now).run();
+    id = *study_id(name);
+  });
+  return id;
+}
+
+std::optional<std::int64_t> Store::study_id(const std::string& name) const {
+  Statement st(impl_->db, "SELECT id FROM studies WHERE name = ?1");
+  st.bind(1, name);
+  if (!st.step()) return std::nullopt;
+  return st.column_int64(0);
+}
+
+std::vector<std::string> Store::study_names() const {
+  Statement st(impl_->db, "SELECT name FROM studies ORDER BY name");
+  std::vector<std::string> names;
+  while (st.step()) names.push_back(st.column_text(0));
+  return names;
+}
+
+}  // namespace wetstore

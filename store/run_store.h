@@ -1,0 +1,130 @@
+// The SQLite store of studies, runs and results (DESIGN sections 1, 6, 7). The driver is its
+// only writer; workers never touch it. Every write is one BEGIN IMMEDIATE transaction on a
+// database in WAL mode with synchronous = FULL, so a crash at any instant leaves the last
+// committed state. The schema is versioned (PRAGMA user_version) and migrated forward on
+// open; a database of a newer schema, or one on a network file system, is refused.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace wetstore {
+
+class StoreError : public std::runtime_error {  // message names the database file and why
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr int kSchemaVersion = 2;
+
+enum class RunState { kPending, kRunning, kInterrupted, kDone, kFailed };
+const char* to_string(RunState s);
+RunState run_state_from(std::string_view s);  // throws StoreError on an unknown name
+
+struct RunRecord {
+  std::string run_id;      // 16 hex digits: hash of the canonical spec
+  std::string spec_json;   // the canonical spec
+  std::string dir;         // the run folder
+  std::string point_json;  // the state point: axis values other than the seed, sorted keys
+  double phi = 0, epsilon = 0, L = 0;
+  double cost = 0;         // N x planned steps: the costliest runs start first
+  RunState state = RunState::kPending;
+  int attempts = 0;        // worker starts so far
+  std::int64_t last_checkpoint_step = 0;
+  std::string host;        // where it runs or ran
+  std::int64_t pid = 0;    // its worker process while running
+  double started_at = 0;   // unix seconds of the latest start
+  double finished_at = 0;
+  double wall_seconds = 0;
+  std::int64_t exit_code = 0;
+  std::string error;       // why it failed (or why the last attempt failed)
+};
+
+struct CriticalValue {
+  double estimate = 0, low = 0, high = 0;
+};
+
+struct RunResult {
+  std::string run_id;
+  std::string status;  // done, arrested (failed runs have no result row)
+  std::optional<CriticalValue> F_s, F_f;
+  double particle_steps_per_second = 0;
+  std::string result_json;  // result.json as the worker wrote it
+};
+
+struct PointSummary {  // one state point of a study: mean, standard error, n over its runs
+  std::string point_json;
+  double phi = 0, epsilon = 0, L = 0;
+  int n_Fs = 0;
+  double Fs_mean = 0, Fs_se = 0;  // se = sample standard deviation / sqrt(n); 0 when n < 2
+  int n_Ff = 0;
+  double Ff_mean = 0, Ff_se = 0;
+};
+
+class Store {
+ public:
+  // Opens (creating if missing) and migrates to kSchemaVersion. Refuses a database whose
+  // user_version is newer than kSchemaVersion, or whose folder is on a network file system
+  // (NFS, SMB/CIFS, FUSE, Lustre, GPFS, Ceph, 9P, AFS), with a StoreError naming the file.
+  static std::unique_ptr<Store> open(const std::string& path);
+  // For tests of the migrations: creates a database at an older schema version.
+  static std::unique_ptr<Store> create_at_version(const std::string& path, int version);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  const std::string& path() const { return path_; }
+  int schema_version() const;
+
+  // Runs body inside BEGIN IMMEDIATE ... COMMIT (ROLLBACK if it throws). Nested calls join
+  // the outer transaction. Every write method below opens its own if none is active.
+  void transaction(const std::function<void()>& body);
+
+  std::int64_t upsert_study(const std::string& name, const std::string& definition_json);
+  std::optional<std::int64_t> study_id(const std::string& name) const;
+  std::vector<std::string> study_names() const;
+
+  bool insert_run(const RunRecord& r);  // INSERT OR IGNORE: false if the id exists already
+  void link_run(std::int64_t study, const std::string& run_id);  // idempotent
+  std::optional<RunRecord> run(const std::string& run_id) const;
+  // Runs of a study (or all), optionally in one state, ordered by cost descending.
+  std::vector<RunRecord> runs(std::optional<std::int64_t> study,
+                              std::optional<RunState> state = std::nullopt) const;
+  std::map<RunState, int> counts(std::optional<std::int64_t> study) const;
+
+  // State transitions. mark_running increments attempts and records host, pid, started_at.
+  void mark_running(const std::string& run_id, const std::string& host, std::int64_t pid,
+                    double started_at);
+  // Any other state; pid is cleared; error, exit code, checkpoint step and wall time recorded.
+  void mark_state(const std::string& run_id, RunState state, const std::string& error,
+                  std::int64_t exit_code, std::int64_t last_checkpoint_step, double wall_seconds,
+                  double finished_at);
+  // Stores the result and marks the run done, in one transaction.
+  void store_result(const RunResult& result, std::int64_t last_checkpoint_step,
+                    double wall_seconds, double finished_at);
+  std::optional<RunResult> result(const std::string& run_id) const;
+  std::vector<RunResult> results(std::int64_t study) const;
+
+  // Recomputes the per-state-point table of a study from its runs' results.
+  void refresh_points(std::int64_t study);
+  std::vector<PointSummary> points(std::int64_t study) const;
+
+ private:
+  struct Impl;
+  explicit Store(std::string path, std::unique_ptr<Impl> impl);
+  std::string path_;
+  std::unique_ptr<Impl> impl_;
+};
+
+// The statfs magic of the folder holding `path` names a network file system (exposed for
+// tests; open() uses it).
+bool on_network_file_system(const std::string& path, std::string* fs_name = nullptr);
+
+}  // namespace wetstore

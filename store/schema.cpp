@@ -1,0 +1,120 @@
+#include "schema.h"
+
+#include <fmt/format.h>
+
+#include <array>
+
+namespace wetstore {
+namespace {
+
+// Version 1: studies, their runs and the runs' results. A run belongs to every study that
+// expands to it (study_runs), since its id is the hash of its spec and two studies may share
+// it. The state CHECK keeps a typo in the driver from inventing a sixth state.
+constexpr std::string_view kV1 = R"sql(
+CREATE TABLE studies (
+  id INTEGER PRIMARY KEY,
+  name TEXT UNIQUE NOT NULL,
+  definition TEXT NOT NULL,
+  created_at REAL,
+  updated_at REAL
+);
+CREATE TABLE runs (
+  run_id TEXT PRIMARY KEY,
+  spec TEXT NOT NULL,
+  dir TEXT NOT NULL,
+  point TEXT NOT NULL,
+  phi REAL,
+  epsilon REAL,
+  L REAL,
+  cost REAL,
+  state TEXT NOT NULL
+    CHECK (state IN ('pending', 'running', 'interrupted', 'done', 'failed')),
+  attempts INTEGER NOT NULL DEFAULT 0,
+  last_checkpoint_step INTEGER DEFAULT 0,
+  host TEXT,
+  pid INTEGER,
+  started_at REAL,
+  finished_at REAL,
+  wall_seconds REAL DEFAULT 0,
+  exit_code INTEGER DEFAULT 0,
+  error TEXT
+);
+CREATE TABLE study_runs (
+  study_id INTEGER REFERENCES studies(id),
+  run_id TEXT REFERENCES runs(run_id),
+  PRIMARY KEY (study_id, run_id)
+);
+CREATE TABLE results (
+  run_id TEXT PRIMARY KEY REFERENCES runs(run_id),
+  status TEXT,
+  Fs REAL,
+  Fs_low REAL,
+  Fs_high REAL,
+  Ff REAL,
+  Ff_low REAL,
+  Ff_high REAL,
+  particle_steps_per_second REAL,
+  result_json TEXT
+);
+)sql";
+
+// Version 2: per-state-point summaries (mean, standard error, n of F_s and F_f over the
+// seeds), so that status and results queries need not re-aggregate; and an index for the
+// scheduler's "next pending run" and the status counts.
+constexpr std::string_view kV2 = R"sql(
+CREATE TABLE state_points (
+  study_id INTEGER REFERENCES studies(id),
+  point TEXT,
+  phi REAL,
+  epsilon REAL,
+  L REAL,
+  n_Fs INTEGER,
+  Fs_mean REAL,
+  Fs_se REAL,
+  n_Ff INTEGER,
+  Ff_mean REAL,
+  Ff_se REAL,
+  PRIMARY KEY (study_id, point)
+);
+CREATE INDEX runs_by_state ON runs(state);
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2};
+static_assert(kMigrations.size() == kSchemaVersion,
+              "kSchemaVersion and the list of migrations disagree");
+
+}  // namespace
+
+const std::vector<std::string_view>& migrations() {
+  static const std::vector<std::string_view> all(kMigrations.begin(), kMigrations.end());
+  return all;
+}
+
+int user_version(const Db& db) {
+  Statement st(db, "PRAGMA user_version");
+  if (!st.step()) db.fail("PRAGMA user_version returned nothing");
+  return static_cast<int>(st.column_int64(0));
+}
+
+void migrate(Db& db, int target) {
+  if (target > static_cast<int>(migrations().size())) {
+    throw StoreError(fmt::format("{}: no migration to schema version {}", db.path(), target));
+  }
+  for (int k = user_version(db) + 1; k <= target; ++k) {
+    // The version is read again under the write lock: another process may have migrated
+    // between our first read and our BEGIN, and a step must never run twice.
+    db.exec("BEGIN IMMEDIATE");
+    try {
+      if (user_version(db) < k) {
+        db.exec(migrations()[static_cast<std::size_t>(k - 1)]);
+        db.exec(fmt::format("PRAGMA user_version = {}", k));
+      }
+      db.exec("COMMIT");
+    } catch (const StoreError& e) {
+      db.rollback_quietly();
+      throw StoreError(fmt::format("{} (migrating to schema version {})", e.what(), k));
+    }
+  }
+}
+
+}  // namespace wetstore

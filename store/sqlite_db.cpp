@@ -1,0 +1,128 @@
+#include "sqlite_db.h"
+
+#include <fmt/format.h>
+#include <sqlite3.h>
+
+namespace wetstore {
+
+Db::Db(std::string path) : path_(std::move(path)) {
+  const int rc =
+      sqlite3_open_v2(path_.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  if (rc != SQLITE_OK) {
+    // sqlite3_open_v2 hands back a handle even on failure (except out of memory); it holds
+    // the message and must still be closed.
+    const std::string msg = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+    sqlite3_close_v2(db_);
+    db_ = nullptr;
+    throw StoreError(fmt::format("{}: cannot open the database: {}", path_, msg));
+  }
+  // Extended codes tell SQLITE_IOERR_FSYNC from a plain SQLITE_IOERR in messages.
+  sqlite3_extended_result_codes(db_, 1);
+}
+
+Db::~Db() { sqlite3_close_v2(db_); }
+
+void Db::exec(std::string_view sql) {
+  const std::string text(sql);
+  char* err = nullptr;
+  if (sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : sqlite3_errmsg(db_);
+    sqlite3_free(err);
+    throw StoreError(fmt::format("{}: {}: {}", path_, text, msg));
+  }
+}
+
+std::int64_t Db::changes() const { return sqlite3_changes64(db_); }
+
+bool Db::autocommit() const { return sqlite3_get_autocommit(db_) != 0; }
+
+void Db::rollback_quietly() noexcept {
+  // Some failures (SQLITE_FULL, SQLITE_IOERR, ...) roll back by themselves; a second ROLLBACK
+  // would only fail with "no transaction is active".
+  if (!autocommit()) sqlite3_exec(db_, "ROLLBACK", nullptr, nullptr, nullptr);
+}
+
+void Db::fail(std::string_view what) const {
+  throw StoreError(fmt::format("{}: {}: {}", path_, what, sqlite3_errmsg(db_)));
+}
+
+Statement::Statement(const Db& db, std::string_view sql) : db_(db), sql_(sql) {
+  if (sqlite3_prepare_v2(db_.handle(), sql_.data(), static_cast<int>(sql_.size()), &stmt_,
+                         nullptr) != SQLITE_OK) {
+    db_.fail(fmt::format("cannot prepare \"{}\"", sql_));
+  }
+}
+
+Statement::~Statement() { sqlite3_finalize(stmt_); }
+
+namespace {
+
+void check_bind(const Db& db, int rc, int index, const std::string& sql) {
+  if (rc != SQLITE_OK) db.fail(fmt::format("cannot bind parameter {} of \"{}\"", index, sql));
+}
+
+}  // namespace
+
+Statement& Statement::bind(int index, double value) {
+  check_bind(db_, sqlite3_bind_double(stmt_, index, value), index, sql_);
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::int64_t value) {
+  check_bind(db_, sqlite3_bind_int64(stmt_, index, value), index, sql_);
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::string_view value) {
+  // SQLITE_TRANSIENT: SQLite copies the text, so the caller's string may die before step().
+  check_bind(db_,
+             sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT,
+                                 SQLITE_UTF8),
+             index, sql_);
+  return *this;
+}
+
+Statement& Statement::bind(int index, std::nullopt_t) {
+  check_bind(db_, sqlite3_bind_null(stmt_, index), index, sql_);
+  return *this;
+}
+
+bool Statement::step() {
+  const int rc = sqlite3_step(stmt_);
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  db_.fail(fmt::format("\"{}\" failed", sql_));
+}
+
+void Statement::run() {
+  if (step()) throw StoreError(fmt::format("{}: \"{}\" returned rows", db_.path(), sql_));
+}
+
+void Statement::reset() {
+  sqlite3_reset(stmt_);  // its code repeats the last step's, already reported there
+  sqlite3_clear_bindings(stmt_);
+}
+
+bool Statement::is_null(int column) const {
+  return sqlite3_column_type(stmt_, column) == SQLITE_NULL;
+}
+
+double Statement::column_double(int column) const { return sqlite3_column_double(stmt_, column); }
+
+std::int64_t Statement::column_int64(int column) const {
+  return sqlite3_column_int64(stmt_, column);
+}
+
+std::string Statement::column_text(int column) const {
+  const auto* text = reinterpret_cast<const char*>(sqlite3_column_text(stmt_, column));
+  // Ask for the size after the text: sqlite3_column_text may convert the value first.
+  const int size = sqlite3_column_bytes(stmt_, column);
+  return text ? std::string(text, static_cast<std::size_t>(size)) : std::string();
+}
+
+std::optional<double> Statement::column_optional_double(int column) const {
+  if (is_null(column)) return std::nullopt;
+  return column_double(column);
+}
+
+}  // namespace wetstore

@@ -1,0 +1,20 @@
+// What the Store's source files share: the connection and the transaction depth. Not part of
+// the interface (run_store.h); only store/*.cpp include it.
+#pragma once
+
+#include "run_store.h"
+#include "sqlite_db.h"
+
+namespace wetstore {
+
+struct Store::Impl {
+  explicit Impl(std::string path) : db(std::move(path)) {}
+  Db db;
+  // 0 outside transaction(); nested calls only count, so the outermost one commits.
+  int depth = 0;
+};
+
+// Unix seconds now, with the sub-second part: created_at and updated_at of studies.
+double unix_now();
+
+}  // namespace wetstore
