@@ -20,8 +20,11 @@ find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+find_package(SQLite3 REQUIRED)
 
 add_subdirectory(sim)
+add_subdirectory(store)
+add_subdirectory(sweep)
 
 include(CTest)
 if(BUILD_TESTING)

@@ -153,7 +153,13 @@ void install_checkpoint_signals() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  for (int sig : {SIGINT, SIGTERM, SIGUSR1}) sigaction(sig, &sa, nullptr);
+  sigset_t set;
+  sigemptyset(&set);
+  for (int sig : {SIGINT, SIGTERM, SIGUSR1}) {
+    sigaction(sig, &sa, nullptr);
+    sigaddset(&set, sig);
+  }
+  sigprocmask(SIG_UNBLOCK, &set, nullptr);  // an inherited mask must not hide them
 }
 
 int run_new(const std::string& spec_path, const std::string& out_dir, const RunOptions& opt) {
@@ -211,10 +217,9 @@ int run_resume(const std::string& dir, const RunOptions& opt) {
   // run.h5 may hold rows written after this checkpoint (a crash between the two writes, or
   // an older checkpoint chosen): cut them so the file matches the state exactly.
   h5_truncate(p.h5, e.state().written);
-  if (!opt.quiet) {
-    std::cerr << fmt::format("wetsim: resuming {} from {} at step {}\n", dir, c.file,
-                             e.state().step);
-  }
+  // Said even with --quiet: a worker log should show where every attempt began.
+  std::cerr << fmt::format("wetsim: resuming {} from {} at step {}\n", dir, c.file,
+                           e.state().step);
   return drive(e, p, spec_hash_hex(spec), hash, opt);
 }
 

@@ -19,17 +19,16 @@ struct NetworkFs {
 
 // From linux/magic.h and the file systems' own sources (not all are in linux/magic.h).
 constexpr NetworkFs kNetworkFs[] = {
-    {0x6969, "NFS"},          {0x517B, "SMB"},     {0xFF534D42, "CIFS"},
-    {0xFE534D42, "SMB2"},     {0x65735546, "FUSE"}, {0x0BD00BD0, "Lustre"},
-    {0x47504653, "GPFS"},     {0x00C36400, "Ceph"}, {0x01021997, "9P"},
-    {0x5346414F, "AFS"},      {0x73757245, "Coda"}, {0x564c, "NCP"},
+    {0x6969, "NFS"},      {0x517B, "SMB"},        {0xFF534D42, "CIFS"}, {0xFE534D42, "SMB2"},
+    {0x65735546, "FUSE"}, {0x0BD00BD0, "Lustre"}, {0x47504653, "GPFS"}, {0x00C36400, "Ceph"},
+    {0x01021997, "9P"},   {0x5346414F, "AFS"},    {0x73757245, "Coda"}, {0x564c, "NCP"},
 };
 
 }  // namespace
 
 bool on_network_file_system(const std::string& path, std::string* fs_name) {
-  std::string folder = std::filesystem::path(path).parent_path().string();
-  if (folder.empty()) folder = ".";
+  const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+  const std::string folder = parent.empty() ? std::string(".") : parent.string();
   struct statfs st {};
   // A folder that cannot be examined (missing, no permission) is not called remote here:
   // opening the database there fails next with SQLite's own message naming the file.

@@ -12,9 +12,10 @@
 namespace wetstore {
 namespace {
 
-// The pragmas that make every commit durable and every write checked. Each one is read back:
-// SQLite ignores a pragma it cannot honour rather than failing, and a store that silently
-// fell back to a rollback journal or lost its foreign keys would be worse than no store.
+// The pragmas that make every commit durable and every write checked. Journal mode and
+// foreign keys are read back: SQLite ignores a pragma it cannot honour rather than failing,
+// and a store that silently fell back to a rollback journal or lost its foreign keys would
+// be worse than no store.
 void configure(Db& db) {
   {
     Statement st(db, "PRAGMA journal_mode = WAL");
@@ -34,8 +35,8 @@ void configure(Db& db) {
   }
 }
 
-// Opens path and brings it to schema version target (kSchemaVersion but in tests).
-std::unique_ptr<Store::Impl> open_at(const std::string& path, int target) {
+// Before SQLite opens (and so creates) the file.
+void refuse_network_fs(const std::string& path) {
   std::string fs;
   if (on_network_file_system(path, &fs)) {
     throw StoreError(fmt::format(
@@ -43,8 +44,12 @@ std::unique_ptr<Store::Impl> open_at(const std::string& path, int target) {
         "there; put the store on a local disk (--db PATH)",
         path, fs));
   }
-  auto impl = std::make_unique<Store::Impl>(path);
-  Db& db = impl->db;
+}
+
+// Configures a freshly opened connection and brings its database to schema version target
+// (kSchemaVersion but in tests).
+void prepare(Db& db, int target) {
+  const std::string& path = db.path();
   // First, so that reading the version and switching the journal mode wait up to 5 s for
   // another connection's lock instead of failing at once with SQLITE_BUSY.
   db.exec("PRAGMA busy_timeout = 5000");
@@ -52,17 +57,16 @@ std::unique_ptr<Store::Impl> open_at(const std::string& path, int target) {
   // journal mode included.
   const int found = user_version(db);
   if (found > kSchemaVersion) {
-    throw StoreError(fmt::format(
-        "{}: schema version {} is newer than this program's ({}); use a newer wetsweep", path,
-        found, kSchemaVersion));
+    throw StoreError(
+        fmt::format("{}: schema version {} is newer than this program's ({}); use a newer wetsweep",
+                    path, found, kSchemaVersion));
   }
   if (found > target) {
-    throw StoreError(fmt::format("{}: schema version {} is past the version {} asked for", path,
-                                 found, target));
+    throw StoreError(
+        fmt::format("{}: schema version {} is past the version {} asked for", path, found, target));
   }
   configure(db);
   migrate(db, target);
-  return impl;
 }
 
 }  // namespace
@@ -73,7 +77,7 @@ double unix_now() {
 }
 
 std::unique_ptr<Store> Store::open(const std::string& path) {
-  return std::unique_ptr<Store>(new Store(path, open_at(path, kSchemaVersion)));
+  return create_at_version(path, kSchemaVersion);
 }
 
 std::unique_ptr<Store> Store::create_at_version(const std::string& path, int version) {
@@ -81,7 +85,10 @@ std::unique_ptr<Store> Store::create_at_version(const std::string& path, int ver
     throw StoreError(fmt::format("{}: no schema version {} (this program knows 0 to {})", path,
                                  version, kSchemaVersion));
   }
-  return std::unique_ptr<Store>(new Store(path, open_at(path, version)));
+  refuse_network_fs(path);
+  auto impl = std::make_unique<Impl>(path);
+  prepare(impl->db, version);
+  return std::unique_ptr<Store>(new Store(path, std::move(impl)));
 }
 
 Store::Store(std::string path, std::unique_ptr<Impl> impl)
@@ -149,6 +156,13 @@ std::vector<std::string> Store::study_names() const {
   std::vector<std::string> names;
   while (st.step()) names.push_back(st.column_text(0));
   return names;
+}
+
+std::string Store::study_definition(const std::string& name) const {
+  Statement st(impl_->db, "SELECT definition FROM studies WHERE name = ?1");
+  st.bind(1, name);
+  if (!st.step()) throw StoreError(fmt::format("{}: no study named '{}'", path_, name));
+  return st.column_text(0);
 }
 
 }  // namespace wetstore

@@ -90,6 +90,7 @@ class Store {
   std::int64_t upsert_study(const std::string& name, const std::string& definition_json);
   std::optional<std::int64_t> study_id(const std::string& name) const;
   std::vector<std::string> study_names() const;
+  std::string study_definition(const std::string& name) const;  // throws if unknown
 
   bool insert_run(const RunRecord& r);  // INSERT OR IGNORE: false if the id exists already
   void link_run(std::int64_t study, const std::string& run_id);  // idempotent

@@ -75,10 +75,10 @@ Statement& Statement::bind(int index, std::int64_t value) {
 
 Statement& Statement::bind(int index, std::string_view value) {
   // SQLITE_TRANSIENT: SQLite copies the text, so the caller's string may die before step().
-  check_bind(db_,
-             sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT,
-                                 SQLITE_UTF8),
-             index, sql_);
+  check_bind(
+      db_,
+      sqlite3_bind_text64(stmt_, index, value.data(), value.size(), SQLITE_TRANSIENT, SQLITE_UTF8),
+      index, sql_);
   return *this;
 }
 

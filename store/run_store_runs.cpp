@@ -1,0 +1,151 @@
+// Runs: inserting, linking to studies, listing and the state transitions the driver makes.
+#include <fmt/format.h>
+
+#include "run_store.h"
+#include "store_impl.h"
+
+namespace wetstore {
+namespace {
+
+// The columns read_run expects, in its order; every query names the runs table r.
+constexpr std::string_view kRunColumns =
+    "r.run_id, r.spec, r.dir, r.point, r.phi, r.epsilon, r.L, r.cost, r.state, r.attempts, "
+    "r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, r.wall_seconds, "
+    "r.exit_code, r.error";
+
+RunRecord read_run(const Statement& st) {
+  RunRecord r;
+  r.run_id = st.column_text(0);
+  r.spec_json = st.column_text(1);
+  r.dir = st.column_text(2);
+  r.point_json = st.column_text(3);
+  r.phi = st.column_double(4);
+  r.epsilon = st.column_double(5);
+  r.L = st.column_double(6);
+  r.cost = st.column_double(7);
+  r.state = run_state_from(st.column_text(8));
+  r.attempts = static_cast<int>(st.column_int64(9));
+  r.last_checkpoint_step = st.column_int64(10);
+  r.host = st.column_text(11);
+  r.pid = st.column_int64(12);  // NULL (no worker) reads as 0
+  r.started_at = st.column_double(13);
+  r.finished_at = st.column_double(14);
+  r.wall_seconds = st.column_double(15);
+  r.exit_code = st.column_int64(16);
+  r.error = st.column_text(17);
+  return r;
+}
+
+// 0 means "none" for a pid or a time stamp; the column holds NULL then, which is what the
+// sqlite3 shell and a later query (pid IS NULL) understand.
+std::optional<std::int64_t> unless_zero(std::int64_t v) {
+  return v != 0 ? std::optional(v) : std::nullopt;
+}
+std::optional<double> unless_zero(double v) { return v != 0 ? std::optional(v) : std::nullopt; }
+
+void expect_one_row(const Db& db, const std::string& run_id) {
+  if (db.changes() != 1) {
+    throw StoreError(fmt::format("{}: no run {} in the store", db.path(), run_id));
+  }
+}
+
+}  // namespace
+
+bool Store::insert_run(const RunRecord& r) {
+  bool inserted = false;
+  transaction([&] {
+    Statement st(impl_->db,
+                 "INSERT OR IGNORE INTO runs (run_id, spec, dir, point, phi, epsilon, L, cost, "
+                 "state, attempts, last_checkpoint_step, host, pid, started_at, finished_at, "
+                 "wall_seconds, exit_code, error) "
+                 "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, "
+                 "?16, ?17, ?18)");
+    st.bind_all(r.run_id, r.spec_json, r.dir, r.point_json, r.phi, r.epsilon, r.L, r.cost,
+                to_string(r.state), r.attempts, r.last_checkpoint_step, r.host, unless_zero(r.pid),
+                unless_zero(r.started_at), unless_zero(r.finished_at), r.wall_seconds, r.exit_code,
+                r.error)
+        .run();
+    inserted = impl_->db.changes() == 1;
+  });
+  return inserted;
+}
+
+void Store::link_run(std::int64_t study, const std::string& run_id) {
+  transaction([&] {
+    // OR IGNORE covers only the primary key: a study or run that does not exist still fails
+    // on its foreign key.
+    Statement st(impl_->db, "INSERT OR IGNORE INTO study_runs (study_id, run_id) VALUES (?1, ?2)");
+    st.bind_all(study, run_id).run();
+  });
+}
+
+std::optional<RunRecord> Store::run(const std::string& run_id) const {
+  Statement st(impl_->db, fmt::format("SELECT {} FROM runs r WHERE r.run_id = ?1", kRunColumns));
+  st.bind(1, run_id);
+  if (!st.step()) return std::nullopt;
+  return read_run(st);
+}
+
+std::vector<RunRecord> Store::runs(std::optional<std::int64_t> study,
+                                   std::optional<RunState> state) const {
+  std::string sql = fmt::format("SELECT {} FROM runs r", kRunColumns);
+  if (study) sql += " JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
+  if (state) sql += " WHERE r.state = ?2";
+  // run_id breaks ties so that the order, and with it the schedule, is reproducible.
+  sql += " ORDER BY r.cost DESC, r.run_id ASC";
+  Statement st(impl_->db, sql);
+  if (study) st.bind(1, *study);
+  if (state) st.bind(2, to_string(*state));
+  std::vector<RunRecord> out;
+  while (st.step()) out.push_back(read_run(st));
+  return out;
+}
+
+std::map<RunState, int> Store::counts(std::optional<std::int64_t> study) const {
+  std::map<RunState, int> out;
+  for (RunState s : {RunState::kPending, RunState::kRunning, RunState::kInterrupted,
+                     RunState::kDone, RunState::kFailed}) {
+    out[s] = 0;
+  }
+  std::string sql = "SELECT r.state, COUNT(*) FROM runs r";
+  if (study) sql += " JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
+  sql += " GROUP BY r.state";
+  Statement st(impl_->db, sql);
+  if (study) st.bind(1, *study);
+  while (st.step()) out[run_state_from(st.column_text(0))] = static_cast<int>(st.column_int64(1));
+  return out;
+}
+
+void Store::mark_running(const std::string& run_id, const std::string& host, std::int64_t pid,
+                         double started_at) {
+  transaction([&] {
+    // error and finished_at stay: they tell why and when the previous attempt ended.
+    Statement st(impl_->db,
+                 "UPDATE runs SET state = 'running', attempts = attempts + 1, host = ?2, "
+                 "pid = ?3, started_at = ?4 WHERE run_id = ?1");
+    st.bind_all(run_id, host, pid, started_at).run();
+    expect_one_row(impl_->db, run_id);
+  });
+}
+
+void Store::mark_state(const std::string& run_id, RunState state, const std::string& error,
+                       std::int64_t exit_code, std::int64_t last_checkpoint_step,
+                       double wall_seconds, double finished_at) {
+  if (state == RunState::kRunning) {
+    // Running needs a host, a pid and an attempt counted: only mark_running records those.
+    throw StoreError(
+        fmt::format("{}: run {}: use mark_running to mark a run running", path_, run_id));
+  }
+  transaction([&] {
+    Statement st(impl_->db,
+                 "UPDATE runs SET state = ?2, pid = NULL, error = ?3, exit_code = ?4, "
+                 "last_checkpoint_step = ?5, wall_seconds = ?6, finished_at = ?7 "
+                 "WHERE run_id = ?1");
+    st.bind_all(run_id, to_string(state), error, exit_code, last_checkpoint_step, wall_seconds,
+                unless_zero(finished_at))
+        .run();
+    expect_one_row(impl_->db, run_id);
+  });
+}
+
+}  // namespace wetstore

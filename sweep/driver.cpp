@@ -1,0 +1,291 @@
+#include "driver.h"
+
+#include <fmt/format.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <thread>
+
+#include "driver_lock.h"
+#include "ingest.h"
+#include "orphans.h"
+#include "progress_view.h"
+#include "run_store.h"
+#include "spec_oracle.h"
+#include "study.h"
+#include "worker_pool.h"
+
+namespace wetsweep {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using wetstore::RunRecord;
+using wetstore::RunState;
+using wetstore::Store;
+
+std::atomic<int> g_stop{0};
+void on_stop(int sig) { g_stop.store(sig); }
+
+// The worker's command line for a run: resume from a checkpoint if there is one, else start
+// afresh (clearing what an attempt that died before its first checkpoint left).
+std::vector<std::string> worker_command(const std::string& wetsim, const RunRecord& run,
+                                        const fs::path& dir) {
+  if (has_checkpoint(dir)) return {wetsim, "run", "--resume", dir.string(), "--quiet"};
+  for (const char* f : {"spec.json", "run.h5", "run.h5.tmp", "progress.json", "request.json"}) {
+    fs::remove(dir / f);
+  }
+  fs::create_directories(dir);
+  std::ofstream(dir / "request.json") << run.spec_json << "\n";
+  return {wetsim, "run", (dir / "request.json").string(), "--out", dir.string(), "--quiet"};
+}
+
+class Session {
+ public:
+  Session(Store& store, const DriverOptions& opt, std::vector<std::int64_t> studies,
+          int max_attempts)
+      : store_(store),
+        opt_(opt),
+        wetsim_(find_wetsim(opt.wetsim)),
+        studies_(std::move(studies)),
+        max_attempts_(max_attempts),
+        pool_(opt.jobs),
+        root_(fs::absolute(opt.db).parent_path()) {}
+
+  int run() {
+    stop_orphans(store_, host_name(), root_);
+    std::vector<RunRecord> queue = todo();
+    ProgressView view(opt_.live, std::cerr);
+    view.log(fmt::format("wetsweep: {} runs to do on {} workers (store {})", queue.size(),
+                         pool_.capacity(), store_.path()));
+    std::map<pid_t, RunRecord> running;
+    bool stopping = false;
+    while ((!stopping && !queue.empty()) || !running.empty()) {
+      if (g_stop.load() != 0 && !stopping) {
+        stopping = true;
+        view.log(
+            fmt::format("wetsweep: stopping: asking {} workers to checkpoint", running.size()));
+        pool_.signal_all(SIGTERM);
+      }
+      while (!stopping && !queue.empty() && pool_.active() < pool_.capacity()) {
+        RunRecord r = queue.front();
+        queue.erase(queue.begin());
+        const fs::path dir = root_ / r.run_id;
+        if (fs::exists(dir / "result.json")) {  // finished while no driver watched
+          ingest(store_, r, dir);
+          continue;
+        }
+        const pid_t pid =
+            pool_.start(worker_command(wetsim_, r, dir), (dir / "worker.log").string());
+        store_.mark_running(r.run_id, host_name(), pid, now_unix());
+        r.attempts += 1;
+        running[pid] = r;
+        view.log(
+            fmt::format("wetsweep: started {} (attempt {}, pid {})", describe(r), r.attempts, pid));
+      }
+      for (const WorkerExit& e : pool_.reap()) {
+        const RunRecord r = running.at(e.pid);
+        running.erase(e.pid);
+        if (const auto again = finished(r, e, stopping, view)) queue.insert(queue.begin(), *again);
+      }
+      refresh_points();
+      view.update(store_, running, root_);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    view.done();
+    refresh_points();
+    if (stopping) {
+      std::cerr << fmt::format(
+          "wetsweep: interrupted; every run kept its checkpoint. Resume with: wetsweep resume "
+          "--db {}\n",
+          store_.path());
+      return 75;
+    }
+    int failed = 0;
+    for (const auto id : studies_) failed += store_.counts(id)[RunState::kFailed];
+    return failed > 0 ? 1 : 0;
+  }
+
+ private:
+  std::vector<RunRecord> todo() const {
+    std::map<std::string, RunRecord> all;
+    for (const auto id : studies_) {
+      for (const RunRecord& r : store_.runs(id)) {
+        if (r.state == RunState::kPending || r.state == RunState::kInterrupted) all[r.run_id] = r;
+      }
+    }
+    std::vector<RunRecord> q;
+    for (auto& [id, r] : all) q.push_back(r);
+    std::sort(q.begin(), q.end(), [](const RunRecord& a, const RunRecord& b) {
+      return a.cost != b.cost ? a.cost > b.cost : a.run_id < b.run_id;
+    });
+    return q;
+  }
+
+  static std::string describe(const RunRecord& r) {
+    return fmt::format("{} {}", r.run_id, r.point_json);
+  }
+
+  // Books a worker's end; returns the run if it should be started again.
+  std::optional<RunRecord> finished(const RunRecord& r, const WorkerExit& e, bool stopping,
+                                    ProgressView& view) {
+    const fs::path dir = root_ / r.run_id;
+    const double t = now_unix();
+    if (e.lost) {  // no exit status: judge by the folder
+      if (fs::exists(dir / "result.json")) {
+        ingest(store_, r, dir);
+        return std::nullopt;
+      }
+      store_.mark_state(r.run_id, RunState::kInterrupted, "worker exit status lost", -1, 0, 0, t);
+      return stopping ? std::nullopt : store_.run(r.run_id);
+    }
+    if (!e.signaled && e.code == 0) {
+      ingest(store_, r, dir);
+      view.log(fmt::format("wetsweep: finished {}", describe(r)));
+      return std::nullopt;
+    }
+    if (!e.signaled && e.code == 75) {
+      store_.mark_state(r.run_id, RunState::kInterrupted, "", 75, 0, 0, t);
+      if (stopping) return std::nullopt;
+      view.log(
+          fmt::format("wetsweep: {} was interrupted from outside; starting it again", describe(r)));
+      return r;
+    }
+    const std::string why = e.signaled ? fmt::format("worker killed by signal {}", e.code)
+                                       : fmt::format("worker exited with status {}", e.code);
+    const bool deterministic = !e.signaled && (e.code == 2 || e.code == 3);
+    if (deterministic || r.attempts >= max_attempts_) {
+      // Exit 3 (instability) and 2 (bad input) would fail the same way again: no blind retry.
+      std::string error = fmt::format("{}: {}", why, log_tail(dir / "worker.log"));
+      if (fs::exists(dir / "result.json")) {
+        ingest(store_, r, dir);  // a failure result.json carries the engine's own message
+      } else {
+        store_.mark_state(r.run_id, RunState::kFailed, error, e.signaled ? -e.code : e.code, 0, 0,
+                          t);
+      }
+      view.log(
+          fmt::format("wetsweep: FAILED {} after {} attempt(s): {}", describe(r), r.attempts, why));
+      return std::nullopt;
+    }
+    store_.mark_state(r.run_id, RunState::kInterrupted,
+                      fmt::format("attempt {} ended: {}", r.attempts, why),
+                      e.signaled ? -e.code : e.code, 0, 0, t);
+    view.log(fmt::format("wetsweep: {} ({}); retrying from its last checkpoint", describe(r), why));
+    return store_.run(r.run_id);
+  }
+
+  void refresh_points() {
+    for (const auto id : studies_) store_.refresh_points(id);
+  }
+
+  Store& store_;
+  DriverOptions opt_;
+  std::string wetsim_;
+  std::vector<std::int64_t> studies_;
+  int max_attempts_;
+  WorkerPool pool_;
+  fs::path root_;
+};
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  // A mask inherited from the launching process must not hide Ctrl-C or SIGTERM.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGCHLD);
+  sigprocmask(SIG_UNBLOCK, &set, nullptr);
+}
+
+int guarded(const std::function<int()>& body) {
+  try {
+    return body();
+  } catch (const StudyError& e) {
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 2;
+  } catch (const LockError& e) {
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 4;
+  } catch (const wetstore::StoreError& e) {
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 4;
+  }
+}
+
+}  // namespace
+
+int launch(const std::string& study_file, const DriverOptions& opt) {
+  return guarded([&] {
+    const Study study = read_study(study_file);
+    const std::vector<PlannedRun> planned = plan_runs(study, find_wetsim(opt.wetsim));
+    fs::create_directories(fs::absolute(opt.db).parent_path());
+    DriverLock lock(opt.db);
+    install_stop_handlers();
+    auto store = Store::open(opt.db);
+    std::int64_t id = 0;
+    int added = 0;
+    store->transaction([&] {
+      id = store->upsert_study(study.name, study.definition.dump());
+      for (const PlannedRun& p : planned) {
+        RunRecord r;
+        r.run_id = p.run_id;
+        r.spec_json = p.canonical.dump();
+        r.dir = (fs::absolute(opt.db).parent_path() / p.run_id).string();
+        r.point_json = p.point.dump();
+        r.phi = p.phi;
+        r.epsilon = p.epsilon;
+        r.L = p.L;
+        r.cost = p.cost;
+        added += store->insert_run(r);
+        store->link_run(id, p.run_id);
+      }
+    });
+    std::cerr << fmt::format("wetsweep: study {}: {} runs, {} new\n", study.name, planned.size(),
+                             added);
+    Session session(*store, opt, {id}, study.max_attempts);
+    return session.run();
+  });
+}
+
+int resume(const std::optional<std::string>& study_name, const DriverOptions& opt) {
+  return guarded([&] {
+    if (!fs::exists(opt.db)) {
+      throw wetstore::StoreError(opt.db + ": no such store; launch a study first");
+    }
+    DriverLock lock(opt.db);
+    install_stop_handlers();
+    auto store = Store::open(opt.db);
+    std::vector<std::int64_t> ids;
+    int max_attempts = 1;
+    for (const std::string& name : store->study_names()) {
+      if (study_name && name != *study_name) continue;
+      ids.push_back(*store->study_id(name));
+      // The definition as launched: its retry limit applies on resume too.
+      const json def = json::parse(store->study_definition(name));
+      max_attempts = std::max(max_attempts, def.value("max_attempts", 3));
+    }
+    if (ids.empty()) {
+      throw StudyError(study_name
+                           ? fmt::format("{}: no study named {} in {}", opt.db, *study_name, opt.db)
+                           : opt.db + ": the store holds no study");
+    }
+    Session session(*store, opt, ids, max_attempts);
+    return session.run();
+  });
+}
+
+}  // namespace wetsweep

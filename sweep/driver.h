@@ -1,0 +1,23 @@
+// The driver: registers a study's runs in the store, runs them on the local cores, ingests
+// their results, and resumes whatever was left unfinished (DESIGN sections 1, 7). It is the
+// only writer of the store; workers write only their run folders.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace wetsweep {
+
+struct DriverOptions {
+  std::string db;      // the SQLite file; run folders live beside it
+  int jobs = 0;        // 0: the cores this process may use
+  std::string wetsim;  // the engine executable ("" = beside wetsweep)
+  bool live = false;   // a terminal: redraw a progress line instead of logging lines
+};
+
+// Exit codes: 0 all runs done; 1 some runs failed; 2 bad study or input; 75 interrupted
+// (resume with `wetsweep resume`); 4 store or I/O error.
+int launch(const std::string& study_file, const DriverOptions& opt);
+int resume(const std::optional<std::string>& study, const DriverOptions& opt);
+
+}  // namespace wetsweep

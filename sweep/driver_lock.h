@@ -1,0 +1,29 @@
+// One driver per store: an exclusive flock on DB.lock, held for the driver's lifetime. The
+// kernel drops it when the process dies, kill -9 included, so a lock is never stale; the
+// file records who holds it so the refusal can name the holder.
+#pragma once
+
+#include <stdexcept>
+#include <string>
+
+namespace wetsweep {
+
+class LockError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class DriverLock {
+ public:
+  explicit DriverLock(const std::string& db_path);  // throws LockError naming the holder
+  ~DriverLock();
+  DriverLock(const DriverLock&) = delete;
+  DriverLock& operator=(const DriverLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+std::string host_name();
+
+}  // namespace wetsweep

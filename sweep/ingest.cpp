@@ -1,0 +1,72 @@
+#include "ingest.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+namespace wetsweep {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using wetstore::RunState;
+
+std::optional<wetstore::CriticalValue> critical(const json& r, const char* name) {
+  if (!r.contains("critical") || !r["critical"].contains(name)) return std::nullopt;
+  const json& c = r["critical"][name];
+  return wetstore::CriticalValue{c["estimate"], c["low"], c["high"]};
+}
+
+}  // namespace
+
+double now_unix() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+bool has_checkpoint(const fs::path& dir) {
+  for (const char* f : {"checkpoint.bin", "checkpoint.new.bin", "checkpoint.prev.bin"}) {
+    if (fs::exists(dir / f)) return true;
+  }
+  return false;
+}
+
+std::string log_tail(const fs::path& log, std::size_t max_chars) {
+  std::ifstream in(log);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+  return text.size() > max_chars ? "..." + text.substr(text.size() - max_chars) : text;
+}
+
+// Takes a finished run folder's result.json into the store.
+void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::path& dir) {
+  json r;
+  try {
+    std::ifstream in(dir / "result.json");
+    r = json::parse(in);
+  } catch (const std::exception& e) {
+    store.mark_state(run.run_id, RunState::kFailed,
+                     fmt::format("{}: unreadable result.json: {}", dir.string(), e.what()), 0,
+                     run.last_checkpoint_step, run.wall_seconds, now_unix());
+    return;
+  }
+  const double wall = r.value("performance", json::object()).value("wall_seconds", 0.0);
+  const std::int64_t steps = r.value("steps_taken", std::int64_t{0});
+  if (r.value("status", std::string()) == "failed") {
+    store.mark_state(run.run_id, RunState::kFailed, r.value("error", std::string("failed")),
+                     r.value("exit_code", 3), steps, wall, now_unix());
+    return;
+  }
+  wetstore::RunResult res;
+  res.run_id = run.run_id;
+  res.status = r.value("status", std::string("done"));
+  res.F_s = critical(r, "F_s");
+  res.F_f = critical(r, "F_f");
+  res.particle_steps_per_second =
+      r.value("performance", json::object()).value("particle_steps_per_second", 0.0);
+  res.result_json = r.dump();
+  store.store_result(res, steps, wall, now_unix());
+}
+
+}  // namespace wetsweep

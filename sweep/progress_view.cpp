@@ -1,0 +1,90 @@
+#include "progress_view.h"
+
+#include <fmt/format.h>
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "ingest.h"
+
+namespace wetsweep {
+
+namespace fs = std::filesystem;
+
+std::optional<RunProgress> read_progress(const fs::path& dir) {
+  std::ifstream in(dir / "progress.json");
+  if (!in) return std::nullopt;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    RunProgress p;
+    p.forcing_time = j.value("forcing_time", 0.0);
+    p.particle_steps_per_second = j.value("particle_steps_per_second", 0.0);
+    p.eta_seconds_at_most = j.value("eta_seconds_at_most", -1.0);
+    const double planned = j.value("planned_steps", 0.0);
+    p.fraction = planned > 0 ? std::min(1.0, j.value("step", 0.0) / planned) : 0.0;
+    p.age_seconds = now_unix() - j.value("updated", 0.0);
+    return p;
+  } catch (const std::exception&) {
+    return std::nullopt;  // being replaced right now: next time
+  }
+}
+
+std::string format_duration(double s) {
+  if (s < 0) return "?";
+  if (s < 120) return fmt::format("{:.0f}s", s);
+  if (s < 7200) return fmt::format("{:.0f}m", s / 60);
+  return fmt::format("{:.1f}h", s / 3600);
+}
+
+std::string ProgressView::summary(const wetstore::Store& store,
+                                  const std::map<pid_t, wetstore::RunRecord>& running,
+                                  const fs::path& root) const {
+  const auto c = store.counts(std::nullopt);
+  std::string s = fmt::format(
+      "done {}, running {}, waiting {}, failed {}", c.at(wetstore::RunState::kDone), running.size(),
+      c.at(wetstore::RunState::kPending) + c.at(wetstore::RunState::kInterrupted),
+      c.at(wetstore::RunState::kFailed));
+  for (const auto& [pid, r] : running) {
+    const auto p = read_progress(root / r.run_id);
+    if (!p) {
+      s += fmt::format(" | {} preparing", r.run_id.substr(0, 8));
+      continue;
+    }
+    s += fmt::format(" | {} {:.0f}% t={:.0f} {:.2g} p-steps/s ETA<{}", r.run_id.substr(0, 8),
+                     100 * p->fraction, p->forcing_time, p->particle_steps_per_second,
+                     format_duration(p->eta_seconds_at_most));
+  }
+  return s;
+}
+
+void ProgressView::log(const std::string& line) {
+  if (live_ && !line_.empty()) out_ << "\r\033[K";
+  out_ << line << "\n";
+  if (live_ && !line_.empty()) out_ << line_;
+  out_.flush();
+}
+
+void ProgressView::update(const wetstore::Store& store,
+                          const std::map<pid_t, wetstore::RunRecord>& running,
+                          const fs::path& root) {
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_).count();
+  if (since < (live_ ? 1.0 : 30.0)) return;
+  last_ = now;
+  const std::string s = summary(store, running, root);
+  if (live_) {
+    line_ = s.size() > 160 ? s.substr(0, 157) + "..." : s;
+    out_ << "\r\033[K" << line_;
+    out_.flush();
+  } else {
+    out_ << "wetsweep: " << s << "\n";
+  }
+}
+
+void ProgressView::done() {
+  if (live_ && !line_.empty()) out_ << "\r\033[K";
+  line_.clear();
+  out_.flush();
+}
+
+}  // namespace wetsweep

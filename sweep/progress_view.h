@@ -1,0 +1,47 @@
+// What the driver shows while it works: in a terminal one status line redrawn every second
+// (counts per state, and for each running run its simulated time, speed and ETA from the
+// worker's progress.json); otherwise plain log lines, with a summary every 30 seconds.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <ostream>
+#include <string>
+
+#include "run_store.h"
+
+namespace wetsweep {
+
+struct RunProgress {  // a worker's progress.json
+  double forcing_time = 0;
+  double particle_steps_per_second = 0;
+  double eta_seconds_at_most = -1;
+  double fraction = 0;  // step / planned steps
+  double age_seconds = 0;
+};
+std::optional<RunProgress> read_progress(const std::filesystem::path& dir);
+std::string format_duration(double seconds);
+
+class ProgressView {
+ public:
+  ProgressView(bool live, std::ostream& out) : live_(live), out_(out) {}
+  void log(const std::string& line);
+  void update(const wetstore::Store& store, const std::map<pid_t, wetstore::RunRecord>& running,
+              const std::filesystem::path& root);
+  void done();
+
+ private:
+  std::string summary(const wetstore::Store& store,
+                      const std::map<pid_t, wetstore::RunRecord>& running,
+                      const std::filesystem::path& root) const;
+  bool live_;
+  std::ostream& out_;
+  std::string line_;  // the status line now on screen (live mode)
+  std::chrono::steady_clock::time_point last_{};
+};
+
+}  // namespace wetsweep

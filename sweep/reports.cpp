@@ -1,0 +1,159 @@
+#include "reports.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+
+#include "eq15.h"
+#include "progress_view.h"
+#include "run_store.h"
+
+namespace wetsweep {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using wetstore::RunState;
+
+std::unique_ptr<wetstore::Store> open_existing(const std::string& db) {
+  if (!fs::exists(db)) throw wetstore::StoreError(db + ": no such store");
+  return wetstore::Store::open(db);
+}
+
+std::int64_t study_or_throw(const wetstore::Store& s, const std::string& name) {
+  const auto id = s.study_id(name);
+  if (!id) {
+    std::string known;
+    for (const auto& n : s.study_names()) known += (known.empty() ? "" : ", ") + n;
+    throw wetstore::StoreError(fmt::format("{}: no study named '{}' (studies: {})", s.path(), name,
+                                           known.empty() ? "none" : known));
+  }
+  return *id;
+}
+
+std::string num(double v, const char* f = "{:.5g}") {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : "-";
+}
+
+}  // namespace
+
+int print_status(const std::string& db, const std::optional<std::string>& study,
+                 std::ostream& out) {
+  auto store = open_existing(db);
+  const fs::path root = fs::absolute(db).parent_path();
+  for (const std::string& name : store->study_names()) {
+    if (study && name != *study) continue;
+    const std::int64_t id = *store->study_id(name);
+    const auto c = store->counts(id);
+    out << fmt::format("study {}: pending {}, running {}, interrupted {}, done {}, failed {}\n",
+                       name, c.at(RunState::kPending), c.at(RunState::kRunning),
+                       c.at(RunState::kInterrupted), c.at(RunState::kDone),
+                       c.at(RunState::kFailed));
+    for (const auto& r : store->runs(id)) {
+      if (r.state == RunState::kDone) continue;
+      std::string line = fmt::format("  {} {:<11} attempts {} {}", r.run_id,
+                                     wetstore::to_string(r.state), r.attempts, r.point_json);
+      if (const auto p = read_progress(root / r.run_id)) {
+        line += fmt::format("  t = {:.0f} tau, {:.0f}% of planned steps, {:.3g} particle-steps/s",
+                            p->forcing_time, 100 * p->fraction, p->particle_steps_per_second);
+        if (r.state == RunState::kRunning) {
+          line += fmt::format(", ETA at most {}", format_duration(p->eta_seconds_at_most));
+        }
+      }
+      if (!r.error.empty()) line += "\n      " + r.error.substr(0, 300);
+      out << line << "\n";
+    }
+  }
+  return 0;
+}
+
+int print_results(const std::string& db, const std::string& study, Format format,
+                  std::ostream& out) {
+  auto store = open_existing(db);
+  const std::int64_t id = study_or_throw(*store, study);
+  const auto points = store->points(id);
+  const auto runs = store->runs(id);
+  std::map<std::string, wetstore::RunResult> results;
+  for (auto& r : store->results(id)) results[r.run_id] = r;
+
+  json points_json = json::array(), runs_json = json::array();
+  for (const auto& p : points) {
+    const double eq = eq15_Fs(p.phi, p.epsilon, p.L);
+    const double scale = p.L / (8.0 * p.epsilon);
+    json j = {{"point", json::parse(p.point_json)},
+              {"phi", p.phi},
+              {"epsilon", p.epsilon},
+              {"L", p.L},
+              {"n_Fs", p.n_Fs},
+              {"n_Ff", p.n_Ff},
+              {"Fs_eq15", std::isfinite(eq) ? json(eq) : json(nullptr)}};
+    if (p.n_Fs > 0) {
+      j["Fs_mean"] = p.Fs_mean;
+      j["Fs_se"] = p.Fs_se;
+      j["Fs_L_over_8eps"] = p.Fs_mean * scale;
+    }
+    if (p.n_Ff > 0) {
+      j["Ff_mean"] = p.Ff_mean;
+      j["Ff_se"] = p.Ff_se;
+    }
+    points_json.push_back(j);
+  }
+  for (const auto& r : runs) {
+    json j = {{"run_id", r.run_id},
+              {"point", json::parse(r.point_json)},
+              {"state", wetstore::to_string(r.state)},
+              {"attempts", r.attempts}};
+    const json spec = json::parse(r.spec_json);
+    j["seed"] = spec["preparation"]["seed"];
+    if (const auto it = results.find(r.run_id); it != results.end()) {
+      if (it->second.F_s) j["F_s"] = it->second.F_s->estimate;
+      if (it->second.F_f) j["F_f"] = it->second.F_f->estimate;
+    }
+    if (!r.error.empty()) j["error"] = r.error;
+    runs_json.push_back(j);
+  }
+
+  if (format == Format::kJson) {
+    out << json{{"study", study}, {"points", points_json}, {"runs", runs_json}}.dump(2) << "\n";
+    return 0;
+  }
+  if (format == Format::kCsv) {
+    out << "phi,epsilon,L,n_Fs,Fs_mean,Fs_se,Fs_L_over_8eps,Fs_eq15,n_Ff,Ff_mean,Ff_se\n";
+    for (const auto& p : points_json) {
+      auto f = [&](const char* k) { return p.contains(k) && !p[k].is_null() ? p[k].dump() : ""; };
+      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", f("phi"), f("epsilon"), f("L"),
+                         f("n_Fs"), f("Fs_mean"), f("Fs_se"), f("Fs_L_over_8eps"), f("Fs_eq15"),
+                         f("n_Ff"), f("Ff_mean"), f("Ff_se"));
+    }
+    return 0;
+  }
+  out << fmt::format(
+      "study {}: F_s and F_f per state point (mean +- standard error over n "
+      "runs), beside Eq. (15) with B = {}, phi_rcp = {}\n",
+      study, kPaperB, kPaperPhiRcp);
+  out << fmt::format("{:>6} {:>8} {:>6} {:>3} {:>10} {:>9} {:>11} {:>10} {:>3} {:>10} {:>9}\n",
+                     "phi", "eps", "L", "n", "F_s", "+-", "F_sL/8eps", "Eq.15", "n", "F_f", "+-");
+  for (const auto& p : points) {
+    const double eq = eq15_Fs(p.phi, p.epsilon, p.L);
+    out << fmt::format(
+        "{:>6.3f} {:>8.4g} {:>6.4g} {:>3} {:>10} {:>9} {:>11} {:>10} {:>3} {:>10} {:>9}\n", p.phi,
+        p.epsilon, p.L, p.n_Fs, p.n_Fs ? num(p.Fs_mean) : "-",
+        p.n_Fs ? num(p.Fs_se, "{:.2g}") : "-",
+        p.n_Fs ? num(p.Fs_mean * p.L / (8 * p.epsilon), "{:.3f}") : "-", num(eq), p.n_Ff,
+        p.n_Ff ? num(p.Ff_mean) : "-", p.n_Ff ? num(p.Ff_se, "{:.2g}") : "-");
+  }
+  out << fmt::format("runs ({}):\n", runs_json.size());
+  for (const auto& r : runs_json) {
+    out << fmt::format(
+        "  {} seed {:<3} {:<11} attempts {} F_s {} {}{}\n", r["run_id"].get<std::string>(),
+        r["seed"].dump(), r["state"].get<std::string>(), r["attempts"].get<int>(),
+        r.contains("F_s") ? num(r["F_s"].get<double>()) : "-", r["point"].dump(),
+        r.contains("error") ? "  error: " + r["error"].get<std::string>().substr(0, 120) : "");
+  }
+  return 0;
+}
+
+}  // namespace wetsweep

@@ -1,0 +1,17 @@
+// `wetsweep status` and `wetsweep results`: read-only views of the store (they take no
+// driver lock; SQLite in WAL mode lets them read while a driver writes).
+#pragma once
+
+#include <optional>
+#include <ostream>
+#include <string>
+
+namespace wetsweep {
+
+enum class Format { kTable, kCsv, kJson };
+
+int print_status(const std::string& db, const std::optional<std::string>& study, std::ostream& out);
+int print_results(const std::string& db, const std::string& study, Format format,
+                  std::ostream& out);
+
+}  // namespace wetsweep

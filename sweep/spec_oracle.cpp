@@ -1,0 +1,117 @@
+#include "spec_oracle.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace wetsweep {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// "spec: model.phi: out of range (...)" -> {"model.phi", "out of range (...)"}
+std::pair<std::string, std::string> split_error(const std::string& e) {
+  const std::string prefix = "spec: ";
+  if (e.rfind(prefix, 0) != 0) return {"", e};
+  const auto colon = e.find(": ", prefix.size());
+  if (colon == std::string::npos) return {"", e.substr(prefix.size())};
+  return {e.substr(prefix.size(), colon - prefix.size()), e.substr(colon + 2)};
+}
+
+std::string where_in_study(const Study& s, const ExpandedRun& run, const std::string& path) {
+  for (const auto& [axis, index] : run.origin) {
+    if (path == axis->path || path.rfind(axis->path + ".", 0) == 0 ||
+        path.rfind(axis->path + "[", 0) == 0) {
+      return fmt::format("{}[{}]", axis->where, index);
+    }
+  }
+  (void)s;
+  return path.empty() ? "base" : "base." + path;
+}
+
+std::vector<json> ask_wetsim(const std::vector<ExpandedRun>& runs, const std::string& wetsim) {
+  const fs::path tmp =
+      fs::temp_directory_path() / fmt::format("wetsweep_specs_{}.jsonl", ::getpid());
+  {
+    std::ofstream out(tmp);
+    for (const ExpandedRun& r : runs) out << r.spec.dump() << "\n";
+    if (!out) throw StudyError(fmt::format("{}: cannot write the expanded specs", tmp.string()));
+  }
+  const std::string cmd = fmt::format("'{}' spec --batch < '{}'", wetsim, tmp.string());
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) throw StudyError("cannot run " + wetsim);
+  std::string text;
+  char buf[65536];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
+  const int rc = pclose(p);
+  fs::remove(tmp);
+  std::vector<json> answers;
+  std::size_t start = 0;
+  while (start < text.size()) {
+    const std::size_t end = text.find('\n', start);
+    answers.push_back(json::parse(text.substr(start, end - start)));
+    if (end == std::string::npos) break;
+    start = end + 1;
+  }
+  if (rc != 0 || answers.size() != runs.size()) {
+    throw StudyError(
+        fmt::format("{} spec --batch failed (exit status {}, {} of {} answers); "
+                    "is --wetsim right?",
+                    wetsim, rc, answers.size(), runs.size()));
+  }
+  return answers;
+}
+
+}  // namespace
+
+std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim) {
+  const std::vector<ExpandedRun> runs = expand(study);
+  const std::vector<json> answers = ask_wetsim(runs, wetsim);
+  std::vector<PlannedRun> out;
+  std::set<std::string> ids;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const json& a = answers[k];
+    if (a.contains("error")) {
+      const auto [path, why] = split_error(a["error"].get<std::string>());
+      throw StudyError(
+          fmt::format("study {}: {}: {}", study.file, where_in_study(study, runs[k], path), why));
+    }
+    const std::string mismatch = measurement_mismatch(study.measurement, a["spec"]);
+    if (!mismatch.empty()) throw StudyError(fmt::format("study {}: {}", study.file, mismatch));
+    PlannedRun r;
+    r.run_id = a["hash"];
+    if (!ids.insert(r.run_id).second) continue;  // two axis combinations, one run
+    r.canonical = a["spec"];
+    r.point = runs[k].point;
+    r.n_disks = a["n_disks"];
+    r.planned_steps = a["planned_steps"];
+    r.dt = a["dt"];
+    r.cost = static_cast<double>(r.n_disks) * static_cast<double>(r.planned_steps);
+    r.phi = r.canonical["model"]["phi"];
+    r.epsilon = r.canonical["model"]["epsilon"];
+    r.L = r.canonical["model"]["L"];
+    out.push_back(std::move(r));
+  }
+  return out;
+}
+
+std::string find_wetsim(const std::string& override_path) {
+  if (!override_path.empty()) return override_path;
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    for (const fs::path& c :
+         {self.parent_path().parent_path() / "sim" / "wetsim", self.parent_path() / "wetsim"}) {
+      if (fs::exists(c)) return c.string();
+    }
+  }
+  return "wetsim";
+}
+
+}  // namespace wetsweep

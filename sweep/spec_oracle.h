@@ -1,0 +1,33 @@
+// The driver asks wetsim, never a copy of its rules, what a spec means: expanded specs go
+// through `wetsim spec --batch`, which returns each one's canonical form, run id, disk count
+// and planned steps, or the validation error, which is then reported at the study path
+// (axis entry or base field) that produced it.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "study.h"
+
+namespace wetsweep {
+
+struct PlannedRun {
+  std::string run_id;
+  nlohmann::json canonical;
+  nlohmann::json point;
+  int n_disks = 0;
+  std::uint64_t planned_steps = 0;
+  double dt = 0;
+  double cost = 0;  // N x planned steps: what the scheduler sorts by
+  double phi = 0, epsilon = 0, L = 0;
+};
+
+// All runs of a study, deduplicated by id, in expansion order. Throws StudyError.
+std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim);
+
+// wetsim beside this executable (build/sweep/../sim/wetsim), or on PATH.
+std::string find_wetsim(const std::string& override_path);
+
+}  // namespace wetsweep

@@ -1,0 +1,257 @@
+#include "study.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+namespace wetsweep {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kSeedPath = "preparation.seed";
+
+class StudyReader {
+ public:
+  explicit StudyReader(std::string file) : file_(std::move(file)) {}
+  [[noreturn]] void fail(const std::string& path, const std::string& why) const {
+    throw StudyError(fmt::format("study {}: {}: {}", file_, path, why));
+  }
+  std::string show(const json& v) const {
+    std::string s = v.dump();
+    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
+  }
+
+  // A list [v, ...] or an inclusive range {"from", "to", "step"} of numbers.
+  std::vector<json> values(const json& v, const std::string& path) const {
+    std::vector<json> out;
+    if (v.is_array()) {
+      if (v.empty()) fail(path, "empty axis (give at least one value)");
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        if (v[i].is_object() || v[i].is_array() || v[i].is_null()) {
+          fail(
+              fmt::format("{}[{}]", path, i),
+              fmt::format("wrong type (got {}; allowed: a number, string or boolean)", show(v[i])));
+        }
+        out.push_back(v[i]);
+      }
+      return out;
+    }
+    if (!v.is_object()) {
+      fail(path, fmt::format("wrong type (got {}; allowed: a list of values or a range "
+                             "{{\"from\", \"to\", \"step\"}})",
+                             show(v)));
+    }
+    for (const auto& [k, x] : v.items()) {
+      if (k != "from" && k != "to" && k != "step") {
+        fail(path + "." + k, "unknown key (allowed: from, to, step)");
+      }
+      if (!x.is_number())
+        fail(path + "." + k, fmt::format("wrong type (got {}; allowed: number)", show(x)));
+    }
+    if (!v.contains("from") || !v.contains("to")) fail(path, "a range needs \"from\" and \"to\"");
+    const bool integral = v["from"].is_number_integer() && v["to"].is_number_integer() &&
+                          (!v.contains("step") || v["step"].is_number_integer());
+    const double from = v["from"].get<double>(), to = v["to"].get<double>();
+    const double step = v.contains("step") ? v["step"].get<double>() : 1.0;
+    if (!(step > 0)) fail(path + ".step", fmt::format("must be > 0 (got {})", step));
+    if (to < from) fail(path, fmt::format("empty range: to = {} is below from = {}", to, from));
+    const auto n = static_cast<long long>(std::floor((to - from) / step + 1e-9));
+    if (n > 100000) fail(path, "more than 100000 values");
+    for (long long k = 0; k <= n; ++k) {
+      if (integral) {
+        out.emplace_back(v["from"].get<long long>() + k * v.value("step", 1LL));
+      } else {
+        out.emplace_back(from + static_cast<double>(k) * step);
+      }
+    }
+    return out;
+  }
+
+ private:
+  std::string file_;
+};
+
+// Values an axis may take before wetsim sees them: the checks the issue names, so that the
+// message points at the axis entry rather than at an expanded spec.
+void check_axis_value(const StudyReader& r, const std::string& axis, const json& v,
+                      const std::string& where) {
+  const auto number = [&](const char* what) {
+    if (!v.is_number())
+      r.fail(where, fmt::format("wrong type (got {}; allowed: {})", r.show(v), what));
+    return v.get<double>();
+  };
+  if (axis == "model.phi") {
+    const double phi = number("number, 0 < phi < 0.9");
+    if (!(phi > 0 && phi < 0.9))
+      r.fail(where, fmt::format("impossible phi (got {}; allowed: 0 < phi < 0.9)", phi));
+  } else if (axis == "model.epsilon") {
+    const double eps = number("number > 0");
+    if (!(eps > 0)) r.fail(where, fmt::format("epsilon must be > 0 (got {})", eps));
+  } else if (axis == kSeedPath) {
+    if (!v.is_number_integer() || v.get<long long>() < 0) {
+      r.fail(where, fmt::format("a seed must be a non-negative integer (got {})", r.show(v)));
+    }
+  }
+}
+
+}  // namespace
+
+void set_path(json& j, const std::string& dotted, const json& value) {
+  json* node = &j;
+  std::stringstream ss(dotted);
+  std::string part;
+  std::vector<std::string> parts;
+  while (std::getline(ss, part, '.')) parts.push_back(part);
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (!node->is_object()) *node = json::object();
+    node = &(*node)[parts[i]];
+  }
+  if (!node->is_object()) *node = json::object();
+  (*node)[parts.back()] = value;
+}
+
+Study study_from_json(const json& j, const std::string& file) {
+  const StudyReader r(file);
+  if (!j.is_object()) r.fail("(top level)", "a study is a JSON object");
+  static const std::set<std::string> kKeys = {"name", "description", "measurement", "base",
+                                              "axes", "zip",         "max_attempts"};
+  for (const auto& [k, v] : j.items()) {
+    if (!kKeys.count(k)) {
+      r.fail(k,
+             "unknown key (allowed: name, description, measurement, base, axes, zip, "
+             "max_attempts)");
+    }
+  }
+  Study s;
+  s.file = file;
+  s.definition = j;
+  if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty()) {
+    r.fail("name", "missing or not a non-empty string");
+  }
+  s.name = j["name"];
+  for (char c : s.name) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
+      r.fail("name", fmt::format("'{}' may hold only letters, digits, '_', '-', '.'", s.name));
+    }
+  }
+  s.measurement = j.value("measurement", std::string("F_s"));
+  if (!j.value("measurement", json("F_s")).is_string() ||
+      (s.measurement != "F_s" && s.measurement != "F_s_F_f" && s.measurement != "fixed")) {
+    r.fail("measurement", fmt::format("got {}; allowed: \"F_s\", \"F_s_F_f\", \"fixed\"",
+                                      j["measurement"].dump()));
+  }
+  s.base = j.value("base", json::object());
+  if (!s.base.is_object()) r.fail("base", "wrong type (allowed: a run spec object)");
+  if (j.contains("max_attempts")) {
+    if (!j["max_attempts"].is_number_integer() || j["max_attempts"].get<int>() < 1) {
+      r.fail("max_attempts", "must be an integer >= 1");
+    }
+    s.max_attempts = j["max_attempts"];
+  }
+  std::set<std::string> seen;
+  auto add_axis = [&](Axis a) {
+    if (!seen.insert(a.path).second) r.fail(a.where, "this field is already an axis");
+    for (std::size_t i = 0; i < a.values.size(); ++i) {
+      check_axis_value(r, a.path, a.values[i], fmt::format("{}[{}]", a.where, i));
+    }
+    return a;
+  };
+  if (j.contains("axes")) {
+    if (!j["axes"].is_object()) r.fail("axes", "wrong type (allowed: object of field: values)");
+    for (const auto& [k, v] : j["axes"].items()) {
+      const std::string where = "axes." + k;
+      s.factors.push_back({add_axis({k, r.values(v, where), where})});
+    }
+  }
+  if (j.contains("zip")) {
+    if (!j["zip"].is_array()) r.fail("zip", "wrong type (allowed: a list of groups)");
+    for (std::size_t g = 0; g < j["zip"].size(); ++g) {
+      const json& group = j["zip"][g];
+      const std::string gpath = fmt::format("zip[{}]", g);
+      if (!group.is_object() || group.empty()) r.fail(gpath, "a group is a non-empty object");
+      std::vector<Axis> zipped;
+      for (const auto& [k, v] : group.items()) {
+        const std::string where = gpath + "." + k;
+        zipped.push_back(add_axis({k, r.values(v, where), where}));
+        if (zipped.back().values.size() != zipped.front().values.size()) {
+          r.fail(where, fmt::format("{} values, but {} has {}: zipped axes go together",
+                                    zipped.back().values.size(), zipped.front().where,
+                                    zipped.front().values.size()));
+        }
+      }
+      s.factors.push_back(std::move(zipped));
+    }
+  }
+  return s;
+}
+
+Study read_study(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw StudyError(fmt::format("study {}: cannot read the file", file));
+  json j;
+  try {
+    j = json::parse(in);
+  } catch (const json::parse_error& e) {
+    throw StudyError(fmt::format("study {}: not valid JSON: {}", file, e.what()));
+  }
+  return study_from_json(j, file);
+}
+
+std::vector<ExpandedRun> expand(const Study& s) {
+  std::vector<ExpandedRun> out;
+  std::vector<std::size_t> index(s.factors.size(), 0);
+  for (;;) {
+    ExpandedRun run;
+    run.spec = s.base;
+    run.point = json::object();
+    for (std::size_t f = 0; f < s.factors.size(); ++f) {
+      for (const Axis& a : s.factors[f]) {
+        const json& v = a.values[index[f]];
+        set_path(run.spec, a.path, v);
+        if (a.path != kSeedPath) run.point[a.path] = v;
+        run.origin.emplace_back(&a, index[f]);
+      }
+    }
+    out.push_back(std::move(run));
+    // Odometer over the factors, the last one fastest.
+    std::size_t f = s.factors.size();
+    while (f > 0) {
+      --f;
+      if (++index[f] < s.factors[f].front().values.size()) break;
+      index[f] = 0;
+      if (f == 0) return out;
+    }
+    if (s.factors.empty()) return out;
+  }
+}
+
+std::string measurement_mismatch(const std::string& measurement, const json& canonical) {
+  const json& stages = canonical.at("forcing").at("schedule");
+  int first_down = -1, up_after_down = -1;
+  bool only_fixed = true;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const json& st = stages[i];
+    const std::string kind = st.at("schedule");
+    if (kind != "fixed") only_fixed = false;
+    if (kind != "ramp") continue;
+    const bool down = st.at("stop").get<double>() < st.at("start").get<double>();
+    if (down && first_down < 0) first_down = static_cast<int>(i);
+    if (!down && first_down >= 0 && up_after_down < 0) up_after_down = static_cast<int>(i);
+  }
+  if (measurement == "F_s" && first_down < 0) {
+    return "measurement \"F_s\" needs a ramp down in base.forcing";
+  }
+  if (measurement == "F_s_F_f" && up_after_down < 0) {
+    return "measurement \"F_s_F_f\" needs a ramp down followed by a ramp up in base.forcing";
+  }
+  if (measurement == "fixed" && !only_fixed) {
+    return "measurement \"fixed\" needs fixed-force stages only in base.forcing";
+  }
+  return "";
+}
+
+}  // namespace wetsweep

@@ -1,0 +1,72 @@
+// wetsweep: studies over phi, eps, L and seeds, run on the local cores, stored in SQLite.
+//   wetsweep launch STUDY.json       register the study's runs and run what is not done
+//   wetsweep resume [STUDY]          continue every unfinished run (after Ctrl-C, kill -9, reboot)
+//   wetsweep status [STUDY]          counts per state; progress of unfinished runs
+//   wetsweep results STUDY [--csv|--json]   F_s, F_f per state point beside Eq. (15)
+// Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
+// --wetsim PATH, --backend local.
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+
+#include "driver.h"
+#include "reports.h"
+#include "run_store.h"
+
+int main(int argc, char** argv) {
+  using namespace wetsweep;
+  CLI::App app{"wetsweep: phase-diagram studies of sheared wet granulates"};
+  app.require_subcommand(1);
+  DriverOptions opt;
+  opt.db = "runs/wetsweep.sqlite";
+  std::string backend = "local";
+  app.add_option("--db", opt.db, "the SQLite store (run folders live beside it)");
+  app.add_option("--jobs", opt.jobs, "worker processes (default: the cores this process may use)");
+  app.add_option("--wetsim", opt.wetsim, "the engine executable (default: beside wetsweep)");
+  app.add_option("--backend", backend, "where runs execute")
+      ->check(CLI::IsMember({"local", "slurm"}));
+
+  auto* launch_cmd = app.add_subcommand("launch", "register a study and run what is not done");
+  std::string study_file;
+  launch_cmd->add_option("study", study_file, "study definition (JSON)")->required();
+  auto* resume_cmd = app.add_subcommand("resume", "continue every unfinished run");
+  std::string study_name;
+  resume_cmd->add_option("study", study_name, "only this study");
+  auto* status_cmd = app.add_subcommand("status", "states and progress");
+  status_cmd->add_option("study", study_name, "only this study");
+  auto* results_cmd = app.add_subcommand("results", "critical forces per state point");
+  results_cmd->add_option("study", study_name, "the study")->required();
+  bool csv = false, as_json = false;
+  results_cmd->add_flag("--csv", csv, "CSV of the state points");
+  results_cmd->add_flag("--json", as_json, "JSON of state points and runs");
+  for (auto* sub : {launch_cmd, resume_cmd, status_cmd, results_cmd}) sub->fallthrough();
+
+  CLI11_PARSE(app, argc, argv);
+  if (backend == "slurm") {
+    std::cerr << "wetsweep: the Slurm backend is not built yet; use --backend local\n";
+    return 2;
+  }
+  opt.live = isatty(STDERR_FILENO) != 0;
+  try {
+    if (*launch_cmd) return launch(study_file, opt);
+    if (*resume_cmd) {
+      return resume(study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
+                    opt);
+    }
+    if (*status_cmd) {
+      return print_status(
+          opt.db, study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
+          std::cout);
+    }
+    if (*results_cmd) {
+      return print_results(opt.db, study_name,
+                           as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
+                           std::cout);
+    }
+  } catch (const wetstore::StoreError& e) {
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 4;
+  }
+  return 0;
+}

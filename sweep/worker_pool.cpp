@@ -1,0 +1,122 @@
+#include "worker_pool.h"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sched.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
+
+namespace wetsweep {
+namespace {
+
+std::vector<int> affinity_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cores;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+      if (CPU_ISSET(c, &set)) cores.push_back(c);
+    }
+  }
+  if (cores.empty()) cores.push_back(-1);  // unknown: one slot, unpinned
+  return cores;
+}
+
+}  // namespace
+
+int WorkerPool::usable_cores() { return static_cast<int>(affinity_cores().size()); }
+
+WorkerPool::WorkerPool(int jobs) {
+  ::signal(SIGCHLD, SIG_DFL);
+  const std::vector<int> mine = affinity_cores();
+  const int n = jobs > 0 ? jobs : static_cast<int>(mine.size());
+  for (int k = 0; k < n; ++k) {
+    // More jobs than cores: the extra slots are not pinned (the kernel balances them).
+    cores_.push_back(n <= static_cast<int>(mine.size()) ? mine[k] : -1);
+  }
+  slot_.assign(cores_.size(), 0);
+}
+
+int WorkerPool::active() const {
+  int n = 0;
+  for (pid_t p : slot_) n += p != 0;
+  return n;
+}
+
+pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string& log_path) {
+  std::size_t slot = 0;
+  while (slot < slot_.size() && slot_[slot] != 0) ++slot;
+  if (slot == slot_.size()) throw std::logic_error("worker pool: no free slot");
+  const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log < 0) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot open the worker log: {}", log_path, std::strerror(errno)));
+  }
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(log);
+    throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
+  }
+  if (pid == 0) {  // the worker
+    if (cores_[slot] >= 0) {
+      cpu_set_t set;
+      CPU_ZERO(&set);
+      CPU_SET(cores_[slot], &set);
+      sched_setaffinity(0, sizeof set, &set);
+    }
+    ::dup2(log, STDOUT_FILENO);
+    ::dup2(log, STDERR_FILENO);
+    const int devnull = ::open("/dev/null", O_RDONLY);
+    if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+    // The driver handles SIGINT itself and passes SIGTERM on; restore defaults for wetsim.
+    ::signal(SIGINT, SIG_DFL);
+    ::signal(SIGTERM, SIG_DFL);
+    ::execv(args[0], args.data());
+    const std::string msg =
+        fmt::format("wetsweep: cannot execute {}: {}\n", argv[0], std::strerror(errno));
+    [[maybe_unused]] const ssize_t w = ::write(STDERR_FILENO, msg.data(), msg.size());
+    ::_exit(127);
+  }
+  ::close(log);
+  slot_[slot] = pid;
+  return pid;
+}
+
+std::vector<WorkerExit> WorkerPool::reap() {
+  std::vector<WorkerExit> out;
+  for (pid_t& p : slot_) {
+    if (p == 0) continue;
+    int status = 0;
+    const pid_t r = ::waitpid(p, &status, WNOHANG);
+    WorkerExit e;
+    e.pid = p;
+    if (r < 0 && errno == ECHILD) {
+      e.lost = true;
+      out.push_back(e);
+      p = 0;
+      continue;
+    }
+    if (r != p) continue;
+    e.signaled = WIFSIGNALED(status);
+    e.code = e.signaled ? WTERMSIG(status) : WEXITSTATUS(status);
+    out.push_back(e);
+    p = 0;
+  }
+  return out;
+}
+
+void WorkerPool::signal_all(int sig) const {
+  for (pid_t p : slot_) {
+    if (p != 0) ::kill(p, sig);
+  }
+}
+
+}  // namespace wetsweep

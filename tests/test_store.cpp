@@ -1,0 +1,393 @@
+// The SQLite store: a new database is WAL at the current schema, an old one is migrated with
+// its data intact, a newer one is refused; runs are unique, ordered and move through their
+// states; results aggregate into state points with the right mean and standard error; and a
+// failed transaction leaves nothing behind.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "run_store.h"
+
+namespace wetstore {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A second, raw connection: what another process (or the sqlite3 shell) sees in the file.
+class Raw {
+ public:
+  explicit Raw(const std::string& path) {
+    if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) ADD_FAILURE() << sqlite3_errmsg(db_);
+  }
+  ~Raw() { sqlite3_close(db_); }
+  void exec(const std::string& sql) {
+    char* err = nullptr;
+    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+      ADD_FAILURE() << sql << ": " << (err ? err : "");
+    }
+    sqlite3_free(err);
+  }
+  // The first column of the first row, as text ("" if none).
+  std::string text(const std::string& sql) {
+    sqlite3_stmt* st = nullptr;
+    std::string out;
+    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
+      ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db_);
+    } else if (sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0)) {
+      out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
+    }
+    sqlite3_finalize(st);
+    return out;
+  }
+
+ private:
+  sqlite3* db_ = nullptr;
+};
+
+class StoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("wetstore_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    path_ = (dir_ / "store.sqlite").string();
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  fs::path dir_;
+  std::string path_;
+};
+
+RunRecord make_run(const std::string& id, double cost, const std::string& point = "{}",
+                   double phi = 0.7) {
+  RunRecord r;
+  r.run_id = id;
+  r.spec_json = R"({"id":")" + id + R"("})";
+  r.dir = "runs/" + id;
+  r.point_json = point;
+  r.phi = phi;
+  r.epsilon = 0.01;
+  r.L = 18;
+  r.cost = cost;
+  return r;
+}
+
+RunResult make_result(const std::string& id, std::optional<double> fs,
+                      std::optional<double> ff = std::nullopt) {
+  RunResult r;
+  r.run_id = id;
+  r.status = "done";
+  if (fs) r.F_s = CriticalValue{*fs, *fs - 0.0005, *fs + 0.0005};
+  if (ff) r.F_f = CriticalValue{*ff, *ff - 0.0005, *ff + 0.0005};
+  r.particle_steps_per_second = 1.5e7;
+  r.result_json = R"({"status":"done"})";
+  return r;
+}
+
+// "d" + std::to_string(i) trips GCC 12's -Wrestrict false positive at -O3; appending does not.
+std::string numbered(std::string prefix, int i) { return prefix.append(std::to_string(i)); }
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST_F(StoreTest, OpenCreatesCurrentSchemaInWalMode) {
+  auto store = Store::open(path_);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
+  EXPECT_EQ(store->path(), path_);
+  EXPECT_TRUE(fs::exists(path_ + "-wal"));  // WAL file exists while a connection is open
+  Raw raw(path_);
+  EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
+  EXPECT_EQ(raw.text("PRAGMA user_version"), std::to_string(kSchemaVersion));
+  EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'state_points'"), "state_points");
+  EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE type = 'index' AND sql LIKE "
+                     "'%runs%state%'"),
+            "runs_by_state");
+  // foreign_keys = ON on the store's connection: a link to a missing run is refused.
+  const auto study = store->upsert_study("s", "{}");
+  EXPECT_THROW(store->link_run(study, "no such run"), StoreError);
+  // Opening again is a no-op migration.
+  store.reset();
+  EXPECT_EQ(Store::open(path_)->schema_version(), kSchemaVersion);
+}
+
+TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
+  {
+    auto v1 = Store::create_at_version(path_, 1);
+    EXPECT_EQ(v1->schema_version(), 1);
+    const auto study = v1->upsert_study("fig5", R"({"axes":"phi"})");
+    for (const char* id : {"a", "b"}) {
+      ASSERT_TRUE(v1->insert_run(make_run(id, 10, R"({"phi":0.7})")));
+      v1->link_run(study, id);
+    }
+    v1->store_result(make_result("a", 0.008), 100, 12.5, 1000.0);
+    v1->store_result(make_result("b", 0.010), 200, 13.5, 1001.0);
+    EXPECT_THROW(v1->refresh_points(study), StoreError);  // no state_points table at v1
+  }
+  {
+    Raw raw(path_);
+    EXPECT_EQ(raw.text("PRAGMA user_version"), "1");
+    EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'state_points'"), "");
+  }
+  auto store = Store::open(path_);
+  EXPECT_EQ(store->schema_version(), 2);
+  const auto study = store->study_id("fig5");
+  ASSERT_TRUE(study);
+  EXPECT_EQ(store->study_names(), std::vector<std::string>{"fig5"});
+  ASSERT_EQ(store->runs(*study).size(), 2u);
+  const auto a = store->run("a");
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->state, RunState::kDone);
+  EXPECT_EQ(a->last_checkpoint_step, 100);
+  EXPECT_EQ(a->wall_seconds, 12.5);
+  const auto res = store->result("b");
+  ASSERT_TRUE(res && res->F_s);
+  EXPECT_EQ(res->F_s->estimate, 0.010);
+  store->refresh_points(*study);
+  const auto points = store->points(*study);
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_EQ(points[0].n_Fs, 2);
+  EXPECT_NEAR(points[0].Fs_mean, 0.009, 1e-15);
+}
+
+TEST_F(StoreTest, RefusesNewerSchemaAndLeavesFileAlone) {
+  {
+    Raw raw(path_);
+    raw.exec("CREATE TABLE future (x); PRAGMA user_version = 99");
+  }
+  try {
+    Store::open(path_);
+    FAIL() << "a schema-99 database was opened";
+  } catch (const StoreError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find(path_), std::string::npos) << msg;
+    EXPECT_NE(msg.find("newer"), std::string::npos) << msg;
+    EXPECT_NE(msg.find("99"), std::string::npos) << msg;
+  }
+  Raw raw(path_);
+  EXPECT_EQ(raw.text("PRAGMA user_version"), "99");
+  EXPECT_EQ(raw.text("PRAGMA journal_mode"), "delete");  // not switched to WAL
+}
+
+TEST_F(StoreTest, RefusesAFileThatIsNotADatabase) {
+  std::ofstream(path_) << "this is not an SQLite database, not even close to one......\n";
+  try {
+    Store::open(path_);
+    FAIL() << "a text file was opened as a store";
+  } catch (const StoreError& e) {
+    EXPECT_NE(std::string(e.what()).find(path_), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(StoreTest, InsertRunIsUnique) {
+  auto store = Store::open(path_);
+  EXPECT_TRUE(store->insert_run(make_run("r1", 5)));
+  auto again = make_run("r1", 99);
+  again.dir = "elsewhere";
+  EXPECT_FALSE(store->insert_run(again));
+  ASSERT_EQ(store->runs(std::nullopt).size(), 1u);
+  EXPECT_EQ(store->run("r1")->dir, "runs/r1");  // the first insert wins
+  EXPECT_EQ(store->run("r1")->cost, 5);
+  EXPECT_FALSE(store->run("r2"));
+}
+
+TEST_F(StoreTest, RunsOrderedByCostThenIdAndFiltered) {
+  auto store = Store::open(path_);
+  const auto s1 = store->upsert_study("one", "{}");
+  const auto s2 = store->upsert_study("two", "{}");
+  for (auto [id, cost] : {std::pair{"c", 2.0}, {"a", 7.0}, {"d", 7.0}, {"b", 1.0}}) {
+    store->insert_run(make_run(id, cost));
+    store->link_run(s1, id);
+  }
+  store->insert_run(make_run("z", 100));
+  store->link_run(s2, "z");
+  store->link_run(s2, "z");  // idempotent
+  auto ids = [](const std::vector<RunRecord>& rs) {
+    std::vector<std::string> out;
+    for (const auto& r : rs) out.push_back(r.run_id);
+    return out;
+  };
+  using V = std::vector<std::string>;
+  EXPECT_EQ(ids(store->runs(s1)), (V{"a", "d", "c", "b"}));
+  EXPECT_EQ(ids(store->runs(std::nullopt)), (V{"z", "a", "d", "c", "b"}));
+  EXPECT_EQ(ids(store->runs(s2)), (V{"z"}));
+  store->mark_running("d", "host", 42, 1.0);
+  EXPECT_EQ(ids(store->runs(s1, RunState::kPending)), (V{"a", "c", "b"}));
+  EXPECT_EQ(ids(store->runs(std::nullopt, RunState::kRunning)), (V{"d"}));
+  EXPECT_EQ(store->upsert_study("one", R"({"changed":1})"), s1);  // same id on update
+}
+
+TEST_F(StoreTest, StateTransitionsCountAttempts) {
+  auto store = Store::open(path_);
+  const auto study = store->upsert_study("s", "{}");
+  for (const char* id : {"r", "q"}) {
+    store->insert_run(make_run(id, 1));
+    store->link_run(study, id);
+  }
+  store->mark_running("r", "node1", 1234, 1000.25);
+  auto r = *store->run("r");
+  EXPECT_EQ(r.state, RunState::kRunning);
+  EXPECT_EQ(r.attempts, 1);
+  EXPECT_EQ(r.host, "node1");
+  EXPECT_EQ(r.pid, 1234);
+  EXPECT_EQ(r.started_at, 1000.25);
+
+  store->mark_state("r", RunState::kInterrupted, "signal 15", 75, 5000, 60.5, 1060.75);
+  r = *store->run("r");
+  EXPECT_EQ(r.state, RunState::kInterrupted);
+  EXPECT_EQ(r.pid, 0);  // cleared
+  EXPECT_EQ(r.error, "signal 15");
+  EXPECT_EQ(r.exit_code, 75);
+  EXPECT_EQ(r.last_checkpoint_step, 5000);
+  EXPECT_EQ(r.wall_seconds, 60.5);
+  EXPECT_EQ(r.finished_at, 1060.75);
+
+  store->mark_running("r", "node2", 99, 2000);
+  r = *store->run("r");
+  EXPECT_EQ(r.attempts, 2);
+  EXPECT_EQ(r.host, "node2");
+  EXPECT_EQ(r.last_checkpoint_step, 5000);  // kept for the resume
+
+  store->mark_state("r", RunState::kFailed, "exit 3: unstable", 3, 6000, 80, 2100);
+  const auto counts = store->counts(study);
+  ASSERT_EQ(counts.size(), 5u);  // all five states, zero where none
+  EXPECT_EQ(counts.at(RunState::kPending), 1);
+  EXPECT_EQ(counts.at(RunState::kRunning), 0);
+  EXPECT_EQ(counts.at(RunState::kInterrupted), 0);
+  EXPECT_EQ(counts.at(RunState::kDone), 0);
+  EXPECT_EQ(counts.at(RunState::kFailed), 1);
+
+  EXPECT_THROW(store->mark_running("nope", "h", 1, 1), StoreError);
+  EXPECT_THROW(store->mark_state("nope", RunState::kDone, "", 0, 0, 0, 0), StoreError);
+  EXPECT_THROW(store->mark_state("q", RunState::kRunning, "", 0, 0, 0, 0), StoreError);
+  EXPECT_EQ(store->run("q")->state, RunState::kPending);
+}
+
+TEST_F(StoreTest, ResultsAggregateIntoStatePoints) {
+  auto store = Store::open(path_);
+  const auto study = store->upsert_study("s", "{}");
+  const auto other = store->upsert_study("other", "{}");
+  const std::string p1 = R"({"L":18,"epsilon":0.01,"phi":0.8})";
+  const std::string p2 = R"({"L":18,"epsilon":0.01,"phi":0.7})";
+  const double fs[] = {0.008, 0.009, 0.010};
+  for (int i = 0; i < 3; ++i) {
+    const std::string id = numbered("p1_", i);
+    store->insert_run(make_run(id, 1, p1, 0.8));
+    store->link_run(study, id);
+    store->mark_running(id, "h", 100 + i, 10);
+    store->store_result(make_result(id, fs[i]), 1000 + i, 5.0, 20 + i);
+  }
+  store->insert_run(make_run("p2_0", 1, p2, 0.7));  // only F_f measured
+  store->link_run(study, "p2_0");
+  store->store_result(make_result("p2_0", std::nullopt, 0.004), 10, 1, 2);
+  store->insert_run(make_run("p1_x", 1, p1, 0.8));  // another study's run: not counted
+  store->link_run(other, "p1_x");
+  store->store_result(make_result("p1_x", 0.5), 10, 1, 2);
+
+  const auto run = *store->run("p1_1");
+  EXPECT_EQ(run.state, RunState::kDone);
+  EXPECT_EQ(run.pid, 0);
+  EXPECT_EQ(run.error, "");
+  EXPECT_EQ(run.last_checkpoint_step, 1001);
+  EXPECT_EQ(run.finished_at, 21);
+  const auto res = *store->result("p2_0");
+  EXPECT_FALSE(res.F_s);
+  ASSERT_TRUE(res.F_f);
+  EXPECT_EQ(res.F_f->estimate, 0.004);
+  EXPECT_EQ(store->results(study).size(), 4u);
+
+  store->refresh_points(study);
+  store->refresh_points(study);  // replaces, does not duplicate
+  const auto points = store->points(study);
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0].point_json, p2);  // ordered by phi
+  EXPECT_EQ(points[0].n_Fs, 0);
+  EXPECT_EQ(points[0].n_Ff, 1);
+  EXPECT_EQ(points[0].Ff_mean, 0.004);
+  EXPECT_EQ(points[0].Ff_se, 0);  // n < 2
+  const auto& p = points[1];
+  EXPECT_EQ(p.point_json, p1);
+  EXPECT_EQ(p.phi, 0.8);
+  EXPECT_EQ(p.n_Fs, 3);
+  EXPECT_EQ(p.n_Ff, 0);
+  // Deviations -0.001, 0, +0.001: sample variance 1e-6, sd 0.001, se = 0.001 / sqrt(3).
+  EXPECT_NEAR(p.Fs_mean, 0.009, 1e-15);
+  EXPECT_NEAR(p.Fs_se, 0.001 / std::sqrt(3.0), 1e-15);
+  Raw raw(path_);  // absent forces are NULL in the table, not 0
+  EXPECT_EQ(raw.text("SELECT COUNT(*) FROM state_points WHERE Fs_mean IS NULL"), "1");
+  EXPECT_EQ(raw.text("SELECT COUNT(*) FROM results WHERE Fs IS NULL"), "1");
+}
+
+TEST_F(StoreTest, DoublesRoundTripBitForBit) {
+  auto store = Store::open(path_);
+  const double tiny = std::numeric_limits<double>::denorm_min();
+  const double awkward[] = {0.1, 1.0 / 3.0, 1e-300, tiny, -2.5e17, 123456789.123456789};
+  int i = 0;
+  for (double v : awkward) {
+    auto r = make_run(numbered("d", i++), v);
+    r.phi = v;
+    r.wall_seconds = v;
+    ASSERT_TRUE(store->insert_run(r));
+    store->store_result(make_result(r.run_id, v), 0, v, 1);
+  }
+  i = 0;
+  for (double v : awkward) {
+    const std::string id = numbered("d", i++);
+    const auto r = *store->run(id);
+    EXPECT_TRUE(same_bits(r.cost, v) && same_bits(r.phi, v) && same_bits(r.wall_seconds, v)) << id;
+    EXPECT_TRUE(same_bits(store->result(id)->F_s->estimate, v)) << id;
+  }
+}
+
+TEST_F(StoreTest, FailedTransactionRollsBack) {
+  auto store = Store::open(path_);
+  EXPECT_THROW(store->transaction([&] {
+    store->insert_run(make_run("gone", 1));
+    throw std::runtime_error("body failed");
+  }),
+               std::runtime_error);
+  EXPECT_FALSE(store->run("gone"));
+  // A nested failure takes the whole outer transaction with it.
+  EXPECT_THROW(store->transaction([&] {
+    store->insert_run(make_run("outer", 1));
+    store->transaction([&] {
+      store->insert_run(make_run("inner", 1));
+      store->mark_running("missing", "h", 1, 1);  // throws StoreError
+    });
+  }),
+               StoreError);
+  EXPECT_FALSE(store->run("outer"));
+  EXPECT_FALSE(store->run("inner"));
+  // And a body that succeeds commits everything, nested parts included.
+  store->transaction([&] {
+    store->insert_run(make_run("kept", 1));
+    store->transaction([&] { store->mark_running("kept", "h", 1, 1); });
+  });
+  EXPECT_EQ(store->run("kept")->attempts, 1);
+  Raw raw(path_);  // committed: another connection sees it
+  EXPECT_EQ(raw.text("SELECT state FROM runs WHERE run_id = 'kept'"), "running");
+}
+
+TEST(RunState, NamesRoundTrip) {
+  for (RunState s : {RunState::kPending, RunState::kRunning, RunState::kInterrupted,
+                     RunState::kDone, RunState::kFailed}) {
+    EXPECT_EQ(run_state_from(to_string(s)), s);
+  }
+  EXPECT_THROW(run_state_from("finished"), StoreError);
+}
+
+TEST(NetworkFileSystem, TempFolderIsLocal) {
+  std::string name = "untouched";
+  EXPECT_FALSE(on_network_file_system((fs::temp_directory_path() / "x.sqlite").string(), &name));
+  EXPECT_EQ(name, "untouched");
+  EXPECT_FALSE(on_network_file_system("relative.sqlite"));
+}
+
+}  // namespace
+}  // namespace wetstore

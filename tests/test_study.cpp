@@ -1,0 +1,141 @@
+// Study definitions: expansion over axes (product) and zipped groups, run identity by
+// content (golden ids), and bad studies rejected with the JSON path and the reason.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "spec_oracle.h"
+#include "study.h"
+
+namespace wetsweep {
+namespace {
+
+using nlohmann::json;
+
+json small_study() {
+  return json::parse(R"({
+    "name": "t",
+    "measurement": "F_s",
+    "base": {"model": {"L": 12}, "preparation": {"inflation_time": 5},
+             "forcing": {"schedule": "ramp", "start": 0.04, "stop": 0.02, "step": 0.01,
+                         "hold": 4, "initial_hold": 4}},
+    "axes": {"model.phi": [0.68, 0.72], "preparation.seed": {"from": 1, "to": 3}},
+    "zip": [{"model.epsilon": [0.01, 0.02], "forcing.hold": [4, 6]}]
+  })");
+}
+
+std::string error_of(const json& j) {
+  try {
+    plan_runs(study_from_json(j, "bad.json"), WETSIM_EXE);
+  } catch (const StudyError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Study, ProductOfAxesAndZippedGroups) {
+  const Study s = study_from_json(small_study(), "t.json");
+  const auto runs = expand(s);
+  ASSERT_EQ(runs.size(), 2u * 3u * 2u);
+  std::set<std::string> points, specs;
+  for (const auto& r : runs) {
+    points.insert(r.point.dump());
+    specs.insert(r.spec.dump());
+    EXPECT_FALSE(r.point.contains("preparation.seed"));  // the seed is not a state point
+    // Zipped values go together.
+    const double eps = r.spec["model"]["epsilon"], hold = r.spec["forcing"]["hold"];
+    EXPECT_EQ(hold, eps == 0.01 ? 4.0 : 6.0);
+    EXPECT_EQ(r.spec["model"]["L"], 12);  // the base stays
+  }
+  EXPECT_EQ(points.size(), 4u);
+  EXPECT_EQ(specs.size(), 12u);
+  // The last factor (the zipped group) runs fastest, then the seed, then phi.
+  EXPECT_EQ(runs[0].spec["preparation"]["seed"], 1);
+  EXPECT_EQ(runs[2].spec["preparation"]["seed"], 2);
+  EXPECT_EQ(runs[4].spec["preparation"]["seed"], 3);
+  EXPECT_EQ(runs[6].spec["model"]["phi"], 0.72);
+}
+
+TEST(Study, RangesAreInclusive) {
+  json j = small_study();
+  j["axes"] = {{"model.phi", {{"from", 0.6}, {"to", 0.7}, {"step", 0.05}}}};
+  j.erase("zip");
+  const auto runs = expand(study_from_json(j, "t.json"));
+  ASSERT_EQ(runs.size(), 3u);
+  EXPECT_DOUBLE_EQ(runs[2].spec["model"]["phi"].get<double>(), 0.7);
+}
+
+// Ids are hashes of the canonical spec: these must not change unless the spec format does
+// (then bump kSpecVersion in sim/run_spec.h, and every id changes on purpose).
+TEST(Study, GoldenRunIds) {
+  json j = small_study();
+  j["axes"] = {{"model.phi", {0.68, 0.72}}};
+  j.erase("zip");
+  const auto runs = plan_runs(study_from_json(j, "t.json"), WETSIM_EXE);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].run_id, "1b5a28d5a506264e");
+  EXPECT_EQ(runs[1].run_id, "f76802a9c6f27f79");
+  EXPECT_EQ(runs[0].n_disks, 122);
+  EXPECT_GT(runs[0].cost, 0);
+}
+
+TEST(Study, SameContentSameIdsAndNewAxisValueAddsOnlyNewRuns) {
+  const auto a = plan_runs(study_from_json(small_study(), "t.json"), WETSIM_EXE);
+  json j = small_study();
+  j["axes"]["model.phi"] = {0.68, 0.72, 0.76};
+  j["base"]["model"]["L"] = 12.0;  // 12 and 12.0 are the same spec
+  const auto b = plan_runs(study_from_json(j, "t.json"), WETSIM_EXE);
+  std::set<std::string> ia, ib;
+  for (const auto& r : a) ia.insert(r.run_id);
+  for (const auto& r : b) ib.insert(r.run_id);
+  EXPECT_EQ(ia.size(), 12u);
+  EXPECT_EQ(ib.size(), 18u);
+  for (const auto& id : ia) EXPECT_TRUE(ib.count(id)) << id;
+}
+
+TEST(Study, BadStudiesNameTheFieldAndTheReason) {
+  auto expect = [](json j, const std::string& needle) {
+    const std::string e = error_of(j);
+    EXPECT_NE(e.find(needle), std::string::npos) << "wanted '" << needle << "' in: " << e;
+    EXPECT_NE(e.find("bad.json"), std::string::npos) << e;
+  };
+  json j = small_study();
+  j["axis"] = json::object();
+  expect(j, "axis: unknown key");
+  j = small_study();
+  j["axes"]["model.phi"] = "0.7";
+  expect(j, "axes.model.phi: wrong type");
+  j = small_study();
+  j["axes"]["model.phi"] = json::array();
+  expect(j, "axes.model.phi: empty axis");
+  j = small_study();
+  j["axes"]["model.phi"] = {0.7, 0.95};
+  expect(j, "axes.model.phi[1]: impossible phi");
+  j["axes"]["model.phi"] = {0.0};
+  expect(j, "axes.model.phi[0]: impossible phi");
+  j = small_study();
+  j["zip"][0]["model.epsilon"] = {0.01, -0.01};
+  expect(j, "zip[0].model.epsilon[1]: epsilon must be > 0");
+  j = small_study();
+  j["axes"]["preparation.seed"] = {1, 2.5};
+  expect(j, "axes.preparation.seed[1]: a seed must be a non-negative integer");
+  j = small_study();
+  j["base"]["model"]["L"] = 3;
+  expect(j, "base.model.L: ");
+  j = small_study();
+  j["axes"]["model.L"] = {12, 3};
+  expect(j, "axes.model.L[1]: ");
+  j = small_study();
+  j["base"]["model"]["phii"] = 0.7;
+  expect(j, "base.model.phii: unknown key");
+  j = small_study();
+  j["zip"][0]["forcing.hold"] = {4};
+  expect(j, "zip[0]");
+  j = small_study();
+  j.erase("zip");
+  j["base"]["forcing"] = {{"schedule", "fixed"}, {"F_e", 0.01}, {"duration", 10}};
+  expect(j, "needs a ramp down");
+}
+
+}  // namespace
+}  // namespace wetsweep

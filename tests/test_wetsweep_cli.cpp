@@ -1,0 +1,211 @@
+// wetsweep end to end on tiny studies: a study runs to results; launching it again adds
+// nothing; kill -9 of the driver mid-study and resume loses and duplicates no run and ends
+// with the results of an uninterrupted study; a worker killed mid-run is retried from its
+// checkpoint; Ctrl-C checkpoints and says how to resume; a second driver is refused.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+struct Outcome {
+  int rc = -1;
+  std::string output;
+};
+
+Outcome sh(const std::string& cmd) {
+  Outcome o;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  std::array<char, 4096> buf{};
+  while (p && fgets(buf.data(), buf.size(), p)) o.output += buf.data();
+  const int status = p ? pclose(p) : -1;
+  o.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+const std::string kSweep = WETSWEEP_EXE;
+
+std::string fresh(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("wetsweep_test_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+// Four runs of 124-132 disks; `hold` sets how long each lasts (hold 4: ~0.1 s).
+std::string write_study(const std::string& dir, double hold, double checkpoint_every = 600) {
+  const json j = {
+      {"name", "tiny"},
+      {"measurement", "F_s"},
+      {"base",
+       {{"model", {{"L", 12}}},
+        {"preparation", {{"inflation_time", 5}}},
+        {"checkpoint", {{"every_seconds", checkpoint_every}}},
+        {"forcing",
+         {{"schedule", "ramp"},
+          {"start", 0.04},
+          {"stop", 0.02},
+          {"step", 0.01},
+          {"hold", hold},
+          {"initial_hold", hold}}}}},
+      {"axes", {{"model.phi", {0.68, 0.72}}, {"preparation.seed", {{"from", 1}, {"to", 2}}}}}};
+  const std::string path = dir + "/tiny.json";
+  std::ofstream(path) << j.dump(2);
+  return path;
+}
+
+std::string db(const std::string& dir) { return dir + "/store/wetsweep.sqlite"; }
+
+json results(const std::string& dir) {
+  const Outcome o = sh(kSweep + " --db " + db(dir) + " results tiny --json");
+  EXPECT_EQ(o.rc, 0) << o.output;
+  return json::parse(o.output.substr(o.output.find('{')));
+}
+
+// Per run: id, state and the engine's own per-step numbers (bit-exact across interruptions).
+std::map<std::string, json> run_table(const std::string& dir) {
+  std::map<std::string, json> out;
+  const json all = results(dir);
+  for (const auto& r : all["runs"]) {
+    const std::string id = r["run_id"];
+    std::ifstream in(fs::path(dir) / "store" / id / "result.json");
+    const json res = json::parse(in);
+    out[id] = {{"state", r["state"]}, {"steps", res["steps"]}, {"critical", res["critical"]}};
+  }
+  return out;
+}
+
+TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
+  const std::string dir = fresh("e2e");
+  const std::string study = write_study(dir, 4);
+  Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("4 runs, 4 new"), std::string::npos) << o.output;
+  const json r = results(dir);
+  ASSERT_EQ(r["runs"].size(), 4u);
+  for (const auto& run : r["runs"]) EXPECT_EQ(run["state"], "done") << run.dump();
+  ASSERT_EQ(r["points"].size(), 2u);  // two phi, seeds averaged
+  for (const auto& p : r["points"]) EXPECT_GT(p["Fs_eq15"].get<double>(), 0.0);
+  o = sh(kSweep + " --db " + db(dir) + " launch " + study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("4 runs, 0 new"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " results tiny");
+  EXPECT_NE(o.output.find("Eq.15"), std::string::npos) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " results tiny --csv");
+  EXPECT_EQ(o.output.rfind("phi,epsilon,L,n_Fs", 0), 0u) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " status");
+  EXPECT_NE(o.output.find("done 4"), std::string::npos) << o.output;
+}
+
+TEST(Wetsweep, KillMinusNineOfTheDriverThenResumeLosesNothing) {
+  const std::string ref = fresh("ref"), dir = fresh("kill9");
+  ASSERT_EQ(sh(kSweep + " --db " + db(ref) + " --jobs 2 launch " + write_study(ref, 150, 0.1)).rc,
+            0);
+  const std::string study = write_study(dir, 150, 0.1);
+  Outcome o =
+      sh("timeout -s KILL 1.5 " + kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  EXPECT_NE(o.rc, 0);
+  o = sh(kSweep + " --db " + db(dir) + " status");
+  EXPECT_EQ(o.output.find("done 4"), std::string::npos) << "the study finished before the kill";
+  o = sh(kSweep + " --db " + db(dir) + " --jobs 2 resume");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const auto a = run_table(ref), b = run_table(dir);
+  ASSERT_EQ(a.size(), 4u);
+  EXPECT_EQ(a, b);  // same runs, same states, same per-step numbers and critical forces
+}
+
+TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
+  const std::string ref = fresh("wref"), dir = fresh("wkill");
+  ASSERT_EQ(sh(kSweep + " --db " + db(ref) + " --jobs 1 launch " + write_study(ref, 150, 0.1)).rc,
+            0);
+  const std::string study = write_study(dir, 150, 0.1);
+  const pid_t driver = fork();
+  if (driver == 0) {
+    execl(kSweep.c_str(), kSweep.c_str(), "--db", db(dir).c_str(), "--jobs", "1", "launch",
+          study.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait until the first worker has written a checkpoint, then kill it.
+  bool killed = false;
+  for (int i = 0; i < 200 && !killed; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    if (!fs::exists(fs::path(dir) / "store")) continue;
+    for (const auto& e : fs::directory_iterator(fs::path(dir) / "store")) {
+      if (!fs::exists(e.path() / "checkpoint.bin") || fs::exists(e.path() / "result.json"))
+        continue;
+      // pgrep -f would also match the shell that runs it: ask for the wetsim process by name.
+      const Outcome pg = sh("pgrep -f '^[^ ]*wetsim run .*" + e.path().filename().string() + "'");
+      if (pg.rc == 0 && ::kill(std::stoi(pg.output), SIGKILL) == 0) killed = true;
+      break;
+    }
+  }
+  int status = 0;
+  waitpid(driver, &status, 0);
+  ASSERT_TRUE(killed) << "no worker with a checkpoint found";
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  const json r = results(dir);
+  int retried = 0;
+  for (const auto& run : r["runs"]) {
+    EXPECT_EQ(run["state"], "done");
+    if (run["attempts"] == 2) {
+      ++retried;
+      const Outcome log =
+          sh("cat " + dir + "/store/" + run["run_id"].get<std::string>() + "/worker.log");
+      EXPECT_NE(log.output.find("resuming"), std::string::npos) << log.output;
+    }
+  }
+  EXPECT_EQ(retried, 1);
+  EXPECT_EQ(run_table(ref), run_table(dir));
+}
+
+TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
+  const std::string dir = fresh("sigint");
+  const std::string study = write_study(dir, 150, 0.1);
+  const pid_t driver = fork();
+  if (driver == 0) {
+    execl(kSweep.c_str(), kSweep.c_str(), "--db", db(dir).c_str(), "--jobs", "2", "launch",
+          study.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  const Outcome second = sh(kSweep + " --db " + db(dir) + " resume");
+  EXPECT_EQ(second.rc, 4) << second.output;
+  EXPECT_NE(second.output.find("in use by another driver"), std::string::npos) << second.output;
+  EXPECT_NE(second.output.find("pid " + std::to_string(driver)), std::string::npos)
+      << second.output;
+  ::kill(driver, SIGINT);
+  int status = 0;
+  waitpid(driver, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 75);
+  const Outcome st = sh(kSweep + " --db " + db(dir) + " status");
+  EXPECT_NE(st.output.find("interrupted"), std::string::npos) << st.output;
+  const Outcome go = sh(kSweep + " --db " + db(dir) + " resume");
+  ASSERT_EQ(go.rc, 0) << go.output;
+  const json after = results(dir);
+  for (const auto& run : after["runs"]) EXPECT_EQ(run["state"], "done");
+}
+
+TEST(Wetsweep, BadStudyExits2NamingTheField) {
+  const std::string dir = fresh("bad");
+  std::ofstream(dir + "/bad.json") << R"({"name": "b", "axes": {"model.phi": [0.7, 0.93]}})";
+  const Outcome o = sh(kSweep + " --db " + db(dir) + " launch " + dir + "/bad.json");
+  EXPECT_EQ(o.rc, 2);
+  EXPECT_NE(o.output.find("axes.model.phi[1]"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(db(dir)));  // nothing registered
+}
+
+}  // namespace
