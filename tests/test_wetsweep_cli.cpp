@@ -199,6 +199,24 @@ TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
   for (const auto& run : after["runs"]) EXPECT_EQ(run["state"], "done");
 }
 
+TEST(Wetsweep, NumericalInstabilityFailsOnceWithTheEnginesMessage) {
+  const std::string dir = fresh("unstable");
+  json j = json::parse(std::ifstream(write_study(dir, 4)));
+  j["base"]["numerics"] = {{"dt", 0.05}};
+  j["axes"] = {{"model.phi", {0.7}}};
+  std::ofstream(dir + "/tiny.json") << j.dump();
+  const Outcome o = sh(kSweep + " --db " + db(dir) + " launch " + dir + "/tiny.json");
+  EXPECT_EQ(o.rc, 1) << o.output;  // some runs failed
+  const json r = results(dir);
+  ASSERT_EQ(r["runs"].size(), 1u);
+  const json& run = r["runs"][0];
+  EXPECT_EQ(run["state"], "failed");
+  EXPECT_EQ(run["attempts"], 1);  // exit 3 would fail again: not retried
+  EXPECT_NE(run["error"].get<std::string>().find("numerical instability at step"),
+            std::string::npos)
+      << run.dump();
+}
+
 TEST(Wetsweep, BadStudyExits2NamingTheField) {
   const std::string dir = fresh("bad");
   std::ofstream(dir + "/bad.json") << R"({"name": "b", "axes": {"model.phi": [0.7, 0.93]}})";
