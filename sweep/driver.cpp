@@ -153,8 +153,9 @@ class Session {
       view.log(fmt::format("wetsweep: finished {}", describe(r)));
       return std::nullopt;
     }
+    const std::int64_t step = checkpoint_step(dir);
     if (!e.signaled && e.code == 75) {
-      store_.mark_state(r.run_id, RunState::kInterrupted, "", 75, 0, 0, t);
+      store_.mark_state(r.run_id, RunState::kInterrupted, "", 75, step, 0, t);
       if (stopping) return std::nullopt;
       view.log(
           fmt::format("wetsweep: {} was interrupted from outside; starting it again", describe(r)));
@@ -178,7 +179,7 @@ class Session {
     }
     store_.mark_state(r.run_id, RunState::kInterrupted,
                       fmt::format("attempt {} ended: {}", r.attempts, why),
-                      e.signaled ? -e.code : e.code, 0, 0, t);
+                      e.signaled ? -e.code : e.code, step, 0, t);
     view.log(fmt::format("wetsweep: {} ({}); retrying from its last checkpoint", describe(r), why));
     return store_.run(r.run_id);
   }

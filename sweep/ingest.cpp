@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -30,6 +32,19 @@ bool has_checkpoint(const fs::path& dir) {
     if (fs::exists(dir / f)) return true;
   }
   return false;
+}
+
+std::int64_t checkpoint_step(const fs::path& dir) {
+  std::int64_t best = 0;
+  for (const char* f : {"checkpoint.bin", "checkpoint.new.bin", "checkpoint.prev.bin"}) {
+    std::ifstream in(dir / f, std::ios::binary);
+    char head[32];
+    if (!in.read(head, sizeof head) || std::string(head, 8) != "WETSIMCK") continue;
+    std::int64_t step;
+    std::memcpy(&step, head + 24, sizeof step);
+    best = std::max(best, step);
+  }
+  return best;
 }
 
 std::string log_tail(const fs::path& log, std::size_t max_chars) {

@@ -3,6 +3,7 @@
 // by which their results reach it.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 
@@ -12,6 +13,10 @@ namespace wetsweep {
 
 double now_unix();
 bool has_checkpoint(const std::filesystem::path& dir);
+// The step of the newest checkpoint in a run folder, from the checkpoint header of the file
+// contract (magic "WETSIMCK", u32 version, u32 byte order, u64 spec hash, u64 step); 0 if none.
+// The checksum is wetsim's to verify; this only reports progress.
+std::int64_t checkpoint_step(const std::filesystem::path& dir);
 std::string log_tail(const std::filesystem::path& log, std::size_t max_chars = 600);
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run,
             const std::filesystem::path& dir);

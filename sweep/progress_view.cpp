@@ -23,6 +23,7 @@ std::optional<RunProgress> read_progress(const fs::path& dir) {
     const double planned = j.value("planned_steps", 0.0);
     p.fraction = planned > 0 ? std::min(1.0, j.value("step", 0.0) / planned) : 0.0;
     p.age_seconds = now_unix() - j.value("updated", 0.0);
+    p.step = j.value("step", std::int64_t{0});
     return p;
   } catch (const std::exception&) {
     return std::nullopt;  // being replaced right now: next time

@@ -6,6 +6,7 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -22,6 +23,7 @@ struct RunProgress {  // a worker's progress.json
   double eta_seconds_at_most = -1;
   double fraction = 0;  // step / planned steps
   double age_seconds = 0;
+  std::int64_t step = 0;  // at the latest update (always written at a checkpoint)
 };
 std::optional<RunProgress> read_progress(const std::filesystem::path& dir);
 std::string format_duration(double seconds);

@@ -54,8 +54,9 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
                        c.at(RunState::kFailed));
     for (const auto& r : store->runs(id)) {
       if (r.state == RunState::kDone) continue;
-      std::string line = fmt::format("  {} {:<11} attempts {} {}", r.run_id,
-                                     wetstore::to_string(r.state), r.attempts, r.point_json);
+      std::string line = fmt::format("  {} {:<11} attempts {} checkpoint at step {} {}", r.run_id,
+                                     wetstore::to_string(r.state), r.attempts,
+                                     r.last_checkpoint_step, r.point_json);
       if (const auto p = read_progress(root / r.run_id)) {
         line += fmt::format("  t = {:.0f} tau, {:.0f}% of planned steps, {:.3g} particle-steps/s",
                             p->forcing_time, 100 * p->fraction, p->particle_steps_per_second);

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "shell.h"
 #include "small_runs.h"
 #include "spec_json.h"
 
@@ -19,20 +20,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::fresh_dir;
 
-struct Outcome {
-  int rc = -1;
-  std::string output;  // stdout and stderr
-};
-
-Outcome sh(const std::string& cmd) {
-  Outcome o;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) o.output += buf.data();
-  const int status = p ? pclose(p) : -1;
-  o.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
+using testing::Outcome;
+using testing::sh;
 
 const std::string kExe = WETSIM_EXE;
 

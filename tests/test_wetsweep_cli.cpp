@@ -15,25 +15,15 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "shell.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct Outcome {
-  int rc = -1;
-  std::string output;
-};
-
-Outcome sh(const std::string& cmd) {
-  Outcome o;
-  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf{};
-  while (p && fgets(buf.data(), buf.size(), p)) o.output += buf.data();
-  const int status = p ? pclose(p) : -1;
-  o.rc = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
+using wetsim::testing::Outcome;
+using wetsim::testing::sh;
 
 const std::string kSweep = WETSWEEP_EXE;
 
@@ -193,6 +183,9 @@ TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
   EXPECT_EQ(WEXITSTATUS(status), 75);
   const Outcome st = sh(kSweep + " --db " + db(dir) + " status");
   EXPECT_NE(st.output.find("interrupted"), std::string::npos) << st.output;
+  EXPECT_NE(st.output.find("checkpoint at step "), std::string::npos) << st.output;
+  EXPECT_EQ(st.output.find("interrupted attempts 1 checkpoint at step 0 "), std::string::npos)
+      << "an interrupted run without its checkpoint step: " << st.output;
   const Outcome go = sh(kSweep + " --db " + db(dir) + " resume");
   ASSERT_EQ(go.rc, 0) << go.output;
   const json after = results(dir);
