@@ -3,6 +3,7 @@
 //   wetsweep resume [STUDY]          continue every unfinished run (after Ctrl-C, kill -9, reboot)
 //   wetsweep status [STUDY]          counts per state; progress of unfinished runs
 //   wetsweep results STUDY [--csv|--json]   F_s, F_f per state point beside Eq. (15)
+//   wetsweep collapse STUDY... [--csv|--json] the data collapse and the fits of B (Eq. 15)
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
 // --wetsim PATH, --backend local.
 #include <unistd.h>
@@ -40,7 +41,14 @@ int main(int argc, char** argv) {
   bool csv = false, as_json = false;
   results_cmd->add_flag("--csv", csv, "CSV of the state points");
   results_cmd->add_flag("--json", as_json, "JSON of state points and runs");
-  for (auto* sub : {launch_cmd, resume_cmd, status_cmd, results_cmd}) sub->fallthrough();
+  auto* collapse_cmd = app.add_subcommand("collapse", "F_s L/(8 eps) against Eq. (15), fits of B");
+  std::vector<std::string> collapse_studies;
+  collapse_cmd->add_option("studies", collapse_studies, "studies to pool")->required();
+  collapse_cmd->add_flag("--csv", csv, "CSV of the points");
+  collapse_cmd->add_flag("--json", as_json, "JSON of the points and fits");
+  for (auto* sub : {launch_cmd, resume_cmd, status_cmd, results_cmd, collapse_cmd}) {
+    sub->fallthrough();
+  }
 
   CLI11_PARSE(app, argc, argv);
   if (backend == "slurm") {
@@ -58,6 +66,11 @@ int main(int argc, char** argv) {
       return print_status(
           opt.db, study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
           std::cout);
+    }
+    if (*collapse_cmd) {
+      return print_collapse(opt.db, collapse_studies,
+                            as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
+                            std::cout);
     }
     if (*results_cmd) {
       return print_results(opt.db, study_name,

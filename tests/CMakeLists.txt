@@ -4,7 +4,7 @@ file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE sim sweep store GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE sim sweep store Eigen3::Eigen GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     WETSIM_EXE="$<TARGET_FILE:wetsim>" WETSWEEP_EXE="$<TARGET_FILE:wetsweep>"
     TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -1,0 +1,44 @@
+// The data collapse of Eq. (15): F_s L / (8 eps) against the scaling variable
+//   x = -ln sqrt(2 eps) sqrt(phi / (phi_rcp - phi)),
+// with two least-squares fits (Eigen): (1) y = B x with phi_rcp = 0.84 as in the paper, B with
+// its standard error and the residual of every point; (2) y = B (-ln sqrt(2 eps))
+// (phi / (phi_rcp - phi))^alpha with B, phi_rcp and alpha free (Levenberg-Marquardt), each
+// with its standard error from the covariance s^2 (J^T J)^-1.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace wetsweep {
+
+struct CollapsePoint {
+  std::string study;
+  double phi = 0, epsilon = 0, L = 0;
+  int n = 0;
+  double Fs = 0, Fs_se = 0;
+  double y = 0, y_se = 0;  // F_s L / (8 eps) and its standard error
+  double x = 0;            // the scaling variable at phi_rcp = 0.84
+  double fit = 0;          // B x of fit (1)
+  double residual = 0;     // y - B x
+};
+
+struct LinearFit {
+  double B = 0, B_se = 0, rms = 0;
+  int n = 0;
+};
+
+struct FreeFit {
+  bool converged = false;
+  double B = 0, B_se = 0, phi_rcp = 0, phi_rcp_se = 0, alpha = 0, alpha_se = 0, rms = 0;
+  int n = 0, iterations = 0;
+  std::string note;  // why there is no fit, when there is none
+};
+
+double scaling_variable(double phi, double eps, double phi_rcp = 0.84, double alpha = 0.5);
+
+// Fit (1) through the origin; fills fit and residual of each point. Needs n >= 2.
+LinearFit fit_prefactor(std::vector<CollapsePoint>& points);
+// Fit (2). Needs n >= 4 and at least two distinct phi.
+FreeFit fit_free(const std::vector<CollapsePoint>& points);
+
+}  // namespace wetsweep

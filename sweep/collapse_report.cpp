@@ -1,0 +1,112 @@
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "collapse.h"
+#include "eq15.h"
+#include "reports.h"
+#include "run_store.h"
+
+namespace wetsweep {
+
+int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
+                   std::ostream& out) {
+  if (!std::filesystem::exists(db)) throw wetstore::StoreError(db + ": no such store");
+  auto store = wetstore::Store::open(db);
+  std::vector<CollapsePoint> pts;
+  for (const std::string& name : studies) {
+    const auto id = store->study_id(name);
+    if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
+    for (const auto& p : store->points(*id)) {
+      if (p.n_Fs == 0 || !(p.phi < kPaperPhiRcp)) continue;
+      CollapsePoint c;
+      c.study = name;
+      c.phi = p.phi;
+      c.epsilon = p.epsilon;
+      c.L = p.L;
+      c.n = p.n_Fs;
+      c.Fs = p.Fs_mean;
+      c.Fs_se = p.Fs_se;
+      const double scale = p.L / (8.0 * p.epsilon);
+      c.y = p.Fs_mean * scale;
+      c.y_se = p.Fs_se * scale;
+      c.x = scaling_variable(p.phi, p.epsilon, kPaperPhiRcp);
+      pts.push_back(c);
+    }
+  }
+  if (pts.empty()) {
+    out << "no state point with an F_s in " << fmt::format("{}", fmt::join(studies, ", ")) << "\n";
+    return 1;
+  }
+  const LinearFit lin = fit_prefactor(pts);
+  const FreeFit free = fit_free(pts);
+
+  if (format == Format::kJson) {
+    nlohmann::json j;
+    j["fit_B"] = {{"B", lin.B},        {"B_se", lin.B_se},        {"rms", lin.rms},
+                  {"n", lin.n},        {"phi_rcp", kPaperPhiRcp}, {"alpha", 0.5},
+                  {"paper_B", kPaperB}};
+    j["fit_free"] = {{"converged", free.converged},
+                     {"B", free.B},
+                     {"B_se", free.B_se},
+                     {"phi_rcp", free.phi_rcp},
+                     {"phi_rcp_se", free.phi_rcp_se},
+                     {"alpha", free.alpha},
+                     {"alpha_se", free.alpha_se},
+                     {"rms", free.rms},
+                     {"n", free.n},
+                     {"note", free.note}};
+    for (const auto& p : pts) {
+      j["points"].push_back({{"study", p.study},
+                             {"phi", p.phi},
+                             {"epsilon", p.epsilon},
+                             {"L", p.L},
+                             {"n", p.n},
+                             {"Fs", p.Fs},
+                             {"Fs_se", p.Fs_se},
+                             {"y", p.y},
+                             {"y_se", p.y_se},
+                             {"x", p.x},
+                             {"fit", p.fit},
+                             {"residual", p.residual}});
+    }
+    out << j.dump(2) << "\n";
+    return 0;
+  }
+  if (format == Format::kCsv) {
+    out << "study,phi,epsilon,L,n,Fs,Fs_se,Fs_L_over_8eps,se,x,fit,residual\n";
+    for (const auto& p : pts) {
+      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", p.study, p.phi, p.epsilon, p.L,
+                         p.n, p.Fs, p.Fs_se, p.y, p.y_se, p.x, p.fit, p.residual);
+    }
+    return 0;
+  }
+  out << fmt::format(
+      "data collapse of Eq. (15): y = F_s L/(8 eps) against x = -ln sqrt(2 eps) "
+      "sqrt(phi/(0.84 - phi))\n");
+  out << fmt::format("{:<12} {:>6} {:>7} {:>5} {:>3} {:>8} {:>7} {:>7} {:>7} {:>8}\n", "study",
+                     "phi", "eps", "L", "n", "y", "+-", "x", "B x", "residual");
+  for (const auto& p : pts) {
+    out << fmt::format(
+        "{:<12} {:>6.3f} {:>7.4g} {:>5.4g} {:>3} {:>8.3f} {:>7.3f} {:>7.3f} "
+        "{:>7.3f} {:>8.3f}\n",
+        p.study, p.phi, p.epsilon, p.L, p.n, p.y, p.y_se, p.x, p.fit, p.residual);
+  }
+  out << fmt::format(
+      "fit y = B x (phi_rcp = 0.84, alpha = 1/2): B = {:.4f} +- {:.4f} over {} "
+      "points, rms residual {:.3f}; paper B = 0.45 +- 0.05\n",
+      lin.B, lin.B_se, lin.n, lin.rms);
+  if (free.note.empty() || free.converged) {
+    out << fmt::format(
+        "fit with phi_rcp and alpha free: B = {:.4f} +- {:.4f}, phi_rcp = {:.4f} "
+        "+- {:.4f}, alpha = {:.3f} +- {:.3f}, rms {:.3f}\n",
+        free.B, free.B_se, free.phi_rcp, free.phi_rcp_se, free.alpha, free.alpha_se, free.rms);
+  } else {
+    out << "fit with phi_rcp and alpha free: " << free.note << "\n";
+  }
+  return 0;
+}
+
+}  // namespace wetsweep
