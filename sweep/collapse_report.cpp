@@ -11,15 +11,14 @@
 
 namespace wetsweep {
 
-int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
-                   std::ostream& out) {
-  if (!std::filesystem::exists(db)) throw wetstore::StoreError(db + ": no such store");
-  auto store = wetstore::Store::open(db);
+std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
+                                           const std::vector<std::string>& studies) {
+  const std::string& db = store.path();
   std::vector<CollapsePoint> pts;
   for (const std::string& name : studies) {
-    const auto id = store->study_id(name);
+    const auto id = store.study_id(name);
     if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
-    for (const auto& p : store->points(*id)) {
+    for (const auto& p : store.points(*id)) {
       if (p.n_Fs == 0 || !(p.phi < kPaperPhiRcp)) continue;
       CollapsePoint c;
       c.study = name;
@@ -36,6 +35,14 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
       pts.push_back(c);
     }
   }
+  return pts;
+}
+
+int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
+                   std::ostream& out) {
+  if (!std::filesystem::exists(db)) throw wetstore::StoreError(db + ": no such store");
+  auto store = wetstore::Store::open(db);
+  std::vector<CollapsePoint> pts = collapse_points(*store, studies);
   if (pts.empty()) {
     out << "no state point with an F_s in " << fmt::format("{}", fmt::join(studies, ", ")) << "\n";
     return 1;

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "collapse.h"
+#include "run_store.h"
+
 namespace wetsweep {
 
 enum class Format { kTable, kCsv, kJson };
@@ -14,8 +17,16 @@ enum class Format { kTable, kCsv, kJson };
 int print_status(const std::string& db, const std::optional<std::string>& study, std::ostream& out);
 // `wetsweep collapse STUDY...`: the state points of the studies, y = F_s L/(8 eps) against
 // the scaling variable of Eq. (15), and the two fits of collapse.h.
+// The state points with an F_s of the named studies, as collapse points (collapse.h).
+std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
+                                           const std::vector<std::string>& studies);
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
                    std::ostream& out);
+// `wetsweep plot STUDY... --out DIR`: writes DIR/manifest.json (state points, runs and their
+// folders, the collapse fit) and runs the figure script on it (studies/figures.py,
+// matplotlib), which writes every figure as PNG plus CSV and names each file.
+int plot_figures(const std::string& db, const std::vector<std::string>& studies,
+                 const std::string& out_dir, const std::string& script, std::ostream& out);
 int print_results(const std::string& db, const std::string& study, Format format,
                   std::ostream& out);
 

@@ -4,16 +4,32 @@
 //   wetsweep status [STUDY]          counts per state; progress of unfinished runs
 //   wetsweep results STUDY [--csv|--json]   F_s, F_f per state point beside Eq. (15)
 //   wetsweep collapse STUDY... [--csv|--json] the data collapse and the fits of B (Eq. 15)
+//   wetsweep plot STUDY... [--out DIR]        figures (PNG + CSV), each file named
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
 // --wetsim PATH, --backend local.
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
 #include "driver.h"
 #include "reports.h"
 #include "run_store.h"
+
+namespace {
+
+// studies/figures.py of the source tree this wetsweep was built from (build/sweep/wetsweep),
+// else of the current folder.
+std::string default_figure_script() {
+  std::error_code ec;
+  const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const auto candidate = self.parent_path().parent_path().parent_path() / "studies/figures.py";
+  if (!ec && std::filesystem::exists(candidate)) return candidate.string();
+  return "studies/figures.py";
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace wetsweep;
@@ -46,7 +62,14 @@ int main(int argc, char** argv) {
   collapse_cmd->add_option("studies", collapse_studies, "studies to pool")->required();
   collapse_cmd->add_flag("--csv", csv, "CSV of the points");
   collapse_cmd->add_flag("--json", as_json, "JSON of the points and fits");
-  for (auto* sub : {launch_cmd, resume_cmd, status_cmd, results_cmd, collapse_cmd}) {
+  auto* plot_cmd = app.add_subcommand("plot", "figures (PNG + CSV) of studies, named as written");
+  std::vector<std::string> plot_studies;
+  std::string plot_out = "figures", plot_script;
+  plot_cmd->add_option("studies", plot_studies, "studies to draw")->required();
+  plot_cmd->add_option("--out", plot_out, "folder for the figures (default: figures)");
+  plot_cmd->add_option("--script", plot_script,
+                       "the figure script (default: studies/figures.py of this source tree)");
+  for (auto* sub : {launch_cmd, resume_cmd, status_cmd, results_cmd, collapse_cmd, plot_cmd}) {
     sub->fallthrough();
   }
 
@@ -66,6 +89,10 @@ int main(int argc, char** argv) {
       return print_status(
           opt.db, study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
           std::cout);
+    }
+    if (*plot_cmd) {
+      if (plot_script.empty()) plot_script = default_figure_script();
+      return plot_figures(opt.db, plot_studies, plot_out, plot_script, std::cout);
     }
     if (*collapse_cmd) {
       return print_collapse(opt.db, collapse_studies,

@@ -35,7 +35,9 @@ std::string fresh(const std::string& name) {
 }
 
 // Four runs of 124-132 disks; `hold` sets how long each lasts (hold 4: ~0.1 s).
-std::string write_study(const std::string& dir, double hold, double checkpoint_every = 600) {
+// stop < 0.02 reaches below F_s(L = 12) ~ 0.013, so the runs find a transition.
+std::string write_study(const std::string& dir, double hold, double checkpoint_every = 600,
+                        double stop = 0.02) {
   const json j = {
       {"name", "tiny"},
       {"measurement", "F_s"},
@@ -46,7 +48,8 @@ std::string write_study(const std::string& dir, double hold, double checkpoint_e
         {"forcing",
          {{"schedule", "ramp"},
           {"start", 0.04},
-          {"stop", 0.02},
+          {"stop", stop},
+          {"stop_at_transition", stop < 0.02},
           {"step", 0.01},
           {"hold", hold},
           {"initial_hold", hold}}}}},
@@ -79,7 +82,7 @@ std::map<std::string, json> run_table(const std::string& dir) {
 
 TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   const std::string dir = fresh("e2e");
-  const std::string study = write_study(dir, 4);
+  const std::string study = write_study(dir, 30, 600, 0.0);
   Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
   ASSERT_EQ(o.rc, 0) << o.output;
   EXPECT_NE(o.output.find("4 runs, 4 new"), std::string::npos) << o.output;
@@ -98,6 +101,20 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   EXPECT_EQ(o.output.rfind("phi,epsilon,L,n_Fs", 0), 0u) << o.output;
   o = sh(kSweep + " --db " + db(dir) + " status");
   EXPECT_NE(o.output.find("done 4"), std::string::npos) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " collapse tiny");
+  EXPECT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("B = "), std::string::npos) << o.output;
+  if (sh("/usr/bin/python3 -c 'import h5py, matplotlib'").rc != 0) {
+    GTEST_SKIP() << "no h5py/matplotlib: wetsweep plot not tried";
+  }
+  o = sh(kSweep + " --db " + db(dir) + " plot tiny --out " + dir + "/fig");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  for (const char* f :
+       {"tiny_fig1_snapshot.png", "tiny_fig2_profiles.csv", "tiny_fig3_dvy_vs_t.png",
+        "tiny_fig45_dvy_vs_Fe.png", "tiny_fig7_vs_phi.csv", "fig9_collapse.png"}) {
+    EXPECT_NE(o.output.find(f), std::string::npos) << f << " not named in: " << o.output;
+    EXPECT_GT(fs::file_size(fs::path(dir) / "fig" / f), 100u) << f;
+  }
 }
 
 TEST(Wetsweep, KillMinusNineOfTheDriverThenResumeLosesNothing) {

@@ -1,0 +1,201 @@
+#!/usr/bin/env python3
+"""The paper's figures from a wetsweep manifest (written by `wetsweep plot`): each figure as a
+PNG plus the CSV of exactly what it shows. Reads run.h5 files with h5py (H5MD layout) and the
+state points and collapse fit from the manifest. Prints the path of every file it writes.
+
+Figures (after Rahbari et al., PRE 82, 061305):
+  fig1  snapshot of disks and bridges (last frame of the first finished run)
+  fig2  v_y(x) and dv_y/dx, per forcing step, of the first finished run
+  fig3  Delta v_y against time, one curve per run (labelled by its first F_e)
+  fig45 Delta v_y per forcing step against F_e (the hysteresis loop for down/up ramps)
+  fig6  F_s L/(8 eps) against 1/L           (when the study varies L)
+  fig7  F_s L/(8 eps) against phi           (when it varies phi)
+  fig8  F_s L/(8 eps) against eps           (when it varies eps)
+  fig9  the collapse of Eq. (15) with the fitted B
+"""
+import csv
+import json
+import math
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.collections import LineCollection  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+
+def write_csv(path, header, rows):
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+    print(path)
+
+
+def save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    print(path)
+
+
+def done_runs(study):
+    return [r for r in study["runs"] if r["state"] == "done" and os.path.exists(os.path.join(r["dir"], "run.h5"))]
+
+
+def fig1_snapshot(study, out):
+    runs = done_runs(study)
+    if not runs:
+        return
+    with h5py.File(os.path.join(runs[0]["dir"], "run.h5"), "r") as f:
+        pos = f["particles/all/position/value"][-1]
+        rad = f["particles/all/radius"][()]
+        L = float(f["particles/all/box/edges"][0])
+        off = f["connectivity/bridges/offset"][()]
+        br = f["connectivity/bridges/value"][off[-2]:off[-1]]
+    base = os.path.join(out, f"{study['name']}_fig1_snapshot")
+    write_csv(base + ".csv", ["id", "x", "y", "radius"], [[i, *pos[i], rad[i]] for i in range(len(rad))])
+    fig, ax = plt.subplots(figsize=(6, 6))
+    for (x, y), r in zip(pos, rad):
+        ax.add_patch(Circle((x, y), r, fc="#9ecae1" if r < 0.5 else "#3182bd", ec="k", lw=0.2))
+    segs = []
+    for a, b in br:
+        d = pos[b] - pos[a]
+        d -= L * (d / L).round()  # minimum image
+        segs.append([pos[a], pos[a] + d])
+    ax.add_collection(LineCollection(segs, colors="r", linewidths=0.6))
+    ax.set_xlim(0, L)
+    ax.set_ylim(0, L)
+    ax.set_aspect("equal")
+    ax.set_title(f"{study['name']}: last frame of {runs[0]['run_id'][:8]}, {len(br)} bridges")
+    save(fig, base + ".png")
+
+
+def fig2_profiles(study, out):
+    runs = done_runs(study)
+    if not runs:
+        return
+    with h5py.File(os.path.join(runs[0]["dir"], "run.h5"), "r") as f:
+        x = f["observables/profiles/x"][()]
+        vy = f["observables/profiles/v_y"][()]
+        g = f["observables/profiles/dvy_dx"][()]
+        Fe = f["observables/steps/F_e"][()]
+    base = os.path.join(out, f"{study['name']}_fig2_profiles")
+    rows = [[Fe[k], x[i], vy[k][i], g[k][i]] for k in range(len(Fe)) for i in range(len(x))]
+    write_csv(base + ".csv", ["F_e", "x", "v_y", "dvy_dx"], rows)
+    fig, ax = plt.subplots(figsize=(7, 4))
+    ax2 = ax.twinx()
+    for k in range(len(Fe)):
+        ax.plot(x, vy[k], "-", lw=1, label=f"F_e = {Fe[k]:.4g}")
+        ax2.plot(x, g[k], ":", lw=1)
+    ax.set_xlabel("x")
+    ax.set_ylabel("v_y(x) (solid)")
+    ax2.set_ylabel("dv_y/dx (dotted)")
+    if len(Fe) <= 8:
+        ax.legend(fontsize=7)
+    save(fig, base + ".png")
+
+
+def fig3_series(study, out):
+    runs = done_runs(study)[:12]
+    if not runs:
+        return
+    base = os.path.join(out, f"{study['name']}_fig3_dvy_vs_t")
+    rows = []
+    fig, ax = plt.subplots(figsize=(7, 4))
+    for r in runs:
+        with h5py.File(os.path.join(r["dir"], "run.h5"), "r") as f:
+            t = f["observables/series/t"][()]
+            d = f["observables/series/dvy"][()]
+            Fe = f["observables/series/F_e"][()]
+        rows += [[r["run_id"], t[i], Fe[i], d[i]] for i in range(len(t))]
+        ax.plot(t, d, lw=0.8, label=f"{r['run_id'][:8]} F_e(0) = {Fe[0]:.4g}")
+    write_csv(base + ".csv", ["run_id", "t", "F_e", "dvy"], rows)
+    ax.set_xlabel("t")
+    ax.set_ylabel("Delta v_y")
+    ax.legend(fontsize=6)
+    save(fig, base + ".png")
+
+
+def fig45_loop(study, out):
+    runs = done_runs(study)
+    if not runs:
+        return
+    base = os.path.join(out, f"{study['name']}_fig45_dvy_vs_Fe")
+    rows = []
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for r in runs:
+        with h5py.File(os.path.join(r["dir"], "run.h5"), "r") as f:
+            Fe = f["observables/steps/F_e"][()]
+            d = f["observables/steps/dvy"][()]
+            stage = f["observables/steps/stage"][()]
+        rows += [[r["run_id"], int(stage[k]), Fe[k], d[k]] for k in range(len(Fe))]
+        for s in sorted(set(stage)):
+            k = [i for i in range(len(Fe)) if stage[i] == s]
+            ax.plot([Fe[i] for i in k], [d[i] for i in k], "+-" if s == 0 else "*-", lw=0.6)
+    write_csv(base + ".csv", ["run_id", "stage", "F_e", "dvy"], rows)
+    ax.set_xlabel("F_e")
+    ax.set_ylabel("<Delta v_y> over the step's second half")
+    save(fig, base + ".png")
+
+
+def fig678_dependence(study, out):
+    pts = [p for p in study["points"] if p["n_Fs"] > 0]
+    for key, name, xf, label in (("L", "fig6_vs_inverse_L", lambda p: 1 / p["L"], "1/L"),
+                                 ("phi", "fig7_vs_phi", lambda p: p["phi"], "phi"),
+                                 ("epsilon", "fig8_vs_eps", lambda p: p["epsilon"], "eps")):
+        if len({p[key] for p in pts}) < 2:
+            continue
+        base = os.path.join(out, f"{study['name']}_{name}")
+        rows = []
+        fig, ax = plt.subplots(figsize=(6, 4))
+        for p in pts:
+            s = p["L"] / (8 * p["epsilon"])
+            rows.append([p["phi"], p["epsilon"], p["L"], p["n_Fs"], p["Fs_mean"] * s, p["Fs_se"] * s])
+            ax.errorbar(xf(p), p["Fs_mean"] * s, yerr=p["Fs_se"] * s, fmt="+k")
+            if p.get("n_Ff", 0) > 0:
+                ax.errorbar(xf(p), p["Ff_mean"] * s, yerr=p["Ff_se"] * s, fmt="*b")
+        write_csv(base + ".csv", ["phi", "epsilon", "L", "n", "Fs_L_over_8eps", "se"], rows)
+        ax.set_xlabel(label)
+        ax.set_ylabel("F L / (8 eps)  (+ F_s, * F_f)")
+        save(fig, base + ".png")
+
+
+def fig9_collapse(manifest, out):
+    c = manifest.get("collapse")
+    if not c or not c.get("points"):
+        return
+    base = os.path.join(out, "fig9_collapse")
+    write_csv(base + ".csv", ["study", "phi", "epsilon", "L", "x", "y", "y_se"],
+              [[p["study"], p["phi"], p["epsilon"], p["L"], p["x"], p["y"], p["y_se"]] for p in c["points"]])
+    fig, ax = plt.subplots(figsize=(5, 5))
+    for p in c["points"]:
+        ax.errorbar(p["x"], p["y"], yerr=p["y_se"], fmt="o", ms=3)
+    xs = [0, max(p["x"] for p in c["points"]) * 1.1]
+    B = c["fit_B"]["B"]
+    ax.plot(xs, [B * x for x in xs], "g--", label=f"B = {B:.3f} +- {c['fit_B']['B_se']:.3f}")
+    ax.plot(xs, [0.45 * x for x in xs], "k:", label="paper B = 0.45")
+    ax.set_xlabel("-ln sqrt(2 eps) sqrt(phi / (phi_rcp - phi))")
+    ax.set_ylabel("F_s L / (8 eps)")
+    ax.legend()
+    save(fig, base + ".png")
+
+
+def main(manifest_path, out):
+    manifest = json.load(open(manifest_path))
+    os.makedirs(out, exist_ok=True)
+    for study in manifest["studies"]:
+        fig1_snapshot(study, out)
+        fig2_profiles(study, out)
+        fig3_series(study, out)
+        fig45_loop(study, out)
+        fig678_dependence(study, out)
+    fig9_collapse(manifest, out)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])

@@ -1,0 +1,88 @@
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "collapse.h"
+#include "reports.h"
+#include "run_store.h"
+
+namespace wetsweep {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+int plot_figures(const std::string& db, const std::vector<std::string>& studies,
+                 const std::string& out_dir, const std::string& script, std::ostream& out) {
+  if (!fs::exists(db)) throw wetstore::StoreError(db + ": no such store");
+  if (!fs::exists(script)) {
+    throw wetstore::StoreError(fmt::format("{}: figure script not found (--script PATH)", script));
+  }
+  auto store = wetstore::Store::open(db);
+  const fs::path root = fs::absolute(db).parent_path();
+  json manifest = {{"store", db}, {"studies", json::array()}};
+  for (const std::string& name : studies) {
+    const auto id = store->study_id(name);
+    if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
+    const json def = json::parse(store->study_definition(name));
+    json s = {{"name", name},
+              {"measurement", def.value("measurement", std::string("F_s"))},
+              {"points", json::array()},
+              {"runs", json::array()}};
+    for (const auto& p : store->points(*id)) {
+      s["points"].push_back({{"phi", p.phi},
+                             {"epsilon", p.epsilon},
+                             {"L", p.L},
+                             {"n_Fs", p.n_Fs},
+                             {"Fs_mean", p.Fs_mean},
+                             {"Fs_se", p.Fs_se},
+                             {"n_Ff", p.n_Ff},
+                             {"Ff_mean", p.Ff_mean},
+                             {"Ff_se", p.Ff_se}});
+    }
+    for (const auto& r : store->runs(*id)) {
+      s["runs"].push_back({{"run_id", r.run_id},
+                           {"dir", (root / r.run_id).string()},
+                           {"state", wetstore::to_string(r.state)},
+                           {"point", json::parse(r.point_json)}});
+    }
+    manifest["studies"].push_back(s);
+  }
+  std::vector<CollapsePoint> pts = collapse_points(*store, studies);
+  if (pts.size() >= 2) {
+    const LinearFit fit = fit_prefactor(pts);
+    json c = {{"fit_B", {{"B", fit.B}, {"B_se", fit.B_se}, {"n", fit.n}}},
+              {"points", json::array()}};
+    for (const auto& p : pts) {
+      c["points"].push_back({{"study", p.study},
+                             {"phi", p.phi},
+                             {"epsilon", p.epsilon},
+                             {"L", p.L},
+                             {"x", p.x},
+                             {"y", p.y},
+                             {"y_se", p.y_se}});
+    }
+    manifest["collapse"] = c;
+  }
+  fs::create_directories(out_dir);
+  const fs::path m = fs::path(out_dir) / "manifest.json";
+  std::ofstream(m) << manifest.dump(2) << "\n";
+  out << m.string() << std::endl;
+  out.flush();
+  // Debian's interpreter, where python3-h5py and python3-matplotlib are installed (a python3
+  // earlier on PATH, e.g. a pyenv one, lacks them).
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = fmt::format("{} '{}' '{}' '{}'", python, script, m.string(), out_dir);
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) {
+    throw wetstore::StoreError(
+        fmt::format("{} failed (status {}); is python3-matplotlib "
+                    "installed (scripts/setup.sh installs it)?",
+                    cmd, rc));
+  }
+  return 0;
+}
+
+}  // namespace wetsweep
