@@ -92,12 +92,13 @@ class Session {
         view.log(
             fmt::format("wetsweep: started {} (attempt {}, pid {})", describe(r), r.attempts, pid));
       }
-      for (const WorkerExit& e : pool_.reap()) {
+      const std::vector<WorkerExit> ended = pool_.reap();
+      for (const WorkerExit& e : ended) {
         const RunRecord r = running.at(e.pid);
         running.erase(e.pid);
         if (const auto again = finished(r, e, stopping, view)) queue.insert(queue.begin(), *again);
       }
-      refresh_points();
+      if (!ended.empty()) refresh_points();  // only when results may have come in
       view.update(store_, running, root_);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
