@@ -52,6 +52,7 @@ void put_state(ByteWriter& w, const State& s) {
     bridges.push_back(p.hi);
   }
   w.put_vector(bridges);
+  w.put(s.dt);
   w.put(static_cast<std::uint8_t>(s.phase));
   for (std::uint64_t v : {s.step, s.phase_step, s.forcing_start}) w.put(v);
   w.put(s.forcing_index);
@@ -89,6 +90,7 @@ State get_state(ByteReader& r, std::vector<IdPair>& bridges) {
   s.ref_y = r.get_vector<double>();
   const auto b = r.get_vector<std::int32_t>();
   for (std::size_t k = 0; k + 1 < b.size(); k += 2) bridges.push_back({b[k], b[k + 1]});
+  s.dt = r.get<double>();
   s.phase = static_cast<Phase>(r.get<std::uint8_t>());
   s.step = r.get<std::uint64_t>();
   s.phase_step = r.get<std::uint64_t>();

@@ -15,7 +15,9 @@ double chosen_dt(const RunSpec& spec) {
   if (spec.numerics.dt > 0) return spec.numerics.dt;
   const DiskSpecies sp(spec.model.radius_ratio, spec.model.C, spec.model.epsilon,
                        spec.numerics.skin);
-  return default_time_step(sp, spec.model.exponent);
+  // Repulsion-only scenes have no rupture distance to resolve.
+  const double s_c = spec.model.capillary ? spec.model.epsilon / kCapillaryForce : 1.0;
+  return default_time_step(sp, spec.model.exponent, s_c);
 }
 
 // Tau between spatial sorts of the disks in memory: disks move about one diameter per tau in

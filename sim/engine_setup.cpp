@@ -25,6 +25,7 @@ void Engine::place_disks() {
   const DiskSpecies& sp = ff_.species();
   s_ = State{};
   s_.rng = Rng(spec_.preparation.seed);
+  s_.dt = dt_;
   s_.id.resize(n);
   s_.species.resize(n);
   s_.x.resize(n);
@@ -79,6 +80,7 @@ void Engine::initialise_from_snapshot(const StoredSnapshot& snap) {
   }
   s_ = State{};
   s_.rng = Rng(spec_.preparation.seed);
+  s_.dt = dt_;
   s_.id.resize(n);
   s_.species.assign(snap.header.species.begin(), snap.header.species.end());
   for (int i = 0; i < n; ++i) {
@@ -118,6 +120,13 @@ void Engine::initialise_from_snapshot(const StoredSnapshot& snap) {
 }
 
 void Engine::restore(State s, const std::vector<IdPair>& bridges) {
+  if (s.dt != dt_) {
+    throw std::runtime_error(fmt::format(
+        "the checkpoint was written with dt = {} but this wetsim takes dt = {} from the spec "
+        "(numerics.dt = 0 derives it, and the rule changed); resume with the wetsim that "
+        "started the run, or start it again",
+        s.dt, dt_));
+  }
   s_ = std::move(s);
   ff_.bind(s_);
   ff_.restore_list(s_, bridges);

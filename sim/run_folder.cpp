@@ -52,9 +52,8 @@ void save(Engine& e, const Paths& p, std::uint64_t hash, double& session_wall) {
 void write_progress(const Paths& p, const Engine& e, std::uint64_t first_step,
                     std::uint64_t planned, double session_seconds) {
   const State& s = e.state();
-  const double rate = session_seconds > 0
-                          ? static_cast<double>(s.step - first_step) / session_seconds
-                          : 0.0;
+  const double rate =
+      session_seconds > 0 ? static_cast<double>(s.step - first_step) / session_seconds : 0.0;
   const double left = planned > s.step ? static_cast<double>(planned - s.step) : 0.0;
   const bool forcing = s.phase == Phase::kForcing || s.phase == Phase::kDone;
   const nlohmann::json j = {
@@ -67,8 +66,8 @@ void write_progress(const Paths& p, const Engine& e, std::uint64_t first_step,
       {"F_e", forcing ? e.environment().F_e : 0.0},
       {"particle_steps_per_second", rate * static_cast<double>(s.size())},
       {"eta_seconds_at_most", rate > 0 ? left / rate : -1.0},
-      {"updated", std::chrono::duration<double>(
-                      std::chrono::system_clock::now().time_since_epoch()).count()}};
+      {"updated",
+       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count()}};
   const std::string tmp = p.progress + ".tmp";
   {
     std::ofstream out(tmp);
@@ -218,8 +217,7 @@ int run_resume(const std::string& dir, const RunOptions& opt) {
   // an older checkpoint chosen): cut them so the file matches the state exactly.
   h5_truncate(p.h5, e.state().written);
   // Said even with --quiet: a worker log should show where every attempt began.
-  std::cerr << fmt::format("wetsim: resuming {} from {} at step {}\n", dir, c.file,
-                           e.state().step);
+  std::cerr << fmt::format("wetsim: resuming {} from {} at step {}\n", dir, c.file, e.state().step);
   return drive(e, p, spec_hash_hex(spec), hash, opt);
 }
 

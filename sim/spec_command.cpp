@@ -1,7 +1,6 @@
 #include "spec_command.h"
 
 #include <iostream>
-
 #include <nlohmann/json.hpp>
 
 #include "engine.h"

@@ -53,6 +53,11 @@ struct State {
   std::vector<double> ref_x, ref_y;
   NeighbourList pairs;
 
+  // The time step the run was started with. dt = 0 in a spec means "derive it", and another
+  // build of wetsim may derive another one; Gear's scaled derivatives and every step count
+  // depend on it, so a resumed run must go on with exactly this one.
+  double dt = 0;
+
   // Protocol progress.
   Phase phase = Phase::kInflate;
   std::uint64_t step = 0;                // steps since the run began

@@ -63,6 +63,7 @@ class Session {
 
   int run() {
     stop_orphans(store_, host_name(), root_);
+    if (opt_.retry_failed) reset_failed();
     std::vector<RunRecord> queue = todo();
     ProgressView view(opt_.live, std::cerr);
     view.log(fmt::format("wetsweep: {} runs to do on {} workers (store {})", queue.size(),
@@ -117,6 +118,23 @@ class Session {
   }
 
  private:
+  // A failed run's folder holds the failure (result.json) and maybe checkpoints of the state
+  // that went wrong: clear it all, so the run starts from its preparation again.
+  void reset_failed() {
+    for (const auto id : studies_) {
+      for (const RunRecord& r : store_.runs(id, RunState::kFailed)) {
+        const fs::path dir = root_ / r.run_id;
+        for (const char* f : {"result.json", "checkpoint.bin", "checkpoint.new.bin",
+                              "checkpoint.prev.bin", "run.h5", "progress.json", "spec.json"}) {
+          fs::remove(dir / f);
+        }
+        store_.mark_state(r.run_id, RunState::kPending, "", 0, 0, 0, now_unix());
+        std::cerr << fmt::format("wetsweep: {} will start again (it failed: {})\n", r.run_id,
+                                 r.error.substr(0, 120));
+      }
+    }
+  }
+
   std::vector<RunRecord> todo() const {
     std::map<std::string, RunRecord> all;
     for (const auto id : studies_) {

@@ -9,10 +9,11 @@
 namespace wetsweep {
 
 struct DriverOptions {
-  std::string db;      // the SQLite file; run folders live beside it
-  int jobs = 0;        // 0: the cores this process may use
-  std::string wetsim;  // the engine executable ("" = beside wetsweep)
-  bool live = false;   // a terminal: redraw a progress line instead of logging lines
+  std::string db;             // the SQLite file; run folders live beside it
+  int jobs = 0;               // 0: the cores this process may use
+  std::string wetsim;         // the engine executable ("" = beside wetsweep)
+  bool live = false;          // a terminal: redraw a progress line instead of logging lines
+  bool retry_failed = false;  // start failed runs again from scratch (after fixing the cause)
 };
 
 // Exit codes: 0 all runs done; 1 some runs failed; 2 bad study or input; 75 interrupted

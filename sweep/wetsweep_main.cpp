@@ -47,6 +47,8 @@ int main(int argc, char** argv) {
   auto* launch_cmd = app.add_subcommand("launch", "register a study and run what is not done");
   std::string study_file;
   launch_cmd->add_option("study", study_file, "study definition (JSON)")->required();
+  app.add_flag("--retry-failed", opt.retry_failed,
+               "start failed runs again from scratch (launch and resume)");
   auto* resume_cmd = app.add_subcommand("resume", "continue every unfinished run");
   std::string study_name;
   resume_cmd->add_option("study", study_name, "only this study");

@@ -244,3 +244,25 @@ TEST(CheckpointFile, CorruptNewestFallsBackToPrevious) {
 
 }  // namespace
 }  // namespace wetsim
+
+namespace wetsim {
+namespace {
+
+// A checkpoint carries the dt its run started with; an engine that would take another dt
+// from the same spec (dt = 0: derived, and the rule may change between builds) refuses it.
+TEST(CheckpointFile, StateWithAnotherTimeStepIsRefused) {
+  const std::string dir = checkpoint_of_small_run("dt");
+  LoadedCheckpoint c = read_checkpoint(dir + "/checkpoint.bin", 7);
+  Engine e(testing::small_ramp_spec("verlet"));
+  EXPECT_EQ(c.state.dt, e.dt());
+  c.state.dt *= 2;
+  try {
+    e.restore(std::move(c.state), c.bridges);
+    ADD_FAILURE() << "a state of another dt was accepted";
+  } catch (const std::runtime_error& err) {
+    EXPECT_NE(std::string(err.what()).find("dt ="), std::string::npos) << err.what();
+  }
+}
+
+}  // namespace
+}  // namespace wetsim

@@ -225,6 +225,11 @@ TEST(Wetsweep, NumericalInstabilityFailsOnceWithTheEnginesMessage) {
   EXPECT_NE(run["error"].get<std::string>().find("numerical instability at step"),
             std::string::npos)
       << run.dump();
+  // After the cause is fixed (here: it is not, so it fails again), --retry-failed starts the
+  // failed run afresh instead of leaving it failed.
+  const Outcome again = sh(kSweep + " --db " + db(dir) + " --retry-failed resume");
+  EXPECT_NE(again.output.find("will start again"), std::string::npos) << again.output;
+  EXPECT_EQ(results(dir)["runs"][0]["attempts"], 2);
 }
 
 TEST(Wetsweep, BadStudyExits2NamingTheField) {
