@@ -146,7 +146,9 @@ void Engine::after_step(const PairForceSums& sums) {
 void Engine::check_guards(const PairForceSums& sums) {
   const GuardParams& g = spec_.guards;
   if (!(sums.max_overlap <= g.max_overlap)) {
-    fail(fmt::format("largest overlap {:.3g} of R_i + R_j exceeds guards.max_overlap = {}",
+    fail(fmt::format("largest overlap {:.3g} of R_i + R_j exceeds guards.max_overlap = {} "
+                     "(if a smaller dt does not help, the contacts are too soft for the load: "
+                     "raise model.C)",
                      sums.max_overlap, g.max_overlap));
   }
   if (s_.phase == Phase::kForcing)

@@ -33,7 +33,10 @@ struct NumericsParams {
 
 // Guards that stop a run that went numerically wrong (exit 3) instead of producing garbage.
 struct GuardParams {
-  double max_overlap = 0.25;         // largest allowed overlap, in units of R_i + R_j
+  // Largest allowed overlap, in units of R_i + R_j. a = 3/2 contacts (C = 100) reach 0.25 in
+  // the fluidized state's fastest collisions (relative speed ~2); half the contact distance
+  // is beyond any sound state of either law.
+  double max_overlap = 0.5;
   double max_kinetic_per_disk = 10;  // kinetic energy per disk beyond which the run has blown up
   // |energy balance residual| / (energy that went through the system + N eps). Fixed steps
   // make bridge events first order in dt: about 1 % at dt = 1e-3, phi = 0.7; garbage is >> 10 %.

@@ -68,9 +68,9 @@ void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::pa
   }
   const double wall = r.value("performance", json::object()).value("wall_seconds", 0.0);
   const std::int64_t steps = r.value("steps_taken", std::int64_t{0});
-  if (r.value("status", std::string()) == "failed") {
+  if (r.value("status", std::string()) == "failed") {  // steps_taken is where it failed
     store.mark_state(run.run_id, RunState::kFailed, r.value("error", std::string("failed")),
-                     r.value("exit_code", 3), steps, wall, now_unix());
+                     r.value("exit_code", 3), checkpoint_step(dir), wall, now_unix());
     return;
   }
   wetstore::RunResult res;

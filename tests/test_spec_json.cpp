@@ -182,7 +182,7 @@ TEST(SpecJson, ChangedValueChangesHash) {
 // finished runs would be recomputed. Bump kSpecVersion deliberately and update the value.
 TEST(SpecJson, GoldenHashOfDefaultSpec) {
   const RunSpec s = spec_from_json(json::object());
-  EXPECT_EQ(spec_hash_hex(s), "3d902821fadfd157");
+  EXPECT_EQ(spec_hash_hex(s), "00f1c83ea6aa8e61");
   EXPECT_EQ(spec_hash_hex(s).size(), 16u);
 }
 

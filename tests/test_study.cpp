@@ -73,8 +73,8 @@ TEST(Study, GoldenRunIds) {
   j.erase("zip");
   const auto runs = plan_runs(study_from_json(j, "t.json"), WETSIM_EXE);
   ASSERT_EQ(runs.size(), 2u);
-  EXPECT_EQ(runs[0].run_id, "1b5a28d5a506264e");
-  EXPECT_EQ(runs[1].run_id, "f76802a9c6f27f79");
+  EXPECT_EQ(runs[0].run_id, "6dcc007179b033f8");
+  EXPECT_EQ(runs[1].run_id, "051c93466b181737");
   EXPECT_EQ(runs[0].n_disks, 122);
   EXPECT_GT(runs[0].cost, 0);
 }
