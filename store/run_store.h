@@ -94,6 +94,9 @@ class Store {
 
   bool insert_run(const RunRecord& r);  // INSERT OR IGNORE: false if the id exists already
   void link_run(std::int64_t study, const std::string& run_id);  // idempotent
+  // Forgets which runs a study has (the runs and their results stay in the store): a
+  // relaunch then links exactly the runs of the study's current definition.
+  void unlink_all_runs(std::int64_t study);
   std::optional<RunRecord> run(const std::string& run_id) const;
   // Runs of a study (or all), optionally in one state, ordered by cost descending.
   std::vector<RunRecord> runs(std::optional<std::int64_t> study,

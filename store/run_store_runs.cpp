@@ -79,6 +79,13 @@ void Store::link_run(std::int64_t study, const std::string& run_id) {
   });
 }
 
+void Store::unlink_all_runs(std::int64_t study) {
+  transaction([&] {
+    Statement st(impl_->db, "DELETE FROM study_runs WHERE study_id = ?1");
+    st.bind_all(study).run();
+  });
+}
+
 std::optional<RunRecord> Store::run(const std::string& run_id) const {
   Statement st(impl_->db, fmt::format("SELECT {} FROM runs r WHERE r.run_id = ?1", kRunColumns));
   st.bind(1, run_id);

@@ -260,6 +260,9 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     int added = 0;
     store->transaction([&] {
       id = store->upsert_study(study.name, study.definition.dump());
+      // The study is what its definition expands to now: runs of an older definition (or of
+      // an engine whose defaults changed their ids) stay in the store but leave the study.
+      store->unlink_all_runs(id);
       for (const PlannedRun& p : planned) {
         RunRecord r;
         r.run_id = p.run_id;

@@ -97,6 +97,17 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
   o = sh(kSweep + " --db " + db(dir) + " results tiny");
   EXPECT_NE(o.output.find("Eq.15"), std::string::npos) << o.output;
+  {  // a changed definition: the study holds the new runs only, the old ones stay stored
+    const std::string other = fresh("e2e_changed");
+    write_study(other, 20, 600, 0.0);
+    o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + other + "/tiny.json");
+    ASSERT_EQ(o.rc, 0) << o.output;
+    EXPECT_NE(o.output.find("4 runs, 4 new"), std::string::npos) << o.output;
+    EXPECT_EQ(results(dir)["runs"].size(), 4u);
+    o = sh(kSweep + " --db " + db(dir) + " launch " + study);  // back: nothing recomputed
+    EXPECT_NE(o.output.find("4 runs, 0 new"), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
+  }
   o = sh(kSweep + " --db " + db(dir) + " results tiny --csv");
   EXPECT_EQ(o.output.rfind("phi,epsilon,L,n_Fs", 0), 0u) << o.output;
   o = sh(kSweep + " --db " + db(dir) + " status");
