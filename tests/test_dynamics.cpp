@@ -294,11 +294,9 @@ TEST(Drag, GearDecaysExponentially) {
   note("drag_gear5_work_balance_dt1e-3", b.balance);
   EXPECT_LT(b.worst, 1e-6);
   EXPECT_GT(a.worst / b.worst, 3.0);  // at least second order
-  // Gear's drag_work is b v^2 dt with the end-of-step velocity: a first-order quadrature
-  // (relative error about b dt / m = 1.8e-3 here, against Verlet's 1.7e-6). Bound it at that
-  // order; see the closing report.
-  const double k_dt = 1e-3 / DiskSpecies(1.4, 100.0, 0.01, 0.3).mass(kSmall);
-  EXPECT_LT(std::fabs(b.balance), 2.0 * k_dt);
+  // Gear's drag_work is the trapezoid of b v^2 over each step: second order, like Verlet's
+  // (a first-order quadrature was off by b dt / m = 1.8e-3 here).
+  EXPECT_LT(std::fabs(b.balance), 1e-5);
 }
 
 // ---- 5. Field work --------------------------------------------------------------------------
