@@ -65,7 +65,7 @@ class Session {
     stop_orphans(store_, host_name(), root_);
     if (opt_.retry_failed) reset_failed();
     std::vector<RunRecord> queue = todo();
-    ProgressView view(opt_.live, std::cerr);
+    ProgressView view(opt_.live, std::cerr, studies_);
     view.log(fmt::format("wetsweep: {} runs to do on {} workers (store {})", queue.size(),
                          pool_.capacity(), store_.path()));
     std::map<pid_t, RunRecord> running;

@@ -40,11 +40,14 @@ std::string format_duration(double s) {
 std::string ProgressView::summary(const wetstore::Store& store,
                                   const std::map<pid_t, wetstore::RunRecord>& running,
                                   const fs::path& root) const {
-  const auto c = store.counts(std::nullopt);
-  std::string s = fmt::format(
-      "done {}, running {}, waiting {}, failed {}", c.at(wetstore::RunState::kDone), running.size(),
-      c.at(wetstore::RunState::kPending) + c.at(wetstore::RunState::kInterrupted),
-      c.at(wetstore::RunState::kFailed));
+  std::map<wetstore::RunState, int> c;
+  for (const auto id : studies_) {
+    for (const auto& [state, n] : store.counts(id)) c[state] += n;
+  }
+  std::string s = fmt::format("done {}, running {}, waiting {}, failed {}",
+                              c[wetstore::RunState::kDone], running.size(),
+                              c[wetstore::RunState::kPending] + c[wetstore::RunState::kInterrupted],
+                              c[wetstore::RunState::kFailed]);
   for (const auto& [pid, r] : running) {
     const auto p = read_progress(root / r.run_id);
     if (!p) {

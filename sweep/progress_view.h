@@ -12,6 +12,7 @@
 #include <optional>
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "run_store.h"
 
@@ -30,7 +31,9 @@ std::string format_duration(double seconds);
 
 class ProgressView {
  public:
-  ProgressView(bool live, std::ostream& out) : live_(live), out_(out) {}
+  // Counts are those of the driver's studies (a store may hold others).
+  ProgressView(bool live, std::ostream& out, std::vector<std::int64_t> studies)
+      : live_(live), out_(out), studies_(std::move(studies)) {}
   void log(const std::string& line);
   void update(const wetstore::Store& store, const std::map<pid_t, wetstore::RunRecord>& running,
               const std::filesystem::path& root);
@@ -42,6 +45,7 @@ class ProgressView {
                       const std::filesystem::path& root) const;
   bool live_;
   std::ostream& out_;
+  std::vector<std::int64_t> studies_;
   std::string line_;  // the status line now on screen (live mode)
   std::chrono::steady_clock::time_point last_{};
 };
