@@ -43,6 +43,12 @@ def save(fig, path):
     print(path)
 
 
+def columns(run, group, *names):
+    """The named 1D datasets of observables/<group> of a run's run.h5."""
+    with h5py.File(os.path.join(run["dir"], "run.h5"), "r") as f:
+        return [f[f"observables/{group}/{n}"][()] for n in names]
+
+
 def done_runs(study):
     return [r for r in study["runs"] if r["state"] == "done" and os.path.exists(os.path.join(r["dir"], "run.h5"))]
 
@@ -108,10 +114,7 @@ def fig3_series(study, out):
     rows = []
     fig, ax = plt.subplots(figsize=(7, 4))
     for r in runs:
-        with h5py.File(os.path.join(r["dir"], "run.h5"), "r") as f:
-            t = f["observables/series/t"][()]
-            d = f["observables/series/dvy"][()]
-            Fe = f["observables/series/F_e"][()]
+        t, d, Fe = columns(r, "series", "t", "dvy", "F_e")
         rows += [[r["run_id"], t[i], Fe[i], d[i]] for i in range(len(t))]
         ax.plot(t, d, lw=0.8, label=f"{r['run_id'][:8]} F_e(0) = {Fe[0]:.4g}")
     write_csv(base + ".csv", ["run_id", "t", "F_e", "dvy"], rows)
@@ -129,10 +132,7 @@ def fig45_loop(study, out):
     rows = []
     fig, ax = plt.subplots(figsize=(6, 4))
     for r in runs:
-        with h5py.File(os.path.join(r["dir"], "run.h5"), "r") as f:
-            Fe = f["observables/steps/F_e"][()]
-            d = f["observables/steps/dvy"][()]
-            stage = f["observables/steps/stage"][()]
+        Fe, d, stage = columns(r, "steps", "F_e", "dvy", "stage")
         rows += [[r["run_id"], int(stage[k]), Fe[k], d[k]] for k in range(len(Fe))]
         for s in sorted(set(stage)):
             k = [i for i in range(len(Fe)) if stage[i] == s]
