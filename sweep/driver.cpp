@@ -246,12 +246,32 @@ int guarded(const std::function<int()>& body) {
   }
 }
 
+// The runs a launch would register, with their cost; nothing is written. Planned steps are
+// an upper bound (ramps that stop at their transition end earlier), so is the time.
+int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
+              const DriverOptions& opt) {
+  double total = 0;
+  for (const PlannedRun& p : planned) {
+    std::cout << fmt::format("{} {:>6} disks {:>11} steps  dt {:<7} {}\n", p.run_id, p.n_disks,
+                             p.planned_steps, p.dt, p.point.dump());
+    total += p.cost;
+  }
+  const int workers = opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores();
+  std::cout << fmt::format(
+      "study {}: {} runs, at most {:.3g} particle-steps; at {:.3g} particle-steps/s per worker "
+      "on {} workers: at most {:.1f} hours\n",
+      study.name, planned.size(), total, opt.dry_run_speed, workers,
+      total / (opt.dry_run_speed * workers) / 3600.0);
+  return 0;
+}
+
 }  // namespace
 
 int launch(const std::string& study_file, const DriverOptions& opt) {
   return guarded([&] {
     const Study study = read_study(study_file);
     const std::vector<PlannedRun> planned = plan_runs(study, find_wetsim(opt.wetsim));
+    if (opt.dry_run_speed > 0) return list_runs(study, planned, opt);
     fs::create_directories(fs::absolute(opt.db).parent_path());
     DriverLock lock(opt.db);
     install_stop_handlers();

@@ -14,6 +14,8 @@ struct DriverOptions {
   std::string wetsim;         // the engine executable ("" = beside wetsweep)
   bool live = false;          // a terminal: redraw a progress line instead of logging lines
   bool retry_failed = false;  // start failed runs again from scratch (after fixing the cause)
+  double dry_run_speed = 0;   // > 0: launch only lists the runs and their cost, estimating the
+                              // time at this many particle-steps per second per worker
 };
 
 // Exit codes: 0 all runs done; 1 some runs failed; 2 bad study or input; 75 interrupted

@@ -47,6 +47,12 @@ int main(int argc, char** argv) {
   auto* launch_cmd = app.add_subcommand("launch", "register a study and run what is not done");
   std::string study_file;
   launch_cmd->add_option("study", study_file, "study definition (JSON)")->required();
+  launch_cmd
+      ->add_option("--dry-run", opt.dry_run_speed,
+                   "list the runs and their cost only, timing them at this many "
+                   "particle-steps/s per worker (e.g. 5e7)")
+      ->expected(0, 1)
+      ->default_str("5e7");
   app.add_flag("--retry-failed", opt.retry_failed,
                "start failed runs again from scratch (launch and resume)");
   auto* resume_cmd = app.add_subcommand("resume", "continue every unfinished run");
