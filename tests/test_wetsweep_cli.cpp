@@ -198,7 +198,17 @@ TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
           study.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // Until the driver holds the lock and has started its workers (a loaded machine is slow).
+  for (int i = 0; i < 200; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    std::ifstream lock(db(dir) + ".lock");
+    std::string holder;
+    std::getline(lock, holder);
+    if (holder.find("pid") != std::string::npos &&
+        sh("pgrep -f '^[^ ]*wetsim run .*" + dir + "'").rc == 0) {
+      break;
+    }
+  }
   const Outcome second = sh(kSweep + " --db " + db(dir) + " resume");
   EXPECT_EQ(second.rc, 4) << second.output;
   EXPECT_NE(second.output.find("in use by another driver"), std::string::npos) << second.output;
