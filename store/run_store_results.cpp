@@ -58,6 +58,11 @@ Moments moments(const std::vector<double>& xs) {
   double ss = 0;
   for (double x : xs) ss += (x - m.mean) * (x - m.mean);
   m.se = std::sqrt(ss / (m.n - 1)) / std::sqrt(static_cast<double>(m.n));
+  // Equal values whose mean is not exactly representable leave a deviation of a few ulp:
+  // that is no spread.
+  bool all_equal = true;
+  for (double x : xs) all_equal = all_equal && x == xs.front();
+  if (all_equal) m.se = 0;
   return m;
 }
 
