@@ -38,6 +38,12 @@ std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
   return pts;
 }
 
+nlohmann::json collapse_point_json(const CollapsePoint& p) {
+  return {{"study", p.study}, {"phi", p.phi}, {"epsilon", p.epsilon}, {"L", p.L},
+          {"n", p.n},         {"Fs", p.Fs},   {"Fs_se", p.Fs_se},     {"y", p.y},
+          {"y_se", p.y_se},   {"x", p.x},     {"fit", p.fit},         {"residual", p.residual}};
+}
+
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
                    std::ostream& out) {
   if (!std::filesystem::exists(db)) throw wetstore::StoreError(db + ": no such store");
@@ -65,20 +71,7 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
                      {"rms", free.rms},
                      {"n", free.n},
                      {"note", free.note}};
-    for (const auto& p : pts) {
-      j["points"].push_back({{"study", p.study},
-                             {"phi", p.phi},
-                             {"epsilon", p.epsilon},
-                             {"L", p.L},
-                             {"n", p.n},
-                             {"Fs", p.Fs},
-                             {"Fs_se", p.Fs_se},
-                             {"y", p.y},
-                             {"y_se", p.y_se},
-                             {"x", p.x},
-                             {"fit", p.fit},
-                             {"residual", p.residual}});
-    }
+    for (const auto& p : pts) j["points"].push_back(collapse_point_json(p));
     out << j.dump(2) << "\n";
     return 0;
   }

@@ -55,15 +55,7 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
     const LinearFit fit = fit_prefactor(pts);
     json c = {{"fit_B", {{"B", fit.B}, {"B_se", fit.B_se}, {"n", fit.n}}},
               {"points", json::array()}};
-    for (const auto& p : pts) {
-      c["points"].push_back({{"study", p.study},
-                             {"phi", p.phi},
-                             {"epsilon", p.epsilon},
-                             {"L", p.L},
-                             {"x", p.x},
-                             {"y", p.y},
-                             {"y_se", p.y_se}});
-    }
+    for (const auto& p : pts) c["points"].push_back(collapse_point_json(p));
     manifest["collapse"] = c;
   }
   fs::create_directories(out_dir);

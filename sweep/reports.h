@@ -2,6 +2,7 @@
 // driver lock; SQLite in WAL mode lets them read while a driver writes).
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -20,6 +21,8 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
 // The state points with an F_s of the named studies, as collapse points (collapse.h).
 std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
                                            const std::vector<std::string>& studies);
+// One collapse point as JSON (collapse --json and the plot manifest).
+nlohmann::json collapse_point_json(const CollapsePoint& p);
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
                    std::ostream& out);
 // `wetsweep plot STUDY... --out DIR`: writes DIR/manifest.json (state points, runs and their
