@@ -209,6 +209,7 @@ TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
       break;
     }
   }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the workers get going
   const Outcome second = sh(kSweep + " --db " + db(dir) + " resume");
   EXPECT_EQ(second.rc, 4) << second.output;
   EXPECT_NE(second.output.find("in use by another driver"), std::string::npos) << second.output;
