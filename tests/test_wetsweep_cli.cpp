@@ -166,7 +166,19 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
         continue;
       // pgrep -f would also match the shell that runs it: ask for the wetsim process by name.
       const Outcome pg = sh("pgrep -f '^[^ ]*wetsim run .*" + e.path().filename().string() + "'");
-      if (pg.rc == 0 && ::kill(std::stoi(pg.output), SIGKILL) == 0) killed = true;
+      if (pg.rc != 0) break;
+      // Freeze it first, then look again: a stopped worker cannot write result.json, and a
+      // zombie (state Z: it already finished) also accepts signals, so neither race can make
+      // the kill land on a run that in fact completed.
+      const pid_t pid = std::stoi(pg.output);
+      if (::kill(pid, SIGSTOP) != 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const Outcome st = sh("cut -d' ' -f3 /proc/" + std::to_string(pid) + "/stat");
+      if (st.output.rfind("T", 0) == 0 && !fs::exists(e.path() / "result.json")) {
+        killed = ::kill(pid, SIGKILL) == 0;
+      } else {
+        ::kill(pid, SIGCONT);
+      }
       break;
     }
   }
