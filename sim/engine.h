@@ -38,6 +38,7 @@ class Engine {
   void initialise_from_snapshot(const StoredSnapshot& snap);
   void restore(State s, const std::vector<IdPair>& bridges);  // from a checkpoint
 
+
   enum class Stop { kDone, kPaused };
   // Steps until the run is done or should_pause() (asked before every step) says so.
   Stop advance(const std::function<bool()>& should_pause);
@@ -61,6 +62,7 @@ class Engine {
   std::uint64_t planned_steps() const;
 
  private:
+  void add_velocity_noise(double sigma);  // preparation.velocity_noise of a snapshot start
   void place_disks();
   void enter_forcing();
   void begin_forcing_step();

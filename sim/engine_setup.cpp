@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "engine.h"
 
@@ -105,6 +106,7 @@ void Engine::initialise_from_snapshot(const StoredSnapshot& snap) {
     s_.image_x[i] = f.image[2 * i];
     s_.image_y[i] = f.image[2 * i + 1];
   }
+  if (spec_.preparation.velocity_noise > 0) add_velocity_noise(spec_.preparation.velocity_noise);
   s_.fx.assign(n, 0.0);
   s_.fy.assign(n, 0.0);
   s_.field_fy.assign(n, 0.0);
@@ -117,6 +119,31 @@ void Engine::initialise_from_snapshot(const StoredSnapshot& snap) {
   s_.pairs.set_bridges(bridges, s_.id);
   enter_forcing();
   integrator_->start(s_, ff_, environment());
+}
+
+// Box-Muller pairs from the run's own generator (seeded by preparation.seed), in disk order,
+// then the mass-weighted mean removed so that the kick adds no net momentum.
+void Engine::add_velocity_noise(double sigma) {
+  const std::size_t n = s_.size();
+  std::vector<double> kick(2 * n);
+  for (std::size_t k = 0; k < kick.size(); k += 2) {
+    const double u1 = 1.0 - s_.rng.uniform();  // (0, 1]: the log is finite
+    const double u2 = s_.rng.uniform();
+    const double r = sigma * std::sqrt(-2.0 * std::log(u1));
+    kick[k] = r * std::cos(2.0 * std::numbers::pi * u2);
+    kick[k + 1] = r * std::sin(2.0 * std::numbers::pi * u2);
+  }
+  double px = 0, py = 0, mass = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = ff_.species().mass(s_.species[i]);
+    px += m * kick[2 * i];
+    py += m * kick[2 * i + 1];
+    mass += m;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    s_.vx[i] += kick[2 * i] - px / mass;
+    s_.vy[i] += kick[2 * i + 1] - py / mass;
+  }
 }
 
 void Engine::restore(State s, const std::vector<IdPair>& bridges) {

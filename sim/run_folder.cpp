@@ -185,7 +185,12 @@ int run_new(const std::string& spec_path, const std::string& out_dir, const RunO
   if (spec.preparation.protocol == "snapshot") {
     StoredSnapshot snap;
     try {
-      snap = h5_read_snapshot(spec.preparation.snapshot_file, spec.preparation.snapshot_frame);
+      // A relative path is relative to the spec file's folder: the driver writes
+      // "../<parent run>/run.h5" into a run folder's request.json, which then holds wherever
+      // the store moves.
+      fs::path file = spec.preparation.snapshot_file;
+      if (file.is_relative()) file = fs::absolute(spec_path).parent_path() / file;
+      snap = h5_read_snapshot(file.string(), spec.preparation.snapshot_frame);
     } catch (const H5Error& err) {
       throw SpecError(fmt::format("spec: preparation.snapshot_file: {}", err.what()));
     }

@@ -56,6 +56,10 @@ struct PreparationParams {
   double temper_time = 200;          // protocol II: tempering with bridges and drag on
   std::string snapshot_file;         // protocol "snapshot": an H5MD run.h5 of another run
   std::int64_t snapshot_frame = -1;  // frame index; -1 = the last one
+  // protocol "snapshot": Gaussian velocities of this standard deviation (per component, net
+  // momentum removed) added to the stored ones, drawn from `seed`, so that branches started
+  // from one snapshot with different seeds part ways. 0 = the stored velocities exactly.
+  double velocity_noise = 0.0;
   bool operator==(const PreparationParams&) const = default;
 };
 

@@ -19,6 +19,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 
 #include "fnv_hash.h"
@@ -76,6 +77,11 @@ void visit_preparation(V& v, PreparationParams& p) {
   v.text("snapshot_file", p.snapshot_file, "string (path of an H5MD run.h5)");
   v.template integer<std::int64_t>("snapshot_frame", p.snapshot_frame, -1,
                                    "integer >= -1 (-1 = last frame)");
+  // Written only where it means something, so that the canonical form (and the run id) of
+  // every spec of another protocol is what it was before the field existed.
+  if (!std::is_same_v<V, Writer> || p.protocol == "snapshot") {
+    v.number("velocity_noise", p.velocity_noise, non_negative());
+  }
 }
 
 // Only the keys of the stage's own kind, so that e.g. a `hold` in a fixed stage is an error
@@ -147,6 +153,10 @@ void check_preparation(const PreparationParams& p) {
     const json v = p.snapshot_file;
     fail("preparation.snapshot_file", "only allowed with protocol \"snapshot\"", &v,
          "\"\" for protocol " + p.protocol);
+  }
+  if (p.protocol != "snapshot" && p.velocity_noise != 0) {
+    fail("preparation.velocity_noise", "only allowed with protocol \"snapshot\"",
+         p.velocity_noise, "0 for protocol " + p.protocol);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <memory>
 
 #include "engine.h"
 #include "h5_run_file.h"
@@ -104,6 +105,56 @@ TEST(Protocols, StartFromStoredSnapshotIsExact) {
   } catch (const std::runtime_error& err) {
     EXPECT_NE(std::string(err.what()).find(file), std::string::npos) << err.what();
   }
+}
+
+// Branches of one solidified snapshot differ only by preparation.velocity_noise drawn from
+// their seeds: positions and bridges stay, the kick has the asked spread and no net momentum.
+TEST(Protocols, VelocityNoiseKicksASnapshotWithoutNetMomentum) {
+  const std::string dir = testing::fresh_dir("snapshot_noise");
+  const RunSpec a_spec = testing::small_ramp_spec("verlet");
+  Engine a(a_spec);
+  a.initialise();
+  OutputBuffer rows;
+  run_all(a, &rows);
+  const std::string file = dir + "/run.h5";
+  h5_create_run_file(file, a.header(canonical_spec_string(a_spec)));
+  h5_append(file, rows, RowCounts{});
+  const SnapshotFrame stored = rows.snapshots.back();
+
+  auto start = [&](std::uint64_t seed, double sigma) {
+    RunSpec b = a_spec;
+    b.preparation.protocol = "snapshot";
+    b.preparation.snapshot_file = file;
+    b.preparation.seed = seed;
+    b.preparation.velocity_noise = sigma;
+    auto e = std::make_unique<Engine>(b);
+    e->initialise_from_snapshot(h5_read_snapshot(file, -1));
+    return e;
+  };
+  const double sigma = 1e-3;
+  auto b1 = start(1, sigma), b2 = start(2, sigma);
+  const SnapshotFrame f1 = b1->snapshot(), f2 = b2->snapshot();
+  EXPECT_EQ(std::memcmp(f1.position.data(), stored.position.data(), 8 * f1.position.size()), 0);
+  EXPECT_EQ(f1.bridges, stored.bridges);
+  const State& s1 = b1->state();
+  const DiskSpecies& sp = b1->forces().species();
+  double px = 0, py = 0, sum2 = 0;
+  for (std::size_t i = 0; i < s1.size(); ++i) {
+    const double m = sp.mass(s1.species[i]);
+    const double kx = f1.velocity[2 * s1.id[i]] - stored.velocity[2 * s1.id[i]];
+    const double ky = f1.velocity[2 * s1.id[i] + 1] - stored.velocity[2 * s1.id[i] + 1];
+    px += m * kx;
+    py += m * ky;
+    sum2 += kx * kx + ky * ky;
+  }
+  EXPECT_NEAR(px, 0.0, 1e-15);
+  EXPECT_NEAR(py, 0.0, 1e-15);
+  const double spread = std::sqrt(sum2 / (2.0 * static_cast<double>(s1.size())));
+  EXPECT_NEAR(spread, sigma, 0.15 * sigma);  // ~130 disks: 260 components
+  EXPECT_NE(std::memcmp(f1.velocity.data(), f2.velocity.data(), 8 * f1.velocity.size()), 0);
+  // The same seed gives the same kick: a branch is reproducible.
+  const SnapshotFrame f1again = start(1, sigma)->snapshot();
+  EXPECT_EQ(std::memcmp(f1.velocity.data(), f1again.velocity.data(), 8 * f1.velocity.size()), 0);
 }
 
 TEST(Protocols, DragQuenchRemovesTheMotionAndStagesRunInOrder) {

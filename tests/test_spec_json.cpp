@@ -341,6 +341,17 @@ TEST(SpecJsonErrors, Protocol) {
   const RunSpec s = spec_from_json(
       json::parse(R"({"preparation": {"protocol": "snapshot", "snapshot_file": "a/run.h5"}})"));
   EXPECT_EQ(s.preparation.snapshot_file, "a/run.h5");
+  EXPECT_NE(error_of(json::parse(R"({"preparation": {"velocity_noise": 0.001}})"))
+                .find("preparation.velocity_noise: only allowed with protocol \"snapshot\""),
+            std::string::npos);
+  EXPECT_NE(error_of(json::parse(R"({"preparation": {"protocol": "snapshot",
+      "snapshot_file": "a/run.h5", "velocity_noise": -1}})"))
+                .find("preparation.velocity_noise"),
+            std::string::npos);
+  // velocity_noise is part of a snapshot start's canonical form only: specs of the other
+  // protocols hash as they did before the field existed (the golden default hash holds).
+  EXPECT_FALSE(spec_to_json(RunSpec{})["preparation"].contains("velocity_noise"));
+  EXPECT_TRUE(spec_to_json(s)["preparation"].contains("velocity_noise"));
   EXPECT_NE(error_of(json::parse(R"({"preparation": {"initial_scale": 1.1}})"))
                 .find("preparation.initial_scale"),
             std::string::npos);
