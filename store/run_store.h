@@ -22,7 +22,7 @@ class StoreError : public std::runtime_error {  // message names the database fi
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr int kSchemaVersion = 2;
+inline constexpr int kSchemaVersion = 3;
 
 enum class RunState { kPending, kRunning, kInterrupted, kDone, kFailed };
 const char* to_string(RunState s);
@@ -66,6 +66,36 @@ struct PointSummary {  // one state point of a study: mean, standard error, n ov
   double Fs_mean = 0, Fs_se = 0;  // se = sample standard deviation / sqrt(n); 0 when n < 2
   int n_Ff = 0;
   double Ff_mean = 0, Ff_se = 0;
+};
+
+// One chain of an F_s bisection: a state point and seed, its bracket [low, high] (arrested
+// at low, fluid at high once verified), and how it ended.
+struct BisectionChain {
+  std::string chain;       // key within the study (see bisection_plan.h)
+  std::string point_json;  // the state point, as the runs' point_json
+  std::int64_t seed = 0;
+  double phi = 0, epsilon = 0, L = 0;
+  int trials_per_round = 1;
+  double tolerance = 0;
+  double low = 0, high = 0;
+  std::string state = "open";  // open, closed (high - low <= tolerance), failed
+  int rounds = 0;              // rounds of trials planned so far
+  std::string note;            // why it failed, or what was odd (non-monotone trials)
+};
+
+struct BisectionTrial {
+  std::string run_id;
+  double F_e = 0;
+  int round = 0;
+};
+
+// A fluidization branch: a run started from a stored snapshot of its parent run.
+struct Branch {
+  std::string run_id;
+  std::string parent_run_id;
+  std::string snapshot_file;  // as the branch's spec names it (relative to its folder)
+  std::int64_t snapshot_frame = -1;
+  int branch = 0;  // index among the parent's branches
 };
 
 class Store {
@@ -116,7 +146,19 @@ class Store {
   std::optional<RunResult> result(const std::string& run_id) const;
   std::vector<RunResult> results(std::int64_t study) const;
 
-  // Recomputes the per-state-point table of a study from its runs' results.
+  // Bisection chains (schema v3). upsert_chain inserts or replaces by (study, chain).
+  void upsert_chain(std::int64_t study, const BisectionChain& c);
+  std::vector<BisectionChain> chains(std::int64_t study) const;  // ordered by point, seed
+  void add_trial(std::int64_t study, const std::string& chain, const BisectionTrial& t);
+  std::vector<BisectionTrial> trials(std::int64_t study, const std::string& chain) const;
+
+  // Fluidization branches (schema v3). add_branch is idempotent (INSERT OR IGNORE).
+  void add_branch(const Branch& b);
+  std::vector<Branch> branches_of(const std::string& parent_run_id) const;  // by index
+  std::optional<Branch> branch(const std::string& run_id) const;
+
+  // Recomputes the per-state-point table of a study from its runs' results, and from its
+  // closed bisection chains (each gives one F_s: the midpoint of its bracket).
   void refresh_points(std::int64_t study);
   std::vector<PointSummary> points(std::int64_t study) const;
 

@@ -2,6 +2,7 @@
 // computed from them.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "run_store.h"
@@ -139,6 +140,26 @@ void Store::refresh_points(std::int64_t study) {
       }
       if (auto fs = sel.column_optional_double(4)) points.back().Fs.push_back(*fs);
       if (auto ff = sel.column_optional_double(5)) points.back().Ff.push_back(*ff);
+    }
+
+    // Closed bisection chains: one F_s per chain, merged into the points by point text.
+    Statement ch(impl_->db,
+                 "SELECT point, phi, epsilon, L, low, high FROM bisection_chains "
+                 "WHERE study_id = ?1 AND state = 'closed' ORDER BY point, chain");
+    ch.bind(1, study);
+    while (ch.step()) {
+      const std::string point = ch.column_text(0);
+      auto it = std::find_if(points.begin(), points.end(),
+                             [&](const PointValues& p) { return p.point_json == point; });
+      if (it == points.end()) {
+        PointValues& p = points.emplace_back();
+        p.point_json = point;
+        p.phi = ch.column_double(1);
+        p.epsilon = ch.column_double(2);
+        p.L = ch.column_double(3);
+        it = points.end() - 1;
+      }
+      it->Fs.push_back(0.5 * (ch.column_double(4) + ch.column_double(5)));
     }
 
     Statement del(impl_->db, "DELETE FROM state_points WHERE study_id = ?1");

@@ -79,7 +79,47 @@ CREATE TABLE state_points (
 CREATE INDEX runs_by_state ON runs(state);
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2};
+// Version 3: the adaptive measurements. A bisection chain (one state point and seed of an
+// "F_s_bisection" study) keeps its bracket and its trials (fixed-force runs, by round); a
+// fluidization branch keeps the run and the snapshot it started from, so every F_f can be
+// traced to the solidified state it measured.
+constexpr std::string_view kV3 = R"sql(
+CREATE TABLE bisection_chains (
+  study_id INTEGER REFERENCES studies(id),
+  chain TEXT NOT NULL,
+  point TEXT NOT NULL,
+  seed INTEGER,
+  phi REAL,
+  epsilon REAL,
+  L REAL,
+  trials_per_round INTEGER NOT NULL,
+  tolerance REAL NOT NULL,
+  low REAL NOT NULL,
+  high REAL NOT NULL,
+  state TEXT NOT NULL CHECK (state IN ('open', 'closed', 'failed')),
+  rounds INTEGER NOT NULL DEFAULT 0,
+  note TEXT,
+  PRIMARY KEY (study_id, chain)
+);
+CREATE TABLE bisection_trials (
+  study_id INTEGER REFERENCES studies(id),
+  chain TEXT NOT NULL,
+  run_id TEXT REFERENCES runs(run_id),
+  F_e REAL NOT NULL,
+  round INTEGER NOT NULL,
+  PRIMARY KEY (study_id, chain, run_id)
+);
+CREATE TABLE branches (
+  run_id TEXT PRIMARY KEY REFERENCES runs(run_id),
+  parent_run_id TEXT NOT NULL REFERENCES runs(run_id),
+  snapshot_file TEXT NOT NULL,
+  snapshot_frame INTEGER NOT NULL,
+  branch INTEGER NOT NULL
+);
+CREATE INDEX branches_by_parent ON branches(parent_run_id);
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

@@ -136,7 +136,7 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
     EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'state_points'"), "");
   }
   auto store = Store::open(path_);
-  EXPECT_EQ(store->schema_version(), 2);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);  // v1 -> v2 -> v3 in order
   const auto study = store->study_id("fig5");
   ASSERT_TRUE(study);
   EXPECT_EQ(store->study_names(), std::vector<std::string>{"fig5"});
@@ -154,6 +154,62 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
   ASSERT_EQ(points.size(), 1u);
   EXPECT_EQ(points[0].n_Fs, 2);
   EXPECT_NEAR(points[0].Fs_mean, 0.009, 1e-15);
+}
+
+// Schema v3: a bisection chain's bracket gives its point one F_s (the midpoint) once closed,
+// beside the F_s of ordinary runs; open or failed chains give none. A branch keeps its parent.
+TEST_F(StoreTest, ClosedBisectionChainsAndBranchesFeedThePoints) {
+  auto store = Store::open(path_);
+  const auto study = store->upsert_study("bis", "{}");
+  const std::string point = R"({"model.phi":0.7})";
+  for (const char* id : {"t1", "t2", "parent", "child"}) {
+    ASSERT_TRUE(store->insert_run(make_run(id, 1, point)));
+    store->link_run(study, id);
+  }
+  BisectionChain c;
+  c.chain = "c1";
+  c.point_json = point;
+  c.seed = 1;
+  c.phi = 0.7;
+  c.epsilon = 0.01;
+  c.L = 18;
+  c.trials_per_round = 2;
+  c.tolerance = 0.001;
+  c.low = 0.008;
+  c.high = 0.009;
+  c.state = "closed";
+  c.rounds = 3;
+  store->upsert_chain(study, c);
+  BisectionChain open = c;
+  open.chain = "c2";
+  open.state = "open";
+  open.low = 0.001;
+  store->upsert_chain(study, open);
+  store->add_trial(study, "c1", {"t1", 0.008, 0});
+  store->add_trial(study, "c1", {"t2", 0.009, 1});
+  store->add_trial(study, "c1", {"t2", 0.009, 1});  // idempotent
+  EXPECT_EQ(store->trials(study, "c1").size(), 2u);
+  EXPECT_EQ(store->trials(study, "c1")[1].F_e, 0.009);
+  store->store_result(make_result("parent", 0.0095, std::nullopt), 1, 1, 1);
+  store->store_result(make_result("child", std::nullopt, 0.013), 1, 1, 1);
+  store->add_branch({"child", "parent", "../parent/run.h5", -1, 0});
+  store->add_branch({"child", "parent", "../parent/run.h5", -1, 0});
+  store->refresh_points(study);
+  const auto points = store->points(study);
+  ASSERT_EQ(points.size(), 1u);
+  EXPECT_EQ(points[0].n_Fs, 2);  // the closed chain and the parent's ramp; not the open chain
+  EXPECT_NEAR(points[0].Fs_mean, 0.5 * (0.0085 + 0.0095), 1e-15);
+  EXPECT_EQ(points[0].n_Ff, 1);
+  EXPECT_EQ(points[0].Ff_mean, 0.013);
+  ASSERT_EQ(store->branches_of("parent").size(), 1u);
+  EXPECT_EQ(store->branch("child")->snapshot_file, "../parent/run.h5");
+  EXPECT_FALSE(store->branch("parent"));
+  const auto chains = store->chains(study);
+  ASSERT_EQ(chains.size(), 2u);
+  EXPECT_EQ(chains[0].state, "closed");
+  EXPECT_EQ(chains[0].rounds, 3);
+  // A trial of a run the store does not hold violates the foreign key.
+  EXPECT_THROW(store->add_trial(study, "c1", {"nope", 0.01, 2}), StoreError);
 }
 
 TEST_F(StoreTest, RefusesNewerSchemaAndLeavesFileAlone) {
