@@ -15,10 +15,13 @@
 #include <set>
 #include <thread>
 
+#include "adaptive_plan.h"
+#include "branch_plan.h"
 #include "driver_lock.h"
 #include "ingest.h"
 #include "orphans.h"
 #include "progress_view.h"
+#include "registration.h"
 #include "run_store.h"
 #include "spec_oracle.h"
 #include "study.h"
@@ -52,8 +55,9 @@ std::vector<std::string> worker_command(const std::string& wetsim, const RunReco
 class Session {
  public:
   Session(Store& store, const DriverOptions& opt, std::vector<std::int64_t> studies,
-          int max_attempts)
-      : store_(store),
+          int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans = {})
+      : plans_(std::move(plans)),
+        store_(store),
         opt_(opt),
         wetsim_(find_wetsim(opt.wetsim)),
         studies_(std::move(studies)),
@@ -64,8 +68,9 @@ class Session {
   int run() {
     stop_orphans(store_, host_name(), root_);
     if (opt_.retry_failed) reset_failed();
-    std::vector<RunRecord> queue = todo();
     ProgressView view(opt_.live, std::cerr, studies_);
+    advance_plans(view);
+    std::vector<RunRecord> queue = todo();
     view.log(fmt::format("wetsweep: {} runs to do on {} workers (store {})", queue.size(),
                          pool_.capacity(), store_.path()));
     std::map<pid_t, RunRecord> running;
@@ -99,7 +104,20 @@ class Session {
         running.erase(e.pid);
         if (const auto again = finished(r, e, stopping, view)) queue.insert(queue.begin(), *again);
       }
-      if (!ended.empty()) refresh_points();  // only when results may have come in
+      if (!ended.empty()) {  // only when results may have come in
+        refresh_points();
+        if (!plans_.empty() && !stopping) {
+          // The results may call for new runs (the next bisection round, branches of a
+          // parent that solidified): the store is the queue.
+          advance_plans(view);
+          queue.clear();
+          for (RunRecord& r : todo()) {
+            bool busy = false;
+            for (const auto& [pid, x] : running) busy = busy || x.run_id == r.run_id;
+            if (!busy) queue.push_back(std::move(r));
+          }
+        }
+      }
       view.update(store_, running, root_);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
@@ -133,6 +151,15 @@ class Session {
                                  r.error.substr(0, 120));
       }
     }
+  }
+
+  void advance_plans(ProgressView& view) {
+    for (auto& p : plans_) {
+      p->advance();
+      const std::string news = p->news();
+      if (!news.empty()) view.log(news);
+    }
+    if (!plans_.empty()) refresh_points();  // closed chains give their points an F_s
   }
 
   std::vector<RunRecord> todo() const {
@@ -207,6 +234,7 @@ class Session {
     for (const auto id : studies_) store_.refresh_points(id);
   }
 
+  std::vector<std::unique_ptr<AdaptivePlan>> plans_;
   Store& store_;
   DriverOptions opt_;
   std::string wetsim_;
@@ -265,12 +293,27 @@ int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
   return 0;
 }
 
+// The branches' forcing is checked before anything runs, on a branch of the first parent:
+// wetsim's verdict, reported at branches.forcing, and it must ramp up.
+void check_branches(const Study& study, const PlannedRun& parent, const DriverOptions& opt) {
+  const PlannedRun b = plan_specs({branch_spec(parent.canonical, parent.run_id, *study.branches, 0)},
+                                  {parent.point}, find_wetsim(opt.wetsim),
+                                  fmt::format("study {}: branches", study.file))
+                           .front();
+  for (const json& st : b.canonical["forcing"]["schedule"]) {
+    if (st["schedule"] == "ramp" && st["stop"].get<double>() > st["start"].get<double>()) return;
+  }
+  throw StudyError(fmt::format("study {}: branches.forcing: needs a ramp up (stop > start)",
+                               study.file));
+}
+
 }  // namespace
 
 int launch(const std::string& study_file, const DriverOptions& opt) {
   return guarded([&] {
     const Study study = read_study(study_file);
     const std::vector<PlannedRun> planned = plan_runs(study, find_wetsim(opt.wetsim));
+    if (study.branches && !planned.empty()) check_branches(study, planned.front(), opt);
     if (opt.dry_run_speed > 0) return list_runs(study, planned, opt);
     fs::create_directories(fs::absolute(opt.db).parent_path());
     DriverLock lock(opt.db);
@@ -278,28 +321,24 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     auto store = Store::open(opt.db);
     std::int64_t id = 0;
     int added = 0;
+    const fs::path root = fs::absolute(opt.db).parent_path();
     store->transaction([&] {
       id = store->upsert_study(study.name, study.definition.dump());
       // The study is what its definition expands to now: runs of an older definition (or of
       // an engine whose defaults changed their ids) stay in the store but leave the study.
       store->unlink_all_runs(id);
-      for (const PlannedRun& p : planned) {
-        RunRecord r;
-        r.run_id = p.run_id;
-        r.spec_json = p.canonical.dump();
-        r.dir = (fs::absolute(opt.db).parent_path() / p.run_id).string();
-        r.point_json = p.point.dump();
-        r.phi = p.phi;
-        r.epsilon = p.epsilon;
-        r.L = p.L;
-        r.cost = p.cost;
-        added += store->insert_run(r);
-        store->link_run(id, p.run_id);
-      }
+      // A bisection's expansion gives the chains' templates; its runs are the trials, which
+      // the plan registers.
+      if (!study.bisection) added = register_runs(*store, id, planned, root);
     });
-    std::cerr << fmt::format("wetsweep: study {}: {} runs, {} new\n", study.name, planned.size(),
-                             added);
-    Session session(*store, opt, {id}, study.max_attempts);
+    std::vector<std::unique_ptr<AdaptivePlan>> plans;
+    if (auto plan = make_adaptive_plan({*store, id, study, find_wetsim(opt.wetsim), root,
+                                        opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores()})) {
+      plans.push_back(std::move(plan));
+    }
+    std::cerr << fmt::format("wetsweep: study {}: {} {}, {} new\n", study.name, planned.size(),
+                             study.bisection ? "bisection chains" : "runs", added);
+    Session session(*store, opt, {id}, study.max_attempts, std::move(plans));
     return session.run();
   });
 }
@@ -313,20 +352,28 @@ int resume(const std::optional<std::string>& study_name, const DriverOptions& op
     install_stop_handlers();
     auto store = Store::open(opt.db);
     std::vector<std::int64_t> ids;
+    std::vector<std::unique_ptr<AdaptivePlan>> plans;
     int max_attempts = 1;
+    const fs::path root = fs::absolute(opt.db).parent_path();
     for (const std::string& name : store->study_names()) {
       if (study_name && name != *study_name) continue;
-      ids.push_back(*store->study_id(name));
-      // The definition as launched: its retry limit applies on resume too.
+      const std::int64_t id = *store->study_id(name);
+      ids.push_back(id);
+      // The definition as launched: its retry limit and its adaptive plan apply on resume.
       const json def = json::parse(store->study_definition(name));
       max_attempts = std::max(max_attempts, def.value("max_attempts", 3));
+      const Study study = study_from_json(def, fmt::format("{} (study {})", opt.db, name));
+      if (auto plan = make_adaptive_plan({*store, id, study, find_wetsim(opt.wetsim), root,
+                                          opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores()})) {
+        plans.push_back(std::move(plan));
+      }
     }
     if (ids.empty()) {
       throw StudyError(study_name
                            ? fmt::format("{}: no study named {} in {}", opt.db, *study_name, opt.db)
                            : opt.db + ": the store holds no study");
     }
-    Session session(*store, opt, ids, max_attempts);
+    Session session(*store, opt, ids, max_attempts, std::move(plans));
     return session.run();
   });
 }

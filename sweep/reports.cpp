@@ -80,6 +80,31 @@ int print_results(const std::string& db, const std::string& study, Format format
   std::map<std::string, wetstore::RunResult> results;
   for (auto& r : store->results(id)) results[r.run_id] = r;
 
+  // Which chain each trial belongs to, and the chains themselves (bisection studies).
+  std::map<std::string, std::pair<std::string, wetstore::BisectionTrial>> trial_of;
+  json chains_json = json::array();
+  for (const auto& c : store->chains(id)) {
+    const auto trials = store->trials(id, c.chain);
+    json tj = json::array();
+    for (const auto& t : trials) {
+      trial_of[t.run_id] = {c.chain, t};
+      const auto res = results.find(t.run_id);
+      tj.push_back({{"run_id", t.run_id},
+                    {"F_e", t.F_e},
+                    {"round", t.round},
+                    {"outcome", res == results.end()           ? "pending"
+                                : res->second.status == "arrested" ? "arrested"
+                                                                   : "fluid"}});
+    }
+    json cj = {{"chain", c.chain},  {"point", json::parse(c.point_json)},
+               {"seed", c.seed},    {"state", c.state},
+               {"low", c.low},      {"high", c.high},
+               {"tolerance", c.tolerance}, {"rounds", c.rounds},
+               {"trials_per_round", c.trials_per_round}, {"trials", tj}};
+    if (c.state == "closed") cj["F_s"] = 0.5 * (c.low + c.high);
+    if (!c.note.empty()) cj["note"] = c.note;
+    chains_json.push_back(cj);
+  }
   json points_json = json::array(), runs_json = json::array();
   for (const auto& p : points) {
     const double eq = eq15_Fs(p.phi, p.epsilon, p.L);
@@ -113,12 +138,26 @@ int print_results(const std::string& db, const std::string& study, Format format
       if (it->second.F_s) j["F_s"] = it->second.F_s->estimate;
       if (it->second.F_f) j["F_f"] = it->second.F_f->estimate;
     }
+    if (const auto t = trial_of.find(r.run_id); t != trial_of.end()) {
+      j["trial_F_e"] = t->second.second.F_e;
+      j["round"] = t->second.second.round;
+      if (const auto it = results.find(r.run_id); it != results.end()) {
+        j["outcome"] = it->second.status == "arrested" ? "arrested" : "fluid";
+      }
+    }
+    if (const auto b = store->branch(r.run_id)) {
+      j["parent"] = b->parent_run_id;
+      j["branch"] = b->branch;
+      j["snapshot_file"] = b->snapshot_file;
+    }
     if (!r.error.empty()) j["error"] = r.error;
     runs_json.push_back(j);
   }
 
   if (format == Format::kJson) {
-    out << json{{"study", study}, {"points", points_json}, {"runs", runs_json}}.dump(2) << "\n";
+    json all = {{"study", study}, {"points", points_json}, {"runs", runs_json}};
+    if (!chains_json.empty()) all["bisection_chains"] = chains_json;
+    out << all.dump(2) << "\n";
     return 0;
   }
   if (format == Format::kCsv) {
@@ -146,12 +185,39 @@ int print_results(const std::string& db, const std::string& study, Format format
         p.n_Fs ? num(p.Fs_mean * p.L / (8 * p.epsilon), "{:.3f}") : "-", num(eq), p.n_Ff,
         p.n_Ff ? num(p.Ff_mean) : "-", p.n_Ff ? num(p.Ff_se, "{:.2g}") : "-");
   }
+  if (!chains_json.empty()) {
+    out << fmt::format("bisection chains ({}): bracket [low, high], arrested at low, fluid at high\n",
+                       chains_json.size());
+    for (const auto& c : chains_json) {
+      std::string forces;
+      for (const auto& t : c["trials"]) {
+        forces += fmt::format(" {}{}", num(t["F_e"].get<double>()),
+                              t["outcome"] == "arrested" ? "a" : t["outcome"] == "fluid" ? "f" : "?");
+      }
+      out << fmt::format("  seed {:<3} {:<6} [{}, {}] F_s {} rounds {} trials:{} {}{}\n",
+                         c["seed"].dump(), c["state"].get<std::string>(),
+                         num(c["low"].get<double>()), num(c["high"].get<double>()),
+                         c.contains("F_s") ? num(c["F_s"].get<double>()) : "-",
+                         c["rounds"].get<int>(), forces, c["point"].dump(),
+                         c.contains("note") ? "  note: " + c["note"].get<std::string>() : "");
+    }
+  }
   out << fmt::format("runs ({}):\n", runs_json.size());
   for (const auto& r : runs_json) {
+    std::string role;
+    if (r.contains("trial_F_e")) {
+      role = fmt::format(" trial F_e {} {}", num(r["trial_F_e"].get<double>()),
+                         r.value("outcome", std::string("-")));
+    }
+    if (r.contains("parent")) {
+      role = fmt::format(" branch {} of {}", r["branch"].get<int>(),
+                         r["parent"].get<std::string>());
+    }
     out << fmt::format(
-        "  {} seed {:<3} {:<11} attempts {} F_s {} {}{}\n", r["run_id"].get<std::string>(),
-        r["seed"].dump(), r["state"].get<std::string>(), r["attempts"].get<int>(),
-        r.contains("F_s") ? num(r["F_s"].get<double>()) : "-", r["point"].dump(),
+        "  {} seed {:<3} {:<11} attempts {} F_s {} F_f {}{} {}{}\n",
+        r["run_id"].get<std::string>(), r["seed"].dump(), r["state"].get<std::string>(),
+        r["attempts"].get<int>(), r.contains("F_s") ? num(r["F_s"].get<double>()) : "-",
+        r.contains("F_f") ? num(r["F_f"].get<double>()) : "-", role, r["point"].dump(),
         r.contains("error") ? "  error: " + r["error"].get<std::string>().substr(0, 120) : "");
   }
   return 0;

@@ -34,12 +34,12 @@ std::string where_in_study(const Study& s, const ExpandedRun& run, const std::st
   return path.empty() ? "base" : "base." + path;
 }
 
-std::vector<json> ask_wetsim(const std::vector<ExpandedRun>& runs, const std::string& wetsim) {
+std::vector<json> ask_wetsim(const std::vector<json>& runs, const std::string& wetsim) {
   const fs::path tmp =
       fs::temp_directory_path() / fmt::format("wetsweep_specs_{}.jsonl", ::getpid());
   {
     std::ofstream out(tmp);
-    for (const ExpandedRun& r : runs) out << r.spec.dump() << "\n";
+    for (const json& r : runs) out << r.dump() << "\n";
     if (!out) throw StudyError(fmt::format("{}: cannot write the expanded specs", tmp.string()));
   }
   const std::string cmd = fmt::format("'{}' spec --batch < '{}'", wetsim, tmp.string());
@@ -68,11 +68,60 @@ std::vector<json> ask_wetsim(const std::vector<ExpandedRun>& runs, const std::st
   return answers;
 }
 
+
+PlannedRun planned_from(const json& answer, const json& point) {
+  PlannedRun r;
+  r.run_id = answer["hash"];
+  r.canonical = answer["spec"];
+  r.point = point;
+  r.n_disks = answer["n_disks"];
+  r.planned_steps = answer["planned_steps"];
+  r.dt = answer["dt"];
+  r.cost = static_cast<double>(r.n_disks) * static_cast<double>(r.planned_steps);
+  r.phi = r.canonical["model"]["phi"];
+  r.epsilon = r.canonical["model"]["epsilon"];
+  r.L = r.canonical["model"]["L"];
+  return r;
+}
+
 }  // namespace
 
+json trial_forcing(const BisectionSettings& b, const json& base_forcing, double F_e) {
+  json f = base_forcing.is_object() ? base_forcing : json::object();
+  f["schedule"] = "fixed";
+  f["F_e"] = F_e;
+  f["duration"] = b.duration;
+  f["early_stop"] = true;
+  f["arrested_time"] = b.arrested_time;
+  return f;
+}
+
+std::vector<PlannedRun> plan_specs(const std::vector<json>& specs, const std::vector<json>& points,
+                                   const std::string& wetsim, const std::string& context) {
+  if (specs.empty()) return {};
+  const std::vector<json> answers = ask_wetsim(specs, wetsim);
+  std::vector<PlannedRun> out;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    if (answers[k].contains("error")) {
+      throw StudyError(fmt::format("{}: {}", context, answers[k]["error"].get<std::string>()));
+    }
+    out.push_back(planned_from(answers[k], points[k]));
+  }
+  return out;
+}
+
 std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim) {
-  const std::vector<ExpandedRun> runs = expand(study);
-  const std::vector<json> answers = ask_wetsim(runs, wetsim);
+  std::vector<ExpandedRun> runs = expand(study);
+  if (study.bisection) {
+    for (ExpandedRun& r : runs) {
+      r.spec["forcing"] =
+          trial_forcing(*study.bisection, r.spec.value("forcing", json::object()),
+                        study.bisection->low);
+    }
+  }
+  std::vector<json> specs;
+  for (const ExpandedRun& r : runs) specs.push_back(r.spec);
+  const std::vector<json> answers = ask_wetsim(specs, wetsim);
   std::vector<PlannedRun> out;
   std::set<std::string> ids;
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -84,18 +133,8 @@ std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim)
     }
     const std::string mismatch = measurement_mismatch(study.measurement, a["spec"]);
     if (!mismatch.empty()) throw StudyError(fmt::format("study {}: {}", study.file, mismatch));
-    PlannedRun r;
-    r.run_id = a["hash"];
+    PlannedRun r = planned_from(a, runs[k].point);
     if (!ids.insert(r.run_id).second) continue;  // two axis combinations, one run
-    r.canonical = a["spec"];
-    r.point = runs[k].point;
-    r.n_disks = a["n_disks"];
-    r.planned_steps = a["planned_steps"];
-    r.dt = a["dt"];
-    r.cost = static_cast<double>(r.n_disks) * static_cast<double>(r.planned_steps);
-    r.phi = r.canonical["model"]["phi"];
-    r.epsilon = r.canonical["model"]["epsilon"];
-    r.L = r.canonical["model"]["L"];
     out.push_back(std::move(r));
   }
   return out;

@@ -24,8 +24,20 @@ struct PlannedRun {
   double phi = 0, epsilon = 0, L = 0;
 };
 
-// All runs of a study, deduplicated by id, in expansion order. Throws StudyError.
+// All runs of a study, deduplicated by id, in expansion order. Throws StudyError. For an
+// "F_s_bisection" study these are the chains' templates (forcing: a fixed force at
+// bisection.low); the planner derives the trials from them.
 std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim);
+
+// Specs made by a planner (trials, branches): canonical form, id and cost from wetsim, in
+// order, not deduplicated. A spec wetsim refuses throws StudyError "<context>: <error>".
+std::vector<PlannedRun> plan_specs(const std::vector<nlohmann::json>& specs,
+                                   const std::vector<nlohmann::json>& points,
+                                   const std::string& wetsim, const std::string& context);
+
+// The forcing of one bisection trial at F_e, keeping the base's arrest thresholds.
+nlohmann::json trial_forcing(const BisectionSettings& b, const nlohmann::json& base_forcing,
+                             double F_e);
 
 // wetsim beside this executable (build/sweep/../sim/wetsim), or on PATH.
 std::string find_wetsim(const std::string& override_path);

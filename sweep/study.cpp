@@ -98,6 +98,104 @@ void check_axis_value(const StudyReader& r, const std::string& axis, const json&
   }
 }
 
+double positive_number(const StudyReader& r, const json& obj, const std::string& path,
+                       const char* key, std::optional<double> fallback) {
+  if (!obj.contains(key)) {
+    if (!fallback) r.fail(path + "." + key, "missing");
+    return *fallback;
+  }
+  const json& v = obj[key];
+  if (!v.is_number() || !(v.get<double>() > 0)) {
+    r.fail(path + "." + key, fmt::format("must be a number > 0 (got {})", r.show(v)));
+  }
+  return v.get<double>();
+}
+
+int int_in(const StudyReader& r, const json& obj, const std::string& path, const char* key,
+           int fallback, int lo, int hi) {
+  if (!obj.contains(key)) return fallback;
+  const json& v = obj[key];
+  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
+    r.fail(path + "." + key,
+           fmt::format("must be an integer from {} to {} (got {})", lo, hi, r.show(v)));
+  }
+  return v.get<int>();
+}
+
+void only_keys(const StudyReader& r, const json& obj, const std::string& path,
+               const std::set<std::string>& keys) {
+  if (!obj.is_object()) r.fail(path, "wrong type (allowed: object)");
+  std::string allowed;
+  for (const auto& k : keys) allowed += (allowed.empty() ? "" : ", ") + k;
+  for (const auto& [k, v] : obj.items()) {
+    if (!keys.count(k)) r.fail(path + "." + k, "unknown key (allowed: " + allowed + ")");
+  }
+}
+
+// The "bisection" and "branches" objects, each required by its measurement and refused
+// elsewhere.
+void read_adaptive(const StudyReader& r, const json& j, Study& s) {
+  const bool bis = s.measurement == "F_s_bisection", br = s.measurement == "F_f_branches";
+  if (j.contains("bisection") && !bis) {
+    r.fail("bisection", "only allowed with measurement \"F_s_bisection\"");
+  }
+  if (j.contains("branches") && !br) {
+    r.fail("branches", "only allowed with measurement \"F_f_branches\"");
+  }
+  if (bis) {
+    if (!j.contains("bisection")) r.fail("bisection", "missing (measurement \"F_s_bisection\")");
+    const json& b = j["bisection"];
+    only_keys(r, b, "bisection",
+              {"low", "high", "tolerance", "duration", "arrested_time", "trials_per_round",
+               "max_rounds"});
+    BisectionSettings x;
+    x.low = positive_number(r, b, "bisection", "low", std::nullopt);
+    x.high = positive_number(r, b, "bisection", "high", std::nullopt);
+    if (!(x.high > x.low)) {
+      r.fail("bisection.high", fmt::format("must exceed low = {} (got {})", x.low, x.high));
+    }
+    x.tolerance = positive_number(r, b, "bisection", "tolerance", std::nullopt);
+    x.duration = positive_number(r, b, "bisection", "duration", x.duration);
+    x.arrested_time = positive_number(r, b, "bisection", "arrested_time", x.arrested_time);
+    if (x.arrested_time >= x.duration) {
+      r.fail("bisection.arrested_time",
+             fmt::format("must be below duration = {} (got {})", x.duration, x.arrested_time));
+    }
+    x.trials_per_round = int_in(r, b, "bisection", "trials_per_round", 0, 1, 8);
+    x.max_rounds = int_in(r, b, "bisection", "max_rounds", x.max_rounds, 2, 100);
+    // The planner writes each trial's forcing; only the arrest thresholds may come from base.
+    if (s.base.contains("forcing")) {
+      only_keys(r, s.base["forcing"], "base.forcing", {"arrest_rupture_rate", "arrest_dvy"});
+    }
+    s.bisection = x;
+  }
+  if (br) {
+    if (!j.contains("branches")) r.fail("branches", "missing (measurement \"F_f_branches\")");
+    const json& b = j["branches"];
+    only_keys(r, b, "branches", {"count", "velocity_noise", "snapshot_frame", "forcing"});
+    BranchSettings x;
+    x.count = int_in(r, b, "branches", "count", x.count, 1, 1000);
+    if (b.contains("velocity_noise")) {
+      if (!b["velocity_noise"].is_number() || b["velocity_noise"].get<double>() < 0) {
+        r.fail("branches.velocity_noise",
+               fmt::format("must be a number >= 0 (got {})", r.show(b["velocity_noise"])));
+      }
+      x.velocity_noise = b["velocity_noise"];
+    }
+    if (b.contains("snapshot_frame")) {
+      if (!b["snapshot_frame"].is_number_integer() || b["snapshot_frame"].get<long long>() < -1) {
+        r.fail("branches.snapshot_frame", "must be an integer >= -1 (-1 = the last frame)");
+      }
+      x.snapshot_frame = b["snapshot_frame"];
+    }
+    if (!b.contains("forcing") || !b["forcing"].is_object()) {
+      r.fail("branches.forcing", "missing or not an object (the branches' ramp up)");
+    }
+    x.forcing = b["forcing"];
+    s.branches = x;
+  }
+}
+
 }  // namespace
 
 void set_path(json& j, const std::string& dotted, const json& value) {
@@ -117,13 +215,14 @@ void set_path(json& j, const std::string& dotted, const json& value) {
 Study study_from_json(const json& j, const std::string& file) {
   const StudyReader r(file);
   if (!j.is_object()) r.fail("(top level)", "a study is a JSON object");
-  static const std::set<std::string> kKeys = {"name", "description", "measurement", "base",
-                                              "axes", "zip",         "max_attempts"};
+  static const std::set<std::string> kKeys = {"name", "description", "measurement",
+                                              "base", "axes",        "zip",
+                                              "max_attempts", "bisection", "branches"};
   for (const auto& [k, v] : j.items()) {
     if (!kKeys.count(k)) {
       r.fail(k,
              "unknown key (allowed: name, description, measurement, base, axes, zip, "
-             "max_attempts)");
+             "max_attempts, bisection, branches)");
     }
   }
   Study s;
@@ -138,14 +237,19 @@ Study study_from_json(const json& j, const std::string& file) {
       r.fail("name", fmt::format("'{}' may hold only letters, digits, '_', '-', '.'", s.name));
     }
   }
-  s.measurement = j.value("measurement", std::string("F_s"));
+  static const std::set<std::string> kMeasurements = {"F_s", "F_s_F_f", "fixed",
+                                                      "F_s_bisection", "F_f_branches"};
   if (!j.value("measurement", json("F_s")).is_string() ||
-      (s.measurement != "F_s" && s.measurement != "F_s_F_f" && s.measurement != "fixed")) {
-    r.fail("measurement", fmt::format("got {}; allowed: \"F_s\", \"F_s_F_f\", \"fixed\"",
-                                      j["measurement"].dump()));
+      !kMeasurements.count(j.value("measurement", std::string("F_s")))) {
+    r.fail("measurement",
+           fmt::format("got {}; allowed: \"F_s\", \"F_s_F_f\", \"fixed\", \"F_s_bisection\", "
+                       "\"F_f_branches\"",
+                       j["measurement"].dump()));
   }
+  s.measurement = j.value("measurement", std::string("F_s"));
   s.base = j.value("base", json::object());
   if (!s.base.is_object()) r.fail("base", "wrong type (allowed: a run spec object)");
+  read_adaptive(r, j, s);
   if (j.contains("max_attempts")) {
     if (!j["max_attempts"].is_number_integer() || j["max_attempts"].get<int>() < 1) {
       r.fail("max_attempts", "must be an integer >= 1");
@@ -247,6 +351,10 @@ std::string measurement_mismatch(const std::string& measurement, const json& can
   }
   if (measurement == "F_s_F_f" && up_after_down < 0) {
     return "measurement \"F_s_F_f\" needs a ramp down followed by a ramp up in base.forcing";
+  }
+  if (measurement == "F_f_branches" && first_down < 0) {
+    return "measurement \"F_f_branches\" needs a ramp down in base.forcing (each run "
+           "solidifies before its branches ramp up)";
   }
   if (measurement == "fixed" && !only_fixed) {
     return "measurement \"fixed\" needs fixed-force stages only in base.forcing";

@@ -8,13 +8,16 @@
 //    "max_attempts": 3}
 //
 // measurement: "F_s" (the forcing holds a ramp down), "F_s_F_f" (a ramp down, then a ramp
-// up) or "fixed" (fixed-force stages only). A range {"from", "to", "step"} is inclusive;
+// up), "fixed" (fixed-force stages only), "F_s_bisection" (with a "bisection" object: the
+// driver plans fixed-force trials) or "F_f_branches" (with a "branches" object: ramp-up
+// branches from each run's solidified end). A range {"from", "to", "step"} is inclusive;
 // "step" defaults to 1. The structure is validated here; every expanded spec is then
 // validated by wetsim itself (spec_oracle.h), and its errors are reported at the study
 // path they came from.
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -32,6 +35,25 @@ struct Axis {
   std::string where;  // where it was defined: "axes.model.phi" or "zip[0].model.L"
 };
 
+// "F_s_bisection": F_s per state point and seed from protocol-I fixed-force runs, the
+// bracket [low, high] narrowed until high - low <= tolerance (bisection_plan.h).
+struct BisectionSettings {
+  double low = 0, high = 0, tolerance = 0;
+  double duration = 1000;      // tau of each trial; a fluid trial runs it all
+  double arrested_time = 200;  // a trial stops early once arrested this long
+  int trials_per_round = 0;    // 0: from the workers at launch (1 to 4 per chain)
+  int max_rounds = 12;         // rounds before a chain that finds no bracket fails
+};
+
+// "F_f_branches": each run (a ramp down to solidification, maybe a quench) is the parent of
+// `count` ramp-up branches from its last snapshot, kicked by velocity_noise (branch_plan.h).
+struct BranchSettings {
+  int count = 8;
+  double velocity_noise = 1e-4;
+  std::int64_t snapshot_frame = -1;
+  nlohmann::json forcing;  // the branches' "forcing" object (must hold a ramp up)
+};
+
 struct Study {
   std::string file;
   std::string name;
@@ -39,6 +61,8 @@ struct Study {
   nlohmann::json base;
   std::vector<std::vector<Axis>> factors;  // each factor: one axis, or a zipped group
   int max_attempts = 3;
+  std::optional<BisectionSettings> bisection;  // measurement "F_s_bisection"
+  std::optional<BranchSettings> branches;      // measurement "F_f_branches"
   nlohmann::json definition;  // the file's JSON as read
 };
 

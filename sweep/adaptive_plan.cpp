@@ -1,0 +1,14 @@
+#include "adaptive_plan.h"
+
+#include "bisection_plan.h"
+#include "branch_plan.h"
+
+namespace wetsweep {
+
+std::unique_ptr<AdaptivePlan> make_adaptive_plan(const PlanContext& ctx) {
+  if (ctx.study.bisection) return make_bisection_plan(ctx);
+  if (ctx.study.branches) return make_branch_plan(ctx);
+  return nullptr;
+}
+
+}  // namespace wetsweep

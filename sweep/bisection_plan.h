@@ -1,0 +1,30 @@
+// F_s by bisection over protocol-I fixed-force runs (the paper's Fig. 3): for each state
+// point and seed (a chain), trial forces are run until the bracket [low, high] (arrested at
+// low, fluid at high) is narrower than the tolerance. Each round runs the k forces that cut
+// the bracket into k + 1 equal parts at once (k = trials_per_round, by default the workers
+// per chain at launch, 1 to 4); round 0 also runs both ends, so the bracket is verified, and
+// an end that fails (fluid at low, arrested at high) is widened by halving or doubling.
+// Trial forces are rounded to a grid of tolerance / 16, so a chain's decisions, and hence
+// its run ids, are a function of the results alone: a resumed study plans the same trials.
+#pragma once
+
+#include <memory>
+
+#include "adaptive_plan.h"
+
+namespace wetsweep {
+
+std::unique_ptr<AdaptivePlan> make_bisection_plan(const PlanContext& ctx);
+
+// The next trial forces of a chain, given what its trials found so far; empty with *closed
+// set when the bracket is within tolerance (then *low and *high hold it). Exposed for tests.
+struct BisectionStep {
+  std::vector<double> next;
+  bool closed = false;
+  double low = 0, high = 0;
+  int non_monotone = 0;  // arrested trials above the lowest fluid one (ignored, counted)
+};
+BisectionStep next_trials(const std::vector<double>& arrested, const std::vector<double>& fluid,
+                          double tolerance, int k);
+
+}  // namespace wetsweep

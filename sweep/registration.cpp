@@ -1,0 +1,30 @@
+#include "registration.h"
+
+namespace wetsweep {
+
+wetstore::RunRecord run_record(const PlannedRun& p, const std::filesystem::path& root) {
+  wetstore::RunRecord r;
+  r.run_id = p.run_id;
+  r.spec_json = p.canonical.dump();
+  r.dir = (root / p.run_id).string();
+  r.point_json = p.point.dump();
+  r.phi = p.phi;
+  r.epsilon = p.epsilon;
+  r.L = p.L;
+  r.cost = p.cost;
+  return r;
+}
+
+int register_runs(wetstore::Store& store, std::int64_t study, const std::vector<PlannedRun>& runs,
+                  const std::filesystem::path& root) {
+  int added = 0;
+  store.transaction([&] {
+    for (const PlannedRun& p : runs) {
+      added += store.insert_run(run_record(p, root));
+      store.link_run(study, p.run_id);
+    }
+  });
+  return added;
+}
+
+}  // namespace wetsweep
