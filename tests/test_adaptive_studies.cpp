@@ -1,0 +1,261 @@
+// The adaptive measurements of wetsweep: F_s by bisection over fixed-force trials, and F_f
+// from fluidization branches of solidified snapshots. The planner's rule on its own (which
+// trials next, when a bracket is closed), then tiny studies end to end: a bisection closes a
+// verified bracket, a relaunch adds nothing, kill -9 of the driver mid-bisection and resume
+// ends with the uninterrupted study's chains and trials; branches start from their parent's
+// snapshot and the store keeps where each came from; bad adaptive studies exit 2.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "bisection_plan.h"
+#include "shell.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using wetsim::testing::Outcome;
+using wetsim::testing::sh;
+using wetsweep::next_trials;
+
+const std::string kSweep = WETSWEEP_EXE;
+
+std::string fresh(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("wetsweep_adaptive_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+std::string db(const std::string& dir) { return dir + "/store/wetsweep.sqlite"; }
+
+std::string write(const std::string& dir, const std::string& name, const json& j) {
+  const std::string path = dir + "/" + name + ".json";
+  std::ofstream(path) << j.dump(2);
+  return path;
+}
+
+json results(const std::string& dir, const std::string& study) {
+  const Outcome o = sh(kSweep + " --db " + db(dir) + " results " + study + " --json");
+  EXPECT_EQ(o.rc, 0) << o.output;
+  return json::parse(o.output.substr(o.output.find('{')));
+}
+
+// Two chains (seeds) at L = 12, where F_s ~ 0.01: trials of 200 tau, about 0.3 s each.
+json bisection_study(int trials_per_round = 0) {
+  json b = {{"low", 0.004}, {"high", 0.032}, {"tolerance", 0.004},
+            {"duration", 200}, {"arrested_time", 50}};
+  if (trials_per_round > 0) b["trials_per_round"] = trials_per_round;
+  return {{"name", "bis"},
+          {"measurement", "F_s_bisection"},
+          {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
+          {"bisection", b},
+          {"axes", {{"preparation.seed", {1, 2}}}}};
+}
+
+TEST(BisectionRule, CutsTheBracketIntoEqualPartsOnTheGrid) {
+  const auto s = next_trials({0.004}, {0.032}, 0.004, 3);
+  EXPECT_FALSE(s.closed);
+  EXPECT_EQ(s.low, 0.004);
+  EXPECT_EQ(s.high, 0.032);
+  ASSERT_EQ(s.next.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.next[0], 0.011);
+  EXPECT_DOUBLE_EQ(s.next[1], 0.018);
+  EXPECT_DOUBLE_EQ(s.next[2], 0.025);
+  for (double x : s.next) {  // on the grid of tolerance / 16
+    EXPECT_NEAR(x / (0.004 / 16), std::round(x / (0.004 / 16)), 1e-9);
+  }
+}
+
+TEST(BisectionRule, ClosesWithinToleranceAndWidensABadBracket) {
+  auto s = next_trials({0.004, 0.011}, {0.0145, 0.032}, 0.004, 1);
+  EXPECT_TRUE(s.closed);
+  EXPECT_EQ(s.low, 0.011);
+  EXPECT_EQ(s.high, 0.0145);
+  EXPECT_TRUE(s.next.empty());
+  s = next_trials({0.004, 0.011}, {0.0155}, 0.004, 1);  // 0.0045 wide: one more cut
+  EXPECT_FALSE(s.closed);
+  ASSERT_EQ(s.next.size(), 1u);
+  EXPECT_GT(s.next[0], 0.011);
+  EXPECT_LT(s.next[0], 0.0155);
+  s = next_trials({0.004, 0.008}, {}, 0.001, 2);  // arrested everywhere: look higher
+  ASSERT_EQ(s.next.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.next[0], 0.016);
+  s = next_trials({}, {0.004, 0.01}, 0.001, 2);  // fluid everywhere: look lower
+  ASSERT_EQ(s.next.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.next[0], 0.002);
+  // An arrested trial above the lowest fluid one (the transition is stochastic near F_s) is
+  // counted, and the bracket is the one below the lowest fluid force.
+  s = next_trials({0.004, 0.02}, {0.012, 0.032}, 0.001, 1);
+  EXPECT_EQ(s.non_monotone, 1);
+  EXPECT_EQ(s.low, 0.004);
+  EXPECT_EQ(s.high, 0.012);
+}
+
+TEST(BisectionStudy, ClosesAVerifiedBracketAndRelaunchAddsNothing) {
+  const std::string dir = fresh("bis");
+  const std::string study = write(dir, "bis", bisection_study());
+  Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const json r = results(dir, "bis");
+  ASSERT_EQ(r["bisection_chains"].size(), 2u) << r.dump(1);
+  std::map<std::string, json> runs;
+  for (const auto& run : r["runs"]) runs[run["run_id"]] = run;
+  for (const auto& c : r["bisection_chains"]) {
+    ASSERT_EQ(c["state"], "closed") << c.dump(1);
+    const double lo = c["low"], hi = c["high"];
+    EXPECT_LE(hi - lo, 0.004 * (1 + 1e-9));
+    EXPECT_DOUBLE_EQ(c["F_s"].get<double>(), 0.5 * (lo + hi));
+    // The bracket is verified: the trial at low arrested, the one at high stayed fluid, and
+    // every trial is on its side of the bracket.
+    bool low_seen = false, high_seen = false, ends_seen[2] = {false, false};
+    for (const auto& t : c["trials"]) {
+      const double f = t["F_e"];
+      const std::string outcome = t["outcome"];
+      EXPECT_EQ(runs.at(t["run_id"])["outcome"], outcome);
+      if (f == lo) low_seen = outcome == "arrested";
+      if (f == hi) high_seen = outcome == "fluid";
+      if (f == 0.004) ends_seen[0] = outcome == "arrested";
+      if (f == 0.032) ends_seen[1] = outcome == "fluid";
+      if (f < lo) EXPECT_EQ(outcome, "arrested") << f;
+      if (f > hi) EXPECT_EQ(outcome, "fluid") << f;
+    }
+    EXPECT_TRUE(low_seen && high_seen && ends_seen[0] && ends_seen[1]) << c.dump(1);
+  }
+  ASSERT_EQ(r["points"].size(), 1u);
+  EXPECT_EQ(r["points"][0]["n_Fs"], 2);  // one F_s per chain
+  const std::size_t n_runs = r["runs"].size();
+  o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
+  EXPECT_EQ(results(dir, "bis")["runs"].size(), n_runs);
+  o = sh(kSweep + " --db " + db(dir) + " results bis");
+  EXPECT_NE(o.output.find("bisection chains (2)"), std::string::npos) << o.output;
+}
+
+// The chains, their trials and every trial's outcome, keyed by run id.
+json chain_table(const std::string& dir) {
+  json r = results(dir, "bis");
+  json out = r["bisection_chains"];
+  for (auto& c : out) c.erase("chain");  // the same in both stores anyway
+  return out;
+}
+
+TEST(BisectionStudy, KillMinusNineMidBisectionThenResumeEndsAsUninterrupted) {
+  const std::string ref = fresh("bis_ref"), dir = fresh("bis_kill");
+  const json def = bisection_study(1);  // one trial per round: several rounds to interrupt
+  ASSERT_EQ(sh(kSweep + " --db " + db(ref) + " --jobs 2 launch " + write(ref, "bis", def)).rc, 0);
+  const std::string study = write(dir, "bis", def);
+  Outcome o = sh("timeout -s KILL 1.2 " + kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  EXPECT_NE(o.rc, 0);
+  const json partial = results(dir, "bis");
+  bool open = false;
+  for (const auto& c : partial["bisection_chains"]) open = open || c["state"] == "open";
+  EXPECT_TRUE(open) << "the bisection finished before the kill";
+  o = sh(kSweep + " --db " + db(dir) + " --jobs 2 resume");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_EQ(chain_table(ref), chain_table(dir));
+  EXPECT_EQ(results(ref, "bis")["runs"].size(), results(dir, "bis")["runs"].size());
+}
+
+json branch_study(const json& branch_forcing) {
+  return {{"name", "br"},
+          {"measurement", "F_f_branches"},
+          {"base",
+           {{"model", {{"L", 12}, {"phi", 0.7}}},
+            {"preparation", {{"inflation_time", 5}}},
+            {"forcing",
+             {{"schedule", "ramp"}, {"start", 0.03}, {"stop", 0.002}, {"step", 0.004},
+              {"hold", 40}, {"initial_hold", 40}, {"stop_at_transition", true}}}}},
+          {"branches", {{"count", 3}, {"velocity_noise", 1e-3}, {"forcing", branch_forcing}}},
+          {"axes", {{"preparation.seed", {1, 2}}}}};
+}
+
+const json kRampUp = {{"schedule", "ramp"}, {"start", 0.006}, {"stop", 0.06}, {"step", 0.004},
+                      {"hold", 40}, {"initial_hold", 40}, {"stop_at_transition", true}};
+
+TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
+  const std::string dir = fresh("br");
+  const std::string study = write(dir, "br", branch_study(kRampUp));
+  Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const json r = results(dir, "br");
+  int parents = 0, branches = 0;
+  std::set<std::string> parent_ids, branch_seeds;
+  std::map<std::string, std::set<int>> indices;
+  for (const auto& run : r["runs"]) {
+    EXPECT_EQ(run["state"], "done") << run.dump();
+    if (!run.contains("parent")) {
+      ++parents;
+      parent_ids.insert(run["run_id"].get<std::string>());
+      EXPECT_TRUE(run.contains("F_s")) << run.dump();
+      continue;
+    }
+    ++branches;
+    EXPECT_TRUE(run.contains("F_f")) << run.dump();
+    const std::string parent = run["parent"];
+    EXPECT_EQ(run["snapshot_file"], "../" + parent + "/run.h5");
+    indices[parent].insert(run["branch"].get<int>());
+    // The branch's own spec names the same snapshot, and the file is where it says.
+    std::ifstream in(fs::path(dir) / "store" / run["run_id"].get<std::string>() / "spec.json");
+    const json spec = json::parse(in);
+    EXPECT_EQ(spec["preparation"]["protocol"], "snapshot");
+    EXPECT_EQ(spec["preparation"]["snapshot_file"], run["snapshot_file"]);
+    EXPECT_EQ(spec["preparation"]["velocity_noise"], 1e-3);
+    EXPECT_TRUE(fs::exists(fs::path(dir) / "store" / parent / "run.h5"));
+  }
+  EXPECT_EQ(parents, 2);
+  EXPECT_EQ(branches, 6);
+  for (const auto& p : parent_ids) EXPECT_EQ(indices[p], (std::set<int>{0, 1, 2})) << p;
+  ASSERT_EQ(r["points"].size(), 1u);
+  EXPECT_EQ(r["points"][0]["n_Fs"], 2);
+  EXPECT_EQ(r["points"][0]["n_Ff"], 6);
+  // F_f is measured from the solid, so above the force at which the parents solidified.
+  EXPECT_GT(r["points"][0]["Ff_mean"].get<double>(), r["points"][0]["Fs_mean"].get<double>());
+  o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
+  EXPECT_EQ(results(dir, "br")["runs"].size(), 8u);
+}
+
+TEST(AdaptiveStudies, BadDefinitionsExit2NamingTheField) {
+  const std::string dir = fresh("bad");
+  auto refused = [&](const json& def, const std::string& expect) {
+    const Outcome o =
+        sh(kSweep + " --db " + db(dir) + " launch " + write(dir, "bad", def));
+    EXPECT_EQ(o.rc, 2) << o.output;
+    EXPECT_NE(o.output.find(expect), std::string::npos) << "expected '" << expect << "' in "
+                                                       << o.output;
+  };
+  json b = bisection_study();
+  b.erase("bisection");
+  refused(b, "bisection: missing");
+  b = bisection_study();
+  b["bisection"]["high"] = 0.001;
+  refused(b, "bisection.high: must exceed low");
+  b = bisection_study();
+  b["bisection"]["tolerance"] = -1;
+  refused(b, "bisection.tolerance: must be a number > 0");
+  b = bisection_study();
+  b["bisection"]["widht"] = 2;
+  refused(b, "bisection.widht: unknown key");
+  b = bisection_study();
+  b["base"]["forcing"] = {{"schedule", "ramp"}};
+  refused(b, "base.forcing.schedule: unknown key");
+  json br = branch_study(kRampUp);
+  br["measurement"] = "F_s";
+  refused(br, "branches: only allowed with measurement \"F_f_branches\"");
+  br = branch_study({{"schedule", "ramp"}, {"start", 0.03}, {"stop", 0.01}, {"step", 0.01}});
+  refused(br, "branches.forcing: needs a ramp up");
+  br = branch_study({{"schedule", "ramp"}, {"start", 0.01}, {"stop", 0.03}, {"step", -1}});
+  refused(br, "forcing.step");
+  br = branch_study(kRampUp);
+  br["branches"]["count"] = 0;
+  refused(br, "branches.count: must be an integer from 1");
+  EXPECT_FALSE(fs::exists(db(dir)));  // nothing was registered
+}
+
+}  // namespace
