@@ -28,10 +28,13 @@ class BranchPlan final : public AdaptivePlan {
       const auto res = ctx_.store.result(r.run_id);
       if (!res) continue;
       const json result = json::parse(res->result_json);
-      if (result.value("final_state", std::string()) != "arrested") {
+      // A solidified parent: its ramp down found F_s and it ended arrested (a quench after
+      // a ramp that never solidified would also end at rest, but not in a state the ramp
+      // made solid).
+      if (!res->F_s || result.value("final_state", std::string()) != "arrested") {
         if (warned_.insert(r.run_id).second) {
-          say(fmt::format("parent {} {} ended fluid: no solidified state to branch from "
-                          "(ramp further down)",
+          say(fmt::format("parent {} {} did not solidify: no state to branch from (ramp "
+                          "further down)",
                           r.run_id, r.point_json));
         }
         continue;

@@ -287,9 +287,15 @@ int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
   const int workers = opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores();
   std::cout << fmt::format(
       "study {}: {} runs, at most {:.3g} particle-steps; at {:.3g} particle-steps/s per worker "
-      "on {} workers: at most {:.1f} hours\n",
+      "on {} workers: at most {}{}\n",
       study.name, planned.size(), total, opt.dry_run_speed, workers,
-      total / (opt.dry_run_speed * workers) / 3600.0);
+      format_duration(total / (opt.dry_run_speed * workers)),
+      study.bisection ? " (these are the chains' first trials; later rounds add about as much "
+                        "per round)"
+      : study.branches
+          ? fmt::format(" (the parents only; their {} branches each come on top)",
+                        study.branches->count)
+          : std::string());
   return 0;
 }
 

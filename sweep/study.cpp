@@ -198,15 +198,38 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
 
 }  // namespace
 
+// One step of a dotted path: "schedule[1]" is the key "schedule", then element 1 of the array
+// there (a stage of a staged forcing); the array must already exist in the base.
+json* step_into(json* node, const std::string& part, const std::string& dotted) {
+  const auto open = part.find('[');
+  if (open == std::string::npos || part.back() != ']') {
+    if (!node->is_object()) *node = json::object();
+    return &(*node)[part];
+  }
+  const std::string key = part.substr(0, open);
+  const std::string digits = part.substr(open + 1, part.size() - open - 2);
+  if (digits.empty() || digits.find_first_not_of("0123456789") != std::string::npos) {
+    throw StudyError(fmt::format("{}: '{}' is not an array index", dotted, part));
+  }
+  const std::size_t k = std::stoul(digits);
+  if (!node->is_object() || !node->contains(key) || !(*node)[key].is_array() ||
+      (*node)[key].size() <= k) {
+    throw StudyError(fmt::format("{}: the base has no element {} of an array '{}'", dotted, k,
+                                 key));
+  }
+  return &(*node)[key][k];
+}
+
 void set_path(json& j, const std::string& dotted, const json& value) {
   json* node = &j;
   std::stringstream ss(dotted);
   std::string part;
   std::vector<std::string> parts;
   while (std::getline(ss, part, '.')) parts.push_back(part);
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    if (!node->is_object()) *node = json::object();
-    node = &(*node)[parts[i]];
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) node = step_into(node, parts[i], dotted);
+  if (parts.back().find('[') != std::string::npos) {
+    *step_into(node, parts.back(), dotted) = value;
+    return;
   }
   if (!node->is_object()) *node = json::object();
   (*node)[parts.back()] = value;
@@ -315,7 +338,11 @@ std::vector<ExpandedRun> expand(const Study& s) {
     for (std::size_t f = 0; f < s.factors.size(); ++f) {
       for (const Axis& a : s.factors[f]) {
         const json& v = a.values[index[f]];
-        set_path(run.spec, a.path, v);
+        try {
+          set_path(run.spec, a.path, v);
+        } catch (const StudyError& e) {
+          throw StudyError(fmt::format("study {}: {}: {}", s.file, a.where, e.what()));
+        }
         if (a.path != kSeedPath) run.point[a.path] = v;
         run.origin.emplace_back(&a, index[f]);
       }

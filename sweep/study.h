@@ -79,7 +79,8 @@ std::vector<ExpandedRun> expand(const Study& s);
 // Checks a canonical spec's forcing against the study's measurement; returns "" if it fits.
 std::string measurement_mismatch(const std::string& measurement, const nlohmann::json& canonical);
 
-// Sets a dotted path in a JSON object, creating objects on the way.
+// Sets a dotted path in a JSON object, creating objects on the way; "a.b[1].c" goes through
+// element 1 of the existing array a.b (throws StudyError if there is none).
 void set_path(nlohmann::json& j, const std::string& dotted, const nlohmann::json& value);
 
 }  // namespace wetsweep
