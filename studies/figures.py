@@ -82,26 +82,35 @@ def fig1_snapshot(study, out):
 
 
 def fig2_profiles(study, out):
+    """One profile per forcing step of the first run when it ramps; else the last step of each
+    run (a fixed-force study such as fig2_profiles: one curve per F_e, as in the paper)."""
     runs = done_runs(study)
     if not runs:
         return
-    with h5py.File(os.path.join(runs[0]["dir"], "run.h5"), "r") as f:
-        x = f["observables/profiles/x"][()]
-        vy = f["observables/profiles/v_y"][()]
-        g = f["observables/profiles/dvy_dx"][()]
-        Fe = f["observables/steps/F_e"][()]
+    curves = []  # (F_e, x, v_y, dv_y/dx)
+    for r in runs[:8]:
+        with h5py.File(os.path.join(r["dir"], "run.h5"), "r") as f:
+            x = f["observables/profiles/x"][()]
+            vy = f["observables/profiles/v_y"][()]
+            g = f["observables/profiles/dvy_dx"][()]
+            Fe = f["observables/steps/F_e"][()]
+        if len(Fe) > 1 and r is runs[0] and len(runs) == 1:
+            curves += [(Fe[k], x, vy[k], g[k]) for k in range(len(Fe))]
+        else:
+            curves.append((Fe[-1], x, vy[-1], g[-1]))
+    curves.sort(key=lambda c: c[0])
     base = os.path.join(out, f"{study['name']}_fig2_profiles")
-    rows = [[Fe[k], x[i], vy[k][i], g[k][i]] for k in range(len(Fe)) for i in range(len(x))]
+    rows = [[c[0], c[1][i], c[2][i], c[3][i]] for c in curves for i in range(len(c[1]))]
     write_csv(base + ".csv", ["F_e", "x", "v_y", "dvy_dx"], rows)
     fig, ax = plt.subplots(figsize=(7, 4))
     ax2 = ax.twinx()
-    for k in range(len(Fe)):
-        ax.plot(x, vy[k], "-", lw=1, label=f"F_e = {Fe[k]:.4g}")
-        ax2.plot(x, g[k], ":", lw=1)
+    for Fe, x, vy, g in curves:
+        line, = ax.plot(x, vy, "-", lw=1, label=f"F_e = {Fe:.4g}")
+        ax2.plot(x, g, ":", lw=1, color=line.get_color())
     ax.set_xlabel("x")
     ax.set_ylabel("v_y(x) (solid)")
     ax2.set_ylabel("dv_y/dx (dotted)")
-    if len(Fe) <= 8:
+    if len(curves) <= 8:
         ax.legend(fontsize=7)
     save(fig, base + ".png")
 
@@ -155,11 +164,17 @@ def fig678_dependence(study, out):
         fig, ax = plt.subplots(figsize=(6, 4))
         for p in pts:
             s = p["L"] / (8 * p["epsilon"])
-            rows.append([p["phi"], p["epsilon"], p["L"], p["n_Fs"], p["Fs_mean"] * s, p["Fs_se"] * s])
+            rows.append([p["phi"], p["epsilon"], p["L"], p["n_Fs"], p["Fs_mean"] * s, p["Fs_se"] * s,
+                         p.get("n_Ff", 0), p["Ff_mean"] * s if p.get("n_Ff", 0) else "",
+                         p["Ff_se"] * s if p.get("n_Ff", 0) else ""])
             ax.errorbar(xf(p), p["Fs_mean"] * s, yerr=p["Fs_se"] * s, fmt="+k")
             if p.get("n_Ff", 0) > 0:
                 ax.errorbar(xf(p), p["Ff_mean"] * s, yerr=p["Ff_se"] * s, fmt="*b")
-        write_csv(base + ".csv", ["phi", "epsilon", "L", "n", "Fs_L_over_8eps", "se"], rows)
+        write_csv(base + ".csv", ["phi", "epsilon", "L", "n", "Fs_L_over_8eps", "se", "n_Ff", "Ff_L_over_8eps", "Ff_se"], rows)
+        if key == "L" and any(p.get("n_Ff", 0) > 0 for p in pts):
+            xs = sorted(1 / p["L"] for p in pts)
+            ax.plot(xs, [1.9 + 60 * x for x in xs], "b:", lw=0.8, label="paper F_f fit 1.9 + 60/L (phi 0.7)")
+            ax.legend(fontsize=7)
         ax.set_xlabel(label)
         ax.set_ylabel("F L / (8 eps)  (+ F_s, * F_f)")
         save(fig, base + ".png")
