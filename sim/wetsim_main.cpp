@@ -8,6 +8,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "accuracy_ladder.h"
 #include "bench.h"
 #include "checkpoint.h"
 #include "file_util.h"
@@ -57,6 +58,15 @@ int main(int argc, char** argv) {
   bench_cmd->add_flag("--repulsion-all-sizes", bopt.repulsion_only_all_sizes,
                       "repulsion-only scene at every size, not only L = 40");
 
+  auto* acc = bench_cmd->add_subcommand(
+      "accuracy", "error against cost over a ladder of time steps (both integrators, exponents)");
+  LadderOptions lopt;
+  bool quick = false;
+  acc->add_option("--dt", lopt.dts, "the ladder of time steps")->delimiter(',');
+  acc->add_option("--average", lopt.average_tau, "tau of the <Delta v_y> average");
+  acc->add_option("--csv", lopt.csv, "write the rows to this CSV file");
+  acc->add_flag("--quick", quick, "short averages (100 tau) and three rungs: a smoke run");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -83,6 +93,15 @@ int main(int argc, char** argv) {
         return kExitBadInput;
       }
       return print_spec(spec_only);
+    }
+    if (*acc) {
+      if (quick) {
+        lopt.average_tau = 100;
+        lopt.energy_tau = 5;
+        lopt.warmup_tau = 50;
+        lopt.dts = {2e-3, 1e-3, 5e-4};
+      }
+      return accuracy_ladder(lopt);
     }
     if (*bench_cmd) return bench(bopt);
   } catch (const SpecError& e) {
