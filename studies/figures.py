@@ -3,7 +3,8 @@
 PNG plus the CSV of exactly what it shows. Reads run.h5 files with h5py (H5MD layout) and the
 state points and collapse fit from the manifest. Prints the path of every file it writes.
 
-Figures (after Rahbari et al., PRE 82, 061305):
+Figures (after Rahbari et al., PRE 82, 061305), per study those its "figures" list names, or by
+default those its measurement shows (see figures_of):
   fig1  snapshot of disks and bridges (last frame of the first finished run)
   fig2  v_y(x) and dv_y/dx, per forcing step, of the first finished run
   fig3  Delta v_y against time, one curve per run (labelled by its first F_e)
@@ -122,8 +123,11 @@ def fig3_series(study, out):
     base = os.path.join(out, f"{study['name']}_fig3_dvy_vs_t")
     rows = []
     fig, ax = plt.subplots(figsize=(7, 4))
+    curves = []
     for r in runs:
         t, d, Fe = columns(r, "series", "t", "dvy", "F_e")
+        curves.append((Fe[0], r, t, d, Fe))
+    for _, r, t, d, Fe in sorted(curves, key=lambda c: c[0]):  # legend ordered by force
         rows += [[r["run_id"], t[i], Fe[i], d[i]] for i in range(len(t))]
         ax.plot(t, d, lw=0.8, label=f"{r['run_id'][:8]} F_e(0) = {Fe[0]:.4g}")
     write_csv(base + ".csv", ["run_id", "t", "F_e", "dvy"], rows)
@@ -200,15 +204,33 @@ def fig9_collapse(manifest, out):
     save(fig, base + ".png")
 
 
+def figures_of(study):
+    """The study's "figures" list, else what its measurement shows: fixed-force runs their
+    snapshot, profiles and Delta v_y(t); ramps their profiles per step, Delta v_y(t) and the loop;
+    bisections their trials' Delta v_y(t); branches their ramps up against F_e."""
+    if "figures" in study:
+        return study["figures"]
+    return {"fixed": ["fig1", "fig2", "fig3"],
+            "F_s": ["fig2", "fig3", "fig45"],
+            "F_s_F_f": ["fig2", "fig3", "fig45"],
+            "F_s_bisection": ["fig3"],
+            "F_f_branches": ["fig45"]}.get(study["measurement"], [])
+
+
 def main(manifest_path, out):
     manifest = json.load(open(manifest_path))
     os.makedirs(out, exist_ok=True)
     for study in manifest["studies"]:
-        fig1_snapshot(study, out)
-        fig2_profiles(study, out)
-        fig3_series(study, out)
-        fig45_loop(study, out)
-        fig678_dependence(study, out)
+        for name in figures_of(study):
+            if name == "fig1":
+                fig1_snapshot(study, out)
+            elif name == "fig2":
+                fig2_profiles(study, out)
+            elif name == "fig3":
+                fig3_series(study, out)
+            elif name == "fig45":
+                fig45_loop(study, out)
+        fig678_dependence(study, out)  # draws only what the study varies
     fig9_collapse(manifest, out)
 
 

@@ -31,6 +31,7 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
               {"measurement", def.value("measurement", std::string("F_s"))},
               {"points", json::array()},
               {"runs", json::array()}};
+    if (def.contains("figures")) s["figures"] = def["figures"];
     for (const auto& p : store->points(*id)) {
       s["points"].push_back({{"phi", p.phi},
                              {"epsilon", p.epsilon},

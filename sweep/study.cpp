@@ -240,12 +240,13 @@ Study study_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) r.fail("(top level)", "a study is a JSON object");
   static const std::set<std::string> kKeys = {"name", "description", "measurement",
                                               "base", "axes",        "zip",
-                                              "max_attempts", "bisection", "branches"};
+                                              "max_attempts", "bisection", "branches",
+                                              "figures"};
   for (const auto& [k, v] : j.items()) {
     if (!kKeys.count(k)) {
       r.fail(k,
              "unknown key (allowed: name, description, measurement, base, axes, zip, "
-             "max_attempts, bisection, branches)");
+             "max_attempts, bisection, branches, figures)");
     }
   }
   Study s;
@@ -273,6 +274,19 @@ Study study_from_json(const json& j, const std::string& file) {
   s.base = j.value("base", json::object());
   if (!s.base.is_object()) r.fail("base", "wrong type (allowed: a run spec object)");
   read_adaptive(r, j, s);
+  if (j.contains("figures")) {  // which figures `wetsweep plot` draws for this study
+    static const std::set<std::string> kFigures = {"fig1", "fig2", "fig3", "fig45",
+                                                   "fig6", "fig7", "fig8"};
+    if (!j["figures"].is_array()) r.fail("figures", "wrong type (allowed: a list of names)");
+    for (std::size_t i = 0; i < j["figures"].size(); ++i) {
+      const json& f = j["figures"][i];
+      if (!f.is_string() || !kFigures.count(f.get<std::string>())) {
+        r.fail(fmt::format("figures[{}]", i),
+               fmt::format("got {}; allowed: fig1, fig2, fig3, fig45, fig6, fig7, fig8",
+                           r.show(f)));
+      }
+    }
+  }
   if (j.contains("max_attempts")) {
     if (!j["max_attempts"].is_number_integer() || j["max_attempts"].get<int>() < 1) {
       r.fail("max_attempts", "must be an integer >= 1");
