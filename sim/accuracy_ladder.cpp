@@ -101,8 +101,8 @@ std::vector<double> positions_by_id(const Engine& e) {
 
 // The common start of every rung: protocol I, then `tau` of the scene's driving at the
 // smallest step, so the packing moves (repulsion: heated by a strong field) or flows.
-StoredSnapshot start_state(const LadderOptions& opt, const Scene& sc, double exponent,
-                           double F_e, double tau) {
+StoredSnapshot start_state(const LadderOptions& opt, const Scene& sc, double exponent, double F_e,
+                           double tau) {
   const double dt = *std::min_element(opt.dts.begin(), opt.dts.end());
   Engine e(scene_spec(opt, sc, exponent, "verlet", dt, F_e, tau));
   e.initialise();
@@ -190,10 +190,11 @@ int accuracy_ladder(const LadderOptions& opt) {
       "wetsim bench accuracy: L = {}, dt ladder of {} rungs; repulsion-only: energy over {} tau, "
       "capillary: <Delta v_y> over {} tau at F_e = 0.015\n",
       opt.L, opt.dts.size(), opt.energy_tau, opt.average_tau);
-  std::cout << fmt::format("{:<9} {:>4} {:>4} {:<6} {:>8} {:>11} {:>11} {:>8} {:>8} {:>9} {:>10} "
-                           "{:>9}  {}\n",
-                           "scene", "phi", "a", "integ", "dt", "dE/E/tau", "dev(t=1)", "<dvy>",
-                           "se", "rel.err", "balance", "wall/tau", "status");
+  std::cout << fmt::format(
+      "{:<9} {:>4} {:>4} {:<6} {:>8} {:>11} {:>11} {:>8} {:>8} {:>9} {:>10} "
+      "{:>9}  {}\n",
+      "scene", "phi", "a", "integ", "dt", "dE/E/tau", "dev(t=1)", "<dvy>", "se", "rel.err",
+      "balance", "wall/tau", "status");
   for (const Scene& sc : scenes) {
     for (double a : opt.exponents) {
       StoredSnapshot start;

@@ -28,9 +28,12 @@ constexpr double kSortEvery = 20.0;
 
 InstabilityError::InstabilityError(std::uint64_t step_, double t, const std::string& cause_,
                                    double suggested)
-    : std::runtime_error(fmt::format("numerical instability at step {} (t = {:.6g}): {}; try "
-                                     "numerics.dt = {:.3g}",
-                                     step_, t, cause_, suggested)),
+    : std::runtime_error(
+          suggested > 0
+              ? fmt::format("numerical instability at step {} (t = {:.6g}): {}; try "
+                            "numerics.dt = {:.3g}",
+                            step_, t, cause_, suggested)
+              : fmt::format("the run cannot go on at step {} (t = {:.6g}): {}", step_, t, cause_)),
       step(step_),
       cause(cause_),
       suggested_dt(suggested) {}
@@ -124,11 +127,30 @@ void Engine::after_step(const PairForceSums& sums) {
             enter_forcing();
           }
         } else if (s_.phase_step >= relax_max_steps_) {
-          fail(
-              fmt::format("preparation did not relax within {} tau (largest overlap {:.3g} of "
-                          "R_i + R_j, kinetic energy per disk {:.3g}); phi = {} may be above "
-                          "jamming, or raise preparation.relax_max_time",
-                          p.relax_max_time, m.max_overlap, ke, spec_.model.phi));
+          // Not a time-step problem: no smaller dt helps, so no dt is suggested.
+          if (ke < p.relax_max_kinetic) {
+            throw InstabilityError(
+                s_.step, static_cast<double>(s_.step) * dt_,
+                fmt::format("the packing jammed during preparation: at rest (kinetic energy per "
+                            "disk {:.3g}) with the largest overlap {:.3g} of R_i + R_j above "
+                            "preparation.relax_max_overlap = {}; model.phi = {} is at or above "
+                            "jamming for exponent {}. To start from this compressed packing "
+                            "anyway, raise preparation.relax_max_overlap above {:.3g}",
+                            ke, m.max_overlap, p.relax_max_overlap, spec_.model.phi,
+                            spec_.model.exponent, m.max_overlap),
+                0.0);
+          }
+          throw InstabilityError(
+              s_.step, static_cast<double>(s_.step) * dt_,
+              fmt::format("preparation did not relax within {} tau: largest overlap {:.3g} of "
+                          "R_i + R_j (preparation.relax_max_overlap = {}), kinetic energy per "
+                          "disk {:.3g} (preparation.relax_max_kinetic = {}). If the overlap "
+                          "stays, model.phi = {} is at or above jamming for exponent {}: raise "
+                          "preparation.relax_max_overlap; if the disks still move, raise "
+                          "preparation.relax_max_time",
+                          p.relax_max_time, m.max_overlap, p.relax_max_overlap, ke,
+                          p.relax_max_kinetic, spec_.model.phi, spec_.model.exponent),
+              0.0);
         }
       }
       break;
@@ -146,10 +168,11 @@ void Engine::after_step(const PairForceSums& sums) {
 void Engine::check_guards(const PairForceSums& sums) {
   const GuardParams& g = spec_.guards;
   if (!(sums.max_overlap <= g.max_overlap)) {
-    fail(fmt::format("largest overlap {:.3g} of R_i + R_j exceeds guards.max_overlap = {} "
-                     "(if a smaller dt does not help, the contacts are too soft for the load: "
-                     "raise model.C)",
-                     sums.max_overlap, g.max_overlap));
+    fail(
+        fmt::format("largest overlap {:.3g} of R_i + R_j exceeds guards.max_overlap = {} "
+                    "(if a smaller dt does not help, the contacts are too soft for the load: "
+                    "raise model.C)",
+                    sums.max_overlap, g.max_overlap));
   }
   if (s_.phase == Phase::kForcing)
     s_.max_overlap_seen = std::max(s_.max_overlap_seen, sums.max_overlap);

@@ -18,8 +18,13 @@ void Engine::enter_forcing() {
   s_.injected = 0;
   s_.drag_work = 0;
   s_.bridge_loss = 0;
-  s_.energy_reference =
-      kinetic_energy(s_, ff_.inv_mass()) + ff_.measure(s_, environment()).potential;
+  // measure() sees the bridges that the first forcing step will form (protocol I switches
+  // them on now) and counts their potential; the step then books their formation in
+  // bridge_loss. The reference is the energy before they form: add back what measure()
+  // booked as bridge events. (Found by a jammed packing, where every contact forms a bridge
+  // at an overlap and the balance was off by the sum of those overlaps.)
+  const PairForceSums m = ff_.measure(s_, environment());
+  s_.energy_reference = kinetic_energy(s_, ff_.inv_mass()) + m.potential + m.bridge_loss;
   s_.interval.reset(bins_.count());
   s_.ruptures_interval = 0;
   s_.pending.snapshots.push_back(snapshot());

@@ -155,8 +155,8 @@ void check_preparation(const PreparationParams& p) {
          "\"\" for protocol " + p.protocol);
   }
   if (p.protocol != "snapshot" && p.velocity_noise != 0) {
-    fail("preparation.velocity_noise", "only allowed with protocol \"snapshot\"",
-         p.velocity_noise, "0 for protocol " + p.protocol);
+    fail("preparation.velocity_noise", "only allowed with protocol \"snapshot\"", p.velocity_noise,
+         "0 for protocol " + p.protocol);
   }
 }
 

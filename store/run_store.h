@@ -34,17 +34,17 @@ struct RunRecord {
   std::string dir;         // the run folder
   std::string point_json;  // the state point: axis values other than the seed, sorted keys
   double phi = 0, epsilon = 0, L = 0;
-  double cost = 0;         // N x planned steps: the costliest runs start first
+  double cost = 0;  // N x planned steps: the costliest runs start first
   RunState state = RunState::kPending;
-  int attempts = 0;        // worker starts so far
+  int attempts = 0;  // worker starts so far
   std::int64_t last_checkpoint_step = 0;
-  std::string host;        // where it runs or ran
-  std::int64_t pid = 0;    // its worker process while running
-  double started_at = 0;   // unix seconds of the latest start
+  std::string host;       // where it runs or ran
+  std::int64_t pid = 0;   // its worker process while running
+  double started_at = 0;  // unix seconds of the latest start
   double finished_at = 0;
   double wall_seconds = 0;
   std::int64_t exit_code = 0;
-  std::string error;       // why it failed (or why the last attempt failed)
+  std::string error;  // why it failed (or why the last attempt failed)
 };
 
 struct CriticalValue {
@@ -141,8 +141,8 @@ class Store {
                   std::int64_t exit_code, std::int64_t last_checkpoint_step, double wall_seconds,
                   double finished_at);
   // Stores the result and marks the run done, in one transaction.
-  void store_result(const RunResult& result, std::int64_t last_checkpoint_step,
-                    double wall_seconds, double finished_at);
+  void store_result(const RunResult& result, std::int64_t last_checkpoint_step, double wall_seconds,
+                    double finished_at);
   std::optional<RunResult> result(const std::string& run_id) const;
   std::vector<RunResult> results(std::int64_t study) const;
 

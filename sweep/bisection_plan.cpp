@@ -131,8 +131,8 @@ class BisectionPlan final : public AdaptivePlan {
       specs.push_back(std::move(spec));
       points.push_back(t.point);
     }
-    const std::vector<PlannedRun> runs = plan_specs(
-        specs, points, ctx_.wetsim, fmt::format("study {}: bisection", ctx_.study.file));
+    const std::vector<PlannedRun> runs =
+        plan_specs(specs, points, ctx_.wetsim, fmt::format("study {}: bisection", ctx_.study.file));
     ctx_.store.transaction([&] {
       register_runs(ctx_.store, ctx_.study_id, runs, ctx_.root);
       for (std::size_t k = 0; k < runs.size(); ++k) {

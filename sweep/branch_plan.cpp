@@ -33,7 +33,8 @@ class BranchPlan final : public AdaptivePlan {
       // made solid).
       if (!res->F_s || result.value("final_state", std::string()) != "arrested") {
         if (warned_.insert(r.run_id).second) {
-          say(fmt::format("parent {} {} did not solidify: no state to branch from (ramp "
+          say(
+              fmt::format("parent {} {} did not solidify: no state to branch from (ramp "
                           "further down)",
                           r.run_id, r.point_json));
         }
@@ -94,7 +95,6 @@ json branch_spec(const json& parent_canonical, const std::string& parent_id,
   spec["forcing"] = forcing;
   return spec;
 }
-
 
 std::unique_ptr<AdaptivePlan> make_branch_plan(const PlanContext& ctx) {
   return std::make_unique<BranchPlan>(ctx);

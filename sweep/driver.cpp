@@ -290,27 +290,26 @@ int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
       "on {} workers: at most {}{}\n",
       study.name, planned.size(), total, opt.dry_run_speed, workers,
       format_duration(total / (opt.dry_run_speed * workers)),
-      study.bisection ? " (these are the chains' first trials; later rounds add about as much "
-                        "per round)"
-      : study.branches
-          ? fmt::format(" (the parents only; their {} branches each come on top)",
-                        study.branches->count)
-          : std::string());
+      study.bisection  ? " (these are the chains' first trials; later rounds add about as much "
+                         "per round)"
+      : study.branches ? fmt::format(" (the parents only; their {} branches each come on top)",
+                                     study.branches->count)
+                       : std::string());
   return 0;
 }
 
 // The branches' forcing is checked before anything runs, on a branch of the first parent:
 // wetsim's verdict, reported at branches.forcing, and it must ramp up.
 void check_branches(const Study& study, const PlannedRun& parent, const DriverOptions& opt) {
-  const PlannedRun b = plan_specs({branch_spec(parent.canonical, parent.run_id, *study.branches, 0)},
-                                  {parent.point}, find_wetsim(opt.wetsim),
-                                  fmt::format("study {}: branches", study.file))
-                           .front();
+  const PlannedRun b =
+      plan_specs({branch_spec(parent.canonical, parent.run_id, *study.branches, 0)}, {parent.point},
+                 find_wetsim(opt.wetsim), fmt::format("study {}: branches", study.file))
+          .front();
   for (const json& st : b.canonical["forcing"]["schedule"]) {
     if (st["schedule"] == "ramp" && st["stop"].get<double>() > st["start"].get<double>()) return;
   }
-  throw StudyError(fmt::format("study {}: branches.forcing: needs a ramp up (stop > start)",
-                               study.file));
+  throw StudyError(
+      fmt::format("study {}: branches.forcing: needs a ramp up (stop > start)", study.file));
 }
 
 }  // namespace

@@ -92,15 +92,20 @@ int print_results(const std::string& db, const std::string& study, Format format
       tj.push_back({{"run_id", t.run_id},
                     {"F_e", t.F_e},
                     {"round", t.round},
-                    {"outcome", res == results.end()           ? "pending"
+                    {"outcome", res == results.end()               ? "pending"
                                 : res->second.status == "arrested" ? "arrested"
                                                                    : "fluid"}});
     }
-    json cj = {{"chain", c.chain},  {"point", json::parse(c.point_json)},
-               {"seed", c.seed},    {"state", c.state},
-               {"low", c.low},      {"high", c.high},
-               {"tolerance", c.tolerance}, {"rounds", c.rounds},
-               {"trials_per_round", c.trials_per_round}, {"trials", tj}};
+    json cj = {{"chain", c.chain},
+               {"point", json::parse(c.point_json)},
+               {"seed", c.seed},
+               {"state", c.state},
+               {"low", c.low},
+               {"high", c.high},
+               {"tolerance", c.tolerance},
+               {"rounds", c.rounds},
+               {"trials_per_round", c.trials_per_round},
+               {"trials", tj}};
     if (c.state == "closed") cj["F_s"] = 0.5 * (c.low + c.high);
     if (!c.note.empty()) cj["note"] = c.note;
     chains_json.push_back(cj);
@@ -186,20 +191,22 @@ int print_results(const std::string& db, const std::string& study, Format format
         p.n_Ff ? num(p.Ff_mean) : "-", p.n_Ff ? num(p.Ff_se, "{:.2g}") : "-");
   }
   if (!chains_json.empty()) {
-    out << fmt::format("bisection chains ({}): bracket [low, high], arrested at low, fluid at high\n",
-                       chains_json.size());
+    out << fmt::format(
+        "bisection chains ({}): bracket [low, high], arrested at low, fluid at high\n",
+        chains_json.size());
     for (const auto& c : chains_json) {
       std::string forces;
       for (const auto& t : c["trials"]) {
         forces += fmt::format(" {}{}", num(t["F_e"].get<double>()),
-                              t["outcome"] == "arrested" ? "a" : t["outcome"] == "fluid" ? "f" : "?");
+                              t["outcome"] == "arrested" ? "a"
+                              : t["outcome"] == "fluid"  ? "f"
+                                                         : "?");
       }
-      out << fmt::format("  seed {:<3} {:<6} [{}, {}] F_s {} rounds {} trials:{} {}{}\n",
-                         c["seed"].dump(), c["state"].get<std::string>(),
-                         num(c["low"].get<double>()), num(c["high"].get<double>()),
-                         c.contains("F_s") ? num(c["F_s"].get<double>()) : "-",
-                         c["rounds"].get<int>(), forces, c["point"].dump(),
-                         c.contains("note") ? "  note: " + c["note"].get<std::string>() : "");
+      out << fmt::format(
+          "  seed {:<3} {:<6} [{}, {}] F_s {} rounds {} trials:{} {}{}\n", c["seed"].dump(),
+          c["state"].get<std::string>(), num(c["low"].get<double>()), num(c["high"].get<double>()),
+          c.contains("F_s") ? num(c["F_s"].get<double>()) : "-", c["rounds"].get<int>(), forces,
+          c["point"].dump(), c.contains("note") ? "  note: " + c["note"].get<std::string>() : "");
     }
   }
   out << fmt::format("runs ({}):\n", runs_json.size());
@@ -210,13 +217,13 @@ int print_results(const std::string& db, const std::string& study, Format format
                          r.value("outcome", std::string("-")));
     }
     if (r.contains("parent")) {
-      role = fmt::format(" branch {} of {}", r["branch"].get<int>(),
-                         r["parent"].get<std::string>());
+      role =
+          fmt::format(" branch {} of {}", r["branch"].get<int>(), r["parent"].get<std::string>());
     }
     out << fmt::format(
-        "  {} seed {:<3} {:<11} attempts {} F_s {} F_f {}{} {}{}\n",
-        r["run_id"].get<std::string>(), r["seed"].dump(), r["state"].get<std::string>(),
-        r["attempts"].get<int>(), r.contains("F_s") ? num(r["F_s"].get<double>()) : "-",
+        "  {} seed {:<3} {:<11} attempts {} F_s {} F_f {}{} {}{}\n", r["run_id"].get<std::string>(),
+        r["seed"].dump(), r["state"].get<std::string>(), r["attempts"].get<int>(),
+        r.contains("F_s") ? num(r["F_s"].get<double>()) : "-",
         r.contains("F_f") ? num(r["F_f"].get<double>()) : "-", role, r["point"].dump(),
         r.contains("error") ? "  error: " + r["error"].get<std::string>().substr(0, 120) : "");
   }

@@ -68,7 +68,6 @@ std::vector<json> ask_wetsim(const std::vector<json>& runs, const std::string& w
   return answers;
 }
 
-
 PlannedRun planned_from(const json& answer, const json& point) {
   PlannedRun r;
   r.run_id = answer["hash"];
@@ -114,9 +113,8 @@ std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim)
   std::vector<ExpandedRun> runs = expand(study);
   if (study.bisection) {
     for (ExpandedRun& r : runs) {
-      r.spec["forcing"] =
-          trial_forcing(*study.bisection, r.spec.value("forcing", json::object()),
-                        study.bisection->low);
+      r.spec["forcing"] = trial_forcing(*study.bisection, r.spec.value("forcing", json::object()),
+                                        study.bisection->low);
     }
   }
   std::vector<json> specs;

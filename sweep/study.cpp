@@ -214,8 +214,8 @@ json* step_into(json* node, const std::string& part, const std::string& dotted) 
   const std::size_t k = std::stoul(digits);
   if (!node->is_object() || !node->contains(key) || !(*node)[key].is_array() ||
       (*node)[key].size() <= k) {
-    throw StudyError(fmt::format("{}: the base has no element {} of an array '{}'", dotted, k,
-                                 key));
+    throw StudyError(
+        fmt::format("{}: the base has no element {} of an array '{}'", dotted, k, key));
   }
   return &(*node)[key][k];
 }
@@ -238,10 +238,9 @@ void set_path(json& j, const std::string& dotted, const json& value) {
 Study study_from_json(const json& j, const std::string& file) {
   const StudyReader r(file);
   if (!j.is_object()) r.fail("(top level)", "a study is a JSON object");
-  static const std::set<std::string> kKeys = {"name", "description", "measurement",
-                                              "base", "axes",        "zip",
-                                              "max_attempts", "bisection", "branches",
-                                              "figures"};
+  static const std::set<std::string> kKeys = {
+      "name", "description",  "measurement", "base",     "axes",
+      "zip",  "max_attempts", "bisection",   "branches", "figures"};
   for (const auto& [k, v] : j.items()) {
     if (!kKeys.count(k)) {
       r.fail(k,
@@ -261,8 +260,8 @@ Study study_from_json(const json& j, const std::string& file) {
       r.fail("name", fmt::format("'{}' may hold only letters, digits, '_', '-', '.'", s.name));
     }
   }
-  static const std::set<std::string> kMeasurements = {"F_s", "F_s_F_f", "fixed",
-                                                      "F_s_bisection", "F_f_branches"};
+  static const std::set<std::string> kMeasurements = {"F_s", "F_s_F_f", "fixed", "F_s_bisection",
+                                                      "F_f_branches"};
   if (!j.value("measurement", json("F_s")).is_string() ||
       !kMeasurements.count(j.value("measurement", std::string("F_s")))) {
     r.fail("measurement",
@@ -281,9 +280,9 @@ Study study_from_json(const json& j, const std::string& file) {
     for (std::size_t i = 0; i < j["figures"].size(); ++i) {
       const json& f = j["figures"][i];
       if (!f.is_string() || !kFigures.count(f.get<std::string>())) {
-        r.fail(fmt::format("figures[{}]", i),
-               fmt::format("got {}; allowed: fig1, fig2, fig3, fig45, fig6, fig7, fig8",
-                           r.show(f)));
+        r.fail(
+            fmt::format("figures[{}]", i),
+            fmt::format("got {}; allowed: fig1, fig2, fig3, fig45, fig6, fig7, fig8", r.show(f)));
       }
     }
   }

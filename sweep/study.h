@@ -63,7 +63,7 @@ struct Study {
   int max_attempts = 3;
   std::optional<BisectionSettings> bisection;  // measurement "F_s_bisection"
   std::optional<BranchSettings> branches;      // measurement "F_f_branches"
-  nlohmann::json definition;  // the file's JSON as read
+  nlohmann::json definition;                   // the file's JSON as read
 };
 
 struct ExpandedRun {

@@ -47,14 +47,18 @@ json results(const std::string& dir, const std::string& study) {
 
 // Two chains (seeds) at L = 12, where F_s ~ 0.01: trials of 200 tau, about 0.3 s each.
 json bisection_study(int trials_per_round = 0) {
-  json b = {{"low", 0.004}, {"high", 0.032}, {"tolerance", 0.004},
-            {"duration", 200}, {"arrested_time", 50}};
+  json b = {{"low", 0.004},
+            {"high", 0.032},
+            {"tolerance", 0.004},
+            {"duration", 200},
+            {"arrested_time", 50}};
   if (trials_per_round > 0) b["trials_per_round"] = trials_per_round;
-  return {{"name", "bis"},
-          {"measurement", "F_s_bisection"},
-          {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
-          {"bisection", b},
-          {"axes", {{"preparation.seed", {1, 2}}}}};
+  return {
+      {"name", "bis"},
+      {"measurement", "F_s_bisection"},
+      {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
+      {"bisection", b},
+      {"axes", {{"preparation.seed", {1, 2}}}}};
 }
 
 TEST(BisectionRule, CutsTheBracketIntoEqualPartsOnTheGrid) {
@@ -150,7 +154,8 @@ TEST(BisectionStudy, KillMinusNineMidBisectionThenResumeEndsAsUninterrupted) {
   const json def = bisection_study(1);  // one trial per round: several rounds to interrupt
   ASSERT_EQ(sh(kSweep + " --db " + db(ref) + " --jobs 2 launch " + write(ref, "bis", def)).rc, 0);
   const std::string study = write(dir, "bis", def);
-  Outcome o = sh("timeout -s KILL 1.2 " + kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  Outcome o =
+      sh("timeout -s KILL 1.2 " + kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
   EXPECT_NE(o.rc, 0);
   const json partial = results(dir, "bis");
   bool open = false;
@@ -169,14 +174,24 @@ json branch_study(const json& branch_forcing) {
            {{"model", {{"L", 12}, {"phi", 0.7}}},
             {"preparation", {{"inflation_time", 5}}},
             {"forcing",
-             {{"schedule", "ramp"}, {"start", 0.03}, {"stop", 0.002}, {"step", 0.004},
-              {"hold", 40}, {"initial_hold", 40}, {"stop_at_transition", true}}}}},
+             {{"schedule", "ramp"},
+              {"start", 0.03},
+              {"stop", 0.002},
+              {"step", 0.004},
+              {"hold", 40},
+              {"initial_hold", 40},
+              {"stop_at_transition", true}}}}},
           {"branches", {{"count", 3}, {"velocity_noise", 1e-3}, {"forcing", branch_forcing}}},
           {"axes", {{"preparation.seed", {1, 2}}}}};
 }
 
-const json kRampUp = {{"schedule", "ramp"}, {"start", 0.006}, {"stop", 0.06}, {"step", 0.004},
-                      {"hold", 40}, {"initial_hold", 40}, {"stop_at_transition", true}};
+const json kRampUp = {{"schedule", "ramp"},
+                      {"start", 0.006},
+                      {"stop", 0.06},
+                      {"step", 0.004},
+                      {"hold", 40},
+                      {"initial_hold", 40},
+                      {"stop_at_transition", true}};
 
 TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
   const std::string dir = fresh("br");
@@ -224,11 +239,10 @@ TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
 TEST(AdaptiveStudies, BadDefinitionsExit2NamingTheField) {
   const std::string dir = fresh("bad");
   auto refused = [&](const json& def, const std::string& expect) {
-    const Outcome o =
-        sh(kSweep + " --db " + db(dir) + " launch " + write(dir, "bad", def));
+    const Outcome o = sh(kSweep + " --db " + db(dir) + " launch " + write(dir, "bad", def));
     EXPECT_EQ(o.rc, 2) << o.output;
-    EXPECT_NE(o.output.find(expect), std::string::npos) << "expected '" << expect << "' in "
-                                                       << o.output;
+    EXPECT_NE(o.output.find(expect), std::string::npos)
+        << "expected '" << expect << "' in " << o.output;
   };
   json b = bisection_study();
   b.erase("bisection");
@@ -255,6 +269,9 @@ TEST(AdaptiveStudies, BadDefinitionsExit2NamingTheField) {
   br = branch_study(kRampUp);
   br["branches"]["count"] = 0;
   refused(br, "branches.count: must be an integer from 1");
+  json f = bisection_study();
+  f["figures"] = {"fig3", "fig10"};
+  refused(f, "figures[1]: got \"fig10\"");
   EXPECT_FALSE(fs::exists(db(dir)));  // nothing was registered
 }
 

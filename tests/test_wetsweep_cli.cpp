@@ -120,9 +120,11 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   }
   o = sh(kSweep + " --db " + db(dir) + " plot tiny --out " + dir + "/fig");
   ASSERT_EQ(o.rc, 0) << o.output;
-  for (const char* f :
-       {"tiny_fig1_snapshot.png", "tiny_fig2_profiles.csv", "tiny_fig3_dvy_vs_t.png",
-        "tiny_fig45_dvy_vs_Fe.png", "tiny_fig7_vs_phi.csv", "fig9_collapse.png"}) {
+  // A ramp study draws its profiles, Delta v_y(t), the loop and what its axes vary (phi),
+  // not a snapshot (Fig. 1 belongs to fixed-force studies unless "figures" asks for it).
+  EXPECT_EQ(o.output.find("fig1_snapshot"), std::string::npos) << o.output;
+  for (const char* f : {"tiny_fig2_profiles.csv", "tiny_fig3_dvy_vs_t.png",
+                        "tiny_fig45_dvy_vs_Fe.png", "tiny_fig7_vs_phi.csv", "fig9_collapse.png"}) {
     EXPECT_NE(o.output.find(f), std::string::npos) << f << " not named in: " << o.output;
     EXPECT_GT(fs::file_size(fs::path(dir) / "fig" / f), 100u) << f;
   }
@@ -158,7 +160,7 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
   }
   // Wait until the first worker has written a checkpoint, then kill it.
   bool killed = false;
-  for (int i = 0; i < 200 && !killed; ++i) {
+  for (int i = 0; i < 1200 && !killed; ++i) {  // up to ~30 s on a loaded machine
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
     if (!fs::exists(fs::path(dir) / "store")) continue;
     for (const auto& e : fs::directory_iterator(fs::path(dir) / "store")) {
@@ -172,9 +174,13 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
       // the kill land on a run that in fact completed.
       const pid_t pid = std::stoi(pg.output);
       if (::kill(pid, SIGSTOP) != 0) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      const Outcome st = sh("cut -d' ' -f3 /proc/" + std::to_string(pid) + "/stat");
-      if (st.output.rfind("T", 0) == 0 && !fs::exists(e.path() / "result.json")) {
+      bool stopped = false;  // the stop takes effect when the process is next scheduled
+      for (int w = 0; w < 50 && !stopped; ++w) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        stopped =
+            sh("cut -d' ' -f3 /proc/" + std::to_string(pid) + "/stat").output.rfind("T", 0) == 0;
+      }
+      if (stopped && !fs::exists(e.path() / "result.json")) {
         killed = ::kill(pid, SIGKILL) == 0;
       } else {
         ::kill(pid, SIGCONT);
