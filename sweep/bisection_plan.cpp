@@ -42,7 +42,8 @@ class BisectionPlan final : public AdaptivePlan {
                           ? b_.trials_per_round
                           : std::clamp(ctx_.jobs / std::max<int>(1, templates_.size()), 1, 4);
     for (const PlannedRun& t : templates_) {
-      const std::string key = fmt::format("{}/{}/{}", t.run_id, b_.high, b_.tolerance);
+      const BisectionSettings& b = *t.bisection;  // the study's, with this point's axes
+      const std::string key = fmt::format("{}/{}/{}", t.run_id, b.high, b.tolerance);
       auto it = std::find_if(stored.begin(), stored.end(),
                              [&](const BisectionChain& c) { return c.chain == key; });
       BisectionChain c;
@@ -56,9 +57,9 @@ class BisectionPlan final : public AdaptivePlan {
         c.epsilon = t.epsilon;
         c.L = t.L;
         c.trials_per_round = width;
-        c.tolerance = b_.tolerance;
-        c.low = b_.low;
-        c.high = b_.high;
+        c.tolerance = b.tolerance;
+        c.low = b.low;
+        c.high = b.high;
         ctx_.store.upsert_chain(ctx_.study_id, c);
       }
       step_chain(t, c);
@@ -73,6 +74,7 @@ class BisectionPlan final : public AdaptivePlan {
 
  private:
   void step_chain(const PlannedRun& t, BisectionChain c) {
+    const BisectionSettings& b = *t.bisection;  // this point's settings
     const std::vector<BisectionTrial> trials = ctx_.store.trials(ctx_.study_id, c.chain);
     for (const BisectionTrial& tr : trials) ctx_.store.link_run(ctx_.study_id, tr.run_id);
     if (c.state != "open") return;
@@ -93,10 +95,10 @@ class BisectionPlan final : public AdaptivePlan {
     }
     std::vector<double> next;
     if (trials.empty()) {
-      next = {on_grid(b_.low, b_.tolerance), on_grid(b_.high, b_.tolerance)};
-      for (double x : cuts(b_.low, b_.high, c.trials_per_round, b_.tolerance)) next.push_back(x);
+      next = {on_grid(b.low, b.tolerance), on_grid(b.high, b.tolerance)};
+      for (double x : cuts(b.low, b.high, c.trials_per_round, b.tolerance)) next.push_back(x);
     } else {
-      const BisectionStep s = next_trials(arrested, fluid, b_.tolerance, c.trials_per_round);
+      const BisectionStep s = next_trials(arrested, fluid, b.tolerance, c.trials_per_round);
       if (s.non_monotone > 0) {
         c.note = fmt::format("{} arrested trial(s) above the lowest fluid force (ignored)",
                              s.non_monotone);
@@ -116,10 +118,10 @@ class BisectionPlan final : public AdaptivePlan {
       }
       next = s.next;
     }
-    if (c.rounds >= b_.max_rounds) {
+    if (c.rounds >= b.max_rounds) {
       c.state = "failed";
       c.note = fmt::format("no bracket within tolerance {} after {} rounds ({} arrested, {} fluid)",
-                           b_.tolerance, c.rounds, arrested.size(), fluid.size());
+                           b.tolerance, c.rounds, arrested.size(), fluid.size());
       ctx_.store.upsert_chain(ctx_.study_id, c);
       say(c, c.note);
       return;

@@ -113,8 +113,8 @@ std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim)
   std::vector<ExpandedRun> runs = expand(study);
   if (study.bisection) {
     for (ExpandedRun& r : runs) {
-      r.spec["forcing"] = trial_forcing(*study.bisection, r.spec.value("forcing", json::object()),
-                                        study.bisection->low);
+      r.spec["forcing"] =
+          trial_forcing(*r.bisection, r.spec.value("forcing", json::object()), r.bisection->low);
     }
   }
   std::vector<json> specs;
@@ -132,6 +132,7 @@ std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim)
     const std::string mismatch = measurement_mismatch(study.measurement, a["spec"]);
     if (!mismatch.empty()) throw StudyError(fmt::format("study {}: {}", study.file, mismatch));
     PlannedRun r = planned_from(a, runs[k].point);
+    r.bisection = runs[k].bisection;
     if (!ids.insert(r.run_id).second) continue;  // two axis combinations, one run
     out.push_back(std::move(r));
   }

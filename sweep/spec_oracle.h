@@ -22,6 +22,7 @@ struct PlannedRun {
   double dt = 0;
   double cost = 0;  // N x planned steps: what the scheduler sorts by
   double phi = 0, epsilon = 0, L = 0;
+  std::optional<BisectionSettings> bisection;  // a bisection template's own settings
 };
 
 // All runs of a study, deduplicated by id, in expansion order. Throws StudyError. For an

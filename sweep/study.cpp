@@ -341,6 +341,43 @@ Study read_study(const std::string& file) {
   return study_from_json(j, file);
 }
 
+namespace {
+
+// An axis over a bisection setting: "bisection.low", "high", "tolerance", "duration" or
+// "arrested_time", a number > 0, in an "F_s_bisection" study only.
+void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const json& v,
+                   std::size_t index) {
+  const std::string where = fmt::format("{}[{}]", a.where, index);
+  const std::string key = a.path.substr(std::string("bisection.").size());
+  if (!s.bisection) {
+    throw StudyError(fmt::format("study {}: {}: bisection axes need measurement "
+                                 "\"F_s_bisection\"",
+                                 s.file, a.where));
+  }
+  if (!v.is_number() || !(v.get<double>() > 0)) {
+    throw StudyError(fmt::format("study {}: {}: must be a number > 0 (got {})", s.file, where,
+                                 v.dump()));
+  }
+  const double x = v.get<double>();
+  if (key == "low") {
+    b.low = x;
+  } else if (key == "high") {
+    b.high = x;
+  } else if (key == "tolerance") {
+    b.tolerance = x;
+  } else if (key == "duration") {
+    b.duration = x;
+  } else if (key == "arrested_time") {
+    b.arrested_time = x;
+  } else {
+    throw StudyError(fmt::format("study {}: {}: unknown bisection setting (allowed: low, high, "
+                                 "tolerance, duration, arrested_time)",
+                                 s.file, a.where));
+  }
+}
+
+}  // namespace
+
 std::vector<ExpandedRun> expand(const Study& s) {
   std::vector<ExpandedRun> out;
   std::vector<std::size_t> index(s.factors.size(), 0);
@@ -348,9 +385,15 @@ std::vector<ExpandedRun> expand(const Study& s) {
     ExpandedRun run;
     run.spec = s.base;
     run.point = json::object();
+    run.bisection = s.bisection;
     for (std::size_t f = 0; f < s.factors.size(); ++f) {
       for (const Axis& a : s.factors[f]) {
         const json& v = a.values[index[f]];
+        if (a.path.rfind("bisection.", 0) == 0) {
+          set_bisection(s, *run.bisection, a, v, index[f]);
+          run.origin.emplace_back(&a, index[f]);
+          continue;
+        }
         try {
           set_path(run.spec, a.path, v);
         } catch (const StudyError& e) {
@@ -359,6 +402,11 @@ std::vector<ExpandedRun> expand(const Study& s) {
         if (a.path != kSeedPath) run.point[a.path] = v;
         run.origin.emplace_back(&a, index[f]);
       }
+    }
+    if (run.bisection && !(run.bisection->high > run.bisection->low)) {
+      throw StudyError(fmt::format("study {}: bisection: high = {} must exceed low = {} at {}",
+                                   s.file, run.bisection->high, run.bisection->low,
+                                   run.point.dump()));
     }
     out.push_back(std::move(run));
     // Odometer over the factors, the last one fastest.

@@ -68,8 +68,11 @@ struct Study {
 
 struct ExpandedRun {
   nlohmann::json spec;   // base with the axis values set (not yet canonical)
-  nlohmann::json point;  // axis values except the seed: the state point
+  nlohmann::json point;  // axis values except the seed (and bisection.*): the state point
   std::vector<std::pair<const Axis*, std::size_t>> origin;  // which value of which axis
+  // The study's bisection settings with this run's "bisection.*" axis values applied (an
+  // axis or zip entry such as "bisection.low" sets a chain's bracket per state point).
+  std::optional<BisectionSettings> bisection;
 };
 
 Study read_study(const std::string& file);

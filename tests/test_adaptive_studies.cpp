@@ -13,6 +13,7 @@
 
 #include "bisection_plan.h"
 #include "shell.h"
+#include "study.h"
 
 namespace {
 
@@ -100,6 +101,41 @@ TEST(BisectionRule, ClosesWithinToleranceAndWidensABadBracket) {
   EXPECT_EQ(s.high, 0.012);
 }
 
+// A bracket per state point: "bisection.*" axes (here zipped with phi) set the chain's
+// settings and stay out of the spec and the state point; elsewhere they are refused.
+TEST(BisectionStudy, BracketPerStatePointFromZippedAxes) {
+  json def = bisection_study();
+  def["zip"] = {{{"model.phi", {0.6, 0.8}},
+                 {"bisection.low", {0.002, 0.01}},
+                 {"bisection.high", {0.01, 0.05}},
+                 {"bisection.tolerance", {0.001, 0.005}}}};
+  const auto runs = wetsweep::expand(wetsweep::study_from_json(def, "zip.json"));
+  ASSERT_EQ(runs.size(), 4u);  // 2 phi x 2 seeds
+  for (const auto& r : runs) {
+    ASSERT_TRUE(r.bisection);
+    const bool dense = r.point["model.phi"] == 0.8;
+    EXPECT_EQ(r.bisection->low, dense ? 0.01 : 0.002);
+    EXPECT_EQ(r.bisection->high, dense ? 0.05 : 0.01);
+    EXPECT_EQ(r.bisection->tolerance, dense ? 0.005 : 0.001);
+    EXPECT_EQ(r.bisection->duration, 200);  // not an axis: the study's
+    EXPECT_FALSE(r.point.contains("bisection.low"));
+    EXPECT_FALSE(r.spec.contains("bisection"));
+  }
+  def["zip"][0]["bisection.high"] = {0.001, 0.05};  // below low at phi = 0.6
+  EXPECT_THROW(wetsweep::expand(wetsweep::study_from_json(def, "zip.json")),
+               wetsweep::StudyError);
+  def["zip"][0].erase("bisection.high");
+  def["zip"][0]["bisection.width"] = {1, 2};
+  try {
+    wetsweep::expand(wetsweep::study_from_json(def, "zip.json"));
+    ADD_FAILURE() << "unknown bisection setting accepted";
+  } catch (const wetsweep::StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("zip[0].bisection.width: unknown bisection setting"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(BisectionStudy, ClosesAVerifiedBracketAndRelaunchAddsNothing) {
   const std::string dir = fresh("bis");
   const std::string study = write(dir, "bis", bisection_study());
@@ -125,8 +161,12 @@ TEST(BisectionStudy, ClosesAVerifiedBracketAndRelaunchAddsNothing) {
       if (f == hi) high_seen = outcome == "fluid";
       if (f == 0.004) ends_seen[0] = outcome == "arrested";
       if (f == 0.032) ends_seen[1] = outcome == "fluid";
-      if (f < lo) EXPECT_EQ(outcome, "arrested") << f;
-      if (f > hi) EXPECT_EQ(outcome, "fluid") << f;
+      if (f < lo) {
+        EXPECT_EQ(outcome, "arrested") << f;
+      }
+      if (f > hi) {
+        EXPECT_EQ(outcome, "fluid") << f;
+      }
     }
     EXPECT_TRUE(low_seen && high_seen && ends_seen[0] && ends_seen[1]) << c.dump(1);
   }
@@ -269,6 +309,11 @@ TEST(AdaptiveStudies, BadDefinitionsExit2NamingTheField) {
   br = branch_study(kRampUp);
   br["branches"]["count"] = 0;
   refused(br, "branches.count: must be an integer from 1");
+  json ramp = branch_study(kRampUp);
+  ramp["measurement"] = "F_s";
+  ramp.erase("branches");
+  ramp["axes"]["bisection.low"] = {0.001};
+  refused(ramp, "axes.bisection.low: bisection axes need measurement \"F_s_bisection\"");
   json f = bisection_study();
   f["figures"] = {"fig3", "fig10"};
   refused(f, "figures[1]: got \"fig10\"");
