@@ -22,7 +22,7 @@ class StoreError : public std::runtime_error {  // message names the database fi
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 enum class RunState { kPending, kRunning, kInterrupted, kDone, kFailed };
 const char* to_string(RunState s);
@@ -123,7 +123,10 @@ class Store {
   std::string study_definition(const std::string& name) const;  // throws if unknown
 
   bool insert_run(const RunRecord& r);  // INSERT OR IGNORE: false if the id exists already
-  void link_run(std::int64_t study, const std::string& run_id);  // idempotent
+  // Idempotent. `point` is the run's state point in this study (default: the point it was
+  // registered with); runs(study) and the point summaries use the link's point.
+  void link_run(std::int64_t study, const std::string& run_id,
+                const std::optional<std::string>& point = std::nullopt);
   // Forgets which runs a study has (the runs and their results stay in the store): a
   // relaunch then links exactly the runs of the study's current definition.
   void unlink_all_runs(std::int64_t study);

@@ -123,10 +123,10 @@ void Store::refresh_points(std::int64_t study) {
     // Ordered by point, then run id: each point's values arrive together and in a fixed
     // order, so the floating-point sums are reproducible.
     Statement sel(impl_->db,
-                  "SELECT r.point, r.phi, r.epsilon, r.L, x.Fs, x.Ff FROM results x "
-                  "JOIN runs r ON r.run_id = x.run_id "
+                  "SELECT COALESCE(s.point, r.point) AS p, r.phi, r.epsilon, r.L, x.Fs, x.Ff "
+                  "FROM results x JOIN runs r ON r.run_id = x.run_id "
                   "JOIN study_runs s ON s.run_id = x.run_id AND s.study_id = ?1 "
-                  "ORDER BY r.point, r.run_id");
+                  "ORDER BY p, r.run_id");
     sel.bind(1, study);
     std::vector<PointValues> points;
     while (sel.step()) {

@@ -70,12 +70,23 @@ bool Store::insert_run(const RunRecord& r) {
   return inserted;
 }
 
-void Store::link_run(std::int64_t study, const std::string& run_id) {
+void Store::link_run(std::int64_t study, const std::string& run_id,
+                     const std::optional<std::string>& point) {
   transaction([&] {
-    // OR IGNORE covers only the primary key: a study or run that does not exist still fails
-    // on its foreign key.
-    Statement st(impl_->db, "INSERT OR IGNORE INTO study_runs (study_id, run_id) VALUES (?1, ?2)");
-    st.bind_all(study, run_id).run();
+    if (schema_version() < 4) {  // a store held at an older version (migration tests)
+      Statement old(impl_->db,
+                    "INSERT OR IGNORE INTO study_runs (study_id, run_id) VALUES (?1, ?2)");
+      old.bind_all(study, run_id).run();
+      return;
+    }
+    // The conflict clause covers only the primary key: a study or run that does not exist
+    // still fails on its foreign key.
+    Statement st(impl_->db,
+                 "INSERT INTO study_runs (study_id, run_id, point) VALUES (?1, ?2, "
+                 "COALESCE(?3, (SELECT point FROM runs WHERE run_id = ?2))) "
+                 "ON CONFLICT (study_id, run_id) DO UPDATE SET point = "
+                 "COALESCE(?3, study_runs.point)");
+    st.bind(1, study).bind(2, run_id).bind(3, point).run();
   });
 }
 
@@ -96,7 +107,14 @@ std::optional<RunRecord> Store::run(const std::string& run_id) const {
 std::vector<RunRecord> Store::runs(std::optional<std::int64_t> study,
                                    std::optional<RunState> state) const {
   std::string sql = fmt::format("SELECT {} FROM runs r", kRunColumns);
-  if (study) sql += " JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
+  if (study) {
+    // In a study a run carries that study's point (schema v4), not the one it was
+    // registered with.
+    sql = fmt::format("SELECT {} FROM runs r", kRunColumns);
+    const auto at = sql.find("r.point");
+    sql.replace(at, 7, "COALESCE(s.point, r.point)");
+    sql += " JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
+  }
   if (state) sql += " WHERE r.state = ?2";
   // run_id breaks ties so that the order, and with it the schedule, is reproducible.
   sql += " ORDER BY r.cost DESC, r.run_id ASC";

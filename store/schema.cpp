@@ -119,7 +119,16 @@ CREATE TABLE branches (
 CREATE INDEX branches_by_parent ON branches(parent_run_id);
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2, kV3};
+// Version 4: the state point belongs to the link of a run to a study, not to the run. A run
+// shared by two studies (the same spec: a bisection trial of fig3 that fig6 plans too) was
+// labelled with the point of whichever study registered it first, and then showed up in the
+// other study under a foreign, empty point. Existing links take the run's point.
+constexpr std::string_view kV4 = R"sql(
+ALTER TABLE study_runs ADD COLUMN point TEXT;
+UPDATE study_runs SET point = (SELECT point FROM runs WHERE runs.run_id = study_runs.run_id);
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3, kV4};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

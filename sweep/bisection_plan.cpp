@@ -76,7 +76,9 @@ class BisectionPlan final : public AdaptivePlan {
   void step_chain(const PlannedRun& t, BisectionChain c) {
     const BisectionSettings& b = *t.bisection;  // this point's settings
     const std::vector<BisectionTrial> trials = ctx_.store.trials(ctx_.study_id, c.chain);
-    for (const BisectionTrial& tr : trials) ctx_.store.link_run(ctx_.study_id, tr.run_id);
+    for (const BisectionTrial& tr : trials) {
+      ctx_.store.link_run(ctx_.study_id, tr.run_id, c.point_json);
+    }
     if (c.state != "open") return;
     std::vector<double> arrested, fluid;
     for (const BisectionTrial& tr : trials) {

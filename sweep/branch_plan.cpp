@@ -23,7 +23,7 @@ class BranchPlan final : public AdaptivePlan {
     for (const auto& r : ctx_.store.runs(ctx_.study_id)) {
       if (ctx_.store.branch(r.run_id)) continue;  // a branch, not a parent
       const auto have = ctx_.store.branches_of(r.run_id);
-      for (const auto& br : have) ctx_.store.link_run(ctx_.study_id, br.run_id);
+      for (const auto& br : have) ctx_.store.link_run(ctx_.study_id, br.run_id, r.point_json);
       if (static_cast<int>(have.size()) >= b_.count || r.state != RunState::kDone) continue;
       const auto res = ctx_.store.result(r.run_id);
       if (!res) continue;

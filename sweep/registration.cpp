@@ -21,7 +21,7 @@ int register_runs(wetstore::Store& store, std::int64_t study, const std::vector<
   store.transaction([&] {
     for (const PlannedRun& p : runs) {
       added += store.insert_run(run_record(p, root));
-      store.link_run(study, p.run_id);
+      store.link_run(study, p.run_id, p.point.dump());
     }
   });
   return added;

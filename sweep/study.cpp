@@ -350,13 +350,14 @@ void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const js
   const std::string where = fmt::format("{}[{}]", a.where, index);
   const std::string key = a.path.substr(std::string("bisection.").size());
   if (!s.bisection) {
-    throw StudyError(fmt::format("study {}: {}: bisection axes need measurement "
-                                 "\"F_s_bisection\"",
-                                 s.file, a.where));
+    throw StudyError(
+        fmt::format("study {}: {}: bisection axes need measurement "
+                    "\"F_s_bisection\"",
+                    s.file, a.where));
   }
   if (!v.is_number() || !(v.get<double>() > 0)) {
-    throw StudyError(fmt::format("study {}: {}: must be a number > 0 (got {})", s.file, where,
-                                 v.dump()));
+    throw StudyError(
+        fmt::format("study {}: {}: must be a number > 0 (got {})", s.file, where, v.dump()));
   }
   const double x = v.get<double>();
   if (key == "low") {
@@ -370,9 +371,10 @@ void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const js
   } else if (key == "arrested_time") {
     b.arrested_time = x;
   } else {
-    throw StudyError(fmt::format("study {}: {}: unknown bisection setting (allowed: low, high, "
-                                 "tolerance, duration, arrested_time)",
-                                 s.file, a.where));
+    throw StudyError(
+        fmt::format("study {}: {}: unknown bisection setting (allowed: low, high, "
+                    "tolerance, duration, arrested_time)",
+                    s.file, a.where));
   }
 }
 

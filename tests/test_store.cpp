@@ -141,6 +141,7 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
   ASSERT_TRUE(study);
   EXPECT_EQ(store->study_names(), std::vector<std::string>{"fig5"});
   ASSERT_EQ(store->runs(*study).size(), 2u);
+  EXPECT_EQ(store->runs(*study)[0].point_json, R"({"phi":0.7})");  // v4 copied it to the link
   const auto a = store->run("a");
   ASSERT_TRUE(a);
   EXPECT_EQ(a->state, RunState::kDone);
@@ -210,6 +211,27 @@ TEST_F(StoreTest, ClosedBisectionChainsAndBranchesFeedThePoints) {
   EXPECT_EQ(chains[0].rounds, 3);
   // A trial of a run the store does not hold violates the foreign key.
   EXPECT_THROW(store->add_trial(study, "c1", {"nope", 0.01, 2}), StoreError);
+}
+
+// Schema v4: a run shared by two studies carries each study's own state point, so neither
+// study shows the other's label (or an empty point) for it.
+TEST_F(StoreTest, SharedRunTakesEachStudysPoint) {
+  auto store = Store::open(path_);
+  const auto a = store->upsert_study("a", "{}");
+  const auto b = store->upsert_study("b", "{}");
+  ASSERT_TRUE(store->insert_run(make_run("shared", 1, "{}")));
+  store->link_run(a, "shared");                       // registered with "{}"
+  store->link_run(b, "shared", R"({"model.L":18})");  // b varies L
+  store->link_run(b, "shared");                       // a relink keeps b's point
+  store->store_result(make_result("shared", 0.009), 1, 1, 1);
+  EXPECT_EQ(store->runs(a)[0].point_json, "{}");
+  EXPECT_EQ(store->runs(b)[0].point_json, R"({"model.L":18})");
+  store->refresh_points(a);
+  store->refresh_points(b);
+  ASSERT_EQ(store->points(b).size(), 1u);
+  EXPECT_EQ(store->points(b)[0].point_json, R"({"model.L":18})");
+  EXPECT_EQ(store->points(b)[0].n_Fs, 1);
+  EXPECT_EQ(store->points(a)[0].point_json, "{}");
 }
 
 TEST_F(StoreTest, RefusesNewerSchemaAndLeavesFileAlone) {
