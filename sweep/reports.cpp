@@ -111,6 +111,8 @@ int print_results(const std::string& db, const std::string& study, Format format
     chains_json.push_back(cj);
   }
   json points_json = json::array(), runs_json = json::array();
+  std::map<std::string, double> wall_of_point;  // what each point cost, in worker seconds
+  for (const auto& r : runs) wall_of_point[r.point_json] += r.wall_seconds;
   for (const auto& p : points) {
     const double eq = eq15_Fs(p.phi, p.epsilon, p.L);
     const double scale = p.L / (8.0 * p.epsilon);
@@ -120,7 +122,8 @@ int print_results(const std::string& db, const std::string& study, Format format
               {"L", p.L},
               {"n_Fs", p.n_Fs},
               {"n_Ff", p.n_Ff},
-              {"Fs_eq15", std::isfinite(eq) ? json(eq) : json(nullptr)}};
+              {"Fs_eq15", std::isfinite(eq) ? json(eq) : json(nullptr)},
+              {"wall_seconds", wall_of_point[p.point_json]}};
     if (p.n_Fs > 0) {
       j["Fs_mean"] = p.Fs_mean;
       j["Fs_se"] = p.Fs_se;
@@ -136,7 +139,8 @@ int print_results(const std::string& db, const std::string& study, Format format
     json j = {{"run_id", r.run_id},
               {"point", json::parse(r.point_json)},
               {"state", wetstore::to_string(r.state)},
-              {"attempts", r.attempts}};
+              {"attempts", r.attempts},
+              {"wall_seconds", r.wall_seconds}};
     const json spec = json::parse(r.spec_json);
     j["seed"] = spec["preparation"]["seed"];
     if (const auto it = results.find(r.run_id); it != results.end()) {
