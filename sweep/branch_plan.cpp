@@ -22,9 +22,16 @@ class BranchPlan final : public AdaptivePlan {
   void advance() override {
     for (const auto& r : ctx_.store.runs(ctx_.study_id)) {
       if (ctx_.store.branch(r.run_id)) continue;  // a branch, not a parent
+      // The study holds branches 0 .. count-1; more of an older, larger count stay stored
+      // (and come back if the count grows again) but leave the study.
       const auto have = ctx_.store.branches_of(r.run_id);
-      for (const auto& br : have) ctx_.store.link_run(ctx_.study_id, br.run_id, r.point_json);
-      if (static_cast<int>(have.size()) >= b_.count || r.state != RunState::kDone) continue;
+      int linked = 0;
+      for (const auto& br : have) {
+        if (br.branch >= b_.count) continue;
+        ctx_.store.link_run(ctx_.study_id, br.run_id, r.point_json);
+        ++linked;
+      }
+      if (linked >= b_.count || r.state != RunState::kDone) continue;
       const auto res = ctx_.store.result(r.run_id);
       if (!res) continue;
       const json result = json::parse(res->result_json);

@@ -274,6 +274,21 @@ TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
   o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
   EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
   EXPECT_EQ(results(dir, "br")["runs"].size(), 8u);
+  // Fewer branches: the study holds branches 0 and 1 of each parent; the third stays stored
+  // and comes back, computed, when the count grows again.
+  json fewer = branch_study(kRampUp);
+  fewer["branches"]["count"] = 2;
+  o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + write(dir, "br_fewer", fewer));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  json r2 = results(dir, "br");
+  EXPECT_EQ(r2["runs"].size(), 6u);
+  EXPECT_EQ(r2["points"][0]["n_Ff"], 4);
+  for (const auto& run : r2["runs"]) {
+    if (run.contains("branch")) EXPECT_LT(run["branch"].get<int>(), 2) << run.dump();
+  }
+  o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
+  EXPECT_EQ(results(dir, "br")["runs"].size(), 8u);
 }
 
 TEST(AdaptiveStudies, BadDefinitionsExit2NamingTheField) {
