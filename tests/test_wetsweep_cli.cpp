@@ -167,7 +167,9 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
       if (!fs::exists(e.path() / "checkpoint.bin") || fs::exists(e.path() / "result.json"))
         continue;
       // pgrep -f would also match the shell that runs it: ask for the wetsim process by name.
-      const Outcome pg = sh("pgrep -f '^[^ ]*wetsim run .*" + e.path().filename().string() + "'");
+      // The whole run folder, not just the run id: other tests (run by ctest alongside)
+      // launch the same tiny study, whose workers carry the same ids in other folders.
+      const Outcome pg = sh("pgrep -f '^[^ ]*wetsim run .*" + e.path().string() + "'");
       if (pg.rc != 0) break;
       // Freeze it first, then look again: a stopped worker cannot write result.json, and a
       // zombie (state Z: it already finished) also accepts signals, so neither race can make
