@@ -90,4 +90,15 @@ double kinetic_energy(const State& s, const double* inv_mass) {
   return e;
 }
 
+double centre_of_mass_kinetic_energy(const State& s, const double* inv_mass) {
+  double px = 0, py = 0, m = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double mi = 1.0 / inv_mass[i];
+    px += mi * s.vx[i];
+    py += mi * s.vy[i];
+    m += mi;
+  }
+  return m > 0 ? 0.5 * (px * px + py * py) / m : 0.0;
+}
+
 }  // namespace wetsim

@@ -33,5 +33,7 @@ class ColumnBins {
 };
 
 double kinetic_energy(const State& s, const double* inv_mass);
+// (sum m v)^2 / (2 sum m): the part of the kinetic energy that is motion of the whole packing.
+double centre_of_mass_kinetic_energy(const State& s, const double* inv_mass);
 
 }  // namespace wetsim

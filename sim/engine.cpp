@@ -177,12 +177,19 @@ void Engine::check_guards(const PairForceSums& sums) {
   if (s_.phase == Phase::kForcing)
     s_.max_overlap_seen = std::max(s_.max_overlap_seen, sums.max_overlap);
   if (s_.step % sample_steps_ != 0) return;
-  const double ke = kinetic_energy(s_, ff_.inv_mass()) / static_cast<double>(s_.size());
-  if (!std::isfinite(ke)) fail("kinetic energy is not finite (NaN or overflow)");
+  // In the centre-of-mass frame: a solidified packing of finite N feels a small net field
+  // force F_e sum_i cos(2 pi x_i / L) (~ F_e sqrt(N) / 2) and so drifts along y ever faster as
+  // a whole. That drift is physics of the model, harmless (relative motion, Delta v_y and the
+  // energy balance are unaffected), and reached 10 per disk after 1e4 tau of a slow ramp up
+  // at L = 18; only the motion relative to the centre of mass can run away numerically.
+  const double total = kinetic_energy(s_, ff_.inv_mass());
+  if (!std::isfinite(total)) fail("kinetic energy is not finite (NaN or overflow)");
+  const double ke =
+      (total - centre_of_mass_kinetic_energy(s_, ff_.inv_mass())) / static_cast<double>(s_.size());
   if (ke > g.max_kinetic_per_disk) {
     fail(
-        fmt::format("energy runaway: kinetic energy per disk {:.3g} exceeds "
-                    "guards.max_kinetic_per_disk = {}",
+        fmt::format("energy runaway: kinetic energy per disk relative to the centre of mass "
+                    "{:.3g} exceeds guards.max_kinetic_per_disk = {}",
                     ke, g.max_kinetic_per_disk));
   }
 }

@@ -37,7 +37,7 @@ struct GuardParams {
   // the fluidized state's fastest collisions (relative speed ~2); half the contact distance
   // is beyond any sound state of either law.
   double max_overlap = 0.5;
-  double max_kinetic_per_disk = 10;  // kinetic energy per disk beyond which the run has blown up
+  double max_kinetic_per_disk = 10;  // per disk, relative to the centre of mass: blown up beyond
   // |energy balance residual| / (energy that went through the system + N eps). Fixed steps
   // make bridge events first order in dt: about 1 % at dt = 1e-3, phi = 0.7; garbage is >> 10 %.
   double max_energy_error = 0.1;

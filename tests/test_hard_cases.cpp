@@ -8,6 +8,7 @@
 #include <cmath>
 #include <string>
 
+#include "column_bins.h"
 #include "engine.h"
 #include "time_step.h"
 #include "two_body.h"
@@ -189,6 +190,37 @@ TEST(HardCases, RunawayHeatingAtStrongForceStopsOnAGuard) {
                 what.find("guards.max_energy_error") != std::string::npos)
         << what;
   }
+}
+
+// A solidified packing drifting as a whole (here: every disk given v_y = 5 on top of its own,
+// 12.5 x m per disk) is not a runaway: the guard looks at the motion relative to the centre of
+// mass, and the run goes on with its energy balance closed.
+TEST(HardCases, DriftOfTheWholePackingIsNoRunaway) {
+  RunSpec s = packing(0.7, 0.5, 12);
+  s.forcing.stages[0].F_e = 0.004;  // solid
+  s.forcing.stages[0].duration = 30;
+  Engine e(s);
+  e.initialise();
+  e.advance([&] {
+    e.state().pending.clear();
+    return e.state().phase == Phase::kForcing;
+  });
+  ASSERT_EQ(e.state().phase, Phase::kForcing);
+  State& st = e.state();
+  for (std::size_t i = 0; i < st.size(); ++i) {  // the kick is energy put in by hand: book it
+    const double m = e.forces().species().mass(st.species[i]);
+    st.energy_reference += 0.5 * m * ((st.vy[i] + 5.0) * (st.vy[i] + 5.0) - st.vy[i] * st.vy[i]);
+    st.vy[i] += 5.0;
+  }
+  const auto rows = run_checked(e);
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(e.state().phase, Phase::kDone);
+  const double n = static_cast<double>(st.size());
+  EXPECT_GT(rows.back().kinetic / n, 10.0);  // above the guard as a whole ...
+  const double relative =
+      rows.back().kinetic - centre_of_mass_kinetic_energy(st, e.forces().inv_mass());
+  EXPECT_LT(relative / n, 0.1);  // ... but not relative to the centre of mass
+  EXPECT_LT(std::fabs(rows.back().energy_residual), 0.05 * (std::fabs(rows.back().injected) + 1.0));
 }
 
 }  // namespace
