@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <map>
 #include <set>
 
 #include "registration.h"
@@ -19,19 +20,14 @@ class BranchPlan final : public AdaptivePlan {
  public:
   explicit BranchPlan(const PlanContext& ctx) : ctx_(ctx), b_(*ctx.study.branches) {}
 
+  // Every advance links this study's branches (planned by content: the parent, this study's
+  // branch forcing and noise, index 0 .. count-1), registering those not yet in the store.
+  // Branches another study made from the same parent with other settings are other runs and
+  // stay out; a count lowered since keeps its extra branches stored but out of the study.
   void advance() override {
     for (const auto& r : ctx_.store.runs(ctx_.study_id)) {
       if (ctx_.store.branch(r.run_id)) continue;  // a branch, not a parent
-      // The study holds branches 0 .. count-1; more of an older, larger count stay stored
-      // (and come back if the count grows again) but leave the study.
-      const auto have = ctx_.store.branches_of(r.run_id);
-      int linked = 0;
-      for (const auto& br : have) {
-        if (br.branch >= b_.count) continue;
-        ctx_.store.link_run(ctx_.study_id, br.run_id, r.point_json);
-        ++linked;
-      }
-      if (linked >= b_.count || r.state != RunState::kDone) continue;
+      if (r.state != RunState::kDone) continue;
       const auto res = ctx_.store.result(r.run_id);
       if (!res) continue;
       const json result = json::parse(res->result_json);
@@ -47,23 +43,34 @@ class BranchPlan final : public AdaptivePlan {
         }
         continue;
       }
-      std::vector<json> specs, points;
-      const json parent = json::parse(r.spec_json);
-      for (int k = 0; k < b_.count; ++k) {
-        specs.push_back(branch_spec(parent, r.run_id, b_, k));
-        points.push_back(json::parse(r.point_json));
+      auto planned = planned_.find(r.run_id);
+      if (planned == planned_.end()) {  // wetsim is asked once per parent and session
+        std::vector<json> specs, points;
+        const json parent = json::parse(r.spec_json);
+        for (int k = 0; k < b_.count; ++k) {
+          specs.push_back(branch_spec(parent, r.run_id, b_, k));
+          points.push_back(json::parse(r.point_json));
+        }
+        planned =
+            planned_
+                .emplace(r.run_id,
+                         plan_specs(specs, points, ctx_.wetsim,
+                                    fmt::format("study {}: branches.forcing", ctx_.study.file)))
+                .first;
       }
-      const auto runs = plan_specs(specs, points, ctx_.wetsim,
-                                   fmt::format("study {}: branches.forcing", ctx_.study.file));
+      const std::vector<PlannedRun>& runs = planned->second;
+      int added = 0;
       ctx_.store.transaction([&] {
-        register_runs(ctx_.store, ctx_.study_id, runs, ctx_.root);
+        added = register_runs(ctx_.store, ctx_.study_id, runs, ctx_.root);
         for (int k = 0; k < b_.count; ++k) {
           ctx_.store.add_branch(
               {runs[k].run_id, r.run_id, snapshot_of(r.run_id), b_.snapshot_frame, k});
         }
       });
-      say(fmt::format("{} branches from the solidified end of {} {}", b_.count, r.run_id,
-                      r.point_json));
+      if (added > 0) {
+        say(fmt::format("{} branches from the solidified end of {} {}", added, r.run_id,
+                        r.point_json));
+      }
     }
   }
 
@@ -81,6 +88,7 @@ class BranchPlan final : public AdaptivePlan {
   PlanContext ctx_;
   BranchSettings b_;
   std::set<std::string> warned_;
+  std::map<std::string, std::vector<PlannedRun>> planned_;  // parent -> its branches here
   std::string news_;
 };
 

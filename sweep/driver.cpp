@@ -67,9 +67,14 @@ class Session {
 
   int run() {
     stop_orphans(store_, host_name(), root_);
-    if (opt_.retry_failed) reset_failed();
     ProgressView view(opt_.live, std::cerr, studies_);
+    // The plans first: a relaunch unlinked every run, and they link their trials and branches
+    // again, failed ones included, so that --retry-failed finds them.
     advance_plans(view);
+    if (opt_.retry_failed) {
+      reset_failed();
+      advance_plans(view);
+    }
     std::vector<RunRecord> queue = todo();
     view.log(fmt::format("wetsweep: {} runs to do on {} workers (store {})", queue.size(),
                          pool_.capacity(), store_.path()));
@@ -149,6 +154,14 @@ class Session {
         store_.mark_state(r.run_id, RunState::kPending, "", 0, 0, 0, now_unix());
         std::cerr << fmt::format("wetsweep: {} will start again (it failed: {})\n", r.run_id,
                                  r.error.substr(0, 120));
+      }
+      // A bisection chain that failed with a trial goes on once the trial has run again (one
+      // that failed for want of a bracket fails again at its next look).
+      for (wetstore::BisectionChain c : store_.chains(id)) {
+        if (c.state != "failed") continue;
+        c.state = "open";
+        c.note.clear();
+        store_.upsert_chain(id, c);
       }
     }
   }

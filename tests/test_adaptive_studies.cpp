@@ -122,8 +122,7 @@ TEST(BisectionStudy, BracketPerStatePointFromZippedAxes) {
     EXPECT_FALSE(r.spec.contains("bisection"));
   }
   def["zip"][0]["bisection.high"] = {0.001, 0.05};  // below low at phi = 0.6
-  EXPECT_THROW(wetsweep::expand(wetsweep::study_from_json(def, "zip.json")),
-               wetsweep::StudyError);
+  EXPECT_THROW(wetsweep::expand(wetsweep::study_from_json(def, "zip.json")), wetsweep::StudyError);
   def["zip"][0].erase("bisection.high");
   def["zip"][0]["bisection.width"] = {1, 2};
   try {
@@ -289,6 +288,24 @@ TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
   o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
   EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
   EXPECT_EQ(results(dir, "br")["runs"].size(), 8u);
+  // Another study branching the same parents with another ramp gets its own branches (the
+  // parents are shared by content and not run again).
+  json other = branch_study(kRampUp);
+  other["name"] = "br_other";
+  other["branches"]["forcing"]["stop"] = 0.08;
+  o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + write(dir, "br_other", other));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("6 runs to do"), std::string::npos) << o.output;
+  const json r3 = results(dir, "br_other");
+  EXPECT_EQ(r3["runs"].size(), 8u);
+  std::set<std::string> mine, theirs;
+  for (const auto& run : r3["runs"]) {
+    if (run.contains("parent")) mine.insert(run["run_id"].get<std::string>());
+  }
+  for (const auto& run : results(dir, "br")["runs"]) {
+    if (run.contains("parent")) theirs.insert(run["run_id"].get<std::string>());
+  }
+  for (const auto& id : mine) EXPECT_FALSE(theirs.count(id)) << id;
 }
 
 TEST(AdaptiveStudies, BadDefinitionsExit2NamingTheField) {
