@@ -32,17 +32,7 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
               {"points", json::array()},
               {"runs", json::array()}};
     if (def.contains("figures")) s["figures"] = def["figures"];
-    for (const auto& p : store->points(*id)) {
-      s["points"].push_back({{"phi", p.phi},
-                             {"epsilon", p.epsilon},
-                             {"L", p.L},
-                             {"n_Fs", p.n_Fs},
-                             {"Fs_mean", p.Fs_mean},
-                             {"Fs_se", p.Fs_se},
-                             {"n_Ff", p.n_Ff},
-                             {"Ff_mean", p.Ff_mean},
-                             {"Ff_se", p.Ff_se}});
-    }
+    for (const auto& p : store->points(*id)) s["points"].push_back(state_point_json(p));
     for (const auto& r : store->runs(*id)) {
       s["runs"].push_back({{"run_id", r.run_id},
                            {"dir", (root / r.run_id).string()},

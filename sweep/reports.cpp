@@ -40,6 +40,27 @@ std::string num(double v, const char* f = "{:.5g}") {
 
 }  // namespace
 
+json state_point_json(const wetstore::PointSummary& p) {
+  const double eq = eq15_Fs(p.phi, p.epsilon, p.L);
+  json j = {{"point", json::parse(p.point_json)},
+            {"phi", p.phi},
+            {"epsilon", p.epsilon},
+            {"L", p.L},
+            {"n_Fs", p.n_Fs},
+            {"n_Ff", p.n_Ff},
+            {"Fs_eq15", std::isfinite(eq) ? json(eq) : json(nullptr)}};
+  if (p.n_Fs > 0) {
+    j["Fs_mean"] = p.Fs_mean;
+    j["Fs_se"] = p.Fs_se;
+    j["Fs_L_over_8eps"] = p.Fs_mean * p.L / (8.0 * p.epsilon);
+  }
+  if (p.n_Ff > 0) {
+    j["Ff_mean"] = p.Ff_mean;
+    j["Ff_se"] = p.Ff_se;
+  }
+  return j;
+}
+
 int print_status(const std::string& db, const std::optional<std::string>& study,
                  std::ostream& out) {
   auto store = open_existing(db);
@@ -114,25 +135,8 @@ int print_results(const std::string& db, const std::string& study, Format format
   std::map<std::string, double> wall_of_point;  // what each point cost, in worker seconds
   for (const auto& r : runs) wall_of_point[r.point_json] += r.wall_seconds;
   for (const auto& p : points) {
-    const double eq = eq15_Fs(p.phi, p.epsilon, p.L);
-    const double scale = p.L / (8.0 * p.epsilon);
-    json j = {{"point", json::parse(p.point_json)},
-              {"phi", p.phi},
-              {"epsilon", p.epsilon},
-              {"L", p.L},
-              {"n_Fs", p.n_Fs},
-              {"n_Ff", p.n_Ff},
-              {"Fs_eq15", std::isfinite(eq) ? json(eq) : json(nullptr)},
-              {"wall_seconds", wall_of_point[p.point_json]}};
-    if (p.n_Fs > 0) {
-      j["Fs_mean"] = p.Fs_mean;
-      j["Fs_se"] = p.Fs_se;
-      j["Fs_L_over_8eps"] = p.Fs_mean * scale;
-    }
-    if (p.n_Ff > 0) {
-      j["Ff_mean"] = p.Ff_mean;
-      j["Ff_se"] = p.Ff_se;
-    }
+    json j = state_point_json(p);
+    j["wall_seconds"] = wall_of_point[p.point_json];
     points_json.push_back(j);
   }
   for (const auto& r : runs) {

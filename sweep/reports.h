@@ -21,6 +21,9 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
 // The state points with an F_s of the named studies, as collapse points (collapse.h).
 std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
                                            const std::vector<std::string>& studies);
+// One state point as JSON (results --json and the plot manifest): its axis values, phi, eps,
+// L, the counts, Eq. (15)'s F_s, and F_s (with F_s L/(8 eps)) and F_f where measured.
+nlohmann::json state_point_json(const wetstore::PointSummary& p);
 // One collapse point as JSON (collapse --json and the plot manifest).
 nlohmann::json collapse_point_json(const CollapsePoint& p);
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,

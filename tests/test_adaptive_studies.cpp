@@ -283,7 +283,9 @@ TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
   EXPECT_EQ(r2["runs"].size(), 6u);
   EXPECT_EQ(r2["points"][0]["n_Ff"], 4);
   for (const auto& run : r2["runs"]) {
-    if (run.contains("branch")) EXPECT_LT(run["branch"].get<int>(), 2) << run.dump();
+    if (run.contains("branch")) {
+      EXPECT_LT(run["branch"].get<int>(), 2) << run.dump();
+    }
   }
   o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
   EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
