@@ -129,28 +129,24 @@ void Engine::after_step(const PairForceSums& sums) {
         } else if (s_.phase_step >= relax_max_steps_) {
           // Not a time-step problem: no smaller dt helps, so no dt is suggested.
           if (ke < p.relax_max_kinetic) {
-            throw InstabilityError(
-                s_.step, static_cast<double>(s_.step) * dt_,
-                fmt::format("the packing jammed during preparation: at rest (kinetic energy per "
-                            "disk {:.3g}) with the largest overlap {:.3g} of R_i + R_j above "
-                            "preparation.relax_max_overlap = {}; model.phi = {} is at or above "
-                            "jamming for exponent {}. To start from this compressed packing "
-                            "anyway, raise preparation.relax_max_overlap above {:.3g}",
-                            ke, m.max_overlap, p.relax_max_overlap, spec_.model.phi,
-                            spec_.model.exponent, m.max_overlap),
-                0.0);
+            fail(fmt::format("the packing jammed during preparation: at rest (kinetic energy per "
+                             "disk {:.3g}) with the largest overlap {:.3g} of R_i + R_j above "
+                             "preparation.relax_max_overlap = {}; model.phi = {} is at or above "
+                             "jamming for exponent {}. To start from this compressed packing "
+                             "anyway, raise preparation.relax_max_overlap above {:.3g}",
+                             ke, m.max_overlap, p.relax_max_overlap, spec_.model.phi,
+                             spec_.model.exponent, m.max_overlap),
+                 false);
           }
-          throw InstabilityError(
-              s_.step, static_cast<double>(s_.step) * dt_,
-              fmt::format("preparation did not relax within {} tau: largest overlap {:.3g} of "
-                          "R_i + R_j (preparation.relax_max_overlap = {}), kinetic energy per "
-                          "disk {:.3g} (preparation.relax_max_kinetic = {}). If the overlap "
-                          "stays, model.phi = {} is at or above jamming for exponent {}: raise "
-                          "preparation.relax_max_overlap; if the disks still move, raise "
-                          "preparation.relax_max_time",
-                          p.relax_max_time, m.max_overlap, p.relax_max_overlap, ke,
-                          p.relax_max_kinetic, spec_.model.phi, spec_.model.exponent),
-              0.0);
+          fail(fmt::format("preparation did not relax within {} tau: largest overlap {:.3g} of "
+                           "R_i + R_j (preparation.relax_max_overlap = {}), kinetic energy per "
+                           "disk {:.3g} (preparation.relax_max_kinetic = {}). If the overlap "
+                           "stays, model.phi = {} is at or above jamming for exponent {}: raise "
+                           "preparation.relax_max_overlap; if the disks still move, raise "
+                           "preparation.relax_max_time",
+                           p.relax_max_time, m.max_overlap, p.relax_max_overlap, ke,
+                           p.relax_max_kinetic, spec_.model.phi, spec_.model.exponent),
+               false);
         }
       }
       break;
@@ -194,8 +190,9 @@ void Engine::check_guards(const PairForceSums& sums) {
   }
 }
 
-void Engine::fail(const std::string& cause) const {
-  throw InstabilityError(s_.step, static_cast<double>(s_.step) * dt_, cause, 0.25 * dt_);
+void Engine::fail(const std::string& cause, bool smaller_dt_helps) const {
+  throw InstabilityError(s_.step, static_cast<double>(s_.step) * dt_, cause,
+                         smaller_dt_helps ? 0.25 * dt_ : 0.0);
 }
 
 }  // namespace wetsim

@@ -38,7 +38,6 @@ class Engine {
   void initialise_from_snapshot(const StoredSnapshot& snap);
   void restore(State s, const std::vector<IdPair>& bridges);  // from a checkpoint
 
-
   enum class Stop { kDone, kPaused };
   // Steps until the run is done or should_pause() (asked before every step) says so.
   Stop advance(const std::function<bool()>& should_pause);
@@ -71,7 +70,9 @@ class Engine {
   void finish_forcing_step(bool early);
   void emit_series_row();
   void check_guards(const PairForceSums& sums);
-  [[noreturn]] void fail(const std::string& cause) const;
+  // Stops the run (InstabilityError: exit 3). When a smaller dt cannot help (a jammed
+  // preparation), no dt is suggested.
+  [[noreturn]] void fail(const std::string& cause, bool smaller_dt_helps = true) const;
   bool in_second_half() const;
 
   RunSpec spec_;
