@@ -29,6 +29,18 @@ void run_all(Engine& e, OutputBuffer* keep = nullptr) {
   });
 }
 
+// Runs `spec` to its end and stores its output as run.h5 in a fresh folder (the snapshot
+// another run starts from); the rows are kept for comparison. Returns the file.
+std::string stored_run(const RunSpec& spec, const std::string& name, OutputBuffer& rows) {
+  Engine e(spec);
+  e.initialise();
+  run_all(e, &rows);
+  const std::string file = testing::fresh_dir(name) + "/run.h5";
+  h5_create_run_file(file, e.header(canonical_spec_string(spec)));
+  h5_append(file, rows, RowCounts{});
+  return file;
+}
+
 TEST(Protocols, ProtocolTwoTempersWithBridgesBeforeTheField) {
   RunSpec s = testing::small_ramp_spec("verlet");
   s.preparation.protocol = "II";
@@ -69,15 +81,9 @@ TEST(Protocols, ProtocolOneSwitchesBridgesAndFieldOnTogether) {
 }
 
 TEST(Protocols, StartFromStoredSnapshotIsExact) {
-  const std::string dir = testing::fresh_dir("snapshot_start");
   const RunSpec a_spec = testing::small_ramp_spec("verlet");
-  Engine a(a_spec);
-  a.initialise();
   OutputBuffer rows;
-  run_all(a, &rows);
-  const std::string file = dir + "/run.h5";
-  h5_create_run_file(file, a.header(canonical_spec_string(a_spec)));
-  h5_append(file, rows, RowCounts{});
+  const std::string file = stored_run(a_spec, "snapshot_start", rows);
 
   RunSpec b_spec = a_spec;
   b_spec.preparation.protocol = "snapshot";
@@ -110,15 +116,9 @@ TEST(Protocols, StartFromStoredSnapshotIsExact) {
 // Branches of one solidified snapshot differ only by preparation.velocity_noise drawn from
 // their seeds: positions and bridges stay, the kick has the asked spread and no net momentum.
 TEST(Protocols, VelocityNoiseKicksASnapshotWithoutNetMomentum) {
-  const std::string dir = testing::fresh_dir("snapshot_noise");
   const RunSpec a_spec = testing::small_ramp_spec("verlet");
-  Engine a(a_spec);
-  a.initialise();
   OutputBuffer rows;
-  run_all(a, &rows);
-  const std::string file = dir + "/run.h5";
-  h5_create_run_file(file, a.header(canonical_spec_string(a_spec)));
-  h5_append(file, rows, RowCounts{});
+  const std::string file = stored_run(a_spec, "snapshot_noise", rows);
   const SnapshotFrame stored = rows.snapshots.back();
 
   auto start = [&](std::uint64_t seed, double sigma) {

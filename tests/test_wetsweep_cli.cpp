@@ -61,6 +61,18 @@ std::string write_study(const std::string& dir, double hold, double checkpoint_e
 
 std::string db(const std::string& dir) { return dir + "/store/wetsweep.sqlite"; }
 
+// `wetsweep launch` as a child process (not through a shell), so the test can signal it.
+pid_t spawn_launch(const std::string& dir, const std::string& study, int jobs) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const std::string store = db(dir), workers = std::to_string(jobs);
+    execl(kSweep.c_str(), kSweep.c_str(), "--db", store.c_str(), "--jobs", workers.c_str(),
+          "launch", study.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
 json results(const std::string& dir) {
   const Outcome o = sh(kSweep + " --db " + db(dir) + " results tiny --json");
   EXPECT_EQ(o.rc, 0) << o.output;
@@ -152,12 +164,7 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
   ASSERT_EQ(sh(kSweep + " --db " + db(ref) + " --jobs 1 launch " + write_study(ref, 150, 0.1)).rc,
             0);
   const std::string study = write_study(dir, 150, 0.1);
-  const pid_t driver = fork();
-  if (driver == 0) {
-    execl(kSweep.c_str(), kSweep.c_str(), "--db", db(dir).c_str(), "--jobs", "1", "launch",
-          study.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t driver = spawn_launch(dir, study, 1);
   // Wait until the first worker has written a checkpoint, then kill it.
   bool killed = false;
   for (int i = 0; i < 1200 && !killed; ++i) {  // up to ~30 s on a loaded machine
@@ -212,12 +219,7 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
 TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
   const std::string dir = fresh("sigint");
   const std::string study = write_study(dir, 150, 0.1);
-  const pid_t driver = fork();
-  if (driver == 0) {
-    execl(kSweep.c_str(), kSweep.c_str(), "--db", db(dir).c_str(), "--jobs", "2", "launch",
-          study.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t driver = spawn_launch(dir, study, 2);
   // Until the driver holds the lock and has started its workers (a loaded machine is slow).
   for (int i = 0; i < 200; ++i) {
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
