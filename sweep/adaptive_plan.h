@@ -21,8 +21,21 @@ class AdaptivePlan {
   // Registers (and links to the study) the runs that the results so far call for, and
   // re-links those planned before (a relaunch unlinks every run first). Idempotent.
   virtual void advance() = 0;
-  // One line on where the plan stands, for the driver's log ("" when nothing changed).
-  virtual std::string news() = 0;
+  // What the plan decided since the last call, one "wetsweep: ..." line each, for the
+  // driver's log ("" when nothing changed).
+  std::string news() {
+    std::string out;
+    std::swap(out, news_);
+    return out;
+  }
+
+ protected:
+  void say(const std::string& what) {
+    news_ += (news_.empty() ? "wetsweep: " : "\nwetsweep: ") + what;
+  }
+
+ private:
+  std::string news_;
 };
 
 struct PlanContext {

@@ -32,15 +32,15 @@ std::vector<double> cuts(double lo, double hi, int k, double tolerance) {
 
 class BisectionPlan final : public AdaptivePlan {
  public:
-  explicit BisectionPlan(const PlanContext& ctx) : ctx_(ctx), b_(*ctx.study.bisection) {
+  explicit BisectionPlan(const PlanContext& ctx) : ctx_(ctx) {
     templates_ = plan_runs(ctx_.study, ctx_.wetsim);
   }
 
   void advance() override {
     const auto stored = ctx_.store.chains(ctx_.study_id);
-    const int width = b_.trials_per_round > 0
-                          ? b_.trials_per_round
-                          : std::clamp(ctx_.jobs / std::max<int>(1, templates_.size()), 1, 4);
+    const int chosen = ctx_.study.bisection->trials_per_round;
+    const int width =
+        chosen > 0 ? chosen : std::clamp(ctx_.jobs / std::max<int>(1, templates_.size()), 1, 4);
     for (const PlannedRun& t : templates_) {
       const BisectionSettings& b = *t.bisection;  // the study's, with this point's axes
       const std::string key = fmt::format("{}/{}/{}", t.run_id, b.high, b.tolerance);
@@ -64,12 +64,6 @@ class BisectionPlan final : public AdaptivePlan {
       }
       step_chain(t, c);
     }
-  }
-
-  std::string news() override {
-    std::string out;
-    std::swap(out, news_);
-    return out;
   }
 
  private:
@@ -151,14 +145,11 @@ class BisectionPlan final : public AdaptivePlan {
   }
 
   void say(const BisectionChain& c, const std::string& what) {
-    news_ += fmt::format("{}wetsweep: bisection {} seed {}: {}", news_.empty() ? "" : "\n",
-                         c.point_json, c.seed, what);
+    AdaptivePlan::say(fmt::format("bisection {} seed {}: {}", c.point_json, c.seed, what));
   }
 
   PlanContext ctx_;
-  BisectionSettings b_;
   std::vector<PlannedRun> templates_;
-  std::string news_;
 };
 
 }  // namespace

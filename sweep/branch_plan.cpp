@@ -74,22 +74,11 @@ class BranchPlan final : public AdaptivePlan {
     }
   }
 
-  std::string news() override {
-    std::string out;
-    std::swap(out, news_);
-    return out;
-  }
-
  private:
-  void say(const std::string& what) {
-    news_ += (news_.empty() ? "wetsweep: " : "\nwetsweep: ") + what;
-  }
-
   PlanContext ctx_;
   BranchSettings b_;
   std::set<std::string> warned_;
   std::map<std::string, std::vector<PlannedRun>> planned_;  // parent -> its branches here
-  std::string news_;
 };
 
 }  // namespace
