@@ -13,10 +13,11 @@ class Box {
 
   // Minimum image of a separation component. Valid for |d| < 1.5 L, which holds between
   // neighbour-list rebuilds because positions are wrapped at every rebuild.
+  // Written as two selects, not branches (the list build meets both signs at random near the
+  // boundary); subtracting 0.0 or -L gives the same bits as returning d or d + L.
   double min_image(double d) const {
-    if (d > half_) return d - L_;
-    if (d < -half_) return d + L_;
-    return d;
+    d -= d > half_ ? L_ : 0.0;
+    return d - (d < -half_ ? -L_ : 0.0);
   }
 
   // Wraps x into [0, L) and returns the number of box lengths removed.

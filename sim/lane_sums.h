@@ -21,25 +21,9 @@ inline double sum4(const double* a, std::size_t n) {
   return (s0 + s1) + (s2 + s3);
 }
 
-// max over i of (x[i] - rx[i])^2 + (y[i] - ry[i])^2
-inline double max_displacement2(const double* x, const double* y, const double* rx,
-                                const double* ry, std::size_t n) {
-  double m[4] = {0, 0, 0, 0};
-  std::size_t i = 0;
-  for (; i + 4 <= n; i += 4) {
-    for (int k = 0; k < 4; ++k) {
-      const double dx = x[i + k] - rx[i + k], dy = y[i + k] - ry[i + k];
-      const double d2 = dx * dx + dy * dy;
-      m[k] = d2 > m[k] ? d2 : m[k];
-    }
-  }
-  for (; i < n; ++i) {
-    const double dx = x[i] - rx[i], dy = y[i] - ry[i];
-    const double d2 = dx * dx + dy * dy;
-    m[0] = d2 > m[0] ? d2 : m[0];
-  }
-  const double a = m[0] > m[1] ? m[0] : m[1], b = m[2] > m[3] ? m[2] : m[3];
-  return a > b ? a : b;
-}
+// max over i of (x[i] - rx[i])^2 + (y[i] - ry[i])^2 (lane_sums.cpp: restrict-qualified, with
+// an AVX2 clone; max is exact, so every clone and lane split gives the same value).
+double max_displacement2(const double* x, const double* y, const double* rx, const double* ry,
+                         std::size_t n);
 
 }  // namespace wetsim

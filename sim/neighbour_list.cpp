@@ -17,15 +17,22 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
                              " is smaller than three list cutoffs");
   }
   const double inv_cell = nc / box.L();
-  cell_head_.assign(static_cast<std::size_t>(nc) * nc, -1);
-  cell_next_.assign(n, -1);
-  auto cell_of = [&](double v) { return std::min(static_cast<int>(v * inv_cell), nc - 1); };
-  // Insert in reverse so that each cell's chain runs in increasing index order.
-  for (int i = n - 1; i >= 0; --i) {
-    const int c = cell_of(y[i]) * nc + cell_of(x[i]);
-    cell_next_[i] = cell_head_[c];
-    cell_head_[c] = i;
+  const std::size_t ncells = static_cast<std::size_t>(nc) * nc;
+  // Cells as contiguous runs of memory indices (a counting sort, ascending within each cell):
+  // the candidates of a row are read from a few short arrays instead of chasing a linked list,
+  // and since the disks are kept sorted by cell in memory (spatial_order.h) they sit close.
+  cell_of_disk_.resize(n);
+  cell_start_.assign(ncells + 1, 0);
+  for (int i = 0; i < n; ++i) {
+    const int cx = std::min(static_cast<int>(x[i] * inv_cell), nc - 1);
+    const int cy = std::min(static_cast<int>(y[i] * inv_cell), nc - 1);
+    cell_of_disk_[i] = cy * nc + cx;
+    ++cell_start_[cell_of_disk_[i] + 1];
   }
+  for (std::size_t c = 1; c <= ncells; ++c) cell_start_[c] += cell_start_[c - 1];
+  cell_members_.resize(n);
+  cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (int i = 0; i < n; ++i) cell_members_[cell_fill_[cell_of_disk_[i]]++] = i;
 
   std::vector<std::uint32_t> old_start;
   std::vector<std::int32_t> old_partner;
@@ -36,43 +43,71 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
     old_bridge.swap(bridge_);
   }
   row_start_.assign(n + 1, 0);
-  partner_.clear();
-  kind_.clear();
-
+  // partner_ and kind_ serve as buffers filled up to `used`, grown ahead of each row by the
+  // number of candidates, so that a candidate is written unconditionally and kept by
+  // advancing `used` (about a third are kept: a branch on it would mispredict).
+  std::size_t used = 0;
   for (int i = 0; i < n; ++i) {
-    const std::size_t row_begin = partner_.size();
-    const int cx = cell_of(x[i]), cy = cell_of(y[i]);
+    const std::size_t row_begin = used;
+    const int cx = cell_of_disk_[i] % nc, cy = cell_of_disk_[i] / nc;
+    // The 3 x 3 stencil in increasing cell order: with the disks sorted by cell the partners
+    // then arrive nearly sorted, and the insertion sort below has little to do.
+    int stencil[9];
+    int m = 0;
+    std::size_t candidates = 0;
     for (int oy = -1; oy <= 1; ++oy) {
       const int yc = (cy + oy + nc) % nc;
       for (int ox = -1; ox <= 1; ++ox) {
-        const int xc = (cx + ox + nc) % nc;
-        for (int j = cell_head_[yc * nc + xc]; j >= 0; j = cell_next_[j]) {
-          if (j <= i) continue;
-          const double dx = box.min_image(x[j] - x[i]);
-          const double dy = box.min_image(y[j] - y[i]);
-          const int k = species[i] + species[j];
-          if (dx * dx + dy * dy < sp.pair_by_index(k).list_cut2) {
-            partner_.push_back(j);
-            kind_.push_back(static_cast<std::uint8_t>(k));
-          }
-        }
+        const int c = yc * nc + (cx + ox + nc) % nc;
+        stencil[m++] = c;
+        candidates += cell_start_[c + 1] - cell_start_[c];
+      }
+    }
+    std::sort(stencil, stencil + 9);
+    if (partner_.size() < used + candidates) {
+      const std::size_t grown = std::max(2 * partner_.size(), used + candidates);
+      partner_.resize(grown);
+      kind_.resize(grown);
+    }
+    std::int32_t* out_partner = partner_.data();
+    std::uint8_t* out_kind = kind_.data();
+    const double xi = x[i], yi = y[i];
+    const int si = species[i];
+    const double cut2[2] = {sp.pair_by_index(si).list_cut2, sp.pair_by_index(si + 1).list_cut2};
+    for (int c : stencil) {
+      const std::int32_t* member = cell_members_.data() + cell_start_[c];
+      const std::int32_t* member_end = cell_members_.data() + cell_start_[c + 1];
+      // Members ascend: skip those not above i (whole cells at once: half the stencil lies
+      // below i in memory).
+      if (member == member_end || member_end[-1] <= i) continue;
+      while (*member <= i) ++member;
+      for (; member < member_end; ++member) {
+        const int j = *member;
+        const double dx = box.min_image(x[j] - xi);
+        const double dy = box.min_image(y[j] - yi);
+        const int sj = species[j];
+        out_partner[used] = j;
+        out_kind[used] = static_cast<std::uint8_t>(si + sj);
+        used += dx * dx + dy * dy < cut2[sj];
       }
     }
     // Sorted rows make the list a function of the positions alone (and allow the merge below).
     // Rows hold a handful of partners: insertion sort, in place.
-    for (std::size_t a = row_begin + 1; a < partner_.size(); ++a) {
-      const std::int32_t p = partner_[a];
-      const std::uint8_t kk = kind_[a];
+    for (std::size_t a = row_begin + 1; a < used; ++a) {
+      const std::int32_t p = out_partner[a];
+      const std::uint8_t kk = out_kind[a];
       std::size_t b = a;
-      for (; b > row_begin && partner_[b - 1] > p; --b) {
-        partner_[b] = partner_[b - 1];
-        kind_[b] = kind_[b - 1];
+      for (; b > row_begin && out_partner[b - 1] > p; --b) {
+        out_partner[b] = out_partner[b - 1];
+        out_kind[b] = out_kind[b - 1];
       }
-      partner_[b] = p;
-      kind_[b] = kk;
+      out_partner[b] = p;
+      out_kind[b] = kk;
     }
-    row_start_[i + 1] = static_cast<std::uint32_t>(partner_.size());
+    row_start_[i + 1] = static_cast<std::uint32_t>(used);
   }
+  partner_.resize(used);
+  kind_.resize(used);
   bridge_.assign(partner_.size(), 0);
 
   if (!carry || old_start.empty()) return;

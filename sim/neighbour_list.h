@@ -46,7 +46,9 @@ class NeighbourList {
   std::vector<std::int32_t> partner_;
   std::vector<std::uint8_t> kind_;                   // species pair index (0 ss, 1 sl, 2 ll)
   std::vector<std::uint8_t> bridge_;                 // 1 = live bridge
-  std::vector<std::int32_t> cell_head_, cell_next_;  // scratch, kept to avoid reallocation
+  // scratch of rebuild(), kept to avoid reallocation: cell of each disk, the cells' members
+  std::vector<std::int32_t> cell_of_disk_, cell_members_;
+  std::vector<std::uint32_t> cell_start_, cell_fill_;
 };
 
 // The O(N^2) yardstick: every pair (i < j) closer than R_i + R_j + s_c under minimum image.
