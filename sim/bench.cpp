@@ -14,6 +14,7 @@ struct Scene {
   std::string name;
   double L;
   bool capillary;
+  int threads;
 };
 
 RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
@@ -21,6 +22,7 @@ RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
   s.model.L = sc.L;
   s.model.capillary = sc.capillary;
   s.numerics.integrator = opt.integrator;
+  s.numerics.threads = sc.threads;
   s.preparation.inflation_time = 20;
   s.preparation.relax_max_time = 500;
   ForcingStage f;
@@ -36,16 +38,18 @@ RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
 
 int bench(const BenchOptions& opt) {
   std::vector<Scene> scenes;
-  for (double L : opt.sizes) scenes.push_back({"capillary", L, true});
-  if (opt.repulsion_only_all_sizes) {
-    for (double L : opt.sizes) scenes.push_back({"repulsion-only", L, false});
-  } else {
-    scenes.push_back({"repulsion-only", 40, false});
+  for (int t : opt.threads) {
+    for (double L : opt.sizes) scenes.push_back({"capillary", L, true, t});
+    if (opt.repulsion_only_all_sizes) {
+      for (double L : opt.sizes) scenes.push_back({"repulsion-only", L, false, t});
+    } else {
+      scenes.push_back({"repulsion-only", 40, false, t});
+    }
   }
-  std::cout << fmt::format("wetsim bench: integrator {}, one core, warm-up {} tau\n",
-                           opt.integrator, opt.warmup_tau);
-  std::cout << fmt::format("{:<15} {:>5} {:>6} {:>9} {:>8} {:>9} {:>14}\n", "scene", "L", "N",
-                           "steps", "wall_s", "bridges", "particle-steps/s");
+  std::cout << fmt::format("wetsim bench: integrator {}, warm-up {} tau\n", opt.integrator,
+                           opt.warmup_tau);
+  std::cout << fmt::format("{:<15} {:>5} {:>6} {:>7} {:>9} {:>8} {:>9} {:>13} {:>16}\n", "scene",
+                           "L", "N", "threads", "steps", "wall_s", "bridges", "steps/rebuild", "particle-steps/s");
   for (const Scene& sc : scenes) {
     using Clock = std::chrono::steady_clock;
     const int n = Engine::disk_count(scene_spec(sc, opt, 1).model);
@@ -60,6 +64,7 @@ int bench(const BenchOptions& opt) {
       return e.state().phase == Phase::kForcing && e.state().forcing_step >= warm;
     });
     const std::uint64_t start_step = e.state().step;
+    const std::uint64_t rebuilds_before = e.forces().rebuilds();
     const auto t0 = Clock::now();
     e.advance([&] {
       e.state().pending.clear();
@@ -67,8 +72,11 @@ int bench(const BenchOptions& opt) {
     });
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     const std::uint64_t steps = e.state().step - start_step;
-    std::cout << fmt::format("{:<15} {:>5} {:>6} {:>9} {:>8.2f} {:>9} {:>14.3e}\n", sc.name, sc.L,
-                             n, steps, wall, e.state().pairs.bridge_count(),
+    const std::uint64_t rebuilds = e.forces().rebuilds() - rebuilds_before;
+    std::cout << fmt::format("{:<15} {:>5} {:>6} {:>7} {:>9} {:>8.2f} {:>9} {:>13.1f} {:>16.3e}\n",
+                             sc.name, sc.L, n, sc.threads, steps, wall,
+                             e.state().pairs.bridge_count(),
+                             static_cast<double>(steps) / std::max<std::uint64_t>(rebuilds, 1),
                              static_cast<double>(steps) * n / wall);
   }
   return 0;

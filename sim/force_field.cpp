@@ -16,7 +16,8 @@ ForceField::ForceField(const ModelParams& model, const NumericsParams& numerics)
       exponent_(model.exponent),
       capillary_(model.capillary),
       half_skin2_(0.25 * numerics.skin * numerics.skin),
-      check_(numerics.check_neighbours) {}
+      check_(numerics.check_neighbours),
+      threads_(numerics.threads) {}
 
 void ForceField::bind(const State& s) {
   inv_mass_.resize(s.size());
@@ -73,6 +74,7 @@ PairForceSums ForceField::compute(State& s, const Environment& env) {
   opt.bridges = capillary_ && env.bridges;
   opt.commit = true;
   opt.radius_scale = env.radius_scale;
+  opt.threads = threads_;
   return pair_forces(exponent_, s.x, s.y, s.fx, s.fy, s.pairs, box_, species_, bridge_, opt);
 }
 

@@ -51,6 +51,7 @@ class ForceField {
   double exponent() const { return exponent_; }
   bool capillary() const { return capillary_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
+  int threads() const { return threads_; }
 
  private:
   bool needs_rebuild(const State& s) const;
@@ -62,6 +63,7 @@ class ForceField {
   bool capillary_;
   double half_skin2_;
   bool check_;
+  int threads_;
   std::vector<double> inv_mass_;
   std::uint64_t rebuilds_ = 0;
   mutable std::vector<double> scratch_fx_, scratch_fy_;

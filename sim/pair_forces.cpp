@@ -49,19 +49,13 @@ struct PairEval {
   }
 };
 
+// Rows [row_begin, row_end) of the list, adding into fx, fy (which the caller zeroed).
 template <class Law, bool kBridges, bool kCommit, bool kEnergy>
-PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
-                   std::vector<double>& fxv, std::vector<double>& fyv, NeighbourList& list,
-                   const Box& box, const DiskSpecies& sp, const CapillaryBridge& bridge,
-                   double scale) {
+PairForceSums loop_rows(std::size_t row_begin, std::size_t row_end, const double* x,
+                        const double* y, double* fx, double* fy, NeighbourList& list,
+                        const Box& box, const DiskSpecies& sp, const CapillaryBridge& bridge,
+                        double scale) {
   PairForceSums sums;
-  const std::size_t n = xv.size();
-  const double* x = xv.data();
-  const double* y = yv.data();
-  double* fx = fxv.data();
-  double* fy = fyv.data();
-  std::fill(fx, fx + n, 0.0);
-  std::fill(fy, fy + n, 0.0);
   const std::uint32_t* start = list.row_start().data();
   const std::int32_t* partner = list.partner().data();
   const std::uint8_t* kind = list.kind().data();
@@ -72,7 +66,7 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
     inv_sigma[k] = 1.0 / sigma[k];
     C[k] = sp.pair_by_index(k).C_ij;
   }
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = row_begin; i < row_end; ++i) {
     const double xi = x[i], yi = y[i];
     double fxi = 0.0, fyi = 0.0;
     for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
@@ -100,22 +94,91 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
   return sums;
 }
 
+// One part per thread: part p runs its rows into its own force arrays (part 0 into fx, fy),
+// and the parts are added in part order, disk by disk. With one part this is the serial loop.
+template <class Law, bool kBridges, bool kCommit, bool kEnergy>
+PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
+                   std::vector<double>& fxv, std::vector<double>& fyv, NeighbourList& list,
+                   const Box& box, const DiskSpecies& sp, const CapillaryBridge& bridge,
+                   double scale, int parts) {
+  const std::size_t n = xv.size();
+  const double* x = xv.data();
+  const double* y = yv.data();
+  if (parts <= 1) {
+    std::fill(fxv.begin(), fxv.end(), 0.0);
+    std::fill(fyv.begin(), fyv.end(), 0.0);
+    return loop_rows<Law, kBridges, kCommit, kEnergy>(0, n, x, y, fxv.data(), fyv.data(), list,
+                                                      box, sp, bridge, scale);
+  }
+  // Scratch of the calling thread; bound to references here because inside the parallel
+  // region the name of a thread_local would mean each worker's own (empty) copy.
+  static thread_local std::vector<std::vector<double>> scratch_fx, scratch_fy;
+  auto& extra_fx = scratch_fx;
+  auto& extra_fy = scratch_fy;
+  extra_fx.resize(parts - 1);
+  extra_fy.resize(parts - 1);
+  for (auto& v : extra_fx) v.resize(n);
+  for (auto& v : extra_fy) v.resize(n);
+  std::vector<PairForceSums> part_sums(parts);
+  double* fx0 = fxv.data();
+  double* fy0 = fyv.data();
+  const std::size_t np = static_cast<std::size_t>(parts);
+  // One parallel region (forking costs a few microseconds, a barrier less): the parts' rows,
+  // then the sum of the parts' forces, disk by disk, in part order.
+#pragma omp parallel num_threads(parts)
+  {
+#pragma omp for schedule(static, 1)
+    for (int p = 0; p < parts; ++p) {
+      double* fx = p == 0 ? fx0 : extra_fx[p - 1].data();
+      double* fy = p == 0 ? fy0 : extra_fy[p - 1].data();
+      std::fill(fx, fx + n, 0.0);
+      std::fill(fy, fy + n, 0.0);
+      const std::size_t pp = static_cast<std::size_t>(p);
+      part_sums[p] = loop_rows<Law, kBridges, kCommit, kEnergy>(
+          n * pp / np, n * (pp + 1) / np, x, y, fx, fy, list, box, sp, bridge, scale);
+    }
+#pragma omp for schedule(static, 1)
+    for (int p = 0; p < parts; ++p) {
+      const std::size_t pp = static_cast<std::size_t>(p);
+      const std::size_t begin = n * pp / np, end = n * (pp + 1) / np;
+      for (int q = 0; q + 1 < parts; ++q) {
+        const double* ex = extra_fx[q].data();
+        const double* ey = extra_fy[q].data();
+        for (std::size_t i = begin; i < end; ++i) {
+          fx0[i] += ex[i];
+          fy0[i] += ey[i];
+        }
+      }
+    }
+  }
+  PairForceSums sums;
+  for (const PairForceSums& ps : part_sums) {
+    sums.ruptures += ps.ruptures;
+    sums.formed += ps.formed;
+    sums.max_overlap = std::max(sums.max_overlap, ps.max_overlap);
+    sums.potential += ps.potential;
+    sums.bridge_loss += ps.bridge_loss;
+  }
+  return sums;
+}
+
 template <class Law>
 PairForceSums dispatch_law(const std::vector<double>& x, const std::vector<double>& y,
                            std::vector<double>& fx, std::vector<double>& fy, NeighbourList& l,
                            const Box& b, const DiskSpecies& sp, const CapillaryBridge& br,
                            const PairForceOptions& o) {
   const double s = o.radius_scale;
+  const int t = o.threads;
   if (!o.bridges) {
-    return o.energy ? loop<Law, false, false, true>(x, y, fx, fy, l, b, sp, br, s)
-                    : loop<Law, false, false, false>(x, y, fx, fy, l, b, sp, br, s);
+    return o.energy ? loop<Law, false, false, true>(x, y, fx, fy, l, b, sp, br, s, t)
+                    : loop<Law, false, false, false>(x, y, fx, fy, l, b, sp, br, s, t);
   }
   if (o.commit) {
-    return o.energy ? loop<Law, true, true, true>(x, y, fx, fy, l, b, sp, br, s)
-                    : loop<Law, true, true, false>(x, y, fx, fy, l, b, sp, br, s);
+    return o.energy ? loop<Law, true, true, true>(x, y, fx, fy, l, b, sp, br, s, t)
+                    : loop<Law, true, true, false>(x, y, fx, fy, l, b, sp, br, s, t);
   }
-  return o.energy ? loop<Law, true, false, true>(x, y, fx, fy, l, b, sp, br, s)
-                  : loop<Law, true, false, false>(x, y, fx, fy, l, b, sp, br, s);
+  return o.energy ? loop<Law, true, false, true>(x, y, fx, fy, l, b, sp, br, s, t)
+                  : loop<Law, true, false, false>(x, y, fx, fy, l, b, sp, br, s, t);
 }
 
 template <class Law, bool kBridges>

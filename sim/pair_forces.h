@@ -19,6 +19,7 @@ struct PairForceOptions {
   bool commit = true;         // write the new bridge states into the list (once per step!)
   bool energy = false;        // also sum the potential energy
   double radius_scale = 1.0;  // < 1 while the disks inflate
+  int threads = 1;            // parts the rows are split into (thread_parts.h)
 };
 
 struct PairForceSums {

@@ -21,7 +21,8 @@ nlohmann::json common(const Engine& e, const std::string& hash) {
   const double ps = static_cast<double>(s.step) * static_cast<double>(s.size());
   j["performance"] = {{"wall_seconds", s.wall_seconds},
                       {"particle_steps_per_second", s.wall_seconds > 0 ? ps / s.wall_seconds : 0},
-                      {"neighbour_rebuilds_this_session", e.forces().rebuilds()}};
+                      {"neighbour_rebuilds_this_session", e.forces().rebuilds()},
+                      {"threads", e.forces().threads()}};
   return j;
 }
 

@@ -28,6 +28,10 @@ struct NumericsParams {
   double dt = 0.0;                    // 0: derived from the stiffest contact (see time_step.h)
   double skin = 0.3;                  // Verlet-list skin beyond R_i + R_j + s_c
   bool check_neighbours = false;      // compare the list against O(N^2) every step (slow)
+  // OpenMP threads for one large run: the pair loop's rows and the per-disk loops are split
+  // into this many parts. The pair forces of each part are summed in part order, so the bits
+  // depend on it (deterministically): it is part of the spec and of the run id when != 1.
+  int threads = 1;
   bool operator==(const NumericsParams&) const = default;
 };
 

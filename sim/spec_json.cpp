@@ -54,6 +54,11 @@ void visit_numerics(V& v, NumericsParams& n) {
   v.number("dt", n.dt, Range{0, false, 0.1, true});
   v.number("skin", n.skin, Range{0, true, 2, true});
   v.boolean("check_neighbours", n.check_neighbours);
+  // Written only when != 1, so that every serial spec keeps the canonical form (and run id)
+  // it had before the field existed.
+  if (!std::is_same_v<V, Writer> || n.threads != 1) {
+    v.template integer<int>("threads", n.threads, 1, "integer >= 1");
+  }
 }
 
 template <class V>
@@ -175,6 +180,9 @@ void check_cross(const RunSpec& s) {
   if (s.model.L < 3 * cutoff) {
     fail("model.L", "L too small for the neighbour cutoff", s.model.L,
          fmt::format("L >= 3 * (2 R_l + epsilon + numerics.skin) = {:.6g}", 3 * cutoff));
+  }
+  if (s.numerics.threads > 256) {
+    fail("numerics.threads", "out of range", s.numerics.threads, "integer 1 .. 256");
   }
   if (s.model.L < 2 * s.output.bin_width) {
     fail("output.bin_width", "too wide for the box", s.output.bin_width,

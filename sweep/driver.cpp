@@ -52,6 +52,14 @@ std::vector<std::string> worker_command(const std::string& wetsim, const RunReco
   return {wetsim, "run", (dir / "request.json").string(), "--out", dir.string(), "--quiet"};
 }
 
+// A run with numerics.threads = t takes t cores of the pool (all of them if it has fewer).
+int threads_of(const RunRecord& run) {
+  const auto spec = nlohmann::json::parse(run.spec_json, nullptr, false);
+  if (spec.is_discarded() || !spec.contains("numerics")) return 1;
+  const auto& t = spec["numerics"];
+  return t.contains("threads") && t["threads"].is_number_integer() ? t["threads"].get<int>() : 1;
+}
+
 class Session {
  public:
   Session(Store& store, const DriverOptions& opt, std::vector<std::int64_t> studies,
@@ -87,7 +95,8 @@ class Session {
             fmt::format("wetsweep: stopping: asking {} workers to checkpoint", running.size()));
         pool_.signal_all(SIGTERM);
       }
-      while (!stopping && !queue.empty() && pool_.active() < pool_.capacity()) {
+      while (!stopping && !queue.empty() &&
+             pool_.free() >= std::min(threads_of(queue.front()), pool_.capacity())) {
         RunRecord r = queue.front();
         queue.erase(queue.begin());
         const fs::path dir = root_ / r.run_id;
@@ -96,7 +105,8 @@ class Session {
           continue;
         }
         const pid_t pid =
-            pool_.start(worker_command(wetsim_, r, dir), (dir / "worker.log").string());
+            pool_.start(worker_command(wetsim_, r, dir), (dir / "worker.log").string(),
+                        threads_of(r));
         store_.mark_running(r.run_id, host_name(), pid, now_unix());
         r.attempts += 1;
         running[pid] = r;

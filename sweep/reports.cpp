@@ -144,7 +144,9 @@ int print_results(const std::string& db, const std::string& study, Format format
               {"point", json::parse(r.point_json)},
               {"state", wetstore::to_string(r.state)},
               {"attempts", r.attempts},
-              {"wall_seconds", r.wall_seconds}};
+              {"wall_seconds", r.wall_seconds},
+              {"started_at", r.started_at},
+              {"finished_at", r.finished_at}};
     const json spec = json::parse(r.spec_json);
     j["seed"] = spec["preparation"]["seed"];
     if (const auto it = results.find(r.run_id); it != results.end()) {

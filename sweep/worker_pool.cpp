@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -48,10 +49,16 @@ int WorkerPool::active() const {
   return n;
 }
 
-pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string& log_path) {
-  std::size_t slot = 0;
-  while (slot < slot_.size() && slot_[slot] != 0) ++slot;
-  if (slot == slot_.size()) throw std::logic_error("worker pool: no free slot");
+pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string& log_path,
+                        int slots) {
+  slots = std::clamp(slots, 1, capacity());
+  std::vector<std::size_t> mine;
+  for (std::size_t k = 0; k < slot_.size() && static_cast<int>(mine.size()) < slots; ++k) {
+    if (slot_[k] == 0) mine.push_back(k);
+  }
+  if (static_cast<int>(mine.size()) < slots) throw std::logic_error("worker pool: no free slot");
+  bool pinned = true;
+  for (std::size_t k : mine) pinned = pinned && cores_[k] >= 0;
   const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (log < 0) {
     throw std::runtime_error(
@@ -66,10 +73,10 @@ pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string&
     throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
   }
   if (pid == 0) {  // the worker
-    if (cores_[slot] >= 0) {
+    if (pinned) {
       cpu_set_t set;
       CPU_ZERO(&set);
-      CPU_SET(cores_[slot], &set);
+      for (std::size_t k : mine) CPU_SET(cores_[k], &set);
       sched_setaffinity(0, sizeof set, &set);
     }
     ::dup2(log, STDOUT_FILENO);
@@ -86,37 +93,46 @@ pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string&
     ::_exit(127);
   }
   ::close(log);
-  slot_[slot] = pid;
+  for (std::size_t k : mine) slot_[k] = pid;
   return pid;
 }
 
+namespace {
+
+// Each worker once, in slot order (a threaded worker holds several slots).
+std::vector<pid_t> distinct_pids(const std::vector<pid_t>& slots) {
+  std::vector<pid_t> out;
+  for (pid_t p : slots) {
+    if (p != 0 && std::find(out.begin(), out.end(), p) == out.end()) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
 std::vector<WorkerExit> WorkerPool::reap() {
   std::vector<WorkerExit> out;
-  for (pid_t& p : slot_) {
-    if (p == 0) continue;
+  for (const pid_t p : distinct_pids(slot_)) {
     int status = 0;
     const pid_t r = ::waitpid(p, &status, WNOHANG);
     WorkerExit e;
     e.pid = p;
     if (r < 0 && errno == ECHILD) {
       e.lost = true;
-      out.push_back(e);
-      p = 0;
+    } else if (r == p) {
+      e.signaled = WIFSIGNALED(status);
+      e.code = e.signaled ? WTERMSIG(status) : WEXITSTATUS(status);
+    } else {
       continue;
     }
-    if (r != p) continue;
-    e.signaled = WIFSIGNALED(status);
-    e.code = e.signaled ? WTERMSIG(status) : WEXITSTATUS(status);
     out.push_back(e);
-    p = 0;
+    std::replace(slot_.begin(), slot_.end(), p, pid_t{0});
   }
   return out;
 }
 
 void WorkerPool::signal_all(int sig) const {
-  for (pid_t p : slot_) {
-    if (p != 0) ::kill(p, sig);
-  }
+  for (const pid_t p : distinct_pids(slot_)) ::kill(p, sig);
 }
 
 }  // namespace wetsweep

@@ -1,5 +1,6 @@
-// Local worker processes: one wetsim per core this process may use (its affinity mask),
-// each pinned to one of those cores, its output appended to a log in its run folder.
+// Local worker processes: one slot per core this process may use (its affinity mask); a
+// worker takes as many slots as its run has threads (numerics.threads) and is pinned to their
+// cores; its output is appended to a log in its run folder.
 #pragma once
 
 #include <sys/types.h>
@@ -23,9 +24,11 @@ class WorkerPool {
   // statuses lost.
   explicit WorkerPool(int jobs);
   int capacity() const { return static_cast<int>(cores_.size()); }
-  int active() const;
-  // Starts argv[0] with argv, stdout and stderr appended to log_path; returns its pid.
-  pid_t start(const std::vector<std::string>& argv, const std::string& log_path);
+  int active() const;  // busy slots
+  int free() const { return capacity() - active(); }
+  // Starts argv[0] with argv on `slots` free slots (at most the capacity), stdout and stderr
+  // appended to log_path; returns its pid.
+  pid_t start(const std::vector<std::string>& argv, const std::string& log_path, int slots = 1);
   std::vector<WorkerExit> reap();  // children that ended since the last call (no waiting)
   void signal_all(int sig) const;
 
@@ -33,7 +36,7 @@ class WorkerPool {
 
  private:
   std::vector<int> cores_;   // cpu ids to pin to, one slot each
-  std::vector<pid_t> slot_;  // pid in each slot, 0 = free
+  std::vector<pid_t> slot_;  // pid in each slot, 0 = free (a threaded worker holds several)
 };
 
 }  // namespace wetsweep

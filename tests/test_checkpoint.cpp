@@ -139,6 +139,23 @@ TEST_P(CheckpointRoundTrip, DuringPreparationIsBitForBit) {
 
 INSTANTIATE_TEST_SUITE_P(Integrators, CheckpointRoundTrip, ::testing::Values("verlet", "gear5"));
 
+// A run on three threads repeats itself bit for bit, and resumes bit for bit.
+TEST(CheckpointThreads, ThreadedRunRepeatsAndResumesBitForBit) {
+  RunSpec spec = small_ramp_spec("verlet");
+  spec.numerics.threads = 3;
+  Collected first, second, resumed;
+  const State a = run(spec, 0, "", first);
+  const State b = run(spec, 0, "", second);
+  expect_same_state(a, b);
+  expect_same_output(first, second);
+  Engine probe(spec);
+  const std::uint64_t pause = a.forcing_start + steps_for(6.1, probe.dt()) / 64 * 64;
+  const State c = run(spec, pause, fresh_dir("rt_threads"), resumed);
+  expect_same_state(a, c);
+  expect_same_output(first, resumed);
+  EXPECT_EQ(a.phase, Phase::kDone);
+}
+
 // A checkpoint written at some step of the small run, for the corruption tests.
 std::string checkpoint_of_small_run(const std::string& name) {
   const std::string dir = fresh_dir(name);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <utility>
@@ -400,6 +401,45 @@ TEST(PairForces, ListMatchesBruteForceAndPermutation) {
         EXPECT_EQ(list.bridge_table(c.id), to_ids(after, c.id));
         EXPECT_EQ(plist.bridge_table(p.id), to_ids(after, c.id));
       }
+    }
+  }
+}
+
+// numerics.threads splits the rows into parts whose forces are summed in part order: the
+// forces agree with the serial loop to rounding, every count, the largest overlap and the
+// committed bridges agree exactly, and the same split always gives the same bits.
+TEST(PairForces, ThreadedLoopAgreesWithSerialAndRepeatsItself) {
+  const ManyDisks m(20240611);
+  const Config& c = m.c;
+  const int n = static_cast<int>(c.x.size());
+  for (double a : kExponents) {
+    for (int parts : {2, 3, 7}) {
+      SCOPED_TRACE(testing::Message() << "a=" << a << " parts=" << parts);
+      NeighbourList serial = m.list_for(c), threaded = m.list_for(c), again = m.list_for(c);
+      std::vector<double> sx(n), sy(n), tx(n), ty(n), ax(n), ay(n);
+      PairForceOptions o;
+      o.bridges = true;
+      o.commit = true;
+      const PairForceSums s = pair_forces(a, c.x, c.y, sx, sy, serial, m.box, m.sp, m.br, o);
+      o.threads = parts;
+      const PairForceSums t = pair_forces(a, c.x, c.y, tx, ty, threaded, m.box, m.sp, m.br, o);
+      const PairForceSums u = pair_forces(a, c.x, c.y, ax, ay, again, m.box, m.sp, m.br, o);
+      double worst = 0, fmax = 0;
+      for (int i = 0; i < n; ++i) {
+        worst = std::max({worst, std::abs(tx[i] - sx[i]), std::abs(ty[i] - sy[i])});
+        fmax = std::max(fmax, std::abs(sx[i]));
+      }
+      EXPECT_GT(fmax, 1.0);
+      EXPECT_LT(worst, 1e-12 * fmax);
+      EXPECT_EQ(t.formed, s.formed);
+      EXPECT_EQ(t.ruptures, s.ruptures);
+      EXPECT_GT(s.formed + s.ruptures, 0u);
+      EXPECT_EQ(t.max_overlap, s.max_overlap);
+      expect_rel(t.bridge_loss, s.bridge_loss);
+      EXPECT_EQ(threaded.bridge_table(c.id), serial.bridge_table(c.id));
+      EXPECT_EQ(std::memcmp(ax.data(), tx.data(), n * sizeof(double)), 0);
+      EXPECT_EQ(std::memcmp(ay.data(), ty.data(), n * sizeof(double)), 0);
+      EXPECT_EQ(std::memcmp(&u.bridge_loss, &t.bridge_loss, sizeof(double)), 0);
     }
   }
 }

@@ -220,7 +220,7 @@ TEST(SpecJsonErrors, UnknownKeys) {
             "spec: modle: unknown key (allowed: spec_version, model, numerics, guards, "
             "preparation, forcing, output, checkpoint)");
   EXPECT_EQ(error_of(json::parse(R"({"numerics": {"skni": 0.3}})")),
-            "spec: numerics.skni: unknown key (allowed: integrator, dt, skin, check_neighbours)");
+            "spec: numerics.skni: unknown key (allowed: integrator, dt, skin, check_neighbours, threads)");
   EXPECT_NE(error_of(json::parse(R"({"model": {"Phi": 0.7}})")).find("spec: model.Phi: unknown"),
             std::string::npos);
   // A ramp key in a fixed stage is unknown there.
@@ -305,6 +305,27 @@ TEST(SpecJsonErrors, NumericsRanges) {
             std::string::npos);
   EXPECT_NE(error_of(json::parse(R"({"guards": {"max_overlap": 0}})")).find("guards.max_overl"),
             std::string::npos);
+  EXPECT_NE(error_of(json::parse(R"({"numerics": {"threads": 0}})")).find("numerics.threads"),
+            std::string::npos);
+  EXPECT_NE(error_of(json::parse(R"({"numerics": {"threads": 2.0}})"))
+                .find("numerics.threads: must be an integer"),
+            std::string::npos);
+  EXPECT_NE(error_of(json::parse(R"({"numerics": {"threads": 300}})"))
+                .find("numerics.threads: out of range"),
+            std::string::npos);
+}
+
+// The bits of a run depend on numerics.threads, so it is part of the run id, but only when it
+// is not 1: every serial spec keeps the id it had before threads existed.
+TEST(SpecJson, ThreadsEnterTheCanonicalFormOnlyWhenNotOne) {
+  EXPECT_FALSE(spec_to_json(RunSpec{})["numerics"].contains("threads"));
+  EXPECT_EQ(spec_hash(spec_from_json(json::parse(R"({"numerics": {"threads": 1}})"))),
+            spec_hash(RunSpec{}));
+  const RunSpec t = spec_from_json(json::parse(R"({"numerics": {"threads": 4}})"));
+  EXPECT_EQ(t.numerics.threads, 4);
+  EXPECT_EQ(spec_to_json(t)["numerics"]["threads"], 4);
+  EXPECT_NE(spec_hash(t), spec_hash(RunSpec{}));
+  EXPECT_EQ(spec_hash(spec_from_json(spec_to_json(t))), spec_hash(t));
 }
 
 TEST(SpecJsonErrors, Seed) {

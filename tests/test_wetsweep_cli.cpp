@@ -261,6 +261,30 @@ TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
   for (const auto& run : after["runs"]) EXPECT_EQ(run["state"], "done");
 }
 
+// A run with numerics.threads = 2 takes both cores of a 2-slot pool: its two runs go one
+// after the other, and each reports the threads it ran with.
+TEST(Wetsweep, ThreadedRunsTakeAsManySlotsAsThreads) {
+  const std::string dir = fresh("threads");
+  json j = json::parse(std::ifstream(write_study(dir, 4)));
+  j["base"]["numerics"] = {{"threads", 2}};
+  j["axes"] = {{"model.phi", {0.7}}, {"preparation.seed", {1, 2}}};
+  std::ofstream(dir + "/tiny.json") << j.dump();
+  const Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + dir + "/tiny.json");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const json r = results(dir);
+  ASSERT_EQ(r["runs"].size(), 2u);
+  std::vector<std::pair<double, double>> spans;
+  for (const auto& run : r["runs"]) {
+    EXPECT_EQ(run["state"], "done") << run.dump();
+    spans.emplace_back(run["started_at"].get<double>(), run["finished_at"].get<double>());
+    const json res = json::parse(
+        std::ifstream(fs::path(dir) / "store" / run["run_id"].get<std::string>() / "result.json"));
+    EXPECT_EQ(res["performance"]["threads"], 2);
+  }
+  std::sort(spans.begin(), spans.end());
+  EXPECT_GE(spans[1].first, spans[0].second) << "the two 2-thread runs overlapped";
+}
+
 TEST(Wetsweep, NumericalInstabilityFailsOnceWithTheEnginesMessage) {
   const std::string dir = fresh("unstable");
   json j = json::parse(std::ifstream(write_study(dir, 4)));
