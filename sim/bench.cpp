@@ -23,6 +23,7 @@ RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
   s.model.capillary = sc.capillary;
   s.numerics.integrator = opt.integrator;
   s.numerics.threads = sc.threads;
+  s.numerics.skin = opt.skin;
   s.preparation.inflation_time = 20;
   s.preparation.relax_max_time = 500;
   ForcingStage f;

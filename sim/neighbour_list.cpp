@@ -30,18 +30,36 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
     ++cell_start_[cell_of_disk_[i] + 1];
   }
   for (std::size_t c = 1; c <= ncells; ++c) cell_start_[c] += cell_start_[c - 1];
+  // Each cell's 3 x 3 stencil, periodic, in increasing cell order (with the disks sorted by
+  // cell the partners then arrive nearly sorted, and the insertion sort below has little to
+  // do). Kept while the grid stays the same: integer division per row was a third of a build.
+  if (stencil_nc_ != nc) {
+    stencil_.resize(9 * ncells);
+    for (int cy = 0; cy < nc; ++cy) {
+      for (int cx = 0; cx < nc; ++cx) {
+        int* st = stencil_.data() + 9 * static_cast<std::size_t>(cy * nc + cx);
+        int m = 0;
+        for (int oy = -1; oy <= 1; ++oy) {
+          const int yc = (cy + oy + nc) % nc;
+          for (int ox = -1; ox <= 1; ++ox) st[m++] = yc * nc + (cx + ox + nc) % nc;
+        }
+        std::sort(st, st + 9);
+      }
+    }
+    stencil_nc_ = nc;
+  }
   cell_members_.resize(n);
   cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
   for (int i = 0; i < n; ++i) cell_members_[cell_fill_[cell_of_disk_[i]]++] = i;
 
-  std::vector<std::uint32_t> old_start;
-  std::vector<std::int32_t> old_partner;
-  std::vector<std::uint8_t> old_bridge;
-  if (carry) {
-    old_start.swap(row_start_);
-    old_partner.swap(partner_);
-    old_bridge.swap(bridge_);
-  }
+  // The current list becomes the old one (double buffering: no allocation per rebuild).
+  std::vector<std::uint32_t>& old_start = old_start_;
+  std::vector<std::int32_t>& old_partner = old_partner_;
+  std::vector<std::uint8_t>& old_bridge = old_bridge_;
+  old_start.swap(row_start_);
+  old_partner.swap(partner_);
+  old_bridge.swap(bridge_);
+  if (!carry) old_start.clear();
   row_start_.assign(n + 1, 0);
   // partner_ and kind_ serve as buffers filled up to `used`, grown ahead of each row by the
   // number of candidates, so that a candidate is written unconditionally and kept by
@@ -49,21 +67,9 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
   std::size_t used = 0;
   for (int i = 0; i < n; ++i) {
     const std::size_t row_begin = used;
-    const int cx = cell_of_disk_[i] % nc, cy = cell_of_disk_[i] / nc;
-    // The 3 x 3 stencil in increasing cell order: with the disks sorted by cell the partners
-    // then arrive nearly sorted, and the insertion sort below has little to do.
-    int stencil[9];
-    int m = 0;
+    const int* stencil = stencil_.data() + 9 * static_cast<std::size_t>(cell_of_disk_[i]);
     std::size_t candidates = 0;
-    for (int oy = -1; oy <= 1; ++oy) {
-      const int yc = (cy + oy + nc) % nc;
-      for (int ox = -1; ox <= 1; ++ox) {
-        const int c = yc * nc + (cx + ox + nc) % nc;
-        stencil[m++] = c;
-        candidates += cell_start_[c + 1] - cell_start_[c];
-      }
-    }
-    std::sort(stencil, stencil + 9);
+    for (int m = 0; m < 9; ++m) candidates += cell_start_[stencil[m] + 1] - cell_start_[stencil[m]];
     if (partner_.size() < used + candidates) {
       const std::size_t grown = std::max(2 * partner_.size(), used + candidates);
       partner_.resize(grown);
@@ -74,7 +80,8 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
     const double xi = x[i], yi = y[i];
     const int si = species[i];
     const double cut2[2] = {sp.pair_by_index(si).list_cut2, sp.pair_by_index(si + 1).list_cut2};
-    for (int c : stencil) {
+    for (int m = 0; m < 9; ++m) {
+      const int c = stencil[m];
       const std::int32_t* member = cell_members_.data() + cell_start_[c];
       const std::int32_t* member_end = cell_members_.data() + cell_start_[c + 1];
       // Members ascend: skip those not above i (whole cells at once: half the stencil lies
