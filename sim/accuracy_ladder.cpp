@@ -1,4 +1,5 @@
 #include "accuracy_ladder.h"
+#include "ladder_verdict.h"
 
 #include <fmt/format.h>
 
@@ -235,18 +236,27 @@ int accuracy_ladder(const LadderOptions& opt) {
               percent(r.dvy_relative_error), percent(r.balance_residual),
               cell(r.wall_per_tau, "{:.3f}"), r.status);
         }
-        if (sc.capillary) {
-          double best = kNaN;
-          for (std::size_t k = first; k < rows.size(); ++k) {
-            const Row& r = rows[k];
-            if (r.status == "ok" && r.dvy_relative_error < 0.01 && !(r.dt <= best)) best = r.dt;
-          }
-          std::cout << fmt::format(
-              "  -> {} at a = {}: largest dt with <Delta v_y> within 1 % of dt = {}: {}\n", integ,
-              a, ref ? ref->dt : kNaN, std::isfinite(best) ? fmt::format("{}", best) : "none");
-        }
       }
     }
+  }
+  // The verdict (ladder_verdict.h) against the engine's default dt for the same scene.
+  std::vector<LadderRung> rungs;
+  for (const Row& r : rows) {
+    if (!r.scene.capillary) continue;
+    rungs.push_back({r.integrator, r.exponent, r.dt, r.status == "ok", r.dvy, r.dvy_se,
+                     r.balance_residual});
+  }
+  std::cout << "\nverdict (capillary scene; 1 % tolerance, or two standard errors of <Delta v_y>"
+               " where the noise is larger):\n";
+  for (const LadderVerdict& v : ladder_verdicts(rungs)) {
+    RunSpec spec = scene_spec(opt, scenes[2], v.exponent, v.integrator, 0.0, 0.015, 1.0);
+    const double dflt = Engine(spec).dt();
+    const bool follows = v.dt > 0 && std::fabs(dflt - v.dt) <= 1e-9 * v.dt;
+    std::cout << fmt::format(
+        "  {:<6} a = {}: <Delta v_y> within 1 % up to dt = {:.2g}, energy balance within 1 % up "
+        "to {:.2g}: dt = {:.2g}; the engine's default here is {:.2g} ({})\n",
+        v.integrator, v.exponent, v.dt_dvy, v.dt_balance, v.dt, dflt,
+        follows ? "follows" : (dflt < v.dt ? "smaller: safe, slower" : "LARGER: check it"));
   }
   if (!opt.csv.empty()) {
     std::ofstream out(opt.csv);

@@ -4,12 +4,15 @@
 // For a = 1/2 the stiffness grows without bound as delta -> 0, but the force there is tiny;
 // the loaded contact is what limits the error: dt <= T / kStepsPerPeriod over the pairs.
 // The rupture distance must be resolved too: a bridge forms and breaks inside a step, which
-// costs about F_c v dt / 2 of energy per event (first order in dt). With dt <= s_c / (10 v_ref),
-// v_ref = 1 (the fastest relative speeds of the fluidized state), that error
-// stays near 5 % of eps per event at v = 1. Measured: with a = 3/2 and the contact bound alone
-// (7.4e-3) every run of the phi = 0.7 ramp tripped the energy guard (10 %) within 160 tau.
-// The result is rounded down to two significant digits: 1.0e-3 for a = 1/2 and for a = 3/2 at
-// eps = 0.01, 5.0e-4 at eps = 0.005, 1.0e-5 at eps = 1e-4.
+// costs about F_c v dt / 2 of energy per event, so the energy balance is first order in dt.
+// dt <= s_c / (n_a v_ref), v_ref = 1 (the fastest relative speeds of the fluidized state), with
+// n_a taken from the accuracy ladder (`wetsim bench accuracy`, docs/accuracy_ladder.csv, its
+// verdict in ladder_verdict.h): the largest rung whose <Delta v_y> and energy balance are both
+// within 1 % is dt = 1e-3 = s_c / 10 for a = 1/2 (balance 0.93 %; <Delta v_y> holds to 5e-3)
+// and 2.5e-4 = s_c / 40 for a = 3/2 (balance 0.55 %, 1.09 % at s_c / 20). Both integrators
+// give the same verdict. tests/test_ladder_verdict.cpp checks that this rule reproduces it.
+// The result is rounded down to two significant digits: 1.0e-3 for a = 1/2 at eps = 0.01,
+// 5.0e-4 at eps = 0.005, 1.0e-5 at eps = 1e-4; 2.5e-4 for a = 3/2 at eps = 0.01.
 #pragma once
 
 #include <algorithm>
@@ -22,8 +25,10 @@
 namespace wetsim {
 
 inline constexpr double kStepsPerPeriod = 100.0;
-inline constexpr double kRuptureSteps = 10.0;  // steps to cross s_c at the speed v_ref
 inline constexpr double kReferenceSpeed = 1.0;
+
+// n_a: steps to cross s_c at the speed v_ref (from the ladder, see above)
+inline double rupture_steps(double exponent) { return exponent == 1.5 ? 40.0 : 10.0; }
 
 inline double loaded_contact_period(const DiskSpecies& sp, double exponent, int si, int sj) {
   const PairConstants& pc = sp.pair(si, sj);
@@ -37,7 +42,7 @@ inline double default_time_step(const DiskSpecies& sp, double exponent, double s
   double t = loaded_contact_period(sp, exponent, 0, 0);
   t = std::min(t, loaded_contact_period(sp, exponent, 0, 1));
   t = std::min(t, loaded_contact_period(sp, exponent, 1, 1));
-  const double raw = std::min(t / kStepsPerPeriod, s_c / (kRuptureSteps * kReferenceSpeed));
+  const double raw = std::min(t / kStepsPerPeriod, s_c / (rupture_steps(exponent) * kReferenceSpeed));
   const double scale = std::pow(10.0, std::floor(std::log10(raw)) - 1.0);
   return std::floor(raw / scale) * scale;
 }

@@ -418,7 +418,7 @@ TEST(ColumnBinsTest, ExactDiscreteMeansAndWindowAverage) {
 TEST(DefaultTimeStep, ContactAndRuptureDistanceBothBound) {
   const wetsim::DiskSpecies sp(1.4, 100.0, 0.01, 0.3);
   EXPECT_DOUBLE_EQ(wetsim::default_time_step(sp, 0.5, 0.01), 1.0e-3);   // contact-bound
-  EXPECT_DOUBLE_EQ(wetsim::default_time_step(sp, 1.5, 0.01), 1.0e-3);   // rupture-bound
+  EXPECT_DOUBLE_EQ(wetsim::default_time_step(sp, 1.5, 0.01), 2.5e-4);   // rupture-bound, s_c / 40
   EXPECT_NEAR(wetsim::default_time_step(sp, 1.5, 1.0), 7.4e-3, 1e-15);  // no bridges
   EXPECT_NEAR(wetsim::default_time_step(sp, 0.5, 0.005), 5.0e-4, 1e-15);
   EXPECT_NEAR(wetsim::default_time_step(sp, 0.5, 1e-4), 1.0e-5, 1e-17);
