@@ -392,6 +392,23 @@ def timing(args, L, prep_h5, capillary, F_e):
     return rows
 
 
+def best_of(args, L, prep_h5, capillary, F_e):
+    """timing() --repeat times, the two codes taking turns (a shared or virtual machine's speed
+    drifts by tens of percent over minutes): per code the fastest run, with every rate kept."""
+    runs = [timing(args, L, prep_h5, capillary, F_e) for _ in range(args.repeat)]
+    best = []
+    for code in ("wetsim", "LAMMPS"):
+        mine = [r for rows in runs for r in rows if r["code"] == code]
+        ok = [r for r in mine if "error" not in r]
+        if not ok:
+            best.append(mine[0])
+            continue
+        top = dict(max(ok, key=lambda r: r["particle_steps_per_s"]))
+        top["all_rates"] = [r["particle_steps_per_s"] for r in ok]
+        best.append(top)
+    return best
+
+
 def print_table(title, rows):
     log(f"\n{title}")
     log(f"  {'code':8s} {'particles':>9s} {'steps':>7s} {'wall s':>9s} {'particle-steps/s':>17s}"
@@ -400,8 +417,10 @@ def print_table(title, rows):
         if "error" in r:
             log(f"  {r['code']:8s}  failed: see above / summary.json")
             continue
+        rates = ", ".join(f"{x:.3g}" for x in r.get("all_rates", []))
         log(f"  {r['code']:8s} {r['particles']:9d} {r['steps']:7d} {r['wall_s']:9.3f}"
-            f" {r['particle_steps_per_s']:17.4g} {str(r.get('rebuilds', '')):>8s}")
+            f" {r['particle_steps_per_s']:17.4g} {str(r.get('rebuilds', '')):>8s}"
+            + (f"   (best of {rates})" if rates else ""))
     ok = [r for r in rows if "error" not in r]
     if len(ok) == 2:
         ratio = ok[0]["particle_steps_per_s"] / ok[1]["particle_steps_per_s"]
@@ -433,6 +452,8 @@ def main():
                     help="field of the capillary timing runs (0.05 heats the scene past the "
                          "overlap guard within 10000 steps at dt = 0.01)")
     ap.add_argument("--timeout", type=float, default=3600, help="seconds per child process")
+    ap.add_argument("--repeat", type=int, default=3,
+                    help="timing runs per code, taking turns; the fastest of each is compared")
     args = ap.parse_args()
     args.wetsim = os.path.abspath(args.wetsim)
     args.out = os.path.abspath(args.out)
@@ -489,14 +510,14 @@ def main():
     # 3. timing, repulsion
     log(f"\n[3] timing, repulsion only, F_e = {args.timing_Fe:g}, {args.steps} steps "
         f"(serial, OMP_NUM_THREADS=1)")
-    rows = timing(args, L, prep_h5, False, args.timing_Fe)
+    rows = best_of(args, L, prep_h5, False, args.timing_Fe)
     summary["timing_repulsion"] = {"rows": rows,
                                    "ratio_wetsim_over_lammps": print_table("repulsion", rows)}
 
     # 4. timing, capillary
     log(f"\n[4] timing, capillary bridges (eps = {args.epsilon:g}), F_e = {args.cap_Fe:g}, "
         f"{args.steps} steps")
-    crow = timing(args, L, prep_h5, True, args.cap_Fe)
+    crow = best_of(args, L, prep_h5, True, args.cap_Fe)
     cratio = print_table("capillary (LAMMPS: bond_style table + fix bond/create + bond/break)", crow)
     summary["timing_capillary"] = {"rows": crow, "ratio_wetsim_over_lammps": cratio}
     lrep = [r for r in rows if r["code"] == "LAMMPS"][0]

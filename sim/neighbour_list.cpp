@@ -65,6 +65,7 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
   // number of candidates, so that a candidate is written unconditionally and kept by
   // advancing `used` (about a third are kept: a branch on it would mispredict).
   std::size_t used = 0;
+  kind_.resize(partner_.size());  // the two buffers grow together (partner_ came from old_)
   for (int i = 0; i < n; ++i) {
     const std::size_t row_begin = used;
     const int* stencil = stencil_.data() + 9 * static_cast<std::size_t>(cell_of_disk_[i]);

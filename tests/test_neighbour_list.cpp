@@ -143,6 +143,42 @@ TEST(NeighbourList, CompleteAndWellFormed) {
   }
 }
 
+// One list rebuilt again and again, as in a run: its buffers are reused (double-buffered), and
+// list sizes that shrink and grow again must not leave a stale entry or a wrong kind behind.
+// (A first version grew the partner buffer without the kind buffer: kinds written past the
+// end were reset to 0 by the final resize, and dynamics changed silently.)
+TEST(NeighbourList, RebuiltListsStayExactWhileTheirSizeChanges) {
+  const double L = 18.0;
+  const Box box(L);
+  const DiskSpecies sp(kRatio, kC, kEps, 0.3);
+  NeighbourList list;
+  std::size_t smallest = std::numeric_limits<std::size_t>::max(), largest = 0;
+  int k = 0;
+  for (int n : {400, 60, 400, 150, 400, 80, 400}) {
+    for (bool carry : {false, true}) {
+      SCOPED_TRACE(testing::Message() << "rebuild " << k++ << " n=" << n << " carry=" << carry);
+      const Config c = random_config(n, L, 100 + n + carry);
+      list.rebuild(c.x, c.y, c.species, box, sp, carry);
+      const int m = static_cast<int>(c.x.size());  // n, or the disks pinned to the edges
+      ASSERT_EQ(list.kind().size(), list.size());
+      ASSERT_EQ(list.bridge().size(), list.size());
+      std::set<std::pair<int, int>> listed;
+      for (int i = 0; i < m; ++i) {
+        for (std::uint32_t e = list.row_start()[i]; e < list.row_start()[i + 1]; ++e) {
+          const int j = list.partner()[e];
+          ASSERT_EQ(list.kind()[e], c.species[i] + c.species[j]) << i << "," << j;
+          ASSERT_EQ(list.bridge()[e], 0);
+          listed.emplace(i, j);
+        }
+      }
+      EXPECT_EQ(listed, pairs_within_cut(c, box, sp));
+      smallest = std::min(smallest, list.size());
+      largest = std::max(largest, list.size());
+    }
+  }
+  EXPECT_GT(largest, 3 * smallest);  // the sizes did swing
+}
+
 TEST(NeighbourList, SmallestBoxAndTooSmallBox) {
   const DiskSpecies sp(kRatio, kC, kEps, 0.3);
   const double L3 = 3.0 * sp.max_list_cut() + 1e-9;  // exactly three cells
