@@ -30,23 +30,35 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
     ++cell_start_[cell_of_disk_[i] + 1];
   }
   for (std::size_t c = 1; c <= ncells; ++c) cell_start_[c] += cell_start_[c - 1];
-  // Each cell's 3 x 3 stencil, periodic, in increasing cell order (with the disks sorted by
-  // cell the partners then arrive nearly sorted, and the insertion sort below has little to
-  // do). Kept while the grid stays the same: integer division per row was a third of a build.
-  if (stencil_nc_ != nc) {
-    stencil_.resize(9 * ncells);
+  // Each cell's 3 x 3 stencil as runs of consecutive cells: one run per row of the stencil
+  // (two where it wraps around the box in x), in increasing cell order. A run's members are
+  // contiguous in cell_members_, so a row reads a few longer ranges instead of nine short
+  // ones (the exits of short loops of unpredictable length were most of a build). Kept while
+  // the grid stays the same.
+  if (runs_nc_ != nc) {
+    runs_.assign(kRunsPerCell * ncells, {0, 0});
     for (int cy = 0; cy < nc; ++cy) {
       for (int cx = 0; cx < nc; ++cx) {
-        int* st = stencil_.data() + 9 * static_cast<std::size_t>(cy * nc + cx);
+        CellRun* r = runs_.data() + kRunsPerCell * static_cast<std::size_t>(cy * nc + cx);
         int m = 0;
         for (int oy = -1; oy <= 1; ++oy) {
-          const int yc = (cy + oy + nc) % nc;
-          for (int ox = -1; ox <= 1; ++ox) st[m++] = yc * nc + (cx + ox + nc) % nc;
+          const int row = ((cy + oy + nc) % nc) * nc;
+          if (cx == 0) {
+            r[m++] = {row, row + 2};
+            r[m++] = {row + nc - 1, row + nc};
+          } else if (cx == nc - 1) {
+            r[m++] = {row + nc - 2, row + nc};
+            r[m++] = {row, row + 1};
+          } else {
+            r[m++] = {row + cx - 1, row + cx + 2};
+            r[m++] = {0, 0};  // empty
+          }
         }
-        std::sort(st, st + 9);
+        std::sort(r, r + kRunsPerCell,
+                  [](const CellRun& u, const CellRun& v) { return u.first < v.first; });
       }
     }
-    stencil_nc_ = nc;
+    runs_nc_ = nc;
   }
   cell_members_.resize(n);
   cell_fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
@@ -68,9 +80,11 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
   kind_.resize(partner_.size());  // the two buffers grow together (partner_ came from old_)
   for (int i = 0; i < n; ++i) {
     const std::size_t row_begin = used;
-    const int* stencil = stencil_.data() + 9 * static_cast<std::size_t>(cell_of_disk_[i]);
+    const CellRun* runs = runs_.data() + kRunsPerCell * static_cast<std::size_t>(cell_of_disk_[i]);
     std::size_t candidates = 0;
-    for (int m = 0; m < 9; ++m) candidates += cell_start_[stencil[m] + 1] - cell_start_[stencil[m]];
+    for (int m = 0; m < kRunsPerCell; ++m) {
+      candidates += cell_start_[runs[m].end] - cell_start_[runs[m].first];
+    }
     if (partner_.size() < used + candidates) {
       const std::size_t grown = std::max(2 * partner_.size(), used + candidates);
       partner_.resize(grown);
@@ -81,14 +95,11 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
     const double xi = x[i], yi = y[i];
     const int si = species[i];
     const double cut2[2] = {sp.pair_by_index(si).list_cut2, sp.pair_by_index(si + 1).list_cut2};
-    for (int m = 0; m < 9; ++m) {
-      const int c = stencil[m];
-      const std::int32_t* member = cell_members_.data() + cell_start_[c];
-      const std::int32_t* member_end = cell_members_.data() + cell_start_[c + 1];
-      // Members ascend: skip those not above i (whole cells at once: half the stencil lies
-      // below i in memory).
-      if (member == member_end || member_end[-1] <= i) continue;
-      while (*member <= i) ++member;
+    for (int m = 0; m < kRunsPerCell; ++m) {
+      const std::int32_t* member = cell_members_.data() + cell_start_[runs[m].first];
+      const std::int32_t* member_end = cell_members_.data() + cell_start_[runs[m].end];
+      // Every candidate is measured; a partner is kept if it lies above i and within the
+      // list radius (no branch on either).
       for (; member < member_end; ++member) {
         const int j = *member;
         const double dx = box.min_image(x[j] - xi);
@@ -96,7 +107,7 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
         const int sj = species[j];
         out_partner[used] = j;
         out_kind[used] = static_cast<std::uint8_t>(si + sj);
-        used += dx * dx + dy * dy < cut2[sj];
+        used += (j > i) & (dx * dx + dy * dy < cut2[sj]);
       }
     }
     // Sorted rows make the list a function of the positions alone (and allow the merge below).

@@ -49,8 +49,12 @@ class NeighbourList {
   // scratch of rebuild(), kept to avoid reallocation: cell of each disk, the cells' members
   std::vector<std::int32_t> cell_of_disk_, cell_members_;
   std::vector<std::uint32_t> cell_start_, cell_fill_;
-  std::vector<int> stencil_;  // 9 cells per cell, for a grid of stencil_nc_ x stencil_nc_
-  int stencil_nc_ = 0;
+  struct CellRun {
+    int first, end;  // cells [first, end) of one row of a stencil
+  };
+  static constexpr int kRunsPerCell = 6;
+  std::vector<CellRun> runs_;  // kRunsPerCell per cell, for a grid of runs_nc_ x runs_nc_
+  int runs_nc_ = 0;
   std::vector<std::uint32_t> old_start_;  // the previous list, while its bridges are carried
   std::vector<std::int32_t> old_partner_;
   std::vector<std::uint8_t> old_bridge_;
