@@ -78,12 +78,19 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
   // advancing `used` (about a third are kept: a branch on it would mispredict).
   std::size_t used = 0;
   kind_.resize(partner_.size());  // the two buffers grow together (partner_ came from old_)
+  // Raw pointers, hoisted: the byte stores into kind_ may alias anything, so the compiler
+  // would otherwise reload every vector's data pointer after each of them.
+  const double* px = x.data();
+  const double* py = y.data();
+  const std::uint8_t* pspecies = species.data();
+  const std::int32_t* members = cell_members_.data();
+  const std::uint32_t* cstart = cell_start_.data();
   for (int i = 0; i < n; ++i) {
     const std::size_t row_begin = used;
     const CellRun* runs = runs_.data() + kRunsPerCell * static_cast<std::size_t>(cell_of_disk_[i]);
     std::size_t candidates = 0;
     for (int m = 0; m < kRunsPerCell; ++m) {
-      candidates += cell_start_[runs[m].end] - cell_start_[runs[m].first];
+      candidates += cstart[runs[m].end] - cstart[runs[m].first];
     }
     if (partner_.size() < used + candidates) {
       const std::size_t grown = std::max(2 * partner_.size(), used + candidates);
@@ -92,19 +99,19 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
     }
     std::int32_t* out_partner = partner_.data();
     std::uint8_t* out_kind = kind_.data();
-    const double xi = x[i], yi = y[i];
-    const int si = species[i];
+    const double xi = px[i], yi = py[i];
+    const int si = pspecies[i];
     const double cut2[2] = {sp.pair_by_index(si).list_cut2, sp.pair_by_index(si + 1).list_cut2};
     for (int m = 0; m < kRunsPerCell; ++m) {
-      const std::int32_t* member = cell_members_.data() + cell_start_[runs[m].first];
-      const std::int32_t* member_end = cell_members_.data() + cell_start_[runs[m].end];
+      const std::int32_t* member = members + cstart[runs[m].first];
+      const std::int32_t* member_end = members + cstart[runs[m].end];
       // Every candidate is measured; a partner is kept if it lies above i and within the
       // list radius (no branch on either).
       for (; member < member_end; ++member) {
         const int j = *member;
-        const double dx = box.min_image(x[j] - xi);
-        const double dy = box.min_image(y[j] - yi);
-        const int sj = species[j];
+        const double dx = box.min_image(px[j] - xi);
+        const double dy = box.min_image(py[j] - yi);
+        const int sj = pspecies[j];
         out_partner[used] = j;
         out_kind[used] = static_cast<std::uint8_t>(si + sj);
         used += (j > i) & (dx * dx + dy * dy < cut2[sj]);

@@ -53,8 +53,13 @@ struct PairEval {
 template <class Law, bool kBridges, bool kCommit, bool kEnergy>
 PairForceSums loop_rows(std::size_t row_begin, std::size_t row_end, const double* x,
                         const double* y, double* fx, double* fy, NeighbourList& list,
-                        const Box& box, const DiskSpecies& sp, const CapillaryBridge& bridge,
-                        double scale) {
+                        const Box& box_in, const DiskSpecies& sp,
+                        const CapillaryBridge& bridge_in, double scale) {
+  // Local copies of everything the inner loop reads: through references, the compiler must
+  // reload L, L/2, s_c and the sums from memory after every store into fx, fy and the flags
+  // (they might alias). Same operations, so the same bits.
+  const Box box = box_in;
+  const CapillaryBridge bridge = bridge_in;
   PairForceSums sums;
   const std::uint32_t* start = list.row_start().data();
   const std::int32_t* partner = list.partner().data();
@@ -91,7 +96,8 @@ PairForceSums loop_rows(std::size_t row_begin, std::size_t row_end, const double
     fx[i] += fxi;
     fy[i] += fyi;
   }
-  return sums;
+  PairForceSums out = sums;  // `sums` stays a local (no return-slot elision) while the loop runs
+  return out;
 }
 
 // One part per thread: part p runs its rows into its own force arrays (part 0 into fx, fy),
