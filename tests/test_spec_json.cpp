@@ -81,6 +81,12 @@ std::string error_of(const json& j) {
   return "";
 }
 
+// The spec (JSON text) is refused with a message that contains `fragment`.
+void expect_refused(const char* spec, const std::string& fragment) {
+  const std::string e = error_of(json::parse(spec));
+  EXPECT_NE(e.find(fragment), std::string::npos) << spec << " -> " << e;
+}
+
 // A spec in which every field differs from its default, so that a field the writer forgot
 // or the reader ignored shows up in the round trip.
 json everything_changed() {
@@ -297,22 +303,13 @@ TEST(SpecJsonErrors, BoxTooSmall) {
 TEST(SpecJsonErrors, NumericsRanges) {
   EXPECT_EQ(error_of(json::parse(R"({"numerics": {"integrator": "rk4"}})")),
             "spec: numerics.integrator: unknown value (got \"rk4\"; allowed: verlet, gear5)");
-  EXPECT_NE(error_of(json::parse(R"({"numerics": {"dt": 0.1}})")).find("numerics.dt: out of"),
-            std::string::npos);
-  EXPECT_NE(error_of(json::parse(R"({"numerics": {"dt": -0.001}})")).find("numerics.dt"),
-            std::string::npos);
-  EXPECT_NE(error_of(json::parse(R"({"numerics": {"skin": 0}})")).find("numerics.skin"),
-            std::string::npos);
-  EXPECT_NE(error_of(json::parse(R"({"guards": {"max_overlap": 0}})")).find("guards.max_overl"),
-            std::string::npos);
-  EXPECT_NE(error_of(json::parse(R"({"numerics": {"threads": 0}})")).find("numerics.threads"),
-            std::string::npos);
-  EXPECT_NE(error_of(json::parse(R"({"numerics": {"threads": 2.0}})"))
-                .find("numerics.threads: must be an integer"),
-            std::string::npos);
-  EXPECT_NE(error_of(json::parse(R"({"numerics": {"threads": 300}})"))
-                .find("numerics.threads: out of range"),
-            std::string::npos);
+  expect_refused(R"({"numerics": {"dt": 0.1}})", "numerics.dt: out of");
+  expect_refused(R"({"numerics": {"dt": -0.001}})", "numerics.dt");
+  expect_refused(R"({"numerics": {"skin": 0}})", "numerics.skin");
+  expect_refused(R"({"guards": {"max_overlap": 0}})", "guards.max_overl");
+  expect_refused(R"({"numerics": {"threads": 0}})", "numerics.threads");
+  expect_refused(R"({"numerics": {"threads": 2.0}})", "numerics.threads: must be an integer");
+  expect_refused(R"({"numerics": {"threads": 300}})", "numerics.threads: out of range");
 }
 
 // The bits of a run depend on numerics.threads, so it is part of the run id, but only when it
