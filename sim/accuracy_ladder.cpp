@@ -1,5 +1,4 @@
 #include "accuracy_ladder.h"
-#include "ladder_verdict.h"
 
 #include <fmt/format.h>
 
@@ -13,6 +12,7 @@
 #include "engine.h"
 #include "forcing_plan.h"
 #include "h5_run_file.h"
+#include "ladder_verdict.h"
 
 namespace wetsim {
 namespace {
@@ -243,8 +243,8 @@ int accuracy_ladder(const LadderOptions& opt) {
   std::vector<LadderRung> rungs;
   for (const Row& r : rows) {
     if (!r.scene.capillary) continue;
-    rungs.push_back({r.integrator, r.exponent, r.dt, r.status == "ok", r.dvy, r.dvy_se,
-                     r.balance_residual});
+    rungs.push_back(
+        {r.integrator, r.exponent, r.dt, r.status == "ok", r.dvy, r.dvy_se, r.balance_residual});
   }
   std::cout << "\nverdict (capillary scene; 1 % tolerance, or two standard errors of <Delta v_y>"
                " where the noise is larger):\n";

@@ -50,7 +50,8 @@ int bench(const BenchOptions& opt) {
   std::cout << fmt::format("wetsim bench: integrator {}, warm-up {} tau\n", opt.integrator,
                            opt.warmup_tau);
   std::cout << fmt::format("{:<15} {:>5} {:>6} {:>7} {:>9} {:>8} {:>9} {:>13} {:>16}\n", "scene",
-                           "L", "N", "threads", "steps", "wall_s", "bridges", "steps/rebuild", "particle-steps/s");
+                           "L", "N", "threads", "steps", "wall_s", "bridges", "steps/rebuild",
+                           "particle-steps/s");
   for (const Scene& sc : scenes) {
     using Clock = std::chrono::steady_clock;
     const int n = Engine::disk_count(scene_spec(sc, opt, 1).model);

@@ -16,7 +16,8 @@ struct BenchOptions {
   double particle_steps = 2e8;  // per scene, timed
   bool repulsion_only_all_sizes = false;
   std::vector<int> threads{1};
-  double skin = 0.3;  // numerics.skin (the default of a run spec)  // numerics.threads; each scene runs once per entry
+  double skin = 0.3;  // numerics.skin (the default of a run spec)  // numerics.threads; each scene
+                      // runs once per entry
 };
 
 int bench(const BenchOptions& opt);

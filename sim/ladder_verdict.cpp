@@ -9,8 +9,7 @@
 
 namespace wetsim {
 
-std::vector<LadderVerdict> ladder_verdicts(const std::vector<LadderRung>& rungs,
-                                           double tolerance) {
+std::vector<LadderVerdict> ladder_verdicts(const std::vector<LadderRung>& rungs, double tolerance) {
   std::map<std::pair<std::string, double>, std::vector<LadderRung>> groups;
   for (const LadderRung& r : rungs) groups[{r.integrator, r.exponent}].push_back(r);
   std::vector<LadderVerdict> out;

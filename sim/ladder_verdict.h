@@ -24,7 +24,7 @@ struct LadderRung {
 struct LadderVerdict {
   std::string integrator;
   double exponent = 0;
-  double reference_dt = 0;  // the smallest stable rung
+  double reference_dt = 0;                    // the smallest stable rung
   double dt_dvy = 0, dt_balance = 0, dt = 0;  // 0: no rung qualifies
 };
 

@@ -44,8 +44,8 @@ class NeighbourList {
  private:
   std::vector<std::uint32_t> row_start_;
   std::vector<std::int32_t> partner_;
-  std::vector<std::uint8_t> kind_;                   // species pair index (0 ss, 1 sl, 2 ll)
-  std::vector<std::uint8_t> bridge_;                 // 1 = live bridge
+  std::vector<std::uint8_t> kind_;    // species pair index (0 ss, 1 sl, 2 ll)
+  std::vector<std::uint8_t> bridge_;  // 1 = live bridge
   // scratch of rebuild(), kept to avoid reallocation: cell of each disk, the cells' members
   std::vector<std::int32_t> cell_of_disk_, cell_members_;
   std::vector<std::uint32_t> cell_start_, cell_fill_;

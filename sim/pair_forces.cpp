@@ -53,8 +53,8 @@ struct PairEval {
 template <class Law, bool kBridges, bool kCommit, bool kEnergy>
 PairForceSums loop_rows(std::size_t row_begin, std::size_t row_end, const double* x,
                         const double* y, double* fx, double* fy, NeighbourList& list,
-                        const Box& box_in, const DiskSpecies& sp,
-                        const CapillaryBridge& bridge_in, double scale) {
+                        const Box& box_in, const DiskSpecies& sp, const CapillaryBridge& bridge_in,
+                        double scale) {
   // Local copies of everything the inner loop reads: through references, the compiler must
   // reload L, L/2, s_c and the sums from memory after every store into fx, fy and the flags
   // (they might alias). Same operations, so the same bits.
@@ -113,8 +113,8 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
   if (parts <= 1) {
     std::fill(fxv.begin(), fxv.end(), 0.0);
     std::fill(fyv.begin(), fyv.end(), 0.0);
-    return loop_rows<Law, kBridges, kCommit, kEnergy>(0, n, x, y, fxv.data(), fyv.data(), list,
-                                                      box, sp, bridge, scale);
+    return loop_rows<Law, kBridges, kCommit, kEnergy>(0, n, x, y, fxv.data(), fyv.data(), list, box,
+                                                      sp, bridge, scale);
   }
   // Scratch of the calling thread; bound to references here because inside the parallel
   // region the name of a thread_local would mean each worker's own (empty) copy.

@@ -42,7 +42,8 @@ inline double default_time_step(const DiskSpecies& sp, double exponent, double s
   double t = loaded_contact_period(sp, exponent, 0, 0);
   t = std::min(t, loaded_contact_period(sp, exponent, 0, 1));
   t = std::min(t, loaded_contact_period(sp, exponent, 1, 1));
-  const double raw = std::min(t / kStepsPerPeriod, s_c / (rupture_steps(exponent) * kReferenceSpeed));
+  const double raw =
+      std::min(t / kStepsPerPeriod, s_c / (rupture_steps(exponent) * kReferenceSpeed));
   const double scale = std::pow(10.0, std::floor(std::log10(raw)) - 1.0);
   return std::floor(raw / scale) * scale;
 }

@@ -28,10 +28,11 @@ PairForceSums VelocityVerlet::step(State& s, ForceField& ff, const Environment& 
   // Each per-disk loop over the parts of thread_parts.h: the same operations on each disk
   // whatever the split, so these loops give the same bits for any split, and they are split
   // only where a part has enough disks to pay for waking a thread (a few microseconds here).
-  const int parts = n >= kDisksPerThread * static_cast<std::size_t>(ff.threads()) ? ff.threads() : 1;
+  const int parts =
+      n >= kDisksPerThread * static_cast<std::size_t>(ff.threads()) ? ff.threads() : 1;
   for_parts(n, parts, [&](int, std::size_t a, std::size_t e) {
-    verlet_kick_drift(e - a, h, dt, b, im + a, s.fx.data() + a, s.fy.data() + a,
-                      s.vx.data() + a, s.vy.data() + a, s.x.data() + a, s.y.data() + a);
+    verlet_kick_drift(e - a, h, dt, b, im + a, s.fx.data() + a, s.fy.data() + a, s.vx.data() + a,
+                      s.vy.data() + a, s.x.data() + a, s.y.data() + a);
   });
 
   const PairForceSums sums = ff.compute(s, env);
@@ -54,8 +55,8 @@ PairForceSums VelocityVerlet::step(State& s, ForceField& ff, const Environment& 
                         s.fy.data() + a, s.vx.data() + a, s.vy.data() + a, w_.data() + a,
                         dw_.data() + a);
     } else {
-      verlet_close(e - a, h, dt, im + a, g, s.field_fy.data() + a, s.fx.data() + a,
-                   s.fy.data() + a, s.vx.data() + a, s.vy.data() + a, w_.data() + a);
+      verlet_close(e - a, h, dt, im + a, g, s.field_fy.data() + a, s.fx.data() + a, s.fy.data() + a,
+                   s.vx.data() + a, s.vy.data() + a, w_.data() + a);
     }
   });
   double drag_work = 0.0;  // 0 + sum, as the running totals always had it

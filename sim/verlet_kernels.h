@@ -17,9 +17,8 @@ void verlet_kick_drift(std::size_t n, double h, double dt, double b, const doubl
 // Closing half kick with the field g at the new positions (g = 0 where the field is off):
 // work[i] = (gy_old + g) dt vy / 2 (trapezoid over the drift), gy = g, fy += g,
 // v += h f / m.
-void verlet_close(std::size_t n, double h, double dt, const double* im, const double* g,
-                  double* gy, const double* fx, double* fy, double* vx, double* vy,
-                  double* work);
+void verlet_close(std::size_t n, double h, double dt, const double* im, const double* g, double* gy,
+                  const double* fx, double* fy, double* vx, double* vy, double* work);
 
 // The same with the drag b implicit in the closing kick, and its per-disk work b v^2 dt.
 void verlet_close_drag(std::size_t n, double h, double dt, double b, const double* im,

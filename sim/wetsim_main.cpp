@@ -56,7 +56,9 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--particle-steps", bopt.particle_steps, "timed work per scene");
   bench_cmd->add_option("--skin", bopt.skin, "numerics.skin of every scene")
       ->check(CLI::Range(0.01, 2.0));
-  bench_cmd->add_option("--threads", bopt.threads, "numerics.threads of every scene (a list: one row each)")
+  bench_cmd
+      ->add_option("--threads", bopt.threads,
+                   "numerics.threads of every scene (a list: one row each)")
       ->check(CLI::Range(1, 256));
   bench_cmd->add_option("--warmup", bopt.warmup_tau, "tau of forcing before timing");
   bench_cmd->add_flag("--repulsion-all-sizes", bopt.repulsion_only_all_sizes,

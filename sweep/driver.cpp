@@ -104,9 +104,8 @@ class Session {
           ingest(store_, r, dir);
           continue;
         }
-        const pid_t pid =
-            pool_.start(worker_command(wetsim_, r, dir), (dir / "worker.log").string(),
-                        threads_of(r));
+        const pid_t pid = pool_.start(worker_command(wetsim_, r, dir),
+                                      (dir / "worker.log").string(), threads_of(r));
         store_.mark_running(r.run_id, host_name(), pid, now_unix());
         r.attempts += 1;
         running[pid] = r;

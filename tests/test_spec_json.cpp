@@ -226,7 +226,8 @@ TEST(SpecJsonErrors, UnknownKeys) {
             "spec: modle: unknown key (allowed: spec_version, model, numerics, guards, "
             "preparation, forcing, output, checkpoint)");
   EXPECT_EQ(error_of(json::parse(R"({"numerics": {"skni": 0.3}})")),
-            "spec: numerics.skni: unknown key (allowed: integrator, dt, skin, check_neighbours, threads)");
+            "spec: numerics.skni: unknown key (allowed: integrator, dt, skin, check_neighbours, "
+            "threads)");
   EXPECT_NE(error_of(json::parse(R"({"model": {"Phi": 0.7}})")).find("spec: model.Phi: unknown"),
             std::string::npos);
   // A ramp key in a fixed stage is unknown there.
