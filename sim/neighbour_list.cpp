@@ -65,13 +65,10 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
   for (int i = 0; i < n; ++i) cell_members_[cell_fill_[cell_of_disk_[i]]++] = i;
 
   // The current list becomes the old one (double buffering: no allocation per rebuild).
-  std::vector<std::uint32_t>& old_start = old_start_;
-  std::vector<std::int32_t>& old_partner = old_partner_;
-  std::vector<std::uint8_t>& old_bridge = old_bridge_;
-  old_start.swap(row_start_);
-  old_partner.swap(partner_);
-  old_bridge.swap(bridge_);
-  if (!carry) old_start.clear();
+  old_start_.swap(row_start_);
+  old_partner_.swap(partner_);
+  old_bridge_.swap(bridge_);
+  if (!carry) old_start_.clear();
   row_start_.assign(n + 1, 0);
   // partner_ and kind_ serve as buffers filled up to `used`, grown ahead of each row by the
   // number of candidates, so that a candidate is written unconditionally and kept by
@@ -136,18 +133,18 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
   kind_.resize(used);
   bridge_.assign(partner_.size(), 0);
 
-  if (!carry || old_start.empty()) return;
+  if (!carry || old_start_.empty()) return;
   for (int i = 0; i < n; ++i) {
-    std::uint32_t a = old_start[i];
-    const std::uint32_t a_end = old_start[i + 1];
+    std::uint32_t a = old_start_[i];
+    const std::uint32_t a_end = old_start_[i + 1];
     std::uint32_t b = row_start_[i];
     const std::uint32_t b_end = row_start_[i + 1];
     for (; a < a_end; ++a) {
-      if (!old_bridge[a]) continue;
-      while (b < b_end && partner_[b] < old_partner[a]) ++b;
-      if (b == b_end || partner_[b] != old_partner[a]) {
+      if (!old_bridge_[a]) continue;
+      while (b < b_end && partner_[b] < old_partner_[a]) ++b;
+      if (b == b_end || partner_[b] != old_partner_[a]) {
         throw std::runtime_error("neighbour list: live bridge between disks " + std::to_string(i) +
-                                 " and " + std::to_string(old_partner[a]) +
+                                 " and " + std::to_string(old_partner_[a]) +
                                  " fell out of the list (a disk moved more than half the skin"
                                  " in one step)");
       }

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "repulsion_law.h"
+#include "thread_parts.h"
 
 namespace wetsim {
 namespace {
@@ -128,7 +129,6 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
   std::vector<PairForceSums> part_sums(parts);
   double* fx0 = fxv.data();
   double* fy0 = fyv.data();
-  const std::size_t np = static_cast<std::size_t>(parts);
   // One parallel region (forking costs a few microseconds, a barrier less): the parts' rows,
   // then the sum of the parts' forces, disk by disk, in part order.
 #pragma omp parallel num_threads(parts)
@@ -139,18 +139,17 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
       double* fy = p == 0 ? fy0 : extra_fy[p - 1].data();
       std::fill(fx, fx + n, 0.0);
       std::fill(fy, fy + n, 0.0);
-      const std::size_t pp = static_cast<std::size_t>(p);
-      part_sums[p] = loop_rows<Law, kBridges, kCommit, kEnergy>(
-          n * pp / np, n * (pp + 1) / np, x, y, fx, fy, list, box, sp, bridge, scale);
+      const PartRange rows = part_range(n, parts, p);
+      part_sums[p] = loop_rows<Law, kBridges, kCommit, kEnergy>(rows.begin, rows.end, x, y, fx, fy,
+                                                                list, box, sp, bridge, scale);
     }
 #pragma omp for schedule(static, 1)
     for (int p = 0; p < parts; ++p) {
-      const std::size_t pp = static_cast<std::size_t>(p);
-      const std::size_t begin = n * pp / np, end = n * (pp + 1) / np;
+      const PartRange disks = part_range(n, parts, p);
       for (int q = 0; q + 1 < parts; ++q) {
         const double* ex = extra_fx[q].data();
         const double* ey = extra_fy[q].data();
-        for (std::size_t i = begin; i < end; ++i) {
+        for (std::size_t i = disks.begin; i < disks.end; ++i) {
           fx0[i] += ex[i];
           fy0[i] += ey[i];
         }

@@ -8,6 +8,16 @@
 
 namespace wetsim {
 
+struct PartRange {
+  std::size_t begin, end;
+};
+
+// Part p of `parts` of [0, n).
+inline PartRange part_range(std::size_t n, int parts, int p) {
+  const std::size_t np = static_cast<std::size_t>(parts), pp = static_cast<std::size_t>(p);
+  return {n * pp / np, n * (pp + 1) / np};
+}
+
 template <class F>
 void for_parts(std::size_t n, int parts, F&& f) {
   if (parts <= 1) {
@@ -16,8 +26,8 @@ void for_parts(std::size_t n, int parts, F&& f) {
   }
 #pragma omp parallel for num_threads(parts) schedule(static, 1)
   for (int p = 0; p < parts; ++p) {
-    const std::size_t np = static_cast<std::size_t>(parts), pp = static_cast<std::size_t>(p);
-    f(p, n * pp / np, n * (pp + 1) / np);
+    const PartRange r = part_range(n, parts, p);
+    f(p, r.begin, r.end);
   }
 }
 

@@ -95,8 +95,9 @@ class Session {
             fmt::format("wetsweep: stopping: asking {} workers to checkpoint", running.size()));
         pool_.signal_all(SIGTERM);
       }
-      while (!stopping && !queue.empty() &&
-             pool_.free() >= std::min(threads_of(queue.front()), pool_.capacity())) {
+      while (!stopping && !queue.empty()) {
+        const int slots = std::min(threads_of(queue.front()), pool_.capacity());
+        if (pool_.free() < slots) break;  // the front run waits for its cores
         RunRecord r = queue.front();
         queue.erase(queue.begin());
         const fs::path dir = root_ / r.run_id;
@@ -104,8 +105,8 @@ class Session {
           ingest(store_, r, dir);
           continue;
         }
-        const pid_t pid = pool_.start(worker_command(wetsim_, r, dir),
-                                      (dir / "worker.log").string(), threads_of(r));
+        const pid_t pid =
+            pool_.start(worker_command(wetsim_, r, dir), (dir / "worker.log").string(), slots);
         store_.mark_running(r.run_id, host_name(), pid, now_unix());
         r.attempts += 1;
         running[pid] = r;
