@@ -71,7 +71,7 @@ TEST(LadderVerdict, EngineDefaultsFollowTheCommittedLadder) {
     spec.numerics.integrator = v.integrator;
     ASSERT_GT(v.dt, 0.0);
     EXPECT_NEAR(Engine(spec).dt(), v.dt, 1e-9 * v.dt);
-    EXPECT_GE(v.dt_dvy, v.dt);  // <Delta v_y> is never the tighter bound here
+    EXPECT_GE(v.dt_dvy, v.dt_balance);  // <Delta v_y> is never the tighter bound here
   }
 }
 
