@@ -10,11 +10,11 @@ PAPER = {"F_s": 8.7e-3, "F_f": 0.013}
 r = json.load(open(sys.argv[1]))
 print(f"status {r['status']}, N = {r['n_disks']}, phi = {r['phi_actual']:.4f}, dt = {r['dt']}, "
       f"{r['integrator']}, {r['performance']['particle_steps_per_second']:.3g} particle-steps/s")
-print(f"{'F_e':>8} {'<dvy>':>8} {'harmonic':>9} {'ruptures/tau':>13}  state")
+print(f"{'F_e':>8} {'<dvy>':>8} {'harmonic':>9} {'ruptures/disk/tau':>17}  state")
 for s in r.get("steps", []):
     dvy = s["dvy"] if s["dvy"] is not None else float("nan")
     h = s["dvy_harmonic"] if s["dvy_harmonic"] is not None else float("nan")
-    print(f"{s['F_e']:8.4f} {dvy:8.4f} {h:9.4f} {s['rupture_rate']:13.2f}  {s['state']}")
+    print(f"{s['F_e']:8.4f} {dvy:8.4f} {h:9.4f} {s['rupture_rate_per_disk']:17.5f}  {s['state']}")
 spec = json.load(open(sys.argv[1].replace("result.json", "spec.json")))
 L, eps = spec["model"]["L"], spec["model"]["epsilon"]
 for name, c in r.get("critical", {}).items():

@@ -66,24 +66,39 @@ void put_state(ByteWriter& w, const State& s) {
   w.put(s.drag_work);
   w.put(s.bridge_loss);
   w.put(s.energy_reference);
-  w.put(s.quiet_since);
-  w.put(s.quiet_dvy_sum);
-  w.put(s.quiet_samples);
+  w.put_vector(s.quiet.ruptures);
+  w.put_vector(s.quiet.dvy);
+  for (std::uint64_t v : {s.quiet.filled, s.quiet.open_ruptures, s.quiet.window_ruptures}) w.put(v);
   w.put_vector(s.finished_steps);
   w.put(s.max_overlap_seen);
   for (std::uint64_t v : {s.written.series, s.written.steps, s.written.snapshots}) w.put(v);
   w.put(s.wall_seconds);
 }
 
-State get_state(ByteReader& r, std::vector<IdPair>& bridges) {
+// Format 2 (before 64-bit images and the sliding early-stop window), read for `inspect` and
+// for a state's last look: its specs used forcing.arrest_rupture_rate, which wetsim now
+// refuses, so such a run cannot be resumed, only read.
+struct StepSummaryV2 {
+  std::int32_t stage = 0, kind = 0;
+  double F_e = 0, t_start = 0, t_end = 0, dvy = 0, dvy_harmonic = 0, rupture_rate = 0;
+  std::int32_t arrested = 0;
+};
+
+std::vector<std::int64_t> get_images(ByteReader& r, std::uint32_t version) {
+  if (version >= 3) return r.get_vector<std::int64_t>();
+  const auto old = r.get_vector<std::int32_t>();
+  return {old.begin(), old.end()};
+}
+
+State get_state(ByteReader& r, std::vector<IdPair>& bridges, std::uint32_t version) {
   State s;
   s.id = r.get_vector<std::int32_t>();
   s.species = r.get_vector<std::uint8_t>();
   for (auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.field_fy}) {
     *v = r.get_vector<double>();
   }
-  s.image_x = r.get_vector<std::int32_t>();
-  s.image_y = r.get_vector<std::int32_t>();
+  s.image_x = get_images(r, version);
+  s.image_y = get_images(r, version);
   for (auto& g : s.gear_x) g = r.get_vector<double>();
   for (auto& g : s.gear_y) g = r.get_vector<double>();
   s.ref_x = r.get_vector<double>();
@@ -108,10 +123,33 @@ State get_state(ByteReader& r, std::vector<IdPair>& bridges) {
   s.drag_work = r.get<double>();
   s.bridge_loss = r.get<double>();
   s.energy_reference = r.get<double>();
-  s.quiet_since = r.get<std::uint64_t>();
-  s.quiet_dvy_sum = r.get<double>();
-  s.quiet_samples = r.get<std::uint64_t>();
-  s.finished_steps = r.get_vector<StepSummary>();
+  if (version >= 3) {
+    s.quiet.ruptures = r.get_vector<std::uint64_t>();
+    s.quiet.dvy = r.get_vector<double>();
+    s.quiet.filled = r.get<std::uint64_t>();
+    s.quiet.open_ruptures = r.get<std::uint64_t>();
+    s.quiet.window_ruptures = r.get<std::uint64_t>();
+    if (s.quiet.ruptures.size() != s.quiet.dvy.size())
+      throw std::runtime_error("early-stop window rings of different lengths");
+    s.finished_steps = r.get_vector<StepSummary>();
+  } else {
+    r.get<std::uint64_t>();  // quiet_since, quiet_dvy_sum, quiet_samples of the old rule
+    r.get<double>();
+    r.get<std::uint64_t>();
+    for (const StepSummaryV2& o : r.get_vector<StepSummaryV2>()) {
+      StepSummary n;
+      n.stage = o.stage;
+      n.kind = o.kind;
+      n.F_e = o.F_e;
+      n.t_start = o.t_start;
+      n.t_end = o.t_end;
+      n.dvy = o.dvy;
+      n.dvy_harmonic = o.dvy_harmonic;
+      n.rupture_rate = o.rupture_rate;  // whole system then
+      n.arrested = o.arrested;
+      s.finished_steps.push_back(n);
+    }
+  }
   s.max_overlap_seen = r.get<double>();
   s.written.series = r.get<std::uint64_t>();
   s.written.steps = r.get<std::uint64_t>();
@@ -127,9 +165,7 @@ State get_state(ByteReader& r, std::vector<IdPair>& bridges) {
   return s;
 }
 
-}  // namespace
-
-void write_checkpoint(const std::string& dir, const State& s, std::uint64_t spec_hash) {
+std::vector<unsigned char> checkpoint_bytes(const State& s, std::uint64_t spec_hash) {
   if (!s.pending.empty()) {
     throw CheckpointError("internal: checkpoint requested with output rows not yet written");
   }
@@ -145,7 +181,24 @@ void write_checkpoint(const std::string& dir, const State& s, std::uint64_t spec
   auto& bytes = file.bytes();
   bytes.insert(bytes.end(), payload.bytes().begin(), payload.bytes().end());
   file.put(fnv1a(bytes.data(), bytes.size()));
+  return std::move(bytes);
+}
 
+}  // namespace
+
+void write_state_file(const std::string& dir, const char* name, const State& s,
+                      std::uint64_t spec_hash) {
+  const std::vector<unsigned char> bytes = checkpoint_bytes(s, spec_hash);
+  const std::filesystem::path d(dir);
+  try {
+    write_file_atomically((d / name).string(), bytes.data(), bytes.size());
+  } catch (const IoError& e) {
+    throw CheckpointError(e.what());
+  }
+}
+
+void write_checkpoint(const std::string& dir, const State& s, std::uint64_t spec_hash) {
+  const std::vector<unsigned char> bytes = checkpoint_bytes(s, spec_hash);
   namespace fs = std::filesystem;
   const fs::path d(dir);
   try {
@@ -185,9 +238,9 @@ LoadedCheckpoint read_checkpoint(const std::string& path, std::uint64_t expected
   const auto step = head.get<std::uint64_t>();
   const auto size = head.get<std::uint64_t>();
   if (bom != kByteOrderMark) throw refuse("written on a machine of another byte order");
-  if (version != kCheckpointVersion) {
-    throw refuse(
-        fmt::format("format version {} (this wetsim reads {})", version, kCheckpointVersion));
+  if (version < kOldestCheckpointVersion || version > kCheckpointVersion) {
+    throw refuse(fmt::format("format version {} (this wetsim reads {} to {})", version,
+                             kOldestCheckpointVersion, kCheckpointVersion));
   }
   if (size != bytes.size() - kHeader - 8) {
     throw refuse(fmt::format("truncated or padded: payload should be {} bytes, file holds {}", size,
@@ -207,7 +260,8 @@ LoadedCheckpoint read_checkpoint(const std::string& path, std::uint64_t expected
   out.spec_hash = hash;
   try {
     ByteReader r(bytes.data() + kHeader, size);
-    out.state = get_state(r, out.bridges);
+    out.state = get_state(r, out.bridges, version);
+    out.version = version;
     if (!r.at_end()) throw std::runtime_error("trailing bytes after the state");
   } catch (const std::runtime_error& e) {
     throw refuse(std::string("malformed state: ") + e.what());

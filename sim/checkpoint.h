@@ -16,9 +16,15 @@
 
 namespace wetsim {
 
-inline constexpr std::uint32_t kCheckpointVersion = 2;  // 2: the time step is stored
+// 2: the time step is stored; 3: 64-bit image counters, the early stop's sliding window,
+// step summaries with the arrest time. Format 2 is still read (for inspect).
+inline constexpr std::uint32_t kCheckpointVersion = 3;
+inline constexpr std::uint32_t kOldestCheckpointVersion = 2;
 inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
+// The state of a run whose last step is a fixed force, just before that step's verdict: a
+// longer trial (--continue-from) goes on from it. Same layout as a checkpoint.
+inline constexpr const char* kContinuationFile = "continuation.bin";
 
 class CheckpointError : public std::runtime_error {
  public:
@@ -30,10 +36,15 @@ struct LoadedCheckpoint {
   std::vector<IdPair> bridges;
   std::string file;
   std::uint64_t spec_hash = 0;
+  std::uint32_t version = 0;
 };
 
 // Writes DIR/checkpoint.bin as described (throws CheckpointError on an I/O failure).
 void write_checkpoint(const std::string& dir, const State& s, std::uint64_t spec_hash);
+
+// Writes DIR/NAME alone (tmp, fsync, rename; no rotation), e.g. kContinuationFile.
+void write_state_file(const std::string& dir, const char* name, const State& s,
+                      std::uint64_t spec_hash);
 
 // Reads and verifies one file; expected_hash = 0 accepts any spec (for `wetsim inspect`).
 LoadedCheckpoint read_checkpoint(const std::string& path, std::uint64_t expected_hash);

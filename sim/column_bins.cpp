@@ -29,7 +29,10 @@ double ColumnBins::sample(const State& s, BinSums& a, BinSums* b) const {
   scratch_vy_.assign(n_, 0.0);
   scratch_n_.assign(n_, 0.0);
   const std::size_t n = s.size();
-  double harmonic = 0.0;
+  // The harmonic is taken relative to the mean v_y: sum (v - <v>) c = sum v c - <v> sum c.
+  // Without it a packing drifting as a whole (the net field force on finite N) shows a
+  // harmonic of 2 v_com <cos> that grows with time while Delta v_y stays at zero.
+  double harmonic = 0.0, sum_cos = 0.0, sum_vy = 0.0;
   const double inv_L = 1.0 / L_;
   for (std::size_t i = 0; i < n; ++i) {
     const int k = bin_of(s.x[i]);
@@ -37,19 +40,22 @@ double ColumnBins::sample(const State& s, BinSums& a, BinSums* b) const {
     scratch_n_[k] += 1.0;
     (s.species[i] == kSmall ? a.small_count[k] : a.large_count[k]) += 1.0;
     if (b) (s.species[i] == kSmall ? b->small_count[k] : b->large_count[k]) += 1.0;
-    harmonic += s.vy[i] * cos_2pi(s.x[i] * inv_L);
+    const double c = cos_2pi(s.x[i] * inv_L);
+    harmonic += s.vy[i] * c;
+    sum_cos += c;
+    sum_vy += s.vy[i];
   }
-  harmonic *= 2.0 / static_cast<double>(n);
+  const double inv_n = 1.0 / static_cast<double>(n);
+  harmonic = 2.0 * inv_n * (harmonic - sum_vy * inv_n * sum_cos);
   for (BinSums* w : {&a, b}) {
     if (!w) continue;
     for (int k = 0; k < n_; ++k) w->vy_sum[k] += scratch_vy_[k];
     w->harmonic_sum += harmonic;
     ++w->samples;
   }
-  const double v0 = scratch_n_[0] > 0 ? scratch_vy_[0] / scratch_n_[0] : 0.0;
   const int h = n_ / 2;
-  const double vh = scratch_n_[h] > 0 ? scratch_vy_[h] / scratch_n_[h] : 0.0;
-  return 0.5 * (v0 - vh);
+  if (scratch_n_[0] == 0 || scratch_n_[h] == 0) return std::numeric_limits<double>::quiet_NaN();
+  return 0.5 * (scratch_vy_[0] / scratch_n_[0] - scratch_vy_[h] / scratch_n_[h]);
 }
 
 std::vector<double> ColumnBins::mean_vy(const BinSums& w) const {
@@ -88,6 +94,17 @@ double kinetic_energy(const State& s, const double* inv_mass) {
     e += 0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]) / inv_mass[i];
   }
   return e;
+}
+
+Velocity2 centre_of_mass_velocity(const State& s, const double* inv_mass) {
+  double px = 0, py = 0, m = 0;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const double mi = 1.0 / inv_mass[i];
+    px += mi * s.vx[i];
+    py += mi * s.vy[i];
+    m += mi;
+  }
+  return m > 0 ? Velocity2{px / m, py / m} : Velocity2{};
 }
 
 double centre_of_mass_kinetic_energy(const State& s, const double* inv_mass) {

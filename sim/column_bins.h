@@ -18,7 +18,8 @@ class ColumnBins {
   std::vector<double> centres() const;
   int bin_of(double x) const;
 
-  // Adds one sample of the disks to both windows; returns this sample's own Delta v_y.
+  // Adds one sample of the disks to both windows; returns this sample's own Delta v_y (NaN
+  // if the bin at x = 0 or at L/2 holds no disk in this sample).
   double sample(const State& s, BinSums& a, BinSums* b) const;
 
   std::vector<double> mean_vy(const BinSums& w) const;  // NaN in a bin never visited
@@ -33,6 +34,10 @@ class ColumnBins {
 };
 
 double kinetic_energy(const State& s, const double* inv_mass);
+struct Velocity2 {
+  double x = 0, y = 0;
+};
+Velocity2 centre_of_mass_velocity(const State& s, const double* inv_mass);
 // (sum m v)^2 / (2 sum m): the part of the kinetic energy that is motion of the whole packing.
 double centre_of_mass_kinetic_energy(const State& s, const double* inv_mass);
 

@@ -20,10 +20,10 @@ CriticalForces critical_forces(const std::vector<StepSummary>& steps,
     const StepSummary& b = steps[k];
     if (a.stage != b.stage) continue;
     const int dir = direction_of_stage(plan, b.stage);
-    if (dir < 0 && !out.F_s && !a.arrested && b.arrested) {
+    if (dir < 0 && !out.F_s && a.arrested == 0 && b.arrested == 1) {
       out.F_s = CriticalForce{0.5 * (a.F_e + b.F_e), b.F_e, a.F_e};
     }
-    if (dir > 0 && !out.F_f && a.arrested && !b.arrested) {
+    if (dir > 0 && !out.F_f && a.arrested == 1 && b.arrested == 0) {
       out.F_f = CriticalForce{0.5 * (a.F_e + b.F_e), a.F_e, b.F_e};
     }
   }

@@ -11,15 +11,6 @@
 namespace wetsim {
 namespace {
 
-double chosen_dt(const RunSpec& spec) {
-  if (spec.numerics.dt > 0) return spec.numerics.dt;
-  const DiskSpecies sp(spec.model.radius_ratio, spec.model.C, spec.model.epsilon,
-                       spec.numerics.skin);
-  // Repulsion-only scenes have no rupture distance to resolve.
-  const double s_c = spec.model.capillary ? spec.model.epsilon / kCapillaryForce : 1.0;
-  return default_time_step(sp, spec.model.exponent, s_c);
-}
-
 // Tau between spatial sorts of the disks in memory: disks move about one diameter per tau in
 // the fluidized state, so the order decays slowly; a sort costs about one list rebuild.
 constexpr double kSortEvery = 20.0;
@@ -40,7 +31,7 @@ InstabilityError::InstabilityError(std::uint64_t step_, double t, const std::str
 
 Engine::Engine(const RunSpec& spec)
     : spec_(spec),
-      dt_(chosen_dt(spec)),
+      dt_(spec_time_step(spec)),
       ff_(spec.model, spec.numerics),
       integrator_(make_integrator(spec.numerics.integrator, dt_)),
       plan_(make_forcing_plan(spec.forcing, dt_)),

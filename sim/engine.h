@@ -54,6 +54,14 @@ class Engine {
   SnapshotFrame snapshot() const;
   Environment environment() const;  // of the step about to be taken
 
+  // Called with the state of the plan's last step, when that step is a fixed force that ran
+  // its whole duration, just before its verdict: run_folder.cpp saves it as continuation.bin.
+  void set_before_last_verdict(std::function<void(State&)> f) { before_last_verdict_ = std::move(f); }
+  // After restore() from another run's continuation state whose spec differed only in a
+  // longer final fixed step (at least twice as long): makes the state exactly the longer
+  // run's at that step (its verdict window, the step's second half, has not begun).
+  void continue_longer();
+
   static int disk_count(const ModelParams& m);
   // Steps the run takes at most: inflation, tempering and the whole forcing plan (the
   // relaxation, early stops and stop_at_transition are not known in advance). For costs
@@ -74,6 +82,13 @@ class Engine {
   // preparation), no dt is suggested.
   [[noreturn]] void fail(const std::string& cause, bool smaller_dt_helps = true) const;
   bool in_second_half() const;
+  // The early stop's sliding window (State::quiet).
+  std::size_t quiet_blocks(const ForcingStep& fs) const;
+  double quiet_window_tau() const;
+  double quiet_window_dvy() const;
+  bool quiet_window_arrested() const;
+  void push_quiet_block(double dvy);
+  double per_disk_rate(std::uint64_t ruptures, double tau) const;
 
   RunSpec spec_;
   double dt_;
@@ -84,6 +99,7 @@ class Engine {
   std::uint64_t inflate_steps_, relax_check_steps_, relax_max_steps_, temper_steps_;
   std::uint64_t sample_steps_, series_steps_, snapshot_steps_, sort_steps_;
   State s_;
+  std::function<void(State&)> before_last_verdict_;
 };
 
 }  // namespace wetsim

@@ -3,7 +3,9 @@
 // and moves through the plan (stop_at_transition included).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "engine.h"
 
@@ -35,9 +37,54 @@ void Engine::begin_forcing_step() {
   s_.forcing_step = 0;
   s_.half.reset(bins_.count());
   s_.ruptures_half = 0;
-  s_.quiet_since = s_.step;
-  s_.quiet_dvy_sum = 0;
-  s_.quiet_samples = 0;
+  const ForcingStep& fs = plan_[s_.forcing_index];
+  s_.quiet.reset(fs.early_stop ? quiet_blocks(fs) : 0);
+}
+
+std::size_t Engine::quiet_blocks(const ForcingStep& fs) const {
+  return static_cast<std::size_t>(std::max<std::uint64_t>(
+      1, (fs.arrested_steps + sample_steps_ - 1) / sample_steps_));
+}
+
+double Engine::quiet_window_tau() const {
+  return static_cast<double>(s_.quiet.ruptures.size() * sample_steps_) * dt_;
+}
+
+double Engine::per_disk_rate(std::uint64_t ruptures, double tau) const {
+  return static_cast<double>(ruptures) / (static_cast<double>(s_.size()) * tau);
+}
+
+// Mean Delta v_y over the window, oldest block first (a fixed order: the same bits on resume).
+double Engine::quiet_window_dvy() const {
+  const std::size_t w = s_.quiet.dvy.size();
+  double sum = 0;
+  for (std::size_t k = 0; k < w; ++k) sum += s_.quiet.dvy[(s_.quiet.filled + k) % w];
+  return sum / static_cast<double>(w);
+}
+
+// Arrested over the whole window: its rupture rate per disk below the threshold (not zero:
+// a large packing that has just arrested still breaks a bridge now and then) and its mean
+// Delta v_y below arrest_dvy (NaN, from an empty bin, never passes).
+bool Engine::quiet_window_arrested() const {
+  const QuietWindow& q = s_.quiet;
+  if (q.ruptures.empty() || q.filled < q.ruptures.size()) return false;
+  if (!(per_disk_rate(q.window_ruptures, quiet_window_tau()) <
+        spec_.forcing.arrest_rupture_rate_per_disk))
+    return false;
+  return std::fabs(quiet_window_dvy()) < spec_.forcing.arrest_dvy;
+}
+
+void Engine::push_quiet_block(double dvy) {
+  QuietWindow& q = s_.quiet;
+  const std::size_t w = q.ruptures.size();
+  if (w == 0) return;
+  const std::size_t k = q.filled % w;
+  if (q.filled >= w) q.window_ruptures -= q.ruptures[k];
+  q.ruptures[k] = q.open_ruptures;
+  q.dvy[k] = dvy;
+  q.window_ruptures += q.open_ruptures;
+  q.open_ruptures = 0;
+  ++q.filled;
 }
 
 bool Engine::in_second_half() const { return s_.forcing_step > plan_[s_.forcing_index].steps / 2; }
@@ -50,26 +97,39 @@ void Engine::forcing_bookkeeping(const PairForceSums& sums) {
   s_.bridge_loss += sums.bridge_loss;
   s_.ruptures_interval += sums.ruptures;
   if (second_half) s_.ruptures_half += sums.ruptures;
-  if (sums.ruptures > 0) {
-    s_.quiet_since = s_.step;
-    s_.quiet_dvy_sum = 0;
-    s_.quiet_samples = 0;
-  }
+  s_.quiet.open_ruptures += sums.ruptures;
   const std::uint64_t t_steps = s_.step - s_.forcing_start;
+  bool quiet = false;
   if (t_steps % sample_steps_ == 0) {
-    const double dvy = bins_.sample(s_, s_.interval, second_half ? &s_.half : nullptr);
-    s_.quiet_dvy_sum += dvy;
-    ++s_.quiet_samples;
+    push_quiet_block(bins_.sample(s_, s_.interval, second_half ? &s_.half : nullptr));
+    quiet = fs.early_stop && quiet_window_arrested();
   }
   if (t_steps % series_steps_ == 0) emit_series_row();
   if (snapshot_steps_ > 0 && t_steps % snapshot_steps_ == 0) {
     s_.pending.snapshots.push_back(snapshot());
   }
-  const bool quiet = fs.early_stop && s_.step - s_.quiet_since >= fs.arrested_steps &&
-                     s_.quiet_samples > 0 &&
-                     std::fabs(s_.quiet_dvy_sum / static_cast<double>(s_.quiet_samples)) <
-                         spec_.forcing.arrest_dvy;
-  if (s_.forcing_step >= fs.steps || quiet) finish_forcing_step(quiet);
+  if (s_.forcing_step >= fs.steps || quiet) {
+    // The last fixed step ran its whole duration: keep its state as it is before the verdict,
+    // from which a longer trial (twice the duration or more) can go on bit for bit.
+    if (!quiet && before_last_verdict_ && fs.kind == StepKind::kFixed &&
+        s_.forcing_index + 1 == plan_.size())
+      before_last_verdict_(s_);
+    finish_forcing_step(quiet);
+  }
+}
+
+void Engine::continue_longer() {
+  const ForcingStep& fs = plan_.back();
+  if (s_.phase != Phase::kForcing || s_.forcing_index + 1 != plan_.size() ||
+      fs.kind != StepKind::kFixed)
+    throw std::invalid_argument("the state is not at the end of a final fixed-force step");
+  if (2 * s_.forcing_step > fs.steps)
+    throw std::invalid_argument(
+        fmt::format("a continuation must at least double the duration ({} steps done, {} planned)",
+                    s_.forcing_step, fs.steps));
+  // The longer trial's second half has not begun yet: its verdict window is empty here.
+  s_.half.reset(bins_.count());
+  s_.ruptures_half = 0;
 }
 
 void Engine::emit_series_row() {
@@ -81,8 +141,11 @@ void Engine::emit_series_row() {
                        ? s_.interval.harmonic_sum / static_cast<double>(s_.interval.samples)
                        : 0.0;
   r.bridges = s_.pairs.bridge_count();
-  r.rupture_rate =
-      static_cast<double>(s_.ruptures_interval) / (static_cast<double>(series_steps_) * dt_);
+  r.rupture_rate_per_disk =
+      per_disk_rate(s_.ruptures_interval, static_cast<double>(series_steps_) * dt_);
+  const Velocity2 v = centre_of_mass_velocity(s_, ff_.inv_mass());
+  r.v_com_x = v.x;
+  r.v_com_y = v.y;
   r.kinetic = kinetic_energy(s_, ff_.inv_mass());
   r.potential = ff_.measure(s_, environment()).potential;
   r.injected = s_.injected;
@@ -117,22 +180,31 @@ void Engine::finish_forcing_step(bool early) {
   row.dvy_harmonic = s_.half.samples > 0
                          ? s_.half.harmonic_sum / static_cast<double>(s_.half.samples)
                          : std::nan("");
-  if (early) {  // arrested by the quiet-period test: no rupture for arrested_time
-    row.dvy = s_.quiet_dvy_sum / static_cast<double>(s_.quiet_samples);
-    row.rupture_rate = 0.0;
-    row.arrested = 1;
+  double arrest_time = -1;
+  if (early) {  // arrested over the whole early-stop window
+    row.dvy = quiet_window_dvy();
+    row.rupture_rate_per_disk = per_disk_rate(s_.quiet.window_ruptures, quiet_window_tau());
+    row.arrested = static_cast<std::int32_t>(StepVerdict::kArrested);
+    arrest_time = row.t_end - row.t_start - quiet_window_tau();
   } else {
     row.dvy = bins_.delta_vy(s_.half);
-    row.rupture_rate = static_cast<double>(s_.ruptures_half) / half_tau;
-    row.arrested = row.rupture_rate < spec_.forcing.arrest_rupture_rate &&
-                   std::fabs(row.dvy) < spec_.forcing.arrest_dvy;
+    row.rupture_rate_per_disk = per_disk_rate(s_.ruptures_half, half_tau);
+    StepVerdict v = StepVerdict::kUndetermined;  // a bin at x = 0 or L/2 stayed empty
+    if (std::isfinite(row.dvy)) {
+      v = row.rupture_rate_per_disk < spec_.forcing.arrest_rupture_rate_per_disk &&
+                  std::fabs(row.dvy) < spec_.forcing.arrest_dvy
+              ? StepVerdict::kArrested
+              : StepVerdict::kFluid;
+    }
+    row.arrested = static_cast<std::int32_t>(v);
   }
   row.v_y = bins_.mean_vy(s_.half);
   row.dvy_dx = bins_.shear_rate(row.v_y);
   row.n_small = bins_.density(s_.half.small_count, s_.half.samples);
   row.n_large = bins_.density(s_.half.large_count, s_.half.samples);
   s_.finished_steps.push_back({row.stage, row.kind, row.F_e, row.t_start, row.t_end, row.dvy,
-                               row.dvy_harmonic, row.rupture_rate, row.arrested});
+                               row.dvy_harmonic, row.rupture_rate_per_disk, row.arrested,
+                               arrest_time});
   s_.pending.steps.push_back(std::move(row));
   s_.pending.snapshots.push_back(snapshot());
 
@@ -140,7 +212,7 @@ void Engine::finish_forcing_step(bool early) {
   std::size_t next = s_.forcing_index + 1;
   const auto& done = s_.finished_steps;
   if (fs.stop_at_transition && done.size() >= 2 && done[done.size() - 2].stage == fs.stage) {
-    const bool was = done[done.size() - 2].arrested, now = done.back().arrested;
+    const bool was = done[done.size() - 2].arrested == 1, now = done.back().arrested == 1;
     const bool transition = fs.ramp_direction < 0 ? (!was && now) : (was && !now);
     if (transition) {
       while (next < plan_.size() && plan_[next].stage == fs.stage) ++next;

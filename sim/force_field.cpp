@@ -16,6 +16,7 @@ ForceField::ForceField(const ModelParams& model, const NumericsParams& numerics)
       exponent_(model.exponent),
       capillary_(model.capillary),
       half_skin2_(0.25 * numerics.skin * numerics.skin),
+      quarter_box2_(0.0625 * model.L * model.L),
       check_(numerics.check_neighbours),
       threads_(numerics.threads) {}
 
@@ -27,7 +28,12 @@ void ForceField::bind(const State& s) {
 bool ForceField::needs_rebuild(const State& s) const {
   const std::size_t n = s.size();
   if (s.ref_x.size() != n) return true;
-  return max_displacement2(s.x.data(), s.y.data(), s.ref_x.data(), s.ref_y.data(), n) > half_skin2_;
+  // Relative to the mean displacement (lane_sums.h). Once the packing as a whole has moved a
+  // quarter box, rebuild anyway: the rebuild wraps the positions, which would otherwise
+  // grow without bound under the drift of an arrested packing and lose precision.
+  const RelativeDisplacement d =
+      max_relative_displacement2(s.x.data(), s.y.data(), s.ref_x.data(), s.ref_y.data(), n);
+  return d.max2 > half_skin2_ || d.mean2 > quarter_box2_;
 }
 
 void ForceField::rebuild(State& s, bool carry) const {

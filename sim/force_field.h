@@ -62,6 +62,7 @@ class ForceField {
   double exponent_;
   bool capillary_;
   double half_skin2_;
+  double quarter_box2_;
   bool check_;
   int threads_;
   std::vector<double> inv_mass_;

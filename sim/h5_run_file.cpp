@@ -39,7 +39,9 @@ void series_columns(F&& f) {
   f("dvy", &SeriesRow::dvy);
   f("dvy_harmonic", &SeriesRow::dvy_harmonic);
   f("bridges", &SeriesRow::bridges);
-  f("rupture_rate", &SeriesRow::rupture_rate);
+  f("rupture_rate_per_disk", &SeriesRow::rupture_rate_per_disk);
+  f("v_com_x", &SeriesRow::v_com_x);
+  f("v_com_y", &SeriesRow::v_com_y);
   f("kinetic", &SeriesRow::kinetic);
   f("potential", &SeriesRow::potential);
   f("injected", &SeriesRow::injected);
@@ -57,7 +59,7 @@ void step_columns(F&& f) {  // under kSteps
   f("t_end", &StepRow::t_end);
   f("dvy", &StepRow::dvy);
   f("dvy_harmonic", &StepRow::dvy_harmonic);
-  f("rupture_rate", &StepRow::rupture_rate);
+  f("rupture_rate_per_disk", &StepRow::rupture_rate_per_disk);
   f("arrested", &StepRow::arrested);
 }
 template <class F>
@@ -268,6 +270,24 @@ void h5_truncate(const std::string& path, const RowCounts& c) {
   });
 }
 
+void h5_continue_run_file(const std::string& source, const std::string& path,
+                          const RowCounts& counts, const std::string& spec_json) {
+  h5::quiet();
+  {
+    h5::TmpGuard guard{path + ".tmp"};
+    h5::copy_file(source, guard.tmp);
+    {
+      h5::File f(path, guard.tmp, h5::File::Mode::kWrite);
+      f.delete_attr("/", "spec");
+      f.attr("/", "spec", spec_json);
+      f.close();
+    }
+    h5::commit(path, guard.tmp);
+    guard.keep = true;
+  }
+  h5_truncate(path, counts);
+}
+
 RowCounts h5_counts(const std::string& path) {
   h5::quiet();
   return held(path).counts;
@@ -292,7 +312,8 @@ StoredSnapshot h5_read_snapshot(const std::string& path, std::int64_t frame) {
   s.frame.time = f.read<double>(kParticles + "position/time", row, 1)[0];
   s.frame.position = f.read<double>(kParticles + "position/value", row, 1);
   s.frame.velocity = f.read<double>(kParticles + "velocity/value", row, 1);
-  s.frame.image = f.read<std::int32_t>(kParticles + "image/value", row, 1);
+  // int64 in memory; HDF5 converts the int32 images of files written before format 3.
+  s.frame.image = f.read<std::int64_t>(kParticles + "image/value", row, 1);
   const auto off = f.read<std::int64_t>(kBridges + "offset", row, 2);
   s.frame.bridges =
       f.read<std::int32_t>(kBridges + "value", hsize_t(off[0]), hsize_t(off[1] - off[0]));

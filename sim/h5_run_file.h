@@ -36,6 +36,11 @@ RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const Row
 // Cuts every dataset back to `counts` (atomically). Throws H5Error if the file holds fewer.
 void h5_truncate(const std::string& path, const RowCounts& counts);
 
+// A longer run's run.h5 from a shorter one's (wetsim run --continue-from): `source` cut back
+// to `counts`, its spec attribute replaced by `spec_json`, written to `path` atomically.
+void h5_continue_run_file(const std::string& source, const std::string& path,
+                          const RowCounts& counts, const std::string& spec_json);
+
 // Reads the counts actually present.
 RowCounts h5_counts(const std::string& path);
 

@@ -114,6 +114,11 @@ void File::attr(const std::string& obj, const char* name, const std::vector<std:
   write_attr(*this, file_, obj, name, t, t, s, p.data());
 }
 
+void File::delete_attr(const std::string& obj, const char* name) {
+  check(H5Adelete_by_name(file_, obj.c_str(), name, H5P_DEFAULT),
+        fmt::format("cannot delete attribute {} of {}", name, obj));
+}
+
 std::string File::read_attr(const std::string& obj, const char* name) const {
   const std::string what = fmt::format("cannot read attribute {} of {}", name, obj);
   Id o(check(H5Oopen(file_, obj.c_str(), H5P_DEFAULT), what), H5Oclose);

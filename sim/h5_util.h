@@ -74,6 +74,7 @@ class File {
     attr(obj, name, std::vector<std::string>{v}, true);
   }
   std::string read_attr(const std::string& obj, const char* name) const;
+  void delete_attr(const std::string& obj, const char* name);
 
   // A fixed-size dataset of shape `dims` holding `v`.
   template <class T>

@@ -21,9 +21,14 @@ inline double sum4(const double* a, std::size_t n) {
   return (s0 + s1) + (s2 + s3);
 }
 
-// max over i of (x[i] - rx[i])^2 + (y[i] - ry[i])^2 (lane_sums.cpp: restrict-qualified, with
-// an AVX2 clone; max is exact, so every clone and lane split gives the same value).
-double max_displacement2(const double* x, const double* y, const double* rx, const double* ry,
-                         std::size_t n);
+// For the list's rebuild test: with d_i = (x[i] - rx[i], y[i] - ry[i]) and c their mean,
+// max over i of |d_i - c|^2 (max2) and |c|^2 (mean2); restrict-qualified, with an AVX2 clone. For any c, |d_i - d_j| <= |d_i - c| + |d_j - c|, so max2 <= (skin/2)^2 keeps the
+// list valid, and a uniform drift of the whole packing, which changes no pair distance,
+// no longer forces a rebuild every step. Fixed-order sums: the same bits on every run.
+struct RelativeDisplacement {
+  double max2 = 0, mean2 = 0;
+};
+RelativeDisplacement max_relative_displacement2(const double* x, const double* y, const double* rx,
+                                                const double* ry, std::size_t n);
 
 }  // namespace wetsim

@@ -12,9 +12,12 @@ struct SeriesRow {             // one row every output.series_every tau during f
   double t = 0;                // time since the forcing started
   double F_e = 0;              // field amplitude
   double dvy = 0;              // Delta v_y (Eq. 6) from the column bins, over the last interval
-  double dvy_harmonic = 0;     // (2/N) sum v_y cos(2 pi x / L), averaged over the interval
+  double dvy_harmonic = 0;     // (2/N) sum (v_y - <v_y>) cos(2 pi x / L), averaged over the
+                               // interval (<v_y>: the mean, so a drift of the whole packing
+                               // does not count)
   std::int64_t bridges = 0;    // live bridges now
-  double rupture_rate = 0;     // ruptures per tau over the interval
+  double rupture_rate_per_disk = 0;  // ruptures per disk per tau over the interval
+  double v_com_x = 0, v_com_y = 0;   // centre-of-mass velocity now (mass-weighted)
   double kinetic = 0;          // kinetic energy now
   double potential = 0;        // repulsion + bridge potential energy now
   double injected = 0;         // work done by the field since the forcing started
@@ -34,8 +37,8 @@ struct StepRow {           // one row per forcing step (ramp step, fixed run, qu
   double t_end = 0;
   double dvy = 0;  // over the step's second half
   double dvy_harmonic = 0;
-  double rupture_rate = 0;    // ruptures per tau, whole system, over the second half
-  std::int32_t arrested = 0;  // 1 if arrested by the criterion of the spec
+  double rupture_rate_per_disk = 0;  // over the second half (or the early stop's window)
+  std::int32_t arrested = 0;  // a StepVerdict: 1 arrested, 0 fluid, -1 undetermined
   // Time-averaged column profiles over the second half, one value per bin.
   std::vector<double> v_y;
   std::vector<double> dvy_dx;
@@ -48,7 +51,7 @@ struct SnapshotFrame {  // particles ordered by id, so frames of one run line up
   double time = 0;
   std::vector<double> position;       // 2N: x0 y0 x1 y1 ..., wrapped into [0, L)
   std::vector<double> velocity;       // 2N
-  std::vector<std::int32_t> image;    // 2N: periodic image counters
+  std::vector<std::int64_t> image;    // 2N: periodic image counters
   std::vector<std::int32_t> bridges;  // 2M: pairs of ids (lower id first), sorted
 };
 

@@ -40,8 +40,10 @@ nlohmann::json result_json(const Engine& e, const std::string& hash) {
                      {"t_end", st.t_end},
                      {"dvy", number_or_null(st.dvy)},
                      {"dvy_harmonic", number_or_null(st.dvy_harmonic)},
-                     {"rupture_rate", st.rupture_rate},
-                     {"state", st.arrested ? "arrested" : "fluid"}});
+                     {"rupture_rate_per_disk", st.rupture_rate},
+                     {"arrest_time", st.arrest_time >= 0 ? nlohmann::json(st.arrest_time)
+                                                         : nlohmann::json(nullptr)},
+                     {"state", verdict_name(st.arrested)}});
   }
   j["steps"] = steps;
   const CriticalForces c = critical_forces(s.finished_steps, e.plan());
@@ -51,11 +53,17 @@ nlohmann::json result_json(const Engine& e, const std::string& hash) {
   if (c.F_f)
     crit["F_f"] = {{"estimate", c.F_f->estimate}, {"low", c.F_f->low}, {"high", c.F_f->high}};
   j["critical"] = crit;
-  const bool final_arrested = !s.finished_steps.empty() && s.finished_steps.back().arrested;
-  j["final_state"] = final_arrested ? "arrested" : "fluid";
+  const std::int32_t final_verdict =
+      s.finished_steps.empty() ? 0 : s.finished_steps.back().arrested;
+  j["final_state"] = verdict_name(final_verdict);
   bool fixed_only = true;
   for (const ForcingStep& p : e.plan()) fixed_only = fixed_only && p.kind == StepKind::kFixed;
-  j["status"] = fixed_only && final_arrested ? "arrested" : "done";
+  // A fixed-force run is "arrested" or "done" (fluid), or "undetermined" when its last step's
+  // Delta v_y was not defined: never counted as fluid by the driver.
+  j["status"] = !fixed_only         ? "done"
+                : final_verdict == 1 ? "arrested"
+                : final_verdict == 0 ? "done"
+                                     : "undetermined";
   j["max_overlap"] = s.max_overlap_seen;
   return j;
 }

@@ -98,6 +98,15 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
   };
   const std::uint64_t first_step = e.state().step;
   const std::uint64_t planned = e.planned_steps();
+  // The state before the last fixed step's verdict, for a longer trial to go on from.
+  e.set_before_last_verdict([&](State& s) {
+    account();
+    s.wall_seconds += session_wall;
+    session_wall = 0;
+    s.written = h5_append(p.h5, s.pending, s.written);
+    s.pending.clear();
+    write_state_file(p.dir, kContinuationFile, s, hash);
+  });
   auto should_pause = [&] {
     if (e.state().step % kPauseCheck != 0) return false;  // keeps the clock off the hot path
     if (g_signal.load() != 0) return interrupt = true;
@@ -146,6 +155,49 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
   return kExitOk;
 }
 
+// The spec of `longer` with its final stage's duration set to that of `shorter`: equal to
+// `shorter` exactly when the two differ only there.
+bool differs_only_in_final_duration(RunSpec longer, const RunSpec& shorter) {
+  if (longer.forcing.stages.empty() || shorter.forcing.stages.empty()) return false;
+  longer.forcing.stages.back().duration = shorter.forcing.stages.back().duration;
+  return longer == shorter;
+}
+
+// --continue-from SRC: restores SRC's continuation state into `e` and writes this run's
+// spec.json and run.h5 from SRC's. A spec that is not such a continuation is bad input (exit
+// 2); a missing or corrupt continuation state only costs time: false, and the run starts
+// from the beginning (the same bits, since a continuation is exact).
+bool continue_run(Engine& e, const RunSpec& spec, const std::string& canonical, const Paths& p,
+                  const std::string& source) {
+  const Paths src(source);
+  const RunSpec shorter = spec_from_file(src.spec);
+  if (!differs_only_in_final_duration(spec, shorter) ||
+      spec.forcing.stages.back().schedule != "fixed" ||
+      spec.forcing.stages.back().duration < 2 * shorter.forcing.stages.back().duration) {
+    throw SpecError(fmt::format(
+        "--continue-from {}: this spec must be that run's with only its final fixed step at "
+        "least twice as long ({} tau there)",
+        source, shorter.forcing.stages.back().duration));
+  }
+  const std::string file = (fs::path(source) / kContinuationFile).string();
+  try {
+    LoadedCheckpoint c = read_checkpoint(file, spec_hash(shorter));
+    e.restore(std::move(c.state), c.bridges);
+    e.continue_longer();
+    h5_continue_run_file(src.h5, p.h5, e.state().written, canonical);
+  } catch (const std::exception& err) {  // CheckpointError, H5Error, a state not at the end
+    std::cerr << fmt::format("wetsim: cannot continue from {} ({}); running from the start\n",
+                             file, err.what());
+    std::error_code ec;
+    fs::remove(p.h5, ec);
+    return false;
+  }
+  write_file_atomically(p.spec, spec_to_json(spec).dump(2) + "\n");
+  std::cerr << fmt::format("wetsim: run {} continues {} at step {}\n", spec_hash_hex(spec),
+                           source, e.state().step);
+  return true;
+}
+
 }  // namespace
 
 void install_checkpoint_signals() {
@@ -182,6 +234,9 @@ int run_new(const std::string& spec_path, const std::string& out_dir, const RunO
                     out_dir));
   }
   Engine e(spec);
+  if (!opt.continue_from.empty() && continue_run(e, spec, canonical, p, opt.continue_from)) {
+    return drive(e, p, spec_hash_hex(spec), spec_hash(spec), opt);
+  }
   if (spec.preparation.protocol == "snapshot") {
     StoredSnapshot snap;
     try {

@@ -10,7 +10,9 @@
 namespace wetsim {
 
 // Bump when the meaning of a field changes: it is part of the canonical spec and so of the hash.
-inline constexpr int kSpecVersion = 1;
+// 2: the arrest test per disk (forcing.arrest_rupture_rate_per_disk), the early stop over a
+// sliding window, the harmonic relative to the mean v_y.
+inline constexpr int kSpecVersion = 2;
 
 struct ModelParams {
   double phi = 0.70;          // target area fraction
@@ -73,8 +75,10 @@ struct ForcingStage {
   // fixed
   double F_e = 0.0;
   double duration = 0.0;
-  bool early_stop = false;       // stop once arrested for `arrested_time`
-  double arrested_time = 200.0;  // tau without any rupture and with |<dvy>| below threshold
+  bool early_stop = false;       // stop once arrested over the last `arrested_time`
+  // Early stop: over the last arrested_time tau the ruptures per disk per tau are below
+  // forcing.arrest_rupture_rate_per_disk and |<Delta v_y>| is below forcing.arrest_dvy.
+  double arrested_time = 200.0;
   // ramp (down when stop < start, up when stop > start)
   double start = 0.02;
   double stop = 0.004;
@@ -89,8 +93,11 @@ struct ForcingStage {
 
 struct ForcingParams {
   std::vector<ForcingStage> stages{ForcingStage{}};  // never empty: default one ramp
-  double arrest_rupture_rate = 1.0;  // arrested: fewer ruptures per tau (whole system) ...
-  double arrest_dvy = 0.01;          // ... and |<Delta v_y>| below this, over a step's 2nd half
+  // Arrested: fewer ruptures per disk per tau than this (intensive, so that one threshold
+  // means the same at every L; 1/280 is one rupture per tau in the N = 280 packing of
+  // phi = 0.7, L = 18, the old whole-system threshold) ...
+  double arrest_rupture_rate_per_disk = 1.0 / 280.0;
+  double arrest_dvy = 0.01;  // ... and |<Delta v_y>| below this, over a step's 2nd half
   bool operator==(const ForcingParams&) const = default;
 };
 

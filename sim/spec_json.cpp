@@ -24,6 +24,7 @@
 
 #include "fnv_hash.h"
 #include "json_fields.h"
+#include "time_step.h"
 
 namespace wetsim {
 namespace {
@@ -115,7 +116,7 @@ void visit_stage(V& v, ForcingStage& s) {
 
 template <class V>
 void visit_forcing_thresholds(V& v, ForcingParams& f) {
-  v.number("arrest_rupture_rate", f.arrest_rupture_rate, positive());
+  v.number("arrest_rupture_rate_per_disk", f.arrest_rupture_rate_per_disk, positive());
   v.number("arrest_dvy", f.arrest_dvy, positive());
 }
 
@@ -184,6 +185,13 @@ void check_cross(const RunSpec& s) {
   if (s.numerics.threads > 256) {
     fail("numerics.threads", "out of range", s.numerics.threads, "integer 1 .. 256");
   }
+  if (s.model.capillary && s.numerics.skin < minimum_skin(s)) {
+    fail("numerics.skin", "too small: a live bridge could leave the neighbour list in one step",
+         s.numerics.skin,
+         fmt::format("skin >= {:.3g} = 3 dt, the gap a bridged pair at relative speed 3 "
+                     "opens in one step",
+                     minimum_skin(s)));
+  }
   if (s.model.L < 2 * s.output.bin_width) {
     fail("output.bin_width", "too wide for the box", s.output.bin_width,
          fmt::format("0 < bin_width <= model.L / 2 = {}", s.model.L / 2));
@@ -196,6 +204,14 @@ void check_cross(const RunSpec& s) {
 // stage objects run in order.
 void read_forcing(Reader& r, ForcingParams& f) {
   f.stages.clear();
+  // The whole-system rate of spec version 1 meant something else at every L: refuse it by
+  // name rather than as an unknown key, so that an old spec says what to write instead.
+  if (const json* old = r.peek("arrest_rupture_rate")) {
+    fail(r.key_path("arrest_rupture_rate"),
+         "replaced by forcing.arrest_rupture_rate_per_disk (ruptures per disk per tau; the old "
+         "key counted the whole system, 1 per tau = 1/280 per disk at phi 0.7, L 18)",
+         old, "forcing.arrest_rupture_rate_per_disk, e.g. 0.00357142857");
+  }
   const json* sched = r.peek("schedule");
   if (sched != nullptr && sched->is_array()) {
     r.take("schedule");
@@ -249,7 +265,12 @@ RunSpec spec_from_json(const json& j) {
                             std::to_string(kSpecVersion));
   if (version != kSpecVersion) {
     const json v = version;
-    fail("spec_version", "unsupported spec version", &v, std::to_string(kSpecVersion));
+    fail("spec_version",
+         version == 1 ? "spec version 1 is no longer run: version 2 counts the arrest test per "
+                        "disk (forcing.arrest_rupture_rate_per_disk replaces "
+                        "forcing.arrest_rupture_rate) and early-stops over a sliding window"
+                      : "unsupported spec version",
+         &v, std::to_string(kSpecVersion));
   }
   read_section(top, "model", spec.model, [](auto& v, auto& s) { visit_model(v, s); });
   read_section(top, "numerics", spec.numerics, [](auto& v, auto& s) { visit_numerics(v, s); });

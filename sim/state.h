@@ -31,11 +31,36 @@ struct BinSums {
   }
 };
 
+// The early stop's sliding window over the last `arrested_time` of a fixed step, one block
+// per sample of the column bins: the ruptures in the block and the sample's Delta v_y (NaN
+// when a bin at x = 0 or L/2 was empty). Rings indexed by filled % size.
+struct QuietWindow {
+  std::vector<std::uint64_t> ruptures;
+  std::vector<double> dvy;
+  std::uint64_t filled = 0;          // blocks completed since the forcing step began
+  std::uint64_t open_ruptures = 0;   // ruptures since the last sample (the block being filled)
+  std::uint64_t window_ruptures = 0; // sum of `ruptures` (exact: integers)
+  void reset(std::size_t blocks) {
+    ruptures.assign(blocks, 0);
+    dvy.assign(blocks, 0.0);
+    filled = open_ruptures = window_ruptures = 0;
+  }
+};
+
+// Verdict of a forcing step. Undetermined: a column bin at x = 0 or L/2 stayed empty, so
+// Delta v_y is not defined; never read as fluid (or arrested).
+enum class StepVerdict : std::int32_t { kFluid = 0, kArrested = 1, kUndetermined = -1 };
+inline const char* verdict_name(std::int32_t v) {
+  return v == 1 ? "arrested" : v == 0 ? "fluid" : "undetermined";
+}
+
 // Summary of a finished forcing step, kept for result.json.
 struct StepSummary {
   std::int32_t stage = 0, kind = 0;
-  double F_e = 0, t_start = 0, t_end = 0, dvy = 0, dvy_harmonic = 0, rupture_rate = 0;
-  std::int32_t arrested = 0;
+  double F_e = 0, t_start = 0, t_end = 0, dvy = 0, dvy_harmonic = 0;
+  double rupture_rate = 0;    // ruptures per disk per tau over the verdict's window
+  std::int32_t arrested = 0;  // a StepVerdict
+  double arrest_time = -1;    // early stop: start of the quiet window (time since the step began)
 };
 
 struct State {
@@ -45,7 +70,10 @@ struct State {
   std::vector<double> x, y, vx, vy;  // positions (wrapped at each list rebuild), velocities
   std::vector<double> fx, fy;        // pair + field force at the current positions
   std::vector<double> field_fy;      // the field's part of fy (for the injected work)
-  std::vector<std::int32_t> image_x, image_y;
+  // Periodic image counters. 64-bit: an arrested packing drifts along y as a whole, ever
+  // faster (net field force F_e sum cos ~ F_e sqrt(N) / 2), and over a month-long run a
+  // 32-bit counter could overflow (undefined behaviour). Checkpoint format 3.
+  std::vector<std::int64_t> image_x, image_y;
   // Gear: scaled derivatives r_k = dt^k / k! d^k r / dt^k, k = 1..5 (empty for Verlet).
   std::array<std::vector<double>, 5> gear_x, gear_y;
 
@@ -77,9 +105,7 @@ struct State {
   double drag_work = 0;           // work against drag since the forcing began
   double bridge_loss = 0;         // energy lost at bridge events since the forcing began
   double energy_reference = 0;    // E_kin + E_pot when the forcing began
-  std::uint64_t quiet_since = 0;  // early stop: step of the last rupture (or step start)
-  double quiet_dvy_sum = 0;       // ... sum of sampled Delta v_y since then
-  std::uint64_t quiet_samples = 0;
+  QuietWindow quiet;              // early stop: ruptures and Delta v_y over the last arrested_time
   std::vector<StepSummary> finished_steps;
   double max_overlap_seen = 0;  // largest overlap / (R_i + R_j) during the forcing
 

@@ -21,6 +21,7 @@
 
 #include "capillary_bridge.h"
 #include "disk_species.h"
+#include "run_spec.h"
 
 namespace wetsim {
 
@@ -47,5 +48,23 @@ inline double default_time_step(const DiskSpecies& sp, double exponent, double s
   const double scale = std::pow(10.0, std::floor(std::log10(raw)) - 1.0);
   return std::floor(raw / scale) * scale;
 }
+
+// The dt a run uses: the spec's, or the default above for its model.
+inline double spec_time_step(const RunSpec& spec) {
+  if (spec.numerics.dt > 0) return spec.numerics.dt;
+  const DiskSpecies sp(spec.model.radius_ratio, spec.model.C, spec.model.epsilon,
+                       spec.numerics.skin);
+  // Repulsion-only scenes have no rupture distance to resolve.
+  const double s_c = spec.model.capillary ? spec.model.epsilon / kCapillaryForce : 1.0;
+  return default_time_step(sp, spec.model.exponent, s_c);
+}
+
+// The smallest skin that keeps every live bridge in the list: a bridged pair at gap s_c opens
+// by its relative speed times dt before the pair loop sees it rupture, and must still be in
+// the list then (else: "live bridge fell out"). Relative speeds of the sheared packings stay
+// below kMaxRelativeSpeed = 3 (the fastest head-on collisions of the hard-case tests), so the
+// skin must exceed 3 dt: 0.003 at the default dt = 1e-3, far below the 0.3 in use.
+inline constexpr double kMaxRelativeSpeed = 3.0;
+inline double minimum_skin(const RunSpec& spec) { return kMaxRelativeSpeed * spec_time_step(spec); }
 
 }  // namespace wetsim

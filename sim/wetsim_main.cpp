@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   run->add_option("--interrupt-after-steps", ropt.interrupt_after_steps,
                   "fault injection for tests: checkpoint and exit 75 at this step");
   run->add_flag("--quiet", ropt.quiet, "no progress lines");
+  run->add_option("--continue-from", ropt.continue_from,
+                  "a run folder whose final fixed step this run lengthens (at least doubles): "
+                  "go on from its continuation.bin");
   run->add_option("--progress-every", ropt.progress_every,
                   "seconds between updates of DIR/progress.json (default 5)");
 

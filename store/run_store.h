@@ -22,7 +22,7 @@ class StoreError : public std::runtime_error {  // message names the database fi
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr int kSchemaVersion = 4;
+inline constexpr int kSchemaVersion = 5;
 
 enum class RunState { kPending, kRunning, kInterrupted, kDone, kFailed };
 const char* to_string(RunState s);
@@ -87,6 +87,14 @@ struct BisectionTrial {
   std::string run_id;
   double F_e = 0;
   int round = 0;
+  int extension = 0;  // 0: the trial as planned; k: its duration doubled k times
+};
+
+// A run that goes on from another run's continuation state (wetsim run --continue-from).
+struct Continuation {
+  std::string run_id;
+  std::string source_run_id;
+  int extension = 0;
 };
 
 // A fluidization branch: a run started from a stored snapshot of its parent run.
@@ -154,6 +162,8 @@ class Store {
   std::vector<BisectionChain> chains(std::int64_t study) const;  // ordered by point, seed
   void add_trial(std::int64_t study, const std::string& chain, const BisectionTrial& t);
   std::vector<BisectionTrial> trials(std::int64_t study, const std::string& chain) const;
+  void add_continuation(const Continuation& c);
+  std::optional<Continuation> continuation(const std::string& run_id) const;
 
   // Fluidization branches (schema v3). add_branch is idempotent (INSERT OR IGNORE).
   void add_branch(const Branch& b);

@@ -47,22 +47,40 @@ std::vector<BisectionChain> Store::chains(std::int64_t study) const {
 void Store::add_trial(std::int64_t study, const std::string& chain, const BisectionTrial& t) {
   transaction([&] {
     Statement st(impl_->db,
-                 "INSERT OR IGNORE INTO bisection_trials (study_id, chain, run_id, F_e, round) "
-                 "VALUES (?1, ?2, ?3, ?4, ?5)");
-    st.bind_all(study, chain, t.run_id, t.F_e, t.round).run();
+                 "INSERT OR IGNORE INTO bisection_trials (study_id, chain, run_id, F_e, round, "
+                 "extension) VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
+    st.bind_all(study, chain, t.run_id, t.F_e, t.round, t.extension).run();
   });
 }
 
 std::vector<BisectionTrial> Store::trials(std::int64_t study, const std::string& chain) const {
   Statement st(impl_->db,
-               "SELECT run_id, F_e, round FROM bisection_trials WHERE study_id = ?1 AND "
-               "chain = ?2 ORDER BY round, F_e");
+               "SELECT run_id, F_e, round, extension FROM bisection_trials WHERE study_id = ?1 "
+               "AND chain = ?2 ORDER BY round, F_e, extension");
   st.bind(1, study).bind(2, chain);
   std::vector<BisectionTrial> out;
   while (st.step()) {
-    out.push_back({st.column_text(0), st.column_double(1), static_cast<int>(st.column_int64(2))});
+    out.push_back({st.column_text(0), st.column_double(1), static_cast<int>(st.column_int64(2)),
+                   static_cast<int>(st.column_int64(3))});
   }
   return out;
+}
+
+void Store::add_continuation(const Continuation& c) {
+  transaction([&] {
+    Statement st(impl_->db,
+                 "INSERT OR IGNORE INTO continuations (run_id, source_run_id, extension) "
+                 "VALUES (?1, ?2, ?3)");
+    st.bind_all(c.run_id, c.source_run_id, c.extension).run();
+  });
+}
+
+std::optional<Continuation> Store::continuation(const std::string& run_id) const {
+  Statement st(impl_->db,
+               "SELECT run_id, source_run_id, extension FROM continuations WHERE run_id = ?1");
+  st.bind(1, run_id);
+  if (!st.step()) return std::nullopt;
+  return Continuation{st.column_text(0), st.column_text(1), static_cast<int>(st.column_int64(2))};
 }
 
 void Store::add_branch(const Branch& b) {

@@ -128,7 +128,21 @@ ALTER TABLE study_runs ADD COLUMN point TEXT;
 UPDATE study_runs SET point = (SELECT point FROM runs WHERE runs.run_id = study_runs.run_id);
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2, kV3, kV4};
+// Version 5: extensions of bisection trials. A fluid trial below an arrested one is not
+// trusted ("not arrested yet"): it is continued for twice its duration, as a new run whose
+// spec is the trial's with the longer duration and which starts from the trial's
+// continuation state. `continuations` keeps that provenance per run (its source run and how
+// many extensions deep it is); a trial row carries its extension number.
+constexpr std::string_view kV5 = R"sql(
+CREATE TABLE continuations (
+  run_id TEXT PRIMARY KEY REFERENCES runs(run_id),
+  source_run_id TEXT NOT NULL REFERENCES runs(run_id),
+  extension INTEGER NOT NULL
+);
+ALTER TABLE bisection_trials ADD COLUMN extension INTEGER NOT NULL DEFAULT 0;
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

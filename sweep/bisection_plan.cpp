@@ -74,74 +74,131 @@ class BisectionPlan final : public AdaptivePlan {
       ctx_.store.link_run(ctx_.study_id, tr.run_id, c.point_json);
     }
     if (c.state != "open") return;
-    std::vector<double> arrested, fluid;
     for (const BisectionTrial& tr : trials) {
       const auto run = ctx_.store.run(tr.run_id);
       if (!run) continue;
       if (run->state == RunState::kFailed) {
-        c.state = "failed";
-        c.note = fmt::format("trial {} at F_e = {} failed: {}", tr.run_id, tr.F_e, run->error);
-        ctx_.store.upsert_chain(ctx_.study_id, c);
-        say(c, c.note);
-        return;
+        return fail(c, fmt::format("trial {} at F_e = {} failed: {}", tr.run_id, tr.F_e,
+                                   run->error));
       }
       if (run->state != RunState::kDone) return;  // the round is still running
+    }
+    // Each force's verdict is that of its longest (most extended) trial.
+    std::map<double, BisectionTrial> latest;
+    for (const BisectionTrial& tr : trials) {
+      auto it = latest.find(tr.F_e);
+      if (it == latest.end() || tr.extension > it->second.extension) latest[tr.F_e] = tr;
+    }
+    std::vector<double> arrested, fluid;
+    for (const auto& [f, tr] : latest) {
       const auto res = ctx_.store.result(tr.run_id);
-      (res && res->status == "arrested" ? arrested : fluid).push_back(tr.F_e);
+      const std::string status = res ? res->status : "";
+      if (status == "undetermined") {
+        return fail(c, fmt::format("trial {} at F_e = {}: verdict undetermined (a column bin at "
+                                   "x = 0 or L/2 stayed empty; raise output.bin_width)",
+                                   tr.run_id, f));
+      }
+      (status == "arrested" ? arrested : fluid).push_back(f);
     }
     std::vector<double> next;
+    std::vector<const BisectionTrial*> extend;  // fluid trials to run twice as long
     if (trials.empty()) {
       next = {on_grid(b.low, b.tolerance), on_grid(b.high, b.tolerance)};
       for (double x : cuts(b.low, b.high, c.trials_per_round, b.tolerance)) next.push_back(x);
     } else {
+      // Fluid below an arrested force only says "not arrested yet": extend it first.
+      const double top_arrested =
+          arrested.empty() ? -1 : *std::max_element(arrested.begin(), arrested.end());
+      for (double f : fluid) {
+        const BisectionTrial& tr = latest.at(f);
+        if (f < top_arrested && tr.extension < b.max_extensions) extend.push_back(&tr);
+      }
       const BisectionStep s = next_trials(arrested, fluid, b.tolerance, c.trials_per_round);
-      if (s.non_monotone > 0) {
-        c.note = fmt::format("{} arrested trial(s) above the lowest fluid force (ignored)",
-                             s.non_monotone);
+      if (extend.empty() && s.non_monotone > 0) {
+        c.note = fmt::format(
+            "non-monotone: {} fluid trial(s) below the arrested F_e = {:.6g} still flowed after "
+            "{} extension(s); bracket trusting arrest [{:.6g}, {:.6g}], trusting the fluid "
+            "trials [{:.6g}, {:.6g}]",
+            s.non_monotone, top_arrested, b.max_extensions, s.low, s.high, s.fluid_low,
+            s.fluid_high);
       }
-      if (s.closed) {
-        c.state = "closed";
-        c.low = s.low;
-        c.high = s.high;
-        ctx_.store.upsert_chain(ctx_.study_id, c);
-        say(c, fmt::format("F_s in [{:.6g}, {:.6g}] after {} rounds, {} trials", c.low, c.high,
-                           c.rounds, trials.size()));
-        return;
+      if (extend.empty() && s.closed) {
+        // Where `duration` is short for this L, the fluid end must also flow for longer.
+        const BisectionTrial& end = latest.at(s.high);
+        if (end.extension < b.confirm_extensions) {
+          extend.push_back(&end);
+        } else {
+          c.state = "closed";
+          c.low = s.low;
+          c.high = s.high;
+          ctx_.store.upsert_chain(ctx_.study_id, c);
+          say(c, fmt::format("F_s in [{:.6g}, {:.6g}] after {} rounds, {} trials", c.low,
+                             c.high, c.rounds, trials.size()));
+          return;
+        }
       }
-      if (!fluid.empty() && s.low > 0) {
-        c.low = s.low;
-        c.high = s.high;
+      if (extend.empty()) {
+        if (!fluid.empty() && s.low > 0) {
+          c.low = s.low;
+          c.high = s.high;
+        }
+        next = s.next;
       }
-      next = s.next;
     }
     if (c.rounds >= b.max_rounds) {
-      c.state = "failed";
-      c.note = fmt::format("no bracket within tolerance {} after {} rounds ({} arrested, {} fluid)",
-                           b.tolerance, c.rounds, arrested.size(), fluid.size());
-      ctx_.store.upsert_chain(ctx_.study_id, c);
-      say(c, c.note);
-      return;
+      return fail(c, fmt::format("no bracket within tolerance {} after {} rounds ({} arrested, {} "
+                                 "fluid)",
+                                 b.tolerance, c.rounds, arrested.size(), fluid.size()));
     }
     std::vector<json> specs, points;
+    std::vector<BisectionTrial> planned;
     for (double x : next) {
       json spec = t.canonical;
       spec["forcing"]["schedule"][0]["F_e"] = x;
       specs.push_back(std::move(spec));
       points.push_back(t.point);
+      planned.push_back({"", x, c.rounds, 0});
+    }
+    std::vector<std::string> sources;
+    for (const BisectionTrial* tr : extend) {
+      json spec = t.canonical;
+      spec["forcing"]["schedule"][0]["F_e"] = tr->F_e;
+      spec["forcing"]["schedule"][0]["duration"] = b.duration * std::ldexp(1.0, tr->extension + 1);
+      specs.push_back(std::move(spec));
+      points.push_back(t.point);
+      planned.push_back({"", tr->F_e, c.rounds, tr->extension + 1});
+      sources.push_back(tr->run_id);
     }
     const std::vector<PlannedRun> runs =
         plan_specs(specs, points, ctx_.wetsim, fmt::format("study {}: bisection", ctx_.study.file));
     ctx_.store.transaction([&] {
       register_runs(ctx_.store, ctx_.study_id, runs, ctx_.root);
       for (std::size_t k = 0; k < runs.size(); ++k) {
-        ctx_.store.add_trial(ctx_.study_id, c.chain, {runs[k].run_id, next[k], c.rounds});
+        planned[k].run_id = runs[k].run_id;
+        if (k >= next.size()) {
+          ctx_.store.add_continuation(
+              {runs[k].run_id, sources[k - next.size()], planned[k].extension});
+        }
+        ctx_.store.add_trial(ctx_.study_id, c.chain, planned[k]);
       }
       c.rounds += 1;
       ctx_.store.upsert_chain(ctx_.study_id, c);
     });
     std::string forces;
     for (double x : next) forces += fmt::format(" {:.6g}", x);
+    for (const BisectionTrial& p : planned) {
+      if (p.extension > 0)
+        forces += fmt::format(" {:.6g} (extended to {:g} tau)", p.F_e,
+                              b.duration * std::ldexp(1.0, p.extension));
+    }
     say(c, fmt::format("round {}: F_e ={}", c.rounds - 1, forces));
+  }
+
+  void fail(BisectionChain& c, const std::string& why) {
+    c.state = "failed";
+    c.note = why;
+    ctx_.store.upsert_chain(ctx_.study_id, c);
+    say(c, c.note);
   }
 
   void say(const BisectionChain& c, const std::string& what) {
@@ -164,17 +221,34 @@ BisectionStep next_trials(const std::vector<double>& arrested, const std::vector
     s.next = {on_grid(2 * top, tolerance)};
     return s;
   }
-  const double hi = *std::min_element(fluid.begin(), fluid.end());
-  double lo = -1;
-  for (double a : arrested) {
-    if (a < hi) lo = std::max(lo, a);
-    if (a > hi) ++s.non_monotone;
+  // Arrest is absorbing, so an arrested trial is the stronger verdict: F_s lies above the
+  // highest arrested force, and fluid trials below it (the caller extended them as far as
+  // allowed) are counted, not used. The bracket trusting them is kept for the report.
+  const double top_arrested =
+      arrested.empty() ? -1 : *std::max_element(arrested.begin(), arrested.end());
+  double hi = -1, fluid_hi = *std::min_element(fluid.begin(), fluid.end());
+  for (double f : fluid) {
+    if (f > top_arrested) {
+      hi = hi < 0 ? f : std::min(hi, f);
+    } else {
+      ++s.non_monotone;
+    }
   }
-  if (lo < 0) {  // fluid everywhere tried: widen downward
+  s.fluid_high = fluid_hi;
+  s.fluid_low = 0;
+  for (double a : arrested) {
+    if (a < fluid_hi) s.fluid_low = std::max(s.fluid_low, a);
+  }
+  if (hi < 0) {  // the highest trial arrested: F_s lies above; widen upward
+    s.next = {on_grid(2 * top, tolerance)};
+    return s;
+  }
+  if (top_arrested < 0) {  // fluid everywhere tried: widen downward
     s.next = {on_grid(hi / 2, tolerance)};
     s.high = hi;
     return s;
   }
+  const double lo = top_arrested;
   s.low = lo;
   s.high = hi;
   if (hi - lo <= tolerance * (1 + 1e-9)) {

@@ -17,12 +17,16 @@ namespace wetsweep {
 std::unique_ptr<AdaptivePlan> make_bisection_plan(const PlanContext& ctx);
 
 // The next trial forces of a chain, given what its trials found so far; empty with *closed
-// set when the bracket is within tolerance (then *low and *high hold it). Exposed for tests.
+// set when the bracket is within tolerance (then low and high hold it). The bracket trusts
+// arrest: [highest arrested, lowest fluid above it]. Exposed for tests.
 struct BisectionStep {
   std::vector<double> next;
   bool closed = false;
   double low = 0, high = 0;
-  int non_monotone = 0;  // arrested trials above the lowest fluid one (ignored, counted)
+  // Fluid trials below the highest arrested one (not used: arrest is absorbing, see the
+  // plan's extensions), and the bracket that trusting them would give.
+  int non_monotone = 0;
+  double fluid_low = 0, fluid_high = 0;
 };
 BisectionStep next_trials(const std::vector<double>& arrested, const std::vector<double>& fluid,
                           double tolerance, int k);

@@ -93,7 +93,7 @@ json branch_spec(const json& parent_canonical, const std::string& parent_id,
                          {"velocity_noise", b.velocity_noise}};
   json forcing = b.forcing;
   // The arrest thresholds are the parent's unless the branches set their own.
-  for (const char* k : {"arrest_rupture_rate", "arrest_dvy"}) {
+  for (const char* k : {"arrest_rupture_rate_per_disk", "arrest_dvy"}) {
     if (!forcing.contains(k)) forcing[k] = parent_canonical["forcing"][k];
   }
   spec["forcing"] = forcing;

@@ -41,15 +41,24 @@ void on_stop(int sig) { g_stop.store(sig); }
 
 // The worker's command line for a run: resume from a checkpoint if there is one, else start
 // afresh (clearing what an attempt that died before its first checkpoint left).
+// A continuation (an extended bisection trial) goes on from its source run's folder; wetsim
+// starts from the beginning by itself if that folder's continuation state is gone.
 std::vector<std::string> worker_command(const std::string& wetsim, const RunRecord& run,
-                                        const fs::path& dir) {
+                                        const fs::path& dir, const Store& store,
+                                        const fs::path& root) {
   if (has_checkpoint(dir)) return {wetsim, "run", "--resume", dir.string(), "--quiet"};
   for (const char* f : {"spec.json", "run.h5", "run.h5.tmp", "progress.json", "request.json"}) {
     fs::remove(dir / f);
   }
   fs::create_directories(dir);
   std::ofstream(dir / "request.json") << run.spec_json << "\n";
-  return {wetsim, "run", (dir / "request.json").string(), "--out", dir.string(), "--quiet"};
+  std::vector<std::string> cmd = {wetsim, "run", (dir / "request.json").string(), "--out",
+                                  dir.string(), "--quiet"};
+  if (const auto c = store.continuation(run.run_id)) {
+    cmd.push_back("--continue-from");
+    cmd.push_back((root / c->source_run_id).string());
+  }
+  return cmd;
 }
 
 // A run with numerics.threads = t takes t cores of the pool (all of them if it has fewer).
@@ -106,7 +115,8 @@ class Session {
           continue;
         }
         const pid_t pid =
-            pool_.start(worker_command(wetsim_, r, dir), (dir / "worker.log").string(), slots);
+            pool_.start(worker_command(wetsim_, r, dir, store_, root_), (dir / "worker.log").string(),
+                        slots);
         store_.mark_running(r.run_id, host_name(), pid, now_unix());
         r.attempts += 1;
         running[pid] = r;

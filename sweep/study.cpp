@@ -142,12 +142,18 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
   if (j.contains("branches") && !br) {
     r.fail("branches", "only allowed with measurement \"F_f_branches\"");
   }
+  if (s.base.contains("forcing") && s.base["forcing"].is_object() &&
+      s.base["forcing"].contains("arrest_rupture_rate")) {
+    r.fail("base.forcing.arrest_rupture_rate",
+           "replaced by base.forcing.arrest_rupture_rate_per_disk (ruptures per disk per tau; "
+           "the old key counted the whole system, 1 per tau = 1/280 per disk at phi 0.7, L 18)");
+  }
   if (bis) {
     if (!j.contains("bisection")) r.fail("bisection", "missing (measurement \"F_s_bisection\")");
     const json& b = j["bisection"];
     only_keys(r, b, "bisection",
               {"low", "high", "tolerance", "duration", "arrested_time", "trials_per_round",
-               "max_rounds"});
+               "max_rounds", "max_extensions", "confirm_extensions"});
     BisectionSettings x;
     x.low = positive_number(r, b, "bisection", "low", std::nullopt);
     x.high = positive_number(r, b, "bisection", "high", std::nullopt);
@@ -163,9 +169,18 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
     }
     x.trials_per_round = int_in(r, b, "bisection", "trials_per_round", 0, 1, 8);
     x.max_rounds = int_in(r, b, "bisection", "max_rounds", x.max_rounds, 2, 100);
+    x.max_extensions = int_in(r, b, "bisection", "max_extensions", x.max_extensions, 0, 10);
+    x.confirm_extensions =
+        int_in(r, b, "bisection", "confirm_extensions", x.confirm_extensions, 0, 10);
+    if (x.confirm_extensions > x.max_extensions) {
+      r.fail("bisection.confirm_extensions",
+             fmt::format("must not exceed max_extensions = {} (got {})", x.max_extensions,
+                         x.confirm_extensions));
+    }
     // The planner writes each trial's forcing; only the arrest thresholds may come from base.
     if (s.base.contains("forcing")) {
-      only_keys(r, s.base["forcing"], "base.forcing", {"arrest_rupture_rate", "arrest_dvy"});
+      only_keys(r, s.base["forcing"], "base.forcing",
+                {"arrest_rupture_rate_per_disk", "arrest_dvy"});
     }
     s.bisection = x;
   }

@@ -43,6 +43,13 @@ struct BisectionSettings {
   double arrested_time = 200;  // a trial stops early once arrested this long
   int trials_per_round = 0;    // 0: from the workers at launch (1 to 4 per chain)
   int max_rounds = 12;         // rounds before a chain that finds no bracket fails
+  // Below F_s fluid is transient (arrest is absorbing): a fluid trial below an arrested one
+  // only says "not arrested yet". It is extended (its duration doubled, going on from its
+  // own state) up to this many times before the point is called non-monotone.
+  int max_extensions = 2;
+  // Extensions of the bracket's fluid end before a chain closes, where `duration` is short
+  // against the arrest times at this L (0: none).
+  int confirm_extensions = 0;
 };
 
 // "F_f_branches": each run (a ramp down to solidification, maybe a quench) is the parent of

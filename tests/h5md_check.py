@@ -8,9 +8,9 @@ import sys
 import h5py
 import numpy as np
 
-SERIES = ["t", "F_e", "dvy", "dvy_harmonic", "bridges", "rupture_rate", "kinetic", "potential",
+SERIES = ["t", "F_e", "dvy", "dvy_harmonic", "bridges", "rupture_rate_per_disk", "v_com_x", "v_com_y", "kinetic", "potential",
           "injected", "dissipated", "drag_dissipated", "bridge_loss", "energy_residual"]
-STEPS = ["stage", "kind", "F_e", "t_start", "t_end", "dvy", "dvy_harmonic", "rupture_rate",
+STEPS = ["stage", "kind", "F_e", "t_start", "t_end", "dvy", "dvy_harmonic", "rupture_rate_per_disk",
          "arrested"]
 PROFILES = ["v_y", "dvy_dx", "n_small", "n_large"]
 
@@ -46,7 +46,7 @@ def main():
             check(d.shape == (n,) and d.dtype == dtype, f"particles/all/{name} shape/type")
         check(list(f["particles/all/id"][()]) == list(range(n)), "ids 0..N-1")
         for name, dtype in [("position", np.float64), ("velocity", np.float64),
-                            ("image", np.int32)]:
+                            ("image", np.int64)]:
             g = f["particles/all/" + name]
             check(g["value"].shape == (frames, n, 2) and g["value"].dtype == dtype,
                   f"{name}/value shape (F,N,2)")

@@ -93,12 +93,21 @@ TEST(BisectionRule, ClosesWithinToleranceAndWidensABadBracket) {
   s = next_trials({}, {0.004, 0.01}, 0.001, 2);  // fluid everywhere: look lower
   ASSERT_EQ(s.next.size(), 1u);
   EXPECT_DOUBLE_EQ(s.next[0], 0.002);
-  // An arrested trial above the lowest fluid one (the transition is stochastic near F_s) is
-  // counted, and the bracket is the one below the lowest fluid force.
+  // A fluid trial below an arrested one (still flowing after every extension the plan
+  // allowed) is counted, not used: arrest is absorbing, so the bracket trusts it, [0.02,
+  // 0.032]; the bracket that trusting the fluid trial would give is kept for the report.
+  // (The rule before issue 9 returned [0.004, 0.012] here: biased low.)
   s = next_trials({0.004, 0.02}, {0.012, 0.032}, 0.001, 1);
   EXPECT_EQ(s.non_monotone, 1);
-  EXPECT_EQ(s.low, 0.004);
-  EXPECT_EQ(s.high, 0.012);
+  EXPECT_EQ(s.low, 0.02);
+  EXPECT_EQ(s.high, 0.032);
+  EXPECT_EQ(s.fluid_low, 0.004);
+  EXPECT_EQ(s.fluid_high, 0.012);
+  // The highest trial arrested, with a fluid one below it: F_s lies above; widen upward.
+  s = next_trials({0.004, 0.02}, {0.012}, 0.001, 1);
+  EXPECT_EQ(s.non_monotone, 1);
+  ASSERT_EQ(s.next.size(), 1u);
+  EXPECT_DOUBLE_EQ(s.next[0], 0.04);
 }
 
 // A bracket per state point: "bisection.*" axes (here zipped with phi) set the chain's

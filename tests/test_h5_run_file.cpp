@@ -57,7 +57,9 @@ OutputBuffer batch(int b, int series, int steps, int frames) {
     s.dvy = r == 0 ? -0.0 : value(b, r, 2);
     s.dvy_harmonic = r == 1 ? std::numeric_limits<double>::quiet_NaN() : value(b, r, 3);
     s.bridges = 1000000000000LL * b + r;
-    s.rupture_rate = value(b, r, 5);
+    s.rupture_rate_per_disk = value(b, r, 5);
+    s.v_com_x = value(b, r, 17);
+    s.v_com_y = -value(b, r, 18);
     s.kinetic = value(b, r, 6);
     s.potential = -value(b, r, 7);
     s.injected = value(b, r, 8);
@@ -76,7 +78,7 @@ OutputBuffer batch(int b, int series, int steps, int frames) {
     s.t_end = value(b, r, 13);
     s.dvy = value(b, r, 14);
     s.dvy_harmonic = value(b, r, 15);
-    s.rupture_rate = value(b, r, 16);
+    s.rupture_rate_per_disk = value(b, r, 16);
     s.arrested = r % 2;
     for (int k = 0; k < kB; ++k) {
       s.v_y.push_back(value(b, r, 20 + k));
@@ -250,7 +252,9 @@ TEST_F(H5RunFile, AppendedValuesReadBackBitwise) {
   series("dvy", &SeriesRow::dvy);                    // holds a -0.0
   series("dvy_harmonic", &SeriesRow::dvy_harmonic);  // holds a NaN
   series("bridges", &SeriesRow::bridges);
-  series("rupture_rate", &SeriesRow::rupture_rate);
+  series("rupture_rate_per_disk", &SeriesRow::rupture_rate_per_disk);
+  series("v_com_x", &SeriesRow::v_com_x);
+  series("v_com_y", &SeriesRow::v_com_y);
   series("kinetic", &SeriesRow::kinetic);
   series("potential", &SeriesRow::potential);
   series("injected", &SeriesRow::injected);
@@ -270,7 +274,7 @@ TEST_F(H5RunFile, AppendedValuesReadBackBitwise) {
   steps("t_end", &StepRow::t_end);
   steps("dvy", &StepRow::dvy);
   steps("dvy_harmonic", &StepRow::dvy_harmonic);
-  steps("rupture_rate", &StepRow::rupture_rate);
+  steps("rupture_rate_per_disk", &StepRow::rupture_rate_per_disk);
   steps("arrested", &StepRow::arrested);
   const auto profile = [&](const char* name, std::vector<double> StepRow::*m) {
     std::vector<double> want;
@@ -318,7 +322,7 @@ TEST_F(H5RunFile, TruncateThenReappendEqualsUninterrupted) {
   EXPECT_EQ(h5_read_snapshot(path_, -1).frame.step, b1_.snapshots.back().step);
   EXPECT_TRUE(same(h5_append(path_, b2_, c1), c2));
   const Dump a = dump(direct), b = dump(path_);
-  EXPECT_EQ(a.size(), 44u);  // every dataset of the layout
+  EXPECT_EQ(a.size(), 46u);  // every dataset of the layout
   ASSERT_EQ(a.size(), b.size());
   for (const auto& [name, ds] : a) {
     ASSERT_TRUE(b.count(name)) << name;
@@ -410,7 +414,7 @@ TEST_F(H5RunFile, ReadableByH5pyAsH5md) {
   GTEST_SKIP() << "TEST_SOURCE_DIR not defined";
 #else
   if (std::system("/usr/bin/python3 -c 'import h5py' >/dev/null 2>&1") != 0)
-    GTEST_SKIP() << "no /usr/bin/python3 with h5py";
+    FAIL() << "no /usr/bin/python3 with h5py (Debian python3-h5py; scripts/setup.sh installs it)";
   const auto [c1, c2] = write_two(path_);
   const std::string cmd = std::string("/usr/bin/python3 ") + TEST_SOURCE_DIR + "/h5md_check.py '" +
                           path_ + "' " + std::to_string(c2.snapshots) + " " + std::to_string(kN) +

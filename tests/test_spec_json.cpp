@@ -61,7 +61,7 @@ void expect_same(const RunSpec& a, const RunSpec& b) {
     EXPECT_EQ(s.stop_at_transition, t.stop_at_transition);
     EXPECT_EQ(s.drag, t.drag);
   }
-  EXPECT_EQ(a.forcing.arrest_rupture_rate, b.forcing.arrest_rupture_rate);
+  EXPECT_EQ(a.forcing.arrest_rupture_rate_per_disk, b.forcing.arrest_rupture_rate_per_disk);
   EXPECT_EQ(a.forcing.arrest_dvy, b.forcing.arrest_dvy);
   EXPECT_EQ(a.output.series_every, b.output.series_every);
   EXPECT_EQ(a.output.bin_width, b.output.bin_width);
@@ -91,7 +91,7 @@ void expect_refused(const char* spec, const std::string& fragment) {
 // or the reader ignored shows up in the round trip.
 json everything_changed() {
   return json::parse(R"({
-    "spec_version": 1,
+    "spec_version": 2,
     "model": {"phi": 0.82, "epsilon": 0.05, "L": 40, "exponent": 1.5, "C": 200,
               "radius_ratio": 1.2, "capillary": false},
     "numerics": {"integrator": "gear5", "dt": 0.001, "skin": 0.25, "check_neighbours": true},
@@ -100,7 +100,7 @@ json everything_changed() {
                     "initial_scale": 0.3, "inflation_time": 50, "relax_max_overlap": 2e-3,
                     "relax_max_kinetic": 1e-9, "relax_max_time": 3000, "temper_time": 100,
                     "snapshot_file": "runs/abc/run.h5", "snapshot_frame": 7},
-    "forcing": {"arrest_rupture_rate": 0.5, "arrest_dvy": 0.02, "schedule": [
+    "forcing": {"arrest_rupture_rate_per_disk": 0.5, "arrest_dvy": 0.02, "schedule": [
       {"schedule": "quench", "duration": 50, "drag": 3, "F_e": 0.001},
       {"schedule": "ramp", "start": 0.004, "stop": 0.03, "step": 0.001, "hold": 200,
        "initial_hold": 0, "stop_at_transition": true},
@@ -188,7 +188,7 @@ TEST(SpecJson, ChangedValueChangesHash) {
 // finished runs would be recomputed. Bump kSpecVersion deliberately and update the value.
 TEST(SpecJson, GoldenHashOfDefaultSpec) {
   const RunSpec s = spec_from_json(json::object());
-  EXPECT_EQ(spec_hash_hex(s), "00f1c83ea6aa8e61");
+  EXPECT_EQ(spec_hash_hex(s), "1c2ad71671668878");  // spec version 2 (issue 9)
   EXPECT_EQ(spec_hash_hex(s).size(), 16u);
 }
 
@@ -431,8 +431,8 @@ TEST(SpecJsonErrors, OutputCheckpointVersion) {
   EXPECT_NE(error_of(json::parse(R"({"checkpoint": {"every_seconds": 0}})"))
                 .find("checkpoint.every_seconds: out of range"),
             std::string::npos);
-  EXPECT_EQ(error_of(json::parse(R"({"spec_version": 2})")),
-            "spec: spec_version: unsupported spec version (got 2; allowed: 1)");
+  EXPECT_EQ(error_of(json::parse(R"({"spec_version": 3})")),
+            "spec: spec_version: unsupported spec version (got 3; allowed: 2)");
   EXPECT_NE(error_of(json::parse(R"({"spec_version": 1.0})")).find("must be an integer"),
             std::string::npos);
 }

@@ -52,7 +52,10 @@ std::string write_study(const std::string& dir, double hold, double checkpoint_e
           {"stop_at_transition", stop < 0.02},
           {"step", 0.01},
           {"hold", hold},
-          {"initial_hold", hold}}}}},
+          {"initial_hold", hold},
+          // The old whole-system threshold (1 per tau) at these 124-132 disks: holds this
+          // short see too few ruptures for the default 1/280 per disk to tell.
+          {"arrest_rupture_rate_per_disk", 1.0 / 128}}}}},
       {"axes", {{"model.phi", {0.68, 0.72}}, {"preparation.seed", {{"from", 1}, {"to", 2}}}}}};
   const std::string path = dir + "/tiny.json";
   std::ofstream(path) << j.dump(2);
