@@ -109,9 +109,10 @@ class BisectionPlan final : public AdaptivePlan {
       // Fluid below an arrested force only says "not arrested yet": extend it first.
       const double top_arrested =
           arrested.empty() ? -1 : *std::max_element(arrested.begin(), arrested.end());
-      for (double f : fluid) {
-        const BisectionTrial& tr = latest.at(f);
-        if (f < top_arrested && tr.extension < b.max_extensions) extend.push_back(&tr);
+      std::map<double, int> fluid_extensions;
+      for (double f : fluid) fluid_extensions[f] = latest.at(f).extension;
+      for (double f : fluid_to_extend(arrested, fluid_extensions, b.max_extensions)) {
+        extend.push_back(&latest.at(f));
       }
       const BisectionStep s = next_trials(arrested, fluid, b.tolerance, c.trials_per_round);
       if (extend.empty() && s.non_monotone > 0) {
@@ -261,6 +262,18 @@ BisectionStep next_trials(const std::vector<double>& arrested, const std::vector
   s.next.erase(std::unique(s.next.begin(), s.next.end()), s.next.end());
   if (s.next.empty()) s.closed = true;  // the grid cannot cut it finer
   return s;
+}
+
+std::vector<double> fluid_to_extend(const std::vector<double>& arrested,
+                                    const std::map<double, int>& fluid_extensions,
+                                    int max_extensions) {
+  std::vector<double> out;
+  if (arrested.empty()) return out;
+  const double top = *std::max_element(arrested.begin(), arrested.end());
+  for (const auto& [f, ext] : fluid_extensions) {
+    if (f < top && ext < max_extensions) out.push_back(f);
+  }
+  return out;
 }
 
 std::unique_ptr<AdaptivePlan> make_bisection_plan(const PlanContext& ctx) {

@@ -8,7 +8,9 @@
 // its run ids, are a function of the results alone: a resumed study plans the same trials.
 #pragma once
 
+#include <map>
 #include <memory>
+#include <vector>
 
 #include "adaptive_plan.h"
 
@@ -30,5 +32,12 @@ struct BisectionStep {
 };
 BisectionStep next_trials(const std::vector<double>& arrested, const std::vector<double>& fluid,
                           double tolerance, int k);
+
+// Fluid forces (with the extensions their trials had) below the highest arrested force whose
+// trials may be extended once more: below F_s fluid is transient and arrest absorbing, so such
+// a trial only says "not arrested yet". Exposed for tests.
+std::vector<double> fluid_to_extend(const std::vector<double>& arrested,
+                                    const std::map<double, int>& fluid_extensions,
+                                    int max_extensions);
 
 }  // namespace wetsweep

@@ -92,6 +92,13 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
   return 0;
 }
 
+namespace {
+// A trial's or run's verdict as stored (result.json's status of a fixed-force run).
+const char* outcome_of(const std::string& status) {
+  return status == "arrested" ? "arrested" : status == "undetermined" ? "undetermined" : "fluid";
+}
+}  // namespace
+
 int print_results(const std::string& db, const std::string& study, Format format,
                   std::ostream& out) {
   auto store = open_existing(db);
@@ -113,9 +120,8 @@ int print_results(const std::string& db, const std::string& study, Format format
       tj.push_back({{"run_id", t.run_id},
                     {"F_e", t.F_e},
                     {"round", t.round},
-                    {"outcome", res == results.end()               ? "pending"
-                                : res->second.status == "arrested" ? "arrested"
-                                                                   : "fluid"}});
+                    {"extension", t.extension},
+                    {"outcome", res == results.end() ? "pending" : outcome_of(res->second.status)}});
     }
     json cj = {{"chain", c.chain},
                {"point", json::parse(c.point_json)},
@@ -157,8 +163,12 @@ int print_results(const std::string& db, const std::string& study, Format format
       j["trial_F_e"] = t->second.second.F_e;
       j["round"] = t->second.second.round;
       if (const auto it = results.find(r.run_id); it != results.end()) {
-        j["outcome"] = it->second.status == "arrested" ? "arrested" : "fluid";
+        j["outcome"] = outcome_of(it->second.status);
       }
+    }
+    if (const auto c = store->continuation(r.run_id)) {  // an extended trial
+      j["continues"] = c->source_run_id;
+      j["extension"] = c->extension;
     }
     if (const auto b = store->branch(r.run_id)) {
       j["parent"] = b->parent_run_id;
@@ -202,15 +212,22 @@ int print_results(const std::string& db, const std::string& study, Format format
   }
   if (!chains_json.empty()) {
     out << fmt::format(
-        "bisection chains ({}): bracket [low, high], arrested at low, fluid at high\n",
+        "bisection chains ({}): bracket [low, high], arrested at low, fluid at high (trials: a "
+        "arrested, f fluid, u undetermined, ? running; +k: extended k times, each doubling the "
+        "duration)\n",
         chains_json.size());
     for (const auto& c : chains_json) {
       std::string forces;
       for (const auto& t : c["trials"]) {
-        forces += fmt::format(" {}{}", num(t["F_e"].get<double>()),
-                              t["outcome"] == "arrested" ? "a"
-                              : t["outcome"] == "fluid"  ? "f"
-                                                         : "?");
+        // 0.0085a arrested, 0.009f fluid, 0.009f+1 the same trial after one extension
+        // (twice the duration), u undetermined, ? still running.
+        const int ext = t["extension"].get<int>();
+        forces += fmt::format(" {}{}{}", num(t["F_e"].get<double>()),
+                              t["outcome"] == "arrested"       ? "a"
+                              : t["outcome"] == "fluid"        ? "f"
+                              : t["outcome"] == "undetermined" ? "u"
+                                                               : "?",
+                              ext > 0 ? fmt::format("+{}", ext) : "");
       }
       out << fmt::format(
           "  seed {:<3} {:<6} [{}, {}] F_s {} rounds {} trials:{} {}{}\n", c["seed"].dump(),

@@ -110,6 +110,63 @@ TEST(BisectionRule, ClosesWithinToleranceAndWidensABadBracket) {
   EXPECT_DOUBLE_EQ(s.next[0], 0.04);
 }
 
+// Which fluid trials the plan extends: those below the highest arrested force, while they
+// have had fewer than max_extensions. Before issue 9 none was: the fluid trial stayed the
+// bracket's upper end and F_s came out low.
+TEST(BisectionRule, ExtendsFluidTrialsBelowAnArrestedOne) {
+  using wetsweep::fluid_to_extend;
+  EXPECT_EQ(fluid_to_extend({0.004, 0.02}, {{0.012, 0}, {0.032, 0}}, 2),
+            std::vector<double>{0.012});
+  EXPECT_EQ(fluid_to_extend({0.004, 0.02}, {{0.012, 2}, {0.032, 0}}, 2),
+            std::vector<double>{});  // extended as far as allowed: now non-monotone
+  EXPECT_EQ(fluid_to_extend({0.004, 0.008}, {{0.012, 0}, {0.032, 0}}, 2),
+            std::vector<double>{});  // monotone: nothing to extend
+  EXPECT_EQ(fluid_to_extend({}, {{0.012, 0}}, 2), std::vector<double>{});
+  EXPECT_EQ(fluid_to_extend({0.03}, {{0.01, 0}, {0.02, 1}}, 1), std::vector<double>{0.01});
+}
+
+// confirm_extensions = 1: a chain closes only once its bracket's fluid end has flowed for
+// twice the duration, run as a continuation of that trial (its provenance in the store, its
+// worker started from the trial's continuation state).
+TEST(BisectionStudy, FluidEndIsExtendedBeforeTheChainCloses) {
+  const std::string dir = fresh("extend");
+  json def = bisection_study(2);
+  def["name"] = "bis";
+  def["axes"]["preparation.seed"] = {1};
+  def["bisection"]["max_extensions"] = 1;
+  def["bisection"]["confirm_extensions"] = 1;
+  const std::string study = write(dir, "bis", def);
+  Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const json r = results(dir, "bis");
+  ASSERT_EQ(r["bisection_chains"].size(), 1u);
+  const json& c = r["bisection_chains"][0];
+  ASSERT_EQ(c["state"], "closed") << c.dump(1);
+  std::map<std::string, json> runs;
+  for (const auto& run : r["runs"]) runs[run["run_id"]] = run;
+  int extended_high = 0;
+  for (const auto& t : c["trials"]) {
+    if (t["extension"] == 0) continue;
+    const json& run = runs.at(t["run_id"]);
+    ASSERT_TRUE(run.contains("continues")) << run.dump(1);
+    EXPECT_EQ(run["extension"], t["extension"]);
+    // Its source is the same force's trial one extension shorter.
+    bool source_found = false;
+    for (const auto& u : c["trials"]) {
+      source_found = source_found || (u["run_id"] == run["continues"] && u["F_e"] == t["F_e"] &&
+                                      u["extension"].get<int>() + 1 == t["extension"].get<int>());
+    }
+    EXPECT_TRUE(source_found) << t.dump();
+    std::ifstream log(dir + "/store/" + t["run_id"].get<std::string>() + "/worker.log");
+    const std::string text((std::istreambuf_iterator<char>(log)), {});
+    EXPECT_NE(text.find("continues"), std::string::npos) << text;
+    if (t["F_e"] == c["high"] && t["outcome"] == "fluid") ++extended_high;
+  }
+  EXPECT_EQ(extended_high, 1) << c.dump(1);
+  o = sh(kSweep + " --db " + db(dir) + " results bis");
+  EXPECT_NE(o.output.find("f+1"), std::string::npos) << o.output;
+}
+
 // A bracket per state point: "bisection.*" axes (here zipped with phi) set the chain's
 // settings and stay out of the spec and the state point; elsewhere they are refused.
 TEST(BisectionStudy, BracketPerStatePointFromZippedAxes) {

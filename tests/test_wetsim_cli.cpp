@@ -50,7 +50,7 @@ void expect_same_runs(const std::string& a, const std::string& b) {
   EXPECT_EQ(ja["steps"], jb["steps"]);
   EXPECT_EQ(ja["critical"], jb["critical"]);
   EXPECT_EQ(ja["steps_taken"], jb["steps_taken"]);
-  if (!h5py_available()) GTEST_SKIP() << "h5py missing: run.h5 comparison skipped";
+  ASSERT_TRUE(h5py_available()) << "no /usr/bin/python3 with h5py (Debian python3-h5py)";
   const Outcome cmp =
       sh("/usr/bin/python3 " TEST_SOURCE_DIR "/h5_compare.py " + a + "/run.h5 " + b + "/run.h5");
   EXPECT_EQ(cmp.rc, 0) << cmp.output;
@@ -154,6 +154,50 @@ TEST(WetsimCli, ExistingRunFolderIsNotOverwritten) {
   const Outcome o = sh(kExe + " run " + spec + " --out " + dir + "/r --quiet");
   EXPECT_EQ(o.rc, 2);
   EXPECT_NE(o.output.find("already holds this run"), std::string::npos) << o.output;
+}
+
+// wetsim run --continue-from: a fixed trial of 2D tau continued from the D-tau trial's
+// continuation.bin ends with the run.h5 datasets and result.json of the 2D trial run from the
+// start; a spec that differs elsewhere is refused (exit 2); a corrupt continuation state only
+// costs time (the run starts from the beginning, with the same result).
+TEST(WetsimCli, ContinuedTrialEqualsTheLongerTrialRunStraight) {
+  const std::string dir = fresh_dir("cli_continue");
+  RunSpec s = testing::small_ramp_spec("verlet");
+  ForcingStage st;
+  st.schedule = "fixed";
+  st.F_e = 0.012;
+  st.duration = 20;
+  st.early_stop = true;
+  st.arrested_time = 5;
+  s.forcing.stages = {st};
+  const std::string d1 = dir + "/d1", d2 = dir + "/d2", straight = dir + "/straight";
+  std::ofstream(dir + "/short.json") << spec_to_json(s).dump(2);
+  s.forcing.stages[0].duration = 40;
+  std::ofstream(dir + "/long.json") << spec_to_json(s).dump(2);
+  ASSERT_EQ(sh(kExe + " run " + dir + "/short.json --out " + d1 + " --quiet").rc, 0);
+  ASSERT_TRUE(fs::exists(d1 + "/continuation.bin"));
+  Outcome o = sh(kExe + " run " + dir + "/long.json --out " + d2 + " --continue-from " + d1);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("continues " + d1), std::string::npos) << o.output;
+  ASSERT_EQ(sh(kExe + " run " + dir + "/long.json --out " + straight + " --quiet").rc, 0);
+  expect_same_runs(d2, straight);
+  // Not a continuation of d1: another force.
+  s.forcing.stages[0].F_e = 0.013;
+  std::ofstream(dir + "/other.json") << spec_to_json(s).dump(2);
+  o = sh(kExe + " run " + dir + "/other.json --out " + dir + "/d3 --continue-from " + d1);
+  EXPECT_EQ(o.rc, 2) << o.output;
+  EXPECT_NE(o.output.find("--continue-from"), std::string::npos) << o.output;
+  // A corrupt continuation state: named, and the run starts afresh to the same result.
+  {
+    std::fstream f(d1 + "/continuation.bin", std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(200);
+    f.put('\x5a');
+  }
+  o = sh(kExe + " run " + dir + "/long.json --out " + dir + "/d4 --continue-from " + d1);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("continuation.bin"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("running from the start"), std::string::npos) << o.output;
+  expect_same_runs(dir + "/d4", straight);
 }
 
 }  // namespace
