@@ -175,6 +175,13 @@ def fig678_dependence(study, out):
             if p.get("n_Ff", 0) > 0:
                 ax.errorbar(xf(p), p["Ff_mean"] * s, yerr=p["Ff_se"] * s, fmt="*b")
         write_csv(base + ".csv", ["phi", "epsilon", "L", "n", "Fs_L_over_8eps", "se", "n_Ff", "Ff_L_over_8eps", "Ff_se"], rows)
+        if key == "L":  # the paper's Fig. 6: F_s L / (8 eps) close to 2 and 5, independent of L
+            xs = sorted({1 / p["L"] for p in pts} | {0.0})
+            for phi, level, colour in ((0.70, 2.0, "g"), (0.82, 5.0, "m")):
+                if any(abs(p["phi"] - phi) < 1e-9 for p in pts):
+                    ax.plot(xs, [level] * len(xs), colour + "--", lw=0.8,
+                            label=f"paper F_s L/(8 eps) ~ {level:g} (phi {phi:.2f})")
+            ax.legend(fontsize=7)
         if key == "L" and any(p.get("n_Ff", 0) > 0 for p in pts):
             xs = sorted(1 / p["L"] for p in pts)
             ax.plot(xs, [1.9 + 60 * x for x in xs], "b:", lw=0.8, label="paper F_f fit 1.9 + 60/L (phi 0.7)")

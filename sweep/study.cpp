@@ -359,7 +359,8 @@ Study read_study(const std::string& file) {
 namespace {
 
 // An axis over a bisection setting: "bisection.low", "high", "tolerance", "duration" or
-// "arrested_time", a number > 0, in an "F_s_bisection" study only.
+// "arrested_time", a number > 0, or "max_extensions", "confirm_extensions", an integer
+// 0 .. 10, in an "F_s_bisection" study only.
 void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const json& v,
                    std::size_t index) {
   const std::string where = fmt::format("{}[{}]", a.where, index);
@@ -369,6 +370,19 @@ void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const js
         fmt::format("study {}: {}: bisection axes need measurement "
                     "\"F_s_bisection\"",
                     s.file, a.where));
+  }
+  if (key == "max_extensions" || key == "confirm_extensions") {  // integers 0 .. 10
+    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 10) {
+      throw StudyError(fmt::format("study {}: {}: must be an integer 0 .. 10 (got {})", s.file,
+                                   where, v.dump()));
+    }
+    (key == "max_extensions" ? b.max_extensions : b.confirm_extensions) = v.get<int>();
+    if (b.confirm_extensions > b.max_extensions) {
+      throw StudyError(fmt::format(
+          "study {}: {}: confirm_extensions ({}) must not exceed max_extensions ({})", s.file,
+          where, b.confirm_extensions, b.max_extensions));
+    }
+    return;
   }
   if (!v.is_number() || !(v.get<double>() > 0)) {
     throw StudyError(
@@ -388,7 +402,7 @@ void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const js
   } else {
     throw StudyError(
         fmt::format("study {}: {}: unknown bisection setting (allowed: low, high, "
-                    "tolerance, duration, arrested_time)",
+                    "tolerance, duration, arrested_time, max_extensions, confirm_extensions)",
                     s.file, a.where));
   }
 }

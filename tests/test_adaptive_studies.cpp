@@ -174,7 +174,8 @@ TEST(BisectionStudy, BracketPerStatePointFromZippedAxes) {
   def["zip"] = {{{"model.phi", {0.6, 0.8}},
                  {"bisection.low", {0.002, 0.01}},
                  {"bisection.high", {0.01, 0.05}},
-                 {"bisection.tolerance", {0.001, 0.005}}}};
+                 {"bisection.tolerance", {0.001, 0.005}},
+                 {"bisection.confirm_extensions", {0, 1}}}};
   const auto runs = wetsweep::expand(wetsweep::study_from_json(def, "zip.json"));
   ASSERT_EQ(runs.size(), 4u);  // 2 phi x 2 seeds
   for (const auto& r : runs) {
@@ -183,10 +184,15 @@ TEST(BisectionStudy, BracketPerStatePointFromZippedAxes) {
     EXPECT_EQ(r.bisection->low, dense ? 0.01 : 0.002);
     EXPECT_EQ(r.bisection->high, dense ? 0.05 : 0.01);
     EXPECT_EQ(r.bisection->tolerance, dense ? 0.005 : 0.001);
-    EXPECT_EQ(r.bisection->duration, 200);  // not an axis: the study's
+    EXPECT_EQ(r.bisection->confirm_extensions, dense ? 1 : 0);
+    EXPECT_EQ(r.bisection->max_extensions, 2);  // not an axis: the default
+    EXPECT_EQ(r.bisection->duration, 200);      // not an axis: the study's
     EXPECT_FALSE(r.point.contains("bisection.low"));
     EXPECT_FALSE(r.spec.contains("bisection"));
   }
+  def["zip"][0]["bisection.confirm_extensions"] = {0, 3};  // beyond max_extensions = 2
+  EXPECT_THROW(wetsweep::expand(wetsweep::study_from_json(def, "zip.json")), wetsweep::StudyError);
+  def["zip"][0].erase("bisection.confirm_extensions");
   def["zip"][0]["bisection.high"] = {0.001, 0.05};  // below low at phi = 0.6
   EXPECT_THROW(wetsweep::expand(wetsweep::study_from_json(def, "zip.json")), wetsweep::StudyError);
   def["zip"][0].erase("bisection.high");

@@ -131,7 +131,7 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   EXPECT_EQ(o.rc, 0) << o.output;
   EXPECT_NE(o.output.find("B = "), std::string::npos) << o.output;
   if (sh("/usr/bin/python3 -c 'import h5py, matplotlib'").rc != 0) {
-    GTEST_SKIP() << "no h5py/matplotlib: wetsweep plot not tried";
+    FAIL() << "no /usr/bin/python3 with h5py and matplotlib (scripts/setup.sh installs them)";
   }
   o = sh(kSweep + " --db " + db(dir) + " plot tiny --out " + dir + "/fig");
   ASSERT_EQ(o.rc, 0) << o.output;
