@@ -96,26 +96,30 @@ double kinetic_energy(const State& s, const double* inv_mass) {
   return e;
 }
 
-Velocity2 centre_of_mass_velocity(const State& s, const double* inv_mass) {
-  double px = 0, py = 0, m = 0;
+namespace {
+struct Momentum {
+  double px = 0, py = 0, mass = 0;
+};
+Momentum total_momentum(const State& s, const double* inv_mass) {
+  Momentum p;
   for (std::size_t i = 0; i < s.size(); ++i) {
     const double mi = 1.0 / inv_mass[i];
-    px += mi * s.vx[i];
-    py += mi * s.vy[i];
-    m += mi;
+    p.px += mi * s.vx[i];
+    p.py += mi * s.vy[i];
+    p.mass += mi;
   }
-  return m > 0 ? Velocity2{px / m, py / m} : Velocity2{};
+  return p;
+}
+}  // namespace
+
+Velocity2 centre_of_mass_velocity(const State& s, const double* inv_mass) {
+  const Momentum p = total_momentum(s, inv_mass);
+  return p.mass > 0 ? Velocity2{p.px / p.mass, p.py / p.mass} : Velocity2{};
 }
 
 double centre_of_mass_kinetic_energy(const State& s, const double* inv_mass) {
-  double px = 0, py = 0, m = 0;
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    const double mi = 1.0 / inv_mass[i];
-    px += mi * s.vx[i];
-    py += mi * s.vy[i];
-    m += mi;
-  }
-  return m > 0 ? 0.5 * (px * px + py * py) / m : 0.0;
+  const Momentum p = total_momentum(s, inv_mass);
+  return p.mass > 0 ? 0.5 * (p.px * p.px + p.py * p.py) / p.mass : 0.0;
 }
 
 }  // namespace wetsim
