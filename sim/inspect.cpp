@@ -87,7 +87,7 @@ int inspect(const std::string& path) {
       ok = false;
     }
   }
-  for (const char* name : {kCheckpointFile, kPreviousCheckpointFile}) {
+  for (const char* name : {kCheckpointFile, kPreviousCheckpointFile, kContinuationFile}) {
     if (fs::exists(d / name)) ok = show_checkpoint((d / name).string()) && ok;
   }
   if (fs::exists(d / "run.h5")) ok = show_h5((d / "run.h5").string()) && ok;

@@ -197,6 +197,27 @@ TEST(MonthSafeState, ImageCountersBeyondInt32RoundTrip) {
   EXPECT_NEAR(static_cast<double>(f.image[2 * s.id[1] + 1]), -4e9, 1.0);
 }
 
+// 6b. Format 2 (32-bit images, the old early-stop fields), written by the wetsim before
+// issue 9 (commit f83f61e) mid-ramp at L = 12, is still read: the same step, disks, bridges,
+// finished steps and ruptures as that wetsim's `inspect` printed for it.
+TEST(MonthSafeState, FormatTwoCheckpointIsStillRead) {
+  const LoadedCheckpoint c =
+      read_checkpoint(std::string(TEST_SOURCE_DIR) + "/data/checkpoint_format2.bin", 0);
+  EXPECT_EQ(c.version, 2u);
+  EXPECT_EQ(c.spec_hash, 0xb38a93d92d28b154ULL);
+  EXPECT_EQ(c.state.step, 16000u);
+  EXPECT_EQ(c.state.size(), 124u);
+  EXPECT_EQ(c.bridges.size(), 162u);
+  EXPECT_EQ(c.state.ruptures, 6u);
+  ASSERT_EQ(c.state.finished_steps.size(), 1u);
+  EXPECT_EQ(c.state.finished_steps[0].kind, 1);  // the initial hold
+  ASSERT_EQ(c.state.image_x.size(), 124u);
+  double v2 = 0;
+  for (std::size_t i = 0; i < c.state.size(); ++i)
+    v2 += 0.5 * (c.state.vx[i] * c.state.vx[i] + c.state.vy[i] * c.state.vy[i]);
+  EXPECT_NEAR(v2, 2.75021, 1e-5);
+}
+
 // 7. A uniform translation of the whole packing changes no pair distance: no rebuild. A
 // single disk moving beyond half the skin still forces one.
 TEST(MonthSafeState, UniformTranslationDoesNotRebuildTheList) {
