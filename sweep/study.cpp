@@ -161,11 +161,15 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
       r.fail("bisection.high", fmt::format("must exceed low = {} (got {})", x.low, x.high));
     }
     x.tolerance = positive_number(r, b, "bisection", "tolerance", std::nullopt);
-    x.duration = positive_number(r, b, "bisection", "duration", x.duration);
+    if (b.contains("duration")) {
+      x.duration = positive_number(r, b, "bisection", "duration", std::nullopt);
+    }
     x.arrested_time = positive_number(r, b, "bisection", "arrested_time", x.arrested_time);
-    if (x.arrested_time >= x.duration) {
+    // Without a duration, each L gets default_trial_duration(L), at least 1000 tau.
+    const double shortest = x.duration > 0 ? x.duration : default_trial_duration(0);
+    if (x.arrested_time >= shortest) {
       r.fail("bisection.arrested_time",
-             fmt::format("must be below duration = {} (got {})", x.duration, x.arrested_time));
+             fmt::format("must be below duration = {} (got {})", shortest, x.arrested_time));
     }
     x.trials_per_round = int_in(r, b, "bisection", "trials_per_round", 0, 1, 8);
     x.max_rounds = int_in(r, b, "bisection", "max_rounds", x.max_rounds, 2, 100);
@@ -433,6 +437,19 @@ std::vector<ExpandedRun> expand(const Study& s) {
         if (a.path != kSeedPath) run.point[a.path] = v;
         run.origin.emplace_back(&a, index[f]);
       }
+    }
+    if (run.bisection && run.bisection->duration <= 0) {  // the L-dependent default
+      const json* L = run.spec.contains("model") && run.spec["model"].is_object() &&
+                              run.spec["model"].contains("L")
+                          ? &run.spec["model"]["L"]
+                          : nullptr;
+      if (!L || !L->is_number()) {
+        throw StudyError(fmt::format(
+            "study {}: bisection.duration: not given, and its default (max(1000, {} L) tau) "
+            "needs model.L in base or an axis at {}",
+            s.file, kTrialTauPerL, run.point.dump()));
+      }
+      run.bisection->duration = default_trial_duration(L->get<double>());
     }
     if (run.bisection && !(run.bisection->high > run.bisection->low)) {
       throw StudyError(fmt::format("study {}: bisection: high = {} must exceed low = {} at {}",

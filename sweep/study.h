@@ -16,6 +16,8 @@
 // path they came from.
 #pragma once
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -37,9 +39,17 @@ struct Axis {
 
 // "F_s_bisection": F_s per state point and seed from protocol-I fixed-force runs, the
 // bracket [low, high] narrowed until high - low <= tolerance (bisection_plan.h).
+// The default trial duration at box size L: max(1000, kTrialTauPerL L) tau. Arrest times of
+// protocol-I packings grow about linearly with L (median at 0.8 F_s: 80, 149, 338, 439 tau at
+// L = 18, 40, 80, 120); near F_s the slowest arrests seen were about 30 L at L <= 40.
+inline constexpr double kTrialTauPerL = 25.0;
+inline double default_trial_duration(double L) { return std::max(1000.0, kTrialTauPerL * L); }
+
 struct BisectionSettings {
   double low = 0, high = 0, tolerance = 0;
-  double duration = 1000;      // tau of each trial; a fluid trial runs it all
+  // Tau of each trial; a fluid trial runs it all. 0 (the default): default_trial_duration(L),
+  // from the arrest times measured against L (README, "How long arrest takes").
+  double duration = 0;
   double arrested_time = 200;  // a trial stops early once arrested this long
   int trials_per_round = 0;    // 0: from the workers at launch (1 to 4 per chain)
   int max_rounds = 12;         // rounds before a chain that finds no bracket fails

@@ -167,6 +167,28 @@ TEST(BisectionStudy, FluidEndIsExtendedBeforeTheChainCloses) {
   EXPECT_NE(o.output.find("f+1"), std::string::npos) << o.output;
 }
 
+// Without bisection.duration each L gets max(1000, 25 L) tau (the arrest times grow with L);
+// that default needs model.L, and says so when it is missing.
+TEST(BisectionStudy, DefaultTrialDurationGrowsWithL) {
+  json def = bisection_study();
+  def["bisection"].erase("duration");
+  def["axes"] = {{"model.L", {12, 40, 80, 120}}};
+  def["base"]["model"].erase("L");
+  std::map<double, double> got;
+  for (const auto& r : wetsweep::expand(wetsweep::study_from_json(def, "d.json"))) {
+    got[r.point["model.L"].get<double>()] = r.bisection->duration;
+  }
+  EXPECT_EQ(got, (std::map<double, double>{{12, 1000}, {40, 1000}, {80, 2000}, {120, 3000}}));
+  def["axes"] = {{"preparation.seed", {1}}};
+  try {
+    wetsweep::expand(wetsweep::study_from_json(def, "d.json"));
+    ADD_FAILURE() << "a default duration without model.L was accepted";
+  } catch (const wetsweep::StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("bisection.duration"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("model.L"), std::string::npos) << e.what();
+  }
+}
+
 // A bracket per state point: "bisection.*" axes (here zipped with phi) set the chain's
 // settings and stay out of the spec and the state point; elsewhere they are refused.
 TEST(BisectionStudy, BracketPerStatePointFromZippedAxes) {
