@@ -40,8 +40,9 @@ struct Axis {
 // "F_s_bisection": F_s per state point and seed from protocol-I fixed-force runs, the
 // bracket [low, high] narrowed until high - low <= tolerance (bisection_plan.h).
 // The default trial duration at box size L: max(1000, kTrialTauPerL L) tau. Arrest times of
-// protocol-I packings grow about linearly with L (median at 0.8 F_s: 80, 149, 338, 439 tau at
-// L = 18, 40, 80, 120); near F_s the slowest arrests seen were about 30 L at L <= 40.
+// protocol-I packings grow with L, roughly as 4 L (median 80, 149, 338, 439 tau at L = 18,
+// 40, 80, 120 under 0.8, 0.8, 0.91, 0.94 F_s); the slowest arrests of the bisection trials,
+// nearer F_s, took up to 723 tau at L <= 40 (README, "How long arrest takes").
 inline constexpr double kTrialTauPerL = 25.0;
 inline double default_trial_duration(double L) { return std::max(1000.0, kTrialTauPerL * L); }
 
