@@ -248,44 +248,54 @@ RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const Row
           before.snapshots + rows.snapshots.size()};
 }
 
+namespace {
+
+// Refuses to cut `path` (holding `have`) back to counts it does not reach.
+void check_cut(const std::string& path, const RowCounts& have, const RowCounts& c) {
+  if (have.series < c.series || have.steps < c.steps || have.snapshots < c.snapshots)
+    fail(path, fmt::format("cannot cut back to {}: the file holds only {}", describe(c),
+                           describe(have)));
+}
+
+// Every dataset of an open file cut back to `c` rows.
+void cut_back(h5::File& f, const RowCounts& c) {
+  series_columns([&](const char* col, auto) { f.resize(kSeries + col, c.series); });
+  step_columns([&](const char* col, auto) { f.resize(kSteps + col, c.steps); });
+  profile_columns([&](const char* col, auto) { f.resize(kProfiles + col, c.steps); });
+  frame_elements([&](const char* e, auto) {
+    for (const char* col : {"/step", "/time", "/value"})
+      f.resize(kParticles + e + col, c.snapshots);
+  });
+  f.resize(kBridges + "value", f.read<std::int64_t>(kBridges + "offset", c.snapshots, 1)[0]);
+  f.resize(kBridges + "offset", c.snapshots + 1);
+  f.resize(kBridges + "step", c.snapshots);
+  f.resize(kBridges + "time", c.snapshots);
+}
+
+}  // namespace
+
 void h5_truncate(const std::string& path, const RowCounts& c) {
   h5::quiet();
   const Held h = held(path);
-  if (h.counts.series < c.series || h.counts.steps < c.steps || h.counts.snapshots < c.snapshots)
-    fail(path, fmt::format("cannot cut back to {}: the file holds only {}", describe(c),
-                           describe(h.counts)));
+  check_cut(path, h.counts, c);
   if (h.counts == c) return;
-  h5::rewrite(path, [&](h5::File& f) {
-    series_columns([&](const char* col, auto) { f.resize(kSeries + col, c.series); });
-    step_columns([&](const char* col, auto) { f.resize(kSteps + col, c.steps); });
-    profile_columns([&](const char* col, auto) { f.resize(kProfiles + col, c.steps); });
-    frame_elements([&](const char* e, auto) {
-      for (const char* col : {"/step", "/time", "/value"})
-        f.resize(kParticles + e + col, c.snapshots);
-    });
-    f.resize(kBridges + "value", f.read<std::int64_t>(kBridges + "offset", c.snapshots, 1)[0]);
-    f.resize(kBridges + "offset", c.snapshots + 1);
-    f.resize(kBridges + "step", c.snapshots);
-    f.resize(kBridges + "time", c.snapshots);
-  });
+  h5::rewrite(path, [&](h5::File& f) { cut_back(f, c); });
 }
 
+// One copy of the source, changed in place and renamed over `path`.
 void h5_continue_run_file(const std::string& source, const std::string& path,
                           const RowCounts& counts, const std::string& spec_json) {
   h5::quiet();
-  {
-    h5::TmpGuard guard{path + ".tmp"};
-    h5::copy_file(source, guard.tmp);
-    {
-      h5::File f(path, guard.tmp, h5::File::Mode::kWrite);
-      f.delete_attr("/", "spec");
-      f.attr("/", "spec", spec_json);
-      f.close();
-    }
-    h5::commit(path, guard.tmp);
-    guard.keep = true;
-  }
-  h5_truncate(path, counts);
+  check_cut(source, held(source).counts, counts);
+  h5::TmpGuard guard{path + ".tmp"};
+  h5::copy_file(source, guard.tmp);
+  h5::File f(path, guard.tmp, h5::File::Mode::kWrite);
+  f.delete_attr("/", "spec");
+  f.attr("/", "spec", spec_json);
+  cut_back(f, counts);
+  f.close();
+  h5::commit(path, guard.tmp);
+  guard.keep = true;
 }
 
 RowCounts h5_counts(const std::string& path) {

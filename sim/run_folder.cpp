@@ -39,13 +39,18 @@ struct Paths {
 
 // Writes the buffered rows to run.h5, then the checkpoint, in that order: the checkpoint's
 // row counts then never exceed what run.h5 holds.
-void save(Engine& e, const Paths& p, std::uint64_t hash, double& session_wall) {
-  State& s = e.state();
+// `file` = nullptr: the rotating checkpoint; else that one file (the continuation state).
+void save(State& s, const Paths& p, std::uint64_t hash, double& session_wall,
+          const char* file = nullptr) {
   s.wall_seconds += session_wall;
   session_wall = 0;
   s.written = h5_append(p.h5, s.pending, s.written);
   s.pending.clear();
-  write_checkpoint(p.dir, s, hash);
+  if (file) {
+    write_state_file(p.dir, file, s, hash);
+  } else {
+    write_checkpoint(p.dir, s, hash);
+  }
 }
 
 // Advisory, so not fsynced: a torn or stale progress.json costs nothing.
@@ -101,11 +106,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
   // The state before the last fixed step's verdict, for a longer trial to go on from.
   e.set_before_last_verdict([&](State& s) {
     account();
-    s.wall_seconds += session_wall;
-    session_wall = 0;
-    s.written = h5_append(p.h5, s.pending, s.written);
-    s.pending.clear();
-    write_state_file(p.dir, kContinuationFile, s, hash);
+    save(s, p, hash, session_wall, kContinuationFile);
   });
   auto should_pause = [&] {
     if (e.state().step % kPauseCheck != 0) return false;  // keeps the clock off the hot path
@@ -124,7 +125,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
     for (;;) {
       const Engine::Stop stop = e.advance(should_pause);
       account();
-      save(e, p, hash, session_wall);
+      save(e.state(), p, hash, session_wall);
       last_save = Clock::now();
       write_progress(p, e, first_step, planned, since_start());
       if (stop == Engine::Stop::kDone) break;
@@ -233,10 +234,14 @@ int run_new(const std::string& spec_path, const std::string& out_dir, const RunO
                     "--out folder",
                     out_dir));
   }
-  Engine e(spec);
-  if (!opt.continue_from.empty() && continue_run(e, spec, canonical, p, opt.continue_from)) {
-    return drive(e, p, spec_hash_hex(spec), spec_hash(spec), opt);
+  if (!opt.continue_from.empty()) {
+    Engine c(spec);
+    if (continue_run(c, spec, canonical, p, opt.continue_from)) {
+      return drive(c, p, spec_hash_hex(spec), spec_hash(spec), opt);
+    }
   }
+  // A fresh engine: a failed continuation may have restored part of another state into its own.
+  Engine e(spec);
   if (spec.preparation.protocol == "snapshot") {
     StoredSnapshot snap;
     try {

@@ -187,6 +187,15 @@ TEST(WetsimCli, ContinuedTrialEqualsTheLongerTrialRunStraight) {
   o = sh(kExe + " run " + dir + "/other.json --out " + dir + "/d3 --continue-from " + d1);
   EXPECT_EQ(o.rc, 2) << o.output;
   EXPECT_NE(o.output.find("--continue-from"), std::string::npos) << o.output;
+  // The state restores but the source's run.h5 is gone: named, and the run starts afresh
+  // from a clean engine (not from the half-restored state) to the same result.
+  fs::copy(d1, dir + "/d1_no_h5", fs::copy_options::recursive);
+  fs::remove(dir + "/d1_no_h5/run.h5");
+  o = sh(kExe + " run " + dir + "/long.json --out " + dir + "/d5 --continue-from " + dir +
+         "/d1_no_h5");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("running from the start"), std::string::npos) << o.output;
+  expect_same_runs(dir + "/d5", straight);
   // A corrupt continuation state: named, and the run starts afresh to the same result.
   {
     std::fstream f(d1 + "/continuation.bin", std::ios::in | std::ios::out | std::ios::binary);
