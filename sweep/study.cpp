@@ -142,12 +142,6 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
   if (j.contains("branches") && !br) {
     r.fail("branches", "only allowed with measurement \"F_f_branches\"");
   }
-  if (s.base.contains("forcing") && s.base["forcing"].is_object() &&
-      s.base["forcing"].contains("arrest_rupture_rate")) {
-    r.fail("base.forcing.arrest_rupture_rate",
-           "replaced by base.forcing.arrest_rupture_rate_per_disk (ruptures per disk per tau; "
-           "the old key counted the whole system, 1 per tau = 1/280 per disk at phi 0.7, L 18)");
-  }
   if (bis) {
     if (!j.contains("bisection")) r.fail("bisection", "missing (measurement \"F_s_bisection\")");
     const json& b = j["bisection"];
@@ -182,9 +176,11 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
                          x.confirm_extensions));
     }
     // The planner writes each trial's forcing; only the arrest thresholds may come from base.
+    // Spec version 1's arrest_rupture_rate passes here so that wetsim, the one judge of a
+    // spec, refuses it with the key that replaced it.
     if (s.base.contains("forcing")) {
       only_keys(r, s.base["forcing"], "base.forcing",
-                {"arrest_rupture_rate_per_disk", "arrest_dvy"});
+                {"arrest_rupture_rate_per_disk", "arrest_dvy", "arrest_rupture_rate"});
     }
     s.bisection = x;
   }

@@ -16,6 +16,7 @@
 #include "engine.h"
 #include "small_runs.h"
 #include "spec_json.h"
+#include "spec_oracle.h"
 #include "study.h"
 
 namespace wetsim {
@@ -102,8 +103,8 @@ TEST(ArrestTest, OldWholeSystemKeyIsRefusedNamingTheNewOne) {
                          {{"schedule", "fixed"}, {"F_e", 0.01}, {"duration", 10},
                           {"arrest_rupture_rate", 1.0}}}}},
                       {"axes", {{"preparation.seed", {1}}}}};
-  try {
-    wetsweep::study_from_json(study, "old.json");
+  try {  // as `wetsweep launch` checks a study: parsed, then every spec judged by wetsim
+    wetsweep::plan_runs(wetsweep::study_from_json(study, "old.json"), WETSIM_EXE);
     ADD_FAILURE() << "old key accepted";
   } catch (const std::exception& err) {
     const std::string m = err.what();
