@@ -22,9 +22,15 @@ import sys
 
 
 def runs_of(wetsweep, db, study):
-    out = subprocess.run([wetsweep, "--db", db, "results", study, "--json"], check=True,
-                         capture_output=True, text=True).stdout
-    return json.loads(out[out.index("{"):])
+    try:
+        p = subprocess.run([wetsweep, "--db", db, "results", study, "--json"],
+                           capture_output=True, text=True)
+    except OSError as e:
+        sys.exit(f"arrest_times: cannot run {wetsweep}: {e.strerror} (build it, or give --wetsweep)")
+    if p.returncode != 0:
+        sys.exit(f"arrest_times: {wetsweep} results {study} failed (exit {p.returncode}): "
+                 f"{(p.stderr or p.stdout).strip()}")
+    return json.loads(p.stdout[p.stdout.index("{"):])
 
 
 def main():
@@ -44,11 +50,14 @@ def main():
             path = os.path.join(root, run["run_id"], "result.json")
             if run["state"] != "done" or not os.path.exists(path):
                 continue
-            res = json.load(open(path))
+            try:
+                res = json.load(open(path))
+                spec = json.load(open(os.path.join(root, run["run_id"], "spec.json")))
+            except (OSError, ValueError) as e:
+                sys.exit(f"arrest_times: {path} or its spec.json: {e}")
             steps = res.get("steps", [])
             if len(steps) != 1 or steps[0]["kind"] != "fixed":
                 continue
-            spec = json.load(open(os.path.join(root, run["run_id"], "spec.json")))
             st = steps[0]
             arrested = st["state"] == "arrested"
             duration = spec["forcing"]["schedule"][0]["duration"]
