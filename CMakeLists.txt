@@ -24,6 +24,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)  # numerics.threads: one large run 
 find_package(SQLite3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
+add_subdirectory(contract)
 add_subdirectory(sim)
 add_subdirectory(store)
 add_subdirectory(sweep)

@@ -1,11 +1,19 @@
 # The engine. It links neither store nor sweep: the driver talks to it only through
 # spec.json in and a run folder out.
-file(GLOB SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM SIM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/wetsim_main.cpp)
+# One folder per room, lowest first (docs/architecture.md): spec (the run's definition), model
+# (species, laws, bridge, field), neighbours, forces, integrate, engine (one run in memory),
+# io (files of a run folder), tools (benchmarks, inspection). Includes name the room:
+# "model/box.h".
+set(SIM_ROOMS spec model neighbours state forces integrate engine io tools)
+set(SIM_SOURCES)
+foreach(room ${SIM_ROOMS})
+  file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
+  list(APPEND SIM_SOURCES ${room_sources})
+endforeach()
 add_library(sim STATIC ${SIM_SOURCES})
 target_include_directories(sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(sim SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
-target_link_libraries(sim PUBLIC nlohmann_json::nlohmann_json fmt::fmt PRIVATE ${HDF5_C_LIBRARIES}
+target_link_libraries(sim PUBLIC contract nlohmann_json::nlohmann_json fmt::fmt PRIVATE ${HDF5_C_LIBRARIES}
                       OpenMP::OpenMP_CXX)
 
 add_executable(wetsim wetsim_main.cpp)

@@ -1,4 +1,4 @@
-// wetsim: runs ONE simulation of a sheared wet granulate (DESIGN section 9).
+// wetsim: runs ONE simulation of a sheared wet granulate (docs/architecture.md).
 //   wetsim run SPEC.json --out DIR     a new run
 //   wetsim run --resume DIR            continue from DIR's newest valid checkpoint
 //   wetsim inspect DIR|FILE            verify checksums, print a summary
@@ -8,18 +8,20 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "accuracy_ladder.h"
-#include "bench.h"
-#include "checkpoint.h"
-#include "file_util.h"
-#include "h5_run_file.h"
-#include "inspect.h"
-#include "run_folder.h"
-#include "spec_command.h"
-#include "spec_json.h"
+#include "contract/exit_codes.h"
+#include "tools/accuracy_ladder.h"
+#include "tools/bench.h"
+#include "io/checkpoint.h"
+#include "io/file_util.h"
+#include "io/h5_run_file.h"
+#include "tools/inspect.h"
+#include "io/run_folder.h"
+#include "tools/spec_command.h"
+#include "spec/spec_json.h"
 
 int main(int argc, char** argv) {
   using namespace wetsim;
+  using namespace wetcontract;  // exit codes
   CLI::App app{
       "wetsim: one run of sheared bidisperse wet disks (capillary bridges, cosine "
       "body force)"};

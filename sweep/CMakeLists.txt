@@ -4,7 +4,7 @@ file(GLOB SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 list(REMOVE_ITEM SWEEP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/wetsweep_main.cpp)
 add_library(sweep STATIC ${SWEEP_SOURCES})
 target_include_directories(sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sweep PUBLIC store nlohmann_json::nlohmann_json fmt::fmt PRIVATE Eigen3::Eigen)
+target_link_libraries(sweep PUBLIC store contract nlohmann_json::nlohmann_json fmt::fmt PRIVATE Eigen3::Eigen)
 
 add_executable(wetsweep wetsweep_main.cpp)
 target_link_libraries(wetsweep PRIVATE sweep CLI11::CLI11)

@@ -16,6 +16,8 @@
 #include <thread>
 
 #include "adaptive_plan.h"
+#include "contract/exit_codes.h"
+#include "contract/run_folder_files.h"
 #include "branch_plan.h"
 #include "driver_lock.h"
 #include "ingest.h"
@@ -35,6 +37,7 @@ using nlohmann::json;
 using wetstore::RunRecord;
 using wetstore::RunState;
 using wetstore::Store;
+using namespace wetcontract;  // the run folder's files, wetsim's exit codes
 
 std::atomic<int> g_stop{0};
 void on_stop(int sig) { g_stop.store(sig); }
@@ -47,12 +50,12 @@ std::vector<std::string> worker_command(const std::string& wetsim, const RunReco
                                         const fs::path& dir, const Store& store,
                                         const fs::path& root) {
   if (has_checkpoint(dir)) return {wetsim, "run", "--resume", dir.string(), "--quiet"};
-  for (const char* f : {"spec.json", "run.h5", "run.h5.tmp", "progress.json", "request.json"}) {
+  for (const char* f : {kSpecFile, kRunFile, kRunFileTmp, kProgressFile, kRequestFile}) {
     fs::remove(dir / f);
   }
   fs::create_directories(dir);
-  std::ofstream(dir / "request.json") << run.spec_json << "\n";
-  std::vector<std::string> cmd = {wetsim, "run", (dir / "request.json").string(), "--out",
+  std::ofstream(dir / kRequestFile) << run.spec_json << "\n";
+  std::vector<std::string> cmd = {wetsim, "run", (dir / kRequestFile).string(), "--out",
                                   dir.string(), "--quiet"};
   if (const auto c = store.continuation(run.run_id)) {
     cmd.push_back("--continue-from");
@@ -110,12 +113,12 @@ class Session {
         RunRecord r = queue.front();
         queue.erase(queue.begin());
         const fs::path dir = root_ / r.run_id;
-        if (fs::exists(dir / "result.json")) {  // finished while no driver watched
+        if (fs::exists(dir / kResultFile)) {  // finished while no driver watched
           ingest(store_, r, dir);
           continue;
         }
         const pid_t pid =
-            pool_.start(worker_command(wetsim_, r, dir, store_, root_), (dir / "worker.log").string(),
+            pool_.start(worker_command(wetsim_, r, dir, store_, root_), (dir / kWorkerLog).string(),
                         slots);
         store_.mark_running(r.run_id, host_name(), pid, now_unix());
         r.attempts += 1;
@@ -153,7 +156,7 @@ class Session {
           "wetsweep: interrupted; every run kept its checkpoint. Resume with: wetsweep resume "
           "--db {}\n",
           store_.path());
-      return 75;
+      return kExitInterrupted;  // wetsweep's own exit says the same as wetsim's
     }
     int failed = 0;
     for (const auto id : studies_) failed += store_.counts(id)[RunState::kFailed];
@@ -167,8 +170,8 @@ class Session {
     for (const auto id : studies_) {
       for (const RunRecord& r : store_.runs(id, RunState::kFailed)) {
         const fs::path dir = root_ / r.run_id;
-        for (const char* f : {"result.json", "checkpoint.bin", "checkpoint.new.bin",
-                              "checkpoint.prev.bin", "run.h5", "progress.json", "spec.json"}) {
+        for (const char* f : kCheckpointFiles) fs::remove(dir / f);
+        for (const char* f : {kResultFile, kRunFile, kProgressFile, kSpecFile}) {
           fs::remove(dir / f);
         }
         store_.mark_state(r.run_id, RunState::kPending, "", 0, 0, 0, now_unix());
@@ -220,21 +223,21 @@ class Session {
     const fs::path dir = root_ / r.run_id;
     const double t = now_unix();
     if (e.lost) {  // no exit status: judge by the folder
-      if (fs::exists(dir / "result.json")) {
+      if (fs::exists(dir / kResultFile)) {
         ingest(store_, r, dir);
         return std::nullopt;
       }
       store_.mark_state(r.run_id, RunState::kInterrupted, "worker exit status lost", -1, 0, 0, t);
       return stopping ? std::nullopt : store_.run(r.run_id);
     }
-    if (!e.signaled && e.code == 0) {
+    if (!e.signaled && e.code == kExitOk) {
       ingest(store_, r, dir);
       view.log(fmt::format("wetsweep: finished {}", describe(r)));
       return std::nullopt;
     }
     const std::int64_t step = checkpoint_step(dir);
-    if (!e.signaled && e.code == 75) {
-      store_.mark_state(r.run_id, RunState::kInterrupted, "", 75, step, 0, t);
+    if (!e.signaled && e.code == kExitInterrupted) {
+      store_.mark_state(r.run_id, RunState::kInterrupted, "", kExitInterrupted, step, 0, t);
       if (stopping) return std::nullopt;
       view.log(
           fmt::format("wetsweep: {} was interrupted from outside; starting it again", describe(r)));
@@ -242,11 +245,11 @@ class Session {
     }
     const std::string why = e.signaled ? fmt::format("worker killed by signal {}", e.code)
                                        : fmt::format("worker exited with status {}", e.code);
-    const bool deterministic = !e.signaled && (e.code == 2 || e.code == 3);
+    const bool deterministic = !e.signaled && exit_is_deterministic(e.code);
     if (deterministic || r.attempts >= max_attempts_) {
-      // Exit 3 (instability) and 2 (bad input) would fail the same way again: no blind retry.
-      std::string error = fmt::format("{}: {}", why, log_tail(dir / "worker.log"));
-      if (fs::exists(dir / "result.json")) {
+      // Instability and bad input would fail the same way again: no blind retry.
+      std::string error = fmt::format("{}: {}", why, log_tail(dir / kWorkerLog));
+      if (fs::exists(dir / kResultFile)) {
         ingest(store_, r, dir);  // a failure result.json carries the engine's own message
       } else {
         store_.mark_state(r.run_id, RunState::kFailed, error, e.signaled ? -e.code : e.code, 0, 0,

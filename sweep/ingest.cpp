@@ -3,10 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
-#include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+
+#include "contract/checkpoint_header.h"
+#include "contract/run_folder_files.h"
 
 namespace wetsweep {
 namespace {
@@ -28,21 +31,22 @@ double now_unix() {
 }
 
 bool has_checkpoint(const fs::path& dir) {
-  for (const char* f : {"checkpoint.bin", "checkpoint.new.bin", "checkpoint.prev.bin"}) {
+  for (const char* f : wetcontract::kCheckpointFiles) {
     if (fs::exists(dir / f)) return true;
   }
   return false;
 }
 
+// From the headers alone (wetsim verifies the whole file when it resumes from one).
 std::int64_t checkpoint_step(const fs::path& dir) {
   std::int64_t best = 0;
-  for (const char* f : {"checkpoint.bin", "checkpoint.new.bin", "checkpoint.prev.bin"}) {
+  for (const char* f : wetcontract::kCheckpointFiles) {
     std::ifstream in(dir / f, std::ios::binary);
-    char head[32];
-    if (!in.read(head, sizeof head) || std::string(head, 8) != "WETSIMCK") continue;
-    std::int64_t step;
-    std::memcpy(&step, head + 24, sizeof step);
-    best = std::max(best, step);
+    std::array<unsigned char, wetcontract::kCheckpointHeaderBytes> head{};
+    if (!in.read(reinterpret_cast<char*>(head.data()), head.size())) continue;
+    const auto h = wetcontract::decode_checkpoint_header(head.data(), head.size());
+    if (!h) continue;
+    best = std::max(best, static_cast<std::int64_t>(h->step));
   }
   return best;
 }
@@ -58,7 +62,7 @@ std::string log_tail(const fs::path& log, std::size_t max_chars) {
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::path& dir) {
   json r;
   try {
-    std::ifstream in(dir / "result.json");
+    std::ifstream in(dir / wetcontract::kResultFile);
     r = json::parse(in);
   } catch (const std::exception& e) {
     store.mark_state(run.run_id, RunState::kFailed,

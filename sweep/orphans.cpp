@@ -8,6 +8,7 @@
 #include <iostream>
 #include <thread>
 
+#include "contract/run_folder_files.h"
 #include "ingest.h"
 
 namespace wetsweep {
@@ -52,7 +53,7 @@ void stop_orphans(wetstore::Store& store, const std::string& host, const fs::pat
       }
       if (is_our_worker(r.pid, dir)) ::kill(static_cast<pid_t>(r.pid), SIGKILL);
     }
-    if (fs::exists(dir / "result.json")) {
+    if (fs::exists(dir / wetcontract::kResultFile)) {
       ingest(store, r, dir);
     } else {
       store.mark_state(r.run_id, RunState::kInterrupted, "its driver stopped without it", 0,

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "contract/run_folder_files.h"
 #include "ingest.h"
 
 namespace wetsweep {
@@ -12,7 +13,7 @@ namespace wetsweep {
 namespace fs = std::filesystem;
 
 std::optional<RunProgress> read_progress(const fs::path& dir) {
-  std::ifstream in(dir / "progress.json");
+  std::ifstream in(dir / wetcontract::kProgressFile);
   if (!in) return std::nullopt;
   try {
     const auto j = nlohmann::json::parse(in);

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "run_spec.h"
+#include "spec/run_spec.h"
 
 namespace wetsim::testing {
 

@@ -10,12 +10,14 @@
 #include <numbers>
 #include <random>
 
-#include "checkpoint.h"
-#include "column_bins.h"
-#include "cosine_field.h"
-#include "engine.h"
+#include "contract/checkpoint_header.h"
+#include "contract/run_folder_files.h"
+#include "io/checkpoint.h"
+#include "engine/column_bins.h"
+#include "model/cosine_field.h"
+#include "engine/engine.h"
 #include "small_runs.h"
-#include "spec_json.h"
+#include "spec/spec_json.h"
 #include "spec_oracle.h"
 #include "study.h"
 
@@ -188,8 +190,8 @@ TEST(MonthSafeState, ImageCountersBeyondInt32RoundTrip) {
   s.image_y[1] = -4'000'000'000LL;
   const std::string dir = testing::fresh_dir("images64");
   write_checkpoint(dir, s, 42);
-  const LoadedCheckpoint c = read_checkpoint(dir + "/" + kCheckpointFile, 42);
-  EXPECT_EQ(c.version, kCheckpointVersion);
+  const LoadedCheckpoint c = read_checkpoint(dir + "/" + wetcontract::kCheckpointFile, 42);
+  EXPECT_EQ(c.version, wetcontract::kCheckpointVersion);
   EXPECT_EQ(c.state.image_x, s.image_x);
   EXPECT_EQ(c.state.image_y, s.image_y);
   // Snapshots (H5MD image, int64 since format 3) carry them too, within one box of wrapping.
@@ -225,7 +227,7 @@ TEST(MonthSafeState, UniformTranslationDoesNotRebuildTheList) {
   ModelParams model;
   model.L = 20;
   NumericsParams numerics;  // skin 0.3
-  ForceField ff(model, numerics);
+  ForceField ff(ModelConstants(model, numerics.skin), model, numerics);
   State s;
   for (int i = 0; i < 100; ++i) {
     s.id.push_back(i);

@@ -7,8 +7,8 @@
 #include <filesystem>
 #include <fstream>
 
-#include "checkpoint.h"
-#include "engine.h"
+#include "io/checkpoint.h"
+#include "engine/engine.h"
 #include "small_runs.h"
 
 namespace wetsim {

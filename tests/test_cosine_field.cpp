@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "cosine_field.h"
-#include "rng.h"
+#include "model/cosine_field.h"
+#include "state/rng.h"
 
 namespace wetsim {
 namespace {

@@ -11,9 +11,9 @@
 #include <string>
 #include <vector>
 
-#include "column_bins.h"
-#include "cosine_field.h"
-#include "time_step.h"
+#include "engine/column_bins.h"
+#include "model/cosine_field.h"
+#include "model/time_step.h"
 #include "two_body.h"
 
 namespace wetsim {

@@ -1,6 +1,6 @@
 // run.h5: exact round trips, atomic append and truncate (a truncated and re-appended file holds
 // bit for bit the datasets of an uninterrupted one), errors that name the file, H5MD via h5py.
-#include "h5_run_file.h"
+#include "io/h5_run_file.h"
 
 #if __has_include(<hdf5/serial/hdf5.h>)
 #include <hdf5/serial/hdf5.h>

@@ -8,9 +8,9 @@
 #include <cmath>
 #include <string>
 
-#include "column_bins.h"
-#include "engine.h"
-#include "time_step.h"
+#include "engine/column_bins.h"
+#include "engine/engine.h"
+#include "model/time_step.h"
 #include "two_body.h"
 
 namespace wetsim {

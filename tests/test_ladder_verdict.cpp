@@ -6,8 +6,8 @@
 #include <cmath>
 #include <fstream>
 
-#include "engine.h"
-#include "ladder_verdict.h"
+#include "engine/engine.h"
+#include "tools/ladder_verdict.h"
 
 namespace wetsim {
 namespace {

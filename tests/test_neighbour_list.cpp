@@ -14,14 +14,14 @@
 #include <utility>
 #include <vector>
 
-#include "box.h"
-#include "disk_species.h"
-#include "force_field.h"
-#include "neighbour_list.h"
-#include "pair_forces.h"
-#include "rng.h"
-#include "run_spec.h"
-#include "state.h"
+#include "model/box.h"
+#include "model/disk_species.h"
+#include "forces/force_field.h"
+#include "neighbours/neighbour_list.h"
+#include "forces/pair_forces.h"
+#include "state/rng.h"
+#include "spec/run_spec.h"
+#include "state/state.h"
 
 namespace wetsim {
 namespace {
@@ -354,7 +354,7 @@ TEST(NeighbourList, ForceFieldCheckNeighbours) {
   ModelParams model;  // L = 18, eps = 0.01, a = 1/2
   NumericsParams numerics;
   numerics.check_neighbours = true;
-  ForceField ff(model, numerics);
+  ForceField ff(ModelConstants(model, numerics.skin), model, numerics);
   const Config c = random_config(disks_for(model.L), model.L, 77);
   State s = make_state(c);
   ff.bind(s);

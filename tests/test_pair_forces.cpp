@@ -11,12 +11,12 @@
 #include <utility>
 #include <vector>
 
-#include "box.h"
-#include "capillary_bridge.h"
-#include "disk_species.h"
-#include "neighbour_list.h"
-#include "pair_forces.h"
-#include "rng.h"
+#include "model/box.h"
+#include "model/capillary_bridge.h"
+#include "model/disk_species.h"
+#include "neighbours/neighbour_list.h"
+#include "forces/pair_forces.h"
+#include "state/rng.h"
 
 namespace wetsim {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "critical_forces.h"
-#include "engine.h"
+#include "engine/critical_forces.h"
+#include "engine/engine.h"
 
 namespace wetsim {
 namespace {

@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <memory>
 
-#include "engine.h"
-#include "h5_run_file.h"
+#include "engine/engine.h"
+#include "io/h5_run_file.h"
 #include "small_runs.h"
-#include "spec_json.h"
+#include "spec/spec_json.h"
 
 namespace wetsim {
 namespace {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "spec_json.h"
+#include "spec/spec_json.h"
 
 namespace wetsim {
 namespace {

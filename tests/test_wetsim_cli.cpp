@@ -12,7 +12,7 @@
 
 #include "shell.h"
 #include "small_runs.h"
-#include "spec_json.h"
+#include "spec/spec_json.h"
 
 namespace wetsim {
 namespace {

@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "disk_species.h"
-#include "force_field.h"
-#include "integrator.h"
-#include "rng.h"
-#include "run_spec.h"
-#include "state.h"
+#include "model/disk_species.h"
+#include "forces/force_field.h"
+#include "integrate/integrator.h"
+#include "state/rng.h"
+#include "spec/run_spec.h"
+#include "state/state.h"
 
 namespace wetsim::testing {
 
@@ -49,7 +49,7 @@ struct Scene {
   void start(const std::string& integrator, double dt) {
     numerics.integrator = integrator;
     numerics.dt = dt;
-    ff = std::make_unique<ForceField>(model, numerics);
+    ff = std::make_unique<ForceField>(ModelConstants(model, numerics.skin), model, numerics);
     ff->bind(s);
     ff->rebuild(s, false);
     integ = make_integrator(integrator, dt);

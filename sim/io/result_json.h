@@ -1,0 +1,16 @@
+// result.json, the small file the driver ingests (DESIGN section 9), written last and
+// atomically: its presence means the run folder is complete.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "engine/engine.h"
+
+namespace wetsim {
+
+nlohmann::json result_json(const Engine& e, const std::string& spec_hash_hex);
+nlohmann::json failure_json(const Engine& e, const std::string& spec_hash_hex,
+                            const std::string& error, int exit_code);
+
+}  // namespace wetsim

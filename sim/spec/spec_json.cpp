@@ -1,0 +1,352 @@
+// Run specification <-> JSON (DESIGN section 9).
+//
+// Each section is described once, by a `visit_*` template that lists its keys with their rules.
+// The same description is walked by a Reader (validates and fills a struct) and by a Writer
+// (emits the canonical JSON), so the writer can never emit a key the reader rejects or forget
+// one it accepts (both in json_fields.h). Checks that relate several fields live in the `check_*`
+// functions, which only the parser runs.
+#include "spec/spec_json.h"
+
+#include <fmt/format.h>
+
+#include <array>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string_view>
+#include <type_traits>
+#include <utility>
+
+#include "spec/fnv_hash.h"
+#include "spec/json_fields.h"
+#include "model/time_step.h"
+#include "model/model_constants.h"
+
+namespace wetsim {
+namespace {
+
+using nlohmann::json;
+
+constexpr std::array<std::string_view, 2> kIntegrators{"verlet", "gear5"};
+constexpr std::array<std::string_view, 3> kProtocols{"I", "II", "snapshot"};
+constexpr std::array<std::string_view, 3> kStageKinds{"fixed", "ramp", "quench"};
+
+// ---- Section descriptions (one per struct of run_spec.h, keys = field names) ----
+
+template <class V>
+void visit_model(V& v, ModelParams& m) {
+  v.number("phi", m.phi, Range{0, true, 0.9, true});
+  v.number("epsilon", m.epsilon, Range{0, true, 1, false});
+  v.number("L", m.L, positive());
+  // Only the two exponents the force law is specialised for at compile time (DESIGN 2.1).
+  v.number("exponent", m.exponent, "0.5 or 1.5", [](double a) { return a == 0.5 || a == 1.5; });
+  v.number("C", m.C, positive());
+  v.number("radius_ratio", m.radius_ratio, Range{1, false, 3, false});
+  v.boolean("capillary", m.capillary);
+}
+
+template <class V>
+void visit_numerics(V& v, NumericsParams& n) {
+  v.choice("integrator", n.integrator, kIntegrators);
+  v.number("dt", n.dt, Range{0, false, 0.1, true});
+  v.number("skin", n.skin, Range{0, true, 2, true});
+  v.boolean("check_neighbours", n.check_neighbours);
+  // Written only when != 1, so that every serial spec keeps the canonical form (and run id)
+  // it had before the field existed.
+  if (!std::is_same_v<V, Writer> || n.threads != 1) {
+    v.template integer<int>("threads", n.threads, 1, "integer >= 1");
+  }
+}
+
+template <class V>
+void visit_guards(V& v, GuardParams& g) {
+  v.number("max_overlap", g.max_overlap, positive());
+  v.number("max_kinetic_per_disk", g.max_kinetic_per_disk, positive());
+  v.number("max_energy_error", g.max_energy_error, positive());
+}
+
+template <class V>
+void visit_preparation(V& v, PreparationParams& p) {
+  v.choice("protocol", p.protocol, kProtocols);
+  v.template integer<std::uint64_t>("seed", p.seed, 0, "integer >= 0");
+  v.number("drag", p.drag, positive());
+  v.number("initial_scale", p.initial_scale, Range{0, true, 1, false});
+  v.number("inflation_time", p.inflation_time, positive());
+  v.number("relax_max_overlap", p.relax_max_overlap, positive());
+  v.number("relax_max_kinetic", p.relax_max_kinetic, positive());
+  v.number("relax_max_time", p.relax_max_time, positive());
+  v.number("temper_time", p.temper_time, non_negative());
+  v.text("snapshot_file", p.snapshot_file, "string (path of an H5MD run.h5)");
+  v.template integer<std::int64_t>("snapshot_frame", p.snapshot_frame, -1,
+                                   "integer >= -1 (-1 = last frame)");
+  // Written only where it means something, so that the canonical form (and the run id) of
+  // every spec of another protocol is what it was before the field existed.
+  if (!std::is_same_v<V, Writer> || p.protocol == "snapshot") {
+    v.number("velocity_noise", p.velocity_noise, non_negative());
+  }
+}
+
+// Only the keys of the stage's own kind, so that e.g. a `hold` in a fixed stage is an error
+// instead of being silently ignored.
+template <class V>
+void visit_stage(V& v, ForcingStage& s) {
+  v.choice("schedule", s.schedule, kStageKinds);
+  if (s.schedule == "fixed") {
+    v.number("F_e", s.F_e, non_negative());
+    v.number("duration", s.duration, positive());
+    v.boolean("early_stop", s.early_stop);
+    v.number("arrested_time", s.arrested_time, positive());
+  } else if (s.schedule == "ramp") {
+    v.number("start", s.start, non_negative());
+    v.number("stop", s.stop, non_negative());
+    v.number("step", s.step, positive());
+    v.number("hold", s.hold, positive());
+    v.number("initial_hold", s.initial_hold, non_negative());
+    v.boolean("stop_at_transition", s.stop_at_transition);
+  } else {  // quench
+    v.number("duration", s.duration, positive());
+    v.number("drag", s.drag, positive());
+    v.number("F_e", s.F_e, non_negative());
+  }
+}
+
+template <class V>
+void visit_forcing_thresholds(V& v, ForcingParams& f) {
+  v.number("arrest_rupture_rate_per_disk", f.arrest_rupture_rate_per_disk, positive());
+  v.number("arrest_dvy", f.arrest_dvy, positive());
+}
+
+template <class V>
+void visit_output(V& v, OutputParams& o) {
+  v.number("series_every", o.series_every, positive());
+  v.number("bin_width", o.bin_width, positive());
+  v.number("sample_every", o.sample_every, positive());
+  v.number("snapshot_every", o.snapshot_every, non_negative());
+}
+
+template <class V>
+void visit_checkpoint(V& v, CheckpointParams& c) {
+  v.number("every_seconds", c.every_seconds, positive());
+}
+
+// ---- Checks across fields (parser only) ----
+
+void check_stage(const ForcingStage& s, const Reader& r) {
+  if (s.schedule != "ramp") return;
+  if (s.start == s.stop) {
+    fail(r.key_path("stop"), "must differ from start", s.stop,
+         fmt::format("stop != start = {}", s.start));
+  }
+  // A hair of slack: start 0.02, stop 0.004, step 0.016 is one step even though the
+  // difference of the two doubles is not exactly the double nearest 0.016.
+  const double span = std::abs(s.start - s.stop);
+  if (s.step > span * (1 + 1e-12)) {
+    fail(r.key_path("step"), "out of range", s.step,
+         fmt::format("0 < step <= |start - stop| = {}", span));
+  }
+}
+
+void check_preparation(const PreparationParams& p) {
+  if (p.protocol == "snapshot" && p.snapshot_file.empty()) {
+    fail("preparation.snapshot_file", "missing", nullptr,
+         "non-empty path when protocol is \"snapshot\"");
+  }
+  if (p.protocol != "snapshot" && !p.snapshot_file.empty()) {
+    const json v = p.snapshot_file;
+    fail("preparation.snapshot_file", "only allowed with protocol \"snapshot\"", &v,
+         "\"\" for protocol " + p.protocol);
+  }
+  if (p.protocol != "snapshot" && p.velocity_noise != 0) {
+    fail("preparation.velocity_noise", "only allowed with protocol \"snapshot\"", p.velocity_noise,
+         "0 for protocol " + p.protocol);
+  }
+}
+
+void check_output(const OutputParams& o) {
+  if (o.sample_every > o.series_every) {
+    fail("output.sample_every", "out of range", o.sample_every,
+         fmt::format("0 < sample_every <= series_every = {}", o.series_every));
+  }
+}
+
+// Relations between sections: the neighbour cutoff must fit the periodic box (no disk may see
+// two images of a neighbour), and there must be at least two column bins for Delta v_y.
+void check_cross(const RunSpec& s) {
+  const double cutoff = ModelConstants(s.model, s.numerics.skin).list_cutoff;
+  if (s.model.L < 3 * cutoff) {
+    fail("model.L", "L too small for the neighbour cutoff", s.model.L,
+         fmt::format("L >= 3 * (2 R_l + epsilon + numerics.skin) = {:.6g}", 3 * cutoff));
+  }
+  if (s.numerics.threads > 256) {
+    fail("numerics.threads", "out of range", s.numerics.threads, "integer 1 .. 256");
+  }
+  if (s.model.capillary && s.numerics.skin < minimum_skin(s)) {
+    fail("numerics.skin", "too small: a live bridge could leave the neighbour list in one step",
+         s.numerics.skin,
+         fmt::format("skin >= {:.3g} = 3 dt, the gap a bridged pair at relative speed 3 "
+                     "opens in one step",
+                     minimum_skin(s)));
+  }
+  if (s.model.L < 2 * s.output.bin_width) {
+    fail("output.bin_width", "too wide for the box", s.output.bin_width,
+         fmt::format("0 < bin_width <= model.L / 2 = {}", s.model.L / 2));
+  }
+}
+
+// ---- Sections with a non-trivial layout ----
+
+// `schedule` is either one stage kind (stage fields sit in the forcing object) or an array of
+// stage objects run in order.
+void read_forcing(Reader& r, ForcingParams& f) {
+  f.stages.clear();
+  // The whole-system rate of spec version 1 meant something else at every L: refuse it by
+  // name rather than as an unknown key, so that an old spec says what to write instead.
+  if (const json* old = r.peek("arrest_rupture_rate")) {
+    fail(r.key_path("arrest_rupture_rate"),
+         "replaced by forcing.arrest_rupture_rate_per_disk (ruptures per disk per tau; the old "
+         "key counted the whole system, 1 per tau = 1/280 per disk at phi 0.7, L 18)",
+         old, "forcing.arrest_rupture_rate_per_disk, e.g. 0.00357142857");
+  }
+  const json* sched = r.peek("schedule");
+  if (sched != nullptr && sched->is_array()) {
+    r.take("schedule");
+    const std::string path = r.key_path("schedule");
+    if (sched->empty()) fail(path, "empty", sched, "a non-empty array of stage objects");
+    for (std::size_t i = 0; i < sched->size(); ++i) {
+      Reader sr((*sched)[i], fmt::format("{}[{}]", path, i));
+      ForcingStage stage;
+      visit_stage(sr, stage);
+      sr.finish();
+      check_stage(stage, sr);
+      f.stages.push_back(stage);
+    }
+  } else if (sched == nullptr || sched->is_string()) {
+    ForcingStage stage;
+    visit_stage(r, stage);
+    check_stage(stage, r);
+    f.stages.push_back(stage);
+  } else {
+    fail(r.key_path("schedule"), "wrong type", sched,
+         "fixed, ramp, quench or an array of stage objects");
+  }
+  visit_forcing_thresholds(r, f);
+  r.finish();
+}
+
+template <class Visit, class Section>
+void read_section(Reader& top, std::string_view key, Section& section, Visit visit) {
+  if (const json* v = top.take(key)) {
+    Reader r(*v, std::string(key));
+    visit(r, section);
+    r.finish();
+  }
+}
+
+template <class Visit, class Section>
+void write_section(json& out, std::string_view key, Section section, Visit visit) {
+  Writer w;
+  visit(w, section);
+  out[std::string(key)] = std::move(w.out());
+}
+
+}  // namespace
+
+RunSpec spec_from_json(const json& j) {
+  RunSpec spec;
+  Reader top(j, "");
+  // First, so that a spec written for another version fails on that and not on a field.
+  std::int64_t version = kSpecVersion;
+  top.integer<std::int64_t>("spec_version", version, std::numeric_limits<std::int64_t>::min(),
+                            std::to_string(kSpecVersion));
+  if (version != kSpecVersion) {
+    const json v = version;
+    fail("spec_version",
+         version == 1 ? "spec version 1 is no longer run: version 2 counts the arrest test per "
+                        "disk (forcing.arrest_rupture_rate_per_disk replaces "
+                        "forcing.arrest_rupture_rate) and early-stops over a sliding window"
+                      : "unsupported spec version",
+         &v, std::to_string(kSpecVersion));
+  }
+  read_section(top, "model", spec.model, [](auto& v, auto& s) { visit_model(v, s); });
+  read_section(top, "numerics", spec.numerics, [](auto& v, auto& s) { visit_numerics(v, s); });
+  read_section(top, "guards", spec.guards, [](auto& v, auto& s) { visit_guards(v, s); });
+  read_section(top, "preparation", spec.preparation,
+               [](auto& v, auto& s) { visit_preparation(v, s); });
+  if (const json* f = top.take("forcing")) {
+    Reader r(*f, "forcing");
+    read_forcing(r, spec.forcing);
+  } else {
+    spec.forcing.stages = {ForcingStage{}};  // DESIGN 9: one default ramp
+  }
+  read_section(top, "output", spec.output, [](auto& v, auto& s) { visit_output(v, s); });
+  read_section(top, "checkpoint", spec.checkpoint,
+               [](auto& v, auto& s) { visit_checkpoint(v, s); });
+  top.finish();
+  check_preparation(spec.preparation);
+  check_output(spec.output);
+  check_cross(spec);
+  return spec;
+}
+
+RunSpec spec_from_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw SpecError(fmt::format("spec: cannot read \"{}\": is a directory", path));
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw SpecError(fmt::format("spec: cannot read \"{}\": {}", path, std::strerror(errno)));
+  }
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw SpecError(fmt::format("spec: cannot read \"{}\": read error", path));
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw SpecError(fmt::format("spec: \"{}\" is not valid JSON: {}", path, e.what()));
+  }
+  return spec_from_json(j);
+}
+
+json spec_to_json(const RunSpec& spec_in) {
+  RunSpec spec = spec_in;  // the visitors take non-const references (shared with Reader)
+  json j = json::object();
+  j["spec_version"] = kSpecVersion;
+  write_section(j, "model", spec.model, [](auto& v, auto& s) { visit_model(v, s); });
+  write_section(j, "numerics", spec.numerics, [](auto& v, auto& s) { visit_numerics(v, s); });
+  write_section(j, "guards", spec.guards, [](auto& v, auto& s) { visit_guards(v, s); });
+  write_section(j, "preparation", spec.preparation,
+                [](auto& v, auto& s) { visit_preparation(v, s); });
+  // A default-constructed RunSpec has no stages; a parsed one always has at least one, and an
+  // absent forcing object means one default ramp, so write that for the two to agree.
+  if (spec.forcing.stages.empty()) spec.forcing.stages = {ForcingStage{}};
+  Writer forcing;
+  visit_forcing_thresholds(forcing, spec.forcing);
+  json stages = json::array();
+  for (ForcingStage& stage : spec.forcing.stages) {
+    Writer w;
+    visit_stage(w, stage);
+    stages.push_back(std::move(w.out()));
+  }
+  forcing.out()["schedule"] = std::move(stages);
+  j["forcing"] = std::move(forcing.out());
+  write_section(j, "output", spec.output, [](auto& v, auto& s) { visit_output(v, s); });
+  write_section(j, "checkpoint", spec.checkpoint, [](auto& v, auto& s) { visit_checkpoint(v, s); });
+  return j;
+}
+
+std::string canonical_spec_string(const RunSpec& spec) {
+  // nlohmann keeps object keys sorted and prints doubles shortest-round-trip, locale-free.
+  return spec_to_json(spec).dump();
+}
+
+std::uint64_t spec_hash(const RunSpec& spec) { return fnv1a(canonical_spec_string(spec)); }
+
+std::string spec_hash_hex(const RunSpec& spec) { return fmt::format("{:016x}", spec_hash(spec)); }
+
+}  // namespace wetsim

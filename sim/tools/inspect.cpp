@@ -1,0 +1,110 @@
+#include "tools/inspect.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "contract/run_folder_files.h"
+#include "io/checkpoint.h"
+#include "io/file_util.h"
+#include "io/h5_run_file.h"
+#include "spec/spec_json.h"
+
+namespace wetsim {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace wetcontract;  // the run folder's file names
+
+const char* phase_name(Phase p) {
+  switch (p) {
+    case Phase::kInflate:
+      return "inflate";
+    case Phase::kRelax:
+      return "relax";
+    case Phase::kTemper:
+      return "temper";
+    case Phase::kForcing:
+      return "forcing";
+    case Phase::kDone:
+      return "done";
+  }
+  return "?";
+}
+
+bool show_checkpoint(const std::string& path) {
+  try {
+    const LoadedCheckpoint c = read_checkpoint(path, 0);
+    const State& s = c.state;
+    double ke = 0;
+    for (std::size_t i = 0; i < s.size(); ++i) ke += 0.5 * (s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i]);
+    std::cout << fmt::format(
+        "{}: OK (checksum verified)\n  spec hash {:016x}, step {}, phase {}, disks {}, "
+        "bridges {}\n  forcing step {} ({} finished), ruptures {}, rows in run.h5: series {}, "
+        "steps {}, snapshots {}\n  wall seconds so far {:.1f}, sum v^2/2 {:.6g}\n",
+        path, c.spec_hash, s.step, phase_name(s.phase), s.size(), c.bridges.size(), s.forcing_index,
+        s.finished_steps.size(), s.ruptures, s.written.series, s.written.steps, s.written.snapshots,
+        s.wall_seconds, ke);
+    return true;
+  } catch (const CheckpointError& e) {
+    std::cout << e.what() << "\n";
+    return false;
+  }
+}
+
+bool show_h5(const std::string& path) {
+  try {
+    const RowCounts n = h5_counts(path);
+    std::cout << fmt::format("{}: OK: {} series rows, {} steps, {} snapshots\n", path, n.series,
+                             n.steps, n.snapshots);
+    return true;
+  } catch (const std::exception& e) {
+    std::cout << e.what() << "\n";
+    return false;
+  }
+}
+
+}  // namespace
+
+int inspect(const std::string& path) {
+  if (!fs::exists(path)) {
+    std::cout << path << ": does not exist\n";
+    return 4;
+  }
+  if (!fs::is_directory(path)) {
+    const bool ok = path.ends_with(".h5") ? show_h5(path) : show_checkpoint(path);
+    return ok ? 0 : 4;
+  }
+  bool ok = true;
+  const fs::path d(path);
+  if (fs::exists(d / kSpecFile)) {
+    try {
+      const RunSpec spec = spec_from_file((d / kSpecFile).string());
+      std::cout << fmt::format("{}: OK, run id {}\n", (d / kSpecFile).string(),
+                               spec_hash_hex(spec));
+    } catch (const SpecError& e) {
+      std::cout << e.what() << "\n";
+      ok = false;
+    }
+  }
+  for (const char* name : {kCheckpointFile, kPreviousCheckpointFile, kContinuationFile}) {
+    if (fs::exists(d / name)) ok = show_checkpoint((d / name).string()) && ok;
+  }
+  if (fs::exists(d / kRunFile)) ok = show_h5((d / kRunFile).string()) && ok;
+  if (fs::exists(d / kResultFile)) {
+    try {
+      const auto j = nlohmann::json::parse(read_text_file((d / kResultFile).string()));
+      std::cout << fmt::format("{}: status {}\n", (d / kResultFile).string(),
+                               j.value("status", "?"));
+      if (j.contains("critical")) std::cout << "  critical: " << j["critical"].dump() << "\n";
+    } catch (const std::exception& e) {
+      std::cout << (d / kResultFile).string() << ": unreadable: " << e.what() << "\n";
+      ok = false;
+    }
+  }
+  return ok ? 0 : 4;
+}
+
+}  // namespace wetsim
