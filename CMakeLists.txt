@@ -34,3 +34,9 @@ if(BUILD_TESTING)
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
 endif()
+
+# cmake --install BUILD --prefix PREFIX: the two executables in PREFIX/bin and the figure script
+# in PREFIX/share/wetgranular, where an installed wetsweep looks for it.
+include(GNUInstallDirs)
+install(TARGETS wetsim wetsweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES studies/figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/wetgranular)

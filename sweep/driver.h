@@ -1,6 +1,7 @@
 // The driver: registers a study's runs in the store, runs them on the local cores, ingests
-// their results, and resumes whatever was left unfinished (DESIGN sections 1, 7). It is the
-// only writer of the store; workers write only their run folders.
+// their results, and resumes whatever was left unfinished (docs/architecture.md, "The life of
+// a run"; the loop itself is session.cpp). It is the only writer of the store; workers write
+// only their run folders.
 #pragma once
 
 #include <optional>

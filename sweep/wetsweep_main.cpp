@@ -19,14 +19,17 @@
 
 namespace {
 
-// studies/figures.py of the source tree this wetsweep was built from (build/sweep/wetsweep),
-// else of the current folder.
+// The figure script of an installed wetsweep (PREFIX/bin/wetsweep ->
+// PREFIX/share/wetgranular/figures.py), else that of the source tree this one was built from,
+// wherever its build folder is (the path is compiled in).
 std::string default_figure_script() {
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const auto candidate = self.parent_path().parent_path().parent_path() / "studies/figures.py";
-  if (!ec && std::filesystem::exists(candidate)) return candidate.string();
-  return "studies/figures.py";
+  if (!ec) {
+    const auto installed = self.parent_path().parent_path() / "share/wetgranular/figures.py";
+    if (std::filesystem::exists(installed)) return installed.string();
+  }
+  return WETGRANULAR_SOURCE_DIR "/studies/figures.py";
 }
 
 }  // namespace
@@ -76,7 +79,8 @@ int main(int argc, char** argv) {
   plot_cmd->add_option("studies", plot_studies, "studies to draw")->required();
   plot_cmd->add_option("--out", plot_out, "folder for the figures (default: figures)");
   plot_cmd->add_option("--script", plot_script,
-                       "the figure script (default: studies/figures.py of this source tree)");
+                       "the figure script (default: the installed one, else studies/figures.py of the "
+                       "source tree wetsweep was built from)");
   for (auto* sub : {launch_cmd, resume_cmd, status_cmd, results_cmd, collapse_cmd, plot_cmd}) {
     sub->fallthrough();
   }

@@ -1,13 +1,45 @@
-# One GoogleTest executable per test file; ctest runs each test case on its own.
+# One GoogleTest executable per test file; ctest runs each test case on its own. Each links
+# only the library it tests (and what that library brings): the engine's tests link sim, the
+# store's store, the driver's sweep (which brings store); the command-line tests link none and
+# talk to the executables as a user does.
 include(GoogleTest)
-file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
-foreach(src ${TEST_SOURCES})
-  get_filename_component(name ${src} NAME_WE)
-  add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE sim sweep store Eigen3::Eigen GTest::gtest_main)
+
+set(SIM_TESTS test_arrest_and_drift test_checkpoint test_cosine_field test_dynamics
+    test_h5_run_file test_hard_cases test_ladder_verdict test_neighbour_list test_pair_forces
+    test_physics_smoke test_protocols test_spec_json test_wetsim_cli)
+set(STORE_TESTS test_store)
+set(SWEEP_TESTS test_adaptive_studies test_collapse test_study)
+set(CLI_TESTS test_wetsweep_cli)
+
+function(wet_test name)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE ${ARGN} GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     WETSIM_EXE="$<TARGET_FILE:wetsim>" WETSWEEP_EXE="$<TARGET_FILE:wetsweep>"
-    TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+    TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" WETGRANULAR_BUILD_DIR="${CMAKE_BINARY_DIR}")
   add_dependencies(${name} wetsim wetsweep)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+foreach(t ${SIM_TESTS})
+  wet_test(${t} sim)
+endforeach()
+# The store test opens a second, raw connection to check what the store wrote.
+wet_test(test_store store SQLite::SQLite3)
+foreach(t ${SWEEP_TESTS})
+  wet_test(${t} sweep)
+endforeach()
+foreach(t ${CLI_TESTS})
+  wet_test(${t} nlohmann_json::nlohmann_json)
+endforeach()
+
+# Every test file is in one of the lists above (a new one that is not would silently not run).
+file(GLOB TEST_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src ${TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  if(NOT name IN_LIST SIM_TESTS AND NOT name IN_LIST STORE_TESTS AND NOT name IN_LIST SWEEP_TESTS
+     AND NOT name IN_LIST CLI_TESTS)
+    message(FATAL_ERROR "tests/${src} is in no list of tests/CMakeLists.txt")
+  endif()
 endforeach()

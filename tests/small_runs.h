@@ -6,6 +6,7 @@
 #include <string>
 
 #include "spec/run_spec.h"
+#include "temp_dir.h"
 
 namespace wetsim::testing {
 
@@ -37,10 +38,7 @@ inline RunSpec small_ramp_spec(const std::string& integrator) {
 }
 
 inline std::string fresh_dir(const std::string& name) {
-  const auto d = std::filesystem::temp_directory_path() / ("wetsim_test_" + name);
-  std::filesystem::remove_all(d);
-  std::filesystem::create_directories(d);
-  return d.string();
+  return fresh_test_dir("wetsim_test", name);
 }
 
 }  // namespace wetsim::testing

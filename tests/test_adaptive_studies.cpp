@@ -13,6 +13,7 @@
 
 #include "bisection_plan.h"
 #include "shell.h"
+#include "temp_dir.h"
 #include "study.h"
 
 namespace {
@@ -26,10 +27,7 @@ using wetsweep::next_trials;
 const std::string kSweep = WETSWEEP_EXE;
 
 std::string fresh(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("wetsweep_adaptive_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d.string();
+  return wetsim::testing::fresh_test_dir("wetsweep_adaptive", name);
 }
 
 std::string db(const std::string& dir) { return dir + "/store/wetsweep.sqlite"; }

@@ -18,8 +18,6 @@
 #include "engine/engine.h"
 #include "small_runs.h"
 #include "spec/spec_json.h"
-#include "spec_oracle.h"
-#include "study.h"
 
 namespace wetsim {
 namespace {
@@ -90,7 +88,7 @@ TEST(ArrestTest, EarlyStopFiresWithRupturesLeftInTheWindow) {
   EXPECT_NEAR(st.arrest_time, st.t_end - 20, 1e-9);
 }
 
-// 3. Old keys are refused by name, with the new one in the message (spec and study).
+// 3. Old keys are refused by name, with the new one in the message.
 TEST(ArrestTest, OldWholeSystemKeyIsRefusedNamingTheNewOne) {
   const std::string e =
       spec_error(json::parse(R"({"forcing": {"arrest_rupture_rate": 1.0}})"));
@@ -98,21 +96,7 @@ TEST(ArrestTest, OldWholeSystemKeyIsRefusedNamingTheNewOne) {
   EXPECT_NE(e.find("arrest_rupture_rate_per_disk"), std::string::npos) << e;
   EXPECT_NE(spec_error(json::parse(R"({"spec_version": 1})")).find("arrest_rupture_rate_per_disk"),
             std::string::npos);
-  const json study = {{"name", "old"},
-                      {"measurement", "fixed"},
-                      {"base",
-                       {{"forcing",
-                         {{"schedule", "fixed"}, {"F_e", 0.01}, {"duration", 10},
-                          {"arrest_rupture_rate", 1.0}}}}},
-                      {"axes", {{"preparation.seed", {1}}}}};
-  try {  // as `wetsweep launch` checks a study: parsed, then every spec judged by wetsim
-    wetsweep::plan_runs(wetsweep::study_from_json(study, "old.json"), WETSIM_EXE);
-    ADD_FAILURE() << "old key accepted";
-  } catch (const std::exception& err) {
-    const std::string m = err.what();
-    EXPECT_NE(m.find("base.forcing.arrest_rupture_rate"), std::string::npos) << m;
-    EXPECT_NE(m.find("arrest_rupture_rate_per_disk"), std::string::npos) << m;
-  }
+  // The study's refusal of the same key: tests/test_study.cpp (the driver's own tests).
 }
 
 // A state of n disks at random positions, the given v_y(x).

@@ -410,9 +410,6 @@ TEST_F(H5RunFile, LargeSpecAttributeRoundTrips) {
 }
 
 TEST_F(H5RunFile, ReadableByH5pyAsH5md) {
-#ifndef TEST_SOURCE_DIR
-  GTEST_SKIP() << "TEST_SOURCE_DIR not defined";
-#else
   if (std::system("/usr/bin/python3 -c 'import h5py' >/dev/null 2>&1") != 0)
     FAIL() << "no /usr/bin/python3 with h5py (Debian python3-h5py; scripts/setup.sh installs it)";
   const auto [c1, c2] = write_two(path_);
@@ -421,7 +418,6 @@ TEST_F(H5RunFile, ReadableByH5pyAsH5md) {
                           " " + std::to_string(c2.series) + " " + std::to_string(c2.steps) + " " +
                           std::to_string(kB);
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
-#endif
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // random close packing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "engine/critical_forces.h"
@@ -54,6 +55,9 @@ TEST(PhysicsSmoke, StrongForceStaysFluidized) {
   EXPECT_NEAR(st.dvy_harmonic, st.dvy, 0.25 * st.dvy);
 }
 
+// What preparation promises, checked without the engine's own measure: the largest overlap
+// (in units of R_i + R_j) over every pair by brute force under minimum image, the kinetic
+// energy and the area fraction from radii and masses computed here from the spec.
 void expect_prepared(double phi, double L) {
   RunSpec s = fixed_force(0.01, 1);
   s.model.phi = phi;
@@ -62,22 +66,30 @@ void expect_prepared(double phi, double L) {
   e.initialise();
   e.advance([&] { return e.state().phase == Phase::kForcing; });
   ASSERT_EQ(e.state().phase, Phase::kForcing);
-  Environment off;
-  off.bridges = false;
-  const PairForceSums m = e.forces().measure(e.state(), off);
-  EXPECT_LT(m.max_overlap, s.preparation.relax_max_overlap);
-  double ke = 0;
-  for (std::size_t i = 0; i < e.state().size(); ++i) {
-    const double v2 = e.state().vx[i] * e.state().vx[i] + e.state().vy[i] * e.state().vy[i];
-    ke += 0.5 * v2 * e.forces().species().mass(e.state().species[i]);
+  const State& st = e.state();
+  const double ratio = s.model.radius_ratio;
+  const double radius[2] = {1.0 / (1.0 + ratio), ratio / (1.0 + ratio)};  // R_s + R_l = 1
+  auto min_image = [L](double d) { return d - L * std::round(d / L); };
+  double max_overlap = 0, area = 0, ke = 0;  // below jamming, relaxed without bridges: ~0
+  for (std::size_t i = 0; i < st.size(); ++i) {
+    const double ri = radius[st.species[i]];
+    area += M_PI * ri * ri;
+    ke += 0.5 * M_PI * ri * ri * (st.vx[i] * st.vx[i] + st.vy[i] * st.vy[i]);
+    for (std::size_t j = i + 1; j < st.size(); ++j) {
+      const double sigma = ri + radius[st.species[j]];
+      const double dx = min_image(st.x[j] - st.x[i]), dy = min_image(st.y[j] - st.y[i]);
+      max_overlap = std::max(max_overlap, (sigma - std::sqrt(dx * dx + dy * dy)) / sigma);
+    }
   }
-  EXPECT_LT(ke / static_cast<double>(e.state().size()), s.preparation.relax_max_kinetic);
+  EXPECT_LT(max_overlap, s.preparation.relax_max_overlap);
+  EXPECT_LT(ke / static_cast<double>(st.size()), s.preparation.relax_max_kinetic);
   // N rounds phi L^2 / <a> to an even number: phi is met to within two disks' area.
-  EXPECT_LE(std::fabs(e.phi_actual() - phi), 2 * e.forces().species().mean_area() / (L * L));
-  EXPECT_EQ(e.state().size() % 2, 0u);
+  const double mean_area = 0.5 * M_PI * (radius[0] * radius[0] + radius[1] * radius[1]);
+  EXPECT_LE(std::fabs(area / (L * L) - phi), 2 * mean_area / (L * L));
+  EXPECT_EQ(st.size() % 2, 0u);
   int small = 0;
-  for (auto sp : e.state().species) small += sp == kSmall;
-  EXPECT_EQ(2 * small, static_cast<int>(e.state().size()));
+  for (auto sp : st.species) small += sp == kSmall;
+  EXPECT_EQ(2 * small, static_cast<int>(st.size()));
 }
 
 TEST(Preparation, ReachesPhiWithOverlapBelowBound) { expect_prepared(0.70, 18); }

@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "shell.h"
+#include "temp_dir.h"
 
 namespace {
 
@@ -28,10 +29,7 @@ using wetsim::testing::sh;
 const std::string kSweep = WETSWEEP_EXE;
 
 std::string fresh(const std::string& name) {
-  const auto d = fs::temp_directory_path() / ("wetsweep_test_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d.string();
+  return wetsim::testing::fresh_test_dir("wetsweep_test", name);
 }
 
 // Four runs of 124-132 disks; `hold` sets how long each lasts (hold 4: ~0.1 s).
@@ -143,6 +141,30 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
     EXPECT_NE(o.output.find(f), std::string::npos) << f << " not named in: " << o.output;
     EXPECT_GT(fs::file_size(fs::path(dir) / "fig" / f), 100u) << f;
   }
+}
+
+// `cmake --install` gives a prefix that works on its own: the installed wetsweep finds the
+// installed wetsim beside it and the installed figure script (a marker line added to that copy
+// proves which script drew the figures).
+TEST(Wetsweep, InstalledPrefixRunsAStudyAndDrawsItsFigures) {
+  const std::string dir = fresh("install");
+  const std::string prefix = dir + "/prefix";
+  Outcome o = sh("cmake --install " WETGRANULAR_BUILD_DIR " --prefix " + prefix);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  for (const char* f : {"bin/wetsim", "bin/wetsweep", "share/wetgranular/figures.py"}) {
+    ASSERT_TRUE(fs::exists(fs::path(prefix) / f)) << f << " not installed: " << o.output;
+  }
+  const std::string marker = dir + "/drawn_by_installed_script";
+  o = sh("sed -i '1a import pathlib, os; pathlib.Path(os.environ[\"WETGRANULAR_TEST_MARK\"]).touch()' " +
+         prefix + "/share/wetgranular/figures.py");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const std::string sweep = prefix + "/bin/wetsweep --db " + db(dir);
+  o = sh(sweep + " --jobs 2 launch " + write_study(dir, 4));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  o = sh("WETGRANULAR_TEST_MARK=" + marker + " " + sweep + " plot tiny --out " + dir + "/fig");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_TRUE(fs::exists(marker)) << "the figures were not drawn by the installed script";
+  EXPECT_GT(fs::file_size(fs::path(dir) / "fig" / "tiny_fig45_dvy_vs_Fe.png"), 100u);
 }
 
 TEST(Wetsweep, KillMinusNineOfTheDriverThenResumeLosesNothing) {

@@ -1,0 +1,299 @@
+#include "session.h"
+
+#include <fmt/format.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "contract/exit_codes.h"
+#include "contract/run_folder_files.h"
+#include "ingest.h"
+#include "driver_lock.h"
+#include "orphans.h"
+#include "progress_view.h"
+#include "spec_oracle.h"
+#include "worker_pool.h"
+
+namespace wetsweep {
+namespace {
+
+namespace fs = std::filesystem;
+using wetstore::RunRecord;
+using wetstore::RunState;
+using wetstore::Store;
+using namespace wetcontract;  // the run folder's files, wetsim's exit codes
+
+std::atomic<int> g_stop{0};
+void on_stop(int sig) { g_stop.store(sig); }
+
+// The worker's command line for a run: resume from a checkpoint if there is one, else start
+// afresh (clearing what an attempt that died before its first checkpoint left).
+// A continuation (an extended bisection trial) goes on from its source run's folder; wetsim
+// starts from the beginning by itself if that folder's continuation state is gone.
+std::vector<std::string> worker_command(const std::string& wetsim, const RunRecord& run,
+                                        const fs::path& dir, const Store& store,
+                                        const fs::path& root) {
+  if (has_checkpoint(dir)) return {wetsim, "run", "--resume", dir.string(), "--quiet"};
+  for (const char* f : {kSpecFile, kRunFile, kRunFileTmp, kProgressFile, kRequestFile}) {
+    fs::remove(dir / f);
+  }
+  fs::create_directories(dir);
+  std::ofstream(dir / kRequestFile) << run.spec_json << "\n";
+  std::vector<std::string> cmd = {wetsim, "run", (dir / kRequestFile).string(), "--out",
+                                  dir.string(), "--quiet"};
+  if (const auto c = store.continuation(run.run_id)) {
+    cmd.push_back("--continue-from");
+    cmd.push_back((root / c->source_run_id).string());
+  }
+  return cmd;
+}
+
+// A run with numerics.threads = t takes t cores of the pool (all of them if it has fewer).
+int threads_of(const RunRecord& run) {
+  const auto spec = nlohmann::json::parse(run.spec_json, nullptr, false);
+  if (spec.is_discarded() || !spec.contains("numerics")) return 1;
+  const auto& t = spec["numerics"];
+  return t.contains("threads") && t["threads"].is_number_integer() ? t["threads"].get<int>() : 1;
+}
+
+class Session {
+ public:
+  Session(Store& store, const DriverOptions& opt, std::vector<std::int64_t> studies,
+          int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans = {})
+      : plans_(std::move(plans)),
+        store_(store),
+        opt_(opt),
+        wetsim_(find_wetsim(opt.wetsim)),
+        studies_(std::move(studies)),
+        max_attempts_(max_attempts),
+        pool_(opt.jobs),
+        root_(fs::absolute(opt.db).parent_path()) {}
+
+  int run() {
+    stop_orphans(store_, host_name(), root_);
+    ProgressView view(opt_.live, std::cerr, studies_);
+    // The plans first: a relaunch unlinked every run, and they link their trials and branches
+    // again, failed ones included, so that --retry-failed finds them.
+    advance_plans(view);
+    if (opt_.retry_failed) {
+      reset_failed();
+      advance_plans(view);
+    }
+    std::vector<RunRecord> queue = todo();
+    view.log(fmt::format("wetsweep: {} runs to do on {} workers (store {})", queue.size(),
+                         pool_.capacity(), store_.path()));
+    std::map<pid_t, RunRecord> running;
+    bool stopping = false;
+    while ((!stopping && !queue.empty()) || !running.empty()) {
+      if (g_stop.load() != 0 && !stopping) {
+        stopping = true;
+        view.log(
+            fmt::format("wetsweep: stopping: asking {} workers to checkpoint", running.size()));
+        pool_.signal_all(SIGTERM);
+      }
+      while (!stopping && !queue.empty()) {
+        const int slots = std::min(threads_of(queue.front()), pool_.capacity());
+        if (pool_.free() < slots) break;  // the front run waits for its cores
+        RunRecord r = queue.front();
+        queue.erase(queue.begin());
+        const fs::path dir = root_ / r.run_id;
+        if (fs::exists(dir / kResultFile)) {  // finished while no driver watched
+          ingest(store_, r, dir);
+          continue;
+        }
+        const pid_t pid =
+            pool_.start(worker_command(wetsim_, r, dir, store_, root_), (dir / kWorkerLog).string(),
+                        slots);
+        store_.mark_running(r.run_id, host_name(), pid, now_unix());
+        r.attempts += 1;
+        running[pid] = r;
+        view.log(
+            fmt::format("wetsweep: started {} (attempt {}, pid {})", describe(r), r.attempts, pid));
+      }
+      const std::vector<WorkerExit> ended = pool_.reap();
+      for (const WorkerExit& e : ended) {
+        const RunRecord r = running.at(e.pid);
+        running.erase(e.pid);
+        if (const auto again = finished(r, e, stopping, view)) queue.insert(queue.begin(), *again);
+      }
+      if (!ended.empty()) {  // only when results may have come in
+        refresh_points();
+        if (!plans_.empty() && !stopping) {
+          // The results may call for new runs (the next bisection round, branches of a
+          // parent that solidified): the store is the queue.
+          advance_plans(view);
+          queue.clear();
+          for (RunRecord& r : todo()) {
+            bool busy = false;
+            for (const auto& [pid, x] : running) busy = busy || x.run_id == r.run_id;
+            if (!busy) queue.push_back(std::move(r));
+          }
+        }
+      }
+      view.update(store_, running, root_);
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    view.done();
+    refresh_points();
+    if (stopping) {
+      std::cerr << fmt::format(
+          "wetsweep: interrupted; every run kept its checkpoint. Resume with: wetsweep resume "
+          "--db {}\n",
+          store_.path());
+      return kExitInterrupted;  // wetsweep's own exit says the same as wetsim's
+    }
+    int failed = 0;
+    for (const auto id : studies_) failed += store_.counts(id)[RunState::kFailed];
+    return failed > 0 ? 1 : 0;
+  }
+
+ private:
+  // A failed run's folder holds the failure (result.json) and maybe checkpoints of the state
+  // that went wrong: clear it all, so the run starts from its preparation again.
+  void reset_failed() {
+    for (const auto id : studies_) {
+      for (const RunRecord& r : store_.runs(id, RunState::kFailed)) {
+        const fs::path dir = root_ / r.run_id;
+        for (const char* f : kCheckpointFiles) fs::remove(dir / f);
+        for (const char* f : {kResultFile, kRunFile, kProgressFile, kSpecFile}) {
+          fs::remove(dir / f);
+        }
+        store_.mark_state(r.run_id, RunState::kPending, "", 0, 0, 0, now_unix());
+        std::cerr << fmt::format("wetsweep: {} will start again (it failed: {})\n", r.run_id,
+                                 r.error.substr(0, 120));
+      }
+      // A bisection chain that failed with a trial goes on once the trial has run again (one
+      // that failed for want of a bracket fails again at its next look).
+      for (wetstore::BisectionChain c : store_.chains(id)) {
+        if (c.state != "failed") continue;
+        c.state = "open";
+        c.note.clear();
+        store_.upsert_chain(id, c);
+      }
+    }
+  }
+
+  void advance_plans(ProgressView& view) {
+    for (auto& p : plans_) {
+      p->advance();
+      const std::string news = p->news();
+      if (!news.empty()) view.log(news);
+    }
+    if (!plans_.empty()) refresh_points();  // closed chains give their points an F_s
+  }
+
+  std::vector<RunRecord> todo() const {
+    std::map<std::string, RunRecord> all;
+    for (const auto id : studies_) {
+      for (const RunRecord& r : store_.runs(id)) {
+        if (r.state == RunState::kPending || r.state == RunState::kInterrupted) all[r.run_id] = r;
+      }
+    }
+    std::vector<RunRecord> q;
+    for (auto& [id, r] : all) q.push_back(r);
+    std::sort(q.begin(), q.end(), [](const RunRecord& a, const RunRecord& b) {
+      return a.cost != b.cost ? a.cost > b.cost : a.run_id < b.run_id;
+    });
+    return q;
+  }
+
+  static std::string describe(const RunRecord& r) {
+    return fmt::format("{} {}", r.run_id, r.point_json);
+  }
+
+  // Books a worker's end; returns the run if it should be started again.
+  std::optional<RunRecord> finished(const RunRecord& r, const WorkerExit& e, bool stopping,
+                                    ProgressView& view) {
+    const fs::path dir = root_ / r.run_id;
+    const double t = now_unix();
+    if (e.lost) {  // no exit status: judge by the folder
+      if (fs::exists(dir / kResultFile)) {
+        ingest(store_, r, dir);
+        return std::nullopt;
+      }
+      store_.mark_state(r.run_id, RunState::kInterrupted, "worker exit status lost", -1, 0, 0, t);
+      return stopping ? std::nullopt : store_.run(r.run_id);
+    }
+    if (!e.signaled && e.code == kExitOk) {
+      ingest(store_, r, dir);
+      view.log(fmt::format("wetsweep: finished {}", describe(r)));
+      return std::nullopt;
+    }
+    const std::int64_t step = checkpoint_step(dir);
+    if (!e.signaled && e.code == kExitInterrupted) {
+      store_.mark_state(r.run_id, RunState::kInterrupted, "", kExitInterrupted, step, 0, t);
+      if (stopping) return std::nullopt;
+      view.log(
+          fmt::format("wetsweep: {} was interrupted from outside; starting it again", describe(r)));
+      return r;
+    }
+    const std::string why = e.signaled ? fmt::format("worker killed by signal {}", e.code)
+                                       : fmt::format("worker exited with status {}", e.code);
+    const bool deterministic = !e.signaled && exit_is_deterministic(e.code);
+    if (deterministic || r.attempts >= max_attempts_) {
+      // Instability and bad input would fail the same way again: no blind retry.
+      std::string error = fmt::format("{}: {}", why, log_tail(dir / kWorkerLog));
+      if (fs::exists(dir / kResultFile)) {
+        ingest(store_, r, dir);  // a failure result.json carries the engine's own message
+      } else {
+        store_.mark_state(r.run_id, RunState::kFailed, error, e.signaled ? -e.code : e.code, 0, 0,
+                          t);
+      }
+      view.log(
+          fmt::format("wetsweep: FAILED {} after {} attempt(s): {}", describe(r), r.attempts, why));
+      return std::nullopt;
+    }
+    store_.mark_state(r.run_id, RunState::kInterrupted,
+                      fmt::format("attempt {} ended: {}", r.attempts, why),
+                      e.signaled ? -e.code : e.code, step, 0, t);
+    view.log(fmt::format("wetsweep: {} ({}); retrying from its last checkpoint", describe(r), why));
+    return store_.run(r.run_id);
+  }
+
+  void refresh_points() {
+    for (const auto id : studies_) store_.refresh_points(id);
+  }
+
+  std::vector<std::unique_ptr<AdaptivePlan>> plans_;
+  Store& store_;
+  DriverOptions opt_;
+  std::string wetsim_;
+  std::vector<std::int64_t> studies_;
+  int max_attempts_;
+  WorkerPool pool_;
+  fs::path root_;
+};
+
+}  // namespace
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  // A mask inherited from the launching process must not hide Ctrl-C or SIGTERM.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGCHLD);
+  sigprocmask(SIG_UNBLOCK, &set, nullptr);
+}
+
+int run_session(Store& store, const DriverOptions& opt, std::vector<std::int64_t> studies,
+                int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans) {
+  Session session(store, opt, std::move(studies), max_attempts, std::move(plans));
+  return session.run();
+}
+
+}  // namespace wetsweep
