@@ -1,5 +1,5 @@
 // Study definitions (studies/*.json): a base run spec and axes over any spec field, combined
-// as a product, with zipped groups whose values go together (DESIGN section 1, issue 3).
+// as a product, with zipped groups whose values go together (docs/architecture.md, "The life of a run").
 //
 //   {"name": "demo", "measurement": "F_s",
 //    "base": {...a run spec, possibly partial...},

@@ -1,7 +1,7 @@
-// Dynamics of the engine (DESIGN sections 2-3) on hand-made scenes: the hysteretic bridge
-// dissipates exactly eps per rupture, momentum changes only by the field's impulse, energy
-// errors converge at the integrators' orders, drag and field work are accounted for, and the
-// column bins read Delta v_y back.
+// Dynamics of the engine (docs/architecture.md, "The model", "Numerics") on hand-made scenes: the
+// hysteretic bridge dissipates exactly eps per rupture, momentum changes only by the field's
+// impulse, energy errors converge at the integrators' orders, drag and field work are accounted
+// for, and the column bins read Delta v_y back.
 #include <gtest/gtest.h>
 
 #include <cmath>

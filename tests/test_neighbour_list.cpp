@@ -1,4 +1,4 @@
-// Neighbour list (DESIGN section 3): completeness against O(N^2), structure of the CSR half
+// Neighbour list (docs/architecture.md, "Numerics"): completeness against O(N^2), structure of the CSR half
 // list, bridge flags carried through rebuilds, the id-keyed bridge table, and ForceField's
 // optional neighbour check.
 #include <gtest/gtest.h>

@@ -1,4 +1,4 @@
-// Pair forces (DESIGN section 2): soft-core repulsion, capillary bridge state machine, the
+// Pair forces (docs/architecture.md, "The model"): soft-core repulsion, capillary bridge state machine, the
 // list-based loop against the O(N^2) reference, permutation invariance and Newton's third law.
 #include <gtest/gtest.h>
 

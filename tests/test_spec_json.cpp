@@ -1,4 +1,5 @@
-// Run specifications: parsing, validation messages, canonical form and hash (DESIGN section 9).
+// Run specifications: parsing, validation messages, canonical form and hash (docs/architecture.md,
+// "The worker contract").
 #include <gtest/gtest.h>
 #include <unistd.h>
 

@@ -1,7 +1,7 @@
-// Column bins along x, each spanning the full height (DESIGN section 5; the paper's columns
-// where the field is constant). An even number of bins of width ~bin_width, bin k centred at
-// x = k w, so that bins sit exactly at x = 0 and x = L/2 where Eq. (6) reads the profile:
-// Delta v_y = (v_y(0) - v_y(L/2)) / 2. Bin means are count-weighted over the window.
+// Column bins along x, each spanning the full height (docs/architecture.md, "Observables"; the
+// paper's columns where the field is constant). An even number of bins of width ~bin_width, bin k
+// centred at x = k w, so that bins sit exactly at x = 0 and x = L/2 where Eq. (6) reads the
+// profile: Delta v_y = (v_y(0) - v_y(L/2)) / 2. Bin means are count-weighted over the window.
 #pragma once
 
 #include <vector>

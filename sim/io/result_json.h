@@ -1,5 +1,5 @@
-// result.json, the small file the driver ingests (DESIGN section 9), written last and
-// atomically: its presence means the run folder is complete.
+// result.json, the small file the driver ingests (contract: docs/architecture.md, "The worker
+// contract"), written last and atomically: its presence means the run folder is complete.
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,5 +1,5 @@
-// `wetsim run`: one run in its folder (the files and exit codes of contract/). spec.json in, then run.h5,
-// checkpoint.bin (+ the previous one) and, last, result.json out. Checkpoints every
+// `wetsim run`: one run in its folder (the files and exit codes of contract/). spec.json in, then
+// run.h5, checkpoint.bin (+ the previous one) and, last, result.json out. Checkpoints every
 // checkpoint.every_seconds of wall time and on SIGINT, SIGTERM or SIGUSR1 (exit 75).
 // progress.json (step, simulated time, speed, ETA) is refreshed every few seconds for
 // `wetsweep status`; it is advisory and never read back by wetsim.

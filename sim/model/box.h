@@ -1,4 +1,4 @@
-// Square periodic box of side L (DESIGN section 2): minimum image and wrapping.
+// Square periodic box of side L (docs/architecture.md, "The model"): minimum image and wrapping.
 #pragma once
 
 #include <cmath>

@@ -1,8 +1,9 @@
 // Soft-core repulsion, Eq. (2a) of the paper: F_r = C_ij delta^a for overlap
 // delta = R_i + R_j - r_ij > 0, directed along the centre line (positive = pushes apart),
 // with C_ij from Eq. (2b) (DiskSpecies). The exponent is a compile-time choice so the force
-// loop carries no branch or pow() for it: a = 1/2 as printed (the default, DESIGN 2.1) or
-// a = 3/2 (Hertz). energy() is the potential C_ij delta^(a+1) / (a+1), zero at contact.
+// loop carries no branch or pow() for it: a = 1/2 as printed (the default; docs/architecture.md,
+// "The repulsion exponent") or a = 3/2 (Hertz). energy() is the potential
+// C_ij delta^(a+1) / (a+1), zero at contact.
 #pragma once
 
 #include <cmath>

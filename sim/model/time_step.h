@@ -1,4 +1,4 @@
-// Default time step from the stiffest contact (DESIGN section 3). The hardest contact a run
+// Default time step from the stiffest contact (docs/architecture.md, "Numerics"). The hardest contact a run
 // holds for long is a pair pressed together by one bridge: overlap delta0 = (F_c / C_ij)^(1/a),
 // stiffness k = a C_ij delta0^(a-1), period T = 2 pi sqrt(mu / k) with the reduced mass mu.
 // For a = 1/2 the stiffness grows without bound as delta -> 0, but the force there is tiny;

@@ -1,6 +1,6 @@
 // The run specification: every parameter of one run, as typed values with their defaults.
-// This is what `wetsim run SPEC.json` reads (DESIGN section 9). Parsing and validation live in
-// spec_json.cpp so that no physics header sees JSON.
+// This is what `wetsim run SPEC.json` reads (docs/architecture.md, "The worker contract"). Parsing
+// and validation live in spec_json.cpp so that no physics header sees JSON.
 #pragma once
 
 #include <cstdint>
@@ -18,7 +18,7 @@ struct ModelParams {
   double phi = 0.70;          // target area fraction
   double epsilon = 0.01;      // rupture energy eps = F_c s_c (Eq. 1); s_c = eps since F_c = 1
   double L = 18.0;            // box side = forcing wavelength lambda
-  double exponent = 0.5;      // repulsion exponent a of Eq. (2a): 0.5 or 1.5 (DESIGN 2.1)
+  double exponent = 0.5;      // repulsion exponent a of Eq. (2a): 0.5 or 1.5 (see model/repulsion_law.h)
   double C = 100.0;           // hardness C of Eq. (2b)
   double radius_ratio = 1.4;  // R_l / R_s, with R_s + R_l = 1
   bool capillary = true;      // false: repulsion-only scene (no bridges at all)

@@ -1,4 +1,4 @@
-// Run specification <-> JSON (DESIGN section 9).
+// Run specification <-> JSON (docs/architecture.md, "The worker contract").
 //
 // Each section is described once, by a `visit_*` template that lists its keys with their rules.
 // The same description is walked by a Reader (validates and fills a struct) and by a Writer
@@ -43,7 +43,7 @@ void visit_model(V& v, ModelParams& m) {
   v.number("phi", m.phi, Range{0, true, 0.9, true});
   v.number("epsilon", m.epsilon, Range{0, true, 1, false});
   v.number("L", m.L, positive());
-  // Only the two exponents the force law is specialised for at compile time (DESIGN 2.1).
+  // Only the two exponents the force law is specialised for at compile time (model/repulsion_law.h).
   v.number("exponent", m.exponent, "0.5 or 1.5", [](double a) { return a == 0.5 || a == 1.5; });
   v.number("C", m.C, positive());
   v.number("radius_ratio", m.radius_ratio, Range{1, false, 3, false});
@@ -281,7 +281,7 @@ RunSpec spec_from_json(const json& j) {
     Reader r(*f, "forcing");
     read_forcing(r, spec.forcing);
   } else {
-    spec.forcing.stages = {ForcingStage{}};  // DESIGN 9: one default ramp
+    spec.forcing.stages = {ForcingStage{}};  // no schedule given: one default ramp
   }
   read_section(top, "output", spec.output, [](auto& v, auto& s) { visit_output(v, s); });
   read_section(top, "checkpoint", spec.checkpoint,

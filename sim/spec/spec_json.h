@@ -1,6 +1,6 @@
-// Reading, validating and canonicalising run specifications (DESIGN section 9).
-// A spec is validated completely: unknown keys, wrong types and values out of range raise
-// SpecError naming the JSON path, the value and what is allowed.
+// Reading, validating and canonicalising run specifications (docs/architecture.md, "The worker
+// contract"). A spec is validated completely: unknown keys, wrong types and values out of range
+// raise SpecError naming the JSON path, the value and what is allowed.
 #pragma once
 
 #include <cstdint>

@@ -15,7 +15,7 @@ namespace wetsim {
 
 enum class Phase : std::uint8_t { kInflate = 0, kRelax = 1, kTemper = 2, kForcing = 3, kDone = 4 };
 
-// Column-bin sums over a window of samples (DESIGN section 5).
+// Column-bin sums over a window of samples (docs/architecture.md, "Observables").
 struct BinSums {
   std::vector<double> vy_sum;       // sum over samples of sum over disks in the bin of v_y
   std::vector<double> small_count;  // sum over samples of the number of small disks in the bin
