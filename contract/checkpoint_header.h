@@ -33,20 +33,26 @@ struct CheckpointHeader {
 
 inline constexpr std::size_t kCheckpointHeaderBytes = 8 + 4 + 4 + 8 + 8 + 8;
 
+// The fields after the magic, in file order: the one description the writer and the reader
+// both walk (H is CheckpointHeader or const CheckpointHeader).
+template <class H, class F>
+void visit_checkpoint_header(H& h, F&& field) {
+  field(h.version);
+  field(h.byte_order);
+  field(h.spec_hash);
+  field(h.step);
+  field(h.payload_size);
+}
+
 inline std::array<unsigned char, kCheckpointHeaderBytes> encode_checkpoint_header(
     const CheckpointHeader& h) {
   std::array<unsigned char, kCheckpointHeaderBytes> out{};
-  unsigned char* p = out.data();
-  auto put = [&p](const void* v, std::size_t n) {
-    std::memcpy(p, v, n);
-    p += n;
-  };
-  put(kCheckpointMagic.data(), kCheckpointMagic.size());
-  put(&h.version, sizeof h.version);
-  put(&h.byte_order, sizeof h.byte_order);
-  put(&h.spec_hash, sizeof h.spec_hash);
-  put(&h.step, sizeof h.step);
-  put(&h.payload_size, sizeof h.payload_size);
+  std::memcpy(out.data(), kCheckpointMagic.data(), kCheckpointMagic.size());
+  std::size_t at = kCheckpointMagic.size();
+  visit_checkpoint_header(h, [&](const auto& v) {
+    std::memcpy(out.data() + at, &v, sizeof v);
+    at += sizeof v;
+  });
   return out;
 }
 
@@ -61,16 +67,11 @@ inline std::optional<CheckpointHeader> decode_checkpoint_header(const unsigned c
                                                                 std::size_t size) {
   if (size < kCheckpointHeaderBytes || !has_checkpoint_magic(bytes, size)) return std::nullopt;
   CheckpointHeader h;
-  const unsigned char* p = bytes + kCheckpointMagic.size();
-  auto get = [&p](void* v, std::size_t n) {
-    std::memcpy(v, p, n);
-    p += n;
-  };
-  get(&h.version, sizeof h.version);
-  get(&h.byte_order, sizeof h.byte_order);
-  get(&h.spec_hash, sizeof h.spec_hash);
-  get(&h.step, sizeof h.step);
-  get(&h.payload_size, sizeof h.payload_size);
+  std::size_t at = kCheckpointMagic.size();
+  visit_checkpoint_header(h, [&](auto& v) {
+    std::memcpy(&v, bytes + at, sizeof v);
+    at += sizeof v;
+  });
   return h;
 }
 

@@ -3,10 +3,13 @@
 // damaged or foreign checkpoint is refused with the file and the reason.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 
+#include "contract/checkpoint_header.h"
+#include "contract/run_folder_files.h"
 #include "io/checkpoint.h"
 #include "engine/engine.h"
 #include "small_runs.h"
@@ -198,6 +201,28 @@ TEST(CheckpointFile, FlippedByteIsDetected) {
     flip_byte(file, offset);  // undo
   }
   EXPECT_NO_THROW(read_checkpoint(file, 7));
+}
+
+// The header as the driver reads it (contract/checkpoint_header.h, without the engine): the
+// step and spec hash of the state written, and nothing from bytes that are not a header.
+TEST(CheckpointFile, ContractHeaderGivesStepAndHashOfTheState) {
+  const std::string dir = checkpoint_of_small_run("header");
+  std::ifstream in(dir + "/" + wetcontract::kCheckpointFile, std::ios::binary);
+  std::vector<unsigned char> bytes((std::istreambuf_iterator<char>(in)),
+                                   std::istreambuf_iterator<char>());
+  const auto h = wetcontract::decode_checkpoint_header(bytes.data(), bytes.size());
+  ASSERT_TRUE(h.has_value());
+  const LoadedCheckpoint c = read_checkpoint(dir + "/" + wetcontract::kCheckpointFile, 7);
+  EXPECT_EQ(h->step, c.state.step);
+  EXPECT_GE(h->step, 6400u);
+  EXPECT_EQ(h->spec_hash, 7u);
+  EXPECT_EQ(h->version, wetcontract::kCheckpointVersion);
+  EXPECT_EQ(h->payload_size, bytes.size() - wetcontract::kCheckpointHeaderBytes - 8);
+  const auto again = wetcontract::encode_checkpoint_header(*h);
+  EXPECT_TRUE(std::equal(again.begin(), again.end(), bytes.begin()));  // same bytes back
+  EXPECT_FALSE(wetcontract::decode_checkpoint_header(bytes.data(), 39).has_value());
+  bytes[0] = 'X';
+  EXPECT_FALSE(wetcontract::decode_checkpoint_header(bytes.data(), bytes.size()).has_value());
 }
 
 TEST(CheckpointFile, TruncatedFileIsDetected) {
