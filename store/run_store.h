@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "state_point.h"
+
 namespace wetstore {
 
 class StoreError : public std::runtime_error {  // message names the database file and why
@@ -32,8 +34,8 @@ struct RunRecord {
   std::string run_id;      // 16 hex digits: hash of the canonical spec
   std::string spec_json;   // the canonical spec
   std::string dir;         // the run folder
-  std::string point_json;  // the state point: axis values other than the seed, sorted keys
-  double phi = 0, epsilon = 0, L = 0;
+  std::string point_json;  // the study's label of the point: axis values but the seed, sorted keys
+  StatePoint state_point;
   double cost = 0;  // N x planned steps: the costliest runs start first
   RunState state = RunState::kPending;
   int attempts = 0;  // worker starts so far
@@ -61,7 +63,7 @@ struct RunResult {
 
 struct PointSummary {  // one state point of a study: mean, standard error, n over its runs
   std::string point_json;
-  double phi = 0, epsilon = 0, L = 0;
+  StatePoint state_point;
   int n_Fs = 0;
   double Fs_mean = 0, Fs_se = 0;  // se = sample standard deviation / sqrt(n); 0 when n < 2
   int n_Ff = 0;
@@ -72,9 +74,9 @@ struct PointSummary {  // one state point of a study: mean, standard error, n ov
 // at low, fluid at high once verified), and how it ended.
 struct BisectionChain {
   std::string chain;       // key within the study (see bisection_plan.h)
-  std::string point_json;  // the state point, as the runs' point_json
+  std::string point_json;  // the study's label of the point, as the runs' point_json
   std::int64_t seed = 0;
-  double phi = 0, epsilon = 0, L = 0;
+  StatePoint state_point;
   int trials_per_round = 1;
   double tolerance = 0;
   double low = 0, high = 0;

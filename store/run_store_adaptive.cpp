@@ -11,7 +11,7 @@ void Store::upsert_chain(std::int64_t study, const BisectionChain& c) {
                  "INSERT OR REPLACE INTO bisection_chains (study_id, chain, point, seed, phi, "
                  "epsilon, L, trials_per_round, tolerance, low, high, state, rounds, note) "
                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
-    st.bind_all(study, c.chain, c.point_json, c.seed, c.phi, c.epsilon, c.L, c.trials_per_round,
+    st.bind_all(study, c.chain, c.point_json, c.seed, c.state_point, c.trials_per_round,
                 c.tolerance, c.low, c.high, c.state, c.rounds, c.note)
         .run();
   });
@@ -29,9 +29,7 @@ std::vector<BisectionChain> Store::chains(std::int64_t study) const {
     c.chain = st.column_text(0);
     c.point_json = st.column_text(1);
     c.seed = st.column_int64(2);
-    c.phi = st.column_double(3);
-    c.epsilon = st.column_double(4);
-    c.L = st.column_double(5);
+    c.state_point = st.column_state_point(3);
     c.trials_per_round = static_cast<int>(st.column_int64(6));
     c.tolerance = st.column_double(7);
     c.low = st.column_double(8);

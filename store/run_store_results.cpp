@@ -69,7 +69,7 @@ Moments moments(const std::vector<double>& xs) {
 
 struct PointValues {
   std::string point_json;
-  double phi = 0, epsilon = 0, L = 0;
+  StatePoint state_point;
   std::vector<double> Fs, Ff;
 };
 
@@ -134,9 +134,7 @@ void Store::refresh_points(std::int64_t study) {
       if (points.empty() || points.back().point_json != point) {
         PointValues& p = points.emplace_back();
         p.point_json = std::move(point);
-        p.phi = sel.column_double(1);
-        p.epsilon = sel.column_double(2);
-        p.L = sel.column_double(3);
+        p.state_point = sel.column_state_point(1);
       }
       if (auto fs = sel.column_optional_double(4)) points.back().Fs.push_back(*fs);
       if (auto ff = sel.column_optional_double(5)) points.back().Ff.push_back(*ff);
@@ -154,9 +152,7 @@ void Store::refresh_points(std::int64_t study) {
       if (it == points.end()) {
         PointValues& p = points.emplace_back();
         p.point_json = point;
-        p.phi = ch.column_double(1);
-        p.epsilon = ch.column_double(2);
-        p.L = ch.column_double(3);
+        p.state_point = ch.column_state_point(1);
         it = points.end() - 1;
       }
       it->Fs.push_back(0.5 * (ch.column_double(4) + ch.column_double(5)));
@@ -173,8 +169,8 @@ void Store::refresh_points(std::int64_t study) {
       // A force no run of the point measured has no mean: NULL, not 0.
       auto mean = [](const Moments& m) { return m.n ? std::optional(m.mean) : std::nullopt; };
       auto se = [](const Moments& m) { return m.n ? std::optional(m.se) : std::nullopt; };
-      ins.bind_all(study, p.point_json, p.phi, p.epsilon, p.L, fs.n, mean(fs), se(fs), ff.n,
-                   mean(ff), se(ff))
+      ins.bind_all(study, p.point_json, p.state_point, fs.n, mean(fs), se(fs), ff.n, mean(ff),
+                   se(ff))
           .run();
       ins.reset();
     }
@@ -190,9 +186,7 @@ std::vector<PointSummary> Store::points(std::int64_t study) const {
   while (st.step()) {
     PointSummary p;
     p.point_json = st.column_text(0);
-    p.phi = st.column_double(1);
-    p.epsilon = st.column_double(2);
-    p.L = st.column_double(3);
+    p.state_point = st.column_state_point(1);
     p.n_Fs = static_cast<int>(st.column_int64(4));
     p.Fs_mean = st.column_double(5);  // NULL (no measurement) reads as 0, with n_Fs = 0
     p.Fs_se = st.column_double(6);

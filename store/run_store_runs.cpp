@@ -19,9 +19,7 @@ RunRecord read_run(const Statement& st) {
   r.spec_json = st.column_text(1);
   r.dir = st.column_text(2);
   r.point_json = st.column_text(3);
-  r.phi = st.column_double(4);
-  r.epsilon = st.column_double(5);
-  r.L = st.column_double(6);
+  r.state_point = st.column_state_point(4);
   r.cost = st.column_double(7);
   r.state = run_state_from(st.column_text(8));
   r.attempts = static_cast<int>(st.column_int64(9));
@@ -60,7 +58,7 @@ bool Store::insert_run(const RunRecord& r) {
                  "wall_seconds, exit_code, error) "
                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, "
                  "?16, ?17, ?18)");
-    st.bind_all(r.run_id, r.spec_json, r.dir, r.point_json, r.phi, r.epsilon, r.L, r.cost,
+    st.bind_all(r.run_id, r.spec_json, r.dir, r.point_json, r.state_point, r.cost,
                 to_string(r.state), r.attempts, r.last_checkpoint_step, r.host, unless_zero(r.pid),
                 unless_zero(r.started_at), unless_zero(r.finished_at), r.wall_seconds, r.exit_code,
                 r.error)

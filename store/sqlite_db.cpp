@@ -87,6 +87,10 @@ Statement& Statement::bind(int index, std::nullopt_t) {
   return *this;
 }
 
+Statement& Statement::bind(int first, const StatePoint& p) {
+  return bind(first, p.phi).bind(first + 1, p.epsilon).bind(first + 2, p.L);
+}
+
 bool Statement::step() {
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
@@ -123,6 +127,10 @@ std::string Statement::column_text(int column) const {
 std::optional<double> Statement::column_optional_double(int column) const {
   if (is_null(column)) return std::nullopt;
   return column_double(column);
+}
+
+StatePoint Statement::column_state_point(int first) const {
+  return {column_double(first), column_double(first + 1), column_double(first + 2)};
 }
 
 }  // namespace wetstore

@@ -7,8 +7,10 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "run_store.h"
+#include "state_point.h"
 
 struct sqlite3;
 struct sqlite3_stmt;
@@ -65,11 +67,14 @@ class Statement {
   Statement& bind(int index, const std::optional<T>& value) {
     return value ? bind(index, *value) : bind(index, std::nullopt);
   }
-  // Binds the arguments to parameters 1, 2, ... in order.
+  // A state point takes three parameters, first .. first + 2, in the order phi, epsilon, L
+  // that every table holding one uses: the one place where the three are matched to columns.
+  Statement& bind(int first, const StatePoint& p);
+  // Binds the arguments to parameters 1, 2, ... in order (a state point takes three).
   template <class... Args>
   Statement& bind_all(const Args&... args) {
-    int index = 0;
-    (bind(++index, args), ...);
+    int index = 1;
+    ((bind(index, args), index += parameters_of<Args>), ...);
     return *this;
   }
 
@@ -86,8 +91,13 @@ class Statement {
   std::int64_t column_int64(int column) const;
   std::string column_text(int column) const;
   std::optional<double> column_optional_double(int column) const;
+  // Columns first .. first + 2 as phi, epsilon, L (the counterpart of bind(first, StatePoint)).
+  StatePoint column_state_point(int first) const;
 
  private:
+  template <class T>
+  static constexpr int parameters_of = std::is_same_v<T, StatePoint> ? 3 : 1;
+
   const Db& db_;
   std::string sql_;  // kept for error messages
   sqlite3_stmt* stmt_ = nullptr;

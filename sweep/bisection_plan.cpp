@@ -53,9 +53,7 @@ class BisectionPlan final : public AdaptivePlan {
         c.chain = key;
         c.point_json = t.point.dump();
         c.seed = t.canonical["preparation"]["seed"].get<std::int64_t>();
-        c.phi = t.phi;
-        c.epsilon = t.epsilon;
-        c.L = t.L;
+        c.state_point = t.state_point;
         c.trials_per_round = width;
         c.tolerance = b.tolerance;
         c.low = b.low;

@@ -40,8 +40,8 @@ FreeFit fit_free(const std::vector<CollapsePoint>& points) {
   std::set<double> phis;
   double phi_max = 0;
   for (const auto& p : points) {
-    phis.insert(p.phi);
-    phi_max = std::max(phi_max, p.phi);
+    phis.insert(p.state_point.phi);
+    phi_max = std::max(phi_max, p.state_point.phi);
   }
   if (f.n < 4 || phis.size() < 2) {
     f.note = "needs at least 4 state points at 2 or more packing fractions";
@@ -54,13 +54,14 @@ FreeFit fit_free(const std::vector<CollapsePoint>& points) {
     if (J) J->resize(f.n, 3);
     for (int i = 0; i < f.n; ++i) {
       const auto& pt = points[i];
-      const double l = -std::log(std::sqrt(2.0 * pt.epsilon));
-      const double g = pt.phi / (q[1] - pt.phi);
+      const double phi = pt.state_point.phi;
+      const double l = -std::log(std::sqrt(2.0 * pt.state_point.epsilon));
+      const double g = phi / (q[1] - phi);
       const double m = q[0] * l * std::pow(g, q[2]);
       r[i] = pt.y - m;
       if (J) {  // derivatives of the model (r = y - m, so J = -dm/dq)
         (*J)(i, 0) = -m / q[0];
-        (*J)(i, 1) = m * q[2] / (q[1] - pt.phi);  // dm/dphi_rcp = -m alpha / (phi_rcp - phi)
+        (*J)(i, 1) = m * q[2] / (q[1] - phi);  // dm/dphi_rcp = -m alpha / (phi_rcp - phi)
         (*J)(i, 2) = -m * std::log(g);
       }
     }

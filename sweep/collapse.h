@@ -9,11 +9,13 @@
 #include <string>
 #include <vector>
 
+#include "state_point.h"
+
 namespace wetsweep {
 
 struct CollapsePoint {
   std::string study;
-  double phi = 0, epsilon = 0, L = 0;
+  wetstore::StatePoint state_point;
   int n = 0;
   double Fs = 0, Fs_se = 0;
   double y = 0, y_se = 0;  // F_s L / (8 eps) and its standard error

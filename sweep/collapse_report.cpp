@@ -19,19 +19,18 @@ std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
     const auto id = store.study_id(name);
     if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
     for (const auto& p : store.points(*id)) {
-      if (p.n_Fs == 0 || !(p.phi < kPaperPhiRcp)) continue;
+      const wetstore::StatePoint& sp = p.state_point;
+      if (p.n_Fs == 0 || !(sp.phi < kPaperPhiRcp)) continue;
       CollapsePoint c;
       c.study = name;
-      c.phi = p.phi;
-      c.epsilon = p.epsilon;
-      c.L = p.L;
+      c.state_point = sp;
       c.n = p.n_Fs;
       c.Fs = p.Fs_mean;
       c.Fs_se = p.Fs_se;
-      const double scale = p.L / (8.0 * p.epsilon);
+      const double scale = sp.L / (8.0 * sp.epsilon);
       c.y = p.Fs_mean * scale;
       c.y_se = p.Fs_se * scale;
-      c.x = scaling_variable(p.phi, p.epsilon, kPaperPhiRcp);
+      c.x = scaling_variable(sp.phi, sp.epsilon, kPaperPhiRcp);
       pts.push_back(c);
     }
   }
@@ -39,9 +38,10 @@ std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
 }
 
 nlohmann::json collapse_point_json(const CollapsePoint& p) {
-  return {{"study", p.study}, {"phi", p.phi}, {"epsilon", p.epsilon}, {"L", p.L},
-          {"n", p.n},         {"Fs", p.Fs},   {"Fs_se", p.Fs_se},     {"y", p.y},
-          {"y_se", p.y_se},   {"x", p.x},     {"fit", p.fit},         {"residual", p.residual}};
+  const wetstore::StatePoint& sp = p.state_point;
+  return {{"study", p.study}, {"phi", sp.phi}, {"epsilon", sp.epsilon}, {"L", sp.L},
+          {"n", p.n},         {"Fs", p.Fs},    {"Fs_se", p.Fs_se},      {"y", p.y},
+          {"y_se", p.y_se},   {"x", p.x},      {"fit", p.fit},          {"residual", p.residual}};
 }
 
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
@@ -78,7 +78,8 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
   if (format == Format::kCsv) {
     out << "study,phi,epsilon,L,n,Fs,Fs_se,Fs_L_over_8eps,se,x,fit,residual\n";
     for (const auto& p : pts) {
-      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", p.study, p.phi, p.epsilon, p.L,
+      const wetstore::StatePoint& sp = p.state_point;
+      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", p.study, sp.phi, sp.epsilon, sp.L,
                          p.n, p.Fs, p.Fs_se, p.y, p.y_se, p.x, p.fit, p.residual);
     }
     return 0;
@@ -92,7 +93,8 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
     out << fmt::format(
         "{:<12} {:>6.3f} {:>7.4g} {:>5.4g} {:>3} {:>8.3f} {:>7.3f} {:>7.3f} "
         "{:>7.3f} {:>8.3f}\n",
-        p.study, p.phi, p.epsilon, p.L, p.n, p.y, p.y_se, p.x, p.fit, p.residual);
+        p.study, p.state_point.phi, p.state_point.epsilon, p.state_point.L, p.n, p.y, p.y_se, p.x,
+        p.fit, p.residual);
   }
   out << fmt::format(
       "fit y = B x (phi_rcp = 0.84, alpha = 1/2): B = {:.4f} +- {:.4f} over {} "

@@ -8,9 +8,7 @@ wetstore::RunRecord run_record(const PlannedRun& p, const std::filesystem::path&
   r.spec_json = p.canonical.dump();
   r.dir = (root / p.run_id).string();
   r.point_json = p.point.dump();
-  r.phi = p.phi;
-  r.epsilon = p.epsilon;
-  r.L = p.L;
+  r.state_point = p.state_point;
   r.cost = p.cost;
   return r;
 }

@@ -41,18 +41,19 @@ std::string num(double v, const char* f = "{:.5g}") {
 }  // namespace
 
 json state_point_json(const wetstore::PointSummary& p) {
-  const double eq = eq15_Fs(p.phi, p.epsilon, p.L);
+  const wetstore::StatePoint& sp = p.state_point;
+  const double eq = eq15_Fs(sp.phi, sp.epsilon, sp.L);
   json j = {{"point", json::parse(p.point_json)},
-            {"phi", p.phi},
-            {"epsilon", p.epsilon},
-            {"L", p.L},
+            {"phi", sp.phi},
+            {"epsilon", sp.epsilon},
+            {"L", sp.L},
             {"n_Fs", p.n_Fs},
             {"n_Ff", p.n_Ff},
             {"Fs_eq15", std::isfinite(eq) ? json(eq) : json(nullptr)}};
   if (p.n_Fs > 0) {
     j["Fs_mean"] = p.Fs_mean;
     j["Fs_se"] = p.Fs_se;
-    j["Fs_L_over_8eps"] = p.Fs_mean * p.L / (8.0 * p.epsilon);
+    j["Fs_L_over_8eps"] = p.Fs_mean * sp.L / (8.0 * sp.epsilon);
   }
   if (p.n_Ff > 0) {
     j["Ff_mean"] = p.Ff_mean;
@@ -202,12 +203,13 @@ int print_results(const std::string& db, const std::string& study, Format format
   out << fmt::format("{:>6} {:>8} {:>6} {:>3} {:>10} {:>9} {:>11} {:>10} {:>3} {:>10} {:>9}\n",
                      "phi", "eps", "L", "n", "F_s", "+-", "F_sL/8eps", "Eq.15", "n", "F_f", "+-");
   for (const auto& p : points) {
-    const double eq = eq15_Fs(p.phi, p.epsilon, p.L);
+    const wetstore::StatePoint& sp = p.state_point;
+    const double eq = eq15_Fs(sp.phi, sp.epsilon, sp.L);
     out << fmt::format(
-        "{:>6.3f} {:>8.4g} {:>6.4g} {:>3} {:>10} {:>9} {:>11} {:>10} {:>3} {:>10} {:>9}\n", p.phi,
-        p.epsilon, p.L, p.n_Fs, p.n_Fs ? num(p.Fs_mean) : "-",
+        "{:>6.3f} {:>8.4g} {:>6.4g} {:>3} {:>10} {:>9} {:>11} {:>10} {:>3} {:>10} {:>9}\n", sp.phi,
+        sp.epsilon, sp.L, p.n_Fs, p.n_Fs ? num(p.Fs_mean) : "-",
         p.n_Fs ? num(p.Fs_se, "{:.2g}") : "-",
-        p.n_Fs ? num(p.Fs_mean * p.L / (8 * p.epsilon), "{:.3f}") : "-", num(eq), p.n_Ff,
+        p.n_Fs ? num(p.Fs_mean * sp.L / (8 * sp.epsilon), "{:.3f}") : "-", num(eq), p.n_Ff,
         p.n_Ff ? num(p.Ff_mean) : "-", p.n_Ff ? num(p.Ff_se, "{:.2g}") : "-");
   }
   if (!chains_json.empty()) {

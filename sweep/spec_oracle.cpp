@@ -77,9 +77,9 @@ PlannedRun planned_from(const json& answer, const json& point) {
   r.planned_steps = answer["planned_steps"];
   r.dt = answer["dt"];
   r.cost = static_cast<double>(r.n_disks) * static_cast<double>(r.planned_steps);
-  r.phi = r.canonical["model"]["phi"];
-  r.epsilon = r.canonical["model"]["epsilon"];
-  r.L = r.canonical["model"]["L"];
+  const json& model = r.canonical["model"];
+  r.state_point = {model.at("phi").get<double>(), model.at("epsilon").get<double>(),
+                   model.at("L").get<double>()};
   return r;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "state_point.h"
 #include "study.h"
 
 namespace wetsweep {
@@ -20,8 +21,8 @@ struct PlannedRun {
   int n_disks = 0;
   std::uint64_t planned_steps = 0;
   double dt = 0;
-  double cost = 0;  // N x planned steps: what the scheduler sorts by
-  double phi = 0, epsilon = 0, L = 0;
+  double cost = 0;                             // N x planned steps: what the scheduler sorts by
+  wetstore::StatePoint state_point;            // from the canonical spec's model
   std::optional<BisectionSettings> bisection;  // a bisection template's own settings
 };
 

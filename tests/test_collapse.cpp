@@ -16,9 +16,7 @@ std::vector<CollapsePoint> synthetic(double B, double phi_rcp, double alpha, dou
   for (double phi : {0.55, 0.62, 0.70, 0.76, 0.80, 0.82}) {
     for (double eps : {0.005, 0.01, 0.05, 0.1}) {
       CollapsePoint p;
-      p.phi = phi;
-      p.epsilon = eps;
-      p.L = 18;
+      p.state_point = {phi, eps, 18};
       p.n = 5;
       const double wiggle = noise * std::sin(1.7 * ++k);  // deterministic "scatter"
       p.y = B * scaling_variable(phi, eps, phi_rcp, alpha) * (1 + wiggle);
@@ -36,8 +34,8 @@ TEST(Collapse, PrefactorOfExactDataIsExact) {
   EXPECT_NEAR(f.B_se, 0.0, 1e-12);
   for (const auto& p : pts) EXPECT_NEAR(p.residual, 0.0, 1e-12);
   // Eq. (15) itself: y = B x means F_s = eq15_Fs.
-  EXPECT_NEAR(pts[0].y * 8 * pts[0].epsilon / pts[0].L,
-              eq15_Fs(pts[0].phi, pts[0].epsilon, pts[0].L), 1e-15);
+  const wetstore::StatePoint& sp = pts[0].state_point;
+  EXPECT_NEAR(pts[0].y * 8 * sp.epsilon / sp.L, eq15_Fs(sp.phi, sp.epsilon, sp.L), 1e-15);
 }
 
 TEST(Collapse, PrefactorErrorCoversScatter) {

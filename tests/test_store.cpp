@@ -73,9 +73,7 @@ RunRecord make_run(const std::string& id, double cost, const std::string& point 
   r.spec_json = R"({"id":")" + id + R"("})";
   r.dir = "runs/" + id;
   r.point_json = point;
-  r.phi = phi;
-  r.epsilon = 0.01;
-  r.L = 18;
+  r.state_point = {phi, 0.01, 18};
   r.cost = cost;
   return r;
 }
@@ -171,9 +169,7 @@ TEST_F(StoreTest, ClosedBisectionChainsAndBranchesFeedThePoints) {
   c.chain = "c1";
   c.point_json = point;
   c.seed = 1;
-  c.phi = 0.7;
-  c.epsilon = 0.01;
-  c.L = 18;
+  c.state_point = {0.7, 0.01, 18};
   c.trials_per_round = 2;
   c.tolerance = 0.001;
   c.low = 0.008;
@@ -391,7 +387,9 @@ TEST_F(StoreTest, ResultsAggregateIntoStatePoints) {
   EXPECT_EQ(points[0].Ff_se, 0);  // n < 2
   const auto& p = points[1];
   EXPECT_EQ(p.point_json, p1);
-  EXPECT_EQ(p.phi, 0.8);
+  EXPECT_EQ(p.state_point.phi, 0.8);
+  EXPECT_EQ(p.state_point.epsilon, 0.01);
+  EXPECT_EQ(p.state_point.L, 18);
   EXPECT_EQ(p.n_Fs, 3);
   EXPECT_EQ(p.n_Ff, 0);
   // Deviations -0.001, 0, +0.001: sample variance 1e-6, sd 0.001, se = 0.001 / sqrt(3).
@@ -409,7 +407,7 @@ TEST_F(StoreTest, DoublesRoundTripBitForBit) {
   int i = 0;
   for (double v : awkward) {
     auto r = make_run(numbered("d", i++), v);
-    r.phi = v;
+    r.state_point = {v, -v, 2 * v};
     r.wall_seconds = v;
     ASSERT_TRUE(store->insert_run(r));
     store->store_result(make_result(r.run_id, v), 0, v, 1);
@@ -418,7 +416,11 @@ TEST_F(StoreTest, DoublesRoundTripBitForBit) {
   for (double v : awkward) {
     const std::string id = numbered("d", i++);
     const auto r = *store->run(id);
-    EXPECT_TRUE(same_bits(r.cost, v) && same_bits(r.phi, v) && same_bits(r.wall_seconds, v)) << id;
+    EXPECT_TRUE(same_bits(r.cost, v) && same_bits(r.wall_seconds, v)) << id;
+    // Each of the three lands in its own column.
+    EXPECT_TRUE(same_bits(r.state_point.phi, v) && same_bits(r.state_point.epsilon, -v) &&
+                same_bits(r.state_point.L, 2 * v))
+        << id;
     EXPECT_TRUE(same_bits(store->result(id)->F_s->estimate, v)) << id;
   }
 }
