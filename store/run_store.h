@@ -30,6 +30,12 @@ enum class RunState { kPending, kRunning, kInterrupted, kDone, kFailed };
 const char* to_string(RunState s);
 RunState run_state_from(std::string_view s);  // throws StoreError on an unknown name
 
+// A bisection chain is open while it plans trials, closed once high - low <= tolerance, and
+// failed when a trial failed or no bracket was found (a relaunch reopens it).
+enum class ChainState { kOpen, kClosed, kFailed };
+const char* to_string(ChainState s);
+ChainState chain_state_from(std::string_view s);  // throws StoreError on an unknown name
+
 struct RunRecord {
   std::string run_id;      // 16 hex digits: hash of the canonical spec
   std::string spec_json;   // the canonical spec
@@ -80,9 +86,12 @@ struct BisectionChain {
   int trials_per_round = 1;
   double tolerance = 0;
   double low = 0, high = 0;
-  std::string state = "open";  // open, closed (high - low <= tolerance), failed
-  int rounds = 0;              // rounds of trials planned so far
-  std::string note;            // why it failed, or what was odd (non-monotone trials)
+  ChainState state = ChainState::kOpen;
+  int rounds = 0;    // rounds of trials planned so far
+  std::string note;  // why it failed, or what was odd (non-monotone trials)
+
+  // The F_s a closed chain gives: the middle of its bracket.
+  double midpoint() const { return 0.5 * (low + high); }
 };
 
 struct BisectionTrial {

@@ -1,9 +1,27 @@
 // The adaptive measurements' tables (schema v3): bisection chains with their trials, and
 // fluidization branches with the snapshot each started from.
+#include <fmt/format.h>
+
 #include "run_store.h"
 #include "store_impl.h"
 
 namespace wetstore {
+
+BisectionChain read_chain(const Statement& st) {
+  BisectionChain c;
+  c.chain = st.column_text(0);
+  c.point_json = st.column_text(1);
+  c.seed = st.column_int64(2);
+  c.state_point = st.column_state_point(3);
+  c.trials_per_round = static_cast<int>(st.column_int64(6));
+  c.tolerance = st.column_double(7);
+  c.low = st.column_double(8);
+  c.high = st.column_double(9);
+  c.state = chain_state_from(st.column_text(10));
+  c.rounds = static_cast<int>(st.column_int64(11));
+  c.note = st.column_text(12);
+  return c;
+}
 
 void Store::upsert_chain(std::int64_t study, const BisectionChain& c) {
   transaction([&] {
@@ -12,33 +30,18 @@ void Store::upsert_chain(std::int64_t study, const BisectionChain& c) {
                  "epsilon, L, trials_per_round, tolerance, low, high, state, rounds, note) "
                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14)");
     st.bind_all(study, c.chain, c.point_json, c.seed, c.state_point, c.trials_per_round,
-                c.tolerance, c.low, c.high, c.state, c.rounds, c.note)
+                c.tolerance, c.low, c.high, to_string(c.state), c.rounds, c.note)
         .run();
   });
 }
 
 std::vector<BisectionChain> Store::chains(std::int64_t study) const {
-  Statement st(impl_->db,
-               "SELECT chain, point, seed, phi, epsilon, L, trials_per_round, tolerance, low, "
-               "high, state, rounds, note FROM bisection_chains WHERE study_id = ?1 "
-               "ORDER BY point, seed, chain");
+  Statement st(impl_->db, fmt::format("SELECT {} FROM bisection_chains WHERE study_id = ?1 "
+                                      "ORDER BY point, seed, chain",
+                                      kChainColumns));
   st.bind(1, study);
   std::vector<BisectionChain> out;
-  while (st.step()) {
-    BisectionChain c;
-    c.chain = st.column_text(0);
-    c.point_json = st.column_text(1);
-    c.seed = st.column_int64(2);
-    c.state_point = st.column_state_point(3);
-    c.trials_per_round = static_cast<int>(st.column_int64(6));
-    c.tolerance = st.column_double(7);
-    c.low = st.column_double(8);
-    c.high = st.column_double(9);
-    c.state = st.column_text(10);
-    c.rounds = static_cast<int>(st.column_int64(11));
-    c.note = st.column_text(12);
-    out.push_back(std::move(c));
-  }
+  while (st.step()) out.push_back(read_chain(st));
   return out;
 }
 

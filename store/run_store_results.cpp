@@ -141,21 +141,22 @@ void Store::refresh_points(std::int64_t study) {
     }
 
     // Closed bisection chains: one F_s per chain, merged into the points by point text.
-    Statement ch(impl_->db,
-                 "SELECT point, phi, epsilon, L, low, high FROM bisection_chains "
-                 "WHERE study_id = ?1 AND state = 'closed' ORDER BY point, chain");
-    ch.bind(1, study);
+    // Ordered by point, then chain key (not chains()'s seed order): the order of the sums.
+    Statement ch(impl_->db, fmt::format("SELECT {} FROM bisection_chains WHERE study_id = ?1 "
+                                        "AND state = ?2 ORDER BY point, chain",
+                                        kChainColumns));
+    ch.bind(1, study).bind(2, to_string(ChainState::kClosed));
     while (ch.step()) {
-      const std::string point = ch.column_text(0);
+      const BisectionChain c = read_chain(ch);
       auto it = std::find_if(points.begin(), points.end(),
-                             [&](const PointValues& p) { return p.point_json == point; });
+                             [&](const PointValues& p) { return p.point_json == c.point_json; });
       if (it == points.end()) {
         PointValues& p = points.emplace_back();
-        p.point_json = point;
-        p.state_point = ch.column_state_point(1);
+        p.point_json = c.point_json;
+        p.state_point = c.state_point;
         it = points.end() - 1;
       }
-      it->Fs.push_back(0.5 * (ch.column_double(4) + ch.column_double(5)));
+      it->Fs.push_back(c.midpoint());
     }
 
     Statement del(impl_->db, "DELETE FROM state_points WHERE study_id = ?1");

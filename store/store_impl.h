@@ -14,6 +14,12 @@ struct Store::Impl {
   int depth = 0;
 };
 
+// The columns read_chain expects, in its order; bisection_chains is not aliased.
+inline constexpr std::string_view kChainColumns =
+    "chain, point, seed, phi, epsilon, L, trials_per_round, tolerance, low, high, state, rounds, "
+    "note";
+BisectionChain read_chain(const Statement& st);
+
 // Unix seconds now, with the sub-second part: created_at and updated_at of studies.
 double unix_now();
 

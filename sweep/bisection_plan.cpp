@@ -15,6 +15,7 @@ namespace {
 using nlohmann::json;
 using wetstore::BisectionChain;
 using wetstore::BisectionTrial;
+using wetstore::ChainState;
 using wetstore::RunState;
 
 double on_grid(double x, double tolerance) {
@@ -71,7 +72,7 @@ class BisectionPlan final : public AdaptivePlan {
     for (const BisectionTrial& tr : trials) {
       ctx_.store.link_run(ctx_.study_id, tr.run_id, c.point_json);
     }
-    if (c.state != "open") return;
+    if (c.state != ChainState::kOpen) return;
     for (const BisectionTrial& tr : trials) {
       const auto run = ctx_.store.run(tr.run_id);
       if (!run) continue;
@@ -127,7 +128,7 @@ class BisectionPlan final : public AdaptivePlan {
         if (end.extension < b.confirm_extensions) {
           extend.push_back(&end);
         } else {
-          c.state = "closed";
+          c.state = ChainState::kClosed;
           c.low = s.low;
           c.high = s.high;
           ctx_.store.upsert_chain(ctx_.study_id, c);
@@ -194,7 +195,7 @@ class BisectionPlan final : public AdaptivePlan {
   }
 
   void fail(BisectionChain& c, const std::string& why) {
-    c.state = "failed";
+    c.state = ChainState::kFailed;
     c.note = why;
     ctx_.store.upsert_chain(ctx_.study_id, c);
     say(c, c.note);

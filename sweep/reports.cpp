@@ -127,14 +127,14 @@ int print_results(const std::string& db, const std::string& study, Format format
     json cj = {{"chain", c.chain},
                {"point", json::parse(c.point_json)},
                {"seed", c.seed},
-               {"state", c.state},
+               {"state", wetstore::to_string(c.state)},
                {"low", c.low},
                {"high", c.high},
                {"tolerance", c.tolerance},
                {"rounds", c.rounds},
                {"trials_per_round", c.trials_per_round},
                {"trials", tj}};
-    if (c.state == "closed") cj["F_s"] = 0.5 * (c.low + c.high);
+    if (c.state == wetstore::ChainState::kClosed) cj["F_s"] = c.midpoint();
     if (!c.note.empty()) cj["note"] = c.note;
     chains_json.push_back(cj);
   }

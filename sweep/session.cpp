@@ -174,8 +174,8 @@ class Session {
       // A bisection chain that failed with a trial goes on once the trial has run again (one
       // that failed for want of a bracket fails again at its next look).
       for (wetstore::BisectionChain c : store_.chains(id)) {
-        if (c.state != "failed") continue;
-        c.state = "open";
+        if (c.state != wetstore::ChainState::kFailed) continue;
+        c.state = wetstore::ChainState::kOpen;
         c.note.clear();
         store_.upsert_chain(id, c);
       }

@@ -174,12 +174,12 @@ TEST_F(StoreTest, ClosedBisectionChainsAndBranchesFeedThePoints) {
   c.tolerance = 0.001;
   c.low = 0.008;
   c.high = 0.009;
-  c.state = "closed";
+  c.state = ChainState::kClosed;
   c.rounds = 3;
   store->upsert_chain(study, c);
   BisectionChain open = c;
   open.chain = "c2";
-  open.state = "open";
+  open.state = ChainState::kOpen;
   open.low = 0.001;
   store->upsert_chain(study, open);
   store->add_trial(study, "c1", {"t1", 0.008, 0});
@@ -203,7 +203,10 @@ TEST_F(StoreTest, ClosedBisectionChainsAndBranchesFeedThePoints) {
   EXPECT_FALSE(store->branch("parent"));
   const auto chains = store->chains(study);
   ASSERT_EQ(chains.size(), 2u);
-  EXPECT_EQ(chains[0].state, "closed");
+  EXPECT_EQ(chains[0].state, ChainState::kClosed);
+  EXPECT_EQ(chains[0].midpoint(), 0.5 * (0.008 + 0.009));
+  Raw raw(path_);  // stored by name, as the schema's CHECK expects
+  EXPECT_EQ(raw.text("SELECT state FROM bisection_chains WHERE chain = 'c2'"), "open");
   EXPECT_EQ(chains[0].rounds, 3);
   // A trial of a run the store does not hold violates the foreign key.
   EXPECT_THROW(store->add_trial(study, "c1", {"nope", 0.01, 2}), StoreError);
@@ -460,6 +463,14 @@ TEST(RunState, NamesRoundTrip) {
     EXPECT_EQ(run_state_from(to_string(s)), s);
   }
   EXPECT_THROW(run_state_from("finished"), StoreError);
+}
+
+TEST(ChainState, NamesRoundTrip) {
+  for (ChainState s : {ChainState::kOpen, ChainState::kClosed, ChainState::kFailed}) {
+    EXPECT_EQ(chain_state_from(to_string(s)), s);
+  }
+  EXPECT_EQ(std::string(to_string(ChainState::kClosed)), "closed");
+  EXPECT_THROW(chain_state_from("done"), StoreError);
 }
 
 TEST(NetworkFileSystem, TempFolderIsLocal) {
