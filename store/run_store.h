@@ -53,6 +53,7 @@ struct RunRecord {
   double wall_seconds = 0;
   std::int64_t exit_code = 0;
   std::string error;  // why it failed (or why the last attempt failed)
+  friend bool operator==(const RunRecord&, const RunRecord&) = default;
 };
 
 struct CriticalValue {

@@ -7,11 +7,21 @@
 namespace wetstore {
 namespace {
 
-// The columns read_run expects, in its order; every query names the runs table r.
-constexpr std::string_view kRunColumns =
-    "r.run_id, r.spec, r.dir, r.point, r.phi, r.epsilon, r.L, r.cost, r.state, r.attempts, "
-    "r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, r.wall_seconds, "
-    "r.exit_code, r.error";
+// Every run, with the point it was registered with. read_run expects these columns in this
+// order; a clause added after it names the runs table r.
+constexpr std::string_view kAllRuns =
+    "SELECT r.run_id, r.spec, r.dir, r.point, r.phi, r.epsilon, r.L, r.cost, r.state, "
+    "r.attempts, r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, "
+    "r.wall_seconds, r.exit_code, r.error FROM runs r";
+
+// The runs of study ?1, in the columns of kAllRuns; each carries that study's point (schema
+// v4), not the one it was registered with, which a run shared by two studies got from
+// whichever registered it first.
+constexpr std::string_view kRunsOfStudy =
+    "SELECT r.run_id, r.spec, r.dir, COALESCE(s.point, r.point), r.phi, r.epsilon, r.L, "
+    "r.cost, r.state, r.attempts, r.last_checkpoint_step, r.host, r.pid, r.started_at, "
+    "r.finished_at, r.wall_seconds, r.exit_code, r.error FROM runs r "
+    "JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
 
 RunRecord read_run(const Statement& st) {
   RunRecord r;
@@ -96,7 +106,7 @@ void Store::unlink_all_runs(std::int64_t study) {
 }
 
 std::optional<RunRecord> Store::run(const std::string& run_id) const {
-  Statement st(impl_->db, fmt::format("SELECT {} FROM runs r WHERE r.run_id = ?1", kRunColumns));
+  Statement st(impl_->db, fmt::format("{} WHERE r.run_id = ?1", kAllRuns));
   st.bind(1, run_id);
   if (!st.step()) return std::nullopt;
   return read_run(st);
@@ -104,15 +114,7 @@ std::optional<RunRecord> Store::run(const std::string& run_id) const {
 
 std::vector<RunRecord> Store::runs(std::optional<std::int64_t> study,
                                    std::optional<RunState> state) const {
-  std::string sql = fmt::format("SELECT {} FROM runs r", kRunColumns);
-  if (study) {
-    // In a study a run carries that study's point (schema v4), not the one it was
-    // registered with.
-    sql = fmt::format("SELECT {} FROM runs r", kRunColumns);
-    const auto at = sql.find("r.point");
-    sql.replace(at, 7, "COALESCE(s.point, r.point)");
-    sql += " JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
-  }
+  std::string sql(study ? kRunsOfStudy : kAllRuns);
   if (state) sql += " WHERE r.state = ?2";
   // run_id breaks ties so that the order, and with it the schedule, is reproducible.
   sql += " ORDER BY r.cost DESC, r.run_id ASC";

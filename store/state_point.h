@@ -9,6 +9,7 @@ namespace wetstore {
 
 struct StatePoint {
   double phi = 0, epsilon = 0, L = 0;
+  friend bool operator==(const StatePoint&, const StatePoint&) = default;
 };
 
 }  // namespace wetstore

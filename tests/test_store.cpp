@@ -274,6 +274,29 @@ TEST_F(StoreTest, InsertRunIsUnique) {
   EXPECT_FALSE(store->run("r2"));
 }
 
+// run(), runs() and runs(study) are separate queries, each with its own column list: they
+// must read a run alike, but for the point the study gives it.
+TEST_F(StoreTest, EveryQueryReadsARunAlike) {
+  auto store = Store::open(path_);
+  const auto study = store->upsert_study("s", "{}");
+  ASSERT_TRUE(store->insert_run(make_run("r", 3.5, R"({"model.phi":0.7})", 0.71)));
+  store->link_run(study, "r", R"({"model.phi":0.71})");
+  store->mark_running("r", "node", 77, 10.25);
+  store->mark_state("r", RunState::kInterrupted, "signal 15", 75, 400, 9.5, 19.75);
+  const RunRecord alone = *store->run("r");
+  EXPECT_EQ(alone.state_point, (StatePoint{0.71, 0.01, 18}));
+  EXPECT_EQ(alone.point_json, R"({"model.phi":0.7})");
+  EXPECT_EQ(alone.host, "node");
+  EXPECT_EQ(alone.attempts, 1);
+  EXPECT_EQ(alone.exit_code, 75);
+  EXPECT_EQ(alone.finished_at, 19.75);
+  EXPECT_EQ(store->runs(std::nullopt).at(0), alone);
+  RunRecord in_study = store->runs(study).at(0);
+  EXPECT_EQ(in_study.point_json, R"({"model.phi":0.71})");
+  in_study.point_json = alone.point_json;
+  EXPECT_EQ(in_study, alone);
+}
+
 TEST_F(StoreTest, RunsOrderedByCostThenIdAndFiltered) {
   auto store = Store::open(path_);
   const auto s1 = store->upsert_study("one", "{}");
