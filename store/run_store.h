@@ -24,7 +24,7 @@ class StoreError : public std::runtime_error {  // message names the database fi
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr int kSchemaVersion = 5;
+inline constexpr int kSchemaVersion = 6;
 
 enum class RunState { kPending, kRunning, kInterrupted, kDone, kFailed };
 const char* to_string(RunState s);
@@ -38,8 +38,7 @@ ChainState chain_state_from(std::string_view s);  // throws StoreError on an unk
 
 struct RunRecord {
   std::string run_id;      // 16 hex digits: hash of the canonical spec
-  std::string spec_json;   // the canonical spec
-  std::string dir;         // the run folder
+  std::string spec_json;   // the canonical spec (its folder is the store's folder / run_id)
   std::string point_json;  // the study's label of the point: axis values but the seed, sorted keys
   StatePoint state_point;
   double cost = 0;  // N x planned steps: the costliest runs start first

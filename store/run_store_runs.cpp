@@ -10,37 +10,36 @@ namespace {
 // Every run, with the point it was registered with. read_run expects these columns in this
 // order; a clause added after it names the runs table r.
 constexpr std::string_view kAllRuns =
-    "SELECT r.run_id, r.spec, r.dir, r.point, r.phi, r.epsilon, r.L, r.cost, r.state, "
-    "r.attempts, r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, "
-    "r.wall_seconds, r.exit_code, r.error FROM runs r";
+    "SELECT r.run_id, r.spec, r.point, r.phi, r.epsilon, r.L, r.cost, r.state, r.attempts, "
+    "r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, r.wall_seconds, "
+    "r.exit_code, r.error FROM runs r";
 
 // The runs of study ?1, in the columns of kAllRuns; each carries that study's point (schema
 // v4), not the one it was registered with, which a run shared by two studies got from
 // whichever registered it first.
 constexpr std::string_view kRunsOfStudy =
-    "SELECT r.run_id, r.spec, r.dir, COALESCE(s.point, r.point), r.phi, r.epsilon, r.L, "
-    "r.cost, r.state, r.attempts, r.last_checkpoint_step, r.host, r.pid, r.started_at, "
-    "r.finished_at, r.wall_seconds, r.exit_code, r.error FROM runs r "
+    "SELECT r.run_id, r.spec, COALESCE(s.point, r.point), r.phi, r.epsilon, r.L, r.cost, "
+    "r.state, r.attempts, r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, "
+    "r.wall_seconds, r.exit_code, r.error FROM runs r "
     "JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
 
 RunRecord read_run(const Statement& st) {
   RunRecord r;
   r.run_id = st.column_text(0);
   r.spec_json = st.column_text(1);
-  r.dir = st.column_text(2);
-  r.point_json = st.column_text(3);
-  r.state_point = st.column_state_point(4);
-  r.cost = st.column_double(7);
-  r.state = run_state_from(st.column_text(8));
-  r.attempts = static_cast<int>(st.column_int64(9));
-  r.last_checkpoint_step = st.column_int64(10);
-  r.host = st.column_text(11);
-  r.pid = st.column_int64(12);  // NULL (no worker) reads as 0
-  r.started_at = st.column_double(13);
-  r.finished_at = st.column_double(14);
-  r.wall_seconds = st.column_double(15);
-  r.exit_code = st.column_int64(16);
-  r.error = st.column_text(17);
+  r.point_json = st.column_text(2);
+  r.state_point = st.column_state_point(3);
+  r.cost = st.column_double(6);
+  r.state = run_state_from(st.column_text(7));
+  r.attempts = static_cast<int>(st.column_int64(8));
+  r.last_checkpoint_step = st.column_int64(9);
+  r.host = st.column_text(10);
+  r.pid = st.column_int64(11);  // NULL (no worker) reads as 0
+  r.started_at = st.column_double(12);
+  r.finished_at = st.column_double(13);
+  r.wall_seconds = st.column_double(14);
+  r.exit_code = st.column_int64(15);
+  r.error = st.column_text(16);
   return r;
 }
 
@@ -63,13 +62,13 @@ bool Store::insert_run(const RunRecord& r) {
   bool inserted = false;
   transaction([&] {
     Statement st(impl_->db,
-                 "INSERT OR IGNORE INTO runs (run_id, spec, dir, point, phi, epsilon, L, cost, "
-                 "state, attempts, last_checkpoint_step, host, pid, started_at, finished_at, "
+                 "INSERT OR IGNORE INTO runs (run_id, spec, point, phi, epsilon, L, cost, state, "
+                 "attempts, last_checkpoint_step, host, pid, started_at, finished_at, "
                  "wall_seconds, exit_code, error) "
                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, "
-                 "?16, ?17, ?18)");
-    st.bind_all(r.run_id, r.spec_json, r.dir, r.point_json, r.state_point, r.cost,
-                to_string(r.state), r.attempts, r.last_checkpoint_step, r.host, unless_zero(r.pid),
+                 "?16, ?17)");
+    st.bind_all(r.run_id, r.spec_json, r.point_json, r.state_point, r.cost, to_string(r.state),
+                r.attempts, r.last_checkpoint_step, r.host, unless_zero(r.pid),
                 unless_zero(r.started_at), unless_zero(r.finished_at), r.wall_seconds, r.exit_code,
                 r.error)
         .run();

@@ -142,7 +142,15 @@ CREATE TABLE continuations (
 ALTER TABLE bisection_trials ADD COLUMN extension INTEGER NOT NULL DEFAULT 0;
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5};
+// Version 6: runs.dir goes. It kept the absolute run folder at registration, and nothing
+// read it: the driver, the reports and the figures all find a run's folder as the store's
+// folder / run_id, which stays right when a store is moved or copied, where the stored path
+// would point at the old place. (DROP COLUMN needs SQLite 3.35.)
+constexpr std::string_view kV6 = R"sql(
+ALTER TABLE runs DROP COLUMN dir;
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

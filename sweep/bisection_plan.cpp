@@ -172,7 +172,7 @@ class BisectionPlan final : public AdaptivePlan {
     const std::vector<PlannedRun> runs =
         plan_specs(specs, points, ctx_.wetsim, fmt::format("study {}: bisection", ctx_.study.file));
     ctx_.store.transaction([&] {
-      register_runs(ctx_.store, ctx_.study_id, runs, ctx_.root);
+      register_runs(ctx_.store, ctx_.study_id, runs);
       for (std::size_t k = 0; k < runs.size(); ++k) {
         planned[k].run_id = runs[k].run_id;
         if (k >= next.size()) {

@@ -61,7 +61,7 @@ class BranchPlan final : public AdaptivePlan {
       const std::vector<PlannedRun>& runs = planned->second;
       int added = 0;
       ctx_.store.transaction([&] {
-        added = register_runs(ctx_.store, ctx_.study_id, runs, ctx_.root);
+        added = register_runs(ctx_.store, ctx_.study_id, runs);
         for (int k = 0; k < b_.count; ++k) {
           ctx_.store.add_branch(
               {runs[k].run_id, r.run_id, snapshot_of(r.run_id), b_.snapshot_frame, k});

@@ -101,7 +101,7 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
       store->unlink_all_runs(id);
       // A bisection's expansion gives the chains' templates; its runs are the trials, which
       // the plan registers.
-      if (!study.bisection) added = register_runs(*store, id, planned, root);
+      if (!study.bisection) added = register_runs(*store, id, planned);
     });
     std::vector<std::unique_ptr<AdaptivePlan>> plans;
     if (auto plan = make_adaptive_plan({*store, id, study, find_wetsim(opt.wetsim), root,

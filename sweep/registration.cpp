@@ -2,23 +2,21 @@
 
 namespace wetsweep {
 
-wetstore::RunRecord run_record(const PlannedRun& p, const std::filesystem::path& root) {
+wetstore::RunRecord run_record(const PlannedRun& p) {
   wetstore::RunRecord r;
   r.run_id = p.run_id;
   r.spec_json = p.canonical.dump();
-  r.dir = (root / p.run_id).string();
   r.point_json = p.point.dump();
   r.state_point = p.state_point;
   r.cost = p.cost;
   return r;
 }
 
-int register_runs(wetstore::Store& store, std::int64_t study, const std::vector<PlannedRun>& runs,
-                  const std::filesystem::path& root) {
+int register_runs(wetstore::Store& store, std::int64_t study, const std::vector<PlannedRun>& runs) {
   int added = 0;
   store.transaction([&] {
     for (const PlannedRun& p : runs) {
-      added += store.insert_run(run_record(p, root));
+      added += store.insert_run(run_record(p));
       store.link_run(study, p.run_id, p.point.dump());
     }
   });

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <cstdint>
-#include <filesystem>
 #include <vector>
 
 #include "run_store.h"
@@ -11,9 +10,8 @@
 
 namespace wetsweep {
 
-wetstore::RunRecord run_record(const PlannedRun& p, const std::filesystem::path& root);
+wetstore::RunRecord run_record(const PlannedRun& p);
 // Returns how many of the runs were new to the store. One transaction.
-int register_runs(wetstore::Store& store, std::int64_t study, const std::vector<PlannedRun>& runs,
-                  const std::filesystem::path& root);
+int register_runs(wetstore::Store& store, std::int64_t study, const std::vector<PlannedRun>& runs);
 
 }  // namespace wetsweep

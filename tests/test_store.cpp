@@ -71,11 +71,18 @@ RunRecord make_run(const std::string& id, double cost, const std::string& point 
   RunRecord r;
   r.run_id = id;
   r.spec_json = R"({"id":")" + id + R"("})";
-  r.dir = "runs/" + id;
   r.point_json = point;
   r.state_point = {phi, 0.01, 18};
   r.cost = cost;
   return r;
+}
+
+// A run as a program of schema 1 to 5 wrote it, with the runs.dir that version 6 dropped
+// (Store::insert_run writes the current layout only).
+std::string old_run_insert(const std::string& id, const std::string& point) {
+  return "INSERT INTO runs (run_id, spec, dir, point, phi, epsilon, L, cost, state) VALUES ('" +
+         id + "', '{\"id\":\"" + id + "\"}', '/old/place/runs/" + id + "', '" + point +
+         "', 0.7, 0.01, 18, 10, 'pending')";
 }
 
 RunResult make_result(const std::string& id, std::optional<double> fs,
@@ -120,8 +127,9 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
     auto v1 = Store::create_at_version(path_, 1);
     EXPECT_EQ(v1->schema_version(), 1);
     const auto study = v1->upsert_study("fig5", R"({"axes":"phi"})");
+    Raw raw(path_);
     for (const char* id : {"a", "b"}) {
-      ASSERT_TRUE(v1->insert_run(make_run(id, 10, R"({"phi":0.7})")));
+      raw.exec(old_run_insert(id, R"({"phi":0.7})"));
       v1->link_run(study, id);
     }
     v1->store_result(make_result("a", 0.008), 100, 12.5, 1000.0);
@@ -134,7 +142,7 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
     EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'state_points'"), "");
   }
   auto store = Store::open(path_);
-  EXPECT_EQ(store->schema_version(), kSchemaVersion);  // v1 -> v2 -> v3 in order
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);  // v1 -> v2 -> ... in order
   const auto study = store->study_id("fig5");
   ASSERT_TRUE(study);
   EXPECT_EQ(store->study_names(), std::vector<std::string>{"fig5"});
@@ -153,6 +161,59 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
   ASSERT_EQ(points.size(), 1u);
   EXPECT_EQ(points[0].n_Fs, 2);
   EXPECT_NEAR(points[0].Fs_mean, 0.009, 1e-15);
+}
+
+// Schema v6 drops runs.dir, which nothing read (a run's folder is the store's folder /
+// run_id): a v5 store whose runs carry a dir opens at v6 with the rest of them intact, and
+// takes new runs in the new layout.
+TEST_F(StoreTest, MigratesVersion5DroppingRunsDir) {
+  const std::string point = R"({"model.phi":0.7})";
+  {
+    auto v5 = Store::create_at_version(path_, 5);
+    const auto study = v5->upsert_study("fig3", "{}");
+    Raw raw(path_);
+    raw.exec(old_run_insert("a", point));
+    v5->link_run(study, "a", point);
+    v5->mark_running("a", "node", 42, 100.5);
+    v5->store_result(make_result("a", 0.009), 300, 12.5, 1000.0);
+    BisectionChain c;
+    c.chain = "c1";
+    c.point_json = point;
+    c.state_point = {0.7, 0.01, 18};
+    c.low = 0.008;
+    c.high = 0.01;
+    c.state = ChainState::kClosed;
+    v5->upsert_chain(study, c);
+    v5->add_trial(study, "c1", {"a", 0.009, 0});
+    EXPECT_EQ(raw.text("SELECT dir FROM runs WHERE run_id = 'a'"), "/old/place/runs/a");
+  }
+  auto store = Store::open(path_);
+  EXPECT_EQ(store->schema_version(), 6);
+  Raw raw(path_);
+  EXPECT_EQ(raw.text("SELECT COUNT(*) FROM pragma_table_info('runs') WHERE name = 'dir'"), "0");
+  EXPECT_EQ(raw.text("PRAGMA foreign_key_check"), "");  // the links, results, trials still hold
+  const auto study = *store->study_id("fig3");
+  const auto runs = store->runs(study);
+  ASSERT_EQ(runs.size(), 1u);
+  const RunRecord& a = runs[0];
+  EXPECT_EQ(a.run_id, "a");
+  EXPECT_EQ(a.spec_json, R"({"id":"a"})");
+  EXPECT_EQ(a.point_json, point);
+  EXPECT_EQ(a.state_point, (StatePoint{0.7, 0.01, 18}));
+  EXPECT_EQ(a.cost, 10);
+  EXPECT_EQ(a.state, RunState::kDone);
+  EXPECT_EQ(a.attempts, 1);
+  EXPECT_EQ(a.host, "node");
+  EXPECT_EQ(a.last_checkpoint_step, 300);
+  EXPECT_EQ(a.wall_seconds, 12.5);
+  EXPECT_EQ(a.finished_at, 1000.0);
+  EXPECT_EQ(store->result("a")->F_s->estimate, 0.009);
+  ASSERT_EQ(store->trials(study, "c1").size(), 1u);
+  store->refresh_points(study);
+  ASSERT_EQ(store->points(study).size(), 1u);
+  EXPECT_EQ(store->points(study)[0].n_Fs, 2);  // the run's ramp and the closed chain
+  ASSERT_TRUE(store->insert_run(make_run("b", 5, point)));
+  EXPECT_EQ(store->run("b")->spec_json, R"({"id":"b"})");
 }
 
 // Schema v3: a bisection chain's bracket gives its point one F_s (the midpoint) once closed,
@@ -266,10 +327,10 @@ TEST_F(StoreTest, InsertRunIsUnique) {
   auto store = Store::open(path_);
   EXPECT_TRUE(store->insert_run(make_run("r1", 5)));
   auto again = make_run("r1", 99);
-  again.dir = "elsewhere";
+  again.spec_json = R"({"other":1})";
   EXPECT_FALSE(store->insert_run(again));
   ASSERT_EQ(store->runs(std::nullopt).size(), 1u);
-  EXPECT_EQ(store->run("r1")->dir, "runs/r1");  // the first insert wins
+  EXPECT_EQ(store->run("r1")->spec_json, R"({"id":"r1"})");  // the first insert wins
   EXPECT_EQ(store->run("r1")->cost, 5);
   EXPECT_FALSE(store->run("r2"));
 }
