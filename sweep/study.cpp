@@ -75,29 +75,6 @@ class StudyReader {
   std::string file_;
 };
 
-// Values an axis may take before wetsim sees them: the checks the issue names, so that the
-// message points at the axis entry rather than at an expanded spec.
-void check_axis_value(const StudyReader& r, const std::string& axis, const json& v,
-                      const std::string& where) {
-  const auto number = [&](const char* what) {
-    if (!v.is_number())
-      r.fail(where, fmt::format("wrong type (got {}; allowed: {})", r.show(v), what));
-    return v.get<double>();
-  };
-  if (axis == "model.phi") {
-    const double phi = number("number, 0 < phi < 0.9");
-    if (!(phi > 0 && phi < 0.9))
-      r.fail(where, fmt::format("impossible phi (got {}; allowed: 0 < phi < 0.9)", phi));
-  } else if (axis == "model.epsilon") {
-    const double eps = number("number > 0");
-    if (!(eps > 0)) r.fail(where, fmt::format("epsilon must be > 0 (got {})", eps));
-  } else if (axis == kSeedPath) {
-    if (!v.is_number_integer() || v.get<long long>() < 0) {
-      r.fail(where, fmt::format("a seed must be a non-negative integer (got {})", r.show(v)));
-    }
-  }
-}
-
 double positive_number(const StudyReader& r, const json& obj, const std::string& path,
                        const char* key, std::optional<double> fallback) {
   if (!obj.contains(key)) {
@@ -307,12 +284,11 @@ Study study_from_json(const json& j, const std::string& file) {
     }
     s.max_attempts = j["max_attempts"];
   }
+  // What a value of a spec field may be (phi, epsilon, a seed) is wetsim's to judge
+  // (spec_oracle.h): plan_runs reports its verdict at the axis entry that gave the value.
   std::set<std::string> seen;
   auto add_axis = [&](Axis a) {
     if (!seen.insert(a.path).second) r.fail(a.where, "this field is already an axis");
-    for (std::size_t i = 0; i < a.values.size(); ++i) {
-      check_axis_value(r, a.path, a.values[i], fmt::format("{}[{}]", a.where, i));
-    }
     return a;
   };
   if (j.contains("axes")) {

@@ -109,16 +109,20 @@ TEST(Study, BadStudiesNameTheFieldAndTheReason) {
   j["axes"]["model.phi"] = json::array();
   expect(j, "axes.model.phi: empty axis");
   j = small_study();
+  // Values of spec fields are wetsim's to judge (spec_oracle.h); its verdict is reported at
+  // the axis entry that gave the value.
   j["axes"]["model.phi"] = {0.7, 0.95};
-  expect(j, "axes.model.phi[1]: impossible phi");
+  expect(j, "axes.model.phi[1]: out of range (got 0.95; allowed: 0 < phi < 0.9)");
   j["axes"]["model.phi"] = {0.0};
-  expect(j, "axes.model.phi[0]: impossible phi");
+  expect(j, "axes.model.phi[0]: out of range (got 0.0; allowed: 0 < phi < 0.9)");
   j = small_study();
   j["zip"][0]["model.epsilon"] = {0.01, -0.01};
-  expect(j, "zip[0].model.epsilon[1]: epsilon must be > 0");
+  expect(j, "zip[0].model.epsilon[1]: out of range (got -0.01; allowed: 0 < epsilon <= 1)");
   j = small_study();
   j["axes"]["preparation.seed"] = {1, 2.5};
-  expect(j, "axes.preparation.seed[1]: a seed must be a non-negative integer");
+  expect(j, "axes.preparation.seed[1]: must be an integer (got 2.5; allowed: integer >= 0)");
+  j["axes"]["preparation.seed"] = {-1};
+  expect(j, "axes.preparation.seed[0]: out of range (got -1; allowed: integer >= 0)");
   j = small_study();
   j["base"]["model"]["L"] = 3;
   expect(j, "base.model.L: ");
