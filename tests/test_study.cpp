@@ -133,8 +133,9 @@ TEST(Study, BadStudiesNameTheFieldAndTheReason) {
   j["base"]["model"]["phii"] = 0.7;
   expect(j, "base.model.phii: unknown key");
   j = small_study();
-  j["zip"][0]["forcing.hold"] = {4};
-  expect(j, "zip[0]");
+  j["zip"][0]["forcing.hold"] = {4};  // one value beside epsilon's two (keys in sorted order)
+  expect(j,
+         "zip[0].model.epsilon: 2 values, but zip[0].forcing.hold has 1: zipped axes go together");
   j = small_study();
   j.erase("zip");
   j["base"]["forcing"] = {{"schedule", "fixed"}, {"F_e", 0.01}, {"duration", 10}};
