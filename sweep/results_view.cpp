@@ -1,0 +1,113 @@
+// Gathering a study's results from the store: its state points, its runs with their roles
+// (bisection trial, extension, branch) and its bisection chains with their trials.
+#include "results_view.h"
+
+#include <map>
+
+#include "reports.h"
+
+namespace wetsweep {
+namespace {
+
+using nlohmann::json;
+
+using ResultsByRun = std::map<std::string, wetstore::RunResult>;
+using TrialsByRun = std::map<std::string, wetstore::BisectionTrial>;
+
+// A trial's or run's verdict as stored (result.json's status of a fixed-force run).
+const char* outcome_of(const std::string& status) {
+  return status == "arrested" ? "arrested" : status == "undetermined" ? "undetermined" : "fluid";
+}
+
+// One chain with its trials; records each trial under its run id in *trial_of.
+json chain_json(const wetstore::Store& store, std::int64_t id, const wetstore::BisectionChain& c,
+                const ResultsByRun& results, TrialsByRun* trial_of) {
+  json tj = json::array();
+  for (const auto& t : store.trials(id, c.chain)) {
+    (*trial_of)[t.run_id] = t;
+    const auto res = results.find(t.run_id);
+    tj.push_back({{"run_id", t.run_id},
+                  {"F_e", t.F_e},
+                  {"round", t.round},
+                  {"extension", t.extension},
+                  {"outcome", res == results.end() ? "pending" : outcome_of(res->second.status)}});
+  }
+  json cj = {{"chain", c.chain},
+             {"point", json::parse(c.point_json)},
+             {"seed", c.seed},
+             {"state", wetstore::to_string(c.state)},
+             {"low", c.low},
+             {"high", c.high},
+             {"tolerance", c.tolerance},
+             {"rounds", c.rounds},
+             {"trials_per_round", c.trials_per_round},
+             {"trials", tj}};
+  if (c.state == wetstore::ChainState::kClosed) cj["F_s"] = c.midpoint();
+  if (!c.note.empty()) cj["note"] = c.note;
+  return cj;
+}
+
+json run_json(const wetstore::Store& store, const wetstore::RunRecord& r,
+              const ResultsByRun& results, const TrialsByRun& trial_of) {
+  json j = {{"run_id", r.run_id},
+            {"point", json::parse(r.point_json)},
+            {"state", wetstore::to_string(r.state)},
+            {"attempts", r.attempts},
+            {"wall_seconds", r.wall_seconds},
+            {"started_at", r.started_at},
+            {"finished_at", r.finished_at}};
+  const json spec = json::parse(r.spec_json);
+  j["seed"] = spec["preparation"]["seed"];
+  const auto result = results.find(r.run_id);
+  if (result != results.end()) {
+    if (result->second.F_s) j["F_s"] = result->second.F_s->estimate;
+    if (result->second.F_f) j["F_f"] = result->second.F_f->estimate;
+  }
+  if (const auto t = trial_of.find(r.run_id); t != trial_of.end()) {
+    j["trial_F_e"] = t->second.F_e;
+    j["round"] = t->second.round;
+    if (result != results.end()) j["outcome"] = outcome_of(result->second.status);
+  }
+  if (const auto c = store.continuation(r.run_id)) {  // an extended trial
+    j["continues"] = c->source_run_id;
+    j["extension"] = c->extension;
+  }
+  if (const auto b = store.branch(r.run_id)) {
+    j["parent"] = b->parent_run_id;
+    j["branch"] = b->branch;
+    j["snapshot_file"] = b->snapshot_file;
+  }
+  if (!r.error.empty()) j["error"] = r.error;
+  return j;
+}
+
+}  // namespace
+
+ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
+                           const std::string& study) {
+  ResultsView v;
+  v.study = study;
+  v.points = store.points(study_id);
+  const auto runs = store.runs(study_id);
+  ResultsByRun results;
+  for (auto& r : store.results(study_id)) results[r.run_id] = r;
+
+  TrialsByRun trial_of;
+  v.chains_json = json::array();
+  for (const auto& c : store.chains(study_id)) {
+    v.chains_json.push_back(chain_json(store, study_id, c, results, &trial_of));
+  }
+  std::map<std::string, double> wall_of_point;  // what each point cost, in worker seconds
+  for (const auto& r : runs) wall_of_point[r.point_json] += r.wall_seconds;
+  v.points_json = json::array();
+  for (const auto& p : v.points) {
+    json j = state_point_json(p);
+    j["wall_seconds"] = wall_of_point[p.point_json];
+    v.points_json.push_back(j);
+  }
+  v.runs_json = json::array();
+  for (const auto& r : runs) v.runs_json.push_back(run_json(store, r, results, trial_of));
+  return v;
+}
+
+}  // namespace wetsweep

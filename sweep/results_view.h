@@ -1,0 +1,31 @@
+// `wetsweep results STUDY`: what a study's results are, gathered from the store once, and the
+// three ways to print them (--json, --csv, a table). Gathering and printing are apart so that
+// every format shows the same numbers, taken in one place.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "run_store.h"
+
+namespace wetsweep {
+
+struct ResultsView {
+  std::string study;
+  std::vector<wetstore::PointSummary> points;  // the store's summaries, by phi, eps, L
+  nlohmann::json points_json;  // each as state_point_json, with what it cost (wall_seconds)
+  nlohmann::json runs_json;    // each run: state, seed, forces, its role (trial, branch)
+  nlohmann::json chains_json;  // bisection chains with their trials; empty for other studies
+};
+
+ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
+                           const std::string& study);
+
+void print_results_json(const ResultsView& v, std::ostream& out);
+void print_results_csv(const ResultsView& v, std::ostream& out);  // the points only
+void print_results_table(const ResultsView& v, std::ostream& out);
+
+}  // namespace wetsweep
