@@ -1,0 +1,39 @@
+// Whether a study's runs measure what the study says: a canonical spec's forcing schedule
+// against the measurement (a ramp down for F_s, a ramp down then up for F_s_F_f, ...). It is
+// judged on wetsim's canonical form, so defaults count as wetsim fills them in.
+#include "study.h"
+
+namespace wetsweep {
+
+using nlohmann::json;
+
+std::string measurement_mismatch(const std::string& measurement, const json& canonical) {
+  const json& stages = canonical.at("forcing").at("schedule");
+  int first_down = -1, up_after_down = -1;
+  bool only_fixed = true;
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    const json& st = stages[i];
+    const std::string kind = st.at("schedule");
+    if (kind != "fixed") only_fixed = false;
+    if (kind != "ramp") continue;
+    const bool down = st.at("stop").get<double>() < st.at("start").get<double>();
+    if (down && first_down < 0) first_down = static_cast<int>(i);
+    if (!down && first_down >= 0 && up_after_down < 0) up_after_down = static_cast<int>(i);
+  }
+  if (measurement == "F_s" && first_down < 0) {
+    return "measurement \"F_s\" needs a ramp down in base.forcing";
+  }
+  if (measurement == "F_s_F_f" && up_after_down < 0) {
+    return "measurement \"F_s_F_f\" needs a ramp down followed by a ramp up in base.forcing";
+  }
+  if (measurement == "F_f_branches" && first_down < 0) {
+    return "measurement \"F_f_branches\" needs a ramp down in base.forcing (each run "
+           "solidifies before its branches ramp up)";
+  }
+  if (measurement == "fixed" && !only_fixed) {
+    return "measurement \"fixed\" needs fixed-force stages only in base.forcing";
+  }
+  return "";
+}
+
+}  // namespace wetsweep
