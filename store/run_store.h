@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "state_point.h"
+
 namespace wetstore {
 
 class StoreError : public std::runtime_error {  // message names the database file and why
@@ -22,18 +24,23 @@ class StoreError : public std::runtime_error {  // message names the database fi
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr int kSchemaVersion = 5;
+inline constexpr int kSchemaVersion = 6;
 
 enum class RunState { kPending, kRunning, kInterrupted, kDone, kFailed };
 const char* to_string(RunState s);
 RunState run_state_from(std::string_view s);  // throws StoreError on an unknown name
 
+// A bisection chain is open while it plans trials, closed once high - low <= tolerance, and
+// failed when a trial failed or no bracket was found (a relaunch reopens it).
+enum class ChainState { kOpen, kClosed, kFailed };
+const char* to_string(ChainState s);
+ChainState chain_state_from(std::string_view s);  // throws StoreError on an unknown name
+
 struct RunRecord {
   std::string run_id;      // 16 hex digits: hash of the canonical spec
-  std::string spec_json;   // the canonical spec
-  std::string dir;         // the run folder
-  std::string point_json;  // the state point: axis values other than the seed, sorted keys
-  double phi = 0, epsilon = 0, L = 0;
+  std::string spec_json;   // the canonical spec (its folder is the store's folder / run_id)
+  std::string point_json;  // the study's label of the point: axis values but the seed, sorted keys
+  StatePoint state_point;
   double cost = 0;  // N x planned steps: the costliest runs start first
   RunState state = RunState::kPending;
   int attempts = 0;  // worker starts so far
@@ -45,6 +52,7 @@ struct RunRecord {
   double wall_seconds = 0;
   std::int64_t exit_code = 0;
   std::string error;  // why it failed (or why the last attempt failed)
+  friend bool operator==(const RunRecord&, const RunRecord&) = default;
 };
 
 struct CriticalValue {
@@ -61,7 +69,7 @@ struct RunResult {
 
 struct PointSummary {  // one state point of a study: mean, standard error, n over its runs
   std::string point_json;
-  double phi = 0, epsilon = 0, L = 0;
+  StatePoint state_point;
   int n_Fs = 0;
   double Fs_mean = 0, Fs_se = 0;  // se = sample standard deviation / sqrt(n); 0 when n < 2
   int n_Ff = 0;
@@ -72,15 +80,18 @@ struct PointSummary {  // one state point of a study: mean, standard error, n ov
 // at low, fluid at high once verified), and how it ended.
 struct BisectionChain {
   std::string chain;       // key within the study (see bisection_plan.h)
-  std::string point_json;  // the state point, as the runs' point_json
+  std::string point_json;  // the study's label of the point, as the runs' point_json
   std::int64_t seed = 0;
-  double phi = 0, epsilon = 0, L = 0;
+  StatePoint state_point;
   int trials_per_round = 1;
   double tolerance = 0;
   double low = 0, high = 0;
-  std::string state = "open";  // open, closed (high - low <= tolerance), failed
-  int rounds = 0;              // rounds of trials planned so far
-  std::string note;            // why it failed, or what was odd (non-monotone trials)
+  ChainState state = ChainState::kOpen;
+  int rounds = 0;    // rounds of trials planned so far
+  std::string note;  // why it failed, or what was odd (non-monotone trials)
+
+  // The F_s a closed chain gives: the middle of its bracket.
+  double midpoint() const { return 0.5 * (low + high); }
 };
 
 struct BisectionTrial {

@@ -69,7 +69,7 @@ Moments moments(const std::vector<double>& xs) {
 
 struct PointValues {
   std::string point_json;
-  double phi = 0, epsilon = 0, L = 0;
+  StatePoint state_point;
   std::vector<double> Fs, Ff;
 };
 
@@ -134,32 +134,29 @@ void Store::refresh_points(std::int64_t study) {
       if (points.empty() || points.back().point_json != point) {
         PointValues& p = points.emplace_back();
         p.point_json = std::move(point);
-        p.phi = sel.column_double(1);
-        p.epsilon = sel.column_double(2);
-        p.L = sel.column_double(3);
+        p.state_point = sel.column_state_point(1);
       }
       if (auto fs = sel.column_optional_double(4)) points.back().Fs.push_back(*fs);
       if (auto ff = sel.column_optional_double(5)) points.back().Ff.push_back(*ff);
     }
 
     // Closed bisection chains: one F_s per chain, merged into the points by point text.
-    Statement ch(impl_->db,
-                 "SELECT point, phi, epsilon, L, low, high FROM bisection_chains "
-                 "WHERE study_id = ?1 AND state = 'closed' ORDER BY point, chain");
-    ch.bind(1, study);
+    // Ordered by point, then chain key (not chains()'s seed order): the order of the sums.
+    Statement ch(impl_->db, fmt::format("SELECT {} FROM bisection_chains WHERE study_id = ?1 "
+                                        "AND state = ?2 ORDER BY point, chain",
+                                        kChainColumns));
+    ch.bind(1, study).bind(2, to_string(ChainState::kClosed));
     while (ch.step()) {
-      const std::string point = ch.column_text(0);
+      const BisectionChain c = read_chain(ch);
       auto it = std::find_if(points.begin(), points.end(),
-                             [&](const PointValues& p) { return p.point_json == point; });
+                             [&](const PointValues& p) { return p.point_json == c.point_json; });
       if (it == points.end()) {
         PointValues& p = points.emplace_back();
-        p.point_json = point;
-        p.phi = ch.column_double(1);
-        p.epsilon = ch.column_double(2);
-        p.L = ch.column_double(3);
+        p.point_json = c.point_json;
+        p.state_point = c.state_point;
         it = points.end() - 1;
       }
-      it->Fs.push_back(0.5 * (ch.column_double(4) + ch.column_double(5)));
+      it->Fs.push_back(c.midpoint());
     }
 
     Statement del(impl_->db, "DELETE FROM state_points WHERE study_id = ?1");
@@ -173,8 +170,8 @@ void Store::refresh_points(std::int64_t study) {
       // A force no run of the point measured has no mean: NULL, not 0.
       auto mean = [](const Moments& m) { return m.n ? std::optional(m.mean) : std::nullopt; };
       auto se = [](const Moments& m) { return m.n ? std::optional(m.se) : std::nullopt; };
-      ins.bind_all(study, p.point_json, p.phi, p.epsilon, p.L, fs.n, mean(fs), se(fs), ff.n,
-                   mean(ff), se(ff))
+      ins.bind_all(study, p.point_json, p.state_point, fs.n, mean(fs), se(fs), ff.n, mean(ff),
+                   se(ff))
           .run();
       ins.reset();
     }
@@ -190,9 +187,7 @@ std::vector<PointSummary> Store::points(std::int64_t study) const {
   while (st.step()) {
     PointSummary p;
     p.point_json = st.column_text(0);
-    p.phi = st.column_double(1);
-    p.epsilon = st.column_double(2);
-    p.L = st.column_double(3);
+    p.state_point = st.column_state_point(1);
     p.n_Fs = static_cast<int>(st.column_int64(4));
     p.Fs_mean = st.column_double(5);  // NULL (no measurement) reads as 0, with n_Fs = 0
     p.Fs_se = st.column_double(6);

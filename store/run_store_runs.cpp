@@ -7,32 +7,39 @@
 namespace wetstore {
 namespace {
 
-// The columns read_run expects, in its order; every query names the runs table r.
-constexpr std::string_view kRunColumns =
-    "r.run_id, r.spec, r.dir, r.point, r.phi, r.epsilon, r.L, r.cost, r.state, r.attempts, "
+// Every run, with the point it was registered with. read_run expects these columns in this
+// order; a clause added after it names the runs table r.
+constexpr std::string_view kAllRuns =
+    "SELECT r.run_id, r.spec, r.point, r.phi, r.epsilon, r.L, r.cost, r.state, r.attempts, "
     "r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, r.wall_seconds, "
-    "r.exit_code, r.error";
+    "r.exit_code, r.error FROM runs r";
+
+// The runs of study ?1, in the columns of kAllRuns; each carries that study's point (schema
+// v4), not the one it was registered with, which a run shared by two studies got from
+// whichever registered it first.
+constexpr std::string_view kRunsOfStudy =
+    "SELECT r.run_id, r.spec, COALESCE(s.point, r.point), r.phi, r.epsilon, r.L, r.cost, "
+    "r.state, r.attempts, r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, "
+    "r.wall_seconds, r.exit_code, r.error FROM runs r "
+    "JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
 
 RunRecord read_run(const Statement& st) {
   RunRecord r;
   r.run_id = st.column_text(0);
   r.spec_json = st.column_text(1);
-  r.dir = st.column_text(2);
-  r.point_json = st.column_text(3);
-  r.phi = st.column_double(4);
-  r.epsilon = st.column_double(5);
-  r.L = st.column_double(6);
-  r.cost = st.column_double(7);
-  r.state = run_state_from(st.column_text(8));
-  r.attempts = static_cast<int>(st.column_int64(9));
-  r.last_checkpoint_step = st.column_int64(10);
-  r.host = st.column_text(11);
-  r.pid = st.column_int64(12);  // NULL (no worker) reads as 0
-  r.started_at = st.column_double(13);
-  r.finished_at = st.column_double(14);
-  r.wall_seconds = st.column_double(15);
-  r.exit_code = st.column_int64(16);
-  r.error = st.column_text(17);
+  r.point_json = st.column_text(2);
+  r.state_point = st.column_state_point(3);
+  r.cost = st.column_double(6);
+  r.state = run_state_from(st.column_text(7));
+  r.attempts = static_cast<int>(st.column_int64(8));
+  r.last_checkpoint_step = st.column_int64(9);
+  r.host = st.column_text(10);
+  r.pid = st.column_int64(11);  // NULL (no worker) reads as 0
+  r.started_at = st.column_double(12);
+  r.finished_at = st.column_double(13);
+  r.wall_seconds = st.column_double(14);
+  r.exit_code = st.column_int64(15);
+  r.error = st.column_text(16);
   return r;
 }
 
@@ -55,13 +62,13 @@ bool Store::insert_run(const RunRecord& r) {
   bool inserted = false;
   transaction([&] {
     Statement st(impl_->db,
-                 "INSERT OR IGNORE INTO runs (run_id, spec, dir, point, phi, epsilon, L, cost, "
-                 "state, attempts, last_checkpoint_step, host, pid, started_at, finished_at, "
+                 "INSERT OR IGNORE INTO runs (run_id, spec, point, phi, epsilon, L, cost, state, "
+                 "attempts, last_checkpoint_step, host, pid, started_at, finished_at, "
                  "wall_seconds, exit_code, error) "
                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, "
-                 "?16, ?17, ?18)");
-    st.bind_all(r.run_id, r.spec_json, r.dir, r.point_json, r.phi, r.epsilon, r.L, r.cost,
-                to_string(r.state), r.attempts, r.last_checkpoint_step, r.host, unless_zero(r.pid),
+                 "?16, ?17)");
+    st.bind_all(r.run_id, r.spec_json, r.point_json, r.state_point, r.cost, to_string(r.state),
+                r.attempts, r.last_checkpoint_step, r.host, unless_zero(r.pid),
                 unless_zero(r.started_at), unless_zero(r.finished_at), r.wall_seconds, r.exit_code,
                 r.error)
         .run();
@@ -98,7 +105,7 @@ void Store::unlink_all_runs(std::int64_t study) {
 }
 
 std::optional<RunRecord> Store::run(const std::string& run_id) const {
-  Statement st(impl_->db, fmt::format("SELECT {} FROM runs r WHERE r.run_id = ?1", kRunColumns));
+  Statement st(impl_->db, fmt::format("{} WHERE r.run_id = ?1", kAllRuns));
   st.bind(1, run_id);
   if (!st.step()) return std::nullopt;
   return read_run(st);
@@ -106,15 +113,7 @@ std::optional<RunRecord> Store::run(const std::string& run_id) const {
 
 std::vector<RunRecord> Store::runs(std::optional<std::int64_t> study,
                                    std::optional<RunState> state) const {
-  std::string sql = fmt::format("SELECT {} FROM runs r", kRunColumns);
-  if (study) {
-    // In a study a run carries that study's point (schema v4), not the one it was
-    // registered with.
-    sql = fmt::format("SELECT {} FROM runs r", kRunColumns);
-    const auto at = sql.find("r.point");
-    sql.replace(at, 7, "COALESCE(s.point, r.point)");
-    sql += " JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
-  }
+  std::string sql(study ? kRunsOfStudy : kAllRuns);
   if (state) sql += " WHERE r.state = ?2";
   // run_id breaks ties so that the order, and with it the schedule, is reproducible.
   sql += " ORDER BY r.cost DESC, r.run_id ASC";

@@ -15,6 +15,7 @@ namespace {
 using nlohmann::json;
 using wetstore::BisectionChain;
 using wetstore::BisectionTrial;
+using wetstore::ChainState;
 using wetstore::RunState;
 
 double on_grid(double x, double tolerance) {
@@ -53,9 +54,7 @@ class BisectionPlan final : public AdaptivePlan {
         c.chain = key;
         c.point_json = t.point.dump();
         c.seed = t.canonical["preparation"]["seed"].get<std::int64_t>();
-        c.phi = t.phi;
-        c.epsilon = t.epsilon;
-        c.L = t.L;
+        c.state_point = t.state_point;
         c.trials_per_round = width;
         c.tolerance = b.tolerance;
         c.low = b.low;
@@ -73,7 +72,7 @@ class BisectionPlan final : public AdaptivePlan {
     for (const BisectionTrial& tr : trials) {
       ctx_.store.link_run(ctx_.study_id, tr.run_id, c.point_json);
     }
-    if (c.state != "open") return;
+    if (c.state != ChainState::kOpen) return;
     for (const BisectionTrial& tr : trials) {
       const auto run = ctx_.store.run(tr.run_id);
       if (!run) continue;
@@ -129,7 +128,7 @@ class BisectionPlan final : public AdaptivePlan {
         if (end.extension < b.confirm_extensions) {
           extend.push_back(&end);
         } else {
-          c.state = "closed";
+          c.state = ChainState::kClosed;
           c.low = s.low;
           c.high = s.high;
           ctx_.store.upsert_chain(ctx_.study_id, c);
@@ -173,7 +172,7 @@ class BisectionPlan final : public AdaptivePlan {
     const std::vector<PlannedRun> runs =
         plan_specs(specs, points, ctx_.wetsim, fmt::format("study {}: bisection", ctx_.study.file));
     ctx_.store.transaction([&] {
-      register_runs(ctx_.store, ctx_.study_id, runs, ctx_.root);
+      register_runs(ctx_.store, ctx_.study_id, runs);
       for (std::size_t k = 0; k < runs.size(); ++k) {
         planned[k].run_id = runs[k].run_id;
         if (k >= next.size()) {
@@ -196,7 +195,7 @@ class BisectionPlan final : public AdaptivePlan {
   }
 
   void fail(BisectionChain& c, const std::string& why) {
-    c.state = "failed";
+    c.state = ChainState::kFailed;
     c.note = why;
     ctx_.store.upsert_chain(ctx_.study_id, c);
     say(c, c.note);

@@ -71,13 +71,18 @@ RunRecord make_run(const std::string& id, double cost, const std::string& point 
   RunRecord r;
   r.run_id = id;
   r.spec_json = R"({"id":")" + id + R"("})";
-  r.dir = "runs/" + id;
   r.point_json = point;
-  r.phi = phi;
-  r.epsilon = 0.01;
-  r.L = 18;
+  r.state_point = {phi, 0.01, 18};
   r.cost = cost;
   return r;
+}
+
+// A run as a program of schema 1 to 5 wrote it, with the runs.dir that version 6 dropped
+// (Store::insert_run writes the current layout only).
+std::string old_run_insert(const std::string& id, const std::string& point) {
+  return "INSERT INTO runs (run_id, spec, dir, point, phi, epsilon, L, cost, state) VALUES ('" +
+         id + "', '{\"id\":\"" + id + "\"}', '/old/place/runs/" + id + "', '" + point +
+         "', 0.7, 0.01, 18, 10, 'pending')";
 }
 
 RunResult make_result(const std::string& id, std::optional<double> fs,
@@ -122,8 +127,9 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
     auto v1 = Store::create_at_version(path_, 1);
     EXPECT_EQ(v1->schema_version(), 1);
     const auto study = v1->upsert_study("fig5", R"({"axes":"phi"})");
+    Raw raw(path_);
     for (const char* id : {"a", "b"}) {
-      ASSERT_TRUE(v1->insert_run(make_run(id, 10, R"({"phi":0.7})")));
+      raw.exec(old_run_insert(id, R"({"phi":0.7})"));
       v1->link_run(study, id);
     }
     v1->store_result(make_result("a", 0.008), 100, 12.5, 1000.0);
@@ -136,7 +142,7 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
     EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'state_points'"), "");
   }
   auto store = Store::open(path_);
-  EXPECT_EQ(store->schema_version(), kSchemaVersion);  // v1 -> v2 -> v3 in order
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);  // v1 -> v2 -> ... in order
   const auto study = store->study_id("fig5");
   ASSERT_TRUE(study);
   EXPECT_EQ(store->study_names(), std::vector<std::string>{"fig5"});
@@ -157,6 +163,59 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
   EXPECT_NEAR(points[0].Fs_mean, 0.009, 1e-15);
 }
 
+// Schema v6 drops runs.dir, which nothing read (a run's folder is the store's folder /
+// run_id): a v5 store whose runs carry a dir opens at v6 with the rest of them intact, and
+// takes new runs in the new layout.
+TEST_F(StoreTest, MigratesVersion5DroppingRunsDir) {
+  const std::string point = R"({"model.phi":0.7})";
+  {
+    auto v5 = Store::create_at_version(path_, 5);
+    const auto study = v5->upsert_study("fig3", "{}");
+    Raw raw(path_);
+    raw.exec(old_run_insert("a", point));
+    v5->link_run(study, "a", point);
+    v5->mark_running("a", "node", 42, 100.5);
+    v5->store_result(make_result("a", 0.009), 300, 12.5, 1000.0);
+    BisectionChain c;
+    c.chain = "c1";
+    c.point_json = point;
+    c.state_point = {0.7, 0.01, 18};
+    c.low = 0.008;
+    c.high = 0.01;
+    c.state = ChainState::kClosed;
+    v5->upsert_chain(study, c);
+    v5->add_trial(study, "c1", {"a", 0.009, 0});
+    EXPECT_EQ(raw.text("SELECT dir FROM runs WHERE run_id = 'a'"), "/old/place/runs/a");
+  }
+  auto store = Store::open(path_);
+  EXPECT_EQ(store->schema_version(), 6);
+  Raw raw(path_);
+  EXPECT_EQ(raw.text("SELECT COUNT(*) FROM pragma_table_info('runs') WHERE name = 'dir'"), "0");
+  EXPECT_EQ(raw.text("PRAGMA foreign_key_check"), "");  // the links, results, trials still hold
+  const auto study = *store->study_id("fig3");
+  const auto runs = store->runs(study);
+  ASSERT_EQ(runs.size(), 1u);
+  const RunRecord& a = runs[0];
+  EXPECT_EQ(a.run_id, "a");
+  EXPECT_EQ(a.spec_json, R"({"id":"a"})");
+  EXPECT_EQ(a.point_json, point);
+  EXPECT_EQ(a.state_point, (StatePoint{0.7, 0.01, 18}));
+  EXPECT_EQ(a.cost, 10);
+  EXPECT_EQ(a.state, RunState::kDone);
+  EXPECT_EQ(a.attempts, 1);
+  EXPECT_EQ(a.host, "node");
+  EXPECT_EQ(a.last_checkpoint_step, 300);
+  EXPECT_EQ(a.wall_seconds, 12.5);
+  EXPECT_EQ(a.finished_at, 1000.0);
+  EXPECT_EQ(store->result("a")->F_s->estimate, 0.009);
+  ASSERT_EQ(store->trials(study, "c1").size(), 1u);
+  store->refresh_points(study);
+  ASSERT_EQ(store->points(study).size(), 1u);
+  EXPECT_EQ(store->points(study)[0].n_Fs, 2);  // the run's ramp and the closed chain
+  ASSERT_TRUE(store->insert_run(make_run("b", 5, point)));
+  EXPECT_EQ(store->run("b")->spec_json, R"({"id":"b"})");
+}
+
 // Schema v3: a bisection chain's bracket gives its point one F_s (the midpoint) once closed,
 // beside the F_s of ordinary runs; open or failed chains give none. A branch keeps its parent.
 TEST_F(StoreTest, ClosedBisectionChainsAndBranchesFeedThePoints) {
@@ -171,19 +230,17 @@ TEST_F(StoreTest, ClosedBisectionChainsAndBranchesFeedThePoints) {
   c.chain = "c1";
   c.point_json = point;
   c.seed = 1;
-  c.phi = 0.7;
-  c.epsilon = 0.01;
-  c.L = 18;
+  c.state_point = {0.7, 0.01, 18};
   c.trials_per_round = 2;
   c.tolerance = 0.001;
   c.low = 0.008;
   c.high = 0.009;
-  c.state = "closed";
+  c.state = ChainState::kClosed;
   c.rounds = 3;
   store->upsert_chain(study, c);
   BisectionChain open = c;
   open.chain = "c2";
-  open.state = "open";
+  open.state = ChainState::kOpen;
   open.low = 0.001;
   store->upsert_chain(study, open);
   store->add_trial(study, "c1", {"t1", 0.008, 0});
@@ -207,7 +264,10 @@ TEST_F(StoreTest, ClosedBisectionChainsAndBranchesFeedThePoints) {
   EXPECT_FALSE(store->branch("parent"));
   const auto chains = store->chains(study);
   ASSERT_EQ(chains.size(), 2u);
-  EXPECT_EQ(chains[0].state, "closed");
+  EXPECT_EQ(chains[0].state, ChainState::kClosed);
+  EXPECT_EQ(chains[0].midpoint(), 0.5 * (0.008 + 0.009));
+  Raw raw(path_);  // stored by name, as the schema's CHECK expects
+  EXPECT_EQ(raw.text("SELECT state FROM bisection_chains WHERE chain = 'c2'"), "open");
   EXPECT_EQ(chains[0].rounds, 3);
   // A trial of a run the store does not hold violates the foreign key.
   EXPECT_THROW(store->add_trial(study, "c1", {"nope", 0.01, 2}), StoreError);
@@ -267,12 +327,35 @@ TEST_F(StoreTest, InsertRunIsUnique) {
   auto store = Store::open(path_);
   EXPECT_TRUE(store->insert_run(make_run("r1", 5)));
   auto again = make_run("r1", 99);
-  again.dir = "elsewhere";
+  again.spec_json = R"({"other":1})";
   EXPECT_FALSE(store->insert_run(again));
   ASSERT_EQ(store->runs(std::nullopt).size(), 1u);
-  EXPECT_EQ(store->run("r1")->dir, "runs/r1");  // the first insert wins
+  EXPECT_EQ(store->run("r1")->spec_json, R"({"id":"r1"})");  // the first insert wins
   EXPECT_EQ(store->run("r1")->cost, 5);
   EXPECT_FALSE(store->run("r2"));
+}
+
+// run(), runs() and runs(study) are separate queries, each with its own column list: they
+// must read a run alike, but for the point the study gives it.
+TEST_F(StoreTest, EveryQueryReadsARunAlike) {
+  auto store = Store::open(path_);
+  const auto study = store->upsert_study("s", "{}");
+  ASSERT_TRUE(store->insert_run(make_run("r", 3.5, R"({"model.phi":0.7})", 0.71)));
+  store->link_run(study, "r", R"({"model.phi":0.71})");
+  store->mark_running("r", "node", 77, 10.25);
+  store->mark_state("r", RunState::kInterrupted, "signal 15", 75, 400, 9.5, 19.75);
+  const RunRecord alone = *store->run("r");
+  EXPECT_EQ(alone.state_point, (StatePoint{0.71, 0.01, 18}));
+  EXPECT_EQ(alone.point_json, R"({"model.phi":0.7})");
+  EXPECT_EQ(alone.host, "node");
+  EXPECT_EQ(alone.attempts, 1);
+  EXPECT_EQ(alone.exit_code, 75);
+  EXPECT_EQ(alone.finished_at, 19.75);
+  EXPECT_EQ(store->runs(std::nullopt).at(0), alone);
+  RunRecord in_study = store->runs(study).at(0);
+  EXPECT_EQ(in_study.point_json, R"({"model.phi":0.71})");
+  in_study.point_json = alone.point_json;
+  EXPECT_EQ(in_study, alone);
 }
 
 TEST_F(StoreTest, RunsOrderedByCostThenIdAndFiltered) {
@@ -391,7 +474,9 @@ TEST_F(StoreTest, ResultsAggregateIntoStatePoints) {
   EXPECT_EQ(points[0].Ff_se, 0);  // n < 2
   const auto& p = points[1];
   EXPECT_EQ(p.point_json, p1);
-  EXPECT_EQ(p.phi, 0.8);
+  EXPECT_EQ(p.state_point.phi, 0.8);
+  EXPECT_EQ(p.state_point.epsilon, 0.01);
+  EXPECT_EQ(p.state_point.L, 18);
   EXPECT_EQ(p.n_Fs, 3);
   EXPECT_EQ(p.n_Ff, 0);
   // Deviations -0.001, 0, +0.001: sample variance 1e-6, sd 0.001, se = 0.001 / sqrt(3).
@@ -409,7 +494,7 @@ TEST_F(StoreTest, DoublesRoundTripBitForBit) {
   int i = 0;
   for (double v : awkward) {
     auto r = make_run(numbered("d", i++), v);
-    r.phi = v;
+    r.state_point = {v, -v, 2 * v};
     r.wall_seconds = v;
     ASSERT_TRUE(store->insert_run(r));
     store->store_result(make_result(r.run_id, v), 0, v, 1);
@@ -418,7 +503,11 @@ TEST_F(StoreTest, DoublesRoundTripBitForBit) {
   for (double v : awkward) {
     const std::string id = numbered("d", i++);
     const auto r = *store->run(id);
-    EXPECT_TRUE(same_bits(r.cost, v) && same_bits(r.phi, v) && same_bits(r.wall_seconds, v)) << id;
+    EXPECT_TRUE(same_bits(r.cost, v) && same_bits(r.wall_seconds, v)) << id;
+    // Each of the three lands in its own column.
+    EXPECT_TRUE(same_bits(r.state_point.phi, v) && same_bits(r.state_point.epsilon, -v) &&
+                same_bits(r.state_point.L, 2 * v))
+        << id;
     EXPECT_TRUE(same_bits(store->result(id)->F_s->estimate, v)) << id;
   }
 }
@@ -458,6 +547,14 @@ TEST(RunState, NamesRoundTrip) {
     EXPECT_EQ(run_state_from(to_string(s)), s);
   }
   EXPECT_THROW(run_state_from("finished"), StoreError);
+}
+
+TEST(ChainState, NamesRoundTrip) {
+  for (ChainState s : {ChainState::kOpen, ChainState::kClosed, ChainState::kFailed}) {
+    EXPECT_EQ(chain_state_from(to_string(s)), s);
+  }
+  EXPECT_EQ(std::string(to_string(ChainState::kClosed)), "closed");
+  EXPECT_THROW(chain_state_from("done"), StoreError);
 }
 
 TEST(NetworkFileSystem, TempFolderIsLocal) {
