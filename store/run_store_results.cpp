@@ -88,10 +88,12 @@ void Store::store_result(const RunResult& result, std::int64_t last_checkpoint_s
     bind_critical(ins, 6, result.F_f);
     ins.bind(9, result.particle_steps_per_second).bind(10, result.result_json).run();
     Statement done(impl_->db,
-                   "UPDATE runs SET state = 'done', finished_at = ?2, wall_seconds = ?3, "
+                   "UPDATE runs SET state = ?5, finished_at = ?2, wall_seconds = ?3, "
                    "last_checkpoint_step = ?4, pid = NULL, error = '', exit_code = 0 "
                    "WHERE run_id = ?1");
-    done.bind_all(result.run_id, finished_at, wall_seconds, last_checkpoint_step).run();
+    done.bind_all(result.run_id, finished_at, wall_seconds, last_checkpoint_step,
+                  to_string(RunState::kDone))
+        .run();
     // Unreachable while foreign keys hold (the INSERT above needs the run), kept as a guard.
     if (impl_->db.changes() != 1) {
       throw StoreError(fmt::format("{}: no run {} in the store", path_, result.run_id));

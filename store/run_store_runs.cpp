@@ -145,9 +145,9 @@ void Store::mark_running(const std::string& run_id, const std::string& host, std
   transaction([&] {
     // error and finished_at stay: they tell why and when the previous attempt ended.
     Statement st(impl_->db,
-                 "UPDATE runs SET state = 'running', attempts = attempts + 1, host = ?2, "
+                 "UPDATE runs SET state = ?5, attempts = attempts + 1, host = ?2, "
                  "pid = ?3, started_at = ?4 WHERE run_id = ?1");
-    st.bind_all(run_id, host, pid, started_at).run();
+    st.bind_all(run_id, host, pid, started_at, to_string(RunState::kRunning)).run();
     expect_one_row(impl_->db, run_id);
   });
 }

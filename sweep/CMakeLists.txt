@@ -1,7 +1,15 @@
 # The driver: studies -> runs, local workers, resume, reports. It uses the store and launches
 # wetsim as separate processes; it links nothing of sim/.
-file(GLOB SWEEP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(REMOVE_ITEM SWEEP_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/wetsweep_main.cpp)
+# One folder per room, lowest first (docs/architecture.md, "The parts"): study (definitions,
+# expansion, wetsim's verdict on the specs, registration), plans (adaptive plans), driver
+# (launch, resume, the session, workers, ingest), report (results, collapse, figures).
+# Includes name the room: "study/study.h".
+set(SWEEP_ROOMS study plans driver report)
+set(SWEEP_SOURCES)
+foreach(room ${SWEEP_ROOMS})
+  file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
+  list(APPEND SWEEP_SOURCES ${room_sources})
+endforeach()
 add_library(sweep STATIC ${SWEEP_SOURCES})
 target_include_directories(sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sweep PUBLIC store contract nlohmann_json::nlohmann_json fmt::fmt PRIVATE Eigen3::Eigen)

@@ -13,8 +13,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "driver.h"
-#include "reports.h"
+#include "driver/driver.h"
+#include "report/reports.h"
 #include "run_store.h"
 
 namespace {

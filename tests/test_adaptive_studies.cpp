@@ -11,10 +11,10 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "bisection_plan.h"
+#include "plans/bisection_plan.h"
 #include "shell.h"
 #include "temp_dir.h"
-#include "study.h"
+#include "study/study.h"
 
 namespace {
 

@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "collapse.h"
-#include "eq15.h"
+#include "report/collapse.h"
+#include "report/eq15.h"
 
 namespace wetsweep {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <set>
 
-#include "spec_oracle.h"
-#include "study.h"
+#include "study/spec_oracle.h"
+#include "study/study.h"
 
 namespace wetsweep {
 namespace {

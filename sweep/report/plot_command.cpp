@@ -5,8 +5,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "collapse.h"
-#include "reports.h"
+#include "report/collapse.h"
+#include "report/reports.h"
 #include "run_store.h"
 
 namespace wetsweep {

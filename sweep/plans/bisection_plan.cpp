@@ -1,4 +1,4 @@
-#include "bisection_plan.h"
+#include "plans/bisection_plan.h"
 
 #include <fmt/format.h>
 
@@ -6,8 +6,8 @@
 #include <cmath>
 #include <map>
 
-#include "registration.h"
-#include "spec_oracle.h"
+#include "study/registration.h"
+#include "study/spec_oracle.h"
 
 namespace wetsweep {
 namespace {

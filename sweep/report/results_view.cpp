@@ -1,10 +1,10 @@
 // Gathering a study's results from the store: its state points, its runs with their roles
 // (bisection trial, extension, branch) and its bisection chains with their trials.
-#include "results_view.h"
+#include "report/results_view.h"
 
 #include <map>
 
-#include "reports.h"
+#include "report/reports.h"
 
 namespace wetsweep {
 namespace {

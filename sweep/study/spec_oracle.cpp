@@ -1,4 +1,4 @@
-#include "spec_oracle.h"
+#include "study/spec_oracle.h"
 
 #include <fmt/format.h>
 #include <unistd.h>

@@ -1,4 +1,4 @@
-#include "driver_lock.h"
+#include "driver/driver_lock.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>

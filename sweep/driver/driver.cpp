@@ -1,4 +1,4 @@
-#include "driver.h"
+#include "driver/driver.h"
 
 #include <fmt/format.h>
 
@@ -8,16 +8,16 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "adaptive_plan.h"
-#include "branch_plan.h"
-#include "driver_lock.h"
-#include "progress_view.h"
-#include "registration.h"
+#include "plans/adaptive_plan.h"
+#include "plans/branch_plan.h"
+#include "driver/driver_lock.h"
+#include "driver/progress_view.h"
+#include "study/registration.h"
 #include "run_store.h"
-#include "session.h"
-#include "spec_oracle.h"
-#include "study.h"
-#include "worker_pool.h"
+#include "driver/session.h"
+#include "study/spec_oracle.h"
+#include "study/study.h"
+#include "driver/worker_pool.h"
 
 namespace wetsweep {
 namespace {
@@ -93,7 +93,6 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     auto store = Store::open(opt.db);
     std::int64_t id = 0;
     int added = 0;
-    const fs::path root = fs::absolute(opt.db).parent_path();
     store->transaction([&] {
       id = store->upsert_study(study.name, study.definition.dump());
       // The study is what its definition expands to now: runs of an older definition (or of
@@ -104,7 +103,7 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
       if (!study.bisection) added = register_runs(*store, id, planned);
     });
     std::vector<std::unique_ptr<AdaptivePlan>> plans;
-    if (auto plan = make_adaptive_plan({*store, id, study, find_wetsim(opt.wetsim), root,
+    if (auto plan = make_adaptive_plan({*store, id, study, find_wetsim(opt.wetsim),
                                         opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores()})) {
       plans.push_back(std::move(plan));
     }
@@ -125,7 +124,6 @@ int resume(const std::optional<std::string>& study_name, const DriverOptions& op
     std::vector<std::int64_t> ids;
     std::vector<std::unique_ptr<AdaptivePlan>> plans;
     int max_attempts = 1;
-    const fs::path root = fs::absolute(opt.db).parent_path();
     for (const std::string& name : store->study_names()) {
       if (study_name && name != *study_name) continue;
       const std::int64_t id = *store->study_id(name);
@@ -134,7 +132,7 @@ int resume(const std::optional<std::string>& study_name, const DriverOptions& op
       const json def = json::parse(store->study_definition(name));
       max_attempts = std::max(max_attempts, def.value("max_attempts", 3));
       const Study study = study_from_json(def, fmt::format("{} (study {})", opt.db, name));
-      if (auto plan = make_adaptive_plan({*store, id, study, find_wetsim(opt.wetsim), root,
+      if (auto plan = make_adaptive_plan({*store, id, study, find_wetsim(opt.wetsim),
                                           opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores()})) {
         plans.push_back(std::move(plan));
       }

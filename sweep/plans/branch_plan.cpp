@@ -1,12 +1,12 @@
-#include "branch_plan.h"
+#include "plans/branch_plan.h"
 
 #include <fmt/format.h>
 
 #include <map>
 #include <set>
 
-#include "registration.h"
-#include "spec_oracle.h"
+#include "study/registration.h"
+#include "study/spec_oracle.h"
 
 namespace wetsweep {
 namespace {

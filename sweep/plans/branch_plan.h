@@ -9,7 +9,7 @@
 
 #include <memory>
 
-#include "adaptive_plan.h"
+#include "plans/adaptive_plan.h"
 
 namespace wetsweep {
 

@@ -1,7 +1,7 @@
-#include "adaptive_plan.h"
+#include "plans/adaptive_plan.h"
 
-#include "bisection_plan.h"
-#include "branch_plan.h"
+#include "plans/bisection_plan.h"
+#include "plans/branch_plan.h"
 
 namespace wetsweep {
 

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "state_point.h"
-#include "study.h"
+#include "study/study.h"
 
 namespace wetsweep {
 

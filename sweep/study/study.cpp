@@ -1,7 +1,7 @@
 // Reading a study definition: its top-level keys, axes and zipped groups, and the settings of
 // the adaptive measurements. Only the structure is judged here; what a spec field may hold
 // is wetsim's to say (spec_oracle.h). Expansion into runs lives in study_expand.cpp.
-#include "study.h"
+#include "study/study.h"
 
 #include <fmt/format.h>
 

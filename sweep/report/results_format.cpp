@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "eq15.h"
-#include "results_view.h"
+#include "report/eq15.h"
+#include "report/results_view.h"
 
 namespace wetsweep {
 namespace {

@@ -1,4 +1,4 @@
-#include "reports.h"
+#include "report/reports.h"
 
 #include <fmt/format.h>
 
@@ -6,9 +6,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "eq15.h"
-#include "progress_view.h"
-#include "results_view.h"
+#include "report/eq15.h"
+#include "driver/progress_view.h"
+#include "report/results_view.h"
 #include "run_store.h"
 
 namespace wetsweep {

@@ -1,4 +1,4 @@
-#include "session.h"
+#include "driver/session.h"
 
 #include <fmt/format.h>
 #include <signal.h>
@@ -16,12 +16,12 @@
 
 #include "contract/exit_codes.h"
 #include "contract/run_folder_files.h"
-#include "ingest.h"
-#include "driver_lock.h"
-#include "orphans.h"
-#include "progress_view.h"
-#include "spec_oracle.h"
-#include "worker_pool.h"
+#include "driver/ingest.h"
+#include "driver/driver_lock.h"
+#include "driver/orphans.h"
+#include "driver/progress_view.h"
+#include "study/spec_oracle.h"
+#include "driver/worker_pool.h"
 
 namespace wetsweep {
 namespace {

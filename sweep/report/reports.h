@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "collapse.h"
+#include "report/collapse.h"
 #include "run_store.h"
 
 namespace wetsweep {

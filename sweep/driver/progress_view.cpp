@@ -1,4 +1,4 @@
-#include "progress_view.h"
+#include "driver/progress_view.h"
 
 #include <fmt/format.h>
 
@@ -6,7 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "contract/run_folder_files.h"
-#include "ingest.h"
+#include "driver/ingest.h"
 
 namespace wetsweep {
 

@@ -1,7 +1,7 @@
 // Whether a study's runs measure what the study says: a canonical spec's forcing schedule
 // against the measurement (a ramp down for F_s, a ramp down then up for F_s_F_f, ...). It is
 // judged on wetsim's canonical form, so defaults count as wetsim fills them in.
-#include "study.h"
+#include "study/study.h"
 
 namespace wetsweep {
 

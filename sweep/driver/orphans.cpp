@@ -1,4 +1,4 @@
-#include "orphans.h"
+#include "driver/orphans.h"
 
 #include <fmt/format.h>
 #include <signal.h>
@@ -9,7 +9,7 @@
 #include <thread>
 
 #include "contract/run_folder_files.h"
-#include "ingest.h"
+#include "driver/ingest.h"
 
 namespace wetsweep {
 namespace {

@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "adaptive_plan.h"
-#include "driver.h"
+#include "plans/adaptive_plan.h"
+#include "driver/driver.h"
 #include "run_store.h"
 
 namespace wetsweep {

@@ -1,4 +1,4 @@
-#include "registration.h"
+#include "study/registration.h"
 
 namespace wetsweep {
 

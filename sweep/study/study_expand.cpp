@@ -5,7 +5,7 @@
 
 #include <sstream>
 
-#include "study.h"
+#include "study/study.h"
 
 namespace wetsweep {
 namespace {

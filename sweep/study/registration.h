@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "run_store.h"
-#include "spec_oracle.h"
+#include "study/spec_oracle.h"
 
 namespace wetsweep {
 

@@ -1,4 +1,4 @@
-#include "ingest.h"
+#include "driver/ingest.h"
 
 #include <fmt/format.h>
 

@@ -11,7 +11,7 @@
 #include <string>
 
 #include "run_store.h"
-#include "study.h"
+#include "study/study.h"
 
 namespace wetsweep {
 
@@ -43,8 +43,7 @@ struct PlanContext {
   std::int64_t study_id;
   Study study;
   std::string wetsim;
-  std::filesystem::path root;  // the run folders' parent
-  int jobs;                    // workers of this driver (the bisection's default width)
+  int jobs;  // workers of this driver (the bisection's default width)
 };
 
 // nullptr for the measurements whose runs are all known up front.

@@ -4,9 +4,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "collapse.h"
-#include "eq15.h"
-#include "reports.h"
+#include "report/collapse.h"
+#include "report/eq15.h"
+#include "report/reports.h"
 #include "run_store.h"
 
 namespace wetsweep {

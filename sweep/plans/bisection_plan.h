@@ -12,7 +12,7 @@
 #include <memory>
 #include <vector>
 
-#include "adaptive_plan.h"
+#include "plans/adaptive_plan.h"
 
 namespace wetsweep {
 

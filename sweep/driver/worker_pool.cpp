@@ -1,4 +1,4 @@
-#include "worker_pool.h"
+#include "driver/worker_pool.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>

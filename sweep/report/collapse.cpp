@@ -1,4 +1,4 @@
-#include "collapse.h"
+#include "report/collapse.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
