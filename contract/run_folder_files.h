@@ -30,6 +30,6 @@ inline constexpr const char* kWorkerLog = "worker.log";
 
 // Every file that may hold a checkpoint, newest first.
 inline constexpr std::array<const char*, 3> kCheckpointFiles = {kCheckpointFile, kNewCheckpointFile,
-                                                                 kPreviousCheckpointFile};
+                                                                kPreviousCheckpointFile};
 
 }  // namespace wetcontract

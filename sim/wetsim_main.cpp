@@ -9,15 +9,15 @@
 #include <nlohmann/json.hpp>
 
 #include "contract/exit_codes.h"
-#include "tools/accuracy_ladder.h"
-#include "tools/bench.h"
 #include "io/checkpoint.h"
 #include "io/file_util.h"
 #include "io/h5_run_file.h"
-#include "tools/inspect.h"
 #include "io/run_folder.h"
-#include "tools/spec_command.h"
 #include "spec/spec_json.h"
+#include "tools/accuracy_ladder.h"
+#include "tools/bench.h"
+#include "tools/inspect.h"
+#include "tools/spec_command.h"
 
 int main(int argc, char** argv) {
   using namespace wetsim;

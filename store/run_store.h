@@ -1,5 +1,5 @@
-// The SQLite store of studies, runs and results (docs/architecture.md, "The store"). The driver is its
-// only writer; workers never touch it. Every write is one BEGIN IMMEDIATE transaction on a
+// The SQLite store of studies, runs and results (docs/architecture.md, "The store"). The driver is
+// its only writer; workers never touch it. Every write is one BEGIN IMMEDIATE transaction on a
 // database in WAL mode with synchronous = FULL, so a crash at any instant leaves the last
 // committed state. The schema is versioned (PRAGMA user_version) and migrated forward on
 // open; a database of a newer schema, or one on a network file system, is refused.

@@ -78,9 +78,10 @@ int main(int argc, char** argv) {
   std::string plot_out = "figures", plot_script;
   plot_cmd->add_option("studies", plot_studies, "studies to draw")->required();
   plot_cmd->add_option("--out", plot_out, "folder for the figures (default: figures)");
-  plot_cmd->add_option("--script", plot_script,
-                       "the figure script (default: the installed one, else studies/figures.py of the "
-                       "source tree wetsweep was built from)");
+  plot_cmd->add_option(
+      "--script", plot_script,
+      "the figure script (default: the installed one, else studies/figures.py of the "
+      "source tree wetsweep was built from)");
   for (auto* sub : {launch_cmd, resume_cmd, status_cmd, results_cmd, collapse_cmd, plot_cmd}) {
     sub->fallthrough();
   }

@@ -13,8 +13,8 @@
 
 #include "plans/bisection_plan.h"
 #include "shell.h"
-#include "temp_dir.h"
 #include "study/study.h"
+#include "temp_dir.h"
 
 namespace {
 

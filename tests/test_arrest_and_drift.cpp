@@ -12,10 +12,10 @@
 
 #include "contract/checkpoint_header.h"
 #include "contract/run_folder_files.h"
-#include "io/checkpoint.h"
 #include "engine/column_bins.h"
-#include "model/cosine_field.h"
 #include "engine/engine.h"
+#include "io/checkpoint.h"
+#include "model/cosine_field.h"
 #include "small_runs.h"
 #include "spec/spec_json.h"
 
@@ -90,8 +90,7 @@ TEST(ArrestTest, EarlyStopFiresWithRupturesLeftInTheWindow) {
 
 // 3. Old keys are refused by name, with the new one in the message.
 TEST(ArrestTest, OldWholeSystemKeyIsRefusedNamingTheNewOne) {
-  const std::string e =
-      spec_error(json::parse(R"({"forcing": {"arrest_rupture_rate": 1.0}})"));
+  const std::string e = spec_error(json::parse(R"({"forcing": {"arrest_rupture_rate": 1.0}})"));
   EXPECT_NE(e.find("forcing.arrest_rupture_rate"), std::string::npos) << e;
   EXPECT_NE(e.find("arrest_rupture_rate_per_disk"), std::string::npos) << e;
   EXPECT_NE(spec_error(json::parse(R"({"spec_version": 1})")).find("arrest_rupture_rate_per_disk"),

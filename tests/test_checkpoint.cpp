@@ -10,8 +10,8 @@
 
 #include "contract/checkpoint_header.h"
 #include "contract/run_folder_files.h"
-#include "io/checkpoint.h"
 #include "engine/engine.h"
+#include "io/checkpoint.h"
 #include "small_runs.h"
 
 namespace wetsim {

@@ -1,5 +1,5 @@
-// Neighbour list (docs/architecture.md, "Numerics"): completeness against O(N^2), structure of the CSR half
-// list, bridge flags carried through rebuilds, the id-keyed bridge table, and ForceField's
+// Neighbour list (docs/architecture.md, "Numerics"): completeness against O(N^2), structure of the
+// CSR half list, bridge flags carried through rebuilds, the id-keyed bridge table, and ForceField's
 // optional neighbour check.
 #include <gtest/gtest.h>
 
@@ -14,13 +14,13 @@
 #include <utility>
 #include <vector>
 
+#include "forces/force_field.h"
+#include "forces/pair_forces.h"
 #include "model/box.h"
 #include "model/disk_species.h"
-#include "forces/force_field.h"
 #include "neighbours/neighbour_list.h"
-#include "forces/pair_forces.h"
-#include "state/rng.h"
 #include "spec/run_spec.h"
+#include "state/rng.h"
 #include "state/state.h"
 
 namespace wetsim {

@@ -1,5 +1,6 @@
-// Pair forces (docs/architecture.md, "The model"): soft-core repulsion, capillary bridge state machine, the
-// list-based loop against the O(N^2) reference, permutation invariance and Newton's third law.
+// Pair forces (docs/architecture.md, "The model"): soft-core repulsion, capillary bridge state
+// machine, the list-based loop against the O(N^2) reference, permutation invariance and Newton's
+// third law.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -11,11 +12,11 @@
 #include <utility>
 #include <vector>
 
+#include "forces/pair_forces.h"
 #include "model/box.h"
 #include "model/capillary_bridge.h"
 #include "model/disk_species.h"
 #include "neighbours/neighbour_list.h"
-#include "forces/pair_forces.h"
 #include "state/rng.h"
 
 namespace wetsim {

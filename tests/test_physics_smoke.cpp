@@ -50,7 +50,7 @@ TEST(PhysicsSmoke, StrongForceStaysFluidized) {
   Engine e(fixed_force(0.018, 300));
   const StepSummary st = run_to_end(e);
   EXPECT_EQ(st.arrested, 0);
-  EXPECT_GT(st.dvy, 0.2);            // paper Fig. 3: about 0.45 at F_e = 0.018
+  EXPECT_GT(st.dvy, 0.2);                  // paper Fig. 3: about 0.45 at F_e = 0.018
   EXPECT_GT(st.rupture_rate, 10.0 / 280);  // per disk: bridges break all the time when fluidized
   EXPECT_NEAR(st.dvy_harmonic, st.dvy, 0.25 * st.dvy);
 }

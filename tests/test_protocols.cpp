@@ -1,6 +1,6 @@
-// Preparation protocols and forcing stages (docs/architecture.md, "Protocols and forcing"): protocol II tempers with
-// bridges and drag before the field; a run can start from another run's stored snapshot
-// exactly; a drag quench removes the thermal motion; the stages run in order.
+// Preparation protocols and forcing stages (docs/architecture.md, "Protocols and forcing"):
+// protocol II tempers with bridges and drag before the field; a run can start from another run's
+// stored snapshot exactly; a drag quench removes the thermal motion; the stages run in order.
 #include <gtest/gtest.h>
 
 #include <cmath>

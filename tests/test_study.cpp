@@ -145,13 +145,13 @@ TEST(Study, BadStudiesNameTheFieldAndTheReason) {
 // Spec version 1's whole-system arrest threshold in a study: wetsim, the one judge of a spec,
 // refuses it, and the message names the study's field and the new key.
 TEST(Study, OldArrestKeyIsRefusedNamingTheNewOne) {
-  const json study = {{"name", "old"},
-                      {"measurement", "fixed"},
-                      {"base",
-                       {{"forcing",
-                         {{"schedule", "fixed"}, {"F_e", 0.01}, {"duration", 10},
-                          {"arrest_rupture_rate", 1.0}}}}},
-                      {"axes", {{"preparation.seed", {1}}}}};
+  const json study = {
+      {"name", "old"},
+      {"measurement", "fixed"},
+      {"base",
+       {{"forcing",
+         {{"schedule", "fixed"}, {"F_e", 0.01}, {"duration", 10}, {"arrest_rupture_rate", 1.0}}}}},
+      {"axes", {{"preparation.seed", {1}}}}};
   const std::string m = error_of(study);  // as `wetsweep launch` checks a study
   EXPECT_NE(m.find("base.forcing.arrest_rupture_rate"), std::string::npos) << m;
   EXPECT_NE(m.find("arrest_rupture_rate_per_disk"), std::string::npos) << m;

@@ -155,7 +155,9 @@ TEST(Wetsweep, InstalledPrefixRunsAStudyAndDrawsItsFigures) {
     ASSERT_TRUE(fs::exists(fs::path(prefix) / f)) << f << " not installed: " << o.output;
   }
   const std::string marker = dir + "/drawn_by_installed_script";
-  o = sh("sed -i '1a import pathlib, os; pathlib.Path(os.environ[\"WETGRANULAR_TEST_MARK\"]).touch()' " +
+  o =
+      sh("sed -i '1a import pathlib, os; "
+         "pathlib.Path(os.environ[\"WETGRANULAR_TEST_MARK\"]).touch()' " +
          prefix + "/share/wetgranular/figures.py");
   ASSERT_EQ(o.rc, 0) << o.output;
   const std::string sweep = prefix + "/bin/wetsweep --db " + db(dir);

@@ -9,11 +9,11 @@
 #include <string>
 #include <vector>
 
-#include "model/disk_species.h"
 #include "forces/force_field.h"
 #include "integrate/integrator.h"
-#include "state/rng.h"
+#include "model/disk_species.h"
 #include "spec/run_spec.h"
+#include "state/rng.h"
 #include "state/state.h"
 
 namespace wetsim::testing {

@@ -1,6 +1,6 @@
-// F_s and F_f from the steps of a ramp (docs/architecture.md, "Protocols and forcing"): in a ramp down F_s is the
-// midpoint of the last fluid step and the first arrested one (low/high bracket it); in a ramp
-// up F_f is the midpoint of the last arrested step and the first fluid one.
+// F_s and F_f from the steps of a ramp (docs/architecture.md, "Protocols and forcing"): in a ramp
+// down F_s is the midpoint of the last fluid step and the first arrested one (low/high bracket it);
+// in a ramp up F_f is the midpoint of the last arrested step and the first fluid one.
 #pragma once
 
 #include <optional>

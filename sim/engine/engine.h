@@ -12,11 +12,11 @@
 #include <vector>
 
 #include "engine/column_bins.h"
-#include "forces/force_field.h"
 #include "engine/forcing_plan.h"
-#include "state/output_rows.h"
+#include "forces/force_field.h"
 #include "integrate/integrator.h"
 #include "spec/run_spec.h"
+#include "state/output_rows.h"
 #include "state/state.h"
 
 namespace wetsim {
@@ -56,7 +56,9 @@ class Engine {
 
   // Called with the state of the plan's last step, when that step is a fixed force that ran
   // its whole duration, just before its verdict: run_folder.cpp saves it as continuation.bin.
-  void set_before_last_verdict(std::function<void(State&)> f) { before_last_verdict_ = std::move(f); }
+  void set_before_last_verdict(std::function<void(State&)> f) {
+    before_last_verdict_ = std::move(f);
+  }
   // After restore() from another run's continuation state whose spec differed only in a
   // longer final fixed step (at least twice as long): makes the state exactly the longer
   // run's at that step (its verdict window, the step's second half, has not begun).

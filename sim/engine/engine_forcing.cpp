@@ -42,8 +42,8 @@ void Engine::begin_forcing_step() {
 }
 
 std::size_t Engine::quiet_blocks(const ForcingStep& fs) const {
-  return static_cast<std::size_t>(std::max<std::uint64_t>(
-      1, (fs.arrested_steps + sample_steps_ - 1) / sample_steps_));
+  return static_cast<std::size_t>(
+      std::max<std::uint64_t>(1, (fs.arrested_steps + sample_steps_ - 1) / sample_steps_));
 }
 
 double Engine::quiet_window_tau() const {

@@ -1,7 +1,7 @@
-// The forcing schedule flattened into steps of constant environment (docs/architecture.md, "Protocols and forcing"): a
-// fixed-force stage is one step; a ramp is its initial hold at `start` followed by steps
-// start -/+ k*step, k = 1..K, each held `hold`; a quench is one step with drag on. The plan
-// is derived from the spec, so a checkpoint stores only the index into it.
+// The forcing schedule flattened into steps of constant environment (docs/architecture.md,
+// "Protocols and forcing"): a fixed-force stage is one step; a ramp is its initial hold at `start`
+// followed by steps start -/+ k*step, k = 1..K, each held `hold`; a quench is one step with drag
+// on. The plan is derived from the spec, so a checkpoint stores only the index into it.
 #pragma once
 
 #include <cstdint>

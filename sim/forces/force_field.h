@@ -7,11 +7,11 @@
 #include <cstdint>
 #include <vector>
 
+#include "forces/pair_forces.h"
 #include "model/box.h"
 #include "model/capillary_bridge.h"
 #include "model/disk_species.h"
 #include "model/model_constants.h"
-#include "forces/pair_forces.h"
 #include "spec/run_spec.h"
 #include "state/state.h"
 

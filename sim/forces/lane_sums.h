@@ -22,9 +22,10 @@ inline double sum4(const double* a, std::size_t n) {
 }
 
 // For the list's rebuild test: with d_i = (x[i] - rx[i], y[i] - ry[i]) and c their mean,
-// max over i of |d_i - c|^2 (max2) and |c|^2 (mean2); restrict-qualified, with an AVX2 clone. For any c, |d_i - d_j| <= |d_i - c| + |d_j - c|, so max2 <= (skin/2)^2 keeps the
-// list valid, and a uniform drift of the whole packing, which changes no pair distance,
-// no longer forces a rebuild every step. Fixed-order sums: the same bits on every run.
+// max over i of |d_i - c|^2 (max2) and |c|^2 (mean2); restrict-qualified, with an AVX2 clone. For
+// any c, |d_i - d_j| <= |d_i - c| + |d_j - c|, so max2 <= (skin/2)^2 keeps the list valid, and a
+// uniform drift of the whole packing, which changes no pair distance, no longer forces a rebuild
+// every step. Fixed-order sums: the same bits on every run.
 struct RelativeDisplacement {
   double max2 = 0, mean2 = 0;
 };

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "model/repulsion_law.h"
 #include "forces/thread_parts.h"
+#include "model/repulsion_law.h"
 
 namespace wetsim {
 namespace {

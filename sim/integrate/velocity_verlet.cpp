@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
-#include "model/cosine_field.h"
 #include "forces/lane_sums.h"
 #include "forces/thread_parts.h"
 #include "integrate/verlet_kernels.h"
+#include "model/cosine_field.h"
 
 namespace wetsim {
 namespace {

@@ -253,8 +253,8 @@ namespace {
 // Refuses to cut `path` (holding `have`) back to counts it does not reach.
 void check_cut(const std::string& path, const RowCounts& have, const RowCounts& c) {
   if (have.series < c.series || have.steps < c.steps || have.snapshots < c.snapshots)
-    fail(path, fmt::format("cannot cut back to {}: the file holds only {}", describe(c),
-                           describe(have)));
+    fail(path,
+         fmt::format("cannot cut back to {}: the file holds only {}", describe(c), describe(have)));
 }
 
 // Every dataset of an open file cut back to `c` rows.

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "state/output_rows.h"
 #include "io/h5_error.h"
+#include "state/output_rows.h"
 
 namespace wetsim {
 

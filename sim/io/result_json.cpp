@@ -60,7 +60,7 @@ nlohmann::json result_json(const Engine& e, const std::string& hash) {
   for (const ForcingStep& p : e.plan()) fixed_only = fixed_only && p.kind == StepKind::kFixed;
   // A fixed-force run is "arrested" or "done" (fluid), or "undetermined" when its last step's
   // Delta v_y was not defined: never counted as fluid by the driver.
-  j["status"] = !fixed_only         ? "done"
+  j["status"] = !fixed_only          ? "done"
                 : final_verdict == 1 ? "arrested"
                 : final_verdict == 0 ? "done"
                                      : "undetermined";

@@ -190,15 +190,15 @@ bool continue_run(Engine& e, const RunSpec& spec, const std::string& canonical, 
     e.continue_longer();
     h5_continue_run_file(src.h5, p.h5, e.state().written, canonical);
   } catch (const std::exception& err) {  // CheckpointError, H5Error, a state not at the end
-    std::cerr << fmt::format("wetsim: cannot continue from {} ({}); running from the start\n",
-                             file, err.what());
+    std::cerr << fmt::format("wetsim: cannot continue from {} ({}); running from the start\n", file,
+                             err.what());
     std::error_code ec;
     fs::remove(p.h5, ec);
     return false;
   }
   write_file_atomically(p.spec, spec_to_json(spec).dump(2) + "\n");
-  std::cerr << fmt::format("wetsim: run {} continues {} at step {}\n", spec_hash_hex(spec),
-                           source, e.state().step);
+  std::cerr << fmt::format("wetsim: run {} continues {} at step {}\n", spec_hash_hex(spec), source,
+                           e.state().step);
   return true;
 }
 

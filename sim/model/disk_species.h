@@ -1,6 +1,6 @@
-// The bidisperse mixture (docs/architecture.md, "The model"): small and large disks, R_l / R_s = radius_ratio,
-// R_s + R_l = D = 1, mass m = pi rho R^2 with rho = 1, and the per-species-pair constants of
-// the repulsion (Eq. 2b) precomputed once, as the force loop needs them.
+// The bidisperse mixture (docs/architecture.md, "The model"): small and large disks, R_l / R_s =
+// radius_ratio, R_s + R_l = D = 1, mass m = pi rho R^2 with rho = 1, and the per-species-pair
+// constants of the repulsion (Eq. 2b) precomputed once, as the force loop needs them.
 #pragma once
 
 #include <array>

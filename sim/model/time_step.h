@@ -1,18 +1,18 @@
-// Default time step from the stiffest contact (docs/architecture.md, "Numerics"). The hardest contact a run
-// holds for long is a pair pressed together by one bridge: overlap delta0 = (F_c / C_ij)^(1/a),
-// stiffness k = a C_ij delta0^(a-1), period T = 2 pi sqrt(mu / k) with the reduced mass mu.
-// For a = 1/2 the stiffness grows without bound as delta -> 0, but the force there is tiny;
-// the loaded contact is what limits the error: dt <= T / kStepsPerPeriod over the pairs.
-// The rupture distance must be resolved too: a bridge forms and breaks inside a step, which
-// costs about F_c v dt / 2 of energy per event, so the energy balance is first order in dt.
-// dt <= s_c / (n_a v_ref), v_ref = 1 (the fastest relative speeds of the fluidized state), with
-// n_a taken from the accuracy ladder (`wetsim bench accuracy`, docs/accuracy_ladder.csv, its
-// verdict in ladder_verdict.h): the largest rung whose <Delta v_y> and energy balance are both
-// within 1 % is dt = 1e-3 = s_c / 10 for a = 1/2 (balance 0.93 %; <Delta v_y> holds to 5e-3)
-// and 2.5e-4 = s_c / 40 for a = 3/2 (balance 0.55 %, 1.09 % at s_c / 20). Both integrators
-// give the same verdict. tests/test_ladder_verdict.cpp checks that this rule reproduces it.
-// The result is rounded down to two significant digits: 1.0e-3 for a = 1/2 at eps = 0.01,
-// 5.0e-4 at eps = 0.005, 1.0e-5 at eps = 1e-4; 2.5e-4 for a = 3/2 at eps = 0.01.
+// Default time step from the stiffest contact (docs/architecture.md, "Numerics"). The hardest
+// contact a run holds for long is a pair pressed together by one bridge: overlap delta0 = (F_c /
+// C_ij)^(1/a), stiffness k = a C_ij delta0^(a-1), period T = 2 pi sqrt(mu / k) with the reduced
+// mass mu. For a = 1/2 the stiffness grows without bound as delta -> 0, but the force there is
+// tiny; the loaded contact is what limits the error: dt <= T / kStepsPerPeriod over the pairs. The
+// rupture distance must be resolved too: a bridge forms and breaks inside a step, which costs about
+// F_c v dt / 2 of energy per event, so the energy balance is first order in dt. dt <= s_c / (n_a
+// v_ref), v_ref = 1 (the fastest relative speeds of the fluidized state), with n_a taken from the
+// accuracy ladder (`wetsim bench accuracy`, docs/accuracy_ladder.csv, its verdict in
+// ladder_verdict.h): the largest rung whose <Delta v_y> and energy balance are both within 1 % is
+// dt = 1e-3 = s_c / 10 for a = 1/2 (balance 0.93 %; <Delta v_y> holds to 5e-3) and 2.5e-4 = s_c /
+// 40 for a = 3/2 (balance 0.55 %, 1.09 % at s_c / 20). Both integrators give the same verdict.
+// tests/test_ladder_verdict.cpp checks that this rule reproduces it. The result is rounded down to
+// two significant digits: 1.0e-3 for a = 1/2 at eps = 0.01, 5.0e-4 at eps = 0.005, 1.0e-5 at eps =
+// 1e-4; 2.5e-4 for a = 3/2 at eps = 0.01.
 #pragma once
 
 #include <algorithm>

@@ -29,8 +29,8 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
 // Cells as contiguous runs of memory indices (a counting sort, ascending within each cell):
 // the candidates of a row are read from a few short arrays instead of chasing a linked list,
 // and since the disks are kept sorted by cell in memory (spatial_order.h) they sit close.
-void NeighbourList::bin(const std::vector<double>& x, const std::vector<double>& y,
-                        const Box& box, int nc) {
+void NeighbourList::bin(const std::vector<double>& x, const std::vector<double>& y, const Box& box,
+                        int nc) {
   const int n = static_cast<int>(x.size());
   const double inv_cell = nc / box.L();
   const std::size_t ncells = static_cast<std::size_t>(nc) * nc;

@@ -1,7 +1,7 @@
-// Cell list + Verlet list with a skin (docs/architecture.md, "Numerics"). A half list in CSR form: row i holds
-// the partners j > i (memory indices, sorted) within sqrt(list_cut2) of the pair's species,
-// i.e. R_i + R_j + s_c + skin, so every pair that touches or carries a live bridge before the
-// next rebuild is in it. The bridge flag of each pair sits beside it (the pair history of
+// Cell list + Verlet list with a skin (docs/architecture.md, "Numerics"). A half list in CSR form:
+// row i holds the partners j > i (memory indices, sorted) within sqrt(list_cut2) of the pair's
+// species, i.e. R_i + R_j + s_c + skin, so every pair that touches or carries a live bridge before
+// the next rebuild is in it. The bridge flag of each pair sits beside it (the pair history of
 // LAMMPS' fix neigh/history): rebuild() carries every flag over to the new list and refuses to
 // drop a live bridge. The bridge table keyed by stable disk ids is what a checkpoint stores.
 #pragma once

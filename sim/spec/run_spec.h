@@ -15,11 +15,12 @@ namespace wetsim {
 inline constexpr int kSpecVersion = 2;
 
 struct ModelParams {
-  double phi = 0.70;          // target area fraction
-  double epsilon = 0.01;      // rupture energy eps = F_c s_c (Eq. 1); s_c = eps since F_c = 1
-  double L = 18.0;            // box side = forcing wavelength lambda
-  double exponent = 0.5;      // repulsion exponent a of Eq. (2a): 0.5 or 1.5 (see model/repulsion_law.h)
-  double C = 100.0;           // hardness C of Eq. (2b)
+  double phi = 0.70;      // target area fraction
+  double epsilon = 0.01;  // rupture energy eps = F_c s_c (Eq. 1); s_c = eps since F_c = 1
+  double L = 18.0;        // box side = forcing wavelength lambda
+  double exponent =
+      0.5;           // repulsion exponent a of Eq. (2a): 0.5 or 1.5 (see model/repulsion_law.h)
+  double C = 100.0;  // hardness C of Eq. (2b)
   double radius_ratio = 1.4;  // R_l / R_s, with R_s + R_l = 1
   bool capillary = true;      // false: repulsion-only scene (no bridges at all)
   bool operator==(const ModelParams&) const = default;
@@ -75,7 +76,7 @@ struct ForcingStage {
   // fixed
   double F_e = 0.0;
   double duration = 0.0;
-  bool early_stop = false;       // stop once arrested over the last `arrested_time`
+  bool early_stop = false;  // stop once arrested over the last `arrested_time`
   // Early stop: over the last arrested_time tau the ruptures per disk per tau are below
   // forcing.arrest_rupture_rate_per_disk and |<Delta v_y>| is below forcing.arrest_dvy.
   double arrested_time = 200.0;

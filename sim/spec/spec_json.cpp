@@ -22,10 +22,10 @@
 #include <type_traits>
 #include <utility>
 
+#include "model/model_constants.h"
+#include "model/time_step.h"
 #include "spec/fnv_hash.h"
 #include "spec/json_fields.h"
-#include "model/time_step.h"
-#include "model/model_constants.h"
 
 namespace wetsim {
 namespace {
@@ -43,7 +43,8 @@ void visit_model(V& v, ModelParams& m) {
   v.number("phi", m.phi, Range{0, true, 0.9, true});
   v.number("epsilon", m.epsilon, Range{0, true, 1, false});
   v.number("L", m.L, positive());
-  // Only the two exponents the force law is specialised for at compile time (model/repulsion_law.h).
+  // Only the two exponents the force law is specialised for at compile time
+  // (model/repulsion_law.h).
   v.number("exponent", m.exponent, "0.5 or 1.5", [](double a) { return a == 0.5 || a == 1.5; });
   v.number("C", m.C, positive());
   v.number("radius_ratio", m.radius_ratio, Range{1, false, 3, false});

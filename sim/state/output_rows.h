@@ -11,25 +11,25 @@
 
 namespace wetsim {
 
-struct SeriesRow {             // one row every output.series_every tau during forcing
-  double t = 0;                // time since the forcing started
-  double F_e = 0;              // field amplitude
-  double dvy = 0;              // Delta v_y (Eq. 6) from the column bins, over the last interval
-  double dvy_harmonic = 0;     // (2/N) sum (v_y - <v_y>) cos(2 pi x / L), averaged over the
-                               // interval (<v_y>: the mean, so a drift of the whole packing
-                               // does not count)
-  std::int64_t bridges = 0;    // live bridges now
+struct SeriesRow {           // one row every output.series_every tau during forcing
+  double t = 0;              // time since the forcing started
+  double F_e = 0;            // field amplitude
+  double dvy = 0;            // Delta v_y (Eq. 6) from the column bins, over the last interval
+  double dvy_harmonic = 0;   // (2/N) sum (v_y - <v_y>) cos(2 pi x / L), averaged over the
+                             // interval (<v_y>: the mean, so a drift of the whole packing
+                             // does not count)
+  std::int64_t bridges = 0;  // live bridges now
   double rupture_rate_per_disk = 0;  // ruptures per disk per tau over the interval
   double v_com_x = 0, v_com_y = 0;   // centre-of-mass velocity now (mass-weighted)
-  double kinetic = 0;          // kinetic energy now
-  double potential = 0;        // repulsion + bridge potential energy now
-  double injected = 0;         // work done by the field since the forcing started
-  double dissipated = 0;       // eps x ruptures since the forcing started
-  double drag_dissipated = 0;  // work done against drag since the forcing started
-  double bridge_loss = 0;      // mechanical energy lost at bridge events (F_c s at rupture,
-                               // -F_c s at formation) since the forcing started: ~ eps each
-  double energy_residual = 0;  // E_kin + E_pot + bridge_loss + drag - injected, minus its
-                               // value when the forcing started: the integration error
+  double kinetic = 0;                // kinetic energy now
+  double potential = 0;              // repulsion + bridge potential energy now
+  double injected = 0;               // work done by the field since the forcing started
+  double dissipated = 0;             // eps x ruptures since the forcing started
+  double drag_dissipated = 0;        // work done against drag since the forcing started
+  double bridge_loss = 0;            // mechanical energy lost at bridge events (F_c s at rupture,
+                                     // -F_c s at formation) since the forcing started: ~ eps each
+  double energy_residual = 0;        // E_kin + E_pot + bridge_loss + drag - injected, minus its
+                                     // value when the forcing started: the integration error
 };
 
 struct StepRow {           // one row per forcing step (ramp step, fixed run, quench)
@@ -41,7 +41,7 @@ struct StepRow {           // one row per forcing step (ramp step, fixed run, qu
   double dvy = 0;  // over the step's second half
   double dvy_harmonic = 0;
   double rupture_rate_per_disk = 0;  // over the second half (or the early stop's window)
-  std::int32_t arrested = 0;  // a StepVerdict: 1 arrested, 0 fluid, -1 undetermined
+  std::int32_t arrested = 0;         // a StepVerdict: 1 arrested, 0 fluid, -1 undetermined
   // Time-averaged column profiles over the second half, one value per bin.
   std::vector<double> v_y;
   std::vector<double> dvy_dx;

@@ -37,9 +37,9 @@ struct BinSums {
 struct QuietWindow {
   std::vector<std::uint64_t> ruptures;
   std::vector<double> dvy;
-  std::uint64_t filled = 0;          // blocks completed since the forcing step began
-  std::uint64_t open_ruptures = 0;   // ruptures since the last sample (the block being filled)
-  std::uint64_t window_ruptures = 0; // sum of `ruptures` (exact: integers)
+  std::uint64_t filled = 0;           // blocks completed since the forcing step began
+  std::uint64_t open_ruptures = 0;    // ruptures since the last sample (the block being filled)
+  std::uint64_t window_ruptures = 0;  // sum of `ruptures` (exact: integers)
   void reset(std::size_t blocks) {
     ruptures.assign(blocks, 0);
     dvy.assign(blocks, 0.0);
@@ -101,11 +101,11 @@ struct State {
   BinSums half;                // over the current forcing step's second half
   std::uint64_t ruptures = 0;  // since the forcing began
   std::uint64_t ruptures_interval = 0, ruptures_half = 0;
-  double injected = 0;            // work of the field since the forcing began
-  double drag_work = 0;           // work against drag since the forcing began
-  double bridge_loss = 0;         // energy lost at bridge events since the forcing began
-  double energy_reference = 0;    // E_kin + E_pot when the forcing began
-  QuietWindow quiet;              // early stop: ruptures and Delta v_y over the last arrested_time
+  double injected = 0;          // work of the field since the forcing began
+  double drag_work = 0;         // work against drag since the forcing began
+  double bridge_loss = 0;       // energy lost at bridge events since the forcing began
+  double energy_reference = 0;  // E_kin + E_pot when the forcing began
+  QuietWindow quiet;            // early stop: ruptures and Delta v_y over the last arrested_time
   std::vector<StepSummary> finished_steps;
   double max_overlap_seen = 0;  // largest overlap / (R_i + R_j) during the forcing
 

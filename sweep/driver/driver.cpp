@@ -8,16 +8,16 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
-#include "plans/adaptive_plan.h"
-#include "plans/branch_plan.h"
 #include "driver/driver_lock.h"
 #include "driver/progress_view.h"
-#include "study/registration.h"
-#include "run_store.h"
 #include "driver/session.h"
+#include "driver/worker_pool.h"
+#include "plans/adaptive_plan.h"
+#include "plans/branch_plan.h"
+#include "run_store.h"
+#include "study/registration.h"
 #include "study/spec_oracle.h"
 #include "study/study.h"
-#include "driver/worker_pool.h"
 
 namespace wetsweep {
 namespace {

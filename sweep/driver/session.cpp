@@ -16,12 +16,12 @@
 
 #include "contract/exit_codes.h"
 #include "contract/run_folder_files.h"
-#include "driver/ingest.h"
 #include "driver/driver_lock.h"
+#include "driver/ingest.h"
 #include "driver/orphans.h"
 #include "driver/progress_view.h"
-#include "study/spec_oracle.h"
 #include "driver/worker_pool.h"
+#include "study/spec_oracle.h"
 
 namespace wetsweep {
 namespace {
@@ -48,8 +48,8 @@ std::vector<std::string> worker_command(const std::string& wetsim, const RunReco
   }
   fs::create_directories(dir);
   std::ofstream(dir / kRequestFile) << run.spec_json << "\n";
-  std::vector<std::string> cmd = {wetsim, "run", (dir / kRequestFile).string(), "--out",
-                                  dir.string(), "--quiet"};
+  std::vector<std::string> cmd = {wetsim,  "run",        (dir / kRequestFile).string(),
+                                  "--out", dir.string(), "--quiet"};
   if (const auto c = store.continuation(run.run_id)) {
     cmd.push_back("--continue-from");
     cmd.push_back((root / c->source_run_id).string());
@@ -110,9 +110,8 @@ class Session {
           ingest(store_, r, dir);
           continue;
         }
-        const pid_t pid =
-            pool_.start(worker_command(wetsim_, r, dir, store_, root_), (dir / kWorkerLog).string(),
-                        slots);
+        const pid_t pid = pool_.start(worker_command(wetsim_, r, dir, store_, root_),
+                                      (dir / kWorkerLog).string(), slots);
         store_.mark_running(r.run_id, host_name(), pid, now_unix());
         r.attempts += 1;
         running[pid] = r;

@@ -7,8 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include "plans/adaptive_plan.h"
 #include "driver/driver.h"
+#include "plans/adaptive_plan.h"
 #include "run_store.h"
 
 namespace wetsweep {
@@ -17,8 +17,7 @@ namespace wetsweep {
 void install_stop_handlers();
 
 // Runs the unfinished runs of `studies` until done (0), some failed (1) or stopped (75).
-int run_session(wetstore::Store& store, const DriverOptions& opt,
-                std::vector<std::int64_t> studies, int max_attempts,
-                std::vector<std::unique_ptr<AdaptivePlan>> plans);
+int run_session(wetstore::Store& store, const DriverOptions& opt, std::vector<std::int64_t> studies,
+                int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans);
 
 }  // namespace wetsweep

@@ -77,8 +77,8 @@ class BisectionPlan final : public AdaptivePlan {
       const auto run = ctx_.store.run(tr.run_id);
       if (!run) continue;
       if (run->state == RunState::kFailed) {
-        return fail(c, fmt::format("trial {} at F_e = {} failed: {}", tr.run_id, tr.F_e,
-                                   run->error));
+        return fail(c,
+                    fmt::format("trial {} at F_e = {} failed: {}", tr.run_id, tr.F_e, run->error));
       }
       if (run->state != RunState::kDone) return;  // the round is still running
     }
@@ -132,8 +132,8 @@ class BisectionPlan final : public AdaptivePlan {
           c.low = s.low;
           c.high = s.high;
           ctx_.store.upsert_chain(ctx_.study_id, c);
-          say(c, fmt::format("F_s in [{:.6g}, {:.6g}] after {} rounds, {} trials", c.low,
-                             c.high, c.rounds, trials.size()));
+          say(c, fmt::format("F_s in [{:.6g}, {:.6g}] after {} rounds, {} trials", c.low, c.high,
+                             c.rounds, trials.size()));
           return;
         }
       }

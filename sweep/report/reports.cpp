@@ -6,8 +6,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "report/eq15.h"
 #include "driver/progress_view.h"
+#include "report/eq15.h"
 #include "report/results_view.h"
 #include "run_store.h"
 

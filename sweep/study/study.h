@@ -1,5 +1,6 @@
 // Study definitions (studies/*.json): a base run spec and axes over any spec field, combined
-// as a product, with zipped groups whose values go together (docs/architecture.md, "The life of a run").
+// as a product, with zipped groups whose values go together (docs/architecture.md, "The life of a
+// run").
 //
 //   {"name": "demo", "measurement": "F_s",
 //    "base": {...a run spec, possibly partial...},
@@ -17,7 +18,6 @@
 #pragma once
 
 #include <algorithm>
-
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>

@@ -75,9 +75,9 @@ void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const js
     }
     (key == "max_extensions" ? b.max_extensions : b.confirm_extensions) = v.get<int>();
     if (b.confirm_extensions > b.max_extensions) {
-      throw StudyError(fmt::format(
-          "study {}: {}: confirm_extensions ({}) must not exceed max_extensions ({})", s.file,
-          where, b.confirm_extensions, b.max_extensions));
+      throw StudyError(
+          fmt::format("study {}: {}: confirm_extensions ({}) must not exceed max_extensions ({})",
+                      s.file, where, b.confirm_extensions, b.max_extensions));
     }
     return;
   }
