@@ -6,8 +6,8 @@ include(GoogleTest)
 
 set(SIM_TESTS test_arrest_and_drift test_checkpoint test_cosine_field test_dynamics
     test_h5_run_file test_hard_cases test_ladder_verdict test_neighbour_list test_pair_forces
-    test_physics_smoke test_protocols test_spec_json test_wetsim_cli)
-set(STORE_TESTS test_store)
+    test_physics_smoke test_protocols test_spec_errors test_spec_json test_wetsim_cli)
+set(STORE_TESTS test_store test_store_schema)
 set(SWEEP_TESTS test_adaptive_studies test_collapse test_study)
 set(CLI_TESTS test_wetsweep_cli)
 
@@ -25,7 +25,9 @@ foreach(t ${SIM_TESTS})
   wet_test(${t} sim)
 endforeach()
 # The store test opens a second, raw connection to check what the store wrote.
-wet_test(test_store store SQLite::SQLite3)
+foreach(t ${STORE_TESTS})
+  wet_test(${t} store SQLite::SQLite3)
+endforeach()
 foreach(t ${SWEEP_TESTS})
   wet_test(${t} sweep)
 endforeach()

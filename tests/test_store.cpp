@@ -1,10 +1,9 @@
-// The SQLite store: a new database is WAL at the current schema, an old one is migrated with
-// its data intact, a newer one is refused; runs are unique, ordered and move through their
-// states; results aggregate into state points with the right mean and standard error; and a
-// failed transaction leaves nothing behind.
+// The SQLite store: runs are unique, ordered and move through their states; results and
+// closed bisection chains aggregate into state points with the right mean and standard error;
+// doubles round-trip bit for bit; and a failed transaction leaves nothing behind. (The schema
+// and its migrations: test_store_schema.cpp.)
 #include <gtest/gtest.h>
 #include <sqlite3.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -13,208 +12,12 @@
 #include <limits>
 
 #include "run_store.h"
+#include "store_fixture.h"
 
 namespace wetstore {
 namespace {
 
-namespace fs = std::filesystem;
-
-// A second, raw connection: what another process (or the sqlite3 shell) sees in the file.
-class Raw {
- public:
-  explicit Raw(const std::string& path) {
-    if (sqlite3_open(path.c_str(), &db_) != SQLITE_OK) ADD_FAILURE() << sqlite3_errmsg(db_);
-  }
-  ~Raw() { sqlite3_close(db_); }
-  void exec(const std::string& sql) {
-    char* err = nullptr;
-    if (sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-      ADD_FAILURE() << sql << ": " << (err ? err : "");
-    }
-    sqlite3_free(err);
-  }
-  // The first column of the first row, as text ("" if none).
-  std::string text(const std::string& sql) {
-    sqlite3_stmt* st = nullptr;
-    std::string out;
-    if (sqlite3_prepare_v2(db_, sql.c_str(), -1, &st, nullptr) != SQLITE_OK) {
-      ADD_FAILURE() << sql << ": " << sqlite3_errmsg(db_);
-    } else if (sqlite3_step(st) == SQLITE_ROW && sqlite3_column_text(st, 0)) {
-      out = reinterpret_cast<const char*>(sqlite3_column_text(st, 0));
-    }
-    sqlite3_finalize(st);
-    return out;
-  }
-
- private:
-  sqlite3* db_ = nullptr;
-};
-
-class StoreTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("wetstore_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-    path_ = (dir_ / "store.sqlite").string();
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path dir_;
-  std::string path_;
-};
-
-RunRecord make_run(const std::string& id, double cost, const std::string& point = "{}",
-                   double phi = 0.7) {
-  RunRecord r;
-  r.run_id = id;
-  r.spec_json = R"({"id":")" + id + R"("})";
-  r.point_json = point;
-  r.state_point = {phi, 0.01, 18};
-  r.cost = cost;
-  return r;
-}
-
-// A run as a program of schema 1 to 5 wrote it, with the runs.dir that version 6 dropped
-// (Store::insert_run writes the current layout only).
-std::string old_run_insert(const std::string& id, const std::string& point) {
-  return "INSERT INTO runs (run_id, spec, dir, point, phi, epsilon, L, cost, state) VALUES ('" +
-         id + "', '{\"id\":\"" + id + "\"}', '/old/place/runs/" + id + "', '" + point +
-         "', 0.7, 0.01, 18, 10, 'pending')";
-}
-
-RunResult make_result(const std::string& id, std::optional<double> fs,
-                      std::optional<double> ff = std::nullopt) {
-  RunResult r;
-  r.run_id = id;
-  r.status = "done";
-  if (fs) r.F_s = CriticalValue{*fs, *fs - 0.0005, *fs + 0.0005};
-  if (ff) r.F_f = CriticalValue{*ff, *ff - 0.0005, *ff + 0.0005};
-  r.particle_steps_per_second = 1.5e7;
-  r.result_json = R"({"status":"done"})";
-  return r;
-}
-
-// "d" + std::to_string(i) trips GCC 12's -Wrestrict false positive at -O3; appending does not.
-std::string numbered(std::string prefix, int i) { return prefix.append(std::to_string(i)); }
-
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
-
-TEST_F(StoreTest, OpenCreatesCurrentSchemaInWalMode) {
-  auto store = Store::open(path_);
-  EXPECT_EQ(store->schema_version(), kSchemaVersion);
-  EXPECT_EQ(store->path(), path_);
-  EXPECT_TRUE(fs::exists(path_ + "-wal"));  // WAL file exists while a connection is open
-  Raw raw(path_);
-  EXPECT_EQ(raw.text("PRAGMA journal_mode"), "wal");
-  EXPECT_EQ(raw.text("PRAGMA user_version"), std::to_string(kSchemaVersion));
-  EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'state_points'"), "state_points");
-  EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE type = 'index' AND sql LIKE "
-                     "'%runs%state%'"),
-            "runs_by_state");
-  // foreign_keys = ON on the store's connection: a link to a missing run is refused.
-  const auto study = store->upsert_study("s", "{}");
-  EXPECT_THROW(store->link_run(study, "no such run"), StoreError);
-  // Opening again is a no-op migration.
-  store.reset();
-  EXPECT_EQ(Store::open(path_)->schema_version(), kSchemaVersion);
-}
-
-TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
-  {
-    auto v1 = Store::create_at_version(path_, 1);
-    EXPECT_EQ(v1->schema_version(), 1);
-    const auto study = v1->upsert_study("fig5", R"({"axes":"phi"})");
-    Raw raw(path_);
-    for (const char* id : {"a", "b"}) {
-      raw.exec(old_run_insert(id, R"({"phi":0.7})"));
-      v1->link_run(study, id);
-    }
-    v1->store_result(make_result("a", 0.008), 100, 12.5, 1000.0);
-    v1->store_result(make_result("b", 0.010), 200, 13.5, 1001.0);
-    EXPECT_THROW(v1->refresh_points(study), StoreError);  // no state_points table at v1
-  }
-  {
-    Raw raw(path_);
-    EXPECT_EQ(raw.text("PRAGMA user_version"), "1");
-    EXPECT_EQ(raw.text("SELECT name FROM sqlite_master WHERE name = 'state_points'"), "");
-  }
-  auto store = Store::open(path_);
-  EXPECT_EQ(store->schema_version(), kSchemaVersion);  // v1 -> v2 -> ... in order
-  const auto study = store->study_id("fig5");
-  ASSERT_TRUE(study);
-  EXPECT_EQ(store->study_names(), std::vector<std::string>{"fig5"});
-  ASSERT_EQ(store->runs(*study).size(), 2u);
-  EXPECT_EQ(store->runs(*study)[0].point_json, R"({"phi":0.7})");  // v4 copied it to the link
-  const auto a = store->run("a");
-  ASSERT_TRUE(a);
-  EXPECT_EQ(a->state, RunState::kDone);
-  EXPECT_EQ(a->last_checkpoint_step, 100);
-  EXPECT_EQ(a->wall_seconds, 12.5);
-  const auto res = store->result("b");
-  ASSERT_TRUE(res && res->F_s);
-  EXPECT_EQ(res->F_s->estimate, 0.010);
-  store->refresh_points(*study);
-  const auto points = store->points(*study);
-  ASSERT_EQ(points.size(), 1u);
-  EXPECT_EQ(points[0].n_Fs, 2);
-  EXPECT_NEAR(points[0].Fs_mean, 0.009, 1e-15);
-}
-
-// Schema v6 drops runs.dir, which nothing read (a run's folder is the store's folder /
-// run_id): a v5 store whose runs carry a dir opens at v6 with the rest of them intact, and
-// takes new runs in the new layout.
-TEST_F(StoreTest, MigratesVersion5DroppingRunsDir) {
-  const std::string point = R"({"model.phi":0.7})";
-  {
-    auto v5 = Store::create_at_version(path_, 5);
-    const auto study = v5->upsert_study("fig3", "{}");
-    Raw raw(path_);
-    raw.exec(old_run_insert("a", point));
-    v5->link_run(study, "a", point);
-    v5->mark_running("a", "node", 42, 100.5);
-    v5->store_result(make_result("a", 0.009), 300, 12.5, 1000.0);
-    BisectionChain c;
-    c.chain = "c1";
-    c.point_json = point;
-    c.state_point = {0.7, 0.01, 18};
-    c.low = 0.008;
-    c.high = 0.01;
-    c.state = ChainState::kClosed;
-    v5->upsert_chain(study, c);
-    v5->add_trial(study, "c1", {"a", 0.009, 0});
-    EXPECT_EQ(raw.text("SELECT dir FROM runs WHERE run_id = 'a'"), "/old/place/runs/a");
-  }
-  auto store = Store::open(path_);
-  EXPECT_EQ(store->schema_version(), 6);
-  Raw raw(path_);
-  EXPECT_EQ(raw.text("SELECT COUNT(*) FROM pragma_table_info('runs') WHERE name = 'dir'"), "0");
-  EXPECT_EQ(raw.text("PRAGMA foreign_key_check"), "");  // the links, results, trials still hold
-  const auto study = *store->study_id("fig3");
-  const auto runs = store->runs(study);
-  ASSERT_EQ(runs.size(), 1u);
-  const RunRecord& a = runs[0];
-  EXPECT_EQ(a.run_id, "a");
-  EXPECT_EQ(a.spec_json, R"({"id":"a"})");
-  EXPECT_EQ(a.point_json, point);
-  EXPECT_EQ(a.state_point, (StatePoint{0.7, 0.01, 18}));
-  EXPECT_EQ(a.cost, 10);
-  EXPECT_EQ(a.state, RunState::kDone);
-  EXPECT_EQ(a.attempts, 1);
-  EXPECT_EQ(a.host, "node");
-  EXPECT_EQ(a.last_checkpoint_step, 300);
-  EXPECT_EQ(a.wall_seconds, 12.5);
-  EXPECT_EQ(a.finished_at, 1000.0);
-  EXPECT_EQ(store->result("a")->F_s->estimate, 0.009);
-  ASSERT_EQ(store->trials(study, "c1").size(), 1u);
-  store->refresh_points(study);
-  ASSERT_EQ(store->points(study).size(), 1u);
-  EXPECT_EQ(store->points(study)[0].n_Fs, 2);  // the run's ramp and the closed chain
-  ASSERT_TRUE(store->insert_run(make_run("b", 5, point)));
-  EXPECT_EQ(store->run("b")->spec_json, R"({"id":"b"})");
-}
+using namespace wetstore::testing;
 
 // Schema v3: a bisection chain's bracket gives its point one F_s (the midpoint) once closed,
 // beside the F_s of ordinary runs; open or failed chains give none. A branch keeps its parent.
@@ -292,35 +95,6 @@ TEST_F(StoreTest, SharedRunTakesEachStudysPoint) {
   EXPECT_EQ(store->points(b)[0].point_json, R"({"model.L":18})");
   EXPECT_EQ(store->points(b)[0].n_Fs, 1);
   EXPECT_EQ(store->points(a)[0].point_json, "{}");
-}
-
-TEST_F(StoreTest, RefusesNewerSchemaAndLeavesFileAlone) {
-  {
-    Raw raw(path_);
-    raw.exec("CREATE TABLE future (x); PRAGMA user_version = 99");
-  }
-  try {
-    Store::open(path_);
-    FAIL() << "a schema-99 database was opened";
-  } catch (const StoreError& e) {
-    const std::string msg = e.what();
-    EXPECT_NE(msg.find(path_), std::string::npos) << msg;
-    EXPECT_NE(msg.find("newer"), std::string::npos) << msg;
-    EXPECT_NE(msg.find("99"), std::string::npos) << msg;
-  }
-  Raw raw(path_);
-  EXPECT_EQ(raw.text("PRAGMA user_version"), "99");
-  EXPECT_EQ(raw.text("PRAGMA journal_mode"), "delete");  // not switched to WAL
-}
-
-TEST_F(StoreTest, RefusesAFileThatIsNotADatabase) {
-  std::ofstream(path_) << "this is not an SQLite database, not even close to one......\n";
-  try {
-    Store::open(path_);
-    FAIL() << "a text file was opened as a store";
-  } catch (const StoreError& e) {
-    EXPECT_NE(std::string(e.what()).find(path_), std::string::npos) << e.what();
-  }
 }
 
 TEST_F(StoreTest, InsertRunIsUnique) {
