@@ -18,5 +18,9 @@ if [ ${#missing[@]} -gt 0 ]; then
   apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
+# The one-node Slurm cluster of the Slurm tests (munge, slurmctld, slurmd, slurm-client; their
+# package scripts are kept from starting daemons).
+bash scripts/slurm_cluster.sh install
+
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release > /dev/null
 cmake --build build -j "$(nproc)"

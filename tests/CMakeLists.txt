@@ -8,8 +8,9 @@ set(SIM_TESTS test_arrest_and_drift test_checkpoint test_cosine_field test_dynam
     test_h5_run_file test_hard_cases test_ladder_verdict test_neighbour_list test_pair_forces
     test_physics_smoke test_protocols test_spec_errors test_spec_json test_wetsim_cli)
 set(STORE_TESTS test_store test_store_schema)
-set(SWEEP_TESTS test_adaptive_studies test_collapse test_study)
+set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_study)
 set(CLI_TESTS test_wetsweep_cli)
+set(SLURM_TESTS test_slurm_cluster)
 
 function(wet_test name)
   add_executable(${name} ${name}.cpp)
@@ -35,13 +36,34 @@ foreach(t ${CLI_TESTS})
   wet_test(${t} nlohmann_json::nlohmann_json)
 endforeach()
 
+# The Slurm tests run on a one-node cluster on localhost that the fixture `slurm` starts before
+# them and stops after them (scripts/slurm_cluster.sh; its own slurm.conf in the build folder,
+# never /etc/slurm). If the cluster cannot start, the start fails with the daemons' logs and
+# every Slurm test fails with it: none is skipped.
+set(SLURM_DIR ${CMAKE_BINARY_DIR}/slurm)
+add_test(NAME slurm_cluster_start
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh start ${SLURM_DIR})
+add_test(NAME slurm_cluster_stop
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh stop ${SLURM_DIR})
+set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm TIMEOUT 180)
+set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm TIMEOUT 60)
+foreach(t ${SLURM_TESTS})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE SLURM_DIR="${SLURM_DIR}"
+    WETSIM_EXE="$<TARGET_FILE:wetsim>" WETSWEEP_EXE="$<TARGET_FILE:wetsweep>")
+  add_dependencies(${t} wetsim wetsweep)
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED slurm
+                       ENVIRONMENT "SLURM_CONF=${SLURM_DIR}/slurm.conf")
+endforeach()
+
 # Every test file is in one of the lists above (a new one that is not would silently not run).
 file(GLOB TEST_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src ${TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   if(NOT name IN_LIST SIM_TESTS AND NOT name IN_LIST STORE_TESTS AND NOT name IN_LIST SWEEP_TESTS
-     AND NOT name IN_LIST CLI_TESTS)
+     AND NOT name IN_LIST CLI_TESTS AND NOT name IN_LIST SLURM_TESTS)
     message(FATAL_ERROR "tests/${src} is in no list of tests/CMakeLists.txt")
   endif()
 endforeach()

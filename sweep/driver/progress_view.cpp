@@ -39,7 +39,7 @@ std::string format_duration(double s) {
 }
 
 std::string ProgressView::summary(const wetstore::Store& store,
-                                  const std::map<pid_t, wetstore::RunRecord>& running,
+                                  const std::map<std::string, wetstore::RunRecord>& running,
                                   const fs::path& root) const {
   std::map<wetstore::RunState, int> c;
   for (const auto id : studies_) {
@@ -49,7 +49,7 @@ std::string ProgressView::summary(const wetstore::Store& store,
                               c[wetstore::RunState::kDone], running.size(),
                               c[wetstore::RunState::kPending] + c[wetstore::RunState::kInterrupted],
                               c[wetstore::RunState::kFailed]);
-  for (const auto& [pid, r] : running) {
+  for (const auto& [id, r] : running) {
     const auto p = read_progress(root / r.run_id);
     if (!p) {
       s += fmt::format(" | {} preparing", r.run_id.substr(0, 8));
@@ -70,7 +70,7 @@ void ProgressView::log(const std::string& line) {
 }
 
 void ProgressView::update(const wetstore::Store& store,
-                          const std::map<pid_t, wetstore::RunRecord>& running,
+                          const std::map<std::string, wetstore::RunRecord>& running,
                           const fs::path& root) {
   const auto now = std::chrono::steady_clock::now();
   const double since = std::chrono::duration<double>(now - last_).count();

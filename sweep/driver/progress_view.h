@@ -35,13 +35,14 @@ class ProgressView {
   ProgressView(bool live, std::ostream& out, std::vector<std::int64_t> studies)
       : live_(live), out_(out), studies_(std::move(studies)) {}
   void log(const std::string& line);
-  void update(const wetstore::Store& store, const std::map<pid_t, wetstore::RunRecord>& running,
+  void update(const wetstore::Store& store,
+              const std::map<std::string, wetstore::RunRecord>& running,
               const std::filesystem::path& root);
   void done();
 
  private:
   std::string summary(const wetstore::Store& store,
-                      const std::map<pid_t, wetstore::RunRecord>& running,
+                      const std::map<std::string, wetstore::RunRecord>& running,
                       const std::filesystem::path& root) const;
   bool live_;
   std::ostream& out_;

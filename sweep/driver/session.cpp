@@ -17,10 +17,10 @@
 #include "contract/exit_codes.h"
 #include "contract/run_folder_files.h"
 #include "driver/driver_lock.h"
+#include "driver/executor.h"
 #include "driver/ingest.h"
 #include "driver/orphans.h"
 #include "driver/progress_view.h"
-#include "driver/worker_pool.h"
 #include "study/spec_oracle.h"
 
 namespace wetsweep {
@@ -75,7 +75,7 @@ class Session {
         wetsim_(find_wetsim(opt.wetsim)),
         studies_(std::move(studies)),
         max_attempts_(max_attempts),
-        pool_(opt.jobs),
+        executor_(make_local_executor(opt.jobs)),
         root_(fs::absolute(opt.db).parent_path()) {}
 
   int run() {
@@ -90,19 +90,19 @@ class Session {
     }
     std::vector<RunRecord> queue = todo();
     view.log(fmt::format("wetsweep: {} runs to do on {} workers (store {})", queue.size(),
-                         pool_.capacity(), store_.path()));
-    std::map<pid_t, RunRecord> running;
+                         executor_->capacity(), store_.path()));
+    std::map<std::string, RunRecord> running;  // by run id
     bool stopping = false;
     while ((!stopping && !queue.empty()) || !running.empty()) {
       if (g_stop.load() != 0 && !stopping) {
         stopping = true;
         view.log(
             fmt::format("wetsweep: stopping: asking {} workers to checkpoint", running.size()));
-        pool_.signal_all(SIGTERM);
+        executor_->stop_all();
       }
       while (!stopping && !queue.empty()) {
-        const int slots = std::min(threads_of(queue.front()), pool_.capacity());
-        if (pool_.free() < slots) break;  // the front run waits for its cores
+        const int slots = std::min(threads_of(queue.front()), executor_->capacity());
+        if (executor_->free_slots() < slots) break;  // the front run waits for its cores
         RunRecord r = queue.front();
         queue.erase(queue.begin());
         const fs::path dir = root_ / r.run_id;
@@ -110,18 +110,19 @@ class Session {
           ingest(store_, r, dir);
           continue;
         }
-        const pid_t pid = pool_.start(worker_command(wetsim_, r, dir, store_, root_),
-                                      (dir / kWorkerLog).string(), slots);
-        store_.mark_running(r.run_id, host_name(), pid, now_unix());
+        const WorkerPlace place =
+            executor_->start(r.run_id, worker_command(wetsim_, r, dir, store_, root_),
+                             (dir / kWorkerLog).string(), slots);
+        store_.mark_running(r.run_id, place.host, place.pid, now_unix());
         r.attempts += 1;
-        running[pid] = r;
-        view.log(
-            fmt::format("wetsweep: started {} (attempt {}, pid {})", describe(r), r.attempts, pid));
+        running[r.run_id] = r;
+        view.log(fmt::format("wetsweep: started {} (attempt {}, pid {})", describe(r), r.attempts,
+                             place.pid));
       }
-      const std::vector<WorkerExit> ended = pool_.reap();
-      for (const WorkerExit& e : ended) {
-        const RunRecord r = running.at(e.pid);
-        running.erase(e.pid);
+      const std::vector<WorkerEnd> ended = executor_->poll();
+      for (const WorkerEnd& e : ended) {
+        const RunRecord r = running.at(e.run_id);
+        running.erase(e.run_id);
         if (const auto again = finished(r, e, stopping, view)) queue.insert(queue.begin(), *again);
       }
       if (!ended.empty()) {  // only when results may have come in
@@ -132,9 +133,7 @@ class Session {
           advance_plans(view);
           queue.clear();
           for (RunRecord& r : todo()) {
-            bool busy = false;
-            for (const auto& [pid, x] : running) busy = busy || x.run_id == r.run_id;
-            if (!busy) queue.push_back(std::move(r));
+            if (!running.contains(r.run_id)) queue.push_back(std::move(r));
           }
         }
       }
@@ -210,7 +209,7 @@ class Session {
   }
 
   // Books a worker's end; returns the run if it should be started again.
-  std::optional<RunRecord> finished(const RunRecord& r, const WorkerExit& e, bool stopping,
+  std::optional<RunRecord> finished(const RunRecord& r, const WorkerEnd& e, bool stopping,
                                     ProgressView& view) {
     const fs::path dir = root_ / r.run_id;
     const double t = now_unix();
@@ -268,7 +267,7 @@ class Session {
   std::string wetsim_;
   std::vector<std::int64_t> studies_;
   int max_attempts_;
-  WorkerPool pool_;
+  std::unique_ptr<Executor> executor_;  // where the workers run
   fs::path root_;
 };
 

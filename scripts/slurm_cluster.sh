@@ -1,0 +1,194 @@
+#!/usr/bin/env bash
+# A one-node Slurm cluster on localhost, without systemd, for the Slurm backend's tests and for
+# trying the backend on a laptop:
+#   bash scripts/slurm_cluster.sh install       Debian's munge, slurmctld, slurmd, slurm-client
+#   bash scripts/slurm_cluster.sh start [DIR]   start munged, slurmctld, slurmd; wait for idle
+#   bash scripts/slurm_cluster.sh stop  [DIR]   stop them again, leaving nothing running
+#   bash scripts/slurm_cluster.sh status [DIR]  what runs
+#   eval "$(bash scripts/slurm_cluster.sh env [DIR])"   SLURM_CONF for sbatch, squeue, ...
+# DIR (default /tmp/wetgranular-slurm) holds the cluster's state, logs and job-completion file
+# (DIR/log/jobcomp.txt, one key=value line per job end: the record the driver can read when
+# squeue has forgotten a job). Accounting is off (no database); `sacct -c` reads the jobcomp
+# file. The node takes every core of this machine (CR_CPU: CPUs are the consumable, memory
+# not, so jobs run side by side). On failure the daemons' logs are printed.
+set -euo pipefail
+
+cmd=${1:-}
+W=${2:-/tmp/wetgranular-slurm}
+NODE=localhost
+# The cluster's own configuration, not /etc/slurm/slurm.conf: a machine's real Slurm setup is
+# never touched. Clients find it through SLURM_CONF (the tests set it; see `env` below).
+CONF=$W/slurm.conf
+export SLURM_CONF=$CONF
+
+log() { echo "slurm_cluster: $*" >&2; }
+die() {
+  log "$*"
+  for f in "$W"/log/slurmctld.log "$W"/log/slurmd.log "$W"/log/slurmctld.out "$W"/log/slurmd.out; do
+    [ -f "$f" ] && { echo "---- $f (last 30 lines)" >&2; tail -n 30 "$f" >&2; }
+  done
+  exit 1
+}
+
+# A pid that is alive and not a zombie (kill -0 succeeds on zombies).
+alive() {
+  local pid=$1
+  [ -n "$pid" ] && [ -r "/proc/$pid/stat" ] && [ "$(awk '{print $3}' "/proc/$pid/stat")" != Z ]
+}
+
+# Waits up to $1 seconds for the command "${@:2}" to succeed.
+wait_for() {
+  local limit=$1
+  shift
+  local end=$((SECONDS + limit))
+  until "$@" >/dev/null 2>&1; do
+    [ $SECONDS -ge $end ] && return 1
+    sleep 0.2
+  done
+}
+
+install_packages() {
+  local missing=()
+  for p in munge slurmctld slurmd slurm-client; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  # Package scripts must not start daemons this script does not control.
+  local made_policy=0
+  if [ ! -e /usr/sbin/policy-rc.d ]; then
+    printf '#!/bin/sh\nexit 101\n' > /usr/sbin/policy-rc.d
+    chmod 755 /usr/sbin/policy-rc.d
+    made_policy=1
+  fi
+  log "installing ${missing[*]}"
+  apt-get update -q >/dev/null
+  DEBIAN_FRONTEND=noninteractive apt-get install -y -q -o DPkg::Lock::Timeout=300 \
+    --no-install-recommends "${missing[@]}" >/dev/null
+  [ $made_policy -eq 1 ] && rm -f /usr/sbin/policy-rc.d
+  return 0
+}
+
+write_conf() {
+  local cpus mem
+  cpus=$(nproc)
+  mem=$(( $(free -m | awk '/^Mem:/ {print $2}') - 1024 ))
+  mkdir -p "$W/state/ctld" "$W/state/d" "$W/log"
+  cat > "$CONF" <<EOF
+# Written by wetgranular's scripts/slurm_cluster.sh: a one-node test cluster.
+ClusterName=wetgranular
+SlurmctldHost=$NODE(127.0.0.1)
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+SlurmctldPort=6817
+SlurmdPort=6818
+StateSaveLocation=$W/state/ctld
+SlurmdSpoolDir=$W/state/d
+SlurmctldPidFile=$W/state/slurmctld.pid
+SlurmdPidFile=$W/state/slurmd.pid
+SlurmctldLogFile=$W/log/slurmctld.log
+SlurmdLogFile=$W/log/slurmd.log
+SlurmctldDebug=info
+SlurmdDebug=info
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+MpiDefault=none
+SwitchType=switch/none
+MailProg=/bin/true
+AccountingStorageType=accounting_storage/none
+JobAcctGatherType=jobacct_gather/none
+JobCompType=jobcomp/filetxt
+JobCompLoc=$W/log/jobcomp.txt
+SchedulerType=sched/backfill
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+ReturnToService=2
+MinJobAge=300
+MaxArraySize=1001
+KillWait=5
+InactiveLimit=0
+NodeName=$NODE NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem State=UNKNOWN
+PartitionName=debug Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
+EOF
+}
+
+start_munge() {
+  if [ -r /run/munge/munged.pid ] && alive "$(cat /run/munge/munged.pid)"; then return 0; fi
+  if [ ! -s /etc/munge/munge.key ]; then
+    mungekey --create --keyfile=/etc/munge/munge.key
+    chown munge:munge /etc/munge/munge.key
+    chmod 600 /etc/munge/munge.key
+  fi
+  install -d -o munge -g munge -m 0755 /run/munge
+  runuser -u munge -- /usr/sbin/munged || die "munged did not start"
+  wait_for 10 bash -c 'munge -n | unmunge | grep -q Success' || die "munge does not answer"
+}
+
+start() {
+  command -v slurmctld >/dev/null || die "slurmctld not installed (run: $0 install)"
+  if [ -r "$W/state/slurmctld.pid" ] && alive "$(cat "$W/state/slurmctld.pid")"; then
+    log "already running ($W)"
+    return 0
+  fi
+  write_conf
+  start_munge
+  setsid slurmctld -D -f "$CONF" > "$W/log/slurmctld.out" 2>&1 < /dev/null &
+  echo $! > "$W/state/slurmctld.pid"
+  wait_for 30 bash -c 'scontrol ping | grep -q UP' || die "slurmctld did not come up"
+  setsid slurmd -D -f "$CONF" -N "$NODE" > "$W/log/slurmd.out" 2>&1 < /dev/null &
+  echo $! > "$W/state/slurmd.pid"
+  wait_for 60 bash -c '[ "$(sinfo -h -o %T | head -n1)" = idle ]' || die "the node did not become idle"
+  log "up: node $NODE idle, $(nproc) CPUs, state in $W"
+}
+
+stop() {
+  local pids=()
+  for f in "$W/state/slurmctld.pid" "$W/state/slurmd.pid" /run/munge/munged.pid; do
+    [ -r "$f" ] && pids+=("$(cat "$f")")
+  done
+  command -v scontrol >/dev/null && scontrol shutdown >/dev/null 2>&1 || true
+  # munged last: slurmctld and slurmd talk to it while they shut down.
+  local end=$((SECONDS + 20))
+  for pid in "${pids[@]:0:2}"; do
+    while alive "$pid" && [ $SECONDS -lt $end ]; do sleep 0.2; done
+    alive "$pid" && kill -KILL "$pid" 2>/dev/null || true
+  done
+  if [ -r /run/munge/munged.pid ]; then
+    local m
+    m=$(cat /run/munge/munged.pid)
+    kill -TERM "$m" 2>/dev/null || true
+    while alive "$m" && [ $SECONDS -lt $end ]; do sleep 0.2; done
+    alive "$m" && kill -KILL "$m" 2>/dev/null || true
+  fi
+  for pid in "${pids[@]}"; do
+    alive "$pid" && die "pid $pid still runs after stop"
+  done
+  rm -f "$W/state/slurmctld.pid" "$W/state/slurmd.pid"
+  log "stopped"
+}
+
+status() {
+  local any=0
+  for name in slurmctld slurmd; do
+    if [ -r "$W/state/$name.pid" ] && alive "$(cat "$W/state/$name.pid")"; then
+      echo "$name: running (pid $(cat "$W/state/$name.pid"))"
+      any=1
+    else
+      echo "$name: not running"
+    fi
+  done
+  [ $any -eq 1 ] && sinfo 2>/dev/null || true
+}
+
+case "$cmd" in
+  install) install_packages ;;
+  start) start ;;
+  stop) stop ;;
+  status) status ;;
+  env) echo "export SLURM_CONF=$CONF" ;;
+  *)
+    echo "usage: $0 install | start [DIR] | stop [DIR] | status [DIR] | env [DIR]" >&2
+    exit 2
+    ;;
+esac

@@ -1,0 +1,75 @@
+// The local executor: workers start on free slots, and each worker's end comes back once, by
+// its run id, with its exit status or signal; stop_all asks every worker to stop (SIGTERM).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <thread>
+
+#include "driver/executor.h"
+#include "temp_dir.h"
+
+namespace wetsweep {
+namespace {
+
+// Polls until `n` workers have ended (at most ~30 s), by run id.
+std::map<std::string, WorkerEnd> wait_for_ends(Executor& ex, std::size_t n) {
+  std::map<std::string, WorkerEnd> ends;
+  for (int i = 0; i < 3000 && ends.size() < n; ++i) {
+    for (const WorkerEnd& e : ex.poll()) {
+      EXPECT_FALSE(ends.contains(e.run_id)) << e.run_id << " reported twice";
+      ends[e.run_id] = e;
+    }
+    if (ends.size() < n) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return ends;
+}
+
+TEST(LocalExecutor, EndsComeBackByRunWithStatusOrSignal) {
+  const std::string dir = wetsim::testing::fresh_test_dir("executor", "ends");
+  auto ex = make_local_executor(2);
+  ASSERT_EQ(ex->capacity(), 2);
+  const WorkerPlace a = ex->start("exits3", {"/bin/sh", "-c", "exit 3"}, dir + "/a.log", 1);
+  const WorkerPlace b = ex->start("killed", {"/bin/sh", "-c", "kill -9 $$"}, dir + "/b.log", 1);
+  EXPECT_GT(a.pid, 0);
+  EXPECT_NE(a.pid, b.pid);
+  EXPECT_FALSE(a.host.empty());
+  const auto ends = wait_for_ends(*ex, 2);
+  ASSERT_EQ(ends.size(), 2u);
+  EXPECT_FALSE(ends.at("exits3").signaled);
+  EXPECT_EQ(ends.at("exits3").code, 3);
+  EXPECT_TRUE(ends.at("killed").signaled);
+  EXPECT_EQ(ends.at("killed").code, 9);
+  EXPECT_EQ(ex->free_slots(), 2);
+  EXPECT_TRUE(ex->poll().empty());  // each end once
+}
+
+TEST(LocalExecutor, StopAllSignalsEveryWorker) {
+  const std::string dir = wetsim::testing::fresh_test_dir("executor", "stop");
+  auto ex = make_local_executor(2);
+  // A worker that, like wetsim, answers SIGTERM with exit 75; it says when its trap is set.
+  auto worker = [&](const std::string& name) {
+    return std::vector<std::string>{
+        "/bin/sh", "-c",
+        "trap 'exit 75' TERM; touch " + dir + "/" + name + ".ready; sleep 60 & wait"};
+  };
+  ex->start("one", worker("one"), dir + "/one.log", 1);
+  ex->start("two", worker("two"), dir + "/two.log", 1);
+  EXPECT_EQ(ex->free_slots(), 0);
+  for (int i = 0; i < 3000 && !(std::filesystem::exists(dir + "/one.ready") &&
+                                std::filesystem::exists(dir + "/two.ready"));
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ex->stop_all();
+  const auto ends = wait_for_ends(*ex, 2);
+  ASSERT_EQ(ends.size(), 2u);
+  for (const auto& [id, e] : ends) {
+    EXPECT_FALSE(e.signaled) << id;
+    EXPECT_EQ(e.code, 75) << id;
+  }
+}
+
+}  // namespace
+}  // namespace wetsweep
