@@ -10,7 +10,7 @@ set(SIM_TESTS test_arrest_and_drift test_checkpoint test_cosine_field test_dynam
 set(STORE_TESTS test_store test_store_schema)
 set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_study)
 set(CLI_TESTS test_wetsweep_cli)
-set(SLURM_TESTS test_slurm_cluster)
+set(SLURM_TESTS test_slurm_batch test_slurm_cluster)
 
 function(wet_test name)
   add_executable(${name} ${name}.cpp)
@@ -49,8 +49,10 @@ set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm TIMEOUT
 set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm TIMEOUT 60)
 foreach(t ${SLURM_TESTS})
   add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE GTest::gtest_main)
+  # The driver's Slurm pieces are in sweep (test_slurm_cluster uses none of them).
+  target_link_libraries(${t} PRIVATE sweep GTest::gtest_main)
   target_compile_definitions(${t} PRIVATE SLURM_DIR="${SLURM_DIR}"
+    TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     WETSIM_EXE="$<TARGET_FILE:wetsim>" WETSWEEP_EXE="$<TARGET_FILE:wetsweep>")
   add_dependencies(${t} wetsim wetsweep)
   gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED slurm

@@ -1,0 +1,70 @@
+#include "driver/slurm_batch.h"
+
+#include <fmt/format.h>
+
+#include "contract/run_folder_files.h"
+
+namespace wetsweep {
+
+std::string shell_quote(const std::string& word) {
+  std::string out = "'";
+  for (const char c : word) {
+    if (c == '\'') {
+      out.append("'\\''");
+    } else {
+      out.push_back(c);
+    }
+  }
+  out.push_back('\'');
+  return out;
+}
+
+namespace {
+
+std::string command_line(const std::vector<std::string>& argv) {
+  std::string s;
+  for (const std::string& a : argv) {
+    if (!s.empty()) s.push_back(' ');
+    s.append(shell_quote(a));
+  }
+  return s;
+}
+
+}  // namespace
+
+std::string slurm_batch_script(const SlurmOptions& o, const SlurmTask& t) {
+  using namespace wetcontract;
+  const std::string log = t.run_dir + "/" + kWorkerLog;
+  std::string s = "#!/bin/bash\n";
+  s += fmt::format("#SBATCH --job-name={}\n", t.job_name);
+  s += fmt::format("#SBATCH --output={}\n", log);
+  s += "#SBATCH --open-mode=append\n";  // every allocation's output in one worker.log
+  s += fmt::format("#SBATCH --time={}\n", o.time_limit);
+  s += fmt::format("#SBATCH --signal=B:USR1@{}\n", o.signal_seconds);
+  s += fmt::format("#SBATCH --cpus-per-task={}\n", t.cpus);
+  s += "#SBATCH --ntasks=1\n";
+  if (!o.partition.empty()) s += fmt::format("#SBATCH --partition={}\n", o.partition);
+  if (!o.account.empty()) s += fmt::format("#SBATCH --account={}\n", o.account);
+  if (!o.qos.empty()) s += fmt::format("#SBATCH --qos={}\n", o.qos);
+  if (!o.memory.empty()) s += fmt::format("#SBATCH --mem={}\n", o.memory);
+  for (const std::string& e : o.extra) s += fmt::format("#SBATCH {}\n", e);
+  s += fmt::format("cd {} || exit 4\n", shell_quote(t.run_dir));
+  // Slurm's warning (USR1) and scancel's TERM go to wetsim, which checkpoints and exits 75.
+  s += "forward() { kill -\"$1\" \"$pid\" 2>/dev/null; }\n";
+  s += "trap 'forward USR1' USR1\ntrap 'forward TERM' TERM\n";
+  s += "if ";
+  for (std::size_t i = 0; i < kCheckpointFiles.size(); ++i) {
+    s += fmt::format("{}[ -e {} ]", i ? " || " : "", kCheckpointFiles[i]);
+  }
+  s += "; then\n";
+  s += fmt::format("  {} &\nelse\n  {} &\nfi\n", command_line(t.resume_argv),
+                   command_line(t.fresh_argv));
+  // A trapped signal ends `wait` early: wait again until wetsim itself has ended.
+  s += "pid=$!\nwhile :; do\n  wait \"$pid\"\n  rc=$?\n  kill -0 \"$pid\" 2>/dev/null || "
+       "break\ndone\n";
+  s += "echo \"wetsweep: allocation $SLURM_JOB_ID on $(hostname): wetsim exited $rc\" >&2\n";
+  s += "exit $rc\n";
+  return s;
+}
+
+}  // namespace wetsweep

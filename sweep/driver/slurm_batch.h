@@ -1,0 +1,36 @@
+// The batch script of one run on Slurm, written into its run folder (wetsim.sbatch) so that a
+// user can read it and resubmit it by hand. Each allocation runs wetsim in the folder, resuming
+// from the folder's own checkpoint when there is one; Slurm's warning signal before the time
+// limit (--signal=B:USR1@N to the batch shell, forwarded to wetsim, which runs in the
+// background so that the shell's trap can run at once) makes wetsim checkpoint and exit 75,
+// and the next allocation goes on from there, bit for bit.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace wetsweep {
+
+// The study's "slurm" block (or the command line's overrides).
+struct SlurmOptions {
+  std::string partition, account, qos;    // empty: the cluster's defaults
+  std::string time_limit = "1-00:00:00";  // sbatch --time, per allocation
+  int signal_seconds = 300;               // checkpoint this long before the time limit
+  std::string memory;                     // sbatch --mem; empty: the cluster's default
+  std::vector<std::string> extra;         // further sbatch options, as given
+};
+
+struct SlurmTask {
+  std::string job_name;
+  std::string run_dir;                   // absolute
+  int cpus = 1;                          // numerics.threads
+  std::vector<std::string> fresh_argv;   // wetsim run request.json --out DIR ...
+  std::vector<std::string> resume_argv;  // wetsim run --resume DIR ...
+};
+
+std::string slurm_batch_script(const SlurmOptions& options, const SlurmTask& task);
+
+// A word for the shell: single-quoted, with embedded single quotes escaped.
+std::string shell_quote(const std::string& word);
+
+}  // namespace wetsweep
