@@ -36,7 +36,7 @@ TEST(SlurmCluster, ThrottledArrayRunsAndEveryTaskEndIsRead) {
   Outcome o = sh("sinfo -h -o %T");
   ASSERT_EQ(o.rc, 0) << o.output;
   ASSERT_EQ(o.output, "idle\n") << "the cluster is not up; its logs: " << SLURM_DIR << "/log";
-  o = sh("sbatch --parsable --array=0-3%2 --wrap 'exit $SLURM_ARRAY_TASK_ID'");
+  o = sh("sbatch --parsable --output=/dev/null --array=0-3%2 --wrap 'exit $SLURM_ARRAY_TASK_ID'");
   ASSERT_EQ(o.rc, 0) << o.output;
   const std::string job = o.output.substr(0, o.output.find_first_not_of("0123456789"));
   ASSERT_FALSE(job.empty()) << o.output;
