@@ -42,7 +42,10 @@ std::string exit_code_of(const std::string& job) {
 }
 
 TEST(SlurmBatch, RunAcrossThreeAllocationsEqualsOneUninterruptedRun) {
-  ASSERT_EQ(sh("sinfo -h -o %T").output, "idle\n") << "the cluster is not up (fixture slurm)";
+  // Up: idle, or running another test's jobs (the Slurm tests may run side by side).
+  const std::string node = sh("sinfo -h -o %T").output;
+  ASSERT_TRUE(node == "idle\n" || node == "mixed\n" || node == "allocated\n")
+      << "the cluster is not up (" << node << "; fixture slurm, logs in " << SLURM_DIR << "/log)";
   const std::string dir = wetsim::testing::fresh_test_dir("slurm_batch", "three");
   // About two minutes of work on one core: more than two allocations, each cut short by the
   // warning 45 s before its 1-minute limit (Slurm checks limits every 30 s, so the warning

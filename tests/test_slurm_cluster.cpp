@@ -35,7 +35,9 @@ TEST(SlurmCluster, ThrottledArrayRunsAndEveryTaskEndIsRead) {
   ASSERT_NE(conf, nullptr) << "SLURM_CONF not set: run through ctest (fixture slurm)";
   Outcome o = sh("sinfo -h -o %T");
   ASSERT_EQ(o.rc, 0) << o.output;
-  ASSERT_EQ(o.output, "idle\n") << "the cluster is not up; its logs: " << SLURM_DIR << "/log";
+  // Up: idle, or running another test's jobs (the Slurm tests may run side by side).
+  ASSERT_TRUE(o.output == "idle\n" || o.output == "mixed\n" || o.output == "allocated\n")
+      << "the cluster is not up (" << o.output << "); its logs: " << SLURM_DIR << "/log";
   o = sh("sbatch --parsable --output=/dev/null --array=0-3%2 --wrap 'exit $SLURM_ARRAY_TASK_ID'");
   ASSERT_EQ(o.rc, 0) << o.output;
   const std::string job = o.output.substr(0, o.output.find_first_not_of("0123456789"));

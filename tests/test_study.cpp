@@ -157,5 +157,56 @@ TEST(Study, OldArrestKeyIsRefusedNamingTheNewOne) {
   EXPECT_NE(m.find("arrest_rupture_rate_per_disk"), std::string::npos) << m;
 }
 
+// The "slurm" block: each value as it will stand on an #SBATCH line, or a refusal that names
+// the key; nothing that could break the line or add an option gets in.
+TEST(Study, SlurmBlockIsReadAndEveryBadValueNamed) {
+  json j = small_study();
+  j["slurm"] = {{"partition", "long"},
+                {"account", "phys-42"},
+                {"qos", "normal"},
+                {"time", "2-00:00:00"},
+                {"memory", "4G"},
+                {"signal_seconds", 600},
+                {"extra", {"--exclusive", "--constraint=avx2"}}};
+  const Study s = study_from_json(j, "t.json");
+  EXPECT_EQ(s.slurm.partition, "long");
+  EXPECT_EQ(s.slurm.account, "phys-42");
+  EXPECT_EQ(s.slurm.qos, "normal");
+  EXPECT_EQ(s.slurm.time_limit, "2-00:00:00");
+  EXPECT_EQ(s.slurm.memory, "4G");
+  EXPECT_EQ(s.slurm.signal_seconds, 600);
+  EXPECT_EQ(s.slurm.extra, (std::vector<std::string>{"--exclusive", "--constraint=avx2"}));
+  EXPECT_EQ(study_from_json(small_study(), "t.json").slurm.time_limit, "1-00:00:00");  // default
+  auto refusal = [&](const std::string& key, const json& value) {
+    json bad = small_study();
+    bad["slurm"] = {{key, value}};
+    try {
+      study_from_json(bad, "t.json");
+    } catch (const StudyError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refusal("partition", "long\n#SBATCH --x").find("slurm.partition"), std::string::npos);
+  EXPECT_NE(refusal("time", "soon").find("slurm.time"), std::string::npos);
+  EXPECT_NE(refusal("time", "0").find("slurm.time"), std::string::npos);
+  EXPECT_NE(refusal("memory", "lots").find("slurm.memory"), std::string::npos);
+  EXPECT_NE(refusal("signal_seconds", 5).find("slurm.signal_seconds"), std::string::npos);
+  EXPECT_NE(refusal("signal_seconds", 100000).find("slurm.signal_seconds"), std::string::npos);
+  EXPECT_NE(refusal("extra", json::array({"--ok", "--a b"})).find("slurm.extra[1]"),
+            std::string::npos);
+  EXPECT_NE(refusal("extra", json::array({"-x"})).find("slurm.extra[0]"), std::string::npos);
+  EXPECT_NE(refusal("partitoin", "x").find("slurm.partitoin: unknown key"), std::string::npos);
+  // The default warning (300 s) would not come inside a 3-minute allocation.
+  EXPECT_NE(refusal("time", "3").find("slurm.signal_seconds: 300 s is not below"),
+            std::string::npos);
+  EXPECT_EQ(slurm_time_seconds("90"), 5400);
+  EXPECT_EQ(slurm_time_seconds("1:30"), 90);
+  EXPECT_EQ(slurm_time_seconds("1:00:00"), 3600);
+  EXPECT_EQ(slurm_time_seconds("1-12"), 129600);
+  EXPECT_EQ(slurm_time_seconds("1-00:01"), 86460);
+  EXPECT_EQ(slurm_time_seconds("x"), -1);
+}
+
 }  // namespace
 }  // namespace wetsweep

@@ -9,16 +9,9 @@
 #include <string>
 #include <vector>
 
-namespace wetsweep {
+#include "study/slurm_options.h"
 
-// The study's "slurm" block (or the command line's overrides).
-struct SlurmOptions {
-  std::string partition, account, qos;    // empty: the cluster's defaults
-  std::string time_limit = "1-00:00:00";  // sbatch --time, per allocation
-  int signal_seconds = 300;               // checkpoint this long before the time limit
-  std::string memory;                     // sbatch --mem; empty: the cluster's default
-  std::vector<std::string> extra;         // further sbatch options, as given
-};
+namespace wetsweep {
 
 struct SlurmTask {
   std::string job_name;

@@ -194,13 +194,13 @@ Study study_from_json(const json& j, const std::string& file) {
   const StudyReader r(file);
   if (!j.is_object()) r.fail("(top level)", "a study is a JSON object");
   static const std::set<std::string> kKeys = {
-      "name", "description",  "measurement", "base",     "axes",
-      "zip",  "max_attempts", "bisection",   "branches", "figures"};
+      "name",         "description", "measurement", "base",    "axes", "zip",
+      "max_attempts", "bisection",   "branches",    "figures", "slurm"};
   for (const auto& [k, v] : j.items()) {
     if (!kKeys.count(k)) {
       r.fail(k,
              "unknown key (allowed: name, description, measurement, base, axes, zip, "
-             "max_attempts, bisection, branches, figures)");
+             "max_attempts, bisection, branches, figures, slurm)");
     }
   }
   Study s;
@@ -228,6 +228,7 @@ Study study_from_json(const json& j, const std::string& file) {
   s.base = j.value("base", json::object());
   if (!s.base.is_object()) r.fail("base", "wrong type (allowed: a run spec object)");
   read_adaptive(r, j, s);
+  if (j.contains("slurm")) s.slurm = read_slurm_options(j["slurm"], file);
   if (j.contains("figures")) {  // which figures `wetsweep plot` draws for this study
     static const std::set<std::string> kFigures = {"fig1", "fig2", "fig3", "fig45",
                                                    "fig6", "fig7", "fig8"};

@@ -24,6 +24,8 @@
 #include <string>
 #include <vector>
 
+#include "study/slurm_options.h"
+
 namespace wetsweep {
 
 class StudyError : public std::runtime_error {  // "study FILE: <json path>: <reason>"
@@ -81,6 +83,7 @@ struct Study {
   int max_attempts = 3;
   std::optional<BisectionSettings> bisection;  // measurement "F_s_bisection"
   std::optional<BranchSettings> branches;      // measurement "F_f_branches"
+  SlurmOptions slurm;                          // "slurm": how runs go to a Slurm cluster
   nlohmann::json definition;                   // the file's JSON as read
 };
 

@@ -1,0 +1,106 @@
+// The study's "slurm" block: its keys, and the form of each value.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <nlohmann/json.hpp>
+#include <regex>
+
+#include "study/slurm_options.h"
+#include "study/study.h"
+
+namespace wetsweep {
+
+long long slurm_time_seconds(const std::string& t) {
+  static const std::regex kTime(R"(^(?:(\d+)-)?(\d+)(?::(\d+))?(?::(\d+))?$)");
+  std::smatch m;
+  if (!std::regex_match(t, m, kTime) || t.size() > 20) return -1;
+  auto num = [&](int i) { return m[i].matched ? std::stoll(m[i].str()) : 0LL; };
+  const int parts = 1 + m[3].matched + m[4].matched;
+  if (m[1].matched) {  // D-H, D-H:M, D-H:M:S
+    return num(1) * 86400 + num(2) * 3600 + num(3) * 60 + num(4);
+  }
+  if (parts == 1) return num(2) * 60;           // M
+  if (parts == 2) return num(2) * 60 + num(3);  // M:S
+  return num(2) * 3600 + num(3) * 60 + num(4);  // H:M:S
+}
+
+SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file) {
+  auto fail = [&](const std::string& key, const std::string& why) {
+    throw StudyError(
+        fmt::format("study {}: slurm{}{}: {}", file, key.empty() ? "" : ".", key, why));
+  };
+  if (!b.is_object()) fail("", "wrong type (allowed: object)");
+  static const std::vector<std::string> kKeys = {"partition", "account",        "qos",  "time",
+                                                 "memory",    "signal_seconds", "extra"};
+  for (const auto& [k, v] : b.items()) {
+    if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) {
+      fail(k,
+           "unknown key (allowed: partition, account, qos, time, memory, signal_seconds, "
+           "extra)");
+    }
+  }
+  // A name Slurm accepts, and nothing that could end the #SBATCH line.
+  static const std::regex kName(R"(^[A-Za-z0-9_.+-]{1,64}$)");
+  auto name = [&](const char* key) -> std::string {
+    if (!b.contains(key)) return "";
+    const auto& v = b[key];
+    if (!v.is_string() || !std::regex_match(v.get<std::string>(), kName)) {
+      fail(key,
+           fmt::format("got {}; allowed: a name of letters, digits, '_', '.', '+', '-'", v.dump()));
+    }
+    return v.get<std::string>();
+  };
+  SlurmOptions o;
+  o.partition = name("partition");
+  o.account = name("account");
+  o.qos = name("qos");
+  if (b.contains("time")) {
+    const auto& v = b["time"];
+    if (!v.is_string() || slurm_time_seconds(v.get<std::string>()) <= 0) {
+      fail("time", fmt::format("got {}; allowed: a Slurm time limit such as \"30\" (minutes), "
+                               "\"12:00:00\" or \"2-00:00:00\"",
+                               v.dump()));
+    }
+    o.time_limit = v.get<std::string>();
+  }
+  if (b.contains("memory")) {
+    static const std::regex kMemory(R"(^[1-9][0-9]{0,9}[KMGT]?$)");
+    const auto& v = b["memory"];
+    if (!v.is_string() || !std::regex_match(v.get<std::string>(), kMemory)) {
+      fail("memory", fmt::format("got {}; allowed: a size such as \"4G\" or \"4000M\"", v.dump()));
+    }
+    o.memory = v.get<std::string>();
+  }
+  if (b.contains("signal_seconds")) {
+    const auto& v = b["signal_seconds"];
+    if (!v.is_number_integer() || v.get<long long>() < 10 || v.get<long long>() > 65535) {
+      fail("signal_seconds", fmt::format("got {}; allowed: an integer from 10 to 65535 (Slurm's "
+                                         "limit)",
+                                         v.dump()));
+    }
+    o.signal_seconds = v.get<int>();
+  }
+  // The warning must come inside the allocation, with time left to write the checkpoint.
+  if (o.signal_seconds >= slurm_time_seconds(o.time_limit)) {
+    fail("signal_seconds",
+         fmt::format("{} s is not below the time limit {} ({} s)", o.signal_seconds, o.time_limit,
+                     slurm_time_seconds(o.time_limit)));
+  }
+  if (b.contains("extra")) {
+    static const std::regex kOption(R"(^--[a-z][a-z0-9-]*(=[^\s'"\\]+)?$)");
+    const auto& v = b["extra"];
+    if (!v.is_array()) fail("extra", "wrong type (allowed: a list of sbatch options)");
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!v[i].is_string() || !std::regex_match(v[i].get<std::string>(), kOption)) {
+        fail(fmt::format("extra[{}]", i),
+             fmt::format("got {}; allowed: one sbatch option \"--name\" or \"--name=value\" "
+                         "(no spaces, quotes or line breaks)",
+                         v[i].dump()));
+      }
+      o.extra.push_back(v[i]);
+    }
+  }
+  return o;
+}
+
+}  // namespace wetsweep
