@@ -54,18 +54,17 @@ install_packages() {
   done
   [ ${#missing[@]} -eq 0 ] && return 0
   # Package scripts must not start daemons this script does not control.
-  local made_policy=0
   if [ ! -e /usr/sbin/policy-rc.d ]; then
     printf '#!/bin/sh\nexit 101\n' > /usr/sbin/policy-rc.d
     chmod 755 /usr/sbin/policy-rc.d
-    made_policy=1
+    # Removed again however the install ends: left behind, it would keep every later package
+    # on this machine from starting its service.
+    trap 'rm -f /usr/sbin/policy-rc.d' EXIT
   fi
   log "installing ${missing[*]}"
-  apt-get update -q >/dev/null
+  apt-get update -q >/dev/null || die "apt-get update failed"
   DEBIAN_FRONTEND=noninteractive apt-get install -y -q -o DPkg::Lock::Timeout=300 \
-    --no-install-recommends "${missing[@]}" >/dev/null
-  [ $made_policy -eq 1 ] && rm -f /usr/sbin/policy-rc.d
-  return 0
+    --no-install-recommends "${missing[@]}" >/dev/null || die "apt-get install ${missing[*]} failed"
 }
 
 write_conf() {
@@ -142,27 +141,28 @@ start() {
   log "up: node $NODE idle, $(nproc) CPUs, state in $W"
 }
 
+# Waits up to the deadline `end` for pid $1 to end, then kills it.
+end_or_kill() {
+  while alive "$1" && [ $SECONDS -lt "$end" ]; do sleep 0.2; done
+  if alive "$1"; then kill -KILL "$1" 2>/dev/null || true; fi
+}
+
 stop() {
-  local pids=()
-  for f in "$W/state/slurmctld.pid" "$W/state/slurmd.pid" /run/munge/munged.pid; do
-    [ -r "$f" ] && pids+=("$(cat "$f")")
+  local slurm_pids=() m=""
+  for f in "$W/state/slurmctld.pid" "$W/state/slurmd.pid"; do
+    [ -r "$f" ] && slurm_pids+=("$(cat "$f")")
   done
-  command -v scontrol >/dev/null && scontrol shutdown >/dev/null 2>&1 || true
+  [ -r /run/munge/munged.pid ] && m=$(cat /run/munge/munged.pid)
+  if command -v scontrol >/dev/null; then scontrol shutdown >/dev/null 2>&1 || true; fi
   # munged last: slurmctld and slurmd talk to it while they shut down.
-  local end=$((SECONDS + 20))
-  for pid in "${pids[@]:0:2}"; do
-    while alive "$pid" && [ $SECONDS -lt $end ]; do sleep 0.2; done
-    alive "$pid" && kill -KILL "$pid" 2>/dev/null || true
-  done
-  if [ -r /run/munge/munged.pid ]; then
-    local m
-    m=$(cat /run/munge/munged.pid)
+  end=$((SECONDS + 20))
+  for pid in "${slurm_pids[@]}"; do end_or_kill "$pid"; done
+  if [ -n "$m" ]; then
     kill -TERM "$m" 2>/dev/null || true
-    while alive "$m" && [ $SECONDS -lt $end ]; do sleep 0.2; done
-    alive "$m" && kill -KILL "$m" 2>/dev/null || true
+    end_or_kill "$m"
   fi
-  for pid in "${pids[@]}"; do
-    alive "$pid" && die "pid $pid still runs after stop"
+  for pid in "${slurm_pids[@]}" $m; do
+    if alive "$pid"; then die "pid $pid still runs after stop"; fi
   done
   rm -f "$W/state/slurmctld.pid" "$W/state/slurmd.pid"
   log "stopped"
