@@ -206,6 +206,8 @@ TEST(Study, SlurmBlockIsReadAndEveryBadValueNamed) {
   EXPECT_EQ(slurm_time_seconds("1-12"), 129600);
   EXPECT_EQ(slurm_time_seconds("1-00:01"), 86460);
   EXPECT_EQ(slurm_time_seconds("x"), -1);
+  EXPECT_EQ(slurm_time_seconds("99999999999999999999"), -1);  // refused, not an overflow
+  EXPECT_NE(refusal("time", "99999999999999999999").find("slurm.time"), std::string::npos);
 }
 
 }  // namespace

@@ -11,9 +11,10 @@
 namespace wetsweep {
 
 long long slurm_time_seconds(const std::string& t) {
-  static const std::regex kTime(R"(^(?:(\d+)-)?(\d+)(?::(\d+))?(?::(\d+))?$)");
+  // At most 6 digits a field: no value can overflow the sum below (std::stoll would throw).
+  static const std::regex kTime(R"(^(?:(\d{1,6})-)?(\d{1,6})(?::(\d{1,6}))?(?::(\d{1,6}))?$)");
   std::smatch m;
-  if (!std::regex_match(t, m, kTime) || t.size() > 20) return -1;
+  if (!std::regex_match(t, m, kTime)) return -1;
   auto num = [&](int i) { return m[i].matched ? std::stoll(m[i].str()) : 0LL; };
   const int parts = 1 + m[3].matched + m[4].matched;
   if (m[1].matched) {  // D-H, D-H:M, D-H:M:S
