@@ -1,5 +1,5 @@
 // The files of a run folder: who writes each, who reads it. wetsim writes everything but
-// request.json and worker.log; the driver writes those two and reads the rest, never writing
+// request.json, worker.log and wetsim.sbatch; the driver writes those and reads the rest, never writing
 // a file wetsim owns. docs/architecture.md ("The worker contract") tells their life.
 #pragma once
 
@@ -25,8 +25,11 @@ inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
 // The state just before a final fixed step's verdict, for a longer run (--continue-from).
 inline constexpr const char* kContinuationFile = "continuation.bin";
-// wetsim's stdout and stderr, captured by the driver.
+// wetsim's stdout and stderr, captured by the driver (on Slurm: by sbatch --output).
 inline constexpr const char* kWorkerLog = "worker.log";
+// On Slurm: the run's batch script, written by the driver; `sbatch wetsim.sbatch` in the
+// folder runs (or resumes) the run by hand.
+inline constexpr const char* kSlurmScriptFile = "wetsim.sbatch";
 
 // Every file that may hold a checkpoint, newest first.
 inline constexpr std::array<const char*, 3> kCheckpointFiles = {kCheckpointFile, kNewCheckpointFile,

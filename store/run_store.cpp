@@ -165,4 +165,23 @@ std::string Store::study_definition(const std::string& name) const {
   return st.column_text(0);
 }
 
+void Store::set_study_backend(std::int64_t study, const std::string& backend,
+                              const std::string& options_json) {
+  transaction([&] {
+    Statement st(impl_->db,
+                 "UPDATE studies SET backend = ?2, backend_options = ?3 WHERE id = ?1");
+    st.bind_all(study, backend, options_json).run();
+    if (impl_->db.changes() != 1) {
+      throw StoreError(fmt::format("{}: no study with id {}", path_, study));
+    }
+  });
+}
+
+std::pair<std::string, std::string> Store::study_backend(std::int64_t study) const {
+  Statement st(impl_->db, "SELECT backend, backend_options FROM studies WHERE id = ?1");
+  st.bind(1, study);
+  if (!st.step()) throw StoreError(fmt::format("{}: no study with id {}", path_, study));
+  return {st.column_text(0), st.column_text(1)};
+}
+
 }  // namespace wetstore

@@ -24,7 +24,7 @@ class StoreError : public std::runtime_error {  // message names the database fi
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr int kSchemaVersion = 6;
+inline constexpr int kSchemaVersion = 7;
 
 enum class RunState { kPending, kRunning, kInterrupted, kDone, kFailed };
 const char* to_string(RunState s);
@@ -46,7 +46,8 @@ struct RunRecord {
   int attempts = 0;  // worker starts so far
   std::int64_t last_checkpoint_step = 0;
   std::string host;       // where it runs or ran
-  std::int64_t pid = 0;   // its worker process while running
+  std::int64_t pid = 0;   // its worker process while running (local)
+  std::string job;        // its batch job ("1234_5") of the latest attempt on a cluster
   double started_at = 0;  // unix seconds of the latest start
   double finished_at = 0;
   double wall_seconds = 0;
@@ -140,6 +141,10 @@ class Store {
   std::optional<std::int64_t> study_id(const std::string& name) const;
   std::vector<std::string> study_names() const;
   std::string study_definition(const std::string& name) const;  // throws if unknown
+  // The backend a study was last driven on ("local", "slurm") and its options (JSON).
+  void set_study_backend(std::int64_t study, const std::string& backend,
+                         const std::string& options_json);
+  std::pair<std::string, std::string> study_backend(std::int64_t study) const;
 
   bool insert_run(const RunRecord& r);  // INSERT OR IGNORE: false if the id exists already
   // Idempotent. `point` is the run's state point in this study (default: the point it was
@@ -155,9 +160,10 @@ class Store {
                               std::optional<RunState> state = std::nullopt) const;
   std::map<RunState, int> counts(std::optional<std::int64_t> study) const;
 
-  // State transitions. mark_running increments attempts and records host, pid, started_at.
+  // State transitions. mark_running increments attempts and records host, pid (0 for none),
+  // started_at and the batch job ("" for none).
   void mark_running(const std::string& run_id, const std::string& host, std::int64_t pid,
-                    double started_at);
+                    double started_at, const std::string& job = "");
   // Any other state; pid is cleared; error, exit code, checkpoint step and wall time recorded.
   void mark_state(const std::string& run_id, RunState state, const std::string& error,
                   std::int64_t exit_code, std::int64_t last_checkpoint_step, double wall_seconds,

@@ -12,7 +12,7 @@ namespace {
 constexpr std::string_view kAllRuns =
     "SELECT r.run_id, r.spec, r.point, r.phi, r.epsilon, r.L, r.cost, r.state, r.attempts, "
     "r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, r.wall_seconds, "
-    "r.exit_code, r.error FROM runs r";
+    "r.exit_code, r.error, r.job FROM runs r";
 
 // The runs of study ?1, in the columns of kAllRuns; each carries that study's point (schema
 // v4), not the one it was registered with, which a run shared by two studies got from
@@ -20,7 +20,7 @@ constexpr std::string_view kAllRuns =
 constexpr std::string_view kRunsOfStudy =
     "SELECT r.run_id, r.spec, COALESCE(s.point, r.point), r.phi, r.epsilon, r.L, r.cost, "
     "r.state, r.attempts, r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, "
-    "r.wall_seconds, r.exit_code, r.error FROM runs r "
+    "r.wall_seconds, r.exit_code, r.error, r.job FROM runs r "
     "JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
 
 RunRecord read_run(const Statement& st) {
@@ -40,6 +40,7 @@ RunRecord read_run(const Statement& st) {
   r.wall_seconds = st.column_double(14);
   r.exit_code = st.column_int64(15);
   r.error = st.column_text(16);
+  r.job = st.column_text(17);
   return r;
 }
 
@@ -64,13 +65,13 @@ bool Store::insert_run(const RunRecord& r) {
     Statement st(impl_->db,
                  "INSERT OR IGNORE INTO runs (run_id, spec, point, phi, epsilon, L, cost, state, "
                  "attempts, last_checkpoint_step, host, pid, started_at, finished_at, "
-                 "wall_seconds, exit_code, error) "
+                 "wall_seconds, exit_code, error, job) "
                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, "
-                 "?16, ?17)");
+                 "?16, ?17, ?18)");
     st.bind_all(r.run_id, r.spec_json, r.point_json, r.state_point, r.cost, to_string(r.state),
                 r.attempts, r.last_checkpoint_step, r.host, unless_zero(r.pid),
                 unless_zero(r.started_at), unless_zero(r.finished_at), r.wall_seconds, r.exit_code,
-                r.error)
+                r.error, r.job)
         .run();
     inserted = impl_->db.changes() == 1;
   });
@@ -141,13 +142,15 @@ std::map<RunState, int> Store::counts(std::optional<std::int64_t> study) const {
 }
 
 void Store::mark_running(const std::string& run_id, const std::string& host, std::int64_t pid,
-                         double started_at) {
+                         double started_at, const std::string& job) {
   transaction([&] {
-    // error and finished_at stay: they tell why and when the previous attempt ended.
+    // error and finished_at stay: they tell why and when the previous attempt ended. The job
+    // stays after the run ends too: it names the allocation whose log tells the rest.
     Statement st(impl_->db,
                  "UPDATE runs SET state = ?5, attempts = attempts + 1, host = ?2, "
-                 "pid = ?3, started_at = ?4 WHERE run_id = ?1");
-    st.bind_all(run_id, host, pid, started_at, to_string(RunState::kRunning)).run();
+                 "pid = ?3, started_at = ?4, job = ?6 WHERE run_id = ?1");
+    st.bind_all(run_id, host, unless_zero(pid), started_at, to_string(RunState::kRunning), job)
+        .run();
     expect_one_row(impl_->db, run_id);
   });
 }

@@ -150,7 +150,18 @@ constexpr std::string_view kV6 = R"sql(
 ALTER TABLE runs DROP COLUMN dir;
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6};
+// Version 7: where a run executes. A run on a batch system keeps its job ("1234_5": array
+// job and task) while it runs there, so that a driver started later, in another shell or
+// from cron, finds it again; a study keeps the backend it was last driven on and that
+// backend's options (the study's "slurm" block with the command line's overrides), so that
+// `wetsweep sync` submits exactly as the launch did.
+constexpr std::string_view kV7 = R"sql(
+ALTER TABLE runs ADD COLUMN job TEXT;
+ALTER TABLE studies ADD COLUMN backend TEXT NOT NULL DEFAULT 'local';
+ALTER TABLE studies ADD COLUMN backend_options TEXT NOT NULL DEFAULT '{}';
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

@@ -1,17 +1,23 @@
 // wetsweep: studies over phi, eps, L and seeds, run on the local cores, stored in SQLite.
 //   wetsweep launch STUDY.json       register the study's runs and run what is not done
 //   wetsweep resume [STUDY]          continue every unfinished run (after Ctrl-C, kill -9, reboot)
+//   wetsweep sync [STUDY]            one pass over the Slurm studies: book ended jobs, submit
 //   wetsweep status [STUDY]          counts per state; progress of unfinished runs
 //   wetsweep results STUDY [--csv|--json]   F_s, F_f per state point beside Eq. (15)
 //   wetsweep collapse STUDY... [--csv|--json] the data collapse and the fits of B (Eq. 15)
 //   wetsweep plot STUDY... [--out DIR]        figures (PNG + CSV), each file named
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
-// --wetsim PATH, --backend local.
+// --wetsim PATH, --backend local|slurm, --slurm-KEY VALUE (the study's "slurm" block).
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <map>
 #include <filesystem>
 #include <iostream>
+#include <nlohmann/json.hpp>
 
 #include "driver/driver.h"
 #include "report/reports.h"
@@ -40,12 +46,34 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   DriverOptions opt;
   opt.db = "runs/wetsweep.sqlite";
-  std::string backend = "local";
   app.add_option("--db", opt.db, "the SQLite store (run folders live beside it)");
   app.add_option("--jobs", opt.jobs, "worker processes (default: the cores this process may use)");
   app.add_option("--wetsim", opt.wetsim, "the engine executable (default: beside wetsweep)");
-  app.add_option("--backend", backend, "where runs execute")
+  app.add_option("--backend", opt.backend,
+                 "where runs execute: local or slurm (default: where the study ran last; local)")
       ->check(CLI::IsMember({"local", "slurm"}));
+  // The study's "slurm" block, key by key, for this launch, resume or sync and the ones after.
+  std::map<std::string, std::string> slurm_text;
+  std::map<std::string, int> slurm_number;
+  for (const char* key : {"partition", "account", "qos", "time", "memory"}) {
+    app.add_option(fmt::format("--slurm-{}", key), slurm_text[key],
+                   fmt::format("slurm.{} of the study, overridden", key));
+  }
+  for (const char* key : {"signal_seconds", "throttle"}) {
+    std::string flag = key;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    app.add_option("--slurm-" + flag, slurm_number[key],
+                   fmt::format("slurm.{} of the study, overridden", key));
+  }
+  std::vector<std::string> slurm_extra;
+  app.add_option("--slurm-extra", slurm_extra,
+                 "slurm.extra of the study, overridden (repeat it: --slurm-extra=--exclusive)");
+  app.add_flag("--detach", opt.detach,
+               "slurm: submit what is ready and return; `wetsweep sync` (e.g. from cron) takes "
+               "it from there");
+  app.add_option("--poll-seconds", opt.poll_seconds,
+                 "slurm: seconds between looks at the queue while waiting (default 5)")
+      ->check(CLI::Range(0.1, 3600.0));
 
   auto* launch_cmd = app.add_subcommand("launch", "register a study and run what is not done");
   std::string study_file;
@@ -61,6 +89,9 @@ int main(int argc, char** argv) {
   auto* resume_cmd = app.add_subcommand("resume", "continue every unfinished run");
   std::string study_name;
   resume_cmd->add_option("study", study_name, "only this study");
+  auto* sync_cmd = app.add_subcommand(
+      "sync", "one pass over the Slurm studies: book ended jobs, ingest, submit what is ready");
+  sync_cmd->add_option("study", study_name, "only this study");
   auto* status_cmd = app.add_subcommand("status", "states and progress");
   status_cmd->add_option("study", study_name, "only this study");
   auto* results_cmd = app.add_subcommand("results", "critical forces per state point");
@@ -82,21 +113,32 @@ int main(int argc, char** argv) {
       "--script", plot_script,
       "the figure script (default: the installed one, else studies/figures.py of the "
       "source tree wetsweep was built from)");
-  for (auto* sub : {launch_cmd, resume_cmd, status_cmd, results_cmd, collapse_cmd, plot_cmd}) {
+  for (auto* sub :
+       {launch_cmd, resume_cmd, sync_cmd, status_cmd, results_cmd, collapse_cmd, plot_cmd}) {
     sub->fallthrough();
   }
 
   CLI11_PARSE(app, argc, argv);
-  if (backend == "slurm") {
-    std::cerr << "wetsweep: the Slurm backend is not built yet; use --backend local\n";
-    return 2;
+  nlohmann::json overrides = nlohmann::json::object();
+  for (const auto& [key, value] : slurm_text) {
+    if (app.count("--slurm-" + key) > 0) overrides[key] = value;
   }
+  for (const auto& [key, value] : slurm_number) {
+    std::string flag = key;
+    std::replace(flag.begin(), flag.end(), '_', '-');
+    if (app.count("--slurm-" + flag) > 0) overrides[key] = value;
+  }
+  if (!slurm_extra.empty()) overrides["extra"] = slurm_extra;
+  opt.slurm_overrides = overrides.dump();
   opt.live = isatty(STDERR_FILENO) != 0;
   try {
     if (*launch_cmd) return launch(study_file, opt);
     if (*resume_cmd) {
       return resume(study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
                     opt);
+    }
+    if (*sync_cmd) {
+      return sync(study_name.empty() ? std::nullopt : std::optional<std::string>(study_name), opt);
     }
     if (*status_cmd) {
       return print_status(

@@ -14,6 +14,13 @@ namespace wetsweep {
 namespace {
 
 // Polls until `n` workers have ended (at most ~30 s), by run id.
+// One worker of a batch: `argv` run in `dir` (its log is dir/worker.log).
+WorkerStart one(const std::string& run_id, const std::string& dir,
+                const std::vector<std::string>& argv) {
+  std::filesystem::create_directories(dir);
+  return {run_id, dir, argv, {"/bin/false"}, false, 1};
+}
+
 std::map<std::string, WorkerEnd> wait_for_ends(Executor& ex, std::size_t n) {
   std::map<std::string, WorkerEnd> ends;
   for (int i = 0; i < 3000 && ends.size() < n; ++i) {
@@ -30,8 +37,11 @@ TEST(LocalExecutor, EndsComeBackByRunWithStatusOrSignal) {
   const std::string dir = wetsim::testing::fresh_test_dir("executor", "ends");
   auto ex = make_local_executor(2);
   ASSERT_EQ(ex->capacity(), 2);
-  const WorkerPlace a = ex->start("exits3", {"/bin/sh", "-c", "exit 3"}, dir + "/a.log", 1);
-  const WorkerPlace b = ex->start("killed", {"/bin/sh", "-c", "kill -9 $$"}, dir + "/b.log", 1);
+  const auto places = ex->start({one("exits3", dir + "/a", {"/bin/sh", "-c", "exit 3"}),
+                                  one("killed", dir + "/b", {"/bin/sh", "-c", "kill -9 $$"})});
+  ASSERT_EQ(places.size(), 2u);
+  const WorkerPlace a = places[0], b = places[1];
+  EXPECT_EQ(a.run_id, "exits3");
   EXPECT_GT(a.pid, 0);
   EXPECT_NE(a.pid, b.pid);
   EXPECT_FALSE(a.host.empty());
@@ -54,8 +64,8 @@ TEST(LocalExecutor, StopAllSignalsEveryWorker) {
         "/bin/sh", "-c",
         "trap 'exit 75' TERM; touch " + dir + "/" + name + ".ready; sleep 60 & wait"};
   };
-  ex->start("one", worker("one"), dir + "/one.log", 1);
-  ex->start("two", worker("two"), dir + "/two.log", 1);
+  ex->start({one("one", dir + "/one", worker("one"))});
+  ex->start({one("two", dir + "/two", worker("two"))});
   EXPECT_EQ(ex->free_slots(), 0);
   for (int i = 0; i < 3000 && !(std::filesystem::exists(dir + "/one.ready") &&
                                 std::filesystem::exists(dir + "/two.ready"));

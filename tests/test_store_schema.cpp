@@ -86,7 +86,10 @@ TEST_F(StoreTest, MigratesVersion5DroppingRunsDir) {
     Raw raw(path_);
     raw.exec(old_run_insert("a", point));
     v5->link_run(study, "a", point);
-    v5->mark_running("a", "node", 42, 100.5);
+    // Today's mark_running writes v7's job column: the v5 driver's write, by hand.
+    raw.exec(
+        "UPDATE runs SET state = 'running', attempts = 1, host = 'node', pid = 42, "
+        "started_at = 100.5 WHERE run_id = 'a'");
     v5->store_result(make_result("a", 0.009), 300, 12.5, 1000.0);
     BisectionChain c;
     c.chain = "c1";
@@ -100,7 +103,7 @@ TEST_F(StoreTest, MigratesVersion5DroppingRunsDir) {
     EXPECT_EQ(raw.text("SELECT dir FROM runs WHERE run_id = 'a'"), "/old/place/runs/a");
   }
   auto store = Store::open(path_);
-  EXPECT_EQ(store->schema_version(), 6);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
   Raw raw(path_);
   EXPECT_EQ(raw.text("SELECT COUNT(*) FROM pragma_table_info('runs') WHERE name = 'dir'"), "0");
   EXPECT_EQ(raw.text("PRAGMA foreign_key_check"), "");  // the links, results, trials still hold
@@ -155,6 +158,40 @@ TEST_F(StoreTest, RefusesAFileThatIsNotADatabase) {
   } catch (const StoreError& e) {
     EXPECT_NE(std::string(e.what()).find(path_), std::string::npos) << e.what();
   }
+}
+
+// Schema v7 records where runs execute: a run's batch job, a study's backend and its options.
+// A v6 store opens with every study on the local backend and no run in a job; the job of a
+// start is kept after the run ends (it names the allocation whose log tells the rest).
+TEST_F(StoreTest, MigratesVersion6ToBackendsAndJobs) {
+  const std::string point = R"({"model.phi":0.7})";
+  {
+    auto v6 = Store::create_at_version(path_, 6);
+    const auto study = v6->upsert_study("fig3", "{}");
+    Raw raw(path_);  // today's insert_run writes v7's job column: v6's insert, by hand
+    raw.exec(
+        "INSERT INTO runs (run_id, spec, point, cost, state) VALUES ('a', '{}', "
+        "'{\"model.phi\":0.7}', 5, 'pending')");
+    v6->link_run(study, "a", point);
+  }
+  auto store = Store::open(path_);
+  EXPECT_EQ(store->schema_version(), 7);
+  const auto study = *store->study_id("fig3");
+  EXPECT_EQ(store->study_backend(study), (std::pair<std::string, std::string>{"local", "{}"}));
+  EXPECT_EQ(store->run("a")->job, "");
+  store->set_study_backend(study, "slurm", R"({"time":"30"})");
+  EXPECT_EQ(store->study_backend(study),
+            (std::pair<std::string, std::string>{"slurm", R"({"time":"30"})"}));
+  EXPECT_THROW(store->set_study_backend(study + 1, "slurm", "{}"), StoreError);
+  store->mark_running("a", "slurm", 0, 10, "1234_5");
+  RunRecord a = *store->run("a");
+  EXPECT_EQ(a.job, "1234_5");
+  EXPECT_EQ(a.pid, 0);
+  EXPECT_EQ(a.state, RunState::kRunning);
+  store->mark_state("a", RunState::kInterrupted, "Slurm job 1234_5 ended TIMEOUT", 0, 0, 0, 20);
+  EXPECT_EQ(store->run("a")->job, "1234_5");
+  Raw raw(path_);
+  EXPECT_EQ(raw.text("SELECT pid IS NULL FROM runs WHERE run_id = 'a'"), "1");
 }
 
 }  // namespace

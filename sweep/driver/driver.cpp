@@ -3,12 +3,20 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
+#include <map>
+#include <optional>
+#include <set>
+#include <thread>
 #include <filesystem>
 #include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "contract/exit_codes.h"
 #include "driver/driver_lock.h"
+#include "driver/executor.h"
+#include "driver/slurm_executor.h"
 #include "driver/progress_view.h"
 #include "driver/session.h"
 #include "driver/worker_pool.h"
@@ -38,7 +46,142 @@ int guarded(const std::function<int()>& body) {
   } catch (const wetstore::StoreError& e) {
     std::cerr << "wetsweep: " << e.what() << "\n";
     return 4;
+  } catch (const ExecutorError& e) {
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 4;
   }
+}
+
+// A study as a driver takes it up: its definition, retry limit and backend.
+struct DrivenStudy {
+  std::int64_t id = 0;
+  Study study;
+  int max_attempts = 3;
+  std::string backend;
+  SlurmOptions slurm;
+};
+
+// The backend a study runs on now: --backend, else the one it last ran on. Slurm's options are
+// the study's "slurm" block (as it ran last, or as its definition says when it comes from
+// the local backend or is launched), with the command line's keys on top; they are recorded,
+// so that a sync from cron submits the same way.
+void choose_backend(Store& store, DrivenStudy& s, const DriverOptions& opt, bool launching) {
+  const auto [last, last_options] = store.study_backend(s.id);
+  s.backend = opt.backend.empty() ? last : opt.backend;
+  json options = json::object();
+  if (s.backend == "slurm") {
+    options = !launching && last == "slurm" ? json::parse(last_options)
+                                            : s.study.definition.value("slurm", json::object());
+    const json overrides = json::parse(opt.slurm_overrides);
+    options.update(overrides);
+    s.slurm = read_slurm_options(
+        options, overrides.empty() ? s.study.file : s.study.file + " with the command line's");
+  }
+  store.set_study_backend(s.id, s.backend, options.dump());
+}
+
+std::vector<std::unique_ptr<AdaptivePlan>> plans_of(Store& store, const DrivenStudy& s,
+                                                    const DriverOptions& opt) {
+  std::vector<std::unique_ptr<AdaptivePlan>> plans;
+  if (auto plan = make_adaptive_plan({store, s.id, s.study, find_wetsim(opt.wetsim),
+                                      opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores()})) {
+    plans.push_back(std::move(plan));
+  }
+  return plans;
+}
+
+// Local workers for the studies; refused while some of their runs are still in Slurm jobs
+// (two workers in one run folder would ruin it).
+int drive_locally(Store& store, const DriverOptions& opt, const std::vector<DrivenStudy>& all) {
+  std::vector<wetstore::RunRecord> on_cluster;
+  for (const DrivenStudy& s : all) {
+    for (const auto& r : store.runs(s.id, wetstore::RunState::kRunning)) {
+      if (!r.job.empty()) on_cluster.push_back(r);
+    }
+  }
+  const std::vector<std::string> queued = runs_still_queued(on_cluster);
+  if (!queued.empty()) {
+    throw StudyError(fmt::format(
+        "{}: {} runs are still in Slurm jobs ({}{}): let them end (wetsweep sync) or scancel "
+        "them, then resume with --backend local",
+        opt.db, queued.size(), queued.front(), queued.size() > 1 ? ", ..." : ""));
+  }
+  std::vector<std::int64_t> ids;
+  std::vector<std::unique_ptr<AdaptivePlan>> plans;
+  int max_attempts = 1;
+  for (const DrivenStudy& s : all) {
+    ids.push_back(s.id);
+    max_attempts = std::max(max_attempts, s.max_attempts);
+    for (auto& p : plans_of(store, s, opt)) plans.push_back(std::move(p));
+  }
+  return run_session(store, opt, ids, max_attempts, std::move(plans),
+                     make_local_executor(opt.jobs), false);
+}
+
+// Slurm: passes over the studies (what `wetsweep sync` does once), every poll_seconds, until
+// every run has ended; or a single pass with detach.
+int drive_on_slurm(Store& store, const DriverOptions& opt, const std::vector<DrivenStudy>& all,
+                   bool single_pass) {
+  const fs::path root = fs::absolute(opt.db).parent_path();
+  std::map<std::int64_t, int> answer;  // by study, once it is no longer in progress
+  for (;;) {
+    for (const DrivenStudy& s : all) {
+      if (answer.contains(s.id)) continue;
+      const int rc = run_session(store, opt, {s.id}, s.max_attempts, plans_of(store, s, opt),
+                                 make_slurm_executor(root, s.slurm), true);
+      if (rc == wetcontract::kExitInterrupted) return rc;
+      if (rc != kSessionInProgress) answer[s.id] = rc;
+    }
+    if (answer.size() == all.size()) break;
+    if (single_pass) return 0;
+    if (stop_requested()) {
+      std::cerr << fmt::format(
+          "wetsweep: stopped; the Slurm jobs go on. Take them up again with: wetsweep sync --db "
+          "{}\n",
+          opt.db);
+      return wetcontract::kExitInterrupted;
+    }
+    const auto until = std::chrono::steady_clock::now() +
+                       std::chrono::milliseconds(static_cast<long long>(opt.poll_seconds * 1e3));
+    while (std::chrono::steady_clock::now() < until && !stop_requested()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+  }
+  int worst = 0;
+  for (const auto& [id, rc] : answer) worst = std::max(worst, rc);
+  return worst;
+}
+
+// What `sync` says of a study after its pass.
+void print_summary(Store& store, const DrivenStudy& s) {
+  auto c = store.counts(s.id);
+  std::cout << fmt::format(
+      "wetsweep sync: study {}: {} done, {} running, {} waiting, {} failed\n", s.study.name,
+      c[wetstore::RunState::kDone], c[wetstore::RunState::kRunning],
+      c[wetstore::RunState::kPending] + c[wetstore::RunState::kInterrupted],
+      c[wetstore::RunState::kFailed]);
+}
+
+// The studies of a store (or the one named), as their definitions were launched.
+std::vector<DrivenStudy> stored_studies(Store& store, const std::optional<std::string>& name,
+                                        const DriverOptions& opt) {
+  std::vector<DrivenStudy> out;
+  for (const std::string& n : store.study_names()) {
+    if (name && n != *name) continue;
+    DrivenStudy s;
+    s.id = *store.study_id(n);
+    // The definition as launched: its retry limit and its adaptive plan apply on resume.
+    const json def = json::parse(store.study_definition(n));
+    s.max_attempts = def.value("max_attempts", 3);
+    s.study = study_from_json(def, fmt::format("{} (study {})", opt.db, n));
+    s.backend = store.study_backend(s.id).first;
+    out.push_back(std::move(s));
+  }
+  if (out.empty()) {
+    throw StudyError(name ? fmt::format("{}: no study named {} in {}", opt.db, *name, opt.db)
+                          : opt.db + ": the store holds no study");
+  }
+  return out;
 }
 
 // The runs a launch would register, with their cost; nothing is written. Planned steps are
@@ -102,14 +245,12 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
       // the plan registers.
       if (!study.bisection) added = register_runs(*store, id, planned);
     });
-    std::vector<std::unique_ptr<AdaptivePlan>> plans;
-    if (auto plan = make_adaptive_plan({*store, id, study, find_wetsim(opt.wetsim),
-                                        opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores()})) {
-      plans.push_back(std::move(plan));
-    }
+    DrivenStudy s{id, study, study.max_attempts, "", {}};
+    choose_backend(*store, s, opt, true);
     std::cerr << fmt::format("wetsweep: study {}: {} {}, {} new\n", study.name, planned.size(),
                              study.bisection ? "bisection chains" : "runs", added);
-    return run_session(*store, opt, {id}, study.max_attempts, std::move(plans));
+    if (s.backend == "slurm") return drive_on_slurm(*store, opt, {s}, opt.detach);
+    return drive_locally(*store, opt, {s});
   });
 }
 
@@ -121,28 +262,61 @@ int resume(const std::optional<std::string>& study_name, const DriverOptions& op
     DriverLock lock(opt.db);
     install_stop_handlers();
     auto store = Store::open(opt.db);
-    std::vector<std::int64_t> ids;
-    std::vector<std::unique_ptr<AdaptivePlan>> plans;
-    int max_attempts = 1;
-    for (const std::string& name : store->study_names()) {
-      if (study_name && name != *study_name) continue;
-      const std::int64_t id = *store->study_id(name);
-      ids.push_back(id);
-      // The definition as launched: its retry limit and its adaptive plan apply on resume.
-      const json def = json::parse(store->study_definition(name));
-      max_attempts = std::max(max_attempts, def.value("max_attempts", 3));
-      const Study study = study_from_json(def, fmt::format("{} (study {})", opt.db, name));
-      if (auto plan = make_adaptive_plan({*store, id, study, find_wetsim(opt.wetsim),
-                                          opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores()})) {
-        plans.push_back(std::move(plan));
+    std::vector<DrivenStudy> studies = stored_studies(*store, study_name, opt);
+    std::set<std::string> backends;
+    for (const DrivenStudy& s : studies) {
+      backends.insert(opt.backend.empty() ? s.backend : opt.backend);
+    }
+    if (backends.size() > 1) {
+      throw StudyError(fmt::format(
+          "{}: its studies ran on different backends (local and slurm): resume one study at a "
+          "time, or choose one with --backend",
+          opt.db));
+    }
+    for (DrivenStudy& s : studies) choose_backend(*store, s, opt, false);
+    if (studies.front().backend == "slurm") return drive_on_slurm(*store, opt, studies, opt.detach);
+    return drive_locally(*store, opt, studies);
+  });
+}
+
+int sync(const std::optional<std::string>& study_name, const DriverOptions& opt) {
+  return guarded([&] {
+    if (!fs::exists(opt.db)) {
+      throw wetstore::StoreError(opt.db + ": no such store; launch a study first");
+    }
+    std::optional<DriverLock> lock;
+    try {
+      lock.emplace(opt.db);
+    } catch (const LockError& e) {
+      // A driver that waits on its jobs syncs by itself (cron meets it often).
+      std::cout << fmt::format("wetsweep sync: nothing to do: {}\n", e.what());
+      return 0;
+    }
+    install_stop_handlers();
+    auto store = Store::open(opt.db);
+    std::vector<DrivenStudy> studies;
+    for (DrivenStudy& s : stored_studies(*store, study_name, opt)) {
+      if (s.backend == "slurm") {
+        choose_backend(*store, s, opt, false);
+        studies.push_back(std::move(s));
+      } else if (study_name) {
+        throw StudyError(fmt::format(
+            "{}: study {} runs on the local backend; sync moves Slurm studies (use wetsweep "
+            "resume, or resume --backend slurm to move it to Slurm)",
+            opt.db, *study_name));
       }
     }
-    if (ids.empty()) {
-      throw StudyError(study_name
-                           ? fmt::format("{}: no study named {} in {}", opt.db, *study_name, opt.db)
-                           : opt.db + ": the store holds no study");
+    if (studies.empty()) {
+      std::cout << fmt::format("wetsweep sync: {} holds no study on Slurm\n", opt.db);
+      return 0;
     }
-    return run_session(*store, opt, ids, max_attempts, std::move(plans));
+    const int rc = drive_on_slurm(*store, opt, studies, true);
+    for (const DrivenStudy& s : studies) print_summary(*store, s);
+    if (rc == wetcontract::kExitInterrupted) return rc;
+    for (const DrivenStudy& s : studies) {
+      if (store->counts(s.id)[wetstore::RunState::kFailed] > 0) return 1;
+    }
+    return 0;
   });
 }
 

@@ -1,29 +1,54 @@
 // Where a run's worker executes. The session (session.cpp) is the one piece of scheduling
 // logic: the queue, retries, ingest and the adaptive plans. An executor only starts workers,
 // says which ended and how, and asks them all to checkpoint and stop. The local executor runs
-// them as child processes on this machine's cores (local_executor.cpp); a cluster executor
-// submits them to a batch system behind the same interface.
+// them as child processes on this machine's cores (local_executor.cpp); the Slurm executor
+// submits them as job arrays (slurm_executor.cpp), whose jobs outlive the driver.
 #pragma once
 
 #include <cstdint>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "run_store.h"
+
 namespace wetsweep {
+
+// A batch system's tool failed or did not answer (the message names it and what it said).
+class ExecutorError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// A worker to start: a fresh start, or a resume from the folder's checkpoint. The folder is
+// ready for either (session.cpp); resume_now says which applies at this moment (a batch
+// script decides again when its allocation starts).
+struct WorkerStart {
+  std::string run_id;
+  std::string dir;  // absolute
+  std::vector<std::string> fresh_argv, resume_argv;
+  bool resume_now = false;
+  int slots = 1;  // cores (numerics.threads)
+};
 
 // How a worker ended, by the run it ran.
 struct WorkerEnd {
   std::string run_id;
   bool signaled = false;  // killed by a signal (code = the signal), else exited (code = status)
   int code = 0;
-  bool lost = false;  // status unknown (reaped elsewhere): the run folder tells
+  bool lost = false;         // status unknown: the run folder tells
+  std::string cluster_end;   // the batch system ended it (CANCELLED, TIMEOUT, NODE_FAIL, ...)
+  std::string job;           // its batch job, if any
 };
 
-// Where a started worker runs, as the store records it (orphans.cpp finds it again there).
+// Where a started worker runs, as the store records it: a host and pid for a local worker
+// (orphans.cpp finds it again there), a batch job for a cluster's.
 struct WorkerPlace {
+  std::string run_id;
   std::string host;
   std::int64_t pid = 0;
+  std::string job;
 };
 
 class Executor {
@@ -31,12 +56,22 @@ class Executor {
   virtual ~Executor() = default;
   virtual int capacity() const = 0;    // slots in all
   virtual int free_slots() const = 0;  // slots not taken now
-  // Starts argv (wetsim and its arguments) for run_id on `slots` slots (at most the capacity),
-  // its stdout and stderr appended to log_path.
-  virtual WorkerPlace start(const std::string& run_id, const std::vector<std::string>& argv,
-                            const std::string& log_path, int slots) = 0;
+  virtual std::string describe() const = 0;  // "2 local workers", "Slurm job arrays"
+  // Starts the workers (each on at most the capacity), their stdout and stderr appended to
+  // their folder's worker.log. Throws ExecutorError if none could be started.
+  virtual std::vector<WorkerPlace> start(const std::vector<WorkerStart>& batch) = 0;
   virtual std::vector<WorkerEnd> poll() = 0;  // workers that ended since the last call
   virtual void stop_all() = 0;                // every worker: checkpoint and stop (exit 75)
+  // Whether workers go on without the driver (batch jobs): a stopping driver then leaves them
+  // running, and the next one takes them up again with reattach().
+  virtual bool outlives_driver() const { return false; }
+  // The store's running runs that this executor may still be running; returns the workers it
+  // watches from now on: those, and any the store does not know yet (a driver killed between
+  // submitting and recording).
+  virtual std::vector<WorkerPlace> reattach(const std::vector<wetstore::RunRecord>& running) {
+    (void)running;
+    return {};
+  }
 };
 
 // Child processes pinned to the cores of this process's affinity mask (jobs <= 0: all of them).

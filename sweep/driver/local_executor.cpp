@@ -4,6 +4,7 @@
 
 #include <map>
 
+#include "contract/run_folder_files.h"
 #include "driver/driver_lock.h"
 #include "driver/executor.h"
 #include "driver/worker_pool.h"
@@ -17,12 +18,19 @@ class LocalExecutor final : public Executor {
 
   int capacity() const override { return pool_.capacity(); }
   int free_slots() const override { return pool_.free(); }
+  std::string describe() const override {
+    return std::to_string(pool_.capacity()) + " local workers";
+  }
 
-  WorkerPlace start(const std::string& run_id, const std::vector<std::string>& argv,
-                    const std::string& log_path, int slots) override {
-    const pid_t pid = pool_.start(argv, log_path, slots);
-    run_of_[pid] = run_id;
-    return {host_name(), pid};
+  std::vector<WorkerPlace> start(const std::vector<WorkerStart>& batch) override {
+    std::vector<WorkerPlace> places;
+    for (const WorkerStart& w : batch) {
+      const pid_t pid = pool_.start(w.resume_now ? w.resume_argv : w.fresh_argv,
+                                    w.dir + "/" + wetcontract::kWorkerLog, w.slots);
+      run_of_[pid] = w.run_id;
+      places.push_back({w.run_id, host_name(), pid, ""});
+    }
+    return places;
   }
 
   std::vector<WorkerEnd> poll() override {
@@ -30,7 +38,7 @@ class LocalExecutor final : public Executor {
     for (const WorkerExit& e : pool_.reap()) {
       const auto it = run_of_.find(e.pid);
       if (it == run_of_.end()) continue;  // not a worker of this executor
-      ended.push_back({it->second, e.signaled, e.code, e.lost});
+      ended.push_back({it->second, e.signaled, e.code, e.lost, "", ""});
       run_of_.erase(it);
     }
     return ended;

@@ -33,8 +33,10 @@ bool is_our_worker(std::int64_t pid, const fs::path& dir) {
 
 }  // namespace
 
-void stop_orphans(wetstore::Store& store, const std::string& host, const fs::path& root) {
+void stop_orphans(wetstore::Store& store, const std::string& host, const fs::path& root,
+                  const std::map<std::string, wetstore::RunRecord>& watched) {
   for (const wetstore::RunRecord& r : store.runs(std::nullopt, RunState::kRunning)) {
+    if (watched.contains(r.run_id)) continue;
     const fs::path dir = root / r.run_id;
     if (r.host != host) {
       std::cerr << fmt::format(

@@ -5,13 +5,16 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 
 #include "run_store.h"
 
 namespace wetsweep {
 
+// Runs in `watched` (an executor's jobs it took up again) are left alone.
 void stop_orphans(wetstore::Store& store, const std::string& host,
-                  const std::filesystem::path& root);
+                  const std::filesystem::path& root,
+                  const std::map<std::string, wetstore::RunRecord>& watched);
 
 }  // namespace wetsweep

@@ -35,26 +35,33 @@ using namespace wetcontract;  // the run folder's files, wetsim's exit codes
 std::atomic<int> g_stop{0};
 void on_stop(int sig) { g_stop.store(sig); }
 
-// The worker's command line for a run: resume from a checkpoint if there is one, else start
-// afresh (clearing what an attempt that died before its first checkpoint left).
+// The worker for a run: a resume from its checkpoint if there is one, else a fresh start
+// (clearing what an attempt that died before its first checkpoint left). Both command lines
+// go with it: a batch script chooses again when its allocation starts.
 // A continuation (an extended bisection trial) goes on from its source run's folder; wetsim
 // starts from the beginning by itself if that folder's continuation state is gone.
-std::vector<std::string> worker_command(const std::string& wetsim, const RunRecord& run,
-                                        const fs::path& dir, const Store& store,
-                                        const fs::path& root) {
-  if (has_checkpoint(dir)) return {wetsim, "run", "--resume", dir.string(), "--quiet"};
-  for (const char* f : {kSpecFile, kRunFile, kRunFileTmp, kProgressFile, kRequestFile}) {
-    fs::remove(dir / f);
+WorkerStart worker_for(const std::string& wetsim, const RunRecord& run, const fs::path& dir,
+                       const Store& store, const fs::path& root, int slots) {
+  WorkerStart w;
+  w.run_id = run.run_id;
+  w.dir = dir.string();
+  w.slots = slots;
+  w.resume_argv = {wetsim, "run", "--resume", dir.string(), "--quiet"};
+  w.resume_now = has_checkpoint(dir);
+  if (!w.resume_now) {
+    for (const char* f : {kSpecFile, kRunFile, kRunFileTmp, kProgressFile, kRequestFile}) {
+      fs::remove(dir / f);
+    }
   }
   fs::create_directories(dir);
-  std::ofstream(dir / kRequestFile) << run.spec_json << "\n";
-  std::vector<std::string> cmd = {wetsim,  "run",        (dir / kRequestFile).string(),
-                                  "--out", dir.string(), "--quiet"};
+  // request.json stays beside the checkpoints: a batch script may need the fresh start.
+  if (!fs::exists(dir / kRequestFile)) std::ofstream(dir / kRequestFile) << run.spec_json << "\n";
+  w.fresh_argv = {wetsim, "run", (dir / kRequestFile).string(), "--out", dir.string(), "--quiet"};
   if (const auto c = store.continuation(run.run_id)) {
-    cmd.push_back("--continue-from");
-    cmd.push_back((root / c->source_run_id).string());
+    w.fresh_argv.push_back("--continue-from");
+    w.fresh_argv.push_back((root / c->source_run_id).string());
   }
-  return cmd;
+  return w;
 }
 
 // A run with numerics.threads = t takes t cores of the pool (all of them if it has fewer).
@@ -68,19 +75,23 @@ int threads_of(const RunRecord& run) {
 class Session {
  public:
   Session(Store& store, const DriverOptions& opt, std::vector<std::int64_t> studies,
-          int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans = {})
+          int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans,
+          std::unique_ptr<Executor> executor, bool once)
       : plans_(std::move(plans)),
         store_(store),
         opt_(opt),
         wetsim_(find_wetsim(opt.wetsim)),
         studies_(std::move(studies)),
         max_attempts_(max_attempts),
-        executor_(make_local_executor(opt.jobs)),
+        executor_(std::move(executor)),
+        once_(once),
         root_(fs::absolute(opt.db).parent_path()) {}
 
   int run() {
-    stop_orphans(store_, host_name(), root_);
-    ProgressView view(opt_.live, std::cerr, studies_);
+    std::map<std::string, RunRecord> running;  // by run id
+    reattach(running);
+    stop_orphans(store_, host_name(), root_, running);
+    ProgressView view(opt_.live && !once_, std::cerr, studies_);
     // The plans first: a relaunch unlinked every run, and they link their trials and branches
     // again, failed ones included, so that --retry-failed finds them.
     advance_plans(view);
@@ -88,36 +99,19 @@ class Session {
       reset_failed();
       advance_plans(view);
     }
-    std::vector<RunRecord> queue = todo();
-    view.log(fmt::format("wetsweep: {} runs to do on {} workers (store {})", queue.size(),
-                         executor_->capacity(), store_.path()));
-    std::map<std::string, RunRecord> running;  // by run id
+    std::vector<RunRecord> queue = todo(running);
+    if (!once_) {
+      view.log(fmt::format("wetsweep: {} runs to do on {} (store {})", queue.size(),
+                           executor_->describe(), store_.path()));
+    }
     bool stopping = false;
-    while ((!stopping && !queue.empty()) || !running.empty()) {
+    for (;;) {
       if (g_stop.load() != 0 && !stopping) {
         stopping = true;
+        if (executor_->outlives_driver()) break;  // its jobs go on without us
         view.log(
             fmt::format("wetsweep: stopping: asking {} workers to checkpoint", running.size()));
         executor_->stop_all();
-      }
-      while (!stopping && !queue.empty()) {
-        const int slots = std::min(threads_of(queue.front()), executor_->capacity());
-        if (executor_->free_slots() < slots) break;  // the front run waits for its cores
-        RunRecord r = queue.front();
-        queue.erase(queue.begin());
-        const fs::path dir = root_ / r.run_id;
-        if (fs::exists(dir / kResultFile)) {  // finished while no driver watched
-          ingest(store_, r, dir);
-          continue;
-        }
-        const WorkerPlace place =
-            executor_->start(r.run_id, worker_command(wetsim_, r, dir, store_, root_),
-                             (dir / kWorkerLog).string(), slots);
-        store_.mark_running(r.run_id, place.host, place.pid, now_unix());
-        r.attempts += 1;
-        running[r.run_id] = r;
-        view.log(fmt::format("wetsweep: started {} (attempt {}, pid {})", describe(r), r.attempts,
-                             place.pid));
       }
       const std::vector<WorkerEnd> ended = executor_->poll();
       for (const WorkerEnd& e : ended) {
@@ -131,30 +125,90 @@ class Session {
           // The results may call for new runs (the next bisection round, branches of a
           // parent that solidified): the store is the queue.
           advance_plans(view);
-          queue.clear();
-          for (RunRecord& r : todo()) {
-            if (!running.contains(r.run_id)) queue.push_back(std::move(r));
-          }
+          queue = todo(running);
         }
       }
+      if (!stopping) start_ready(queue, running, view);
+      if (once_ || ((stopping || queue.empty()) && running.empty())) break;
       view.update(store_, running, root_);
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
     view.done();
     refresh_points();
     if (stopping) {
-      std::cerr << fmt::format(
-          "wetsweep: interrupted; every run kept its checkpoint. Resume with: wetsweep resume "
-          "--db {}\n",
-          store_.path());
+      std::cerr << (executor_->outlives_driver()
+                        ? fmt::format("wetsweep: stopped; {} runs go on in their Slurm jobs. "
+                                      "Take them up again with: wetsweep sync --db {}\n",
+                                      running.size(), store_.path())
+                        : fmt::format("wetsweep: interrupted; every run kept its checkpoint. "
+                                      "Resume with: wetsweep resume --db {}\n",
+                                      store_.path()));
       return kExitInterrupted;  // wetsweep's own exit says the same as wetsim's
     }
-    int failed = 0;
-    for (const auto id : studies_) failed += store_.counts(id)[RunState::kFailed];
+    int failed = 0, open = 0;
+    for (const auto id : studies_) {
+      auto counts = store_.counts(id);
+      failed += counts[RunState::kFailed];
+      open += counts[RunState::kPending] + counts[RunState::kRunning] +
+              counts[RunState::kInterrupted];
+    }
+    if (open > 0) return kSessionInProgress;  // a single pass (sync) left work in flight
     return failed > 0 ? 1 : 0;
   }
 
  private:
+  // The workers an executor whose jobs outlive the driver still runs (or ran while no
+  // driver watched): the session watches them again; one the store did not know yet (its
+  // driver was killed right after submitting it) is recorded now.
+  void reattach(std::map<std::string, RunRecord>& running) {
+    std::vector<RunRecord> in_store;
+    for (const RunRecord& r : store_.runs(std::nullopt, RunState::kRunning)) {
+      if (!r.job.empty()) in_store.push_back(r);
+    }
+    for (const WorkerPlace& p : executor_->reattach(in_store)) {
+      auto r = store_.run(p.run_id);
+      if (!r) continue;  // a run of another store's folder layout: not ours
+      if (r->state != RunState::kRunning || r->job != p.job) {
+        store_.mark_running(p.run_id, p.host, p.pid, now_unix(), p.job);
+        r = store_.run(p.run_id);
+      }
+      running[p.run_id] = *r;
+    }
+  }
+
+  // Starts what the queue's front allows: a batch of runs, as many as there are free slots.
+  void start_ready(std::vector<RunRecord>& queue, std::map<std::string, RunRecord>& running,
+                   ProgressView& view) {
+    std::vector<WorkerStart> batch;
+    std::map<std::string, RunRecord> starting;
+    int taken = 0;
+    while (!queue.empty()) {
+      const int slots = std::min(threads_of(queue.front()), executor_->capacity());
+      if (executor_->free_slots() - taken < slots) break;  // the front run waits for its cores
+      RunRecord r = queue.front();
+      queue.erase(queue.begin());
+      const fs::path dir = root_ / r.run_id;
+      if (fs::exists(dir / kResultFile)) {  // finished while no driver watched
+        ingest(store_, r, dir);
+        continue;
+      }
+      batch.push_back(worker_for(wetsim_, r, dir, store_, root_, slots));
+      starting[r.run_id] = r;
+      taken += slots;
+    }
+    if (batch.empty()) return;
+    for (const WorkerPlace& place : executor_->start(batch)) {
+      store_.mark_running(place.run_id, place.host, place.pid, now_unix(), place.job);
+      RunRecord r = starting.at(place.run_id);
+      r.attempts += 1;
+      r.job = place.job;
+      view.log(fmt::format("wetsweep: started {} (attempt {}, {})", describe(r), r.attempts,
+                           place.job.empty() ? fmt::format("pid {}", place.pid)
+                                             : "job " + place.job));
+      running[place.run_id] = r;
+    }
+  }
+
   // A failed run's folder holds the failure (result.json) and maybe checkpoints of the state
   // that went wrong: clear it all, so the run starts from its preparation again.
   void reset_failed() {
@@ -189,11 +243,12 @@ class Session {
     if (!plans_.empty()) refresh_points();  // closed chains give their points an F_s
   }
 
-  std::vector<RunRecord> todo() const {
+  std::vector<RunRecord> todo(const std::map<std::string, RunRecord>& running) const {
     std::map<std::string, RunRecord> all;
     for (const auto id : studies_) {
       for (const RunRecord& r : store_.runs(id)) {
-        if (r.state == RunState::kPending || r.state == RunState::kInterrupted) all[r.run_id] = r;
+        const bool waiting = r.state == RunState::kPending || r.state == RunState::kInterrupted;
+        if (waiting && !running.contains(r.run_id)) all[r.run_id] = r;
       }
     }
     std::vector<RunRecord> q;
@@ -218,7 +273,10 @@ class Session {
         ingest(store_, r, dir);
         return std::nullopt;
       }
-      store_.mark_state(r.run_id, RunState::kInterrupted, "worker exit status lost", -1, 0, 0, t);
+      store_.mark_state(r.run_id, RunState::kInterrupted,
+                        e.job.empty() ? "worker exit status lost"
+                                      : fmt::format("no record of how job {} ended", e.job),
+                        -1, checkpoint_step(dir), 0, t);
       return stopping ? std::nullopt : store_.run(r.run_id);
     }
     if (!e.signaled && e.code == kExitOk) {
@@ -227,6 +285,7 @@ class Session {
       return std::nullopt;
     }
     const std::int64_t step = checkpoint_step(dir);
+    if (!e.cluster_end.empty()) return ended_by_cluster(r, e, step, view);
     if (!e.signaled && e.code == kExitInterrupted) {
       store_.mark_state(r.run_id, RunState::kInterrupted, "", kExitInterrupted, step, 0, t);
       if (stopping) return std::nullopt;
@@ -257,6 +316,28 @@ class Session {
     return store_.run(r.run_id);
   }
 
+  // The batch system ended the job (scancel, time limit, node failure, preemption): not the
+  // run's fault, so it goes on from its checkpoint. Only an attempt that left no newer
+  // checkpoint counts against the retry limit, so that a run the cluster keeps killing
+  // before it can checkpoint stops at last.
+  std::optional<RunRecord> ended_by_cluster(const RunRecord& r, const WorkerEnd& e,
+                                            std::int64_t step, ProgressView& view) {
+    const std::string why = fmt::format("Slurm job {} ended {}", e.job, e.cluster_end);
+    const bool progressed = step > r.last_checkpoint_step;
+    if (!progressed && r.attempts >= max_attempts_) {
+      store_.mark_state(r.run_id, RunState::kFailed,
+                        fmt::format("{}, attempt {} of {}, without a newer checkpoint", why,
+                                    r.attempts, max_attempts_),
+                        e.code, step, 0, now_unix());
+      view.log(fmt::format("wetsweep: FAILED {}: {} (no progress)", describe(r), why));
+      return std::nullopt;
+    }
+    store_.mark_state(r.run_id, RunState::kInterrupted, why, e.code, step, 0, now_unix());
+    view.log(fmt::format("wetsweep: {} ({}); going on from its checkpoint at step {}", describe(r),
+                         why, step));
+    return store_.run(r.run_id);
+  }
+
   void refresh_points() {
     for (const auto id : studies_) store_.refresh_points(id);
   }
@@ -268,6 +349,7 @@ class Session {
   std::vector<std::int64_t> studies_;
   int max_attempts_;
   std::unique_ptr<Executor> executor_;  // where the workers run
+  bool once_;                           // one pass: book the ends, start what is ready, return
   fs::path root_;
 };
 
@@ -288,9 +370,13 @@ void install_stop_handlers() {
   sigprocmask(SIG_UNBLOCK, &set, nullptr);
 }
 
+bool stop_requested() { return g_stop.load() != 0; }
+
 int run_session(Store& store, const DriverOptions& opt, std::vector<std::int64_t> studies,
-                int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans) {
-  Session session(store, opt, std::move(studies), max_attempts, std::move(plans));
+                int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans,
+                std::unique_ptr<Executor> executor, bool once) {
+  Session session(store, opt, std::move(studies), max_attempts, std::move(plans),
+                  std::move(executor), once);
   return session.run();
 }
 

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "driver/driver.h"
+#include "driver/executor.h"
 #include "plans/adaptive_plan.h"
 #include "run_store.h"
 
@@ -15,9 +16,16 @@ namespace wetsweep {
 
 // SIGINT and SIGTERM ask the session to stop: the workers checkpoint, the session returns 75.
 void install_stop_handlers();
+bool stop_requested();  // a SIGINT or SIGTERM came
 
-// Runs the unfinished runs of `studies` until done (0), some failed (1) or stopped (75).
+// run_session's answer after a single pass that left runs in flight or queued.
+inline constexpr int kSessionInProgress = -1;
+
+// Runs the unfinished runs of `studies` on `executor` until done (0), some failed (1) or
+// stopped (75). With `once`, makes one pass instead: books the workers that ended, advances
+// the plans, starts what is ready, and returns (kSessionInProgress if work remains).
 int run_session(wetstore::Store& store, const DriverOptions& opt, std::vector<std::int64_t> studies,
-                int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans);
+                int max_attempts, std::vector<std::unique_ptr<AdaptivePlan>> plans,
+                std::unique_ptr<Executor> executor, bool once);
 
 }  // namespace wetsweep

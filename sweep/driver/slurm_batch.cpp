@@ -30,24 +30,29 @@ std::string command_line(const std::vector<std::string>& argv) {
   return s;
 }
 
-}  // namespace
-
-std::string slurm_batch_script(const SlurmOptions& o, const SlurmTask& t) {
-  using namespace wetcontract;
-  const std::string log = t.run_dir + "/" + kWorkerLog;
-  std::string s = "#!/bin/bash\n";
-  s += fmt::format("#SBATCH --job-name={}\n", t.job_name);
-  s += fmt::format("#SBATCH --output={}\n", log);
-  s += "#SBATCH --open-mode=append\n";  // every allocation's output in one worker.log
+// What an allocation needs, the same for a run's script and an array's.
+std::string resource_lines(const SlurmOptions& o, int cpus) {
+  std::string s = "#SBATCH --open-mode=append\n";  // every allocation's output in one worker.log
   s += fmt::format("#SBATCH --time={}\n", o.time_limit);
   s += fmt::format("#SBATCH --signal=B:USR1@{}\n", o.signal_seconds);
-  s += fmt::format("#SBATCH --cpus-per-task={}\n", t.cpus);
+  s += fmt::format("#SBATCH --cpus-per-task={}\n", cpus);
   s += "#SBATCH --ntasks=1\n";
   if (!o.partition.empty()) s += fmt::format("#SBATCH --partition={}\n", o.partition);
   if (!o.account.empty()) s += fmt::format("#SBATCH --account={}\n", o.account);
   if (!o.qos.empty()) s += fmt::format("#SBATCH --qos={}\n", o.qos);
   if (!o.memory.empty()) s += fmt::format("#SBATCH --mem={}\n", o.memory);
   for (const std::string& e : o.extra) s += fmt::format("#SBATCH {}\n", e);
+  return s;
+}
+
+}  // namespace
+
+std::string slurm_batch_script(const SlurmOptions& o, const SlurmTask& t) {
+  using namespace wetcontract;
+  std::string s = "#!/bin/bash\n";
+  s += fmt::format("#SBATCH --job-name={}\n", t.job_name);
+  s += fmt::format("#SBATCH --output={}/{}\n", t.run_dir, kWorkerLog);
+  s += resource_lines(o, t.cpus);
   s += fmt::format("cd {} || exit 4\n", shell_quote(t.run_dir));
   // Slurm's warning (USR1) and scancel's TERM go to wetsim, which checkpoints and exits 75.
   s += "forward() { kill -\"$1\" \"$pid\" 2>/dev/null; }\n";
@@ -57,13 +62,26 @@ std::string slurm_batch_script(const SlurmOptions& o, const SlurmTask& t) {
     s += fmt::format("{}[ -e {} ]", i ? " || " : "", kCheckpointFiles[i]);
   }
   s += "; then\n";
-  s += fmt::format("  {} &\nelse\n  {} &\nfi\n", command_line(t.resume_argv),
-                   command_line(t.fresh_argv));
+  // No checkpoint: what an attempt left before its first one is of no use.
+  s += fmt::format("  {} &\nelse\n  rm -f {} {} {} {}\n  {} &\nfi\n", command_line(t.resume_argv),
+                   kSpecFile, kRunFile, kRunFileTmp, kProgressFile, command_line(t.fresh_argv));
   // A trapped signal ends `wait` early: wait again until wetsim itself has ended.
   s += "pid=$!\nwhile :; do\n  wait \"$pid\"\n  rc=$?\n  kill -0 \"$pid\" 2>/dev/null || "
        "break\ndone\n";
   s += "echo \"wetsweep: allocation $SLURM_JOB_ID on $(hostname): wetsim exited $rc\" >&2\n";
   s += "exit $rc\n";
+  return s;
+}
+
+std::string slurm_array_script(const SlurmOptions& o, const SlurmArray& a) {
+  std::string s = "#!/bin/bash\n";
+  s += fmt::format("#SBATCH --job-name={}\n", a.job_name);
+  s += fmt::format("#SBATCH --array=0-{}%{}\n", a.tasks - 1, o.throttle);
+  s += fmt::format("#SBATCH --output={}/tasks/%a/{}\n", a.folder, wetcontract::kWorkerLog);
+  s += resource_lines(o, a.cpus);
+  // exec: the run's script becomes the batch shell, which Slurm's warning signal reaches.
+  s += fmt::format("exec /bin/bash {}/tasks/\"$SLURM_ARRAY_TASK_ID\"/{}\n",
+                   shell_quote(a.folder), wetcontract::kSlurmScriptFile);
   return s;
 }
 

@@ -23,6 +23,18 @@ struct SlurmTask {
 
 std::string slurm_batch_script(const SlurmOptions& options, const SlurmTask& task);
 
+// One submission of several runs: a job array whose task i runs the batch script of the i-th
+// run, in its folder. The submission folder holds tasks/I, a link to task I's run folder, so
+// that each task's output lands in its own run's worker.log; the array line (with Slurm's
+// %K throttle) is in the script, so that `sbatch array.sbatch` resubmits it by hand.
+struct SlurmArray {
+  std::string job_name;  // the driver finds its tasks in squeue by it
+  std::string folder;    // absolute: the submission folder
+  int tasks = 1;
+  int cpus = 1;
+};
+std::string slurm_array_script(const SlurmOptions& options, const SlurmArray& array);
+
 // A word for the shell: single-quoted, with embedded single quotes escaped.
 std::string shell_quote(const std::string& word);
 

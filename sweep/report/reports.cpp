@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "driver/executor.h"
 #include "driver/progress_view.h"
+#include "driver/slurm_queue.h"
 #include "report/eq15.h"
 #include "report/results_view.h"
 #include "run_store.h"
@@ -62,19 +64,41 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
                  std::ostream& out) {
   auto store = open_existing(db);
   const fs::path root = fs::absolute(db).parent_path();
+  // What the cluster says of the runs in Slurm jobs, asked once: a job that has left the
+  // queue ended, and the next sync books how.
+  std::optional<std::map<std::string, QueuedTask>> queue;
+  std::string queue_error;
+  for (const auto& r : store->runs(std::nullopt, RunState::kRunning)) {
+    if (r.job.empty() || queue || !queue_error.empty()) continue;
+    try {
+      queue = SlurmCluster().queued();
+    } catch (const ExecutorError& e) {
+      queue_error = e.what();
+    }
+  }
   for (const std::string& name : store->study_names()) {
     if (study && name != *study) continue;
     const std::int64_t id = *store->study_id(name);
     const auto c = store->counts(id);
-    out << fmt::format("study {}: pending {}, running {}, interrupted {}, done {}, failed {}\n",
+    const std::string backend = store->study_backend(id).first;
+    out << fmt::format("study {}: pending {}, running {}, interrupted {}, done {}, failed {}{}\n",
                        name, c.at(RunState::kPending), c.at(RunState::kRunning),
-                       c.at(RunState::kInterrupted), c.at(RunState::kDone),
-                       c.at(RunState::kFailed));
+                       c.at(RunState::kInterrupted), c.at(RunState::kDone), c.at(RunState::kFailed),
+                       backend == "local" ? "" : " (on " + backend + ")");
     for (const auto& r : store->runs(id)) {
       if (r.state == RunState::kDone) continue;
       std::string line = fmt::format("  {} {:<11} attempts {} checkpoint at step {} {}", r.run_id,
                                      wetstore::to_string(r.state), r.attempts,
                                      r.last_checkpoint_step, r.point_json);
+      if (r.state == RunState::kRunning && !r.job.empty()) {
+        if (queue && queue->contains(r.job)) {
+          line += fmt::format("  job {} {}", r.job, queue->at(r.job).state);
+        } else if (queue) {
+          line += fmt::format("  job {} has ended (wetsweep sync books it)", r.job);
+        } else {
+          line += fmt::format("  job {} (the queue did not answer: {})", r.job, queue_error);
+        }
+      }
       if (const auto p = read_progress(root / r.run_id)) {
         line += fmt::format("  t = {:.0f} tau, {:.0f}% of planned steps, {:.3g} particle-steps/s",
                             p->forcing_time, 100 * p->fraction, p->particle_steps_per_second);

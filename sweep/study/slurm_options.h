@@ -14,6 +14,7 @@ struct SlurmOptions {
   std::string time_limit = "1-00:00:00";  // sbatch --time, per allocation ("time")
   int signal_seconds = 300;               // checkpoint this long before the time limit
   std::string memory;                     // sbatch --mem; empty: the cluster's default
+  int throttle = 100;                     // at most this many of the study's tasks at once (%K)
   std::vector<std::string> extra;         // further sbatch options, each "--name[=value]"
 };
 

@@ -31,13 +31,13 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
         fmt::format("study {}: slurm{}{}: {}", file, key.empty() ? "" : ".", key, why));
   };
   if (!b.is_object()) fail("", "wrong type (allowed: object)");
-  static const std::vector<std::string> kKeys = {"partition", "account",        "qos",  "time",
-                                                 "memory",    "signal_seconds", "extra"};
+  static const std::vector<std::string> kKeys = {
+      "partition", "account", "qos", "time", "memory", "signal_seconds", "throttle", "extra"};
   for (const auto& [k, v] : b.items()) {
     if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) {
       fail(k,
            "unknown key (allowed: partition, account, qos, time, memory, signal_seconds, "
-           "extra)");
+           "throttle, extra)");
     }
   }
   // A name Slurm accepts, and nothing that could end the #SBATCH line.
@@ -86,6 +86,14 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
     fail("signal_seconds",
          fmt::format("{} s is not below the time limit {} ({} s)", o.signal_seconds, o.time_limit,
                      slurm_time_seconds(o.time_limit)));
+  }
+  if (b.contains("throttle")) {
+    const auto& v = b["throttle"];
+    if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 100000) {
+      fail("throttle",
+           fmt::format("got {}; allowed: an integer from 1 to 100000 (tasks at once)", v.dump()));
+    }
+    o.throttle = v.get<int>();
   }
   if (b.contains("extra")) {
     static const std::regex kOption(R"(^--[a-z][a-z0-9-]*(=[^\s'"\\]+)?$)");

@@ -1,0 +1,226 @@
+#include "driver/slurm_executor.h"
+
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <regex>
+
+#include "contract/run_folder_files.h"
+#include "driver/slurm_batch.h"
+#include "driver/slurm_queue.h"
+
+namespace wetsweep {
+namespace {
+
+namespace fs = std::filesystem;
+using wetstore::RunRecord;
+
+constexpr int kUnlimited = 1 << 20;  // the cluster queues what it cannot run yet
+constexpr const char* kHost = "slurm";
+constexpr const char* kRunsList = "runs.txt";  // task i runs the i-th run id
+constexpr const char* kArrayScript = "array.sbatch";
+
+// A file written whole or not at all (a driver killed mid-write leaves the old one).
+void write_file(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) throw ExecutorError(fmt::format("{}: cannot write", tmp.string()));
+  }
+  fs::rename(tmp, path);
+}
+
+// sbatch reads #SBATCH lines word by word and expands % in --output: a run folder path
+// must be plain to appear there.
+void check_plain_path(const fs::path& p) {
+  static const std::regex kPlain(R"(^[A-Za-z0-9_./+,:=@-]+$)");
+  if (!std::regex_match(p.string(), kPlain)) {
+    throw ExecutorError(fmt::format(
+        "{}: the Slurm backend needs a store folder whose path has no spaces, quotes, '%' or "
+        "'$' (sbatch reads it from #SBATCH lines); move the store or use --db elsewhere",
+        p.string()));
+  }
+}
+
+class SlurmExecutor final : public Executor {
+ public:
+  SlurmExecutor(fs::path root, SlurmOptions options)
+      : root_(std::move(root)), options_(std::move(options)), tag_(submission_tag(root_)) {}
+
+  int capacity() const override { return kUnlimited; }
+  int free_slots() const override { return kUnlimited; }
+  bool outlives_driver() const override { return true; }
+  std::string describe() const override {
+    return fmt::format("Slurm (job arrays, {} tasks at once each)", options_.throttle);
+  }
+  void stop_all() override {}  // the jobs go on; the next driver takes them up again
+
+  std::vector<WorkerPlace> start(const std::vector<WorkerStart>& batch) override {
+    check_plain_path(root_);
+    std::map<int, std::vector<const WorkerStart*>> by_cpus;  // one array per core count
+    for (const WorkerStart& w : batch) by_cpus[w.slots].push_back(&w);
+    std::vector<WorkerPlace> places;
+    for (const auto& [cpus, group] : by_cpus) {
+      std::size_t next = 0;
+      for (const int n : array_chunks(static_cast<int>(group.size()), cluster_.max_array_size())) {
+        std::vector<const WorkerStart*> chunk(group.begin() + next, group.begin() + next + n);
+        next += static_cast<std::size_t>(n);
+        for (WorkerPlace& p : submit(chunk, cpus)) places.push_back(std::move(p));
+      }
+    }
+    return places;
+  }
+
+  std::vector<WorkerEnd> poll() override {
+    if (watched_.empty()) return {};
+    const auto queued = cluster_.queued();
+    std::vector<std::string> gone;
+    for (const auto& [job, run] : watched_) {
+      if (!queued.contains(job)) gone.push_back(job);
+    }
+    if (gone.empty()) return {};
+    const auto ends = cluster_.ends(gone);
+    std::vector<WorkerEnd> out;
+    for (const std::string& job : gone) {
+      WorkerEnd e;
+      e.run_id = watched_.at(job);
+      e.job = job;
+      const auto it = ends.find(job);
+      if (it == ends.end()) {
+        e.lost = true;  // no record kept (accounting off, jobcomp elsewhere): the folder tells
+      } else if (ended_by_cluster(it->second.state)) {
+        e.cluster_end = it->second.state;
+        e.code = it->second.exit_code;
+      } else if (it->second.signal != 0) {
+        e.signaled = true;
+        e.code = it->second.signal;
+      } else {
+        e.code = it->second.exit_code;
+      }
+      watched_.erase(job);
+      out.push_back(std::move(e));
+    }
+    return out;
+  }
+
+  std::vector<WorkerPlace> reattach(const std::vector<RunRecord>& running) override {
+    const auto queued = cluster_.queued();
+    std::map<std::string, std::string> job_of;  // by run
+    // What the queue holds of this store's submissions, whatever the store recorded.
+    const std::string prefix = "wetsweep-" + tag_ + "-";
+    std::map<std::string, std::vector<std::string>> lists;  // by submission
+    for (const auto& [job, task] : queued) {
+      if (task.name.rfind(prefix, 0) != 0) continue;
+      const auto underscore = job.find('_');
+      if (underscore == std::string::npos) continue;
+      const std::string submission = task.name.substr(prefix.size());
+      if (!lists.contains(submission)) lists[submission] = read_list(submission);
+      const auto& list = lists[submission];
+      std::size_t index = 0;
+      try {
+        index = std::stoul(job.substr(underscore + 1));
+      } catch (const std::exception&) {
+        continue;
+      }
+      if (index < list.size()) job_of.emplace(list[index], job);
+    }
+    for (const RunRecord& r : running) {
+      if (!r.job.empty()) job_of.emplace(r.run_id, r.job);  // ended: the first poll books it
+    }
+    std::vector<WorkerPlace> places;
+    for (const auto& [run, job] : job_of) {
+      watched_[job] = run;
+      places.push_back({run, kHost, 0, job});
+    }
+    return places;
+  }
+
+ private:
+  std::vector<std::string> read_list(const std::string& submission) const {
+    std::ifstream f(root_ / "slurm" / submission / kRunsList);
+    std::vector<std::string> ids;
+    for (std::string id; std::getline(f, id);) ids.push_back(id);
+    return ids;
+  }
+
+  // One array: its folder, each run's batch script, then sbatch.
+  std::vector<WorkerPlace> submit(const std::vector<const WorkerStart*>& runs, int cpus) {
+    const std::string name = fmt::format(
+        "{:%Y%m%d-%H%M%S}-{}-{}", fmt::localtime(std::chrono::system_clock::to_time_t(
+                                      std::chrono::system_clock::now())),
+        ::getpid(), ++submissions_);
+    const fs::path folder = root_ / "slurm" / name;
+    fs::create_directories(folder / "tasks");
+    std::string list;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const WorkerStart& w = *runs[i];
+      check_plain_path(w.dir);
+      write_file(fs::path(w.dir) / wetcontract::kSlurmScriptFile,
+                 slurm_batch_script(options_, {"wetsim-" + w.run_id, w.dir, cpus, w.fresh_argv,
+                                               w.resume_argv}));
+      fs::create_directory_symlink(w.dir, folder / "tasks" / std::to_string(i));
+      list += w.run_id + "\n";
+    }
+    // The list before sbatch: a driver killed right after sbatch finds the tasks through it.
+    write_file(folder / kRunsList, list);
+    const SlurmArray array{"wetsweep-" + tag_ + "-" + name, folder.string(),
+                           static_cast<int>(runs.size()), cpus};
+    write_file(folder / kArrayScript, slurm_array_script(options_, array));
+    const std::string id = cluster_.submit({}, (folder / kArrayScript).string());
+    std::vector<WorkerPlace> places;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const std::string job = fmt::format("{}_{}", id, i);
+      watched_[job] = runs[i]->run_id;
+      places.push_back({runs[i]->run_id, kHost, 0, job});
+    }
+    return places;
+  }
+
+  fs::path root_;
+  SlurmOptions options_;
+  std::string tag_;
+  SlurmCluster cluster_;
+  std::map<std::string, std::string> watched_;  // run id by job
+  int submissions_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Executor> make_slurm_executor(const fs::path& root, const SlurmOptions& options) {
+  return std::make_unique<SlurmExecutor>(root, options);
+}
+
+std::vector<std::string> runs_still_queued(const std::vector<RunRecord>& runs) {
+  std::vector<std::string> out;
+  bool any = false;
+  for (const RunRecord& r : runs) any = any || !r.job.empty();
+  if (!any) return out;
+  const auto queued = SlurmCluster().queued();
+  for (const RunRecord& r : runs) {
+    if (!r.job.empty() && queued.contains(r.job)) out.push_back(r.run_id + " (job " + r.job + ")");
+  }
+  return out;
+}
+
+std::vector<int> array_chunks(int n, int max_array_size) {
+  std::vector<int> sizes;
+  const int most = std::max(1, max_array_size);
+  for (int left = n; left > 0; left -= most) sizes.push_back(std::min(left, most));
+  return sizes;
+}
+
+std::string submission_tag(const fs::path& root) {
+  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a: the same on every build
+  for (const unsigned char c : fs::weakly_canonical(root).string()) {
+    h = (h ^ c) * 1099511628211ULL;
+  }
+  return fmt::format("{:08x}", h & 0xffffffffULL);
+}
+
+}  // namespace wetsweep

@@ -1,0 +1,34 @@
+// The Slurm executor: the session's workers as tasks of job arrays (sbatch --parsable, one
+// array per core count, chunked to the cluster's MaxArraySize), each task running its run's
+// batch script (slurm_batch.h) in the run folder on the shared file system. Its jobs outlive
+// the driver: the store keeps each run's job, and a submission's job name and folder
+// (STORE_FOLDER/slurm/NAME/) map its tasks back to runs, so that a driver started later, in
+// another shell or from cron, finds every task again from squeue alone, even one submitted
+// by a driver killed before it could record the job.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "driver/executor.h"
+#include "study/slurm_options.h"
+
+namespace wetsweep {
+
+std::unique_ptr<Executor> make_slurm_executor(const std::filesystem::path& root,
+                                              const SlurmOptions& options);
+
+// The runs among `runs` (running on Slurm by the store) whose job is still in the queue:
+// another backend must not take them over.
+std::vector<std::string> runs_still_queued(const std::vector<wetstore::RunRecord>& runs);
+
+// Sizes of the arrays that submit n tasks when an array holds at most max_array_size.
+std::vector<int> array_chunks(int n, int max_array_size);
+
+// The submissions of the store in folder `root` carry this in their job names (8 hex digits
+// of the folder's path), so that two stores never take each other's jobs.
+std::string submission_tag(const std::filesystem::path& root);
+
+}  // namespace wetsweep
