@@ -10,7 +10,7 @@ set(SIM_TESTS test_arrest_and_drift test_checkpoint test_cosine_field test_dynam
 set(STORE_TESTS test_store test_store_schema)
 set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_study)
 set(CLI_TESTS test_wetsweep_cli)
-set(SLURM_TESTS test_slurm_batch test_slurm_cluster)
+set(SLURM_TESTS test_slurm_cluster test_slurm_driver)
 
 function(wet_test name)
   add_executable(${name} ${name}.cpp)

@@ -1,0 +1,379 @@
+// The Slurm backend end to end, on the one-node cluster the fixture `slurm` starts: studies
+// launched with --backend slurm give the local backend's results bit for bit; a run longer
+// than its allocation chains across allocations; scancel, a driver killed with -9 and a
+// study moved between backends lose nothing; `sync` alone drives a bisection. Every wait is
+// on a state (the queue, the store, a file), bounded so that a hang fails instead of blocking.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <string>
+#include <thread>
+
+#include "driver/slurm_executor.h"
+#include "shell.h"
+#include "temp_dir.h"
+
+namespace wetsweep {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using wetsim::testing::Outcome;
+using wetsim::testing::sh;
+
+const std::string kSweep = WETSWEEP_EXE;
+
+void expect_cluster_up() {
+  // Up: idle, or running another test's jobs (the Slurm tests may run side by side).
+  const std::string node = sh("sinfo -h -o %T").output;
+  ASSERT_TRUE(node == "idle\n" || node == "mixed\n" || node == "allocated\n")
+      << "the cluster is not up (" << node << "; fixture slurm, logs in " << SLURM_DIR << "/log)";
+}
+
+// Polls `done` every 200 ms for at most `seconds`.
+bool wait_for(const std::function<bool()>& done, int seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return done();
+}
+
+std::string db(const std::string& dir) { return dir + "/store/wetsweep.sqlite"; }
+
+Outcome sweep(const std::string& dir, const std::string& args) {
+  return sh(kSweep + " --db " + db(dir) + " " + args);
+}
+
+// The ramp study of the local CLI tests: 124-132 disks, 2 x `seeds` runs; `hold` sets how
+// long each lasts (30: ~0.5 s; 400: several seconds, with a checkpoint every 2 s).
+std::string write_study(const std::string& dir, double hold, int seeds, const json& slurm = {}) {
+  json j = {
+      {"name", "tiny"},
+      {"measurement", "F_s"},
+      {"base",
+       {{"model", {{"L", 12}}},
+        {"preparation", {{"inflation_time", 5}}},
+        {"checkpoint", {{"every_seconds", 2}}},
+        {"forcing",
+         {{"schedule", "ramp"},
+          {"start", 0.04},
+          {"stop", 0.0},
+          {"stop_at_transition", true},
+          {"step", 0.01},
+          {"hold", hold},
+          {"initial_hold", hold},
+          {"arrest_rupture_rate_per_disk", 1.0 / 128}}}}},
+      {"axes", {{"model.phi", {0.68, 0.72}}, {"preparation.seed", {{"from", 1}, {"to", seeds}}}}}};
+  if (!slurm.is_null()) j["slurm"] = slurm;
+  fs::create_directories(dir);
+  const std::string path = dir + "/tiny.json";
+  std::ofstream(path) << j.dump(2);
+  return path;
+}
+
+std::string results_csv(const std::string& dir, const std::string& study) {
+  const Outcome o = sweep(dir, "results " + study + " --csv");
+  EXPECT_EQ(o.rc, 0) << o.output;
+  return o.output;
+}
+
+// Every run folder of `a`'s store against `b`'s: the same runs, each with the same steps in
+// result.json and the same run.h5 datasets; "" if so, else what differs.
+std::string compare_runs(const std::string& a, const std::string& b) {
+  std::string diff;
+  int runs = 0;
+  for (const auto& e : fs::directory_iterator(a + "/store")) {
+    const std::string id = e.path().filename();
+    if (!std::regex_match(id, std::regex("[0-9a-f]{16}"))) continue;
+    ++runs;
+    const fs::path other = fs::path(b) / "store" / id;
+    if (!fs::exists(other / "result.json")) {
+      diff += id + ": no result.json in " + b + "\n";
+      continue;
+    }
+    const json ra = json::parse(std::ifstream(e.path() / "result.json"));
+    const json rb = json::parse(std::ifstream(other / "result.json"));
+    if (ra["steps"] != rb["steps"] || ra["critical"] != rb["critical"]) {
+      diff += id + ": result.json differs\n";
+    }
+    const Outcome cmp = sh("/usr/bin/python3 " TEST_SOURCE_DIR "/h5_compare.py " +
+                           (e.path() / "run.h5").string() + " " + (other / "run.h5").string());
+    if (cmp.rc != 0) diff += id + ": run.h5 differs: " + cmp.output + "\n";
+  }
+  if (runs == 0) diff += a + ": no run folders\n";
+  return diff;
+}
+
+// The same study run locally, for reference (in a thread while the cluster works).
+std::thread local_reference(const std::string& dir, const std::string& study) {
+  return std::thread([=] {
+    const Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 1 launch " + study);
+    EXPECT_EQ(o.rc, 0) << o.output;
+  });
+}
+
+// This store's tasks in the queue (its submissions' job names carry its tag).
+int tasks_in_queue(const std::string& dir) {
+  const std::string tag = submission_tag(fs::path(dir) / "store");
+  const Outcome o = sh("squeue -h -r -o %j");
+  int n = 0;
+  for (std::size_t at = o.output.find(tag); at != std::string::npos;
+       at = o.output.find(tag, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+int count_of(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (auto at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
+  return n;
+}
+
+TEST(SlurmDriver, SmallStudyGivesTheLocalBackendsResults) {
+  expect_cluster_up();
+  const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "small");
+  const std::string study = write_study(dir, 30, 2, {{"time", "10"}, {"throttle", 3}});
+  std::thread ref = local_reference(dir + "/local", study);
+  const Outcome o = sweep(dir, "--backend slurm --poll-seconds 0.5 launch " + study);
+  ref.join();
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("4 runs, 4 new"), std::string::npos) << o.output;
+  EXPECT_EQ(count_of(o.output, "wetsweep: finished"), 4) << o.output;
+  EXPECT_EQ(results_csv(dir, "tiny"), results_csv(dir + "/local", "tiny"));
+  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+  // One array of four, throttled to three at once, and each run's own script for a
+  // resubmission by hand.
+  int arrays = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/store/slurm")) {
+    ++arrays;
+    std::ifstream f(e.path() / "array.sbatch");
+    const std::string script((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    EXPECT_NE(script.find("#SBATCH --array=0-3%3\n"), std::string::npos) << script;
+    EXPECT_NE(script.find("#SBATCH --time=10\n"), std::string::npos) << script;
+  }
+  EXPECT_EQ(arrays, 1);
+  const Outcome status = sweep(dir, "status");
+  EXPECT_NE(status.output.find("done 4, failed 0 (on slurm)"), std::string::npos)
+      << status.output;
+  for (const auto& e : fs::directory_iterator(dir + "/store")) {
+    if (fs::exists(e.path() / "result.json")) {
+      EXPECT_TRUE(fs::exists(e.path() / "wetsim.sbatch")) << e.path();
+    }
+  }
+}
+
+TEST(SlurmDriver, RunLongerThanItsAllocationChainsAcrossThreeAndEqualsALocalRun) {
+  expect_cluster_up();
+  const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "three");
+  // About two minutes of work on one core: more than two allocations, each cut short by the
+  // warning 45 s before its 1-minute limit (Slurm checks limits every 30 s, so the warning
+  // comes 15 to 45 s into an allocation). The checkpoint interval is long: only the warning
+  // makes one.
+  const json study = {
+      {"name", "long"},
+      {"measurement", "fixed"},
+      {"base",
+       {{"model", {{"L", 18}}},
+        {"forcing", {{"schedule", "fixed"}, {"F_e", 0.02}, {"duration", 20000}}},
+        {"output", {{"series_every", 10}, {"snapshot_every", 2000}}},
+        {"checkpoint", {{"every_seconds", 600}}}}},
+      {"axes", {{"preparation.seed", {1}}}},
+      {"slurm", {{"time", "1"}, {"signal_seconds", 45}}}};
+  fs::create_directories(dir);
+  std::ofstream(dir + "/long.json") << study.dump(2);
+  std::thread ref = local_reference(dir + "/local", dir + "/long.json");
+  const Outcome o = sweep(dir, "--backend slurm --poll-seconds 1 launch " + dir + "/long.json");
+  ref.join();
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const int restarts = count_of(o.output, "was interrupted from outside");
+  EXPECT_GE(restarts, 2) << "the run did not need three allocations:\n" << o.output;
+  EXPECT_EQ(count_of(o.output, "wetsweep: started"), restarts + 1) << o.output;
+  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+  // Each allocation but the last checkpointed on the warning and exited 75.
+  for (const auto& e : fs::directory_iterator(dir + "/store")) {
+    if (!fs::exists(e.path() / "result.json")) continue;
+    std::ifstream log(e.path() / "worker.log");
+    const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+    EXPECT_EQ(count_of(text, "wetsim exited 75"), restarts) << text;
+    EXPECT_EQ(count_of(text, "wetsim exited 0"), 1) << text;
+  }
+}
+
+TEST(SlurmDriver, ScancelMidRunIsResumedBySyncFromItsCheckpoint) {
+  expect_cluster_up();
+  const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "scancel");
+  const std::string study = write_study(dir, 400, 1);
+  std::thread ref = local_reference(dir + "/local", study);
+  Outcome o = sweep(dir, "--backend slurm --detach launch " + study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  // Both tasks running, each with a checkpoint: then cancel the array.
+  std::string job;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        const Outcome q = sh("squeue -h -r -t RUNNING -o %i");
+        int checkpoints = 0;
+        for (const auto& e : fs::directory_iterator(dir + "/store")) {
+          checkpoints += fs::exists(e.path() / "checkpoint.bin");
+        }
+        job = q.output.substr(0, q.output.find('_'));
+        return checkpoints == 2 && tasks_in_queue(dir) == 2;
+      },
+      120))
+      << sweep(dir, "status").output;
+  const std::string array = sh("squeue -h -r -o '%i %j' | grep " +
+                               submission_tag(fs::path(dir) / "store") + " | head -1 | cut -d_ -f1")
+                                .output;
+  ASSERT_FALSE(array.empty());
+  ASSERT_EQ(sh("scancel " + array).rc, 0);
+  ASSERT_TRUE(wait_for([&] { return tasks_in_queue(dir) == 0; }, 60));
+  o = sweep(dir, "sync");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_EQ(count_of(o.output, "ended CANCELLED); going on from its checkpoint"), 2) << o.output;
+  // sync alone until done.
+  int syncs = 1;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        ++syncs;
+        return sweep(dir, "sync").output.find("2 done, 0 running") != std::string::npos;
+      },
+      180))
+      << sweep(dir, "status").output;
+  ref.join();
+  EXPECT_EQ(results_csv(dir, "tiny"), results_csv(dir + "/local", "tiny"));
+  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+}
+
+TEST(SlurmDriver, BisectionStudyIsDrivenBySyncCallsAlone) {
+  expect_cluster_up();
+  const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "bisection");
+  // Two chains at L = 12 (F_s ~ 0.01), two trials per round, whichever backend.
+  const json study = {{"name", "bis"},
+                      {"measurement", "F_s_bisection"},
+                      {"base",
+                       {{"model", {{"L", 12}, {"phi", 0.7}}},
+                        {"preparation", {{"inflation_time", 5}}}}},
+                      {"bisection",
+                       {{"low", 0.004},
+                        {"high", 0.032},
+                        {"tolerance", 0.004},
+                        {"duration", 200},
+                        {"arrested_time", 50},
+                        {"trials_per_round", 2}}},
+                      {"axes", {{"preparation.seed", {1, 2}}}}};
+  fs::create_directories(dir);
+  std::ofstream(dir + "/bis.json") << study.dump(2);
+  std::thread ref = local_reference(dir + "/local", dir + "/bis.json");
+  Outcome o = sweep(dir, "--backend slurm --detach launch " + dir + "/bis.json");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  int syncs = 0;
+  std::string last;
+  ASSERT_TRUE(wait_for(
+      [&] {
+        ++syncs;
+        last = sweep(dir, "sync").output;
+        return last.find("0 running, 0 waiting") != std::string::npos;
+      },
+      300))
+      << last << sweep(dir, "status").output;
+  ref.join();
+  EXPECT_GE(syncs, 3) << "a bisection needs rounds: " << last;
+  const std::string here = results_csv(dir, "bis"), there = results_csv(dir + "/local", "bis");
+  EXPECT_EQ(here, there);
+  EXPECT_NE(here.find("0.7,"), std::string::npos) << here;
+  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+}
+
+TEST(SlurmDriver, DriverKilledWithMinus9WhileJobsRunIsRestarted) {
+  expect_cluster_up();
+  const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "kill9");
+  const std::string study = write_study(dir, 400, 1);
+  std::thread ref = local_reference(dir + "/local", study);
+  const pid_t driver = fork();
+  if (driver == 0) {
+    const std::string store = db(dir);
+    execl(kSweep.c_str(), kSweep.c_str(), "--db", store.c_str(), "--backend", "slurm",
+          "--poll-seconds", "0.5", "launch", study.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  ASSERT_TRUE(wait_for([&] { return tasks_in_queue(dir) == 2; }, 60));
+  // While it waits, the store is its: a sync from cron says so and does nothing.
+  const Outcome cron = sweep(dir, "sync");
+  EXPECT_EQ(cron.rc, 0) << cron.output;
+  EXPECT_NE(cron.output.find("nothing to do"), std::string::npos) << cron.output;
+  ASSERT_EQ(kill(driver, SIGKILL), 0);
+  int status = 0;
+  waitpid(driver, &status, 0);
+  EXPECT_TRUE(WIFSIGNALED(status));
+  EXPECT_EQ(tasks_in_queue(dir), 2) << "the jobs go on without their driver";
+  const Outcome o = sweep(dir, "--poll-seconds 0.5 resume");  // the study's backend: slurm
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_EQ(count_of(o.output, "wetsweep: finished"), 2) << o.output;
+  EXPECT_EQ(count_of(o.output, "wetsweep: started"), 0) << "nothing submitted twice:\n"
+                                                        << o.output;
+  ref.join();
+  EXPECT_EQ(results_csv(dir, "tiny"), results_csv(dir + "/local", "tiny"));
+  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+}
+
+TEST(SlurmDriver, StudyStartedLocallyGoesOnToSlurmAndBack) {
+  expect_cluster_up();
+  const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "moves");
+  const std::string study = write_study(dir, 400, 2);
+  std::thread ref = local_reference(dir + "/local", study);
+  // Locally on one worker until a run has a checkpoint, then Ctrl-C.
+  const pid_t driver = fork();
+  if (driver == 0) {
+    const std::string store = db(dir);
+    execl(kSweep.c_str(), kSweep.c_str(), "--db", store.c_str(), "--jobs", "1", "launch",
+          study.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  auto any_checkpoint = [&] {
+    if (!fs::exists(dir + "/store")) return false;
+    for (const auto& e : fs::directory_iterator(dir + "/store")) {
+      if (fs::exists(e.path() / "checkpoint.bin")) return true;
+    }
+    return false;
+  };
+  ASSERT_TRUE(wait_for(any_checkpoint, 60));
+  kill(driver, SIGINT);
+  int status = 0;
+  waitpid(driver, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 75);
+  // On to Slurm: submitted, the interrupted run resuming from its checkpoint.
+  Outcome o = sweep(dir, "--backend slurm --detach resume");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  ASSERT_TRUE(wait_for([&] { return tasks_in_queue(dir) > 0; }, 30));
+  // Back to local while jobs run: refused, naming them.
+  o = sweep(dir, "--backend local resume");
+  EXPECT_EQ(o.rc, 2) << o.output;
+  EXPECT_NE(o.output.find("still in Slurm jobs"), std::string::npos) << o.output;
+  // Cancel them, then local finishes what they left.
+  const std::string array = sh("squeue -h -r -o '%i %j' | grep " +
+                               submission_tag(fs::path(dir) / "store") + " | cut -d_ -f1 | sort -u")
+                                .output;
+  ASSERT_EQ(sh("scancel " + array).rc, 0);
+  ASSERT_TRUE(wait_for([&] { return tasks_in_queue(dir) == 0; }, 60));
+  o = sweep(dir, "--backend local --jobs 2 resume");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  ref.join();
+  EXPECT_EQ(results_csv(dir, "tiny"), results_csv(dir + "/local", "tiny"));
+  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+  const Outcome st = sweep(dir, "status");
+  EXPECT_EQ(st.output.find("(on slurm)"), std::string::npos) << st.output;
+}
+
+}  // namespace
+}  // namespace wetsweep
