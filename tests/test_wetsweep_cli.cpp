@@ -344,4 +344,73 @@ TEST(Wetsweep, BadStudyExits2NamingTheField) {
   EXPECT_FALSE(fs::exists(db(dir)));  // nothing registered
 }
 
+// A dead scheduler: sbatch, squeue and scontrol answer as they do when slurmctld is down.
+// launch and sync exit 4 naming the tool and what it said; the runs stay pending, and the
+// local backend finishes them. A store whose path sbatch could not read is refused by name.
+TEST(Wetsweep, DeadSchedulerGivesAClearErrorAndLosesNothing) {
+  const std::string dir = fresh("dead_slurm");
+  const std::string bin = dir + "/bin";
+  fs::create_directories(bin);
+  for (const char* tool : {"sbatch", "squeue", "scontrol", "sacct"}) {
+    std::ofstream(bin + "/" + tool)
+        << "#!/bin/sh\necho \"" << tool
+        << ": error: Unable to contact slurm controller (connect failure)\" >&2\nexit 1\n";
+    fs::permissions(bin + "/" + tool, fs::perms::owner_all);
+  }
+  const std::string study = write_study(dir, 4);
+  const std::string path = "PATH=" + bin + ":$PATH ";
+  Outcome o = sh(path + kSweep + " --db " + db(dir) + " --backend slurm launch " + study);
+  EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find("squeue exited 1: squeue: error: Unable to contact slurm controller"),
+            std::string::npos)
+      << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " status");
+  EXPECT_NE(o.output.find("pending 4, running 0"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("(on slurm)"), std::string::npos) << o.output;
+  // squeue and scontrol answer (nothing queued), sbatch still cannot submit.
+  std::ofstream(bin + "/squeue") << "#!/bin/sh\nexit 0\n";
+  std::ofstream(bin + "/scontrol") << "#!/bin/sh\necho 'MaxArraySize            = 1001'\n";
+  o = sh(path + kSweep + " --db " + db(dir) + " sync");
+  EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find("sbatch"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("exited 1: sbatch: error: Unable to contact slurm controller"),
+            std::string::npos)
+      << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " status");
+  EXPECT_NE(o.output.find("pending 4, running 0"), std::string::npos) << o.output;
+  // The same study in a folder with a space: refused before anything is submitted.
+  const std::string spaced = dir + "/with space";
+  fs::create_directories(spaced);
+  o = sh(path + kSweep + " --db '" + spaced + "/store/w.sqlite' --backend slurm launch " + study);
+  EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find("no spaces, quotes"), std::string::npos) << o.output;
+  // Nothing was lost: the local backend runs them all.
+  o = sh(kSweep + " --db " + db(dir) + " --backend local --jobs 2 resume");
+  EXPECT_EQ(o.rc, 0) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " status");
+  EXPECT_NE(o.output.find("done 4, failed 0\n"), std::string::npos) << o.output;
+}
+
+// The "slurm" block's values from the command line are checked as the study's are, and a sync
+// refuses a study that runs locally.
+TEST(Wetsweep, SlurmOptionsFromTheCommandLineAreCheckedByName) {
+  const std::string dir = fresh("slurm_flags");
+  const std::string study = write_study(dir, 4);
+  Outcome o = sh(kSweep + " --db " + db(dir) + " --backend slurm --slurm-time 1 "
+                 "--slurm-signal-seconds 90 launch " + study);
+  EXPECT_EQ(o.rc, 2) << o.output;
+  EXPECT_NE(o.output.find("with the command line's: slurm.signal_seconds: 90 s is not below the "
+                          "time limit 1 (60 s)"),
+            std::string::npos)
+      << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " --backend slurm --slurm-partition 'a b' launch " + study);
+  EXPECT_EQ(o.rc, 2) << o.output;
+  EXPECT_NE(o.output.find("slurm.partition"), std::string::npos) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " sync tiny");
+  EXPECT_EQ(o.rc, 2) << o.output;
+  EXPECT_NE(o.output.find("study tiny runs on the local backend"), std::string::npos) << o.output;
+}
+
 }  // namespace

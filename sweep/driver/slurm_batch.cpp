@@ -55,7 +55,11 @@ std::string slurm_batch_script(const SlurmOptions& o, const SlurmTask& t) {
   s += resource_lines(o, t.cpus);
   s += fmt::format("cd {} || exit 4\n", shell_quote(t.run_dir));
   // Slurm's warning (USR1) and scancel's TERM go to wetsim, which checkpoints and exits 75.
-  s += "forward() { kill -\"$1\" \"$pid\" 2>/dev/null; }\n";
+  // The times (unix seconds) say what an allocation cost: its start against the submission
+  // the store records, and the signal against wetsim's exit (the checkpoint).
+  s += "echo \"wetsweep: allocation $SLURM_JOB_ID on $(hostname) started at $(date +%s.%N)\" >&2\n";
+  s += "forward() {\n  echo \"wetsweep: SIG$1 at $(date +%s.%N)\" >&2\n"
+       "  kill -\"$1\" \"$pid\" 2>/dev/null\n}\n";
   s += "trap 'forward USR1' USR1\ntrap 'forward TERM' TERM\n";
   s += "if ";
   for (std::size_t i = 0; i < kCheckpointFiles.size(); ++i) {
@@ -68,7 +72,8 @@ std::string slurm_batch_script(const SlurmOptions& o, const SlurmTask& t) {
   // A trapped signal ends `wait` early: wait again until wetsim itself has ended.
   s += "pid=$!\nwhile :; do\n  wait \"$pid\"\n  rc=$?\n  kill -0 \"$pid\" 2>/dev/null || "
        "break\ndone\n";
-  s += "echo \"wetsweep: allocation $SLURM_JOB_ID on $(hostname): wetsim exited $rc\" >&2\n";
+  s += "echo \"wetsweep: allocation $SLURM_JOB_ID on $(hostname): wetsim exited $rc at "
+       "$(date +%s.%N)\" >&2\n";
   s += "exit $rc\n";
   return s;
 }

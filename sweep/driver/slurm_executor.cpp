@@ -216,8 +216,10 @@ std::vector<int> array_chunks(int n, int max_array_size) {
 }
 
 std::string submission_tag(const fs::path& root) {
-  std::uint64_t h = 1469598103934665603ULL;  // FNV-1a: the same on every build
-  for (const unsigned char c : fs::weakly_canonical(root).string()) {
+  fs::path p = fs::weakly_canonical(root);
+  if (!p.has_filename()) p = p.parent_path();  // "store/" is "store"
+  std::uint64_t h = 1469598103934665603ULL;    // FNV-1a: the same on every build
+  for (const unsigned char c : p.string()) {
     h = (h ^ c) * 1099511628211ULL;
   }
   return fmt::format("{:08x}", h & 0xffffffffULL);
