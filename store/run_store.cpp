@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
+
 #include <chrono>
 
 #include "schema.h"
@@ -182,6 +184,34 @@ std::pair<std::string, std::string> Store::study_backend(std::int64_t study) con
   st.bind(1, study);
   if (!st.step()) throw StoreError(fmt::format("{}: no study with id {}", path_, study));
   return {st.column_text(0), st.column_text(1)};
+}
+
+std::string Store::runs_folder() const {
+  Statement st(impl_->db, "SELECT value FROM settings WHERE key = 'runs_folder'");
+  if (st.step()) return st.column_text(0);
+  return std::filesystem::absolute(path_).parent_path().string();
+}
+
+void Store::set_runs_folder(const std::string& folder) {
+  const std::string wanted = std::filesystem::absolute(folder).lexically_normal().string();
+  transaction([&] {
+    const std::string now = runs_folder();
+    Statement st(impl_->db, "SELECT COUNT(*) FROM settings WHERE key = 'runs_folder'");
+    st.step();
+    const bool set = st.column_int64(0) > 0;
+    Statement any(impl_->db, "SELECT COUNT(*) FROM runs");
+    any.step();
+    if ((set || any.column_int64(0) > 0) && std::filesystem::path(now).lexically_normal() !=
+                                                std::filesystem::path(wanted).lexically_normal()) {
+      throw StoreError(fmt::format(
+          "{}: its run folders are in {}, not {} (a store keeps its run folders where they are)",
+          path_, now, wanted));
+    }
+    Statement up(impl_->db,
+                 "INSERT INTO settings (key, value) VALUES ('runs_folder', ?1) "
+                 "ON CONFLICT (key) DO UPDATE SET value = excluded.value");
+    up.bind(1, wanted).run();
+  });
 }
 
 }  // namespace wetstore

@@ -131,6 +131,11 @@ class Store {
   Store& operator=(const Store&) = delete;
 
   const std::string& path() const { return path_; }
+  // The folder of the run folders (DIR/<run id>/): the one set, else the store's own folder
+  // (absolute). set_runs_folder records it; a store keeps it for good, since its run folders
+  // are there (a different one throws StoreError naming both).
+  std::string runs_folder() const;
+  void set_runs_folder(const std::string& folder);
   int schema_version() const;
 
   // Runs body inside BEGIN IMMEDIATE ... COMMIT (ROLLBACK if it throws). Nested calls join

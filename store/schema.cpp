@@ -154,8 +154,11 @@ ALTER TABLE runs DROP COLUMN dir;
 // job and task) while it runs there, so that a driver started later, in another shell or
 // from cron, finds it again; a study keeps the backend it was last driven on and that
 // backend's options (the study's "slurm" block with the command line's overrides), so that
-// `wetsweep sync` submits exactly as the launch did.
+// `wetsweep sync` submits exactly as the launch did. `settings` keeps what belongs to the
+// store as a whole: where its run folders are (on a cluster, a shared file system, while the
+// store itself stays on the driver's local disk).
 constexpr std::string_view kV7 = R"sql(
+CREATE TABLE settings (key TEXT PRIMARY KEY, value TEXT NOT NULL);
 ALTER TABLE runs ADD COLUMN job TEXT;
 ALTER TABLE studies ADD COLUMN backend TEXT NOT NULL DEFAULT 'local';
 ALTER TABLE studies ADD COLUMN backend_options TEXT NOT NULL DEFAULT '{}';

@@ -47,6 +47,9 @@ int main(int argc, char** argv) {
   DriverOptions opt;
   opt.db = "runs/wetsweep.sqlite";
   app.add_option("--db", opt.db, "the SQLite store (run folders live beside it)");
+  app.add_option("--runs", opt.runs_folder,
+                 "the folder of the run folders, if not beside the store (on a cluster: the "
+                 "shared file system, the store on the driver's local disk); the store keeps it");
   app.add_option("--jobs", opt.jobs, "worker processes (default: the cores this process may use)");
   app.add_option("--wetsim", opt.wetsim, "the engine executable (default: beside wetsweep)");
   app.add_option("--backend", opt.backend,

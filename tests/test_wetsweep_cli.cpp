@@ -413,4 +413,26 @@ TEST(Wetsweep, SlurmOptionsFromTheCommandLineAreCheckedByName) {
   EXPECT_NE(o.output.find("study tiny runs on the local backend"), std::string::npos) << o.output;
 }
 
+// --runs puts the run folders elsewhere than the store (a cluster's shared disk, with the store
+// on the driver's local one): the store keeps the place, every command finds them there, and
+// another place is refused naming both.
+TEST(Wetsweep, RunFoldersLiveWhereTheStoreSays) {
+  const std::string dir = fresh("runs_folder");
+  const std::string study = write_study(dir, 4);
+  const std::string shared = dir + "/shared";
+  Outcome o = sh(kSweep + " --db " + db(dir) + " --runs " + shared + " --jobs 2 launch " + study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  int folders = 0, beside = 0;
+  for (const auto& e : fs::directory_iterator(shared)) folders += fs::exists(e.path() / "result.json");
+  for (const auto& e : fs::directory_iterator(dir + "/store")) beside += fs::is_directory(e.path());
+  EXPECT_EQ(folders, 4);
+  EXPECT_EQ(beside, 0);
+  const json r = results(dir);  // no --runs: the store says where
+  ASSERT_EQ(r["runs"].size(), 4u);
+  for (const auto& run : r["runs"]) EXPECT_EQ(run["state"], "done") << run.dump();
+  o = sh(kSweep + " --db " + db(dir) + " --runs " + dir + "/elsewhere resume");
+  EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find("its run folders are in " + shared), std::string::npos) << o.output;
+}
+
 }  // namespace

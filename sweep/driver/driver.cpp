@@ -122,7 +122,7 @@ int drive_locally(Store& store, const DriverOptions& opt, const std::vector<Driv
 // every run has ended; or a single pass with detach.
 int drive_on_slurm(Store& store, const DriverOptions& opt, const std::vector<DrivenStudy>& all,
                    bool single_pass) {
-  const fs::path root = fs::absolute(opt.db).parent_path();
+  const fs::path root = store.runs_folder();
   std::map<std::int64_t, int> answer;  // by study, once it is no longer in progress
   for (;;) {
     for (const DrivenStudy& s : all) {
@@ -234,6 +234,8 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     DriverLock lock(opt.db);
     install_stop_handlers();
     auto store = Store::open(opt.db);
+    if (!opt.runs_folder.empty()) store->set_runs_folder(opt.runs_folder);
+    fs::create_directories(store->runs_folder());
     std::int64_t id = 0;
     int added = 0;
     store->transaction([&] {
@@ -262,6 +264,7 @@ int resume(const std::optional<std::string>& study_name, const DriverOptions& op
     DriverLock lock(opt.db);
     install_stop_handlers();
     auto store = Store::open(opt.db);
+    if (!opt.runs_folder.empty()) store->set_runs_folder(opt.runs_folder);
     std::vector<DrivenStudy> studies = stored_studies(*store, study_name, opt);
     std::set<std::string> backends;
     for (const DrivenStudy& s : studies) {
@@ -294,6 +297,7 @@ int sync(const std::optional<std::string>& study_name, const DriverOptions& opt)
     }
     install_stop_handlers();
     auto store = Store::open(opt.db);
+    if (!opt.runs_folder.empty()) store->set_runs_folder(opt.runs_folder);
     std::vector<DrivenStudy> studies;
     for (DrivenStudy& s : stored_studies(*store, study_name, opt)) {
       if (s.backend == "slurm") {

@@ -10,7 +10,8 @@
 namespace wetsweep {
 
 struct DriverOptions {
-  std::string db;             // the SQLite file; run folders live beside it
+  std::string db;             // the SQLite file; run folders live beside it, or in runs_folder
+  std::string runs_folder;    // "": where the store has them (beside it for a new store)
   int jobs = 0;               // 0: the cores this process may use
   std::string wetsim;         // the engine executable ("" = beside wetsweep)
   bool live = false;          // a terminal: redraw a progress line instead of logging lines

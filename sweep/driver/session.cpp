@@ -85,7 +85,7 @@ class Session {
         max_attempts_(max_attempts),
         executor_(std::move(executor)),
         once_(once),
-        root_(fs::absolute(opt.db).parent_path()) {}
+        root_(store.runs_folder()) {}
 
   int run() {
     std::map<std::string, RunRecord> running;  // by run id

@@ -21,7 +21,7 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
     throw wetstore::StoreError(fmt::format("{}: figure script not found (--script PATH)", script));
   }
   auto store = wetstore::Store::open(db);
-  const fs::path root = fs::absolute(db).parent_path();
+  const fs::path root = store->runs_folder();
   json manifest = {{"store", db}, {"studies", json::array()}};
   for (const std::string& name : studies) {
     const auto id = store->study_id(name);

@@ -63,7 +63,7 @@ json state_point_json(const wetstore::PointSummary& p) {
 int print_status(const std::string& db, const std::optional<std::string>& study,
                  std::ostream& out) {
   auto store = open_existing(db);
-  const fs::path root = fs::absolute(db).parent_path();
+  const fs::path root = store->runs_folder();
   // What the cluster says of the runs in Slurm jobs, asked once: a job that has left the
   // queue ended, and the next sync books how.
   std::optional<std::map<std::string, QueuedTask>> queue;
