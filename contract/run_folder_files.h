@@ -1,6 +1,6 @@
 // The files of a run folder: who writes each, who reads it. wetsim writes everything but
-// request.json, worker.log and wetsim.sbatch; the driver writes those and reads the rest, never writing
-// a file wetsim owns. docs/architecture.md ("The worker contract") tells their life.
+// request.json, worker.log and wetsim.sbatch; the driver writes those and reads the rest, never
+// writing a file wetsim owns. docs/architecture.md ("The worker contract") tells their life.
 #pragma once
 
 #include <array>

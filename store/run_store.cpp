@@ -4,9 +4,8 @@
 
 #include <fmt/format.h>
 
-#include <filesystem>
-
 #include <chrono>
+#include <filesystem>
 
 #include "schema.h"
 #include "store_impl.h"
@@ -170,8 +169,7 @@ std::string Store::study_definition(const std::string& name) const {
 void Store::set_study_backend(std::int64_t study, const std::string& backend,
                               const std::string& options_json) {
   transaction([&] {
-    Statement st(impl_->db,
-                 "UPDATE studies SET backend = ?2, backend_options = ?3 WHERE id = ?1");
+    Statement st(impl_->db, "UPDATE studies SET backend = ?2, backend_options = ?3 WHERE id = ?1");
     st.bind_all(study, backend, options_json).run();
     if (impl_->db.changes() != 1) {
       throw StoreError(fmt::format("{}: no study with id {}", path_, study));

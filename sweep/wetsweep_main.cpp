@@ -8,15 +8,14 @@
 //   wetsweep plot STUDY... [--out DIR]        figures (PNG + CSV), each file named
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
 // --wetsim PATH, --backend local|slurm, --slurm-KEY VALUE (the study's "slurm" block).
-#include <unistd.h>
-
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <map>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "driver/driver.h"

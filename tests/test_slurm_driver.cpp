@@ -16,6 +16,7 @@
 #include <regex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "driver/slurm_executor.h"
 #include "shell.h"
@@ -52,6 +53,22 @@ std::string db(const std::string& dir) { return dir + "/store/wetsweep.sqlite"; 
 
 Outcome sweep(const std::string& dir, const std::string& args) {
   return sh(kSweep + " --db " + db(dir) + " " + args);
+}
+
+// wetsweep --db DIR's store ARGS as a child process (not through a shell), so the test can
+// signal it.
+pid_t spawn_sweep(const std::string& dir, const std::vector<std::string>& args) {
+  std::vector<std::string> argv = {kSweep, "--db", db(dir)};
+  argv.insert(argv.end(), args.begin(), args.end());
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::vector<char*> c;
+    for (std::string& a : argv) c.push_back(a.data());
+    c.push_back(nullptr);
+    execv(kSweep.c_str(), c.data());
+    _exit(127);
+  }
+  return pid;
 }
 
 // The ramp study of the local CLI tests: 124-132 disks, 2 x `seeds` runs; `hold` sets how
@@ -114,9 +131,10 @@ std::string compare_runs(const std::string& a, const std::string& b) {
   return diff;
 }
 
-// The same study run locally, for reference (in a thread while the cluster works).
-std::thread local_reference(const std::string& dir, const std::string& study) {
-  return std::thread([=] {
+// The same study run locally, for reference (in a thread while the cluster works; joined
+// however the test ends).
+std::jthread local_reference(const std::string& dir, const std::string& study) {
+  return std::jthread([=] {
     const Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 1 launch " + study);
     EXPECT_EQ(o.rc, 0) << o.output;
   });
@@ -144,7 +162,7 @@ TEST(SlurmDriver, SmallStudyGivesTheLocalBackendsResults) {
   expect_cluster_up();
   const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "small");
   const std::string study = write_study(dir, 30, 2, {{"time", "10"}, {"throttle", 3}});
-  std::thread ref = local_reference(dir + "/local", study);
+  std::jthread ref = local_reference(dir + "/local", study);
   const Outcome o = sweep(dir, "--backend slurm --poll-seconds 0.5 launch " + study);
   ref.join();
   ASSERT_EQ(o.rc, 0) << o.output;
@@ -164,8 +182,7 @@ TEST(SlurmDriver, SmallStudyGivesTheLocalBackendsResults) {
   }
   EXPECT_EQ(arrays, 1);
   const Outcome status = sweep(dir, "status");
-  EXPECT_NE(status.output.find("done 4, failed 0 (on slurm)"), std::string::npos)
-      << status.output;
+  EXPECT_NE(status.output.find("done 4, failed 0 (on slurm)"), std::string::npos) << status.output;
   for (const auto& e : fs::directory_iterator(dir + "/store")) {
     if (fs::exists(e.path() / "result.json")) {
       EXPECT_TRUE(fs::exists(e.path() / "wetsim.sbatch")) << e.path();
@@ -180,19 +197,18 @@ TEST(SlurmDriver, RunLongerThanItsAllocationChainsAcrossThreeAndEqualsALocalRun)
   // warning 45 s before its 1-minute limit (Slurm checks limits every 30 s, so the warning
   // comes 15 to 45 s into an allocation). The checkpoint interval is long: only the warning
   // makes one.
-  const json study = {
-      {"name", "long"},
-      {"measurement", "fixed"},
-      {"base",
-       {{"model", {{"L", 18}}},
-        {"forcing", {{"schedule", "fixed"}, {"F_e", 0.02}, {"duration", 20000}}},
-        {"output", {{"series_every", 10}, {"snapshot_every", 2000}}},
-        {"checkpoint", {{"every_seconds", 600}}}}},
-      {"axes", {{"preparation.seed", {1}}}},
-      {"slurm", {{"time", "1"}, {"signal_seconds", 45}}}};
+  const json study = {{"name", "long"},
+                      {"measurement", "fixed"},
+                      {"base",
+                       {{"model", {{"L", 18}}},
+                        {"forcing", {{"schedule", "fixed"}, {"F_e", 0.02}, {"duration", 20000}}},
+                        {"output", {{"series_every", 10}, {"snapshot_every", 2000}}},
+                        {"checkpoint", {{"every_seconds", 600}}}}},
+                      {"axes", {{"preparation.seed", {1}}}},
+                      {"slurm", {{"time", "1"}, {"signal_seconds", 45}}}};
   fs::create_directories(dir);
   std::ofstream(dir + "/long.json") << study.dump(2);
-  std::thread ref = local_reference(dir + "/local", dir + "/long.json");
+  std::jthread ref = local_reference(dir + "/local", dir + "/long.json");
   const Outcome o = sweep(dir, "--backend slurm --poll-seconds 1 launch " + dir + "/long.json");
   ref.join();
   ASSERT_EQ(o.rc, 0) << o.output;
@@ -213,21 +229,26 @@ TEST(SlurmDriver, RunLongerThanItsAllocationChainsAcrossThreeAndEqualsALocalRun)
 TEST(SlurmDriver, ScancelMidRunIsResumedBySyncFromItsCheckpoint) {
   expect_cluster_up();
   const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "scancel");
-  const std::string study = write_study(dir, 400, 1);
-  std::thread ref = local_reference(dir + "/local", study);
+  // ~20 s per run, one at a time: the second waits in the queue when the array is cancelled
+  // (a task cancelled while pending "exits" 0 and must not be taken for a finished run).
+  const std::string study = write_study(dir, 1500, 1, {{"throttle", 1}});
+  std::jthread ref = local_reference(dir + "/local", study);
   Outcome o = sweep(dir, "--backend slurm --detach launch " + study);
   ASSERT_EQ(o.rc, 0) << o.output;
-  // Both tasks running, each with a checkpoint: then cancel the array.
-  std::string job;
+  // A task running with a checkpoint in its folder: then cancel the array (its other task
+  // still pending).
   ASSERT_TRUE(wait_for(
       [&] {
-        const Outcome q = sh("squeue -h -r -t RUNNING -o %i");
-        int checkpoints = 0;
-        for (const auto& e : fs::directory_iterator(dir + "/store")) {
-          checkpoints += fs::exists(e.path() / "checkpoint.bin");
+        const Outcome q = sh("squeue -h -r -t RUNNING -o '%i %j'");
+        if (q.output.find(submission_tag(fs::path(dir) / "store")) == std::string::npos) {
+          return false;
         }
-        job = q.output.substr(0, q.output.find('_'));
-        return checkpoints == 2 && tasks_in_queue(dir) == 2;
+        for (const auto& e : fs::directory_iterator(dir + "/store")) {
+          if (fs::exists(e.path() / "checkpoint.bin") && !fs::exists(e.path() / "result.json")) {
+            return true;
+          }
+        }
+        return false;
       },
       120))
       << sweep(dir, "status").output;
@@ -239,7 +260,9 @@ TEST(SlurmDriver, ScancelMidRunIsResumedBySyncFromItsCheckpoint) {
   ASSERT_TRUE(wait_for([&] { return tasks_in_queue(dir) == 0; }, 60));
   o = sweep(dir, "sync");
   ASSERT_EQ(o.rc, 0) << o.output;
-  EXPECT_EQ(count_of(o.output, "ended CANCELLED); going on from its checkpoint"), 2) << o.output;
+  EXPECT_GE(count_of(o.output, "ended CANCELLED); going on from its checkpoint at step"), 1)
+      << o.output;
+  EXPECT_EQ(count_of(o.output, "wetsweep: started"), 2) << "both submitted again:\n" << o.output;
   // sync alone until done.
   int syncs = 1;
   ASSERT_TRUE(wait_for(
@@ -258,22 +281,21 @@ TEST(SlurmDriver, BisectionStudyIsDrivenBySyncCallsAlone) {
   expect_cluster_up();
   const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "bisection");
   // Two chains at L = 12 (F_s ~ 0.01), two trials per round, whichever backend.
-  const json study = {{"name", "bis"},
-                      {"measurement", "F_s_bisection"},
-                      {"base",
-                       {{"model", {{"L", 12}, {"phi", 0.7}}},
-                        {"preparation", {{"inflation_time", 5}}}}},
-                      {"bisection",
-                       {{"low", 0.004},
-                        {"high", 0.032},
-                        {"tolerance", 0.004},
-                        {"duration", 200},
-                        {"arrested_time", 50},
-                        {"trials_per_round", 2}}},
-                      {"axes", {{"preparation.seed", {1, 2}}}}};
+  const json study = {
+      {"name", "bis"},
+      {"measurement", "F_s_bisection"},
+      {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
+      {"bisection",
+       {{"low", 0.004},
+        {"high", 0.032},
+        {"tolerance", 0.004},
+        {"duration", 200},
+        {"arrested_time", 50},
+        {"trials_per_round", 2}}},
+      {"axes", {{"preparation.seed", {1, 2}}}}};
   fs::create_directories(dir);
   std::ofstream(dir + "/bis.json") << study.dump(2);
-  std::thread ref = local_reference(dir + "/local", dir + "/bis.json");
+  std::jthread ref = local_reference(dir + "/local", dir + "/bis.json");
   Outcome o = sweep(dir, "--backend slurm --detach launch " + dir + "/bis.json");
   ASSERT_EQ(o.rc, 0) << o.output;
   int syncs = 0;
@@ -297,15 +319,10 @@ TEST(SlurmDriver, BisectionStudyIsDrivenBySyncCallsAlone) {
 TEST(SlurmDriver, DriverKilledWithMinus9WhileJobsRunIsRestarted) {
   expect_cluster_up();
   const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "kill9");
-  const std::string study = write_study(dir, 400, 1);
-  std::thread ref = local_reference(dir + "/local", study);
-  const pid_t driver = fork();
-  if (driver == 0) {
-    const std::string store = db(dir);
-    execl(kSweep.c_str(), kSweep.c_str(), "--db", store.c_str(), "--backend", "slurm",
-          "--poll-seconds", "0.5", "launch", study.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const std::string study = write_study(dir, 1000, 1);  // ~12 s per run
+  std::jthread ref = local_reference(dir + "/local", study);
+  const pid_t driver =
+      spawn_sweep(dir, {"--backend", "slurm", "--poll-seconds", "0.5", "launch", study});
   ASSERT_TRUE(wait_for([&] { return tasks_in_queue(dir) == 2; }, 60));
   // While it waits, the store is its: a sync from cron says so and does nothing.
   const Outcome cron = sweep(dir, "sync");
@@ -319,8 +336,7 @@ TEST(SlurmDriver, DriverKilledWithMinus9WhileJobsRunIsRestarted) {
   const Outcome o = sweep(dir, "--poll-seconds 0.5 resume");  // the study's backend: slurm
   ASSERT_EQ(o.rc, 0) << o.output;
   EXPECT_EQ(count_of(o.output, "wetsweep: finished"), 2) << o.output;
-  EXPECT_EQ(count_of(o.output, "wetsweep: started"), 0) << "nothing submitted twice:\n"
-                                                        << o.output;
+  EXPECT_EQ(count_of(o.output, "wetsweep: started"), 0) << "nothing submitted twice:\n" << o.output;
   ref.join();
   EXPECT_EQ(results_csv(dir, "tiny"), results_csv(dir + "/local", "tiny"));
   EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
@@ -329,16 +345,10 @@ TEST(SlurmDriver, DriverKilledWithMinus9WhileJobsRunIsRestarted) {
 TEST(SlurmDriver, StudyStartedLocallyGoesOnToSlurmAndBack) {
   expect_cluster_up();
   const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "moves");
-  const std::string study = write_study(dir, 400, 2);
-  std::thread ref = local_reference(dir + "/local", study);
+  const std::string study = write_study(dir, 600, 2);
+  std::jthread ref = local_reference(dir + "/local", study);
   // Locally on one worker until a run has a checkpoint, then Ctrl-C.
-  const pid_t driver = fork();
-  if (driver == 0) {
-    const std::string store = db(dir);
-    execl(kSweep.c_str(), kSweep.c_str(), "--db", store.c_str(), "--jobs", "1", "launch",
-          study.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  const pid_t driver = spawn_sweep(dir, {"--jobs", "1", "launch", study});
   auto any_checkpoint = [&] {
     if (!fs::exists(dir + "/store")) return false;
     for (const auto& e : fs::directory_iterator(dir + "/store")) {
@@ -373,6 +383,31 @@ TEST(SlurmDriver, StudyStartedLocallyGoesOnToSlurmAndBack) {
   EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
   const Outcome st = sweep(dir, "status");
   EXPECT_EQ(st.output.find("(on slurm)"), std::string::npos) << st.output;
+}
+
+TEST(SlurmDriver, NumericalInstabilityIsNotResubmitted) {
+  expect_cluster_up();
+  const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "unstable");
+  json j = json::parse(std::ifstream(write_study(dir, 4, 1)));
+  j["base"]["numerics"] = {{"dt", 0.05}};  // blows up: wetsim exits 3
+  j["axes"] = {{"model.phi", {0.7}}};
+  std::ofstream(dir + "/tiny.json") << j.dump();
+  const Outcome o = sweep(dir, "--backend slurm --poll-seconds 0.5 launch " + dir + "/tiny.json");
+  EXPECT_EQ(o.rc, 1) << o.output;  // some runs failed
+  EXPECT_EQ(count_of(o.output, "wetsweep: started"), 1) << o.output;
+  const Outcome r = sweep(dir, "results tiny --json");
+  const json res = json::parse(r.output.substr(r.output.find('{')));
+  ASSERT_EQ(res["runs"].size(), 1u);
+  EXPECT_EQ(res["runs"][0]["state"], "failed");
+  EXPECT_EQ(res["runs"][0]["attempts"], 1);
+  EXPECT_NE(res["runs"][0]["error"].get<std::string>().find("numerical instability at step"),
+            std::string::npos)
+      << res.dump();
+  const Outcome again = sweep(dir, "sync");  // a later sync submits nothing either
+  EXPECT_EQ(again.rc, 1) << again.output;
+  EXPECT_NE(again.output.find("0 done, 0 running, 0 waiting, 1 failed"), std::string::npos)
+      << again.output;
+  EXPECT_EQ(tasks_in_queue(dir), 0);
 }
 
 }  // namespace

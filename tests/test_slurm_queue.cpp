@@ -26,7 +26,8 @@ TEST(SlurmQueue, SqueueListsEachArrayTaskByItsId) {
 
 TEST(SlurmQueue, JobRecordsGiveStateAndExitCodeByArrayTaskAndTheLastLineWins) {
   const std::string scontrol =
-      "JobId=9 ArrayJobId=5 ArrayTaskId=0 JobName=wetsweep-x JobState=FAILED Reason=NonZeroExitCode "
+      "JobId=9 ArrayJobId=5 ArrayTaskId=0 JobName=wetsweep-x JobState=FAILED "
+      "Reason=NonZeroExitCode "
       "Dependency=(null) ExitCode=75:0 RunTime=00:00:31\n"
       "JobId=10 ArrayJobId=5 ArrayTaskId=1 JobName=wetsweep-x JobState=CANCELLED ExitCode=0:15\n"
       "JobId=11 ArrayJobId=5 ArrayTaskId=2 JobName=wetsweep-x JobState=RUNNING ExitCode=0:0\n"
@@ -69,10 +70,12 @@ TEST(SlurmQueue, SacctLinesAndConfigValuesAreRead) {
 }
 
 TEST(SlurmQueue, TheClusterEndsACancelledTimedOutFailedOrPreemptedJobNotTheRun) {
-  for (const char* s : {"CANCELLED", "TIMEOUT", "NODE_FAIL", "PREEMPTED", "BOOT_FAIL", "DEADLINE"}) {
+  for (const char* s :
+       {"CANCELLED", "TIMEOUT", "NODE_FAIL", "PREEMPTED", "BOOT_FAIL", "DEADLINE"}) {
     EXPECT_TRUE(ended_by_cluster(s)) << s;
   }
-  for (const char* s : {"COMPLETED", "FAILED", "OUT_OF_MEMORY"}) EXPECT_FALSE(ended_by_cluster(s)) << s;
+  for (const char* s : {"COMPLETED", "FAILED", "OUT_OF_MEMORY"})
+    EXPECT_FALSE(ended_by_cluster(s)) << s;
 }
 
 TEST(SlurmArrays, ChunksRespectMaxArraySize) {
@@ -89,23 +92,29 @@ TEST(SlurmArrays, ArrayScriptThrottlesAndSendsEachTaskToItsRunsScript) {
   o.partition = "long";
   o.throttle = 8;
   o.extra = {"--exclusive"};
-  const std::string s = slurm_array_script(o, {"wetsweep-abcd1234-x", "/scratch/st/slurm/x", 12, 4});
+  const std::string s =
+      slurm_array_script(o, {"wetsweep-abcd1234-x", "/scratch/st/slurm/x", 12, 4});
   EXPECT_NE(s.find("#SBATCH --array=0-11%8\n"), std::string::npos) << s;
-  EXPECT_NE(s.find("#SBATCH --output=/scratch/st/slurm/x/tasks/%a/worker.log\n"), std::string::npos);
+  EXPECT_NE(s.find("#SBATCH --output=/scratch/st/slurm/x/tasks/%a/worker.log\n"),
+            std::string::npos);
   EXPECT_NE(s.find("#SBATCH --cpus-per-task=4\n"), std::string::npos);
   EXPECT_NE(s.find("#SBATCH --partition=long\n"), std::string::npos);
   EXPECT_NE(s.find("#SBATCH --exclusive\n"), std::string::npos);
   EXPECT_NE(s.find("#SBATCH --signal=B:USR1@300\n"), std::string::npos);
-  EXPECT_NE(s.find("exec /bin/bash '/scratch/st/slurm/x'/tasks/\"$SLURM_ARRAY_TASK_ID\"/wetsim.sbatch"),
-            std::string::npos)
+  EXPECT_NE(
+      s.find("exec /bin/bash '/scratch/st/slurm/x'/tasks/\"$SLURM_ARRAY_TASK_ID\"/wetsim.sbatch"),
+      std::string::npos)
       << s;
 }
 
 TEST(SlurmArrays, RunScriptResumesWhenACheckpointIsThereAndForwardsTheSignals) {
   SlurmOptions o;
-  const std::string s = slurm_batch_script(
-      o, {"wetsim-0123", "/scratch/st/0123", 2, {"/opt/wetsim", "run", "/scratch/st/0123/request.json"},
-          {"/opt/wetsim", "run", "--resume", "/scratch/st/0123"}});
+  const std::string s =
+      slurm_batch_script(o, {"wetsim-0123",
+                             "/scratch/st/0123",
+                             2,
+                             {"/opt/wetsim", "run", "/scratch/st/0123/request.json"},
+                             {"/opt/wetsim", "run", "--resume", "/scratch/st/0123"}});
   EXPECT_NE(s.find("#SBATCH --output=/scratch/st/0123/worker.log\n"), std::string::npos) << s;
   EXPECT_NE(s.find("#SBATCH --open-mode=append\n"), std::string::npos);
   EXPECT_NE(s.find("trap 'forward USR1' USR1"), std::string::npos);

@@ -396,8 +396,10 @@ TEST(Wetsweep, DeadSchedulerGivesAClearErrorAndLosesNothing) {
 TEST(Wetsweep, SlurmOptionsFromTheCommandLineAreCheckedByName) {
   const std::string dir = fresh("slurm_flags");
   const std::string study = write_study(dir, 4);
-  Outcome o = sh(kSweep + " --db " + db(dir) + " --backend slurm --slurm-time 1 "
-                 "--slurm-signal-seconds 90 launch " + study);
+  Outcome o = sh(kSweep + " --db " + db(dir) +
+                 " --backend slurm --slurm-time 1 "
+                 "--slurm-signal-seconds 90 launch " +
+                 study);
   EXPECT_EQ(o.rc, 2) << o.output;
   EXPECT_NE(o.output.find("with the command line's: slurm.signal_seconds: 90 s is not below the "
                           "time limit 1 (60 s)"),
@@ -423,7 +425,8 @@ TEST(Wetsweep, RunFoldersLiveWhereTheStoreSays) {
   Outcome o = sh(kSweep + " --db " + db(dir) + " --runs " + shared + " --jobs 2 launch " + study);
   ASSERT_EQ(o.rc, 0) << o.output;
   int folders = 0, beside = 0;
-  for (const auto& e : fs::directory_iterator(shared)) folders += fs::exists(e.path() / "result.json");
+  for (const auto& e : fs::directory_iterator(shared))
+    folders += fs::exists(e.path() / "result.json");
   for (const auto& e : fs::directory_iterator(dir + "/store")) beside += fs::is_directory(e.path());
   EXPECT_EQ(folders, 4);
   EXPECT_EQ(beside, 0);

@@ -9,9 +9,9 @@
 namespace wetsweep {
 
 struct CommandOutput {
-  int status = -1;          // exit status; -1 if it could not start, was killed or timed out
+  int status = -1;  // exit status; -1 if it could not start, was killed or timed out
   bool timed_out = false;
-  std::string out, err;     // stdout and stderr
+  std::string out, err;  // stdout and stderr
   bool ok() const { return status == 0; }
   // "sbatch exited 1: <stderr>" / "could not run sbatch: No such file" / "... timed out".
   std::string failure(const std::string& what) const;

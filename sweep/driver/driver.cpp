@@ -4,21 +4,21 @@
 
 #include <algorithm>
 #include <chrono>
-#include <map>
-#include <optional>
-#include <set>
-#include <thread>
 #include <filesystem>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <thread>
 
 #include "contract/exit_codes.h"
 #include "driver/driver_lock.h"
 #include "driver/executor.h"
-#include "driver/slurm_executor.h"
 #include "driver/progress_view.h"
 #include "driver/session.h"
+#include "driver/slurm_executor.h"
 #include "driver/worker_pool.h"
 #include "plans/adaptive_plan.h"
 #include "plans/branch_plan.h"
@@ -114,8 +114,8 @@ int drive_locally(Store& store, const DriverOptions& opt, const std::vector<Driv
     max_attempts = std::max(max_attempts, s.max_attempts);
     for (auto& p : plans_of(store, s, opt)) plans.push_back(std::move(p));
   }
-  return run_session(store, opt, ids, max_attempts, std::move(plans),
-                     make_local_executor(opt.jobs), false);
+  return run_session(store, opt, ids, max_attempts, std::move(plans), make_local_executor(opt.jobs),
+                     false);
 }
 
 // Slurm: passes over the studies (what `wetsweep sync` does once), every poll_seconds, until
@@ -155,11 +155,11 @@ int drive_on_slurm(Store& store, const DriverOptions& opt, const std::vector<Dri
 // What `sync` says of a study after its pass.
 void print_summary(Store& store, const DrivenStudy& s) {
   auto c = store.counts(s.id);
-  std::cout << fmt::format(
-      "wetsweep sync: study {}: {} done, {} running, {} waiting, {} failed\n", s.study.name,
-      c[wetstore::RunState::kDone], c[wetstore::RunState::kRunning],
-      c[wetstore::RunState::kPending] + c[wetstore::RunState::kInterrupted],
-      c[wetstore::RunState::kFailed]);
+  std::cout << fmt::format("wetsweep sync: study {}: {} done, {} running, {} waiting, {} failed\n",
+                           s.study.name, c[wetstore::RunState::kDone],
+                           c[wetstore::RunState::kRunning],
+                           c[wetstore::RunState::kPending] + c[wetstore::RunState::kInterrupted],
+                           c[wetstore::RunState::kFailed]);
 }
 
 // The studies of a store (or the one named), as their definitions were launched.

@@ -19,9 +19,10 @@ struct DriverOptions {
   double dry_run_speed = 0;   // > 0: launch only lists the runs and their cost, estimating the
                               // time at this many particle-steps per second per worker
   std::string backend;        // "local" or "slurm"; "": the one the study last ran on (local)
-  std::string slurm_overrides = "{}";  // JSON object: keys of the "slurm" block from the command line
-  bool detach = false;        // slurm: submit what is ready and return (sync takes it from there)
-  double poll_seconds = 5;    // slurm: between looks at the queue while waiting
+  std::string slurm_overrides =
+      "{}";                 // JSON object: keys of the "slurm" block from the command line
+  bool detach = false;      // slurm: submit what is ready and return (sync takes it from there)
+  double poll_seconds = 5;  // slurm: between looks at the queue while waiting
 };
 
 // Exit codes: 0 all runs done (slurm with detach: submitted); 1 some runs failed; 2 bad study

@@ -37,9 +37,9 @@ struct WorkerEnd {
   std::string run_id;
   bool signaled = false;  // killed by a signal (code = the signal), else exited (code = status)
   int code = 0;
-  bool lost = false;         // status unknown: the run folder tells
-  std::string cluster_end;   // the batch system ended it (CANCELLED, TIMEOUT, NODE_FAIL, ...)
-  std::string job;           // its batch job, if any
+  bool lost = false;        // status unknown: the run folder tells
+  std::string cluster_end;  // the batch system ended it (CANCELLED, TIMEOUT, NODE_FAIL, ...)
+  std::string job;          // its batch job, if any
 };
 
 // Where a started worker runs, as the store records it: a host and pid for a local worker
@@ -54,8 +54,8 @@ struct WorkerPlace {
 class Executor {
  public:
   virtual ~Executor() = default;
-  virtual int capacity() const = 0;    // slots in all
-  virtual int free_slots() const = 0;  // slots not taken now
+  virtual int capacity() const = 0;          // slots in all
+  virtual int free_slots() const = 0;        // slots not taken now
   virtual std::string describe() const = 0;  // "2 local workers", "Slurm job arrays"
   // Starts the workers (each on at most the capacity), their stdout and stderr appended to
   // their folder's worker.log. Throws ExecutorError if none could be started.

@@ -149,8 +149,8 @@ class Session {
     for (const auto id : studies_) {
       auto counts = store_.counts(id);
       failed += counts[RunState::kFailed];
-      open += counts[RunState::kPending] + counts[RunState::kRunning] +
-              counts[RunState::kInterrupted];
+      open +=
+          counts[RunState::kPending] + counts[RunState::kRunning] + counts[RunState::kInterrupted];
     }
     if (open > 0) return kSessionInProgress;  // a single pass (sync) left work in flight
     return failed > 0 ? 1 : 0;
@@ -202,9 +202,9 @@ class Session {
       RunRecord r = starting.at(place.run_id);
       r.attempts += 1;
       r.job = place.job;
-      view.log(fmt::format("wetsweep: started {} (attempt {}, {})", describe(r), r.attempts,
-                           place.job.empty() ? fmt::format("pid {}", place.pid)
-                                             : "job " + place.job));
+      view.log(
+          fmt::format("wetsweep: started {} (attempt {}, {})", describe(r), r.attempts,
+                      place.job.empty() ? fmt::format("pid {}", place.pid) : "job " + place.job));
       running[place.run_id] = r;
     }
   }
@@ -279,13 +279,14 @@ class Session {
                         -1, checkpoint_step(dir), 0, t);
       return stopping ? std::nullopt : store_.run(r.run_id);
     }
+    // Before the exit code: a task cancelled while it waited in the queue "exits" 0.
+    if (!e.cluster_end.empty()) return ended_by_cluster(r, e, checkpoint_step(dir), view);
     if (!e.signaled && e.code == kExitOk) {
       ingest(store_, r, dir);
       view.log(fmt::format("wetsweep: finished {}", describe(r)));
       return std::nullopt;
     }
     const std::int64_t step = checkpoint_step(dir);
-    if (!e.cluster_end.empty()) return ended_by_cluster(r, e, step, view);
     if (!e.signaled && e.code == kExitInterrupted) {
       store_.mark_state(r.run_id, RunState::kInterrupted, "", kExitInterrupted, step, 0, t);
       if (stopping) return std::nullopt;
@@ -322,6 +323,11 @@ class Session {
   // before it can checkpoint stops at last.
   std::optional<RunRecord> ended_by_cluster(const RunRecord& r, const WorkerEnd& e,
                                             std::int64_t step, ProgressView& view) {
+    const fs::path dir = root_ / r.run_id;
+    if (fs::exists(dir / kResultFile)) {  // it had finished when the cluster ended the job
+      ingest(store_, r, dir);
+      return std::nullopt;
+    }
     const std::string why = fmt::format("Slurm job {} ended {}", e.job, e.cluster_end);
     const bool progressed = step > r.last_checkpoint_step;
     if (!progressed && r.attempts >= max_attempts_) {

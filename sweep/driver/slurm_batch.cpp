@@ -85,8 +85,8 @@ std::string slurm_array_script(const SlurmOptions& o, const SlurmArray& a) {
   s += fmt::format("#SBATCH --output={}/tasks/%a/{}\n", a.folder, wetcontract::kWorkerLog);
   s += resource_lines(o, a.cpus);
   // exec: the run's script becomes the batch shell, which Slurm's warning signal reaches.
-  s += fmt::format("exec /bin/bash {}/tasks/\"$SLURM_ARRAY_TASK_ID\"/{}\n",
-                   shell_quote(a.folder), wetcontract::kSlurmScriptFile);
+  s += fmt::format("exec /bin/bash {}/tasks/\"$SLURM_ARRAY_TASK_ID\"/{}\n", shell_quote(a.folder),
+                   wetcontract::kSlurmScriptFile);
   return s;
 }
 

@@ -152,8 +152,8 @@ class SlurmExecutor final : public Executor {
   // One array: its folder, each run's batch script, then sbatch.
   std::vector<WorkerPlace> submit(const std::vector<const WorkerStart*>& runs, int cpus) {
     const std::string name = fmt::format(
-        "{:%Y%m%d-%H%M%S}-{}-{}", fmt::localtime(std::chrono::system_clock::to_time_t(
-                                      std::chrono::system_clock::now())),
+        "{:%Y%m%d-%H%M%S}-{}-{}",
+        fmt::localtime(std::chrono::system_clock::to_time_t(std::chrono::system_clock::now())),
         ::getpid(), ++submissions_);
     const fs::path folder = root_ / "slurm" / name;
     fs::create_directories(folder / "tasks");
@@ -162,8 +162,8 @@ class SlurmExecutor final : public Executor {
       const WorkerStart& w = *runs[i];
       check_plain_path(w.dir);
       write_file(fs::path(w.dir) / wetcontract::kSlurmScriptFile,
-                 slurm_batch_script(options_, {"wetsim-" + w.run_id, w.dir, cpus, w.fresh_argv,
-                                               w.resume_argv}));
+                 slurm_batch_script(
+                     options_, {"wetsim-" + w.run_id, w.dir, cpus, w.fresh_argv, w.resume_argv}));
       fs::create_directory_symlink(w.dir, folder / "tasks" / std::to_string(i));
       list += w.run_id + "\n";
     }

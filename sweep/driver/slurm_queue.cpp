@@ -121,7 +121,8 @@ std::optional<std::string> config_value(const std::string& config_text, const st
 }
 
 bool ended_by_cluster(const std::string& state) {
-  for (const char* s : {"CANCELLED", "TIMEOUT", "NODE_FAIL", "PREEMPTED", "BOOT_FAIL", "DEADLINE"}) {
+  for (const char* s :
+       {"CANCELLED", "TIMEOUT", "NODE_FAIL", "PREEMPTED", "BOOT_FAIL", "DEADLINE"}) {
     if (state == s) return true;
   }
   return false;
@@ -182,7 +183,8 @@ std::string SlurmCluster::submit(const std::vector<std::string>& args,
   // --parsable prints "jobid" or "jobid;cluster".
   const std::string id = trim(o.out).substr(0, trim(o.out).find(';'));
   if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos) {
-    throw ExecutorError(fmt::format("sbatch {}: no job id in its answer '{}'", script, trim(o.out)));
+    throw ExecutorError(
+        fmt::format("sbatch {}: no job id in its answer '{}'", script, trim(o.out)));
   }
   return id;
 }
