@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "driver/slurm_executor.h"
+#include "driver/slurm_queue.h"
 #include "shell.h"
 #include "temp_dir.h"
 
@@ -181,6 +182,8 @@ TEST(SlurmDriver, SmallStudyGivesTheLocalBackendsResults) {
     EXPECT_NE(script.find("#SBATCH --time=10\n"), std::string::npos) << script;
   }
   EXPECT_EQ(arrays, 1);
+  // The chunk size comes from the cluster (scripts/slurm_cluster.sh sets MaxArraySize=1001).
+  EXPECT_EQ(SlurmCluster().max_array_size(), 1001);
   const Outcome status = sweep(dir, "status");
   EXPECT_NE(status.output.find("done 4, failed 0 (on slurm)"), std::string::npos) << status.output;
   for (const auto& e : fs::directory_iterator(dir + "/store")) {

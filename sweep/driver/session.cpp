@@ -273,10 +273,21 @@ class Session {
         ingest(store_, r, dir);
         return std::nullopt;
       }
-      store_.mark_state(r.run_id, RunState::kInterrupted,
-                        e.job.empty() ? "worker exit status lost"
-                                      : fmt::format("no record of how job {} ended", e.job),
-                        -1, checkpoint_step(dir), 0, t);
+      const std::string why = e.job.empty() ? "worker exit status lost"
+                                            : fmt::format("no record of how job {} ended", e.job);
+      const std::int64_t step = checkpoint_step(dir);
+      // As for an end the cluster imposed: only an attempt without a newer checkpoint counts,
+      // so that a run killed again and again (out of memory, say) with no record stops.
+      if (step <= r.last_checkpoint_step && r.attempts >= max_attempts_) {
+        store_.mark_state(r.run_id, RunState::kFailed,
+                          fmt::format("{}, and no newer checkpoint after {} attempts "
+                                      "(max_attempts {})",
+                                      why, r.attempts, max_attempts_),
+                          -1, step, 0, t);
+        view.log(fmt::format("wetsweep: FAILED {}: {} (no progress)", describe(r), why));
+        return std::nullopt;
+      }
+      store_.mark_state(r.run_id, RunState::kInterrupted, why, -1, step, 0, t);
       return stopping ? std::nullopt : store_.run(r.run_id);
     }
     // Before the exit code: a task cancelled while it waited in the queue "exits" 0.
@@ -332,8 +343,9 @@ class Session {
     const bool progressed = step > r.last_checkpoint_step;
     if (!progressed && r.attempts >= max_attempts_) {
       store_.mark_state(r.run_id, RunState::kFailed,
-                        fmt::format("{}, attempt {} of {}, without a newer checkpoint", why,
-                                    r.attempts, max_attempts_),
+                        fmt::format("{}, and no newer checkpoint after {} attempts "
+                                    "(max_attempts {})",
+                                    why, r.attempts, max_attempts_),
                         e.code, step, 0, now_unix());
       view.log(fmt::format("wetsweep: FAILED {}: {} (no progress)", describe(r), why));
       return std::nullopt;
