@@ -142,6 +142,41 @@ TEST(Study, BadStudiesNameTheFieldAndTheReason) {
   expect(j, "needs a ramp down");
 }
 
+// What the fuzz test (test_study_fuzz.cpp) found, each a crash or a foreign exception before:
+// a range too long for any integer (the count overflowed, the axis came out empty and expand
+// read past it), an axis that is no spec path (an empty part), and a product of axes far
+// beyond any study (it was expanded whole).
+TEST(Study, HugeRangesBadPathsAndRunawayProductsAreRefusedByName) {
+  auto expect = [](json j, const std::string& needle) {
+    try {
+      const Study s = study_from_json(j, "bad.json");
+      (void)expand(s);
+      ADD_FAILURE() << "accepted; wanted '" << needle << "'";
+    } catch (const StudyError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
+          << "wanted '" << needle << "' in: " << e.what();
+    }
+  };
+  json j = small_study();
+  j["axes"]["model.phi"] = {{"from", 0}, {"to", 1e308}};
+  expect(j, "axes.model.phi: more than 100000 values");
+  j["axes"]["model.phi"] = {{"from", -1e308}, {"to", 1e308}, {"step", 1e-308}};
+  expect(j, "axes.model.phi: more than 100000 values");
+  j["axes"]["model.phi"] = {{"from", "a"}, {"to", "b"}};
+  expect(j, "axes.model.phi.from: wrong type (got \"a\"; allowed: number)");
+  j = small_study();
+  j["axes"].erase("model.phi");
+  j["axes"]["model..phi"] = {0.7};
+  expect(j, "axes.model..phi: 'model..phi' is not a spec field");
+  j = small_study();
+  j["axes"][""] = {0.7};
+  expect(j, "is not a spec field");
+  j = small_study();
+  j["axes"]["model.phi"] = {{"from", 1}, {"to", 2000}};
+  j["axes"]["preparation.inflation_time"] = {{"from", 1}, {"to", 2000}};
+  expect(j, "axes: 2.4e+07 runs in all, more than 1000000 (split the study)");
+}
+
 // Spec version 1's whole-system arrest threshold in a study: wetsim, the one judge of a spec,
 // refuses it, and the message names the study's field and the new key.
 TEST(Study, OldArrestKeyIsRefusedNamingTheNewOne) {

@@ -309,7 +309,8 @@ RunSpec spec_from_file(const std::string& path) {
   try {
     j = json::parse(text);
   } catch (const json::exception& e) {
-    throw SpecError(fmt::format("spec: \"{}\" is not valid JSON: {}", path, e.what()));
+    // The parser quotes what it last read, which may be the whole (huge) line: cut it short.
+    throw SpecError(fmt::format("spec: \"{}\" is not valid JSON: {:.200}", path, e.what()));
   }
   return spec_from_json(j);
 }

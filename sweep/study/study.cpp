@@ -12,6 +12,9 @@
 namespace wetsweep {
 namespace {
 
+constexpr double kMaxAxisValues = 100000;  // values of one range
+constexpr double kMaxStudyRuns = 1e6;      // runs one study may expand to
+
 using nlohmann::json;
 
 class StudyReader {
@@ -20,10 +23,7 @@ class StudyReader {
   [[noreturn]] void fail(const std::string& path, const std::string& why) const {
     throw StudyError(fmt::format("study {}: {}: {}", file_, path, why));
   }
-  std::string show(const json& v) const {
-    std::string s = v.dump();
-    return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-  }
+  std::string show(const json& v) const { return show_value(v); }
 
   // A list [v, ...] or an inclusive range {"from", "to", "step"} of numbers.
   std::vector<json> values(const json& v, const std::string& path) const {
@@ -59,8 +59,12 @@ class StudyReader {
     const double step = v.contains("step") ? v["step"].get<double>() : 1.0;
     if (!(step > 0)) fail(path + ".step", fmt::format("must be > 0 (got {})", step));
     if (to < from) fail(path, fmt::format("empty range: to = {} is below from = {}", to, from));
-    const auto n = static_cast<long long>(std::floor((to - from) / step + 1e-9));
-    if (n > 100000) fail(path, "more than 100000 values");
+    // Counted in double: (to - from) / step may be far beyond any integer (or infinite).
+    const double count = std::floor((to - from) / step + 1e-9);
+    if (!(count <= kMaxAxisValues - 1)) {
+      fail(path, fmt::format("more than {} values", kMaxAxisValues));
+    }
+    const auto n = static_cast<long long>(count);
     for (long long k = 0; k <= n; ++k) {
       if (integral) {
         out.emplace_back(v["from"].get<long long>() + k * v.value("step", 1LL));
@@ -222,7 +226,7 @@ Study study_from_json(const json& j, const std::string& file) {
     r.fail("measurement",
            fmt::format("got {}; allowed: \"F_s\", \"F_s_F_f\", \"fixed\", \"F_s_bisection\", "
                        "\"F_f_branches\"",
-                       j["measurement"].dump()));
+                       show_value(j["measurement"])));
   }
   s.measurement = j.value("measurement", std::string("F_s"));
   s.base = j.value("base", json::object());
@@ -281,7 +285,19 @@ Study study_from_json(const json& j, const std::string& file) {
       s.factors.push_back(std::move(zipped));
     }
   }
+  // The product of the factors, before anything expands it.
+  double runs = 1;
+  for (const auto& f : s.factors) runs *= static_cast<double>(f.front().values.size());
+  if (runs > kMaxStudyRuns) {
+    r.fail(j.contains("axes") ? "axes" : "zip",
+           fmt::format("{:.3g} runs in all, more than {} (split the study)", runs, kMaxStudyRuns));
+  }
   return s;
+}
+
+std::string show_value(const json& v) {
+  std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
+  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
 }
 
 Study read_study(const std::string& file) {
@@ -291,7 +307,8 @@ Study read_study(const std::string& file) {
   try {
     j = json::parse(in);
   } catch (const json::parse_error& e) {
-    throw StudyError(fmt::format("study {}: not valid JSON: {}", file, e.what()));
+    // The parser quotes what it last read, which may be the whole (huge) line: cut it short.
+    throw StudyError(fmt::format("study {}: not valid JSON: {:.200}", file, e.what()));
   }
   return study_from_json(j, file);
 }

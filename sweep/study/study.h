@@ -97,6 +97,8 @@ struct ExpandedRun {
 };
 
 Study read_study(const std::string& file);
+// A value as an error message quotes it: JSON, cut to 60 characters.
+std::string show_value(const nlohmann::json& v);
 Study study_from_json(const nlohmann::json& j, const std::string& file);
 std::vector<ExpandedRun> expand(const Study& s);
 

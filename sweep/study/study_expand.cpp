@@ -3,6 +3,7 @@
 // "bisection.*" axes applied to the run's bisection settings instead of its spec.
 #include <fmt/format.h>
 
+#include <regex>
 #include <sstream>
 
 #include "study/study.h"
@@ -39,6 +40,14 @@ json* step_into(json* node, const std::string& part, const std::string& dotted) 
 }  // namespace
 
 void set_path(json& j, const std::string& dotted, const json& value) {
+  // Keys joined by dots, each maybe indexed: no empty part, no index beyond 9 digits.
+  static const std::regex kPath(
+      R"(^[A-Za-z_][A-Za-z0-9_]*(\[[0-9]{1,9}\])?(\.[A-Za-z_][A-Za-z0-9_]*(\[[0-9]{1,9}\])?)*$)");
+  if (!std::regex_match(dotted, kPath)) {
+    throw StudyError(fmt::format(
+        "'{:.80}' is not a spec field (dotted keys such as model.phi or forcing.schedule[0].start)",
+        dotted));
+  }
   json* node = &j;
   std::stringstream ss(dotted);
   std::string part;
@@ -71,7 +80,7 @@ void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const js
   if (key == "max_extensions" || key == "confirm_extensions") {  // integers 0 .. 10
     if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 10) {
       throw StudyError(fmt::format("study {}: {}: must be an integer 0 .. 10 (got {})", s.file,
-                                   where, v.dump()));
+                                   where, show_value(v)));
     }
     (key == "max_extensions" ? b.max_extensions : b.confirm_extensions) = v.get<int>();
     if (b.confirm_extensions > b.max_extensions) {
@@ -83,7 +92,7 @@ void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const js
   }
   if (!v.is_number() || !(v.get<double>() > 0)) {
     throw StudyError(
-        fmt::format("study {}: {}: must be a number > 0 (got {})", s.file, where, v.dump()));
+        fmt::format("study {}: {}: must be a number > 0 (got {})", s.file, where, show_value(v)));
   }
   const double x = v.get<double>();
   if (key == "low") {
@@ -140,14 +149,14 @@ std::vector<ExpandedRun> expand(const Study& s) {
         throw StudyError(fmt::format(
             "study {}: bisection.duration: not given, and its default (max(1000, {} L) tau) "
             "needs model.L in base or an axis at {}",
-            s.file, kTrialTauPerL, run.point.dump()));
+            s.file, kTrialTauPerL, show_value(run.point)));
       }
       run.bisection->duration = default_trial_duration(L->get<double>());
     }
     if (run.bisection && !(run.bisection->high > run.bisection->low)) {
       throw StudyError(fmt::format("study {}: bisection: high = {} must exceed low = {} at {}",
                                    s.file, run.bisection->high, run.bisection->low,
-                                   run.point.dump()));
+                                   show_value(run.point)));
     }
     out.push_back(std::move(run));
     // Odometer over the factors, the last one fastest.

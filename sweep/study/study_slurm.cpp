@@ -46,8 +46,8 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
     if (!b.contains(key)) return "";
     const auto& v = b[key];
     if (!v.is_string() || !std::regex_match(v.get<std::string>(), kName)) {
-      fail(key,
-           fmt::format("got {}; allowed: a name of letters, digits, '_', '.', '+', '-'", v.dump()));
+      fail(key, fmt::format("got {}; allowed: a name of letters, digits, '_', '.', '+', '-'",
+                            show_value(v)));
     }
     return v.get<std::string>();
   };
@@ -60,7 +60,7 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
     if (!v.is_string() || slurm_time_seconds(v.get<std::string>()) <= 0) {
       fail("time", fmt::format("got {}; allowed: a Slurm time limit such as \"30\" (minutes), "
                                "\"12:00:00\" or \"2-00:00:00\"",
-                               v.dump()));
+                               show_value(v)));
     }
     o.time_limit = v.get<std::string>();
   }
@@ -68,7 +68,8 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
     static const std::regex kMemory(R"(^[1-9][0-9]{0,9}[KMGT]?$)");
     const auto& v = b["memory"];
     if (!v.is_string() || !std::regex_match(v.get<std::string>(), kMemory)) {
-      fail("memory", fmt::format("got {}; allowed: a size such as \"4G\" or \"4000M\"", v.dump()));
+      fail("memory",
+           fmt::format("got {}; allowed: a size such as \"4G\" or \"4000M\"", show_value(v)));
     }
     o.memory = v.get<std::string>();
   }
@@ -77,7 +78,7 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
     if (!v.is_number_integer() || v.get<long long>() < 10 || v.get<long long>() > 65535) {
       fail("signal_seconds", fmt::format("got {}; allowed: an integer from 10 to 65535 (Slurm's "
                                          "limit)",
-                                         v.dump()));
+                                         show_value(v)));
     }
     o.signal_seconds = v.get<int>();
   }
@@ -90,8 +91,8 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
   if (b.contains("throttle")) {
     const auto& v = b["throttle"];
     if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 100000) {
-      fail("throttle",
-           fmt::format("got {}; allowed: an integer from 1 to 100000 (tasks at once)", v.dump()));
+      fail("throttle", fmt::format("got {}; allowed: an integer from 1 to 100000 (tasks at once)",
+                                   show_value(v)));
     }
     o.throttle = v.get<int>();
   }
@@ -104,7 +105,7 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
         fail(fmt::format("extra[{}]", i),
              fmt::format("got {}; allowed: one sbatch option \"--name\" or \"--name=value\" "
                          "(no spaces, quotes or line breaks)",
-                         v[i].dump()));
+                         show_value(v[i])));
       }
       o.extra.push_back(v[i]);
     }
