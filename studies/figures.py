@@ -64,7 +64,7 @@ def fig1_snapshot(study, out):
         L = float(f["particles/all/box/edges"][0])
         off = f["connectivity/bridges/offset"][()]
         br = f["connectivity/bridges/value"][off[-2]:off[-1]]
-    base = os.path.join(out, f"{study['name']}_fig1_snapshot")
+    base = os.path.join(out, f"{study['file_stem']}_fig1_snapshot")
     write_csv(base + ".csv", ["id", "x", "y", "radius"], [[i, *pos[i], rad[i]] for i in range(len(rad))])
     fig, ax = plt.subplots(figsize=(6, 6))
     for (x, y), r in zip(pos, rad):
@@ -100,7 +100,7 @@ def fig2_profiles(study, out):
         else:
             curves.append((Fe[-1], x, vy[-1], g[-1]))
     curves.sort(key=lambda c: c[0])
-    base = os.path.join(out, f"{study['name']}_fig2_profiles")
+    base = os.path.join(out, f"{study['file_stem']}_fig2_profiles")
     rows = [[c[0], c[1][i], c[2][i], c[3][i]] for c in curves for i in range(len(c[1]))]
     write_csv(base + ".csv", ["F_e", "x", "v_y", "dvy_dx"], rows)
     fig, ax = plt.subplots(figsize=(7, 4))
@@ -120,7 +120,7 @@ def fig3_series(study, out):
     runs = done_runs(study)[:12]
     if not runs:
         return
-    base = os.path.join(out, f"{study['name']}_fig3_dvy_vs_t")
+    base = os.path.join(out, f"{study['file_stem']}_fig3_dvy_vs_t")
     rows = []
     fig, ax = plt.subplots(figsize=(7, 4))
     curves = []
@@ -141,7 +141,7 @@ def fig45_loop(study, out):
     runs = done_runs(study)
     if not runs:
         return
-    base = os.path.join(out, f"{study['name']}_fig45_dvy_vs_Fe")
+    base = os.path.join(out, f"{study['file_stem']}_fig45_dvy_vs_Fe")
     rows = []
     fig, ax = plt.subplots(figsize=(6, 4))
     for r in runs:
@@ -163,7 +163,7 @@ def fig678_dependence(study, out):
                                  ("epsilon", "fig8_vs_eps", lambda p: p["epsilon"], "eps")):
         if len({p[key] for p in pts}) < 2:
             continue
-        base = os.path.join(out, f"{study['name']}_{name}")
+        base = os.path.join(out, f"{study['file_stem']}_{name}")
         rows = []
         fig, ax = plt.subplots(figsize=(6, 4))
         for p in pts:

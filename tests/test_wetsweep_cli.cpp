@@ -438,4 +438,38 @@ TEST(Wetsweep, RunFoldersLiveWhereTheStoreSays) {
   EXPECT_NE(o.output.find("its run folders are in " + shared), std::string::npos) << o.output;
 }
 
+// Every SQL statement binds its values: a study named like an injection is stored, listed,
+// reported and drawn like any other, and the tables are all still there. A name with a control
+// character is refused by name.
+TEST(Wetsweep, StudyNamedLikeAnSqlInjectionIsStoredAndListedLikeAnyOther) {
+  const std::string dir = fresh("sql_name");
+  const std::string name = "x'); DROP TABLE runs;--";
+  json j = json::parse(std::ifstream(write_study(dir, 4)));
+  j["name"] = name;
+  std::ofstream(dir + "/evil.json") << j.dump();
+  Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + dir + "/evil.json");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + write_study(dir, 4));  // "tiny"
+  ASSERT_EQ(o.rc, 0) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " status");
+  EXPECT_NE(o.output.find("study " + name + ": pending 0, running 0, interrupted 0, done 4"),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find("study tiny: pending 0, running 0, interrupted 0, done 4"),
+            std::string::npos)
+      << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " results \"" + name + "\" --json");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_EQ(json::parse(o.output.substr(o.output.find('{')))["runs"].size(), 4u);
+  o = sh(kSweep + " --db " + db(dir) + " plot \"" + name + "\" --out " + dir + "/fig");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_TRUE(fs::exists(dir + "/fig/x____DROP_TABLE_runs_--_fig2_profiles.png")) << o.output;
+  j["name"] = "two\nlines";
+  std::ofstream(dir + "/bad.json") << j.dump();
+  o = sh(kSweep + " --db " + db(dir) + " launch " + dir + "/bad.json");
+  EXPECT_EQ(o.rc, 2) << o.output;
+  EXPECT_NE(o.output.find("name: \"two\\nlines\" holds a control character"), std::string::npos)
+      << o.output;
+}
+
 }  // namespace

@@ -27,7 +27,16 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
     const auto id = store->study_id(name);
     if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
     const json def = json::parse(store->study_definition(name));
+    // File names from the study's name: what is not a letter, digit, '_', '-' or '.' becomes
+    // '_' (a name may hold '/', quotes, anything printable).
+    std::string stem = name;
+    for (char& c : stem) {
+      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
+        c = '_';
+      }
+    }
     json s = {{"name", name},
+              {"file_stem", stem},
               {"measurement", def.value("measurement", std::string("F_s"))},
               {"points", json::array()},
               {"runs", json::array()}};

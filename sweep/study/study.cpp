@@ -214,9 +214,12 @@ Study study_from_json(const json& j, const std::string& file) {
     r.fail("name", "missing or not a non-empty string");
   }
   s.name = j["name"];
-  for (char c : s.name) {
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
-      r.fail("name", fmt::format("'{}' may hold only letters, digits, '_', '-', '.'", s.name));
+  // Any text a line can show: the store binds it as a value, and figure files get a safe stem
+  // of it (plot_command.cpp). No control character, nothing a terminal line cannot hold.
+  if (s.name.size() > 100) r.fail("name", fmt::format("{} bytes, more than 100", s.name.size()));
+  for (const char c : s.name) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      r.fail("name", fmt::format("{} holds a control character", show_value(j["name"])));
     }
   }
   static const std::set<std::string> kMeasurements = {"F_s", "F_s_F_f", "fixed", "F_s_bisection",
