@@ -2,6 +2,7 @@
 //   wetsweep launch STUDY.json       register the study's runs and run what is not done
 //   wetsweep resume [STUDY]          continue every unfinished run (after Ctrl-C, kill -9, reboot)
 //   wetsweep sync [STUDY]            one pass over the Slurm studies: book ended jobs, submit
+//   wetsweep verify [STUDY]          every run folder checked against the store
 //   wetsweep status [STUDY]          counts per state; progress of unfinished runs
 //   wetsweep results STUDY [--csv|--json]   F_s, F_f per state point beside Eq. (15)
 //   wetsweep collapse STUDY... [--csv|--json] the data collapse and the fits of B (Eq. 15)
@@ -20,7 +21,9 @@
 
 #include "driver/driver.h"
 #include "report/reports.h"
+#include "report/verify.h"
 #include "run_store.h"
+#include "study/spec_oracle.h"
 
 namespace {
 
@@ -94,6 +97,9 @@ int main(int argc, char** argv) {
   auto* sync_cmd = app.add_subcommand(
       "sync", "one pass over the Slurm studies: book ended jobs, ingest, submit what is ready");
   sync_cmd->add_option("study", study_name, "only this study");
+  auto* verify_cmd = app.add_subcommand(
+      "verify", "check every run folder against the store (checksums, results, specs)");
+  verify_cmd->add_option("study", study_name, "only this study");
   auto* status_cmd = app.add_subcommand("status", "states and progress");
   status_cmd->add_option("study", study_name, "only this study");
   auto* results_cmd = app.add_subcommand("results", "critical forces per state point");
@@ -115,8 +121,8 @@ int main(int argc, char** argv) {
       "--script", plot_script,
       "the figure script (default: the installed one, else studies/figures.py of the "
       "source tree wetsweep was built from)");
-  for (auto* sub :
-       {launch_cmd, resume_cmd, sync_cmd, status_cmd, results_cmd, collapse_cmd, plot_cmd}) {
+  for (auto* sub : {launch_cmd, resume_cmd, sync_cmd, verify_cmd, status_cmd, results_cmd,
+                    collapse_cmd, plot_cmd}) {
     sub->fallthrough();
   }
 
@@ -141,6 +147,11 @@ int main(int argc, char** argv) {
     }
     if (*sync_cmd) {
       return sync(study_name.empty() ? std::nullopt : std::optional<std::string>(study_name), opt);
+    }
+    if (*verify_cmd) {
+      return verify_runs(opt.db,
+                         study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
+                         find_wetsim(opt.wetsim), std::cout);
     }
     if (*status_cmd) {
       return print_status(

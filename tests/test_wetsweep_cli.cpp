@@ -472,4 +472,52 @@ TEST(Wetsweep, StudyNamedLikeAnSqlInjectionIsStoredAndListedLikeAnyOther) {
       << o.output;
 }
 
+// `wetsweep verify` checks every run folder against the store: all verify after a clean
+// study; then a result.json edited after ingest, a truncated run.h5, another run's spec.json
+// and a missing folder are each named, with the run and the file.
+TEST(Wetsweep, VerifyNamesEveryRunWhoseFilesDoNotMatchTheStore) {
+  const std::string dir = fresh("verify");
+  Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + write_study(dir, 4));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " verify");
+  EXPECT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("4 runs checked against " + db(dir) + ": 4 verified, 0 failed"),
+            std::string::npos)
+      << o.output;
+  std::vector<std::string> ids;
+  const json before = results(dir);
+  for (const auto& run : before["runs"]) ids.push_back(run["run_id"]);
+  ASSERT_EQ(ids.size(), 4u);
+  const fs::path store = fs::path(dir) / "store";
+  // 0: result.json edited (still JSON).
+  json r0 = json::parse(std::ifstream(store / ids[0] / "result.json"));
+  r0["steps_taken"] = r0["steps_taken"].get<long long>() + 1;
+  std::ofstream(store / ids[0] / "result.json") << r0.dump();
+  // 1: run.h5 cut in half.
+  fs::resize_file(store / ids[1] / "run.h5", fs::file_size(store / ids[1] / "run.h5") / 2);
+  // 2: the spec of run 3.
+  fs::copy_file(store / ids[3] / "spec.json", store / ids[2] / "spec.json",
+                fs::copy_options::overwrite_existing);
+  // 3: gone.
+  fs::remove_all(store / ids[3]);
+  o = sh(kSweep + " --db " + db(dir) + " verify tiny");
+  EXPECT_EQ(o.rc, 1) << o.output;
+  EXPECT_NE(o.output.find("4 runs checked against " + db(dir) + ": 0 verified, 4 failed"),
+            std::string::npos)
+      << o.output;
+  auto line_of = [&](const std::string& id) {
+    const auto at = o.output.find("FAILED " + id);
+    return at == std::string::npos ? std::string()
+                                   : o.output.substr(at, o.output.find('\n', at) - at);
+  };
+  EXPECT_NE(line_of(ids[0]).find("result.json: not the result the store ingested"),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(line_of(ids[1]).find("run.h5"), std::string::npos) << o.output;
+  EXPECT_NE(line_of(ids[2]).find("spec.json: the spec is not run " + ids[2] + "'s"),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(line_of(ids[3]).find("no run folder"), std::string::npos) << o.output;
+}
+
 }  // namespace

@@ -1,0 +1,88 @@
+#include "report/verify.h"
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+
+#include "contract/run_folder_files.h"
+#include "driver/command.h"
+#include "report/store_access.h"
+
+namespace wetsweep {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using wetstore::RunState;
+
+// What is wrong with one run's folder ("" if nothing).
+std::string check_run(const wetstore::Store& store, const wetstore::RunRecord& r,
+                      const fs::path& dir, const std::string& wetsim) {
+  using namespace wetcontract;
+  if (!fs::exists(dir)) {
+    return r.state == RunState::kPending ? "" : fmt::format("{}: no run folder", dir.string());
+  }
+  std::vector<std::string> problems;
+  const CommandOutput o = run_command({wetsim, "inspect", dir.string()}, 600);
+  if (o.status != 0) {
+    // wetsim names each file and what failed; its OK lines are left out.
+    std::istringstream lines(o.out + o.err);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.empty() || line[0] == ' ' || line.find(": OK") != std::string::npos) continue;
+      if (line.find(": status ") != std::string::npos) continue;
+      problems.push_back(line);
+    }
+    if (problems.empty()) problems.push_back(o.failure("wetsim inspect " + dir.string()));
+  } else if (fs::exists(dir / kSpecFile) && o.out.find("run id " + r.run_id) == std::string::npos) {
+    problems.push_back(
+        fmt::format("{}: the spec is not run {}'s", (dir / kSpecFile).string(), r.run_id));
+  }
+  if (r.state == RunState::kDone) {
+    const auto stored = store.result(r.run_id);
+    std::ifstream in(dir / kResultFile);
+    const json file = json::parse(in, nullptr, false);
+    if (!fs::exists(dir / kResultFile)) {
+      problems.push_back(
+          fmt::format("{}: missing, though the run is done", (dir / kResultFile).string()));
+    } else if (!stored || file.is_discarded() ||
+               file != json::parse(stored->result_json, nullptr, false)) {
+      problems.push_back(
+          fmt::format("{}: not the result the store ingested", (dir / kResultFile).string()));
+    }
+  }
+  std::string all;
+  for (const std::string& p : problems) all += (all.empty() ? "" : "; ") + p;
+  return all;
+}
+
+}  // namespace
+
+int verify_runs(const std::string& db, const std::optional<std::string>& study,
+                const std::string& wetsim, std::ostream& out) {
+  auto store = open_existing(db);
+  const fs::path root = store->runs_folder();
+  std::set<std::string> seen;  // a run two studies share is checked once
+  int checked = 0, failed = 0;
+  for (const std::string& name : store->study_names()) {
+    if (study && name != *study) continue;
+    for (const auto& r : store->runs(study_or_throw(*store, name))) {
+      if (!seen.insert(r.run_id).second) continue;
+      ++checked;
+      const std::string why = check_run(*store, r, root / r.run_id, wetsim);
+      if (why.empty()) continue;
+      ++failed;
+      out << fmt::format("FAILED {} ({}, study {}): {}\n", r.run_id, wetstore::to_string(r.state),
+                         name, why);
+    }
+  }
+  if (study) study_or_throw(*store, *study);  // an unknown name is an error, not "0 runs"
+  out << fmt::format("verify: {} runs checked against {}: {} verified, {} failed\n", checked,
+                     store->path(), checked - failed, failed);
+  return failed == 0 ? 0 : 1;
+}
+
+}  // namespace wetsweep
