@@ -25,6 +25,8 @@ inline constexpr const char* kPreviousCheckpointFile = "checkpoint.prev.bin";
 inline constexpr const char* kNewCheckpointFile = "checkpoint.new.bin";
 // The state just before a final fixed step's verdict, for a longer run (--continue-from).
 inline constexpr const char* kContinuationFile = "continuation.bin";
+// wetsim's lock on the folder (a flock, held while it runs; the file names the holder).
+inline constexpr const char* kWorkerLockFile = "wetsim.lock";
 // wetsim's stdout and stderr, captured by the driver (on Slurm: by sbatch --output).
 inline constexpr const char* kWorkerLog = "worker.log";
 // On Slurm: the run's batch script, written by the driver; `sbatch wetsim.sbatch` in the

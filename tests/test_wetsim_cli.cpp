@@ -3,12 +3,15 @@
 // SIGKILL) that ends with exactly the datasets of an uninterrupted run.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "shell.h"
 #include "small_runs.h"
@@ -105,6 +108,40 @@ TEST(WetsimCli, SigtermCheckpointsAndSigkillLosesNothing) {
   o = sh(kExe + " run --resume " + k + " --quiet");
   ASSERT_EQ(o.rc, 0) << o.output;
   expect_same_runs(a, k);
+}
+
+// One wetsim per run folder: while one runs, a second one there (a resume, or a fresh start)
+// exits 4 naming the holder and touches nothing; the first ends as if alone.
+TEST(WetsimCli, SecondWetsimInARunFolderIsRefusedNamingTheHolder) {
+  const std::string dir = fresh_dir("cli_lock");
+  const std::string spec = write_spec(dir, long_ramp("verlet", 100));
+  const std::string a = dir + "/a", b = dir + "/b";
+  ASSERT_EQ(sh(kExe + " run " + spec + " --out " + a + " --quiet").rc, 0);
+  const pid_t first = fork();
+  if (first == 0) {
+    execl(kExe.c_str(), kExe.c_str(), "run", spec.c_str(), "--out", b.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  for (int i = 0; i < 500 && !fs::exists(b + "/checkpoint.bin"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_TRUE(fs::exists(b + "/checkpoint.bin"));
+  Outcome o = sh(kExe + " run --resume " + b + " --quiet");
+  EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find(b + ": another wetsim works in this run folder (wetsim pid " +
+                          std::to_string(first)),
+            std::string::npos)
+      << o.output;
+  o = sh(kExe + " run " + spec + " --out " + b + " --quiet");
+  EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find("another wetsim works in this run folder"), std::string::npos)
+      << o.output;
+  int status = 0;
+  waitpid(first, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  expect_same_runs(a, b);
 }
 
 TEST(WetsimCli, ForeignOrCorruptCheckpointIsRefusedNamingTheFile) {

@@ -15,6 +15,7 @@
 #include "engine/engine.h"
 #include "io/checkpoint.h"
 #include "io/file_util.h"
+#include "io/folder_lock.h"
 #include "io/h5_run_file.h"
 #include "io/result_json.h"
 #include "spec/spec_json.h"
@@ -224,6 +225,7 @@ int run_new(const std::string& spec_path, const std::string& out_dir, const RunO
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) throw IoError(out_dir + ": cannot create the run folder: " + ec.message());
+  const FolderLock lock(out_dir);  // before anything in the folder is read
   if (fs::exists(p.spec)) {
     const RunSpec existing = spec_from_file(p.spec);
     if (canonical_spec_string(existing) == canonical) {
@@ -274,6 +276,7 @@ int run_new(const std::string& spec_path, const std::string& out_dir, const RunO
 int run_resume(const std::string& dir, const RunOptions& opt) {
   const Paths p(dir);
   if (!fs::exists(p.spec)) throw IoError(p.spec + ": missing; is " + dir + " a run folder?");
+  const FolderLock lock(dir);  // before the checkpoints are read and run.h5 is cut
   const RunSpec spec = spec_from_file(p.spec);
   const std::uint64_t hash = spec_hash(spec);
   std::vector<std::string> refused;

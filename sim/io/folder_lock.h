@@ -1,0 +1,23 @@
+// One wetsim per run folder: an exclusive flock on DIR/wetsim.lock, taken before anything in
+// the folder is read or written and held until the process ends (the kernel drops it on any
+// death, kill -9 included, so it is never stale). Two workers in one folder, a driver's and a
+// hand-started one, or two drivers' after a mix-up, would interleave checkpoints and rows.
+// A file system without flock (some Lustre mounts) gets a warning, not a refusal.
+#pragma once
+
+#include <string>
+
+namespace wetsim {
+
+class FolderLock {
+ public:
+  explicit FolderLock(const std::string& dir);  // throws IoError naming the holder
+  ~FolderLock();
+  FolderLock(const FolderLock&) = delete;
+  FolderLock& operator=(const FolderLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace wetsim
