@@ -2,7 +2,8 @@
 // (seeded, so a failing case can be replayed by its index), in the ways a typo, a script or a
 // disk can get it wrong: a value replaced by another type, a huge or tiny or non-finite number,
 // a string where a number goes ("NaN", "Infinity", "1e999"), unicode and quotes, a key removed
-// or unknown or duplicated, deep nesting, truncation, flipped bytes, binary junk, nothing.
+// or unknown or duplicated, nesting up to 200 deep (beyond the limit of 64), truncation, flipped
+// bytes, binary junk, nothing.
 #pragma once
 
 #include <cstdint>
@@ -107,7 +108,7 @@ class JsonFuzzer {
     if (pick(8) == 0) {  // deep nesting
       // Built as text: nesting a json value by copies would cost depth^2.
       std::string open, close;
-      for (std::size_t i = 1 + pick(5000); i > 0; --i) {
+      for (std::size_t i = 1 + pick(200); i > 0; --i) {
         const bool array = pick(2) != 0;
         open += array ? "[" : "{\"a\":";
         close += array ? "]" : "}";

@@ -110,6 +110,7 @@ OutputBuffer batch(int b, int series, int steps, int frames) {
 template <class T>
 void expect_bits(const std::vector<T>& got, const std::vector<T>& want, const std::string& what) {
   ASSERT_EQ(got.size(), want.size()) << what;
+  if (got.empty()) return;  // data() may be null
   EXPECT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(T)), 0) << what;
 }
 

@@ -55,5 +55,21 @@ TEST(SpecFuzz, TenThousandBrokenSpecsAreRefusedByNameNeverACrash) {
   EXPECT_GT(not_json, 500);
 }
 
+// A text nested far beyond any spec parses (the parser is iterative), but copying or printing
+// it recursed once per level until the stack ran out: refused before it is parsed.
+TEST(SpecFuzz, NestingBeyondTheLimitIsRefusedBeforeParsing) {
+  const std::string file = testing::fresh_dir("spec_deep") + "/spec.json";
+  std::ofstream(file) << R"({"model": )" << std::string(100000, '[') << "1"
+                      << std::string(100000, ']') << "}";
+  try {
+    (void)spec_from_file(file);
+    FAIL() << "accepted";
+  } catch (const SpecError& e) {
+    EXPECT_NE(std::string(e.what()).find(file + "\" nests arrays and objects more than 64 deep"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace wetsim

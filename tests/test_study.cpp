@@ -2,10 +2,12 @@
 // content (golden ids), and bad studies rejected with the JSON path and the reason.
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <set>
 
 #include "study/spec_oracle.h"
 #include "study/study.h"
+#include "temp_dir.h"
 
 namespace wetsweep {
 namespace {
@@ -175,6 +177,21 @@ TEST(Study, HugeRangesBadPathsAndRunawayProductsAreRefusedByName) {
   j["axes"]["model.phi"] = {{"from", 1}, {"to", 2000}};
   j["axes"]["preparation.inflation_time"] = {{"from", 1}, {"to", 2000}};
   expect(j, "axes: 2.4e+07 runs in all, more than 1000000 (split the study)");
+}
+
+TEST(Study, NestingBeyondTheLimitIsRefusedBeforeParsing) {
+  const std::string file = wetsim::testing::fresh_test_dir("study_deep", "x") + "/deep.json";
+  std::ofstream(file) << R"({"name": "deep", "base": {"a": )" << std::string(100000, '[') << "1"
+                      << std::string(100000, ']') << "}}";
+  try {
+    (void)read_study(file);
+    ADD_FAILURE() << "accepted";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("study " + file +
+                                         ": nests arrays and objects more than 64 deep"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 // Spec version 1's whole-system arrest threshold in a study: wetsim, the one judge of a spec,

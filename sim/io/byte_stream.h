@@ -24,6 +24,7 @@ class ByteWriter {
   void put_vector(const std::vector<T>& v) {
     static_assert(std::is_trivially_copyable_v<T>);
     put<std::uint64_t>(v.size());
+    if (v.empty()) return;  // data() may be null: no pointer arithmetic on it
     const auto* p = reinterpret_cast<const unsigned char*>(v.data());
     bytes_.insert(bytes_.end(), p, p + v.size() * sizeof(T));
   }
@@ -52,7 +53,9 @@ class ByteReader {
       throw std::runtime_error("vector length beyond the end of the data");
     }
     std::vector<T> v(n);
-    std::memcpy(v.data(), p_, n * sizeof(T));
+    // An empty vector's data() may be null, and memcpy from or to null is undefined even
+    // for 0 bytes (UBSan reports it).
+    if (n > 0) std::memcpy(v.data(), p_, n * sizeof(T));
     p_ += n * sizeof(T);
     return v;
   }

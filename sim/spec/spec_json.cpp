@@ -22,6 +22,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "contract/json_depth.h"
 #include "model/model_constants.h"
 #include "model/time_step.h"
 #include "spec/fnv_hash.h"
@@ -305,6 +306,10 @@ RunSpec spec_from_file(const std::string& path) {
   }
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (in.bad()) throw SpecError(fmt::format("spec: cannot read \"{}\": read error", path));
+  if (wetcontract::json_nesting_depth(text) > wetcontract::kMaxJsonDepth) {
+    throw SpecError(fmt::format("spec: \"{}\" nests arrays and objects more than {} deep", path,
+                                wetcontract::kMaxJsonDepth));
+  }
   json j;
   try {
     j = json::parse(text);

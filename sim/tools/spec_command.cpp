@@ -1,9 +1,13 @@
 #include "tools/spec_command.h"
 
+#include <fmt/format.h>
+
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "contract/json_depth.h"
 #include "engine/engine.h"
+#include "spec/spec_error.h"
 #include "spec/spec_json.h"
 
 namespace wetsim {
@@ -35,6 +39,10 @@ int spec_batch(std::istream& in, std::ostream& out) {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     nlohmann::json reply;
     try {
+      if (wetcontract::json_nesting_depth(line) > wetcontract::kMaxJsonDepth) {
+        throw SpecError(fmt::format("spec: nests arrays and objects more than {} deep",
+                                    wetcontract::kMaxJsonDepth));
+      }
       reply = describe(spec_from_json(nlohmann::json::parse(line)));
     } catch (const nlohmann::json::parse_error& e) {
       reply = {{"error", std::string("spec: not valid JSON: ") + e.what()}};

@@ -9,6 +9,8 @@
 #include <fstream>
 #include <set>
 
+#include "contract/json_depth.h"
+
 namespace wetsweep {
 namespace {
 
@@ -306,9 +308,14 @@ std::string show_value(const json& v) {
 Study read_study(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw StudyError(fmt::format("study {}: cannot read the file", file));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (wetcontract::json_nesting_depth(text) > wetcontract::kMaxJsonDepth) {
+    throw StudyError(fmt::format("study {}: nests arrays and objects more than {} deep", file,
+                                 wetcontract::kMaxJsonDepth));
+  }
   json j;
   try {
-    j = json::parse(in);
+    j = json::parse(text);
   } catch (const json::parse_error& e) {
     // The parser quotes what it last read, which may be the whole (huge) line: cut it short.
     throw StudyError(fmt::format("study {}: not valid JSON: {:.200}", file, e.what()));
