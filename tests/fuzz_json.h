@@ -6,11 +6,16 @@
 // bytes, binary junk, nothing.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cstdint>
 #include <cstdlib>
+#include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
+#include <typeinfo>
 #include <utility>
 #include <vector>
 
@@ -173,5 +178,42 @@ class JsonFuzzer {
   std::mt19937_64 rng_;
   std::uint64_t base_;
 };
+
+// Runs the corpus (or the one case of a replay) through `read(file)`, which throws Refusal
+// when it refuses the text written to `file`; `judge(k, text, why)` checks each refusal's
+// message. Any other exception fails the test, naming the case. Returns the cases accepted and
+// refused; a replay prints its case's text and what it got.
+struct FuzzTally {
+  int accepted = 0, refused = 0;
+  bool replay = false;
+};
+
+template <class Refusal, class Read, class Judge>
+FuzzTally run_fuzz(JsonFuzzer& fuzz, std::uint64_t n, const std::string& file, Read read,
+                   Judge judge) {
+  FuzzTally t;
+  const auto [first, last] = fuzz_cases(n);
+  t.replay = last - first < n;
+  for (std::uint64_t k = first; k < last; ++k) {
+    const std::string text = fuzz.text(k);
+    if (t.replay) std::cout << "case " << k << ":\n" << text.substr(0, 2000) << "\n";
+    std::ofstream(file, std::ios::trunc | std::ios::binary) << text;
+    try {
+      read(file);
+      ++t.accepted;
+    } catch (const Refusal& e) {
+      const std::string why = e.what();
+      if (t.replay) std::cout << "refused: " << why << "\n";
+      ++t.refused;
+      EXPECT_LT(why.size(), 2000u) << "case " << k << ": the message repeats the input";
+      if (!judge(k, text, why)) return t;
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "case " << k << " threw " << typeid(e).name() << ": " << e.what() << "\n"
+                    << text.substr(0, 400);
+      return t;
+    }
+  }
+  return t;
+}
 
 }  // namespace wetsim::testing

@@ -19,39 +19,23 @@ TEST(SpecFuzz, TenThousandBrokenSpecsAreRefusedByNameNeverACrash) {
                                        spec_to_json(testing::small_ramp_spec("verlet"))};
   testing::JsonFuzzer fuzz(seeds, 20261216);
   const std::string file = testing::fresh_dir("spec_fuzz") + "/spec.json";
-  int accepted = 0, refused = 0, not_json = 0;
-  const auto [first, last] = wetsim::testing::fuzz_cases(10000);
-  for (std::uint64_t k = first; k < last; ++k) {
-    const std::string text = fuzz.text(k);
-    if (last - first == 1) std::cout << "case " << k << ":\n" << text.substr(0, 2000) << "\n";
-    std::ofstream(file, std::ios::trunc | std::ios::binary) << text;
-    try {
-      (void)spec_from_file(file);
-      ++accepted;
-    } catch (const SpecError& e) {
-      const std::string why = e.what();
-      if (last - first == 1) std::cout << "refused: " << why << "\n";
-      const bool valid_json = nlohmann::json::accept(text);
-      not_json += !valid_json;
-      refused += valid_json;
-      ASSERT_FALSE(why.empty()) << "case " << k;
-      ASSERT_LT(why.size(), 2000u) << "case " << k << ": the message repeats the input";
-      // Valid JSON is refused at a field ("model.phi: ...", "numerics: unknown key ...") or as
-      // a whole ("spec: ..."); text that is not JSON at the file.
-      if (valid_json) {
-        ASSERT_NE(why.find(':'), std::string::npos) << "case " << k << ": " << why;
-      } else {
-        ASSERT_NE(why.find(file), std::string::npos) << "case " << k << ": " << why;
-      }
-    } catch (const std::exception& e) {
-      FAIL() << "case " << k << " threw " << typeid(e).name() << ": " << e.what() << "\n"
-             << text.substr(0, 400);
-    }
-  }
-  std::cout << "spec fuzz: 10000 cases: " << accepted << " accepted, " << refused
+  int not_json = 0;
+  const auto t = testing::run_fuzz<SpecError>(
+      fuzz, 10000, file, [](const std::string& f) { (void)spec_from_file(f); },
+      [&](std::uint64_t k, const std::string& text, const std::string& why) {
+        // Valid JSON is refused at a field ("model.phi: ...", "numerics: unknown key ...")
+        // or as a whole ("spec: ..."); text that is not JSON at the file.
+        const bool valid_json = nlohmann::json::accept(text);
+        not_json += !valid_json;
+        const bool named =
+            valid_json ? why.find(':') != std::string::npos : why.find(file) != std::string::npos;
+        EXPECT_TRUE(named) << "case " << k << ": " << why;
+        return named;
+      });
+  std::cout << "spec fuzz: 10000 cases: " << t.accepted << " accepted, " << t.refused - not_json
             << " refused by field, " << not_json << " not JSON\n";
-  if (last - first < 10000) return;  // a replay
-  EXPECT_GT(refused, 3000);          // the corpus reaches the validation, not only the parser
+  if (t.replay) return;
+  EXPECT_GT(t.refused - not_json, 3000);  // the corpus reaches the validation, not only the parser
   EXPECT_GT(not_json, 500);
 }
 

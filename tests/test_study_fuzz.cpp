@@ -26,32 +26,19 @@ TEST(StudyFuzz, TenThousandBrokenStudiesAreRefusedByNameNeverACrash) {
   ASSERT_GE(seeds.size(), 10u);
   wetsim::testing::JsonFuzzer fuzz(seeds, 20261216);
   const std::string file = wetsim::testing::fresh_test_dir("study_fuzz", "cases") + "/study.json";
-  int accepted = 0, refused = 0;
   std::size_t most_runs = 0;
-  const auto [first, last] = wetsim::testing::fuzz_cases(10000);
-  for (std::uint64_t k = first; k < last; ++k) {
-    const std::string text = fuzz.text(k);
-    if (last - first == 1) std::cout << "case " << k << ":\n" << text.substr(0, 2000) << "\n";
-    std::ofstream(file, std::ios::trunc | std::ios::binary) << text;
-    try {
-      const Study s = read_study(file);
-      most_runs = std::max(most_runs, expand(s).size());
-      ++accepted;
-    } catch (const StudyError& e) {
-      const std::string why = e.what();
-      if (last - first == 1) std::cout << "refused: " << why << "\n";
-      ++refused;
-      ASSERT_NE(why.find("study " + file), std::string::npos) << "case " << k << ": " << why;
-      ASSERT_LT(why.size(), 2000u) << "case " << k << ": the message repeats the input";
-    } catch (const std::exception& e) {
-      FAIL() << "case " << k << " threw " << typeid(e).name() << ": " << e.what() << "\n"
-             << text.substr(0, 400);
-    }
-  }
-  std::cout << "study fuzz: 10000 cases: " << accepted << " accepted (at most " << most_runs
-            << " runs), " << refused << " refused\n";
-  if (last - first < 10000) return;  // a replay
-  EXPECT_GT(refused, 3000);
+  const auto t = wetsim::testing::run_fuzz<StudyError>(
+      fuzz, 10000, file,
+      [&](const std::string& f) { most_runs = std::max(most_runs, expand(read_study(f)).size()); },
+      [&](std::uint64_t k, const std::string&, const std::string& why) {
+        const bool named = why.find("study " + file) != std::string::npos;
+        EXPECT_TRUE(named) << "case " << k << ": " << why;
+        return named;
+      });
+  std::cout << "study fuzz: 10000 cases: " << t.accepted << " accepted (at most " << most_runs
+            << " runs), " << t.refused << " refused\n";
+  if (t.replay) return;
+  EXPECT_GT(t.refused, 3000);
 }
 
 }  // namespace
