@@ -175,6 +175,9 @@ int main(int argc, char** argv) {
   } catch (const wetstore::StoreError& e) {
     std::cerr << "wetsweep: " << e.what() << "\n";
     return 4;
+  } catch (const std::filesystem::filesystem_error& e) {  // e.g. a figure folder not writable
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 4;
   }
   return 0;
 }

@@ -141,6 +141,13 @@ std::jthread local_reference(const std::string& dir, const std::string& study) {
   });
 }
 
+// The study `name` in dir's store against the local reference in dir/local: the same
+// results and the same run folders.
+void expect_equal_to_local(const std::string& dir, const std::string& name) {
+  EXPECT_EQ(results_csv(dir, name), results_csv(dir + "/local", name));
+  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+}
+
 // This store's tasks in the queue (its submissions' job names carry its tag).
 int tasks_in_queue(const std::string& dir) {
   const std::string tag = submission_tag(fs::path(dir) / "store");
@@ -169,8 +176,7 @@ TEST(SlurmDriver, SmallStudyGivesTheLocalBackendsResults) {
   ASSERT_EQ(o.rc, 0) << o.output;
   EXPECT_NE(o.output.find("4 runs, 4 new"), std::string::npos) << o.output;
   EXPECT_EQ(count_of(o.output, "wetsweep: finished"), 4) << o.output;
-  EXPECT_EQ(results_csv(dir, "tiny"), results_csv(dir + "/local", "tiny"));
-  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+  expect_equal_to_local(dir, "tiny");
   // One array of four, throttled to three at once, and each run's own script for a
   // resubmission by hand.
   int arrays = 0;
@@ -276,8 +282,7 @@ TEST(SlurmDriver, ScancelMidRunIsResumedBySyncFromItsCheckpoint) {
       180))
       << sweep(dir, "status").output;
   ref.join();
-  EXPECT_EQ(results_csv(dir, "tiny"), results_csv(dir + "/local", "tiny"));
-  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+  expect_equal_to_local(dir, "tiny");
 }
 
 TEST(SlurmDriver, BisectionStudyIsDrivenBySyncCallsAlone) {
@@ -341,8 +346,7 @@ TEST(SlurmDriver, DriverKilledWithMinus9WhileJobsRunIsRestarted) {
   EXPECT_EQ(count_of(o.output, "wetsweep: finished"), 2) << o.output;
   EXPECT_EQ(count_of(o.output, "wetsweep: started"), 0) << "nothing submitted twice:\n" << o.output;
   ref.join();
-  EXPECT_EQ(results_csv(dir, "tiny"), results_csv(dir + "/local", "tiny"));
-  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+  expect_equal_to_local(dir, "tiny");
 }
 
 TEST(SlurmDriver, StudyStartedLocallyGoesOnToSlurmAndBack) {
@@ -382,8 +386,7 @@ TEST(SlurmDriver, StudyStartedLocallyGoesOnToSlurmAndBack) {
   o = sweep(dir, "--backend local --jobs 2 resume");
   ASSERT_EQ(o.rc, 0) << o.output;
   ref.join();
-  EXPECT_EQ(results_csv(dir, "tiny"), results_csv(dir + "/local", "tiny"));
-  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+  expect_equal_to_local(dir, "tiny");
   const Outcome st = sweep(dir, "status");
   EXPECT_EQ(st.output.find("(on slurm)"), std::string::npos) << st.output;
 }

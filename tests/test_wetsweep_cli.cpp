@@ -433,6 +433,12 @@ TEST(Wetsweep, RunFoldersLiveWhereTheStoreSays) {
   const json r = results(dir);  // no --runs: the store says where
   ASSERT_EQ(r["runs"].size(), 4u);
   for (const auto& run : r["runs"]) EXPECT_EQ(run["state"], "done") << run.dump();
+  // A runs folder that cannot be made (a file is in the way): exit 4 naming it, no crash.
+  std::ofstream(dir + "/a_file") << "x";
+  o = sh(kSweep + " --db " + dir + "/other/w.sqlite --runs " + dir + "/a_file/runs launch " +
+         study);
+  EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find(dir + "/a_file/runs"), std::string::npos) << o.output;
   o = sh(kSweep + " --db " + db(dir) + " --runs " + dir + "/elsewhere resume");
   EXPECT_EQ(o.rc, 4) << o.output;
   EXPECT_NE(o.output.find("its run folders are in " + shared), std::string::npos) << o.output;

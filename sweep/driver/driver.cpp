@@ -49,6 +49,9 @@ int guarded(const std::function<int()>& body) {
   } catch (const ExecutorError& e) {
     std::cerr << "wetsweep: " << e.what() << "\n";
     return 4;
+  } catch (const fs::filesystem_error& e) {  // a run folder that cannot be made or written
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 4;
   }
 }
 

@@ -51,10 +51,8 @@ bool still_queued(const std::string& state) {
          state == "SUSPENDED" || state == "REQUEUE_HOLD" || state == "REQUEUE_FED";
 }
 
-std::string user_name() {
-  // squeue -u wants a name or a uid; the uid needs no lookup.
-  return std::to_string(::getuid());
-}
+// squeue -u takes a name or a uid; the uid needs no lookup.
+std::string user_id() { return std::to_string(::getuid()); }
 
 }  // namespace
 
@@ -129,7 +127,7 @@ bool ended_by_cluster(const std::string& state) {
 }
 
 std::map<std::string, QueuedTask> SlurmCluster::queued() const {
-  const CommandOutput o = run_command({"squeue", "-h", "-r", "-u", user_name(), "-o", "%i|%T|%j"});
+  const CommandOutput o = run_command({"squeue", "-h", "-r", "-u", user_id(), "-o", "%i|%T|%j"});
   if (!o.ok()) throw ExecutorError(o.failure("squeue"));
   return parse_squeue(o.out);
 }
