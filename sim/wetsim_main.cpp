@@ -4,6 +4,7 @@
 //   wetsim inspect DIR|FILE            verify checksums, print a summary
 //   wetsim spec SPEC.json | --batch    canonical spec, hash (the run id), disks, planned steps
 //   wetsim bench                       particle-steps per second
+//   wetsim bench checkpoint            checkpoint write time against run.h5 size
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include "spec/spec_json.h"
 #include "tools/accuracy_ladder.h"
 #include "tools/bench.h"
+#include "tools/checkpoint_bench.h"
 #include "tools/inspect.h"
 #include "tools/spec_command.h"
 
@@ -78,6 +80,17 @@ int main(int argc, char** argv) {
   acc->add_option("--csv", lopt.csv, "write the rows to this CSV file");
   acc->add_flag("--quick", quick, "short averages (100 tau) and three rungs: a smoke run");
 
+  auto* ckpt = bench_cmd->add_subcommand(
+      "checkpoint", "seconds per checkpoint write against run.h5's size: in place and by copy");
+  CheckpointBenchOptions copt;
+  ckpt->add_option("--sizes", copt.sizes_mb, "run.h5 sizes in MB")->delimiter(',');
+  ckpt->add_option("--disks", copt.disks, "disks per snapshot")->check(CLI::Range(2, 100000));
+  ckpt->add_option("--frames", copt.frames_per_checkpoint, "snapshots per checkpoint")
+      ->check(CLI::Range(1, 100000));
+  ckpt->add_option("--repeats", copt.repeats, "timings of each way per size")
+      ->check(CLI::Range(1, 1000));
+  ckpt->add_option("--dir", copt.dir, "folder for the scratch file");
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -114,6 +127,7 @@ int main(int argc, char** argv) {
       }
       return accuracy_ladder(lopt);
     }
+    if (*ckpt) return checkpoint_bench(copt);
     if (*bench_cmd) return bench(bopt);
   } catch (const SpecError& e) {
     std::cerr << "wetsim: " << e.what() << "\n";

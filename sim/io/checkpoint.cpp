@@ -7,12 +7,14 @@
 #include <filesystem>
 
 #include "contract/checkpoint_header.h"
+#include "contract/fnv_hash.h"
 #include "contract/run_folder_files.h"
 #include "io/byte_stream.h"
 #include "io/file_util.h"
-#include "spec/fnv_hash.h"
 
 namespace wetsim {
+
+using wetcontract::fnv1a;
 namespace {
 
 using wetcontract::kCheckpointFile;

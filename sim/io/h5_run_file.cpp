@@ -1,5 +1,5 @@
-// run.h5 in the H5MD layout. Every change goes through a copy (run.h5.tmp) that is fsynced and
-// renamed over run.h5; see h5_run_file.h for the contract and h5_util.h for the mechanics.
+// run.h5 in the H5MD layout. Rows are appended in place (a SWMR writer) and cut back on resume;
+// see h5_run_file.h for the contract and h5_util.h for the mechanics.
 #include "io/h5_run_file.h"
 
 #include <fmt/format.h>
@@ -190,33 +190,38 @@ void h5_create_run_file(const std::string& path, const RunFileHeader& h) {
   guard.keep = true;
 }
 
-RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const RowCounts& before) {
+RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const RowCounts& before,
+                    AppendWay way) {
   h5::quiet();
-  const Held h = held(path);
-  if (!(h.counts == before))
-    fail(path, fmt::format("run.h5 holds {}, expected {}", describe(h.counts), describe(before)));
-  for (const StepRow& s : rows.steps)
-    profile_columns([&](const char* c, auto m) {
-      if ((s.*m).size() != h.bins)
-        fail(path,
-             fmt::format("step profile {} has {} bins, the file {}", c, (s.*m).size(), h.bins));
-    });
-  for (const SnapshotFrame& fr : rows.snapshots) {
-    frame_elements([&](const char* e, auto m) {
-      if ((fr.*m).size() != 2 * h.n)
-        fail(path, fmt::format("snapshot {} of step {} holds {} values for {} particles", e,
-                               fr.step, (fr.*m).size(), h.n));
-    });
-    if (fr.bridges.size() % 2 != 0)
-      fail(path, fmt::format("snapshot of step {}: odd bridge list", fr.step));
-    for (std::int32_t id : fr.bridges)
-      if (id < 0 || hsize_t(id) >= h.n)
-        fail(path,
-             fmt::format("snapshot of step {}: bridge to particle {} of {}", fr.step, id, h.n));
+  if (rows.empty()) {  // still check that the file holds what the checkpoint will say
+    const Held h = held(path);
+    if (!(h.counts == before))
+      fail(path, fmt::format("run.h5 holds {}, expected {}", describe(h.counts), describe(before)));
+    return before;
   }
-  if (rows.empty()) return before;
-
-  h5::rewrite(path, [&](h5::File& f) {
+  const auto append = [&](h5::File& f) {
+    const Held h = held(f);
+    if (!(h.counts == before))
+      fail(path, fmt::format("run.h5 holds {}, expected {}", describe(h.counts), describe(before)));
+    for (const StepRow& s : rows.steps)
+      profile_columns([&](const char* c, auto m) {
+        if ((s.*m).size() != h.bins)
+          fail(path,
+               fmt::format("step profile {} has {} bins, the file {}", c, (s.*m).size(), h.bins));
+      });
+    for (const SnapshotFrame& fr : rows.snapshots) {
+      frame_elements([&](const char* e, auto m) {
+        if ((fr.*m).size() != 2 * h.n)
+          fail(path, fmt::format("snapshot {} of step {} holds {} values for {} particles", e,
+                                 fr.step, (fr.*m).size(), h.n));
+      });
+      if (fr.bridges.size() % 2 != 0)
+        fail(path, fmt::format("snapshot of step {}: odd bridge list", fr.step));
+      for (std::int32_t id : fr.bridges)
+        if (id < 0 || hsize_t(id) >= h.n)
+          fail(path,
+               fmt::format("snapshot of step {}: bridge to particle {} of {}", fr.step, id, h.n));
+    }
     series_columns([&](const char* c, auto m) {
       f.append(kSeries + c, gather(rows.series, m), rows.series.size());
     });
@@ -243,7 +248,12 @@ RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const Row
     f.append(kBridges + "offset", offsets, frames);
     f.append(kBridges + "step", step, frames);
     f.append(kBridges + "time", time, frames);
-  });
+  };
+  if (way == AppendWay::kByCopy) {
+    h5::rewrite(path, append);
+  } else {
+    h5::update(path, append);
+  }
   return {before.series + rows.series.size(), before.steps + rows.steps.size(),
           before.snapshots + rows.snapshots.size()};
 }
@@ -279,7 +289,7 @@ void h5_truncate(const std::string& path, const RowCounts& c) {
   const Held h = held(path);
   check_cut(path, h.counts, c);
   if (h.counts == c) return;
-  h5::rewrite(path, [&](h5::File& f) { cut_back(f, c); });
+  h5::update(path, [&](h5::File& f) { cut_back(f, c); });
 }
 
 // One copy of the source, changed in place and renamed over `path`.
@@ -296,6 +306,29 @@ void h5_continue_run_file(const std::string& source, const std::string& path,
   f.close();
   h5::commit(path, guard.tmp);
   guard.keep = true;
+}
+
+RowCounts h5_verify(const std::string& path) {
+  h5::quiet();
+  h5::File f(path, path, h5::File::Mode::kRead);
+  const Held h = held(f);
+  const auto read = [&](const std::string& name) {  // in blocks: a long run's file is large
+    const hsize_t rows = f.rows(name);
+    for (hsize_t start = 0; start < rows; start += 4096)
+      (void)f.read<double>(name, start, std::min<hsize_t>(4096, rows - start));
+  };
+  for (const char* fixed : {"box/edges", "radius", "species", "id"}) read(kParticles + fixed);
+  read(kProfiles + "x");
+  series_columns([&](const char* c, auto) { read(kSeries + c); });
+  step_columns([&](const char* c, auto) { read(kSteps + c); });
+  profile_columns([&](const char* c, auto) { read(kProfiles + c); });
+  frame_elements([&](const char* e, auto) {
+    for (const char* c : {"/step", "/time", "/value"}) read(kParticles + e + c);
+  });
+  for (const char* c : {"value", "offset", "step", "time"}) read(kBridges + c);
+  (void)f.read_attr("/", "spec");
+  f.close();
+  return h.counts;
 }
 
 RowCounts h5_counts(const std::string& path) {

@@ -1,8 +1,11 @@
 // run.h5: time series, per-step averages and profiles, and snapshots in the H5MD layout.
-// Crash safety: run.h5 is never modified in place. Each write copies it to run.h5.tmp,
-// appends there, flushes, fsyncs and renames over run.h5, so a crash at any instant leaves
-// either the old or the new file. Resume cuts the datasets back to the counts recorded in
-// the checkpoint, so the file then holds exactly the rows an uninterrupted run would hold.
+// Crash safety: run.h5 is created whole (run.h5.tmp, fsync, rename) and then appended to in
+// place as an HDF5 SWMR writer, which keeps the file readable at every instant; each append
+// is fsynced before the checkpoint that counts its rows is written. A crash can thus leave
+// more rows than the newest checkpoint counts, never fewer, and resume cuts the datasets back
+// to the checkpoint's counts, so the file then holds exactly the rows an uninterrupted run
+// would hold. An append costs the rows it writes, not the file's length. Files written before
+// this scheme (the older HDF5 format) are still changed by copy and rename.
 #pragma once
 
 #include <cstdint>
@@ -17,16 +20,24 @@ namespace wetsim {
 // Creates a fresh run.h5 (atomically) with empty extendible datasets.
 void h5_create_run_file(const std::string& path, const RunFileHeader& header);
 
-// Appends the buffered rows (atomically, as above) and returns the new counts.
-RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const RowCounts& before);
+// Appends the buffered rows (in place, as above) and returns the new counts. kByCopy is the
+// scheme before in-place appends (copy, append, fsync, rename), kept for `wetsim bench
+// checkpoint` to measure beside it.
+enum class AppendWay { kInPlace, kByCopy };
+RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const RowCounts& before,
+                    AppendWay way = AppendWay::kInPlace);
 
-// Cuts every dataset back to `counts` (atomically). Throws H5Error if the file holds fewer.
+// Cuts every dataset back to `counts` (in place). Throws H5Error if the file holds fewer.
 void h5_truncate(const std::string& path, const RowCounts& counts);
 
 // A longer run's run.h5 from a shorter one's (wetsim run --continue-from): `source` cut back
 // to `counts`, its spec attribute replaced by `spec_json`, written to `path` atomically.
 void h5_continue_run_file(const std::string& source, const std::string& path,
                           const RowCounts& counts, const std::string& spec_json);
+
+// Reads every value of every dataset (so that each chunk's checksum is verified) and returns
+// the counts; H5Error names the dataset that fails.
+RowCounts h5_verify(const std::string& path);
 
 // Reads the counts actually present.
 RowCounts h5_counts(const std::string& path);

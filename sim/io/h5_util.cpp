@@ -34,7 +34,9 @@ std::string h5_reason() {
   return out;
 }
 
-void fsync_path(const std::string& path, const std::string& target, bool dir) {
+}  // namespace
+
+void sync(const std::string& path, const std::string& target, bool dir) {
   const int fd = ::open(target.c_str(), dir ? O_RDONLY | O_DIRECTORY : O_RDONLY);
   if (fd < 0) fail(path, fmt::format("cannot open {}: {}", target, std::strerror(errno)));
   const int rc = ::fsync(fd), err = errno;
@@ -42,8 +44,6 @@ void fsync_path(const std::string& path, const std::string& target, bool dir) {
   if (rc != 0 && !(dir && err == EINVAL))  // some file systems cannot sync a directory
     fail(path, fmt::format("cannot fsync {}: {}", target, std::strerror(err)));
 }
-
-}  // namespace
 
 File::File(std::string path, const std::string& actual, Mode mode)
     : path_(std::move(path)),
@@ -61,13 +61,46 @@ hid_t File::open_file(const std::string& actual, Mode mode) const {
   // Semi close degree: closing fails rather than lingers if an object was left open.
   Id fapl(check(H5Pcreate(H5P_FILE_ACCESS), "cannot create property list"), H5Pclose);
   check(H5Pset_fclose_degree(fapl, H5F_CLOSE_SEMI), "cannot set property");
+  if (mode == Mode::kCreate || mode == Mode::kAppend)  // SWMR needs the 1.10 format
+    check(H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_LATEST), "cannot set property");
   if (mode == Mode::kCreate)
     return check(H5Fcreate(actual.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl),
                  "cannot create " + actual);
   std::error_code ec;
   if (!fs::is_regular_file(actual, ec)) error("no such file");
-  return check(H5Fopen(actual.c_str(), mode == Mode::kRead ? H5F_ACC_RDONLY : H5F_ACC_RDWR, fapl),
-               "cannot open as an HDF5 file");
+  if (mode == Mode::kRead) {
+    const hid_t f = H5Fopen(actual.c_str(), H5F_ACC_RDONLY, fapl);
+    if (f >= 0) return f;
+    // A file whose writer was killed still says it is being written; read it as SWMR does.
+    H5Eclear2(H5E_DEFAULT);
+    return check(H5Fopen(actual.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl),
+                 "cannot open as an HDF5 file");
+  }
+  hbool_t clear = 1;  // a library property of the file access list (what h5clear -s sets)
+  check(H5Pset(fapl, "clear_status_flags", &clear), "cannot set property");
+  return check(
+      H5Fopen(actual.c_str(),
+              mode == Mode::kAppend ? H5F_ACC_RDWR | H5F_ACC_SWMR_WRITE : H5F_ACC_RDWR, fapl),
+      "cannot open as an HDF5 file");
+}
+
+namespace {
+// Every chunk checksummed: a flipped byte fails the read that meets it.
+Id chunked(const File& f, const std::vector<hsize_t>& chunk) {
+  Id p(f.check(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list"), H5Pclose);
+  f.check(H5Pset_chunk(p, int(chunk.size()), chunk.data()), "cannot set chunking");
+  f.check(H5Pset_fletcher32(p), "cannot set the checksum filter");
+  return p;
+}
+}  // namespace
+
+bool updatable_in_place(const std::string& path) {
+  File f(path, path, File::Mode::kRead);
+  H5F_info2_t info{};
+  f.check(H5Fget_info2(f.id(), &info), "cannot read the file's format");
+  const bool v3 = info.super.version >= 3;
+  f.close();
+  return v3;
 }
 
 Id File::space(const std::vector<hsize_t>& dims) const {
@@ -134,7 +167,12 @@ std::string File::read_attr(const std::string& obj, const char* name) const {
 void File::fixed_raw(const std::string& name, hid_t ftype, hid_t mtype,
                      const std::vector<hsize_t>& dims, const void* data) {
   Id s = space(dims);
-  Id d(check(H5Dcreate2(file_, name.c_str(), ftype, s, lcpl_, H5P_DEFAULT, H5P_DEFAULT),
+  bool empty = dims.empty();
+  for (hsize_t n : dims) empty = empty || n == 0;
+  // One chunk holding it all (a chunk cannot have a zero-length axis).
+  Id p = empty ? Id(check(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list"), H5Pclose)
+               : chunked(*this, dims);
+  Id d(check(H5Dcreate2(file_, name.c_str(), ftype, s, lcpl_, p, H5P_DEFAULT),
              "cannot create dataset " + name),
        H5Dclose);
   if (data) check(H5Dwrite(d, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "cannot write " + name);
@@ -151,8 +189,7 @@ void File::extendible_raw(const std::string& name, hid_t ftype, const std::vecto
   Id s(
       check(H5Screate_simple(int(dims.size()), dims.data(), max.data()), "cannot create dataspace"),
       H5Sclose);
-  Id p(check(H5Pcreate(H5P_DATASET_CREATE), "cannot create property list"), H5Pclose);
-  check(H5Pset_chunk(p, int(ch.size()), ch.data()), "cannot set chunking");
+  Id p = chunked(*this, ch);
   Id d(check(H5Dcreate2(file_, name.c_str(), ftype, s, lcpl_, p, H5P_DEFAULT),
              "cannot create dataset " + name),
        H5Dclose);
@@ -225,12 +262,12 @@ void File::read_raw(const std::string& name, hid_t mtype, hsize_t start, hsize_t
 }
 
 void commit(const std::string& path, const std::string& tmp) {
-  fsync_path(path, tmp, false);
+  sync(path, tmp, false);
   std::error_code ec;
   fs::rename(tmp, path, ec);
   if (ec) fail(path, fmt::format("cannot rename {} over it: {}", tmp, ec.message()));
   const fs::path parent = fs::path(path).parent_path();
-  fsync_path(path, parent.empty() ? "." : parent.string(), true);
+  sync(path, parent.empty() ? "." : parent.string(), true);
 }
 
 TmpGuard::~TmpGuard() {

@@ -1,6 +1,15 @@
 // Generic HDF5 helpers for run.h5 (HDF5 C API): an owning id, a file whose datasets are
-// addressed by full path with the first axis as the row axis, and the copy-modify-rename cycle
-// that makes every change atomic. Every failure becomes H5Error("<path>: <what failed>").
+// addressed by full path with the first axis as the row axis, and the two ways a file is
+// changed safely. Every failure becomes H5Error("<path>: <what failed>").
+//  - In place (update): files are created in the HDF5 1.10 format and changed as a SWMR
+//    writer. SWMR orders every metadata write so that the file on disk is readable at any
+//    instant; a process killed mid-write leaves a valid file whose datasets may be longer than
+//    the checkpoint says, and the next writer cuts them back. The cost is that of the rows
+//    written, whatever the file's length.
+//  - By copy (rewrite): copy, change the copy, fsync, rename. For files of the older format
+//    (run.h5 written before in-place appends) and for one-off derivations.
+// Every chunk carries a Fletcher-32 checksum and the 1.10 format checksums its metadata, so a
+// flipped byte anywhere is an error on reading, never a silently different value.
 #pragma once
 
 #include <hdf5.h>
@@ -55,7 +64,10 @@ hid_t file_type() {  // little endian on disk, whatever the machine
 // An open HDF5 file. `path` names it in messages (run.h5 even while run.h5.tmp is open).
 class File {
  public:
-  enum class Mode { kCreate, kRead, kWrite };
+  // kAppend: in place as a SWMR writer; kWrite: a plain writer (of a private copy). Both clear
+  // the "open for writing" flag a killed writer leaves: wetsim's folder lock already ensures
+  // that no other writer is alive.
+  enum class Mode { kCreate, kRead, kWrite, kAppend };
   File(std::string path, const std::string& actual, Mode mode);
 
   template <class T>
@@ -65,6 +77,7 @@ class File {
   }
   [[noreturn]] void error(std::string_view what) const { fail(path_, what); }
   void close() { check(file_.close(), "cannot close file"); }
+  hid_t id() const { return file_; }
 
   void group(const std::string& name);
   void attr(const std::string& obj, const char* name, const std::vector<std::int32_t>& v);
@@ -132,6 +145,12 @@ class File {
   Id file_;  // declared last: closed first
 };
 
+// fsync of one file or folder (fails naming `path`).
+void sync(const std::string& path, const std::string& target, bool dir);
+
+// Whether `path` is in the format that in-place updates need (superblock version 3 or later).
+bool updatable_in_place(const std::string& path);
+
 // Makes the finished file `tmp` durable and renames it over `path` (then syncs the folder).
 void commit(const std::string& path, const std::string& tmp);
 
@@ -156,6 +175,17 @@ void rewrite(const std::string& path, Fn&& fn) {
   f.close();
   commit(path, guard.tmp);
   guard.keep = true;
+}
+
+// Lets fn(File&) change `path` in place and makes the change durable; files of the older
+// format go through rewrite.
+template <class Fn>
+void update(const std::string& path, Fn&& fn) {
+  if (!updatable_in_place(path)) return rewrite(path, fn);
+  File f(path, path, File::Mode::kAppend);
+  fn(f);
+  f.close();
+  sync(path, path, false);
 }
 
 }  // namespace wetsim::h5

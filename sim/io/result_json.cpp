@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "contract/result_checksum.h"
 #include "engine/critical_forces.h"
 
 namespace wetsim {
@@ -65,6 +66,7 @@ nlohmann::json result_json(const Engine& e, const std::string& hash) {
                 : final_verdict == 0 ? "done"
                                      : "undetermined";
   j["max_overlap"] = s.max_overlap_seen;
+  j[wetcontract::kResultChecksumKey] = wetcontract::result_checksum(j);  // last: covers the rest
   return j;
 }
 
@@ -74,6 +76,7 @@ nlohmann::json failure_json(const Engine& e, const std::string& hash, const std:
   j["status"] = "failed";
   j["error"] = error;
   j["exit_code"] = exit_code;
+  j[wetcontract::kResultChecksumKey] = wetcontract::result_checksum(j);
   return j;
 }
 

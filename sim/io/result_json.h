@@ -1,5 +1,6 @@
 // result.json, the small file the driver ingests (contract: docs/architecture.md, "The worker
 // contract"), written last and atomically: its presence means the run folder is complete.
+// Its last member is its checksum (contract/result_checksum.h).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -22,13 +22,15 @@
 #include <type_traits>
 #include <utility>
 
+#include "contract/fnv_hash.h"
 #include "contract/json_depth.h"
 #include "model/model_constants.h"
 #include "model/time_step.h"
-#include "spec/fnv_hash.h"
 #include "spec/json_fields.h"
 
 namespace wetsim {
+
+using wetcontract::fnv1a;
 namespace {
 
 using nlohmann::json;

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "contract/result_checksum.h"
 #include "contract/run_folder_files.h"
 #include "io/checkpoint.h"
 #include "io/file_util.h"
@@ -56,9 +57,11 @@ bool show_checkpoint(const std::string& path) {
 
 bool show_h5(const std::string& path) {
   try {
-    const RowCounts n = h5_counts(path);
-    std::cout << fmt::format("{}: OK: {} series rows, {} steps, {} snapshots\n", path, n.series,
-                             n.steps, n.snapshots);
+    const RowCounts n = h5_verify(path);
+    std::cout << fmt::format(
+        "{}: OK (every value read back): {} series rows, {} steps, {} "
+        "snapshots\n",
+        path, n.series, n.steps, n.snapshots);
     return true;
   } catch (const std::exception& e) {
     std::cout << e.what() << "\n";
@@ -96,6 +99,10 @@ int inspect(const std::string& path) {
   if (fs::exists(d / kResultFile)) {
     try {
       const auto j = nlohmann::json::parse(read_text_file((d / kResultFile).string()));
+      if (const std::string why = wetcontract::result_checksum_problem(j); !why.empty()) {
+        std::cout << (d / kResultFile).string() << ": " << why << "\n";
+        return 4;
+      }
       std::cout << fmt::format("{}: status {}\n", (d / kResultFile).string(),
                                j.value("status", "?"));
       if (j.contains("critical")) std::cout << "  critical: " << j["critical"].dump() << "\n";

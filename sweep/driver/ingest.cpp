@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "contract/checkpoint_header.h"
+#include "contract/result_checksum.h"
 #include "contract/run_folder_files.h"
 
 namespace wetsweep {
@@ -64,10 +65,13 @@ void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::pa
   try {
     std::ifstream in(dir / wetcontract::kResultFile);
     r = json::parse(in);
+    if (const std::string why = wetcontract::result_checksum_problem(r); !why.empty())
+      throw std::runtime_error(why);
   } catch (const std::exception& e) {
     store.mark_state(run.run_id, RunState::kFailed,
-                     fmt::format("{}: unreadable result.json: {}", dir.string(), e.what()), 0,
-                     run.last_checkpoint_step, run.wall_seconds, now_unix());
+                     fmt::format("{}: result.json unreadable: {}",
+                                 (dir / wetcontract::kResultFile).string(), e.what()),
+                     0, run.last_checkpoint_step, run.wall_seconds, now_unix());
     return;
   }
   const double wall = r.value("performance", json::object()).value("wall_seconds", 0.0);

@@ -9,6 +9,7 @@
 #include <map>
 #include <regex>
 
+#include "contract/fnv_hash.h"
 #include "contract/run_folder_files.h"
 #include "driver/slurm_batch.h"
 #include "driver/slurm_queue.h"
@@ -217,11 +218,8 @@ std::vector<int> array_chunks(int n, int max_array_size) {
 
 std::string submission_tag(const fs::path& root) {
   fs::path p = fs::weakly_canonical(root);
-  if (!p.has_filename()) p = p.parent_path();  // "store/" is "store"
-  std::uint64_t h = 1469598103934665603ULL;    // FNV-1a: the same on every build
-  for (const unsigned char c : p.string()) {
-    h = (h ^ c) * 1099511628211ULL;
-  }
+  if (!p.has_filename()) p = p.parent_path();              // "store/" is "store"
+  const std::uint64_t h = wetcontract::fnv1a(p.string());  // the same on every build
   return fmt::format("{:08x}", h & 0xffffffffULL);
 }
 
