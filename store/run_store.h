@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -196,6 +197,10 @@ class Store {
   // closed bisection chains (each gives one F_s: the midpoint of its bracket).
   void refresh_points(std::int64_t study);
   std::vector<PointSummary> points(std::int64_t study) const;
+  // The same summaries computed afresh without the runs in `withheld` (and without the chains
+  // with a trial among them), for results that leave out runs whose files fail verification.
+  std::vector<PointSummary> points_without(std::int64_t study,
+                                           const std::set<std::string>& withheld) const;
 
  private:
   struct Impl;

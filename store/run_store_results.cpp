@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <tuple>
 
 #include "run_store.h"
 #include "store_impl.h"
@@ -73,6 +75,74 @@ struct PointValues {
   std::vector<double> Fs, Ff;
 };
 
+// Every F_s and F_f of a study by state point, leaving out the runs in `withheld` and the
+// bisection chains with a trial among them.
+std::vector<PointValues> collect_points(const Db& db, std::int64_t study,
+                                        const std::set<std::string>& withheld) {
+  // Ordered by point, then run id: each point's values arrive together and in a fixed
+  // order, so the floating-point sums are reproducible.
+  Statement sel(db,
+                "SELECT COALESCE(s.point, r.point) AS p, r.phi, r.epsilon, r.L, x.Fs, x.Ff, "
+                "r.run_id FROM results x JOIN runs r ON r.run_id = x.run_id "
+                "JOIN study_runs s ON s.run_id = x.run_id AND s.study_id = ?1 "
+                "ORDER BY p, r.run_id");
+  sel.bind(1, study);
+  std::vector<PointValues> points;
+  while (sel.step()) {
+    if (withheld.count(sel.column_text(6))) continue;
+    std::string point = sel.column_text(0);
+    if (points.empty() || points.back().point_json != point) {
+      PointValues& p = points.emplace_back();
+      p.point_json = std::move(point);
+      p.state_point = sel.column_state_point(1);
+    }
+    if (auto fs = sel.column_optional_double(4)) points.back().Fs.push_back(*fs);
+    if (auto ff = sel.column_optional_double(5)) points.back().Ff.push_back(*ff);
+  }
+
+  // Closed bisection chains: one F_s per chain, merged into the points by point text.
+  // Ordered by point, then chain key (not chains()'s seed order): the order of the sums.
+  Statement ch(db, fmt::format("SELECT {} FROM bisection_chains WHERE study_id = ?1 "
+                               "AND state = ?2 ORDER BY point, chain",
+                               kChainColumns));
+  ch.bind(1, study).bind(2, to_string(ChainState::kClosed));
+  Statement trials(db, "SELECT run_id FROM bisection_trials WHERE study_id = ?1 AND chain = ?2");
+  while (ch.step()) {
+    const BisectionChain c = read_chain(ch);
+    bool intact = true;
+    if (!withheld.empty()) {
+      trials.bind(1, study).bind(2, c.chain);
+      while (trials.step()) intact = intact && !withheld.count(trials.column_text(0));
+      trials.reset();
+    }
+    if (!intact) continue;
+    auto it = std::find_if(points.begin(), points.end(),
+                           [&](const PointValues& p) { return p.point_json == c.point_json; });
+    if (it == points.end()) {
+      PointValues& p = points.emplace_back();
+      p.point_json = c.point_json;
+      p.state_point = c.state_point;
+      it = points.end() - 1;
+    }
+    it->Fs.push_back(c.midpoint());
+  }
+  return points;
+}
+
+PointSummary summarise(const PointValues& p) {
+  const Moments fs = moments(p.Fs), ff = moments(p.Ff);
+  PointSummary out;
+  out.point_json = p.point_json;
+  out.state_point = p.state_point;
+  out.n_Fs = fs.n;
+  out.Fs_mean = fs.mean;
+  out.Fs_se = fs.se;
+  out.n_Ff = ff.n;
+  out.Ff_mean = ff.mean;
+  out.Ff_se = ff.se;
+  return out;
+}
+
 }  // namespace
 
 void Store::store_result(const RunResult& result, std::int64_t last_checkpoint_step,
@@ -122,45 +192,7 @@ std::vector<RunResult> Store::results(std::int64_t study) const {
 
 void Store::refresh_points(std::int64_t study) {
   transaction([&] {
-    // Ordered by point, then run id: each point's values arrive together and in a fixed
-    // order, so the floating-point sums are reproducible.
-    Statement sel(impl_->db,
-                  "SELECT COALESCE(s.point, r.point) AS p, r.phi, r.epsilon, r.L, x.Fs, x.Ff "
-                  "FROM results x JOIN runs r ON r.run_id = x.run_id "
-                  "JOIN study_runs s ON s.run_id = x.run_id AND s.study_id = ?1 "
-                  "ORDER BY p, r.run_id");
-    sel.bind(1, study);
-    std::vector<PointValues> points;
-    while (sel.step()) {
-      std::string point = sel.column_text(0);
-      if (points.empty() || points.back().point_json != point) {
-        PointValues& p = points.emplace_back();
-        p.point_json = std::move(point);
-        p.state_point = sel.column_state_point(1);
-      }
-      if (auto fs = sel.column_optional_double(4)) points.back().Fs.push_back(*fs);
-      if (auto ff = sel.column_optional_double(5)) points.back().Ff.push_back(*ff);
-    }
-
-    // Closed bisection chains: one F_s per chain, merged into the points by point text.
-    // Ordered by point, then chain key (not chains()'s seed order): the order of the sums.
-    Statement ch(impl_->db, fmt::format("SELECT {} FROM bisection_chains WHERE study_id = ?1 "
-                                        "AND state = ?2 ORDER BY point, chain",
-                                        kChainColumns));
-    ch.bind(1, study).bind(2, to_string(ChainState::kClosed));
-    while (ch.step()) {
-      const BisectionChain c = read_chain(ch);
-      auto it = std::find_if(points.begin(), points.end(),
-                             [&](const PointValues& p) { return p.point_json == c.point_json; });
-      if (it == points.end()) {
-        PointValues& p = points.emplace_back();
-        p.point_json = c.point_json;
-        p.state_point = c.state_point;
-        it = points.end() - 1;
-      }
-      it->Fs.push_back(c.midpoint());
-    }
-
+    const std::vector<PointValues> points = collect_points(impl_->db, study, {});
     Statement del(impl_->db, "DELETE FROM state_points WHERE study_id = ?1");
     del.bind(1, study).run();
     Statement ins(impl_->db,
@@ -178,6 +210,20 @@ void Store::refresh_points(std::int64_t study) {
       ins.reset();
     }
   });
+}
+
+std::vector<PointSummary> Store::points_without(std::int64_t study,
+                                                const std::set<std::string>& withheld) const {
+  std::vector<PointSummary> out;
+  for (const PointValues& p : collect_points(impl_->db, study, withheld))
+    out.push_back(summarise(p));
+  std::sort(out.begin(), out.end(), [](const PointSummary& a, const PointSummary& b) {
+    const auto key = [](const PointSummary& p) {
+      return std::tie(p.state_point.phi, p.state_point.epsilon, p.state_point.L, p.point_json);
+    };
+    return key(a) < key(b);
+  });
+  return out;
 }
 
 std::vector<PointSummary> Store::points(std::int64_t study) const {

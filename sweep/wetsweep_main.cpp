@@ -160,17 +160,18 @@ int main(int argc, char** argv) {
     }
     if (*plot_cmd) {
       if (plot_script.empty()) plot_script = default_figure_script();
-      return plot_figures(opt.db, plot_studies, plot_out, plot_script, std::cout);
+      return plot_figures(opt.db, plot_studies, plot_out, plot_script, find_wetsim(opt.wetsim),
+                          std::cout);
     }
     if (*collapse_cmd) {
       return print_collapse(opt.db, collapse_studies,
                             as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
-                            std::cout);
+                            find_wetsim(opt.wetsim), std::cout);
     }
     if (*results_cmd) {
       return print_results(opt.db, study_name,
                            as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
-                           std::cout);
+                           find_wetsim(opt.wetsim), std::cout, std::cerr);
     }
   } catch (const wetstore::StoreError& e) {
     std::cerr << "wetsweep: " << e.what() << "\n";

@@ -2,23 +2,28 @@
 
 #include <cmath>
 #include <filesystem>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "report/collapse.h"
 #include "report/eq15.h"
 #include "report/reports.h"
+#include "report/verified_points.h"
 #include "run_store.h"
 
 namespace wetsweep {
 
 std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
-                                           const std::vector<std::string>& studies) {
+                                           const std::vector<std::string>& studies,
+                                           const std::string& wetsim, std::ostream& err) {
   const std::string& db = store.path();
   std::vector<CollapsePoint> pts;
   for (const std::string& name : studies) {
     const auto id = store.study_id(name);
     if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
-    for (const auto& p : store.points(*id)) {
+    const ReportedPoints reported = reported_points(store, *id, wetsim);
+    print_withheld(name, reported.withheld, err);
+    for (const auto& p : reported.points) {
       const wetstore::StatePoint& sp = p.state_point;
       if (p.n_Fs == 0 || !(sp.phi < kPaperPhiRcp)) continue;
       CollapsePoint c;
@@ -45,10 +50,10 @@ nlohmann::json collapse_point_json(const CollapsePoint& p) {
 }
 
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
-                   std::ostream& out) {
+                   const std::string& wetsim, std::ostream& out) {
   if (!std::filesystem::exists(db)) throw wetstore::StoreError(db + ": no such store");
   auto store = wetstore::Store::open(db);
-  std::vector<CollapsePoint> pts = collapse_points(*store, studies);
+  std::vector<CollapsePoint> pts = collapse_points(*store, studies, wetsim, std::cerr);
   if (pts.empty()) {
     out << "no state point with an F_s in " << fmt::format("{}", fmt::join(studies, ", ")) << "\n";
     return 1;

@@ -3,10 +3,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 
 #include "report/collapse.h"
 #include "report/reports.h"
+#include "report/verified_points.h"
 #include "run_store.h"
 
 namespace wetsweep {
@@ -15,7 +17,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 int plot_figures(const std::string& db, const std::vector<std::string>& studies,
-                 const std::string& out_dir, const std::string& script, std::ostream& out) {
+                 const std::string& out_dir, const std::string& script, const std::string& wetsim,
+                 std::ostream& out) {
   if (!fs::exists(db)) throw wetstore::StoreError(db + ": no such store");
   if (!fs::exists(script)) {
     throw wetstore::StoreError(fmt::format("{}: figure script not found (--script PATH)", script));
@@ -41,7 +44,9 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
               {"points", json::array()},
               {"runs", json::array()}};
     if (def.contains("figures")) s["figures"] = def["figures"];
-    for (const auto& p : store->points(*id)) s["points"].push_back(state_point_json(p));
+    const ReportedPoints reported = reported_points(*store, *id, wetsim);
+    print_withheld(name, reported.withheld, std::cerr);
+    for (const auto& p : reported.points) s["points"].push_back(state_point_json(p));
     for (const auto& r : store->runs(*id)) {
       s["runs"].push_back({{"run_id", r.run_id},
                            {"dir", (root / r.run_id).string()},
@@ -50,7 +55,7 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
     }
     manifest["studies"].push_back(s);
   }
-  std::vector<CollapsePoint> pts = collapse_points(*store, studies);
+  std::vector<CollapsePoint> pts = collapse_points(*store, studies, wetsim, std::cerr);
   if (pts.size() >= 2) {
     const LinearFit fit = fit_prefactor(pts);
     json c = {{"fit_B", {{"B", fit.B}, {"B_se", fit.B_se}, {"n", fit.n}}},

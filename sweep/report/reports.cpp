@@ -99,9 +99,11 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
 }
 
 int print_results(const std::string& db, const std::string& study, Format format,
-                  std::ostream& out) {
+                  const std::string& wetsim, std::ostream& out, std::ostream& err) {
   auto store = open_existing(db);
-  const ResultsView view = gather_results(*store, study_or_throw(*store, study), study);
+  const std::int64_t id = study_or_throw(*store, study);
+  const ResultsView view = gather_results(*store, id, study, reported_points(*store, id, wetsim));
+  if (format == Format::kCsv) print_withheld(study, view.withheld, err);  // the CSV stays clean
   switch (format) {
     case Format::kJson:
       print_results_json(view, out);
@@ -113,7 +115,7 @@ int print_results(const std::string& db, const std::string& study, Format format
       print_results_table(view, out);
       break;
   }
-  return 0;
+  return view.withheld.empty() ? 0 : 1;
 }
 
 }  // namespace wetsweep

@@ -19,21 +19,25 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
 // `wetsweep collapse STUDY...`: the state points of the studies, y = F_s L/(8 eps) against
 // the scaling variable of Eq. (15), and the two fits of collapse.h.
 // The state points with an F_s of the named studies, as collapse points (collapse.h).
+// Runs whose files fail verification are withheld and named on `err` (verified_points.h).
 std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
-                                           const std::vector<std::string>& studies);
+                                           const std::vector<std::string>& studies,
+                                           const std::string& wetsim, std::ostream& err);
 // One state point as JSON (results --json and the plot manifest): its axis values, phi, eps,
 // L, the counts, Eq. (15)'s F_s, and F_s (with F_s L/(8 eps)) and F_f where measured.
 nlohmann::json state_point_json(const wetstore::PointSummary& p);
 // One collapse point as JSON (collapse --json and the plot manifest).
 nlohmann::json collapse_point_json(const CollapsePoint& p);
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
-                   std::ostream& out);
+                   const std::string& wetsim, std::ostream& out);
 // `wetsweep plot STUDY... --out DIR`: writes DIR/manifest.json (state points, runs and their
 // folders, the collapse fit) and runs the figure script on it (studies/figures.py,
 // matplotlib), which writes every figure as PNG plus CSV and names each file.
 int plot_figures(const std::string& db, const std::vector<std::string>& studies,
-                 const std::string& out_dir, const std::string& script, std::ostream& out);
+                 const std::string& out_dir, const std::string& script, const std::string& wetsim,
+                 std::ostream& out);
+// Exits 1 when runs were withheld (their files fail verification; they are named).
 int print_results(const std::string& db, const std::string& study, Format format,
-                  std::ostream& out);
+                  const std::string& wetsim, std::ostream& out, std::ostream& err);
 
 }  // namespace wetsweep

@@ -55,10 +55,11 @@ void print_chains_table(const ResultsView& v, std::ostream& out) {
                             ext > 0 ? fmt::format("+{}", ext) : "");
     }
     out << fmt::format(
-        "  seed {:<3} {:<6} [{}, {}] F_s {} rounds {} trials:{} {}{}\n", c["seed"].dump(),
+        "  seed {:<3} {:<6} [{}, {}] F_s {} rounds {} trials:{} {}{}{}\n", c["seed"].dump(),
         c["state"].get<std::string>(), num(c["low"].get<double>()), num(c["high"].get<double>()),
         c.contains("F_s") ? num(c["F_s"].get<double>()) : "-", c["rounds"].get<int>(), forces,
-        c["point"].dump(), c.contains("note") ? "  note: " + c["note"].get<std::string>() : "");
+        c["point"].dump(), c.contains("note") ? "  note: " + c["note"].get<std::string>() : "",
+        c.contains("withheld") ? "  WITHHELD: " + c["withheld"].get<std::string>() : "");
   }
 }
 
@@ -75,11 +76,12 @@ void print_runs_table(const ResultsView& v, std::ostream& out) {
           fmt::format(" branch {} of {}", r["branch"].get<int>(), r["parent"].get<std::string>());
     }
     out << fmt::format(
-        "  {} seed {:<3} {:<11} attempts {} F_s {} F_f {}{} {}{}\n", r["run_id"].get<std::string>(),
-        r["seed"].dump(), r["state"].get<std::string>(), r["attempts"].get<int>(),
-        r.contains("F_s") ? num(r["F_s"].get<double>()) : "-",
+        "  {} seed {:<3} {:<11} attempts {} F_s {} F_f {}{} {}{}{}\n",
+        r["run_id"].get<std::string>(), r["seed"].dump(), r["state"].get<std::string>(),
+        r["attempts"].get<int>(), r.contains("F_s") ? num(r["F_s"].get<double>()) : "-",
         r.contains("F_f") ? num(r["F_f"].get<double>()) : "-", role, r["point"].dump(),
-        r.contains("error") ? "  error: " + r["error"].get<std::string>().substr(0, 120) : "");
+        r.contains("error") ? "  error: " + r["error"].get<std::string>().substr(0, 120) : "",
+        r.contains("withheld") ? "  WITHHELD: " + r["withheld"].get<std::string>() : "");
   }
 }
 
@@ -87,6 +89,7 @@ void print_runs_table(const ResultsView& v, std::ostream& out) {
 
 void print_results_json(const ResultsView& v, std::ostream& out) {
   json all = {{"study", v.study}, {"points", v.points_json}, {"runs", v.runs_json}};
+  if (!v.withheld.empty()) all["withheld"] = v.withheld;
   if (!v.chains_json.empty()) all["bisection_chains"] = v.chains_json;
   out << all.dump(2) << "\n";
 }
@@ -102,6 +105,7 @@ void print_results_csv(const ResultsView& v, std::ostream& out) {
 }
 
 void print_results_table(const ResultsView& v, std::ostream& out) {
+  print_withheld(v.study, v.withheld, out);
   print_points_table(v, out);
   if (!v.chains_json.empty()) print_chains_table(v, out);
   print_runs_table(v, out);

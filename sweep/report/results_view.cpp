@@ -2,6 +2,8 @@
 // (bisection trial, extension, branch) and its bisection chains with their trials.
 #include "report/results_view.h"
 
+#include <fmt/format.h>
+
 #include <map>
 
 #include "report/reports.h"
@@ -21,10 +23,13 @@ const char* outcome_of(const std::string& status) {
 
 // One chain with its trials; records each trial under its run id in *trial_of.
 json chain_json(const wetstore::Store& store, std::int64_t id, const wetstore::BisectionChain& c,
-                const ResultsByRun& results, TrialsByRun* trial_of) {
+                const ResultsByRun& results, const std::map<std::string, std::string>& withheld,
+                TrialsByRun* trial_of) {
   json tj = json::array();
+  std::string withheld_trial;
   for (const auto& t : store.trials(id, c.chain)) {
     (*trial_of)[t.run_id] = t;
+    if (withheld.count(t.run_id)) withheld_trial = t.run_id;
     const auto res = results.find(t.run_id);
     tj.push_back({{"run_id", t.run_id},
                   {"F_e", t.F_e},
@@ -42,13 +47,18 @@ json chain_json(const wetstore::Store& store, std::int64_t id, const wetstore::B
              {"rounds", c.rounds},
              {"trials_per_round", c.trials_per_round},
              {"trials", tj}};
-  if (c.state == wetstore::ChainState::kClosed) cj["F_s"] = c.midpoint();
+  if (!withheld_trial.empty()) {
+    cj["withheld"] = fmt::format("its trial {} fails verification", withheld_trial);
+  } else if (c.state == wetstore::ChainState::kClosed) {
+    cj["F_s"] = c.midpoint();
+  }
   if (!c.note.empty()) cj["note"] = c.note;
   return cj;
 }
 
 json run_json(const wetstore::Store& store, const wetstore::RunRecord& r,
-              const ResultsByRun& results, const TrialsByRun& trial_of) {
+              const ResultsByRun& results, const TrialsByRun& trial_of,
+              const std::map<std::string, std::string>& withheld) {
   json j = {{"run_id", r.run_id},
             {"point", json::parse(r.point_json)},
             {"state", wetstore::to_string(r.state)},
@@ -59,7 +69,9 @@ json run_json(const wetstore::Store& store, const wetstore::RunRecord& r,
   const json spec = json::parse(r.spec_json);
   j["seed"] = spec["preparation"]["seed"];
   const auto result = results.find(r.run_id);
-  if (result != results.end()) {
+  if (const auto w = withheld.find(r.run_id); w != withheld.end()) {
+    j["withheld"] = w->second;  // and no forces: they are not reported
+  } else if (result != results.end()) {
     if (result->second.F_s) j["F_s"] = result->second.F_s->estimate;
     if (result->second.F_f) j["F_f"] = result->second.F_f->estimate;
   }
@@ -84,10 +96,11 @@ json run_json(const wetstore::Store& store, const wetstore::RunRecord& r,
 }  // namespace
 
 ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
-                           const std::string& study) {
+                           const std::string& study, ReportedPoints reported) {
   ResultsView v;
   v.study = study;
-  v.points = store.points(study_id);
+  v.points = std::move(reported.points);
+  v.withheld = std::move(reported.withheld);
   const auto runs = store.runs(study_id);
   ResultsByRun results;
   for (auto& r : store.results(study_id)) results[r.run_id] = r;
@@ -95,7 +108,7 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
   TrialsByRun trial_of;
   v.chains_json = json::array();
   for (const auto& c : store.chains(study_id)) {
-    v.chains_json.push_back(chain_json(store, study_id, c, results, &trial_of));
+    v.chains_json.push_back(chain_json(store, study_id, c, results, v.withheld, &trial_of));
   }
   std::map<std::string, double> wall_of_point;  // what each point cost, in worker seconds
   for (const auto& r : runs) wall_of_point[r.point_json] += r.wall_seconds;
@@ -106,7 +119,8 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
     v.points_json.push_back(j);
   }
   v.runs_json = json::array();
-  for (const auto& r : runs) v.runs_json.push_back(run_json(store, r, results, trial_of));
+  for (const auto& r : runs)
+    v.runs_json.push_back(run_json(store, r, results, trial_of, v.withheld));
   return v;
 }
 

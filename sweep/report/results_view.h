@@ -4,11 +4,13 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "report/verified_points.h"
 #include "run_store.h"
 
 namespace wetsweep {
@@ -19,10 +21,12 @@ struct ResultsView {
   nlohmann::json points_json;  // each as state_point_json, with what it cost (wall_seconds)
   nlohmann::json runs_json;    // each run: state, seed, forces, its role (trial, branch)
   nlohmann::json chains_json;  // bisection chains with their trials; empty for other studies
+  std::map<std::string, std::string> withheld;  // runs left out: their files fail verification
 };
 
+// `reported` gives the points and the withheld runs (verified_points.h).
 ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
-                           const std::string& study);
+                           const std::string& study, ReportedPoints reported);
 
 void print_results_json(const ResultsView& v, std::ostream& out);
 void print_results_csv(const ResultsView& v, std::ostream& out);  // the points only

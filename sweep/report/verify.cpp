@@ -19,9 +19,10 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using wetstore::RunState;
 
-// What is wrong with one run's folder ("" if nothing).
-std::string check_run(const wetstore::Store& store, const wetstore::RunRecord& r,
-                      const fs::path& dir, const std::string& wetsim) {
+}  // namespace
+
+std::string run_folder_problem(const wetstore::Store& store, const wetstore::RunRecord& r,
+                               const fs::path& dir, const std::string& wetsim) {
   using namespace wetcontract;
   if (!fs::exists(dir)) {
     return r.state == RunState::kPending ? "" : fmt::format("{}: no run folder", dir.string());
@@ -59,8 +60,6 @@ std::string check_run(const wetstore::Store& store, const wetstore::RunRecord& r
   return all;
 }
 
-}  // namespace
-
 int verify_runs(const std::string& db, const std::optional<std::string>& study,
                 const std::string& wetsim, std::ostream& out) {
   auto store = open_existing(db);
@@ -72,7 +71,7 @@ int verify_runs(const std::string& db, const std::optional<std::string>& study,
     for (const auto& r : store->runs(study_or_throw(*store, name))) {
       if (!seen.insert(r.run_id).second) continue;
       ++checked;
-      const std::string why = check_run(*store, r, root / r.run_id, wetsim);
+      const std::string why = run_folder_problem(*store, r, root / r.run_id, wetsim);
       if (why.empty()) continue;
       ++failed;
       out << fmt::format("FAILED {} ({}, study {}): {}\n", r.run_id, wetstore::to_string(r.state),

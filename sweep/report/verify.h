@@ -6,11 +6,18 @@
 // summary; exits 0 if every run verified, 1 if not.
 #pragma once
 
+#include <filesystem>
 #include <optional>
 #include <ostream>
 #include <string>
 
+#include "run_store.h"
+
 namespace wetsweep {
+
+// What is wrong with one run's folder, each problem naming its file; "" if nothing.
+std::string run_folder_problem(const wetstore::Store& store, const wetstore::RunRecord& run,
+                               const std::filesystem::path& dir, const std::string& wetsim);
 
 int verify_runs(const std::string& db, const std::optional<std::string>& study,
                 const std::string& wetsim, std::ostream& out);
