@@ -196,6 +196,8 @@ class Store {
   // Recomputes the per-state-point table of a study from its runs' results, and from its
   // closed bisection chains (each gives one F_s: the midpoint of its bracket).
   void refresh_points(std::int64_t study);
+  // What PRAGMA integrity_check finds wrong with the database file (empty: nothing).
+  std::vector<std::string> integrity_problems() const;
   std::vector<PointSummary> points(std::int64_t study) const;
   // The same summaries computed afresh without the runs in `withheld` (and without the chains
   // with a trial among them), for results that leave out runs whose files fail verification.

@@ -226,6 +226,15 @@ std::vector<PointSummary> Store::points_without(std::int64_t study,
   return out;
 }
 
+std::vector<std::string> Store::integrity_problems() const {
+  Statement st(impl_->db, "PRAGMA integrity_check");
+  std::vector<std::string> out;
+  while (st.step()) {
+    if (st.column_text(0) != "ok") out.push_back(st.column_text(0));
+  }
+  return out;
+}
+
 std::vector<PointSummary> Store::points(std::int64_t study) const {
   Statement st(impl_->db,
                "SELECT point, phi, epsilon, L, n_Fs, Fs_mean, Fs_se, n_Ff, Ff_mean, Ff_se "

@@ -3,7 +3,24 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 
+#include <cstring>
+
 namespace wetstore {
+namespace {
+
+// The operating system's reason when the file system failed SQLite, as " (reason)": "disk
+// I/O error" alone does not say that the disk is full or read-only.
+std::string os_reason(sqlite3* db) {
+  const int primary = sqlite3_extended_errcode(db) & 0xff;
+  const int os = sqlite3_system_errno(db);
+  const bool file_system = primary == SQLITE_IOERR || primary == SQLITE_FULL ||
+                           primary == SQLITE_CANTOPEN || primary == SQLITE_READONLY;
+  return file_system && os != 0 ? fmt::format(" ({})", std::strerror(os)) : "";
+}
+
+std::string reason(sqlite3* db) { return sqlite3_errmsg(db) + os_reason(db); }
+
+}  // namespace
 
 Db::Db(std::string path) : path_(std::move(path)) {
   const int rc =
@@ -11,7 +28,7 @@ Db::Db(std::string path) : path_(std::move(path)) {
   if (rc != SQLITE_OK) {
     // sqlite3_open_v2 hands back a handle even on failure (except out of memory); it holds
     // the message and must still be closed.
-    const std::string msg = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
+    const std::string msg = db_ ? reason(db_) : sqlite3_errstr(rc);
     sqlite3_close_v2(db_);
     db_ = nullptr;
     throw StoreError(fmt::format("{}: cannot open the database: {}", path_, msg));
@@ -26,7 +43,7 @@ void Db::exec(std::string_view sql) {
   const std::string text(sql);
   char* err = nullptr;
   if (sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
-    const std::string msg = err ? err : sqlite3_errmsg(db_);
+    const std::string msg = err ? err + os_reason(db_) : reason(db_);
     sqlite3_free(err);
     throw StoreError(fmt::format("{}: {}: {}", path_, text, msg));
   }
@@ -43,7 +60,7 @@ void Db::rollback_quietly() noexcept {
 }
 
 void Db::fail(std::string_view what) const {
-  throw StoreError(fmt::format("{}: {}: {}", path_, what, sqlite3_errmsg(db_)));
+  throw StoreError(fmt::format("{}: {}: {}", path_, what, reason(db_)));
 }
 
 Statement::Statement(const Db& db, std::string_view sql) : db_(db), sql_(sql) {

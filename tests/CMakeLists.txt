@@ -10,7 +10,7 @@ set(SIM_TESTS test_arrest_and_drift test_checkpoint test_cosine_field test_dynam
 set(STORE_TESTS test_store test_store_schema)
 set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_session test_slurm_queue
     test_study test_study_fuzz)
-set(CLI_TESTS test_wetsweep_cli)
+set(CLI_TESTS test_faults test_wetsweep_cli)
 set(SLURM_TESTS test_slurm_cluster test_slurm_driver)
 
 function(wet_test name)
@@ -70,3 +70,19 @@ foreach(src ${TEST_SOURCES})
     message(FATAL_ERROR "tests/${src} is in no list of tests/CMakeLists.txt")
   endif()
 endforeach()
+
+# The fault campaign's short form (scripts/fault_campaign.py): at least 20 random kill -9 of the
+# driver, single workers and everything, over four small studies (fixed, ramp, bisection,
+# branches), then every run bit for bit against a straight reference and the store checked.
+# The seed is drawn from the clock and printed first: replay a failure with --seed.
+add_test(NAME FaultCampaign.TwentyKillsLoseNothingLocally
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/fault_campaign.py kill
+                 --build ${CMAKE_BINARY_DIR} --work ${CMAKE_BINARY_DIR}/fault_campaign/local
+                 --kills 20 --fresh)
+set_tests_properties(FaultCampaign.TwentyKillsLoseNothingLocally PROPERTIES TIMEOUT 600)
+add_test(NAME FaultCampaign.KillsLoseNothingOnSlurm
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/fault_campaign.py kill
+                 --build ${CMAKE_BINARY_DIR} --work ${CMAKE_BINARY_DIR}/fault_campaign/slurm
+                 --kills 10 --backend slurm --fresh)
+set_tests_properties(FaultCampaign.KillsLoseNothingOnSlurm PROPERTIES TIMEOUT 600
+                     FIXTURES_REQUIRED slurm ENVIRONMENT "SLURM_CONF=${SLURM_DIR}/slurm.conf")

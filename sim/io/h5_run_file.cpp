@@ -286,10 +286,32 @@ void cut_back(h5::File& f, const RowCounts& c) {
 
 void h5_truncate(const std::string& path, const RowCounts& c) {
   h5::quiet();
-  const Held h = held(path);
-  check_cut(path, h.counts, c);
-  if (h.counts == c) return;
-  h5::update(path, [&](h5::File& f) { cut_back(f, c); });
+  // Rows past the checkpoint's counts may be torn (an append stopped by a kill or a full
+  // disk): only what the checkpoint counts is checked, dataset by dataset.
+  bool exact = true;
+  {
+    h5::File f(path, path, h5::File::Mode::kRead);
+    const auto need = [&](const std::string& name, hsize_t rows, const char* table) {
+      const hsize_t have = f.rows(name);
+      if (have < rows)
+        fail(path, fmt::format("cannot cut back to {}: the file holds only {} {} rows ({})",
+                               describe(c), have, table, name));
+      exact = exact && have == rows;
+    };
+    series_columns([&](const char* col, auto) { need(kSeries + col, c.series, "series"); });
+    step_columns([&](const char* col, auto) { need(kSteps + col, c.steps, "step"); });
+    profile_columns([&](const char* col, auto) { need(kProfiles + col, c.steps, "step"); });
+    frame_elements([&](const char* e, auto) {
+      for (const char* col : {"/step", "/time", "/value"})
+        need(kParticles + e + col, c.snapshots, "snapshot");
+    });
+    for (const char* col : {"step", "time"}) need(kBridges + col, c.snapshots, "snapshot");
+    need(kBridges + "offset", c.snapshots + 1, "bridge offset");
+    need(kBridges + "value", hsize_t(f.read<std::int64_t>(kBridges + "offset", c.snapshots, 1)[0]),
+         "bridge");
+    f.close();
+  }
+  if (!exact) h5::update(path, [&](h5::File& f) { cut_back(f, c); });
 }
 
 // One copy of the source, changed in place and renamed over `path`.

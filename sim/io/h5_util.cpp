@@ -94,6 +94,12 @@ Id chunked(const File& f, const std::vector<hsize_t>& chunk) {
 }
 }  // namespace
 
+void check_writable(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+  if (fd < 0) fail(path, fmt::format("cannot write: {}", std::strerror(errno)));
+  ::close(fd);
+}
+
 bool updatable_in_place(const std::string& path) {
   File f(path, path, File::Mode::kRead);
   H5F_info2_t info{};
@@ -227,7 +233,9 @@ hsize_t File::row_size(const std::vector<hsize_t>& dims) {
 void File::resize(const std::string& name, hsize_t rows) {
   std::vector<hsize_t> dm = dims(name);
   dm[0] = rows;
-  check(H5Dset_extent(dopen(name), dm.data()), "cannot resize " + name);
+  Id d = dopen(name);
+  check(H5Dset_extent(d, dm.data()), "cannot resize " + name);
+  check(d.close(), "cannot resize " + name);
 }
 
 void File::append_raw(const std::string& name, hid_t mtype, const void* data, std::size_t values,
@@ -238,8 +246,11 @@ void File::append_raw(const std::string& name, hid_t mtype, const void* data, st
   if (rows == 0) return;
   const hsize_t start = dm[0];
   resize(name, start + rows);
-  const Selection s = select(name, start, rows);
+  Selection s = select(name, start, rows);
   check(H5Dwrite(s.dataset, mtype, s.memory, s.file, H5P_DEFAULT, data), "cannot write " + name);
+  // H5Dwrite may only fill the chunk cache; closing the dataset writes the chunks, and its
+  // failure (a full disk) must not pass unseen as it would in a destructor.
+  check(s.dataset.close(), "cannot write " + name);
 }
 
 File::Selection File::select(const std::string& name, hsize_t start, hsize_t rows) const {

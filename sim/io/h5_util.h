@@ -148,6 +148,9 @@ class File {
 // fsync of one file or folder (fails naming `path`).
 void sync(const std::string& path, const std::string& target, bool dir);
 
+// Throws H5Error("<path>: cannot write: <reason>") unless `path` can be opened for writing.
+void check_writable(const std::string& path);
+
 // Whether `path` is in the format that in-place updates need (superblock version 3 or later).
 bool updatable_in_place(const std::string& path);
 
@@ -181,6 +184,7 @@ void rewrite(const std::string& path, Fn&& fn) {
 // format go through rewrite.
 template <class Fn>
 void update(const std::string& path, Fn&& fn) {
+  check_writable(path);  // HDF5 fails late and badly on a read-only file system
   if (!updatable_in_place(path)) return rewrite(path, fn);
   File f(path, path, File::Mode::kAppend);
   fn(f);

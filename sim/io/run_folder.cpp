@@ -129,12 +129,15 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
     for (;;) {
       const Engine::Stop stop = e.advance(should_pause);
       account();
+      const auto save_start = Clock::now();
       save(e.state(), p, hash, session_wall);
       last_save = Clock::now();
+      const double save_seconds = std::chrono::duration<double>(last_save - save_start).count();
       write_progress(p, e, first_step, planned, since_start());
       if (stop == Engine::Stop::kDone) break;
       if (!opt.quiet) {
-        std::cerr << fmt::format("wetsim: checkpoint at step {} in {}\n", e.state().step, p.dir);
+        std::cerr << fmt::format("wetsim: checkpoint at step {} in {} ({:.4f} s)\n", e.state().step,
+                                 p.dir, save_seconds);
       }
       if (interrupt) {
         std::cerr << fmt::format(

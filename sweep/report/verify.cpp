@@ -63,6 +63,10 @@ std::string run_folder_problem(const wetstore::Store& store, const wetstore::Run
 int verify_runs(const std::string& db, const std::optional<std::string>& study,
                 const std::string& wetsim, std::ostream& out) {
   auto store = open_existing(db);
+  // The file itself first: a damaged page may hold no run this command reads.
+  const std::vector<std::string> damage = store->integrity_problems();
+  for (std::size_t i = 0; i < damage.size() && i < 10; ++i)
+    out << fmt::format("FAILED store {}: PRAGMA integrity_check: {}\n", store->path(), damage[i]);
   const fs::path root = store->runs_folder();
   std::set<std::string> seen;  // a run two studies share is checked once
   int checked = 0, failed = 0;
@@ -81,7 +85,10 @@ int verify_runs(const std::string& db, const std::optional<std::string>& study,
   if (study) study_or_throw(*store, *study);  // an unknown name is an error, not "0 runs"
   out << fmt::format("verify: {} runs checked against {}: {} verified, {} failed\n", checked,
                      store->path(), checked - failed, failed);
-  return failed == 0 ? 0 : 1;
+  if (!damage.empty())
+    out << fmt::format("verify: {} is damaged ({} problems found by PRAGMA integrity_check)\n",
+                       store->path(), damage.size());
+  return failed == 0 && damage.empty() ? 0 : 1;
 }
 
 }  // namespace wetsweep

@@ -1,0 +1,404 @@
+#!/usr/bin/env python3
+"""The fault campaign's kill parts (issue 12): random kill -9 and signals, seeded and printed,
+then a bit-for-bit comparison with the same work done without interruption.
+
+  fault_campaign.py kill  --build DIR --work DIR [--seed S] [--kills N]
+      Four small studies in one store (fixed-force runs, ramps, a bisection, fluidization
+      branches). A reference store runs them straight; the campaign store runs them while the
+      driver, single workers or everything are killed with SIGKILL at random moments, resuming
+      each time, until at least N kills have landed and the work is done. Then every run's
+      result.json (less its timings), run.h5 datasets and final state must equal the
+      reference's; the store must pass PRAGMA integrity_check and hold the same runs, all done,
+      none duplicated, and `wetsweep verify` must pass.
+
+  fault_campaign.py month --build DIR --work DIR [--seed S] [--interruptions N] [--tau T]
+      One hysteresis run at L = 18 (ramp down and up, long holds, a snapshot every 100 tau):
+      straight, and interrupted N times at random by SIGTERM, SIGKILL or SIGUSR1, resumed each
+      time. Prints the largest loss of work after a SIGKILL and the checkpoints' cost.
+
+Every random choice comes from the printed seed: rerun with --seed S to replay a failure.
+Exit 0 when everything matched, 1 otherwise.
+"""
+import argparse
+import json
+import os
+import random
+import re
+import shutil
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+
+def log(msg):
+    print(msg, flush=True)
+
+
+# ---------------------------------------------------------------- comparison
+
+def h5_datasets(path):
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda n, o: out.setdefault(n, np.asarray(o[()])) if isinstance(o, h5py.Dataset) else None)
+    return out
+
+
+def same_h5(a, b):
+    da, db = h5_datasets(a), h5_datasets(b)
+    if sorted(da) != sorted(db):
+        return f"different datasets: {sorted(set(da) ^ set(db))}"
+    for name in da:
+        x, y = da[name], db[name]
+        if x.shape != y.shape or x.dtype != y.dtype or x.tobytes() != y.tobytes():
+            return f"{name} differs (shapes {x.shape} and {y.shape})"
+    return ""
+
+
+def physics_of(result):
+    """result.json without what depends on the wall clock or the number of sessions."""
+    r = dict(result)
+    for k in ("performance", "checksum"):
+        r.pop(k, None)
+    return r
+
+
+def compare_folders(ref, got):
+    """'' if run folders ref and got hold the same run, else what differs."""
+    for f in ("result.json", "run.h5"):
+        if not os.path.exists(os.path.join(got, f)):
+            return f"{got}/{f} missing"
+    ra = physics_of(json.load(open(os.path.join(ref, "result.json"))))
+    rb = physics_of(json.load(open(os.path.join(got, "result.json"))))
+    if ra != rb:
+        keys = sorted(k for k in set(ra) | set(rb) if ra.get(k) != rb.get(k))
+        return f"result.json differs in {keys}"
+    return same_h5(os.path.join(ref, "run.h5"), os.path.join(got, "run.h5"))
+
+
+def final_state(wetsim, folder):
+    """The final checkpoint's step, disks, bridges and sum v^2/2 as wetsim inspect prints them
+    (the wall seconds are left out: they differ between sessions)."""
+    out = subprocess.run([wetsim, "inspect", os.path.join(folder, "checkpoint.bin")],
+                         capture_output=True, text=True).stdout
+    return re.sub(r"wall seconds so far [0-9.]+, ", "", out.split(":", 1)[1])
+
+
+# ---------------------------------------------------------------- the kill campaign
+
+def small_studies(work, scale):
+    common_prep = {"inflation_time": 5}
+    ck = {"every_seconds": 0.5}  # frequent checkpoints: kills land between them
+    base = {"model": {"L": 12, "phi": 0.7}, "preparation": common_prep, "checkpoint": ck}
+    studies = {
+        "k_fixed": {"measurement": "fixed",
+                    "base": dict(base, forcing={"schedule": "fixed", "F_e": 0.012, "duration": 300 * scale}),
+                    "axes": {"preparation.seed": {"from": 1, "to": 3}}},
+        "k_ramp": {"measurement": "F_s",
+                   "base": dict(base, forcing={"schedule": "ramp", "start": 0.03, "stop": 0.002,
+                                               "step": 0.004, "hold": 60 * scale, "initial_hold": 60 * scale,
+                                               "stop_at_transition": True}),
+                   "axes": {"preparation.seed": {"from": 1, "to": 2}}},
+        "k_bisection": {"measurement": "F_s_bisection", "base": base,
+                        "bisection": {"low": 0.004, "high": 0.032, "tolerance": 0.004,
+                                      "duration": 200 * scale, "arrested_time": 50},
+                        "axes": {"preparation.seed": [1, 2]}},
+        "k_branches": {"measurement": "F_f_branches",
+                       "base": dict(base, forcing={"schedule": "ramp", "start": 0.03, "stop": 0.002,
+                                                   "step": 0.004, "hold": 40, "initial_hold": 40,
+                                                   "stop_at_transition": True}),
+                       "branches": {"count": 2, "velocity_noise": 1e-3,
+                                    "forcing": {"schedule": "ramp", "start": 0.006, "stop": 0.06,
+                                                "step": 0.004, "hold": 40, "initial_hold": 40,
+                                                "stop_at_transition": True}},
+                       "axes": {"preparation.seed": [1]}},
+    }
+    paths = []
+    os.makedirs(os.path.join(work, "studies"), exist_ok=True)
+    for name, s in studies.items():
+        s = dict(s, name=name, max_attempts=1000)  # kills are not the run's fault
+        p = os.path.join(work, "studies", name + ".json")
+        json.dump(s, open(p, "w"), indent=1)
+        paths.append(p)
+    return paths
+
+
+def wetsweep(args, db, *rest):
+    backend = ["--backend", args.backend] + (["--poll-seconds", "1"] if args.backend == "slurm" else [])
+    if rest[0] not in ("launch", "resume"):
+        backend = []
+    return [args.wetsweep, "--db", db, "--jobs", "2", "--wetsim", args.wetsim, *backend, *rest]
+
+
+def processes_under(folder):
+    """pids of wetsim processes whose command line names a folder under `folder`."""
+    out = subprocess.run(["pgrep", "-f", "wetsim run.*" + re.escape(folder)],
+                         capture_output=True, text=True).stdout
+    return [int(p) for p in out.split()]
+
+
+def kill_campaign(args):
+    work = os.path.abspath(args.work)
+    os.makedirs(work, exist_ok=True)
+    studies = small_studies(work, args.scale)
+    names = [os.path.splitext(os.path.basename(p))[0] for p in studies]
+    ref_db = os.path.join(work, "ref", "wetsweep.sqlite")
+    got_db = os.path.join(work, "campaign", "wetsweep.sqlite")
+    got_runs = os.path.join(work, "campaign")
+
+    t0 = time.time()
+    if not os.path.exists(ref_db + ".done"):
+        for p in studies:
+            r = subprocess.run([args.wetsweep, "--db", ref_db, "--jobs", "2", "--wetsim", args.wetsim,
+                                "launch", p], capture_output=True, text=True)
+            if r.returncode != 0:
+                log(f"reference launch {p} failed:\n{r.stdout}{r.stderr}")
+                return 1
+        open(ref_db + ".done", "w").close()
+    log(f"reference: {len(names)} studies straight in {time.time() - t0:.1f} s")
+
+    rng = random.Random(args.seed)
+    log(f"kill campaign on the {args.backend} backend: seed {args.seed}, at least {args.kills} "
+        f"kills (replay: fault_campaign.py kill --seed {args.seed} --kills {args.kills} "
+        f"--scale {args.scale:g} --backend {args.backend})")
+    queue = [wetsweep(args, got_db, "launch", p) for p in studies]
+    kills = {"driver": 0, "worker": 0, "all": 0}
+    t0 = time.time()
+    finished = False
+    while not finished:
+        cmd = queue[0] if queue else wetsweep(args, got_db, "resume")
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        while True:
+            want_more = sum(kills.values()) < args.kills
+            delay = rng.uniform(0.1, 1.5 * args.scale)
+            target = rng.choice(["driver", "worker", "worker", "all"])
+            try:
+                proc.wait(timeout=delay)
+            except subprocess.TimeoutExpired:
+                pass
+            if proc.poll() is not None:
+                err = proc.stderr.read()
+                if proc.returncode != 0:
+                    log(f"  {' '.join(cmd[-2:])} exited {proc.returncode}: {err.strip()[-400:]}")
+                    if proc.returncode not in (1,):  # 1: failed runs (reported below)
+                        return 1
+                if queue:
+                    queue.pop(0)
+                elif proc.returncode == 0:
+                    finished = True
+                break
+            if not want_more:
+                continue  # enough kills: let it finish
+            n = sum(kills.values()) + 1
+            if target == "worker":
+                pids = processes_under(got_runs)
+                if not pids:
+                    continue
+                pid = rng.choice(sorted(pids))
+                os.kill(pid, signal.SIGKILL)
+                kills["worker"] += 1
+                log(f"  kill {n:3d} at {time.time() - t0:6.1f} s: SIGKILL worker {pid}")
+                continue
+            os.kill(proc.pid, signal.SIGKILL)
+            if target == "all":
+                for pid in processes_under(got_runs):
+                    try:
+                        os.kill(pid, signal.SIGKILL)
+                    except ProcessLookupError:
+                        pass
+            proc.wait()
+            kills[target] += 1
+            log(f"  kill {n:3d} at {time.time() - t0:6.1f} s: SIGKILL {target} "
+                f"(during {' '.join(cmd[-2:]) if queue else 'resume'})")
+            break
+    total = sum(kills.values())
+    log(f"campaign done in {time.time() - t0:.1f} s after {total} kills: "
+        f"{kills['driver']} driver, {kills['worker']} single worker, {kills['all']} everything")
+
+    problems = []
+    if total < args.kills:
+        problems.append(f"only {total} kills landed before the work was done")
+    # The store: integrity, the same runs as the reference, all done, none twice.
+    con = sqlite3.connect(got_db)
+    ic = con.execute("PRAGMA integrity_check").fetchall()
+    if ic != [("ok",)]:
+        problems.append(f"integrity_check: {ic}")
+    got = dict(con.execute("SELECT run_id, state FROM runs").fetchall())
+    dup = con.execute("SELECT COUNT(*) - COUNT(DISTINCT run_id) FROM study_runs").fetchone()[0]
+    ref = dict(sqlite3.connect(ref_db).execute("SELECT run_id, state FROM runs").fetchall())
+    if set(got) != set(ref):
+        problems.append(f"runs differ: {sorted(set(got) ^ set(ref))}")
+    if dup:
+        problems.append(f"{dup} duplicated study runs")
+    stuck = {k: v for k, v in got.items() if v != ref.get(k)}
+    if stuck:
+        problems.append(f"runs in another state than the reference's: {stuck}")
+    ref_root, got_root = os.path.dirname(ref_db), os.path.dirname(got_db)
+    compared = 0
+    for run_id, state in sorted(ref.items()):
+        if state != "done":
+            continue
+        why = compare_folders(os.path.join(ref_root, run_id), os.path.join(got_root, run_id))
+        if not why and final_state(args.wetsim, os.path.join(ref_root, run_id)) != \
+                final_state(args.wetsim, os.path.join(got_root, run_id)):
+            why = "final checkpoint state differs"
+        if why:
+            problems.append(f"{run_id}: {why}")
+        compared += 1
+    for name in names:
+        a = subprocess.run(wetsweep(args, ref_db, "results", name, "--csv"), capture_output=True, text=True)
+        b = subprocess.run(wetsweep(args, got_db, "results", name, "--csv"), capture_output=True, text=True)
+        if a.stdout != b.stdout or b.returncode != 0:
+            problems.append(f"results {name} differ:\n{a.stdout}\n{b.stdout}{b.stderr}")
+    v = subprocess.run(wetsweep(args, got_db, "verify"), capture_output=True, text=True)
+    if v.returncode != 0:
+        problems.append("verify: " + v.stdout[-800:])
+    log(f"compared {compared} runs (result.json, every run.h5 dataset, final state) and "
+        f"{len(names)} studies' results; integrity_check {ic[0][0]}; "
+        f"{len(got)} runs, {sum(1 for s in got.values() if s == 'done')} done")
+    for p in problems:
+        log("PROBLEM " + p)
+    log("kill campaign: " + ("PASSED" if not problems else f"FAILED ({len(problems)} problems)"))
+    return 0 if not problems else 1
+
+
+# ---------------------------------------------------------------- a month in miniature
+
+def month_spec(tau, every_seconds):
+    # Down from the fluid and up again, long holds: 15% of the forcing time at the start, the
+    # rest in 16 equal holds (8 down, 8 up).
+    hold = 0.85 * tau / 16
+    return {
+        "model": {"phi": 0.70, "epsilon": 0.01, "L": 18},
+        "preparation": {"seed": 1},
+        "checkpoint": {"every_seconds": every_seconds},
+        "output": {"snapshot_every": 100},
+        "forcing": {"schedule": [
+            {"schedule": "ramp", "start": 0.02, "stop": 0.004, "step": 0.002, "hold": hold,
+             "initial_hold": 0.15 * tau},
+            {"schedule": "ramp", "start": 0.006, "stop": 0.02, "step": 0.002, "hold": hold,
+             "initial_hold": hold}]},
+    }
+
+
+def checkpoint_seconds(text):
+    return [float(x) for x in re.findall(r"wetsim: checkpoint at step \d+ in \S+ \(([0-9.]+) s\)", text)]
+
+
+def month(args):
+    work = os.path.abspath(args.work)
+    os.makedirs(work, exist_ok=True)
+    ref, got = os.path.join(work, "straight"), os.path.join(work, "interrupted")
+    # Both runs checkpoint every few seconds (--every), so that kills land between checkpoints;
+    # the same spec, so the same run id and bits.
+    spec = os.path.join(work, "month.json")
+    json.dump(month_spec(args.tau, args.every), open(spec, "w"), indent=1)
+    rng = random.Random(args.seed)
+    log(f"month in miniature: {args.tau:g} tau at L = 18, seed {args.seed}, at least "
+        f"{args.interruptions} interruptions (replay: fault_campaign.py month --seed {args.seed} "
+        f"--interruptions {args.interruptions} --tau {args.tau:g})")
+
+    t0 = time.time()
+    straight = subprocess.Popen([args.wetsim, "run", spec, "--out", ref],
+                                stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    signals = {"TERM": 0, "KILL": 0, "USR1": 0}
+    losses = []  # steps lost to each SIGKILL: reached (progress.json) minus where it resumed
+    pending = None  # the step a killed session had reached, until the next one says where it resumes
+    ckpt = []
+    wall = 0.0
+    cmd = [args.wetsim, "run", spec, "--out", got, "--progress-every", "0.2"]
+    while True:
+        start = time.time()
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        n = sum(signals.values())
+        delay = rng.uniform(1.0, 2 * args.mean_gap - 1.0)
+        sig = rng.choice(["TERM", "KILL", "USR1"])
+        signalled = False
+        try:
+            proc.wait(timeout=delay if n < args.interruptions else None)
+        except subprocess.TimeoutExpired:
+            progress = os.path.join(got, "progress.json")
+            reached = json.load(open(progress))["step"] if os.path.exists(progress) else 0
+            proc.send_signal(getattr(signal, "SIG" + sig))
+            proc.wait()
+            signals[sig] += 1
+            signalled = True
+        err = proc.stderr.read()
+        wall += time.time() - start
+        ckpt += checkpoint_seconds(err)
+        m = re.search(r"resuming \S+ from \S+ at step (\d+)", err)
+        if pending is not None and m:
+            losses.append(pending - int(m.group(1)))
+            pending = None
+        if proc.returncode == 0:
+            break
+        if proc.returncode not in (75, -9):
+            log(f"wetsim exited {proc.returncode}: {err[-600:]}")
+            return 1
+        if signalled and sig == "KILL":
+            pending = reached
+        cmd = [args.wetsim, "run", "--resume", got, "--progress-every", "0.2"]
+        log(f"  interruption {n + 1:3d} after {delay:5.1f} s: SIG{sig} (exit {proc.returncode})")
+    straight.wait()
+    ref_err = straight.stderr.read()
+    if straight.returncode != 0:
+        log(f"straight run exited {straight.returncode}: {ref_err[-600:]}")
+        return 1
+    why = compare_folders(ref, got)
+    res = json.load(open(os.path.join(ref, "result.json")))
+    dt = res["dt"]
+    got_res = json.load(open(os.path.join(got, "result.json")))
+    ref_wall = res["performance"]["wall_seconds"]  # wetsim's own count, over all its sessions
+    log(f"straight run: {ref_wall:.0f} s wall, {res['steps_taken']} steps "
+        f"({res['steps_taken'] * res['dt']:.0f} tau), "
+        f"{os.path.getsize(os.path.join(ref, 'run.h5')) / 1e6:.1f} MB run.h5")
+    log(f"interrupted run: {sum(signals.values())} interruptions ({signals['TERM']} SIGTERM, "
+        f"{signals['KILL']} SIGKILL, {signals['USR1']} SIGUSR1), {wall:.0f} s wall in all sessions "
+        f"(wetsim counts {got_res['performance']['wall_seconds']:.0f} s: the work kept, the work "
+        f"lost to kills left out)")
+    if losses:
+        speed = res["steps_taken"] / ref_wall
+        log(f"work lost to a SIGKILL (from the last progress.json, at most 0.2 s stale, back to the "
+            f"checkpoint it resumed from): largest {max(losses)} steps = {max(losses) * dt:.1f} tau "
+            f"= {max(losses) / speed:.1f} s of wall time at a checkpoint every {args.every:g} s; "
+            f"mean {np.mean(losses) * dt:.1f} tau over {len(losses)} kills")
+    if ckpt:
+        log(f"checkpoints written by the interrupted run: {len(ckpt)}, mean {np.mean(ckpt):.4f} s, "
+            f"max {max(ckpt):.4f} s; at the default interval (600 s) that is "
+            f"{100 * np.mean(ckpt) / 600:.4f} % of the wall time")
+    log("bit for bit: " + ("result.json and every run.h5 dataset equal" if not why else "NO: " + why))
+    return 0 if not why else 1
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("part", choices=["kill", "month"])
+    ap.add_argument("--build", default="build")
+    ap.add_argument("--work", required=True)
+    ap.add_argument("--seed", type=int, default=int(time.time()) % 100000)
+    ap.add_argument("--kills", type=int, default=20)
+    ap.add_argument("--fresh", action="store_true", help="remove --work first")
+    ap.add_argument("--scale", type=float, default=1.0, help="kill: the studies' durations times this")
+    ap.add_argument("--backend", choices=["local", "slurm"], default="local",
+                    help="kill: the campaign's backend (the reference always runs locally)")
+    ap.add_argument("--interruptions", type=int, default=50)
+    ap.add_argument("--tau", type=float, default=1e5)
+    ap.add_argument("--every", type=float, default=2.0, help="checkpoint interval of the interrupted run (s)")
+    ap.add_argument("--mean-gap", type=float, default=8.0, help="mean seconds between interruptions")
+    args = ap.parse_args()
+    args.wetsim = os.path.abspath(os.path.join(args.build, "sim", "wetsim"))
+    args.wetsweep = os.path.abspath(os.path.join(args.build, "sweep", "wetsweep"))
+    if args.fresh and os.path.isdir(args.work):
+        shutil.rmtree(args.work)
+    for exe in (args.wetsim, args.wetsweep):
+        if not os.access(exe, os.X_OK):
+            sys.exit(f"fault_campaign.py: {exe}: not built (cmake --build {args.build})")
+    return kill_campaign(args) if args.part == "kill" else month(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
