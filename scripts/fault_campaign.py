@@ -11,6 +11,14 @@ then a bit-for-bit comparison with the same work done without interruption.
       reference's; the store must pass PRAGMA integrity_check and hold the same runs, all done,
       none duplicated, and `wetsweep verify` must pass.
 
+  fault_campaign.py corrupt --build DIR --work DIR [--seed S] [--flips N]
+      On the kill campaign's reference store (run `kill` first with the same --work): N times
+      for each of result.json, spec.json, run.h5, checkpoint.bin and the database, one byte of
+      one file (a random run, a random offset) is flipped, `wetsweep verify STUDY` judges, and
+      the file is restored. A flip verify misses is counted harmless only if the file still
+      holds the same content (run.h5: every dataset and the spec attribute; JSON: the same
+      value; the database: the same rows), else it is a failure.
+
   fault_campaign.py month --build DIR --work DIR [--seed S] [--interruptions N] [--tau T]
       One hysteresis run at L = 18 (ramp down and up, long holds, a snapshot every 100 tau):
       straight, and interrupted N times at random by SIGTERM, SIGKILL or SIGUSR1, resumed each
@@ -84,7 +92,7 @@ def final_state(wetsim, folder):
     """The final checkpoint's step, disks, bridges and sum v^2/2 as wetsim inspect prints them
     (the wall seconds are left out: they differ between sessions)."""
     out = subprocess.run([wetsim, "inspect", os.path.join(folder, "checkpoint.bin")],
-                         capture_output=True, text=True).stdout
+                         capture_output=True, text=True, errors="replace").stdout
     return re.sub(r"wall seconds so far [0-9.]+, ", "", out.split(":", 1)[1])
 
 
@@ -137,7 +145,7 @@ def wetsweep(args, db, *rest):
 def processes_under(folder):
     """pids of wetsim processes whose command line names a folder under `folder`."""
     out = subprocess.run(["pgrep", "-f", "wetsim run.*" + re.escape(folder)],
-                         capture_output=True, text=True).stdout
+                         capture_output=True, text=True, errors="replace").stdout
     return [int(p) for p in out.split()]
 
 
@@ -154,7 +162,7 @@ def kill_campaign(args):
     if not os.path.exists(ref_db + ".done"):
         for p in studies:
             r = subprocess.run([args.wetsweep, "--db", ref_db, "--jobs", "2", "--wetsim", args.wetsim,
-                                "launch", p], capture_output=True, text=True)
+                                "launch", p], capture_output=True, text=True, errors="replace")
             if r.returncode != 0:
                 log(f"reference launch {p} failed:\n{r.stdout}{r.stderr}")
                 return 1
@@ -250,11 +258,11 @@ def kill_campaign(args):
             problems.append(f"{run_id}: {why}")
         compared += 1
     for name in names:
-        a = subprocess.run(wetsweep(args, ref_db, "results", name, "--csv"), capture_output=True, text=True)
-        b = subprocess.run(wetsweep(args, got_db, "results", name, "--csv"), capture_output=True, text=True)
+        a = subprocess.run(wetsweep(args, ref_db, "results", name, "--csv"), capture_output=True, text=True, errors="replace")
+        b = subprocess.run(wetsweep(args, got_db, "results", name, "--csv"), capture_output=True, text=True, errors="replace")
         if a.stdout != b.stdout or b.returncode != 0:
             problems.append(f"results {name} differ:\n{a.stdout}\n{b.stdout}{b.stderr}")
-    v = subprocess.run(wetsweep(args, got_db, "verify"), capture_output=True, text=True)
+    v = subprocess.run(wetsweep(args, got_db, "verify"), capture_output=True, text=True, errors="replace")
     if v.returncode != 0:
         problems.append("verify: " + v.stdout[-800:])
     log(f"compared {compared} runs (result.json, every run.h5 dataset, final state) and "
@@ -264,6 +272,81 @@ def kill_campaign(args):
         log("PROBLEM " + p)
     log("kill campaign: " + ("PASSED" if not problems else f"FAILED ({len(problems)} problems)"))
     return 0 if not problems else 1
+
+
+# ---------------------------------------------------------------- corruption
+
+def same_content(kind, original, damaged):
+    if kind == "run.h5":
+        try:
+            with h5py.File(original, "r") as a, h5py.File(damaged, "r") as b:
+                if a.attrs["spec"] != b.attrs["spec"]:
+                    return False
+            return same_h5(original, damaged) == ""
+        except Exception:
+            return False
+    if kind in ("result.json", "spec.json"):
+        try:
+            return json.load(open(original)) == json.load(open(damaged))
+        except Exception:
+            return False
+    if kind == "wetsweep.sqlite":
+        try:
+            dump = lambda f: list(sqlite3.connect(f).iterdump())
+            return dump(original) == dump(damaged)
+        except Exception:
+            return False
+    return False  # checkpoint.bin: every byte is covered by its checksum
+
+
+def corrupt(args):
+    work = os.path.abspath(args.work)
+    db = os.path.join(work, "ref", "wetsweep.sqlite")
+    if not os.path.exists(db + ".done"):
+        sys.exit(f"fault_campaign.py corrupt: {db}: run the kill part with --work {args.work} first")
+    root = os.path.dirname(db)
+    con = sqlite3.connect(db)
+    runs = con.execute("SELECT s.run_id, t.name FROM study_runs s JOIN studies t ON t.id = s.study_id "
+                       "JOIN runs r ON r.run_id = s.run_id WHERE r.state = 'done'").fetchall()
+    con.close()
+    rng = random.Random(args.seed)
+    log(f"corruption: seed {args.seed}, {args.flips} flips per file kind "
+        f"(replay: fault_campaign.py corrupt --seed {args.seed} --flips {args.flips})")
+    scratch = os.path.join(work, "flip.bak")
+    failures = 0
+    for kind in ("result.json", "spec.json", "run.h5", "checkpoint.bin", "wetsweep.sqlite"):
+        detected = harmless = missed = 0
+        for _ in range(args.flips):
+            run_id, study = rng.choice(runs)
+            path = db if kind == "wetsweep.sqlite" else os.path.join(root, run_id, kind)
+            shutil.copyfile(path, scratch)
+            size = os.path.getsize(path)
+            at = rng.randrange(size)
+            try:
+                with open(path, "r+b") as f:
+                    f.seek(at)
+                    b = f.read(1)[0]
+                    f.seek(at)
+                    f.write(bytes([b ^ (1 << rng.randrange(8))]))
+                v = subprocess.run([args.wetsweep, "--db", db, "--wetsim", args.wetsim, "verify",
+                                    study], capture_output=True, text=True, errors="replace")
+                if v.returncode != 0:
+                    detected += 1
+                elif same_content(kind, scratch, path):
+                    harmless += 1
+                else:
+                    missed += 1
+                    log(f"  MISSED: {kind} of {run_id} byte {at} of {size}")
+            finally:
+                shutil.copyfile(scratch, path)  # the store must leave as it came
+        failures += missed
+        log(f"  {kind:16s} {args.flips} flips: {detected} detected, {harmless} in bytes that hold "
+            f"nothing (content unchanged), {missed} missed")
+    os.remove(scratch)
+    v = subprocess.run([args.wetsweep, "--db", db, "--wetsim", args.wetsim, "verify"],
+                       capture_output=True, text=True, errors="replace")
+    log("corruption: " + ("PASSED" if failures == 0 and v.returncode == 0 else "FAILED"))
+    return 0 if failures == 0 and v.returncode == 0 else 1
 
 
 # ---------------------------------------------------------------- a month in miniature
@@ -376,7 +459,7 @@ def month(args):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("part", choices=["kill", "month"])
+    ap.add_argument("part", choices=["kill", "corrupt", "month"])
     ap.add_argument("--build", default="build")
     ap.add_argument("--work", required=True)
     ap.add_argument("--seed", type=int, default=int(time.time()) % 100000)
@@ -386,6 +469,7 @@ def main():
     ap.add_argument("--backend", choices=["local", "slurm"], default="local",
                     help="kill: the campaign's backend (the reference always runs locally)")
     ap.add_argument("--interruptions", type=int, default=50)
+    ap.add_argument("--flips", type=int, default=50, help="corrupt: flips per file kind")
     ap.add_argument("--tau", type=float, default=1e5)
     ap.add_argument("--every", type=float, default=2.0, help="checkpoint interval of the interrupted run (s)")
     ap.add_argument("--mean-gap", type=float, default=8.0, help="mean seconds between interruptions")
@@ -397,7 +481,7 @@ def main():
     for exe in (args.wetsim, args.wetsweep):
         if not os.access(exe, os.X_OK):
             sys.exit(f"fault_campaign.py: {exe}: not built (cmake --build {args.build})")
-    return kill_campaign(args) if args.part == "kill" else month(args)
+    return {"kill": kill_campaign, "corrupt": corrupt, "month": month}[args.part](args)
 
 
 if __name__ == "__main__":
