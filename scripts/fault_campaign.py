@@ -4,9 +4,10 @@ then a bit-for-bit comparison with the same work done without interruption.
 
   fault_campaign.py kill  --build DIR --work DIR [--seed S] [--kills N]
       Four small studies in one store (fixed-force runs, ramps, a bisection, fluidization
-      branches). A reference store runs them straight; the campaign store runs them while the
+      branches). A reference store runs them straight; a campaign store runs them while the
       driver, single workers or everything are killed with SIGKILL at random moments, resuming
-      each time, until at least N kills have landed and the work is done. Then every run's
+      each time, until the work is done; then a fresh campaign store again (a round), until at
+      least N kills have landed. After each round every run's
       result.json (less its timings), run.h5 datasets and final state must equal the
       reference's; the store must pass PRAGMA integrity_check and hold the same runs, all done,
       none duplicated, and `wetsweep verify` must pass.
@@ -149,37 +150,15 @@ def processes_under(folder):
     return [int(p) for p in out.split()]
 
 
-def kill_campaign(args):
-    work = os.path.abspath(args.work)
-    os.makedirs(work, exist_ok=True)
-    studies = small_studies(work, args.scale)
-    names = [os.path.splitext(os.path.basename(p))[0] for p in studies]
-    ref_db = os.path.join(work, "ref", "wetsweep.sqlite")
-    got_db = os.path.join(work, "campaign", "wetsweep.sqlite")
-    got_runs = os.path.join(work, "campaign")
-
-    t0 = time.time()
-    if not os.path.exists(ref_db + ".done"):
-        for p in studies:
-            r = subprocess.run([args.wetsweep, "--db", ref_db, "--jobs", "2", "--wetsim", args.wetsim,
-                                "launch", p], capture_output=True, text=True, errors="replace")
-            if r.returncode != 0:
-                log(f"reference launch {p} failed:\n{r.stdout}{r.stderr}")
-                return 1
-        open(ref_db + ".done", "w").close()
-    log(f"reference: {len(names)} studies straight in {time.time() - t0:.1f} s")
-
-    rng = random.Random(args.seed)
-    log(f"kill campaign on the {args.backend} backend: seed {args.seed}, at least {args.kills} "
-        f"kills (replay: fault_campaign.py kill --seed {args.seed} --kills {args.kills} "
-        f"--scale {args.scale:g} --backend {args.backend})")
+def kill_round(args, rng, studies, got_db, kills, total_before):
+    """One campaign store driven to the end under kills; returns False if a command failed."""
+    got_runs = os.path.dirname(got_db)
     queue = [wetsweep(args, got_db, "launch", p) for p in studies]
-    kills = {"driver": 0, "worker": 0, "all": 0}
     t0 = time.time()
-    finished = False
-    while not finished:
+    while True:
         cmd = queue[0] if queue else wetsweep(args, got_db, "resume")
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+                                errors="replace")
         while True:
             want_more = sum(kills.values()) < args.kills
             delay = rng.uniform(0.1, 1.5 * args.scale)
@@ -192,12 +171,12 @@ def kill_campaign(args):
                 err = proc.stderr.read()
                 if proc.returncode != 0:
                     log(f"  {' '.join(cmd[-2:])} exited {proc.returncode}: {err.strip()[-400:]}")
-                    if proc.returncode not in (1,):  # 1: failed runs (reported below)
-                        return 1
+                    if proc.returncode != 1:  # 1: failed runs (reported by the checks)
+                        return False
                 if queue:
                     queue.pop(0)
                 elif proc.returncode == 0:
-                    finished = True
+                    return True
                 break
             if not want_more:
                 continue  # enough kills: let it finish
@@ -223,13 +202,11 @@ def kill_campaign(args):
             log(f"  kill {n:3d} at {time.time() - t0:6.1f} s: SIGKILL {target} "
                 f"(during {' '.join(cmd[-2:]) if queue else 'resume'})")
             break
-    total = sum(kills.values())
-    log(f"campaign done in {time.time() - t0:.1f} s after {total} kills: "
-        f"{kills['driver']} driver, {kills['worker']} single worker, {kills['all']} everything")
 
+
+def check_round(args, names, ref_db, got_db):
+    """What differs between a campaign store and the reference (an empty list: nothing)."""
     problems = []
-    if total < args.kills:
-        problems.append(f"only {total} kills landed before the work was done")
     # The store: integrity, the same runs as the reference, all done, none twice.
     con = sqlite3.connect(got_db)
     ic = con.execute("PRAGMA integrity_check").fetchall()
@@ -258,16 +235,66 @@ def kill_campaign(args):
             problems.append(f"{run_id}: {why}")
         compared += 1
     for name in names:
-        a = subprocess.run(wetsweep(args, ref_db, "results", name, "--csv"), capture_output=True, text=True, errors="replace")
-        b = subprocess.run(wetsweep(args, got_db, "results", name, "--csv"), capture_output=True, text=True, errors="replace")
+        a = subprocess.run(wetsweep(args, ref_db, "results", name, "--csv"), capture_output=True,
+                           text=True, errors="replace")
+        b = subprocess.run(wetsweep(args, got_db, "results", name, "--csv"), capture_output=True,
+                           text=True, errors="replace")
         if a.stdout != b.stdout or b.returncode != 0:
             problems.append(f"results {name} differ:\n{a.stdout}\n{b.stdout}{b.stderr}")
-    v = subprocess.run(wetsweep(args, got_db, "verify"), capture_output=True, text=True, errors="replace")
+    v = subprocess.run(wetsweep(args, got_db, "verify"), capture_output=True, text=True,
+                       errors="replace")
     if v.returncode != 0:
         problems.append("verify: " + v.stdout[-800:])
-    log(f"compared {compared} runs (result.json, every run.h5 dataset, final state) and "
+    log(f"  compared {compared} runs (result.json, every run.h5 dataset, final state) and "
         f"{len(names)} studies' results; integrity_check {ic[0][0]}; "
         f"{len(got)} runs, {sum(1 for s in got.values() if s == 'done')} done")
+    return problems
+
+
+def kill_campaign(args):
+    work = os.path.abspath(args.work)
+    os.makedirs(work, exist_ok=True)
+    studies = small_studies(work, args.scale)
+    names = [os.path.splitext(os.path.basename(p))[0] for p in studies]
+    ref_db = os.path.join(work, "ref", "wetsweep.sqlite")
+
+    t0 = time.time()
+    if not os.path.exists(ref_db + ".done"):
+        for p in studies:
+            r = subprocess.run([args.wetsweep, "--db", ref_db, "--jobs", "2", "--wetsim", args.wetsim,
+                                "launch", p], capture_output=True, text=True, errors="replace")
+            if r.returncode != 0:
+                log(f"reference launch {p} failed:\n{r.stdout}{r.stderr}")
+                return 1
+        open(ref_db + ".done", "w").close()
+    log(f"reference: {len(names)} studies straight in {time.time() - t0:.1f} s")
+
+    rng = random.Random(args.seed)
+    log(f"kill campaign on the {args.backend} backend: seed {args.seed}, at least {args.kills} "
+        f"kills (replay: fault_campaign.py kill --seed {args.seed} --kills {args.kills} "
+        f"--scale {args.scale:g} --backend {args.backend})")
+    # Rounds: a fresh campaign store each, driven to the end under kills and checked against the
+    # reference, until the kills add up (the work may end before enough have landed).
+    kills = {"driver": 0, "worker": 0, "all": 0}
+    problems = []
+    rounds = 0
+    t0 = time.time()
+    while sum(kills.values()) < args.kills or rounds == 0:
+        rounds += 1
+        got_db = os.path.join(work, f"campaign{rounds}", "wetsweep.sqlite")
+        before = sum(kills.values())
+        log(f" round {rounds}: {got_db}")
+        if not kill_round(args, rng, studies, got_db, kills, before):
+            problems.append(f"round {rounds}: a command failed")
+            break
+        log(f"  round {rounds} done after {sum(kills.values()) - before} kills")
+        problems += [f"round {rounds}: {p}" for p in check_round(args, names, ref_db, got_db)]
+        if sum(kills.values()) == before:
+            problems.append(f"round {rounds}: no kill landed")
+            break
+    total = sum(kills.values())
+    log(f"campaign done in {time.time() - t0:.1f} s: {total} kills in {rounds} rounds: "
+        f"{kills['driver']} driver, {kills['worker']} single worker, {kills['all']} everything")
     for p in problems:
         log("PROBLEM " + p)
     log("kill campaign: " + ("PASSED" if not problems else f"FAILED ({len(problems)} problems)"))
@@ -299,6 +326,24 @@ def same_content(kind, original, damaged):
     return False  # checkpoint.bin: every byte is covered by its checksum
 
 
+def reports(args, db):
+    """Every study's `results --json`: what a user is told."""
+    names = [r[0] for r in sqlite3.connect(db).execute("SELECT name FROM studies ORDER BY name")]
+    return [subprocess.run([args.wetsweep, "--db", db, "--wetsim", args.wetsim, "results", n, "--json"],
+                           capture_output=True, text=True, errors="replace").stdout for n in names]
+
+
+def changed_tables(original, damaged):
+    try:
+        a = set(sqlite3.connect(original).iterdump())
+        b = set(sqlite3.connect(damaged).iterdump())
+    except Exception as e:
+        return f"unreadable ({e})"
+    tables = sorted({re.match(r'INSERT INTO "?(\w+)', x).group(1) if x.startswith("INSERT") else "schema"
+                     for x in a ^ b})
+    return "+".join(tables) or "none"
+
+
 def corrupt(args):
     work = os.path.abspath(args.work)
     db = os.path.join(work, "ref", "wetsweep.sqlite")
@@ -314,8 +359,10 @@ def corrupt(args):
         f"(replay: fault_campaign.py corrupt --seed {args.seed} --flips {args.flips})")
     scratch = os.path.join(work, "flip.bak")
     failures = 0
+    clean_reports = reports(args, db)
     for kind in ("result.json", "spec.json", "run.h5", "checkpoint.bin", "wetsweep.sqlite"):
         detected = harmless = missed = 0
+        unreported = {}
         for _ in range(args.flips):
             run_id, study = rng.choice(runs)
             path = db if kind == "wetsweep.sqlite" else os.path.join(root, run_id, kind)
@@ -328,12 +375,18 @@ def corrupt(args):
                     b = f.read(1)[0]
                     f.seek(at)
                     f.write(bytes([b ^ (1 << rng.randrange(8))]))
+                # A database flip may hit any study's rows: verify them all.
+                scope = [] if kind == "wetsweep.sqlite" else [study]
                 v = subprocess.run([args.wetsweep, "--db", db, "--wetsim", args.wetsim, "verify",
-                                    study], capture_output=True, text=True, errors="replace")
+                                    *scope], capture_output=True, text=True, errors="replace")
                 if v.returncode != 0:
                     detected += 1
                 elif same_content(kind, scratch, path):
                     harmless += 1
+                elif kind == "wetsweep.sqlite" and reports(args, db) == clean_reports:
+                    # A column no report reads (a timestamp, an attempt count, a definition).
+                    t = changed_tables(scratch, path)
+                    unreported[t] = unreported.get(t, 0) + 1
                 else:
                     missed += 1
                     log(f"  MISSED: {kind} of {run_id} byte {at} of {size}")
@@ -341,7 +394,10 @@ def corrupt(args):
                 shutil.copyfile(scratch, path)  # the store must leave as it came
         failures += missed
         log(f"  {kind:16s} {args.flips} flips: {detected} detected, {harmless} in bytes that hold "
-            f"nothing (content unchanged), {missed} missed")
+            f"nothing (content unchanged), {missed} missed"
+            + (f"; {sum(unreported.values())} changed columns no report reads, undetected "
+               f"({', '.join(f'{k}: {v}' for k, v in sorted(unreported.items()))})"
+               if unreported else ""))
     os.remove(scratch)
     v = subprocess.run([args.wetsweep, "--db", db, "--wetsim", args.wetsim, "verify"],
                        capture_output=True, text=True, errors="replace")

@@ -59,6 +59,18 @@ std::string log_tail(const fs::path& log, std::size_t max_chars) {
   return text.size() > max_chars ? "..." + text.substr(text.size() - max_chars) : text;
 }
 
+wetstore::RunResult result_row(const std::string& run_id, const json& r) {
+  wetstore::RunResult res;
+  res.run_id = run_id;
+  res.status = r.value("status", std::string("done"));
+  res.F_s = critical(r, "F_s");
+  res.F_f = critical(r, "F_f");
+  res.particle_steps_per_second =
+      r.value("performance", json::object()).value("particle_steps_per_second", 0.0);
+  res.result_json = r.dump();
+  return res;
+}
+
 // Takes a finished run folder's result.json into the store.
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::path& dir) {
   json r;
@@ -81,15 +93,7 @@ void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::pa
                      r.value("exit_code", 3), checkpoint_step(dir), wall, now_unix());
     return;
   }
-  wetstore::RunResult res;
-  res.run_id = run.run_id;
-  res.status = r.value("status", std::string("done"));
-  res.F_s = critical(r, "F_s");
-  res.F_f = critical(r, "F_f");
-  res.particle_steps_per_second =
-      r.value("performance", json::object()).value("particle_steps_per_second", 0.0);
-  res.result_json = r.dump();
-  store.store_result(res, steps, wall, now_unix());
+  store.store_result(result_row(run.run_id, r), steps, wall, now_unix());
 }
 
 }  // namespace wetsweep

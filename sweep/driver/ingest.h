@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "run_store.h"
@@ -18,6 +19,8 @@ bool has_checkpoint(const std::filesystem::path& dir);
 // The checksum is wetsim's to verify; this only reports progress.
 std::int64_t checkpoint_step(const std::filesystem::path& dir);
 std::string log_tail(const std::filesystem::path& log, std::size_t max_chars = 600);
+// The store's row for a done run's result.json (status, F_s, F_f, speed, the JSON itself).
+wetstore::RunResult result_row(const std::string& run_id, const nlohmann::json& result);
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run,
             const std::filesystem::path& dir);
 

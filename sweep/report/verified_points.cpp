@@ -20,8 +20,9 @@ ReportedPoints reported_points(const wetstore::Store& store, std::int64_t study_
     ids.insert(r.run_id);
     out.withheld.emplace(r.run_id, std::move(why));
   }
-  // Nothing withheld: the store's own table, which ingest keeps current.
-  out.points = ids.empty() ? store.points(study_id) : store.points_without(study_id, ids);
+  // Computed afresh from the verified rows, not read from the stored table: a damaged byte
+  // there would pass every check above.
+  out.points = store.points_without(study_id, ids);
   return out;
 }
 

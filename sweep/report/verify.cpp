@@ -10,6 +10,7 @@
 
 #include "contract/run_folder_files.h"
 #include "driver/command.h"
+#include "driver/ingest.h"
 #include "report/store_access.h"
 
 namespace wetsweep {
@@ -18,6 +19,16 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 using wetstore::RunState;
+
+// The columns reports read (status, F_s, F_f): the store's against those of the file's row.
+bool same_numbers(const wetstore::RunResult& a, const wetstore::RunResult& b) {
+  const auto same = [](const std::optional<wetstore::CriticalValue>& x,
+                       const std::optional<wetstore::CriticalValue>& y) {
+    return x.has_value() == y.has_value() &&
+           (!x || (x->estimate == y->estimate && x->low == y->low && x->high == y->high));
+  };
+  return a.status == b.status && same(a.F_s, b.F_s) && same(a.F_f, b.F_f);
+}
 
 }  // namespace
 
@@ -50,7 +61,8 @@ std::string run_folder_problem(const wetstore::Store& store, const wetstore::Run
       problems.push_back(
           fmt::format("{}: missing, though the run is done", (dir / kResultFile).string()));
     } else if (!stored || file.is_discarded() ||
-               file != json::parse(stored->result_json, nullptr, false)) {
+               file != json::parse(stored->result_json, nullptr, false) ||
+               !same_numbers(*stored, result_row(r.run_id, file))) {
       problems.push_back(
           fmt::format("{}: not the result the store ingested", (dir / kResultFile).string()));
     }
