@@ -12,13 +12,22 @@ which=${1:-all}
 shift || true
 jobs=$(nproc)
 
-build() {  # build DIR FLAGS
-  cmake -S . -B "$1" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS="$2 -fno-omit-frame-pointer" \
-    -DCMAKE_EXE_LINKER_FLAGS="$2" > "$1.configure.log" 2>&1 ||
-    { cat "$1.configure.log"; exit 1; }
-  cmake --build "$1" -j "$jobs" > "$1.build.log" 2>&1 || { tail -50 "$1.build.log"; exit 1; }
+build() {  # build DIR FLAGS [TARGET...]
+  local dir=$1 flags=$2
+  shift 2
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS="$flags -fno-omit-frame-pointer" \
+    -DCMAKE_EXE_LINKER_FLAGS="$flags" > "$dir.configure.log" 2>&1 ||
+    { cat "$dir.configure.log"; exit 1; }
+  local targets=()
+  for t in "$@"; do targets+=(--target "$t"); done
+  cmake --build "$dir" -j "$jobs" "${targets[@]}" > "$dir.build.log" 2>&1 ||
+    { tail -50 "$dir.build.log"; exit 1; }
 }
+
+# The engine's test executables: the ones linking sim (tests/CMakeLists.txt SIM_TESTS).
+sim_tests=$(sed -n '/^set(SIM_TESTS/,/)/p' tests/CMakeLists.txt | tr -d '()' |
+            sed 's/set SIM_TESTS//' | tr -s ' \n' '\n' | grep '^test_' | paste -sd' ')
 
 status=0
 if [ "$which" = asan ] || [ "$which" = all ]; then
@@ -30,14 +39,12 @@ if [ "$which" = asan ] || [ "$which" = all ]; then
     status=1
 fi
 if [ "$which" = tsan ] || [ "$which" = all ]; then
-  build build-tsan "-fsanitize=thread"
+  # shellcheck disable=SC2086  # one target per test
+  build build-tsan "-fsanitize=thread" wetsim wetsweep $sim_tests
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
   echo "== ThreadSanitizer (build-tsan): the engine's tests"
-  # The engine's test executables are the ones linking sim (tests/CMakeLists.txt SIM_TESTS).
-  sim_tests=$(sed -n '/^set(SIM_TESTS/,/)/p' tests/CMakeLists.txt | tr -d '()' |
-              sed 's/set SIM_TESTS//' | tr -s ' \n' '\n' | grep '^test_' | paste -sd'|')
   failed=0
-  for t in $(echo "$sim_tests" | tr '|' ' '); do
+  for t in $sim_tests; do
     "build-tsan/tests/$t" --gtest_brief=1 > "build-tsan/$t.log" 2>&1 ||
       { echo "FAILED under TSan: $t (build-tsan/$t.log)"; tail -30 "build-tsan/$t.log"; failed=1; }
   done

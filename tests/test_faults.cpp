@@ -368,6 +368,20 @@ TEST(Corruption, DamagedStoreIsNamedAndDetected) {
   EXPECT_EQ(o.rc, 1) << o.output;
   EXPECT_NE(o.output.find("not the result the store ingested"), std::string::npos) << o.output;
   EXPECT_EQ(sh(kSweep + " --db " + db + " results c").rc, 1);
+  // The store's copy made unparsable (its first brace flipped): still a mismatch. (nlohmann's
+  // != is false when one side failed to parse, and verify once took that for equal.)
+  fs::copy_file(dir + "/copy.sqlite", db, fs::copy_options::overwrite_existing);
+  {
+    const std::string bytes = slurp(db);
+    const auto at = bytes.find("{\"checksum\":");
+    ASSERT_NE(at, std::string::npos);
+    std::fstream f(db, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(long(at));
+    f.put('z');
+  }
+  o = sh(kSweep + " --db " + db + " verify c");
+  EXPECT_EQ(o.rc, 1) << o.output;
+  EXPECT_NE(o.output.find("not the result the store ingested"), std::string::npos) << o.output;
   // Its first page (the schema) overwritten after the header: named and said to be damaged.
   fs::copy_file(dir + "/copy.sqlite", db, fs::copy_options::overwrite_existing);
   {

@@ -53,6 +53,23 @@ std::string run_folder_problem(const wetstore::Store& store, const wetstore::Run
     problems.push_back(
         fmt::format("{}: the spec is not run {}'s", (dir / kSpecFile).string(), r.run_id));
   }
+  // The store's copy of the spec (what a resume would run) and the state point it files the
+  // run under, against the folder's spec.json.
+  if (fs::exists(dir / kSpecFile)) {
+    std::ifstream in(dir / kSpecFile);
+    const json spec = json::parse(in, nullptr, false);
+    const json model = spec.is_object() ? spec.value("model", json::object()) : json::object();
+    const wetstore::StatePoint& sp = r.state_point;
+    const json registered = json::parse(r.spec_json, nullptr, false);
+    // !(a == b): nlohmann's != is false whenever one side is discarded (unparsable).
+    if (!spec.is_discarded() &&
+        (registered.is_discarded() || !(spec == registered) ||
+         model.value("phi", sp.phi) != sp.phi || model.value("epsilon", sp.epsilon) != sp.epsilon ||
+         model.value("L", sp.L) != sp.L)) {
+      problems.push_back(fmt::format("{}: not the spec the store registered for run {}",
+                                     (dir / kSpecFile).string(), r.run_id));
+    }
+  }
   if (r.state == RunState::kDone) {
     const auto stored = store.result(r.run_id);
     std::ifstream in(dir / kResultFile);
@@ -60,8 +77,8 @@ std::string run_folder_problem(const wetstore::Store& store, const wetstore::Run
     if (!fs::exists(dir / kResultFile)) {
       problems.push_back(
           fmt::format("{}: missing, though the run is done", (dir / kResultFile).string()));
-    } else if (!stored || file.is_discarded() ||
-               file != json::parse(stored->result_json, nullptr, false) ||
+    } else if (const json copy = stored ? json::parse(stored->result_json, nullptr, false) : json();
+               !stored || file.is_discarded() || copy.is_discarded() || !(file == copy) ||
                !same_numbers(*stored, result_row(r.run_id, file))) {
       problems.push_back(
           fmt::format("{}: not the result the store ingested", (dir / kResultFile).string()));
