@@ -290,7 +290,10 @@ TEST(BisectionStudy, KillMinusNineMidBisectionThenResumeEndsAsUninterrupted) {
   EXPECT_NE(o.rc, 0);
   const json partial = results(dir, "bis");
   bool open = false;
-  for (const auto& c : partial["bisection_chains"]) open = open || c["state"] == "open";
+  // value(): before any chain is registered (a slow build) there is no such key, and a const
+  // operator[] on a missing key is undefined.
+  for (const auto& c : partial.value("bisection_chains", json::array()))
+    open = open || c["state"] == "open";
   EXPECT_TRUE(open) << "the bisection finished before the kill";
   o = sh(kSweep + " --db " + db(dir) + " --jobs 2 resume");
   ASSERT_EQ(o.rc, 0) << o.output;
@@ -396,7 +399,9 @@ TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
   for (const auto& run : r3["runs"]) {
     if (run.contains("parent")) mine.insert(run["run_id"].get<std::string>());
   }
-  for (const auto& run : results(dir, "br")["runs"]) {
+  const json r_br =
+      results(dir, "br");  // not results(...)["runs"] in the loop: a dangling temporary
+  for (const auto& run : r_br["runs"]) {
     if (run.contains("parent")) theirs.insert(run["run_id"].get<std::string>());
   }
   for (const auto& id : mine) EXPECT_FALSE(theirs.count(id)) << id;
