@@ -1,10 +1,14 @@
 #include "forces/lane_sums.h"
 
+#include "model/cpu_dispatch.h"
+
 namespace wetsim {
 
-__attribute__((target_clones("avx2", "default"))) RelativeDisplacement max_relative_displacement2(
-    const double* __restrict x, const double* __restrict y, const double* __restrict rx,
-    const double* __restrict ry, std::size_t n) {
+WETSIM_CLONES RelativeDisplacement max_relative_displacement2(const double* __restrict x,
+                                                              const double* __restrict y,
+                                                              const double* __restrict rx,
+                                                              const double* __restrict ry,
+                                                              std::size_t n) {
   RelativeDisplacement out;
   if (n == 0) return out;
   double sx[4] = {0, 0, 0, 0}, sy[4] = {0, 0, 0, 0};

@@ -1,6 +1,6 @@
 #include "integrate/verlet_kernels.h"
 
-#define WETSIM_CLONES __attribute__((target_clones("avx2", "default")))
+#include "model/cpu_dispatch.h"
 
 namespace wetsim {
 
