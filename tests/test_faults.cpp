@@ -85,6 +85,13 @@ void expect_same(const std::string& a, const std::string& b) {
   EXPECT_EQ(cmp.rc, 0) << cmp.output;
 }
 
+// `wetsim run SPEC --out DIR` stopped at a step as if signalled: its exit status (75).
+int run_until(const std::string& spec, const std::string& dir, long step) {
+  return sh(kSim + " run " + spec + " --out " + dir + " --interrupt-after-steps " +
+            std::to_string(step) + " --quiet")
+      .rc;
+}
+
 std::string checkpoint_step(const std::string& file) {
   const Outcome o = sh(kSim + " inspect " + file);
   const auto at = o.output.find(", step ");
@@ -101,9 +108,7 @@ TEST(DiskFull, CheckpointAndRunFileWritesStopResumableThenFinishBitForBit) {
   SmallDisk disk(dir + "/small", "24m");
   ASSERT_TRUE(disk.mounted);
   const std::string run = disk.dir + "/run";
-  ASSERT_EQ(
-      sh(kSim + " run " + spec + " --out " + run + " --interrupt-after-steps 30000 --quiet").rc,
-      75);
+  ASSERT_EQ(run_until(spec, run, 30000), 75);
   const std::string before = checkpoint_step(run + "/checkpoint.bin");
   ASSERT_EQ(before, "30016") << "the interrupt lands on the next multiple of 64 steps";
 
@@ -199,9 +204,7 @@ TEST(ReadOnly, FoldersAndStoreOnAReadOnlyFileSystemAreNamed) {
   SmallDisk disk(dir + "/ro", "64m");
   ASSERT_TRUE(disk.mounted);
   const std::string run = disk.dir + "/run";
-  ASSERT_EQ(
-      sh(kSim + " run " + spec + " --out " + run + " --interrupt-after-steps 20000 --quiet").rc,
-      75);
+  ASSERT_EQ(run_until(spec, run, 20000), 75);
   ASSERT_EQ(sh(kSweep + " --db " + disk.dir + "/store/wetsweep.sqlite --jobs 2 launch " +
                tiny_study(dir, "ro"))
                 .rc,
@@ -327,9 +330,7 @@ TEST(Corruption, CheckpointsDamagedOneOrBothAreNamedAndTheIntactOneUsed) {
   const std::string spec = write(dir + "/spec.json", small_run());
   ASSERT_EQ(sh(kSim + " run " + spec + " --out " + dir + "/straight --quiet").rc, 0);
   const std::string run = dir + "/run";
-  ASSERT_EQ(
-      sh(kSim + " run " + spec + " --out " + run + " --interrupt-after-steps 20000 --quiet").rc,
-      75);
+  ASSERT_EQ(run_until(spec, run, 20000), 75);
   ASSERT_EQ(sh(kSim + " run --resume " + run + " --interrupt-after-steps 40000 --quiet").rc, 75);
   ASSERT_TRUE(fs::exists(run + "/checkpoint.prev.bin"));
   // Both damaged: refused, naming both files.
