@@ -193,16 +193,17 @@ void h5_create_run_file(const std::string& path, const RunFileHeader& h) {
 RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const RowCounts& before,
                     AppendWay way) {
   h5::quiet();
-  if (rows.empty()) {  // still check that the file holds what the checkpoint will say
-    const Held h = held(path);
+  const auto expect_counts = [&](const Held& h) {
     if (!(h.counts == before))
       fail(path, fmt::format("run.h5 holds {}, expected {}", describe(h.counts), describe(before)));
+  };
+  if (rows.empty()) {  // still check that the file holds what the checkpoint will say
+    expect_counts(held(path));
     return before;
   }
   const auto append = [&](h5::File& f) {
     const Held h = held(f);
-    if (!(h.counts == before))
-      fail(path, fmt::format("run.h5 holds {}, expected {}", describe(h.counts), describe(before)));
+    expect_counts(h);
     for (const StepRow& s : rows.steps)
       profile_columns([&](const char* c, auto m) {
         if ((s.*m).size() != h.bins)
@@ -267,19 +268,28 @@ void check_cut(const std::string& path, const RowCounts& have, const RowCounts& 
          fmt::format("cannot cut back to {}: the file holds only {}", describe(c), describe(have)));
 }
 
-// Every dataset of an open file cut back to `c` rows.
-void cut_back(h5::File& f, const RowCounts& c) {
-  series_columns([&](const char* col, auto) { f.resize(kSeries + col, c.series); });
-  step_columns([&](const char* col, auto) { f.resize(kSteps + col, c.steps); });
-  profile_columns([&](const char* col, auto) { f.resize(kProfiles + col, c.steps); });
+// Every row dataset of an open file with its length at counts `c`, and the table it belongs
+// to (for messages). bridges/value comes last: its length is read from the offsets, once fn
+// has seen them (a check of the offsets' length then speaks before the read can fail).
+template <class F>
+void row_datasets(const h5::File& f, const RowCounts& c, F&& fn) {
+  series_columns([&](const char* col, auto) { fn(kSeries + col, c.series, "series"); });
+  step_columns([&](const char* col, auto) { fn(kSteps + col, c.steps, "step"); });
+  profile_columns([&](const char* col, auto) { fn(kProfiles + col, c.steps, "step"); });
   frame_elements([&](const char* e, auto) {
     for (const char* col : {"/step", "/time", "/value"})
-      f.resize(kParticles + e + col, c.snapshots);
+      fn(kParticles + e + col, c.snapshots, "snapshot");
   });
-  f.resize(kBridges + "value", f.read<std::int64_t>(kBridges + "offset", c.snapshots, 1)[0]);
-  f.resize(kBridges + "offset", c.snapshots + 1);
-  f.resize(kBridges + "step", c.snapshots);
-  f.resize(kBridges + "time", c.snapshots);
+  for (const char* col : {"step", "time"}) fn(kBridges + col, c.snapshots, "snapshot");
+  fn(kBridges + "offset", c.snapshots + 1, "bridge offset");
+  fn(kBridges + "value", hsize_t(f.read<std::int64_t>(kBridges + "offset", c.snapshots, 1)[0]),
+     "bridge");
+}
+
+// Every dataset of an open file cut back to `c` rows.
+void cut_back(h5::File& f, const RowCounts& c) {
+  row_datasets(f, c,
+               [&](const std::string& name, hsize_t rows, const char*) { f.resize(name, rows); });
 }
 
 }  // namespace
@@ -291,24 +301,13 @@ void h5_truncate(const std::string& path, const RowCounts& c) {
   bool exact = true;
   {
     h5::File f(path, path, h5::File::Mode::kRead);
-    const auto need = [&](const std::string& name, hsize_t rows, const char* table) {
+    row_datasets(f, c, [&](const std::string& name, hsize_t rows, const char* table) {
       const hsize_t have = f.rows(name);
       if (have < rows)
         fail(path, fmt::format("cannot cut back to {}: the file holds only {} {} rows ({})",
                                describe(c), have, table, name));
       exact = exact && have == rows;
-    };
-    series_columns([&](const char* col, auto) { need(kSeries + col, c.series, "series"); });
-    step_columns([&](const char* col, auto) { need(kSteps + col, c.steps, "step"); });
-    profile_columns([&](const char* col, auto) { need(kProfiles + col, c.steps, "step"); });
-    frame_elements([&](const char* e, auto) {
-      for (const char* col : {"/step", "/time", "/value"})
-        need(kParticles + e + col, c.snapshots, "snapshot");
     });
-    for (const char* col : {"step", "time"}) need(kBridges + col, c.snapshots, "snapshot");
-    need(kBridges + "offset", c.snapshots + 1, "bridge offset");
-    need(kBridges + "value", hsize_t(f.read<std::int64_t>(kBridges + "offset", c.snapshots, 1)[0]),
-         "bridge");
     f.close();
   }
   if (!exact) h5::update(path, [&](h5::File& f) { cut_back(f, c); });

@@ -12,16 +12,16 @@ ReportedPoints reported_points(const wetstore::Store& store, std::int64_t study_
                                const std::string& wetsim) {
   ReportedPoints out;
   const std::filesystem::path root = store.runs_folder();
-  std::set<std::string> ids;
   for (const auto& r : store.runs(study_id)) {
     if (r.state != wetstore::RunState::kDone) continue;  // only done runs give numbers
     std::string why = run_folder_problem(store, r, root / r.run_id, wetsim);
     if (why.empty()) continue;
-    ids.insert(r.run_id);
     out.withheld.emplace(r.run_id, std::move(why));
   }
   // Computed afresh from the verified rows, not read from the stored table: a damaged byte
   // there would pass every check above.
+  std::set<std::string> ids;
+  for (const auto& entry : out.withheld) ids.insert(entry.first);
   out.points = store.points_without(study_id, ids);
   return out;
 }
