@@ -3,19 +3,24 @@
 # test but the Slurm ones (their jobs run the sanitized wetsim under a cluster whose daemons
 # are not), and ThreadSanitizer over the engine's tests (the threaded pair loop and runs on
 # several threads). Each in its own build folder; any report fails the run (halt_on_error).
+# TSan builds with clang and LLVM's OpenMP runtime, whose Archer tool tells TSan about the
+# runtime's fork, barriers and join: GCC's libgomp is not instrumented, so under it every hand-off
+# between a parallel region's threads reads as a race (the pair loop's part sums across the
+# implicit barrier, and the region's own argument block at the fork).
 #   bash scripts/run_sanitizers.sh [asan|tsan|all] [extra ctest arguments, e.g. -R Spec]
 # Prerequisites: scripts/setup.sh (the same Debian packages; gcc's sanitizer runtimes come
-# with g++).
+# with g++); for tsan also clang-14 and libomp-14-dev, installed here when missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 which=${1:-all}
 shift || true
 jobs=$(nproc)
 
-build() {  # build DIR FLAGS [TARGET...]
-  local dir=$1 flags=$2
-  shift 2
-  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+build() {  # build DIR FLAGS CMAKE_ARGS [TARGET...]
+  local dir=$1 flags=$2 extra=$3
+  shift 3
+  # shellcheck disable=SC2086  # extra is a list of cmake arguments
+  cmake -S . -B "$dir" -DCMAKE_BUILD_TYPE=RelWithDebInfo $extra \
     -DCMAKE_CXX_FLAGS="$flags -fno-omit-frame-pointer" \
     -DCMAKE_EXE_LINKER_FLAGS="$flags" > "$dir.configure.log" 2>&1 ||
     { cat "$dir.configure.log"; exit 1; }
@@ -31,7 +36,7 @@ sim_tests=$(sed -n '/^set(SIM_TESTS/,/)/p' tests/CMakeLists.txt | tr -d '()' |
 
 status=0
 if [ "$which" = asan ] || [ "$which" = all ]; then
-  build build-asan "-fsanitize=address,undefined -fno-sanitize-recover=undefined"
+  build build-asan "-fsanitize=address,undefined -fno-sanitize-recover=undefined" ""
   export ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:abort_on_error=0
   export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
   echo "== AddressSanitizer + UndefinedBehaviorSanitizer (build-asan)"
@@ -39,14 +44,27 @@ if [ "$which" = asan ] || [ "$which" = all ]; then
     status=1
 fi
 if [ "$which" = tsan ] || [ "$which" = all ]; then
+  archer=/usr/lib/llvm-14/lib/libarcher.so
+  for p in clang-14 libomp-14-dev; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || {
+      echo "run_sanitizers: installing $p"
+      DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "$p"
+    }
+  done
+  [ -f "$archer" ] || { echo "run_sanitizers: $archer missing (libomp-14-dev)"; exit 1; }
   # shellcheck disable=SC2086  # one target per test
-  build build-tsan "-fsanitize=thread" wetsim wetsweep $sim_tests
-  export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
-  echo "== ThreadSanitizer (build-tsan): the engine's tests"
+  build build-tsan "-fsanitize=thread" \
+    "-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14" wetsim wetsweep $sim_tests
+  export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1:ignore_noninstrumented_modules=1
+  export OMP_TOOL_LIBRARIES=$archer ARCHER_OPTIONS=verbose=1
+  echo "== ThreadSanitizer with Archer (build-tsan, clang): the engine's tests"
   failed=0
   for t in $sim_tests; do
     "build-tsan/tests/$t" --gtest_brief=1 > "build-tsan/$t.log" 2>&1 ||
       { echo "FAILED under TSan: $t (build-tsan/$t.log)"; tail -30 "build-tsan/$t.log"; failed=1; }
+    # Without Archer the runtime's synchronisation is invisible and a pass would mean little.
+    grep -q "Archer detected OpenMP application with TSan" "build-tsan/$t.log" ||
+      { echo "Archer was not active in $t (build-tsan/$t.log)"; failed=1; }
   done
   [ "$failed" -eq 0 ] && echo "ThreadSanitizer: every engine test passed" || status=1
 fi

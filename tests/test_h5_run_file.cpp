@@ -352,7 +352,8 @@ TEST_F(H5RunFile, OutOfRangeFrameNamesFileAndCount) {
 }
 
 TEST_F(H5RunFile, AppendWithWrongCountsThrowsAndLeavesFile) {
-  const auto [c1, c2] = write_two(path_);
+  // Not a structured binding: clang 14 (the TSan build) cannot capture one in a lambda.
+  const RowCounts c1 = write_two(path_).first;
   const Dump before = dump(path_);
   expect_h5_error([&] { h5_append(path_, b2_, c1); }, {path_, "holds 7 series", "expected 3"});
   expect_h5_error([&] { h5_append(path_, OutputBuffer{}, c1); }, {path_, "expected"});
@@ -361,7 +362,7 @@ TEST_F(H5RunFile, AppendWithWrongCountsThrowsAndLeavesFile) {
 }
 
 TEST_F(H5RunFile, AppendOfMisshapenRowsThrows) {
-  const auto [c1, c2] = write_two(path_);
+  const RowCounts c2 = write_two(path_).second;
   OutputBuffer bad = batch(3, 1, 0, 1);
   bad.snapshots[0].position.pop_back();
   expect_h5_error([&] { h5_append(path_, bad, c2); }, {path_, "position", "9 values"});

@@ -108,7 +108,9 @@ TEST(PairForces, RepulsionTwoDisks) {
 TEST(PairForces, RepulsionAcrossPeriodicBoundary) {
   const double L = 18.0;
   for (double a : kExponents) {
-    for (auto [si, sj] : kKinds) {
+    for (const auto& kinds : kKinds) {
+      // Not a structured binding: clang 14 (the TSan build) cannot capture one in a lambda.
+      const auto si = kinds.first, sj = kinds.second;
       SCOPED_TRACE(testing::Message() << "a=" << a << " si=" << si << " sj=" << sj);
       const double sigma = kRadius[si] + kRadius[sj];
       auto on_0 = [&](double x0, double x1, double y0, double y1) {
