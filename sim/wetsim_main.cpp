@@ -68,6 +68,11 @@ int main(int argc, char** argv) {
                    "numerics.threads of every scene (a list: one row each)")
       ->check(CLI::Range(1, 256));
   bench_cmd->add_option("--warmup", bopt.warmup_tau, "tau of forcing before timing");
+  bench_cmd
+      ->add_option("--bridge-events", bopt.bridge_events,
+                   "numerics.bridge_events of the capillary scenes (a list: one row each)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"exact", "step"}));
   bench_cmd->add_flag("--repulsion-all-sizes", bopt.repulsion_only_all_sizes,
                       "repulsion-only scene at every size, not only L = 40");
 

@@ -41,7 +41,7 @@ TEST(SpecJsonErrors, UnknownKeys) {
             "preparation, forcing, output, checkpoint)");
   EXPECT_EQ(error_of(json::parse(R"({"numerics": {"skni": 0.3}})")),
             "spec: numerics.skni: unknown key (allowed: integrator, dt, skin, check_neighbours, "
-            "threads)");
+            "threads, bridge_events)");
   EXPECT_NE(error_of(json::parse(R"({"model": {"Phi": 0.7}})")).find("spec: model.Phi: unknown"),
             std::string::npos);
   // A ramp key in a fixed stage is unknown there.
@@ -232,8 +232,18 @@ TEST(SpecJsonErrors, OutputCheckpointVersion) {
   EXPECT_NE(error_of(json::parse(R"({"checkpoint": {"every_seconds": 0}})"))
                 .find("checkpoint.every_seconds: out of range"),
             std::string::npos);
-  EXPECT_EQ(error_of(json::parse(R"({"spec_version": 3})")),
-            "spec: spec_version: unsupported spec version (got 3; allowed: 2)");
+  EXPECT_EQ(error_of(json::parse(R"({"spec_version": 4})")),
+            "spec: spec_version: unsupported spec version (got 4; allowed: 3)");
+  EXPECT_NE(error_of(json::parse(R"({"spec_version": 2})")).find("numerics.bridge_events"),
+            std::string::npos);
+  // Exact placement is verlet's; gear5 must say "step" or leave it out (its own default).
+  EXPECT_NE(error_of(json::parse(R"({"numerics": {"integrator": "gear5", "bridge_events":
+      "exact"}})"))
+                .find("spec: numerics.bridge_events: exact bridge events are built for verlet"),
+            std::string::npos);
+  EXPECT_NE(error_of(json::parse(R"({"numerics": {"bridge_events": "late"}})"))
+                .find("numerics.bridge_events"),
+            std::string::npos);
   EXPECT_NE(error_of(json::parse(R"({"spec_version": 1.0})")).find("must be an integer"),
             std::string::npos);
 }

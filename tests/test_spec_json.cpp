@@ -75,10 +75,11 @@ void expect_same(const RunSpec& a, const RunSpec& b) {
 // or the reader ignored shows up in the round trip.
 json everything_changed() {
   return json::parse(R"({
-    "spec_version": 2,
+    "spec_version": 3,
     "model": {"phi": 0.82, "epsilon": 0.05, "L": 40, "exponent": 1.5, "C": 200,
               "radius_ratio": 1.2, "capillary": false},
-    "numerics": {"integrator": "gear5", "dt": 0.001, "skin": 0.25, "check_neighbours": true},
+    "numerics": {"integrator": "gear5", "dt": 0.001, "skin": 0.25, "check_neighbours": true,
+                 "bridge_events": "step"},
     "guards": {"max_overlap": 0.2, "max_kinetic_per_disk": 5},
     "preparation": {"protocol": "snapshot", "seed": 18446744073709551615, "drag": 2,
                     "initial_scale": 0.3, "inflation_time": 50, "relax_max_overlap": 2e-3,
@@ -131,7 +132,8 @@ TEST(SpecJson, CanonicalFormIsFullyPopulatedAndTyped) {
   EXPECT_FALSE(j.at("preparation").at("seed").is_number_float());
   EXPECT_TRUE(j.at("preparation").at("snapshot_frame").is_number_integer());
   EXPECT_EQ(j.at("model").size(), 7u);
-  EXPECT_EQ(j.at("numerics").size(), 4u);
+  EXPECT_EQ(j.at("numerics").size(), 5u);
+  EXPECT_EQ(j.at("numerics").at("bridge_events"), "exact");  // verlet's own, written resolved
   EXPECT_EQ(j.at("preparation").size(), 11u);
   const json& stages = j.at("forcing").at("schedule");
   ASSERT_TRUE(stages.is_array());
@@ -172,7 +174,7 @@ TEST(SpecJson, ChangedValueChangesHash) {
 // finished runs would be recomputed. Bump kSpecVersion deliberately and update the value.
 TEST(SpecJson, GoldenHashOfDefaultSpec) {
   const RunSpec s = spec_from_json(json::object());
-  EXPECT_EQ(spec_hash_hex(s), "1c2ad71671668878");  // spec version 2 (issue 9)
+  EXPECT_EQ(spec_hash_hex(s), "17d7b591a4da466b");  // spec version 3 (issue 13: bridge_events)
   EXPECT_EQ(spec_hash_hex(s).size(), 16u);
 }
 

@@ -75,8 +75,8 @@ TEST(Study, GoldenRunIds) {
   j.erase("zip");
   const auto runs = plan_runs(study_from_json(j, "t.json"), WETSIM_EXE);
   ASSERT_EQ(runs.size(), 2u);
-  EXPECT_EQ(runs[0].run_id, "b4e5b812e4136ce5");
-  EXPECT_EQ(runs[1].run_id, "c586fdf45b680362");
+  EXPECT_EQ(runs[0].run_id, "28fda3a9cd3ec3e6");  // spec version 3 (issue 13)
+  EXPECT_EQ(runs[1].run_id, "6a03ba2817490601");
   EXPECT_EQ(runs[0].n_disks, 122);
   EXPECT_GT(runs[0].cost, 0);
 }

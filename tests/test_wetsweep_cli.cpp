@@ -95,7 +95,9 @@ std::map<std::string, json> run_table(const std::string& dir) {
 
 TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   const std::string dir = fresh("e2e");
-  const std::string study = write_study(dir, 30, 600, 0.0);
+  // Holds of 45 tau: at phi 0.68 the packing takes longer than 30 tau to arrest even at F = 0
+  // since a rupture dissipates eps exactly (issue 13); the end-of-step booking dissipated more.
+  const std::string study = write_study(dir, 45, 600, 0.0);
   Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
   ASSERT_EQ(o.rc, 0) << o.output;
   EXPECT_NE(o.output.find("4 runs, 4 new"), std::string::npos) << o.output;

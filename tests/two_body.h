@@ -52,7 +52,7 @@ struct Scene {
     ff = std::make_unique<ForceField>(ModelConstants(model, numerics.skin), model, numerics);
     ff->bind(s);
     ff->rebuild(s, false);
-    integ = make_integrator(integrator, dt);
+    integ = make_integrator(integrator, dt, bridge_event_timing(numerics));
     integ->start(s, *ff, env);
   }
   PairForceSums step() {

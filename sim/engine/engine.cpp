@@ -34,7 +34,8 @@ Engine::Engine(const RunSpec& spec)
       dt_(spec_time_step(spec)),
       constants_(spec.model, spec.numerics.skin),
       ff_(constants_, spec.model, spec.numerics),
-      integrator_(make_integrator(spec.numerics.integrator, dt_)),
+      integrator_(
+          make_integrator(spec.numerics.integrator, dt_, bridge_event_timing(spec.numerics))),
       plan_(make_forcing_plan(spec.forcing, dt_)),
       bins_(spec.model.L, spec.output.bin_width) {
   const PreparationParams& p = spec.preparation;

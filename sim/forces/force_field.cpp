@@ -65,7 +65,7 @@ void ForceField::restore_list(State& s, const std::vector<IdPair>& bridges) cons
   s.pairs.set_bridges(bridges, s.id);
 }
 
-PairForceSums ForceField::compute(State& s, const Environment& env) {
+PairForceSums ForceField::compute(State& s, const Environment& env, BridgeEvents* events) {
   if (needs_rebuild(s)) {
     rebuild(s, true);
     ++rebuilds_;
@@ -82,6 +82,7 @@ PairForceSums ForceField::compute(State& s, const Environment& env) {
   opt.commit = true;
   opt.radius_scale = env.radius_scale;
   opt.threads = threads_;
+  opt.events = events;
   return pair_forces(exponent_, s.x, s.y, s.fx, s.fy, s.pairs, box_, species_, bridge_, opt);
 }
 

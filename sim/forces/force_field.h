@@ -33,8 +33,9 @@ class ForceField {
   void bind(const State& s);
   const double* inv_mass() const { return inv_mass_.data(); }
 
-  // Pair forces into s.fx, s.fy at the current positions, committing bridge transitions.
-  PairForceSums compute(State& s, const Environment& env);
+  // Pair forces into s.fx, s.fy at the current positions, committing bridge transitions
+  // (and listing them in `events`, in row order, when given).
+  PairForceSums compute(State& s, const Environment& env, BridgeEvents* events = nullptr);
   // Potential energy and largest overlap at the current positions; changes nothing.
   PairForceSums measure(const State& s, const Environment& env) const;
 

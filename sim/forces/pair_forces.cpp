@@ -55,7 +55,7 @@ template <class Law, bool kBridges, bool kCommit, bool kEnergy>
 PairForceSums loop_rows(std::size_t row_begin, std::size_t row_end, const double* x,
                         const double* y, double* fx, double* fy, NeighbourList& list,
                         const Box& box_in, const DiskSpecies& sp, const CapillaryBridge& bridge_in,
-                        double scale) {
+                        double scale, BridgeEvents* events) {
   // Local copies of everything the inner loop reads: through references, the compiler must
   // reload L, L/2, s_c and the sums from memory after every store into fx, fy and the flags
   // (they might alias). Same operations, so the same bits.
@@ -85,7 +85,13 @@ PairForceSums loop_rows(std::size_t row_begin, std::size_t row_end, const double
       const int kk = kind[k];
       const double f = PairEval<Law, kBridges, kEnergy>::eval(r2, sigma[kk], inv_sigma[kk], C[kk],
                                                               bridged, bridge, sums, r);
-      if (kBridges && kCommit) flag[k] = bridged;
+      if (kBridges && kCommit) {
+        if (events != nullptr && flag[k] != static_cast<std::uint8_t>(bridged)) {
+          events->push_back({static_cast<std::int32_t>(i), j, static_cast<std::uint8_t>(kk),
+                             !bridged, r - sigma[kk]});
+        }
+        flag[k] = bridged;
+      }
       if (f == 0.0) continue;
       const double fr = f / r;
       const double fxp = fr * dx, fyp = fr * dy;
@@ -107,7 +113,7 @@ template <class Law, bool kBridges, bool kCommit, bool kEnergy>
 PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
                    std::vector<double>& fxv, std::vector<double>& fyv, NeighbourList& list,
                    const Box& box, const DiskSpecies& sp, const CapillaryBridge& bridge,
-                   double scale, int parts) {
+                   double scale, int parts, BridgeEvents* events) {
   const std::size_t n = xv.size();
   const double* x = xv.data();
   const double* y = yv.data();
@@ -115,13 +121,17 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
     std::fill(fxv.begin(), fxv.end(), 0.0);
     std::fill(fyv.begin(), fyv.end(), 0.0);
     return loop_rows<Law, kBridges, kCommit, kEnergy>(0, n, x, y, fxv.data(), fyv.data(), list, box,
-                                                      sp, bridge, scale);
+                                                      sp, bridge, scale, events);
   }
   // Scratch of the calling thread; bound to references here because inside the parallel
   // region the name of a thread_local would mean each worker's own (empty) copy.
   static thread_local std::vector<std::vector<double>> scratch_fx, scratch_fy;
+  static thread_local std::vector<BridgeEvents> scratch_events;
   auto& extra_fx = scratch_fx;
   auto& extra_fy = scratch_fy;
+  auto& part_events = scratch_events;
+  part_events.resize(parts);
+  for (auto& e : part_events) e.clear();
   extra_fx.resize(parts - 1);
   extra_fy.resize(parts - 1);
   for (auto& v : extra_fx) v.resize(n);
@@ -140,8 +150,9 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
       std::fill(fx, fx + n, 0.0);
       std::fill(fy, fy + n, 0.0);
       const PartRange rows = part_range(n, parts, p);
-      part_sums[p] = loop_rows<Law, kBridges, kCommit, kEnergy>(rows.begin, rows.end, x, y, fx, fy,
-                                                                list, box, sp, bridge, scale);
+      part_sums[p] = loop_rows<Law, kBridges, kCommit, kEnergy>(
+          rows.begin, rows.end, x, y, fx, fy, list, box, sp, bridge, scale,
+          events != nullptr ? &part_events[p] : nullptr);
     }
 #pragma omp for schedule(static, 1)
     for (int p = 0; p < parts; ++p) {
@@ -155,6 +166,9 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
         }
       }
     }
+  }
+  if (events != nullptr) {  // parts are contiguous rows: part order is row order
+    for (const BridgeEvents& e : part_events) events->insert(events->end(), e.begin(), e.end());
   }
   PairForceSums sums;
   for (const PairForceSums& ps : part_sums) {
@@ -174,16 +188,17 @@ PairForceSums dispatch_law(const std::vector<double>& x, const std::vector<doubl
                            const PairForceOptions& o) {
   const double s = o.radius_scale;
   const int t = o.threads;
+  BridgeEvents* ev = o.events;
   if (!o.bridges) {
-    return o.energy ? loop<Law, false, false, true>(x, y, fx, fy, l, b, sp, br, s, t)
-                    : loop<Law, false, false, false>(x, y, fx, fy, l, b, sp, br, s, t);
+    return o.energy ? loop<Law, false, false, true>(x, y, fx, fy, l, b, sp, br, s, t, ev)
+                    : loop<Law, false, false, false>(x, y, fx, fy, l, b, sp, br, s, t, ev);
   }
   if (o.commit) {
-    return o.energy ? loop<Law, true, true, true>(x, y, fx, fy, l, b, sp, br, s, t)
-                    : loop<Law, true, true, false>(x, y, fx, fy, l, b, sp, br, s, t);
+    return o.energy ? loop<Law, true, true, true>(x, y, fx, fy, l, b, sp, br, s, t, ev)
+                    : loop<Law, true, true, false>(x, y, fx, fy, l, b, sp, br, s, t, ev);
   }
-  return o.energy ? loop<Law, true, false, true>(x, y, fx, fy, l, b, sp, br, s, t)
-                  : loop<Law, true, false, false>(x, y, fx, fy, l, b, sp, br, s, t);
+  return o.energy ? loop<Law, true, false, true>(x, y, fx, fy, l, b, sp, br, s, t, ev)
+                  : loop<Law, true, false, false>(x, y, fx, fy, l, b, sp, br, s, t, ev);
 }
 
 template <class Law, bool kBridges>

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "forces/bridge_event.h"
 #include "model/box.h"
 #include "model/capillary_bridge.h"
 #include "model/disk_species.h"
@@ -20,6 +21,9 @@ struct PairForceOptions {
   bool energy = false;        // also sum the potential energy
   double radius_scale = 1.0;  // < 1 while the disks inflate
   int threads = 1;            // parts the rows are split into (thread_parts.h)
+  // With commit: each bridge formed or ruptured is appended here in row order (whatever
+  // `threads`), for the integrator to place inside the step. nullptr: not recorded.
+  BridgeEvents* events = nullptr;
 };
 
 struct PairForceSums {

@@ -28,6 +28,8 @@ class Integrator {
   double dt_;
 };
 
-std::unique_ptr<Integrator> make_integrator(const std::string& name, double dt);
+// bridge_events: "exact" or "step" (NumericsParams::bridge_events, resolved); exact is verlet's.
+std::unique_ptr<Integrator> make_integrator(const std::string& name, double dt,
+                                            const std::string& bridge_events);
 
 }  // namespace wetsim

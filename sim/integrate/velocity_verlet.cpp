@@ -35,7 +35,12 @@ PairForceSums VelocityVerlet::step(State& s, ForceField& ff, const Environment& 
                       s.vy.data() + a, s.x.data() + a, s.y.data() + a);
   });
 
-  const PairForceSums sums = ff.compute(s, env);
+  events_.clear();
+  PairForceSums sums = ff.compute(s, env, exact_events_ ? &events_ : nullptr);
+  // Placed now, while the velocities are those of the half step the drift used.
+  if (!events_.empty()) {
+    sums.bridge_loss += placement_.place(events_, s, ff, dt, env.radius_scale);
+  }
 
   // The field first, in a loop of its own (it vectorises); the work sums after the kick, over
   // per-disk terms, in a fixed order.
@@ -65,6 +70,7 @@ PairForceSums VelocityVerlet::step(State& s, ForceField& ff, const Environment& 
   work += sum4(w_.data(), n);
   s.injected += work;
   s.drag_work += drag_work;
+  if (!events_.empty()) placement_.apply(s, im);
   return sums;
 }
 

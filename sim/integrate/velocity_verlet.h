@@ -5,13 +5,15 @@
 
 #include <vector>
 
+#include "integrate/exact_bridge_events.h"
 #include "integrate/integrator.h"
 
 namespace wetsim {
 
 class VelocityVerlet final : public Integrator {
  public:
-  explicit VelocityVerlet(double dt) : Integrator(dt) {}
+  // exact_events: place bridge events inside the step (exact_bridge_events.h).
+  VelocityVerlet(double dt, bool exact_events) : Integrator(dt), exact_events_(exact_events) {}
   const char* name() const override { return "verlet"; }
   void start(State& s, ForceField& ff, const Environment& env) override;
   PairForceSums step(State& s, ForceField& ff, const Environment& env) override;
@@ -19,6 +21,9 @@ class VelocityVerlet final : public Integrator {
  private:
   // Scratch within one step: the field at the new positions, per-disk work terms.
   std::vector<double> g_, w_, dw_;
+  bool exact_events_;
+  BridgeEvents events_;
+  ExactBridgeEvents placement_;
 };
 
 }  // namespace wetsim

@@ -12,7 +12,7 @@ namespace wetsim {
 // Bump when the meaning of a field changes: it is part of the canonical spec and so of the hash.
 // 2: the arrest test per disk (forcing.arrest_rupture_rate_per_disk), the early stop over a
 // sliding window, the harmonic relative to the mean v_y.
-inline constexpr int kSpecVersion = 2;
+inline constexpr int kSpecVersion = 3;
 
 struct ModelParams {
   double phi = 0.70;      // target area fraction
@@ -35,8 +35,19 @@ struct NumericsParams {
   // into this many parts. The pair forces of each part are summed in part order, so the bits
   // depend on it (deterministically): it is part of the spec and of the run id when != 1.
   int threads = 1;
+  // When a bridge forms or ruptures inside a step: "exact" finds the instant and corrects the
+  // pair for the part of the step its force should (not) have acted, so a rupture dissipates
+  // eps exactly (integrate/exact_bridge_events.h; verlet only); "step" books it at the end of
+  // the step, first order in dt (what gear5 does). "" = the integrator's own, see
+  // bridge_event_timing().
+  std::string bridge_events;
   bool operator==(const NumericsParams&) const = default;
 };
+
+inline std::string bridge_event_timing(const NumericsParams& n) {
+  if (!n.bridge_events.empty()) return n.bridge_events;
+  return n.integrator == "verlet" ? "exact" : "step";
+}
 
 // Guards that stop a run that went numerically wrong (exit 3) instead of producing garbage.
 struct GuardParams {

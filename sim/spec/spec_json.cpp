@@ -36,6 +36,7 @@ namespace {
 using nlohmann::json;
 
 constexpr std::array<std::string_view, 2> kIntegrators{"verlet", "gear5"};
+constexpr std::array<std::string_view, 2> kBridgeEventTimings{"exact", "step"};
 constexpr std::array<std::string_view, 3> kProtocols{"I", "II", "snapshot"};
 constexpr std::array<std::string_view, 3> kStageKinds{"fixed", "ramp", "quench"};
 
@@ -64,6 +65,13 @@ void visit_numerics(V& v, NumericsParams& n) {
   // it had before the field existed.
   if (!std::is_same_v<V, Writer> || n.threads != 1) {
     v.template integer<int>("threads", n.threads, 1, "integer >= 1");
+  }
+  // Written resolved, so a spec read back means the same dynamics whatever the defaults.
+  if constexpr (std::is_same_v<V, Writer>) {
+    std::string timing = bridge_event_timing(n);
+    v.choice("bridge_events", timing, kBridgeEventTimings);
+  } else {
+    v.choice("bridge_events", n.bridge_events, kBridgeEventTimings);
   }
 }
 
@@ -186,6 +194,11 @@ void check_cross(const RunSpec& s) {
     fail("model.L", "L too small for the neighbour cutoff", s.model.L,
          fmt::format("L >= 3 * (2 R_l + epsilon + numerics.skin) = {:.6g}", 3 * cutoff));
   }
+  if (s.numerics.integrator == "gear5" && bridge_event_timing(s.numerics) == "exact") {
+    const json v = s.numerics.bridge_events;
+    fail("numerics.bridge_events", "exact bridge events are built for verlet's kick-drift-kick", &v,
+         "\"step\" with integrator gear5 (or leave it out)");
+  }
   if (s.numerics.threads > 256) {
     fail("numerics.threads", "out of range", s.numerics.threads, "integer 1 .. 256");
   }
@@ -270,14 +283,19 @@ RunSpec spec_from_json(const json& j) {
   if (version != kSpecVersion) {
     const json v = version;
     fail("spec_version",
-         version == 1 ? "spec version 1 is no longer run: version 2 counts the arrest test per "
-                        "disk (forcing.arrest_rupture_rate_per_disk replaces "
-                        "forcing.arrest_rupture_rate) and early-stops over a sliding window"
-                      : "unsupported spec version",
+         version == 1   ? "spec version 1 is no longer run: version 2 counts the arrest test per "
+                          "disk (forcing.arrest_rupture_rate_per_disk replaces "
+                          "forcing.arrest_rupture_rate) and early-stops over a sliding window"
+         : version == 2 ? "spec version 2 is no longer run: version 3 places bridge events inside "
+                          "the step (numerics.bridge_events, exact with verlet), which changes "
+                          "every trajectory; finish a version 2 run with the wetsim that began it"
+                        : "unsupported spec version",
          &v, std::to_string(kSpecVersion));
   }
   read_section(top, "model", spec.model, [](auto& v, auto& s) { visit_model(v, s); });
   read_section(top, "numerics", spec.numerics, [](auto& v, auto& s) { visit_numerics(v, s); });
+  // Resolved as the writer writes it, so a spec read back equals the one written.
+  spec.numerics.bridge_events = bridge_event_timing(spec.numerics);
   read_section(top, "guards", spec.guards, [](auto& v, auto& s) { visit_guards(v, s); });
   read_section(top, "preparation", spec.preparation,
                [](auto& v, auto& s) { visit_preparation(v, s); });

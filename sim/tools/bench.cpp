@@ -15,6 +15,7 @@ struct Scene {
   double L;
   bool capillary;
   int threads;
+  std::string bridge_events;
 };
 
 RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
@@ -23,6 +24,7 @@ RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
   s.model.capillary = sc.capillary;
   s.numerics.integrator = opt.integrator;
   s.numerics.threads = sc.threads;
+  s.numerics.bridge_events = sc.bridge_events;
   s.numerics.skin = opt.skin;
   s.preparation.inflation_time = 20;
   s.preparation.relax_max_time = 500;
@@ -40,18 +42,22 @@ RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
 int bench(const BenchOptions& opt) {
   std::vector<Scene> scenes;
   for (int t : opt.threads) {
-    for (double L : opt.sizes) scenes.push_back({"capillary", L, true, t});
+    for (double L : opt.sizes) {
+      for (const std::string& ev : opt.bridge_events) {
+        scenes.push_back({"capillary", L, true, t, ev});
+      }
+    }
     if (opt.repulsion_only_all_sizes) {
-      for (double L : opt.sizes) scenes.push_back({"repulsion-only", L, false, t});
+      for (double L : opt.sizes) scenes.push_back({"repulsion-only", L, false, t, ""});
     } else {
-      scenes.push_back({"repulsion-only", 40, false, t});
+      scenes.push_back({"repulsion-only", 40, false, t, ""});
     }
   }
   std::cout << fmt::format("wetsim bench: integrator {}, warm-up {} tau\n", opt.integrator,
                            opt.warmup_tau);
-  std::cout << fmt::format("{:<15} {:>5} {:>6} {:>7} {:>9} {:>8} {:>9} {:>13} {:>16}\n", "scene",
-                           "L", "N", "threads", "steps", "wall_s", "bridges", "steps/rebuild",
-                           "particle-steps/s");
+  std::cout << fmt::format("{:<15} {:>5} {:>6} {:>7} {:>6} {:>9} {:>8} {:>9} {:>13} {:>16}\n",
+                           "scene", "L", "N", "threads", "events", "steps", "wall_s", "bridges",
+                           "steps/rebuild", "particle-steps/s");
   for (const Scene& sc : scenes) {
     using Clock = std::chrono::steady_clock;
     const int n = Engine::disk_count(scene_spec(sc, opt, 1).model);
@@ -75,11 +81,14 @@ int bench(const BenchOptions& opt) {
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     const std::uint64_t steps = e.state().step - start_step;
     const std::uint64_t rebuilds = e.forces().rebuilds() - rebuilds_before;
-    std::cout << fmt::format("{:<15} {:>5} {:>6} {:>7} {:>9} {:>8.2f} {:>9} {:>13.1f} {:>16.3e}\n",
-                             sc.name, sc.L, n, sc.threads, steps, wall,
-                             e.state().pairs.bridge_count(),
-                             static_cast<double>(steps) / std::max<std::uint64_t>(rebuilds, 1),
-                             static_cast<double>(steps) * n / wall);
+    const RunSpec spec = scene_spec(sc, opt, 1);
+    std::cout << fmt::format(
+        "{:<15} {:>5} {:>6} {:>7} {:>6} {:>9} {:>8.2f} {:>9} {:>13.1f} "
+        "{:>16.3e}\n",
+        sc.name, sc.L, n, sc.threads, sc.capillary ? bridge_event_timing(spec.numerics) : "-",
+        steps, wall, e.state().pairs.bridge_count(),
+        static_cast<double>(steps) / std::max<std::uint64_t>(rebuilds, 1),
+        static_cast<double>(steps) * n / wall);
   }
   return 0;
 }

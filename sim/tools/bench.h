@@ -1,7 +1,7 @@
 // `wetsim bench`: particle-steps per second of the engine on the scenes of issue 2
 // (capillary: phi = 0.7, eps = 0.01, F_e = 0.01, fluidized, a = 1/2; and repulsion-only),
 // measured in memory after a warm-up, with no file output, for one or more thread counts
-// (numerics.threads). Prints a table.
+// (numerics.threads; each scene runs once per entry) and bridge event timings. Prints a table.
 #pragma once
 
 #include <string>
@@ -16,8 +16,10 @@ struct BenchOptions {
   double particle_steps = 2e8;  // per scene, timed
   bool repulsion_only_all_sizes = false;
   std::vector<int> threads{1};
-  double skin = 0.3;  // numerics.skin (the default of a run spec)  // numerics.threads; each scene
-                      // runs once per entry
+  double skin = 0.3;  // numerics.skin (the default of a run spec)
+  // numerics.bridge_events of the capillary scenes, one row each ("" = the integrator's own),
+  // so that "exact" and "step" are timed side by side in one run.
+  std::vector<std::string> bridge_events{""};
 };
 
 int bench(const BenchOptions& opt);
