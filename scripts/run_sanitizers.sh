@@ -60,12 +60,24 @@ if [ "$which" = tsan ] || [ "$which" = all ]; then
   echo "== ThreadSanitizer with Archer (build-tsan, clang): the engine's tests"
   failed=0
   for t in $sim_tests; do
-    "build-tsan/tests/$t" --gtest_brief=1 > "build-tsan/$t.log" 2>&1 ||
-      { echo "FAILED under TSan: $t (build-tsan/$t.log)"; tail -30 "build-tsan/$t.log"; failed=1; }
-    # Without Archer the runtime's synchronisation is invisible and a pass would mean little.
-    grep -q "Archer detected OpenMP application with TSan" "build-tsan/$t.log" ||
-      { echo "Archer was not active in $t (build-tsan/$t.log)"; failed=1; }
+    if "build-tsan/tests/$t" --gtest_brief=1 > "build-tsan/$t.log" 2>&1; then
+      # Archer starts with the OpenMP runtime, at a test's first parallel region; a test that
+      # runs none never loads it (and has nothing for it to see).
+      if grep -q "Archer detected OpenMP application with TSan" "build-tsan/$t.log"; then
+        echo "passed under TSan: $t (Archer active)"
+      else
+        echo "passed under TSan: $t (no parallel region)"
+      fi
+    else
+      echo "FAILED under TSan: $t (build-tsan/$t.log)"
+      tail -30 "build-tsan/$t.log"
+      failed=1
+    fi
   done
+  # Without Archer the runtime's synchronisation is invisible and a pass would mean little:
+  # test_checkpoint runs threaded runs (numerics.threads = 3), so Archer must have been there.
+  grep -q "Archer detected" build-tsan/test_checkpoint.log ||
+    { echo "Archer was not active in test_checkpoint (build-tsan/test_checkpoint.log)"; failed=1; }
   [ "$failed" -eq 0 ] && echo "ThreadSanitizer: every engine test passed" || status=1
 fi
 exit "$status"
