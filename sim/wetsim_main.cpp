@@ -82,6 +82,12 @@ int main(int argc, char** argv) {
   bool quick = false;
   acc->add_option("--dt", lopt.dts, "the ladder of time steps")->delimiter(',');
   acc->add_option("--average", lopt.average_tau, "tau of the <Delta v_y> average");
+  acc->add_option("--integrators", lopt.integrators, "labels: verlet, verlet-step, gear5")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"verlet", "verlet-step", "gear5"}));
+  acc->add_option("--exponents", lopt.exponents, "repulsion exponents")
+      ->delimiter(',')
+      ->check(CLI::IsMember({0.5, 1.5}));
   acc->add_option("--csv", lopt.csv, "write the rows to this CSV file");
   acc->add_flag("--quick", quick, "short averages (100 tau) and three rungs: a smoke run");
 

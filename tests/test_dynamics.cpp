@@ -414,12 +414,21 @@ TEST(ColumnBinsTest, ExactDiscreteMeansAndWindowAverage) {
 }  // namespace
 }  // namespace wetsim
 
-// The default step resolves both the loaded contact and the rupture distance.
+// The default step resolves both the loaded contact and the rupture distance, with the step
+// counts of the ladders for each bridge event timing (time_step.h).
 TEST(DefaultTimeStep, ContactAndRuptureDistanceBothBound) {
   const wetsim::DiskSpecies sp(1.4, 100.0, 0.01, 0.3);
-  EXPECT_DOUBLE_EQ(wetsim::default_time_step(sp, 0.5, 0.01), 1.0e-3);   // contact-bound
-  EXPECT_DOUBLE_EQ(wetsim::default_time_step(sp, 1.5, 0.01), 2.5e-4);   // rupture-bound, s_c / 40
-  EXPECT_NEAR(wetsim::default_time_step(sp, 1.5, 1.0), 7.4e-3, 1e-15);  // no bridges
-  EXPECT_NEAR(wetsim::default_time_step(sp, 0.5, 0.005), 5.0e-4, 1e-15);
-  EXPECT_NEAR(wetsim::default_time_step(sp, 0.5, 1e-4), 1.0e-5, 1e-17);
+  using wetsim::default_time_step;
+  // Events booked at the step's end (gear5, repulsion-only scenes).
+  EXPECT_DOUBLE_EQ(default_time_step(sp, 0.5, 0.01, false), 1.0e-3);   // contact-bound
+  EXPECT_DOUBLE_EQ(default_time_step(sp, 1.5, 0.01, false), 2.5e-4);   // rupture-bound, s_c / 40
+  EXPECT_NEAR(default_time_step(sp, 1.5, 1.0, false), 7.4e-3, 1e-15);  // no bridges
+  EXPECT_NEAR(default_time_step(sp, 0.5, 0.005, false), 5.0e-4, 1e-15);
+  EXPECT_NEAR(default_time_step(sp, 0.5, 1e-4, false), 1.0e-5, 1e-17);
+  // Exact events (verlet): a = 1/2 as with step events (the arrested trials' balance), s_c
+  // at a = 3/2.
+  EXPECT_DOUBLE_EQ(default_time_step(sp, 0.5, 0.01, true), 1.0e-3);
+  EXPECT_NEAR(default_time_step(sp, 0.5, 1e-4, true), 1.0e-5, 1e-17);
+  EXPECT_DOUBLE_EQ(default_time_step(sp, 1.5, 0.01, true), 1.0e-2);
+  EXPECT_NEAR(default_time_step(sp, 1.5, 1e-3, true), 1.0e-3, 1e-17);  // rupture-bound, s_c
 }

@@ -96,9 +96,11 @@ INSTANTIATE_TEST_SUITE_P(PhiAndExponent, RandomClosePacking,
 
 class HeadOnAtDefaultStep : public ::testing::TestWithParam<std::tuple<std::string, double>> {};
 
-// A small and a large disk closing at speed v, bridge on, at the engine's default dt (1e-3
-// at eps = 0.01): the pair separates having lost eps to within the one-step resolution of
-// formation and rupture (F_c v dt each), never overlapping past the guard.
+// A small and a large disk closing at speed v, bridge on, at the engine's default dt (1e-3 at
+// eps = 0.01): the pair separates having lost eps to within 2 v dt, never overlapping past the
+// guard. With gear5 that is the one-step resolution of formation and rupture (F_c v dt each);
+// with verlet the bridge events are exact and what remains is the a = 1/2 repulsion's onset at
+// the touch (about C sqrt(v) dt^1.5 / 6; README, "Exact bridge events").
 TEST_P(HeadOnAtDefaultStep, LosesEpsWithinOneStepOfResolution) {
   const auto [integ, v] = GetParam();
   const double eps = 0.01;
@@ -106,7 +108,7 @@ TEST_P(HeadOnAtDefaultStep, LosesEpsWithinOneStepOfResolution) {
   const DiskSpecies sp(1.4, 100.0, eps, 0.3);
   const double m0 = sp.mass(kSmall), m1 = sp.mass(kLarge), mu = m0 * m1 / (m0 + m1);
   testing::place_head_on(sc, kSmall, kLarge, 0.05, 0.5 * mu * v * v);
-  const double dt = default_time_step(sp, 0.5, eps);
+  const double dt = default_time_step(sp, 0.5, eps, integ == "verlet");
   ASSERT_EQ(dt, 1e-3);
   sc.start(integ, dt);
   const testing::PairView pv{sc};

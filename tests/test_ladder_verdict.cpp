@@ -55,12 +55,64 @@ TEST(LadderVerdict, UnreadableCsvNamesTheFile) {
   }
 }
 
-// The committed full ladder (L = 18, 1000 tau per capillary rung): its verdict is the engine's
-// default dt for the ladder's capillary scene, for both integrators and both exponents.
-TEST(LadderVerdict, EngineDefaultsFollowTheCommittedLadder) {
-  const auto rungs = read_ladder_csv(std::string(TEST_SOURCE_DIR) + "/../docs/accuracy_ladder.csv");
-  const auto verdicts = ladder_verdicts(rungs);
-  ASSERT_EQ(verdicts.size(), 4u);
+FsRung fs(double L, double dt, int n, double Fs, double se, double tol = 2.5e-4, int failed = 0,
+          double balance = 1e-3) {
+  return {L, dt, n, Fs, se, tol, failed, balance};
+}
+
+TEST(FsLadderVerdict, LargestDtThatAgreesAtEveryL) {
+  // L = 18 agrees up to 5e-3; L = 40 only up to 2.5e-3 (5e-3 is 2.8 combined errors off).
+  const std::vector<FsRung> r{fs(18, 5e-3, 4, 0.0092, 0.0002),   fs(18, 2.5e-3, 4, 0.0093, 0.0002),
+                              fs(18, 5e-4, 4, 0.0094, 0.0002),   fs(40, 5e-3, 4, 0.0050, 0.0001),
+                              fs(40, 2.5e-3, 4, 0.0046, 0.0001), fs(40, 5e-4, 4, 0.0045, 0.0001)};
+  const FsVerdict v = fs_ladder_verdict(r);
+  EXPECT_EQ(v.dt_Fs, 2.5e-3);
+  EXPECT_EQ(v.dt_balance, 5e-3);
+  EXPECT_EQ(v.dt, 2.5e-3);
+  EXPECT_EQ(v.sizes, (std::vector<double>{18, 40}));
+}
+
+TEST(FsLadderVerdict, TheTrialsBalanceAndFailuresBoundTheStep) {
+  // F_s agrees at every rung, but the 2.5e-3 trials closed the balance only to 2 %, and at
+  // 5e-3 a trial stopped on a guard: the balance allows 1e-3, whatever F_s says.
+  const std::vector<FsRung> r{
+      fs(18, 5e-3, 4, 0.009, 0, 2.5e-4, 1, 0.012), fs(18, 2.5e-3, 4, 0.009, 0, 2.5e-4, 0, 0.02),
+      fs(18, 1e-3, 4, 0.009, 0, 2.5e-4, 0, 0.0016), fs(18, 5e-4, 4, 0.009, 0, 2.5e-4, 0, 0.0004)};
+  const FsVerdict v = fs_ladder_verdict(r);
+  EXPECT_EQ(v.dt_Fs, 5e-3);
+  EXPECT_EQ(v.dt_balance, 1e-3);
+  EXPECT_EQ(v.dt, 1e-3);
+}
+
+TEST(FsLadderVerdict, SeedsOnOneValueStillCarryTheBisectionResolution) {
+  // Four seeds on one value have se 0; the resolution tol / 2 stands in: one tolerance apart
+  // is 1.41 combined resolutions (agrees), two apart are 2.83 (do not).
+  const double tol = 2.5e-4;
+  EXPECT_EQ(
+      fs_ladder_verdict({fs(18, 1e-3, 4, 0.00925, 0, tol), fs(18, 5e-4, 4, 0.009, 0, tol)}).dt_Fs,
+      1e-3);
+  EXPECT_EQ(
+      fs_ladder_verdict({fs(18, 1e-3, 4, 0.0095, 0, tol), fs(18, 5e-4, 4, 0.009, 0, tol)}).dt_Fs,
+      0.0);
+  // A rung without an F_s (no chain closed) ends the walk.
+  EXPECT_EQ(fs_ladder_verdict({fs(18, 2e-3, 4, 0.009, 0, tol), fs(18, 1e-3, 0, 0, 0, tol),
+                               fs(18, 5e-4, 4, 0.009, 0, tol)})
+                .dt_Fs,
+            0.0);
+}
+
+// The committed ladders: the accuracy ladder (L = 18, 1000 tau per capillary rung) gives each
+// integrator's energy-balance bound and, except for verlet at a = 1/2, its <Delta v_y> bound;
+// for verlet at a = 1/2 (exact bridge events, the default) the F_s ladder (L = 18 and 40, four
+// seeds per rung) replaces <Delta v_y>, whose 1000-tau average is too noisy to tell 1 % at the
+// rungs that matter, and adds the balance of its trials, arrested ones included. Their verdict
+// is the engine's default dt for that scene.
+TEST(LadderVerdict, EngineDefaultsFollowTheCommittedLadders) {
+  const std::string docs = std::string(TEST_SOURCE_DIR) + "/../docs/";
+  const auto verdicts = ladder_verdicts(read_ladder_csv(docs + "accuracy_ladder.csv"));
+  const FsVerdict fs_verdict = fs_ladder_verdict(read_fs_ladder_csv(docs + "fs_dt_ladder.csv"));
+  ASSERT_EQ(fs_verdict.sizes, (std::vector<double>{18, 40}));
+  ASSERT_EQ(verdicts.size(), 6u);  // verlet, verlet-step, gear5 at a = 1/2 and 3/2
   for (const LadderVerdict& v : verdicts) {
     SCOPED_TRACE(v.integrator + " a = " + std::to_string(v.exponent));
     RunSpec spec;
@@ -68,10 +120,11 @@ TEST(LadderVerdict, EngineDefaultsFollowTheCommittedLadder) {
     spec.model.phi = 0.7;
     spec.model.epsilon = 0.01;
     spec.model.exponent = v.exponent;
-    spec.numerics.integrator = v.integrator;
-    ASSERT_GT(v.dt, 0.0);
-    EXPECT_NEAR(Engine(spec).dt(), v.dt, 1e-9 * v.dt);
-    EXPECT_GE(v.dt_dvy, v.dt_balance);  // <Delta v_y> is never the tighter bound here
+    set_ladder_integrator(spec.numerics, v.integrator);
+    const bool by_fs = v.integrator == "verlet" && v.exponent == 0.5;
+    const double dt = by_fs ? std::min(fs_verdict.dt, v.dt_balance) : v.dt;
+    ASSERT_GT(dt, 0.0);
+    EXPECT_NEAR(Engine(spec).dt(), dt, 1e-9 * dt);
   }
 }
 

@@ -56,8 +56,9 @@ struct GuardParams {
   // is beyond any sound state of either law.
   double max_overlap = 0.5;
   double max_kinetic_per_disk = 10;  // per disk, relative to the centre of mass: blown up beyond
-  // |energy balance residual| / (energy that went through the system + N eps). Fixed steps
-  // make bridge events first order in dt: about 1 % at dt = 1e-3, phi = 0.7; garbage is >> 10 %.
+  // |energy balance residual| / (energy that went through the system + N eps). With exact
+  // bridge events a few 1e-4 at dt = 1e-3, phi = 0.7; booked at the step's end (bridge_events
+  // "step") first order in dt, about 1 % there; garbage is >> 10 %.
   double max_energy_error = 0.1;
   bool operator==(const GuardParams&) const = default;
 };

@@ -47,7 +47,7 @@ RunSpec scene_spec(const LadderOptions& opt, const Scene& sc, double exponent,
   s.model.phi = sc.phi;
   s.model.exponent = exponent;
   s.model.capillary = sc.capillary;
-  s.numerics.integrator = integrator;
+  set_ladder_integrator(s.numerics, integrator);
   s.numerics.dt = dt;
   s.preparation.inflation_time = 20;
   s.preparation.relax_max_time = 1000;
@@ -192,7 +192,7 @@ int accuracy_ladder(const LadderOptions& opt) {
       "capillary: <Delta v_y> over {} tau at F_e = 0.015\n",
       opt.L, opt.dts.size(), opt.energy_tau, opt.average_tau);
   std::cout << fmt::format(
-      "{:<9} {:>4} {:>4} {:<6} {:>8} {:>11} {:>11} {:>8} {:>8} {:>9} {:>10} "
+      "{:<9} {:>4} {:>4} {:<11} {:>8} {:>11} {:>11} {:>8} {:>8} {:>9} {:>10} "
       "{:>9}  {}\n",
       "scene", "phi", "a", "integ", "dt", "dE/E/tau", "dev(t=1)", "<dvy>", "se", "rel.err",
       "balance", "wall/tau", "status");
@@ -229,7 +229,7 @@ int accuracy_ladder(const LadderOptions& opt) {
             r.dvy_relative_error = std::fabs(r.dvy - ref->dvy) / std::fabs(ref->dvy);
           }
           std::cout << fmt::format(
-              "{:<9} {:>4} {:>4} {:<6} {:>8.2e} {:>11} {:>11} {:>8} {:>8} {:>9} {:>10} {:>9}  "
+              "{:<9} {:>4} {:>4} {:<11} {:>8.2e} {:>11} {:>11} {:>8} {:>8} {:>9} {:>10} {:>9}  "
               "{}\n",
               sc.name, sc.phi, a, integ, r.dt, cell(r.energy_error_per_tau),
               cell(r.trajectory_deviation), cell(r.dvy, "{:.4f}"), cell(r.dvy_se, "{:.4f}"),
@@ -253,7 +253,7 @@ int accuracy_ladder(const LadderOptions& opt) {
     const double dflt = Engine(spec).dt();
     const bool follows = v.dt > 0 && std::fabs(dflt - v.dt) <= 1e-9 * v.dt;
     std::cout << fmt::format(
-        "  {:<6} a = {}: <Delta v_y> within 1 % up to dt = {:.2g}, energy balance within 1 % up "
+        "  {:<11} a = {}: <Delta v_y> within 1 % up to dt = {:.2g}, energy balance within 1 % up "
         "to {:.2g}: dt = {:.2g}; the engine's default here is {:.2g} ({})\n",
         v.integrator, v.exponent, v.dt_dvy, v.dt_balance, v.dt, dflt,
         follows ? "follows" : (dflt < v.dt ? "smaller: safe, slower" : "LARGER: check it"));

@@ -21,7 +21,8 @@ namespace wetsim {
 struct LadderOptions {
   double L = 18;
   std::vector<double> dts{1e-2, 5e-3, 2.5e-3, 1e-3, 5e-4, 2.5e-4};
-  std::vector<std::string> integrators{"verlet", "gear5"};
+  // Labels of ladder_verdict.h: verlet (exact events), verlet-step, gear5.
+  std::vector<std::string> integrators{"verlet", "verlet-step", "gear5"};
   std::vector<double> exponents{0.5, 1.5};
   double energy_tau = 20;     // repulsion-only: length of the energy measurement
   double average_tau = 1000;  // capillary: length of the <Delta v_y> average

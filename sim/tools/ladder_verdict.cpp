@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <sstream>
 #include <stdexcept>
@@ -50,31 +51,48 @@ std::vector<LadderVerdict> ladder_verdicts(const std::vector<LadderRung>& rungs,
   return out;
 }
 
-std::vector<LadderRung> read_ladder_csv(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the ladder CSV");
-  std::string line;
-  std::getline(in, line);
+namespace {
+
+// A CSV file with a header line: the header's names and each line's fields, as strings.
+struct CsvTable {
   std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    for (std::string h; std::getline(ss, h, ',');) header.push_back(h);
-  }
-  auto column = [&](const std::string& name) {
+  std::vector<std::vector<std::string>> rows;  // padded to the header's width
+  std::size_t column(const std::string& path, const std::string& name) const {
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end()) throw std::runtime_error(path + ": no column " + name);
     return static_cast<std::size_t>(it - header.begin());
-  };
-  const std::size_t c_scene = column("scene"), c_int = column("integrator"),
-                    c_a = column("exponent"), c_dt = column("dt"), c_status = column("status"),
-                    c_dvy = column("dvy"), c_se = column("dvy_se"),
-                    c_bal = column("balance_residual");
-  std::vector<LadderRung> rungs;
-  for (int n = 2; std::getline(in, line); ++n) {
+  }
+};
+
+CsvTable read_csv(const std::string& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open the " + what);
+  CsvTable t;
+  std::string line;
+  std::getline(in, line);
+  std::stringstream hs(line);
+  for (std::string h; std::getline(hs, h, ',');) t.header.push_back(h);
+  while (std::getline(in, line)) {
     std::vector<std::string> f;
     std::stringstream ss(line);
     for (std::string x; std::getline(ss, x, ',');) f.push_back(x);
-    while (f.size() < header.size()) f.emplace_back();
+    while (f.size() < t.header.size()) f.emplace_back();
+    t.rows.push_back(std::move(f));
+  }
+  return t;
+}
+
+}  // namespace
+
+std::vector<LadderRung> read_ladder_csv(const std::string& path) {
+  const CsvTable t = read_csv(path, "ladder CSV");
+  const std::size_t c_scene = t.column(path, "scene"), c_int = t.column(path, "integrator"),
+                    c_a = t.column(path, "exponent"), c_dt = t.column(path, "dt"),
+                    c_status = t.column(path, "status"), c_dvy = t.column(path, "dvy"),
+                    c_se = t.column(path, "dvy_se"), c_bal = t.column(path, "balance_residual");
+  std::vector<LadderRung> rungs;
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    const std::vector<std::string>& f = t.rows[k];
     if (f[c_scene] != "capillary") continue;
     try {
       LadderRung r;
@@ -89,7 +107,68 @@ std::vector<LadderRung> read_ladder_csv(const std::string& path) {
       }
       rungs.push_back(r);
     } catch (const std::exception&) {
-      throw std::runtime_error(path + ": line " + std::to_string(n) + " is not a ladder row");
+      throw std::runtime_error(path + ": line " + std::to_string(k + 2) + " is not a ladder row");
+    }
+  }
+  return rungs;
+}
+
+double fs_rung_error(const FsRung& r) { return std::max(r.Fs_se, 0.5 * r.tolerance); }
+
+FsVerdict fs_ladder_verdict(const std::vector<FsRung>& rungs, double balance_tolerance) {
+  std::map<double, std::vector<FsRung>> by_L;
+  for (const FsRung& r : rungs) by_L[r.L].push_back(r);
+  FsVerdict v;
+  double dt_fs = std::numeric_limits<double>::infinity(), dt_balance = dt_fs;
+  for (auto& [L, g] : by_L) {
+    v.sizes.push_back(L);
+    std::sort(g.begin(), g.end(), [](const FsRung& a, const FsRung& b) { return a.dt < b.dt; });
+    double fs_ok = 0, balance_ok = 0;
+    bool fs_on = true, balance_on = true;
+    for (const FsRung& r : g) {
+      // A rung without an F_s (no chain closed) agrees with nothing.
+      const double allowed = 2.0 * std::hypot(fs_rung_error(r), fs_rung_error(g.front()));
+      fs_on = fs_on && r.n > 0 && std::fabs(r.Fs - g.front().Fs) <= allowed;
+      balance_on = balance_on && r.failed == 0 && r.worst_balance <= balance_tolerance;
+      if (fs_on) fs_ok = r.dt;
+      if (balance_on) balance_ok = r.dt;
+    }
+    // The smallest rung agrees with itself; a verdict needs a larger one to agree.
+    if (g.size() < 2 || fs_ok <= g.front().dt) fs_ok = 0;
+    dt_fs = std::min(dt_fs, fs_ok);
+    dt_balance = std::min(dt_balance, balance_ok);
+  }
+  v.dt_Fs = std::isfinite(dt_fs) ? dt_fs : 0;
+  v.dt_balance = std::isfinite(dt_balance) ? dt_balance : 0;
+  v.dt = std::min(v.dt_Fs, v.dt_balance);
+  return v;
+}
+
+std::vector<FsRung> read_fs_ladder_csv(const std::string& path) {
+  const CsvTable t = read_csv(path, "F_s ladder CSV");
+  const std::size_t c_L = t.column(path, "L"), c_dt = t.column(path, "dt"),
+                    c_n = t.column(path, "n"), c_fs = t.column(path, "Fs"),
+                    c_se = t.column(path, "Fs_se"), c_tol = t.column(path, "tolerance"),
+                    c_failed = t.column(path, "failed"), c_bal = t.column(path, "worst_balance");
+  std::vector<FsRung> rungs;
+  for (std::size_t k = 0; k < t.rows.size(); ++k) {
+    const std::vector<std::string>& f = t.rows[k];
+    try {
+      FsRung r;
+      r.L = std::stod(f[c_L]);
+      r.dt = std::stod(f[c_dt]);
+      r.n = std::stoi(f[c_n]);
+      r.tolerance = std::stod(f[c_tol]);
+      r.failed = std::stoi(f[c_failed]);
+      r.worst_balance = std::stod(f[c_bal]);
+      if (r.n > 0) {
+        r.Fs = std::stod(f[c_fs]);
+        r.Fs_se = std::stod(f[c_se]);
+      }
+      rungs.push_back(r);
+    } catch (const std::exception&) {
+      throw std::runtime_error(path + ": line " + std::to_string(k + 2) +
+                               " is not an F_s ladder row");
     }
   }
   return rungs;
