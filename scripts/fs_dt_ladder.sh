@@ -36,9 +36,9 @@ import h5py
 import numpy as np
 r = json.load(open(sys.argv[1]))
 runs_dir = sys.argv[2]  # the run folders lie beside the store
-eps = 0.01  # the study's model.epsilon: the N eps of the guard's throughput
 key = lambda point: json.dumps(point, sort_keys=True)
 tol = {key(c["point"]): c["tolerance"] for c in r["bisection_chains"]}
+eps = {key(p["point"]): p["epsilon"] for p in r["points"]}  # the N eps of the guard's throughput
 failed, worst = defaultdict(int), defaultdict(float)
 for run in r["runs"]:
     k = key(run["point"])
@@ -51,7 +51,7 @@ for run in r["runs"]:
     with h5py.File(os.path.join(folder, "run.h5"), "r") as f:
         s = f["observables/series"]
         through = (s["injected"][:] + s["drag_dissipated"][:] + np.abs(s["bridge_loss"][:]) +
-                   n * eps)
+                   n * eps[k])
         worst[k] = max(worst[k], float(np.max(np.abs(s["energy_residual"][:]) / through)))
 print("L,dt,n,Fs,Fs_se,tolerance,failed,worst_balance,worker_seconds")
 rows = []

@@ -10,9 +10,10 @@
 #                                  [--out DIR]
 # --new-dt adds, after each L's old and new rows, the current build at those dt (e.g. 2.5e-3:
 # what a larger step would give, beside the default).
-# The bisection of every build is the same: bracket [0.004, 0.016] at L = 18 and
-# [0.0025, 0.0067] at L = 40 (verified first), tolerance 0.00025 and 0.00015, trials of up to
-# 1000 tau that stop once arrested for 200 tau (studies/fs_dt_ladder.json uses the same).
+# The bisection of every build is the F_s ladder's (studies/fs_dt_ladder.json, read here): its
+# settings and, per L, its zipped bracket and tolerance ([0.004, 0.016] and 0.00025 at L = 18,
+# [0.0025, 0.0067] and 0.00015 at L = 40), trials of up to 1000 tau that stop once arrested for
+# 200 tau. An L the ladder has no bracket for is refused.
 # Prerequisites: scripts/setup.sh (it builds build/, the current build). About an hour with the
 # reference at L = 40; the stores stay in DIR, so a second call reuses finished chains.
 set -euo pipefail
@@ -58,18 +59,25 @@ old_sweep=$out/old-build/sweep/wetsweep
 
 study() {  # study FILE L [DT]: one bisection chain per seed
   local file=$1 L=$2 dt=${3:-0}
-  /usr/bin/python3 - "$file" "$L" "$dt" "$seeds" <<'EOF'
+  /usr/bin/python3 - "$file" "$L" "$dt" "$seeds" "$root/studies/fs_dt_ladder.json" <<'EOF'
 import json, sys
 path, L, dt, seeds = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
-low, high, tol = (0.004, 0.016, 0.00025) if L < 30 else (0.0025, 0.0067, 0.00015)
-base = {"model": {"phi": 0.70, "epsilon": 0.01, "L": L}}
+ladder = json.load(open(sys.argv[5]))
+zipped = ladder["zip"][0]
+if L not in zipped["model.L"]:
+    sys.exit(f"time_to_answer: --L {L:g}: studies/fs_dt_ladder.json has a bracket only for "
+             f"L = {', '.join(f'{x:g}' for x in zipped['model.L'])}")
+k = zipped["model.L"].index(L)
+bisection = dict(ladder["bisection"])
+for name in ("low", "high", "tolerance"):
+    bisection[name] = zipped["bisection." + name][k]
+base = json.loads(json.dumps(ladder["base"]))
+base["model"]["L"] = L
 if dt > 0:
     base["numerics"] = {"dt": dt}
 json.dump({"name": "time_to_answer", "measurement": "F_s_bisection", "base": base,
-           "bisection": {"low": low, "high": high, "tolerance": tol, "duration": 1000,
-                         "arrested_time": 200, "trials_per_round": 1, "max_extensions": 1,
-                         "confirm_extensions": 1},
-           "axes": {"preparation.seed": {"from": 1, "to": seeds}}}, open(path, "w"), indent=1)
+           "bisection": bisection, "axes": {"preparation.seed": {"from": 1, "to": seeds}}},
+          open(path, "w"), indent=1)
 EOF
 }
 

@@ -2,8 +2,9 @@
 // The pair loop decides formation and rupture on the positions after the drift, so without
 // this a rupture is seen up to a step late: the bridge's pull F_c acted over the overshoot
 // beyond s_c, and its potential F_c s vanished at s > s_c, so each rupture removed F_c s
-// instead of eps = F_c s_c (first order in dt: 2 % of the energy injected at dt = 1e-3,
-// F_e = 0.02). Formation is the mirror image: the pull began a fraction of a step late.
+// instead of eps = F_c s_c (first order in dt: 1.7 % of the energy injected at dt = 1e-3 in
+// tests/test_bridge_events.cpp's sheared packing). Formation is the mirror image: the pull
+// began a fraction of a step late.
 //
 // For each event the pair's surface separation is followed through the step in the relative
 // coordinate along the centre line, as Verlet moved it: s0 before the step is recovered

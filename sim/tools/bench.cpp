@@ -60,8 +60,9 @@ int bench(const BenchOptions& opt) {
                            "steps/rebuild", "particle-steps/s");
   for (const Scene& sc : scenes) {
     using Clock = std::chrono::steady_clock;
-    const int n = Engine::disk_count(scene_spec(sc, opt, 1).model);
-    Engine probe(scene_spec(sc, opt, 1));
+    const RunSpec probe_spec = scene_spec(sc, opt, 1);
+    const int n = Engine::disk_count(probe_spec.model);
+    Engine probe(probe_spec);
     const auto timed_steps = static_cast<std::uint64_t>(std::max(1000.0, opt.particle_steps / n));
     const double duration = opt.warmup_tau + 2.0 * static_cast<double>(timed_steps) * probe.dt();
     Engine e(scene_spec(sc, opt, duration));
@@ -81,11 +82,10 @@ int bench(const BenchOptions& opt) {
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
     const std::uint64_t steps = e.state().step - start_step;
     const std::uint64_t rebuilds = e.forces().rebuilds() - rebuilds_before;
-    const RunSpec spec = scene_spec(sc, opt, 1);
     std::cout << fmt::format(
         "{:<15} {:>5} {:>6} {:>7} {:>6} {:>9} {:>8.2f} {:>9} {:>13.1f} "
         "{:>16.3e}\n",
-        sc.name, sc.L, n, sc.threads, sc.capillary ? bridge_event_timing(spec.numerics) : "-",
+        sc.name, sc.L, n, sc.threads, sc.capillary ? bridge_event_timing(probe_spec.numerics) : "-",
         steps, wall, e.state().pairs.bridge_count(),
         static_cast<double>(steps) / std::max<std::uint64_t>(rebuilds, 1),
         static_cast<double>(steps) * n / wall);

@@ -55,12 +55,24 @@ namespace {
 
 // A CSV file with a header line: the header's names and each line's fields, as strings.
 struct CsvTable {
+  std::string path;
   std::vector<std::string> header;
   std::vector<std::vector<std::string>> rows;  // padded to the header's width
-  std::size_t column(const std::string& path, const std::string& name) const {
+  std::size_t column(const std::string& name) const {
     const auto it = std::find(header.begin(), header.end(), name);
     if (it == header.end()) throw std::runtime_error(path + ": no column " + name);
     return static_cast<std::size_t>(it - header.begin());
+  }
+  // parse(fields) for each line; any exception it throws names the file and the line.
+  template <class Parse>
+  void each_row(const std::string& row_kind, Parse&& parse) const {
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      try {
+        parse(rows[k]);
+      } catch (const std::exception&) {
+        throw std::runtime_error(path + ": line " + std::to_string(k + 2) + " is not " + row_kind);
+      }
+    }
   }
 };
 
@@ -68,6 +80,7 @@ CsvTable read_csv(const std::string& path, const std::string& what) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open the " + what);
   CsvTable t;
+  t.path = path;
   std::string line;
   std::getline(in, line);
   std::stringstream hs(line);
@@ -86,30 +99,25 @@ CsvTable read_csv(const std::string& path, const std::string& what) {
 
 std::vector<LadderRung> read_ladder_csv(const std::string& path) {
   const CsvTable t = read_csv(path, "ladder CSV");
-  const std::size_t c_scene = t.column(path, "scene"), c_int = t.column(path, "integrator"),
-                    c_a = t.column(path, "exponent"), c_dt = t.column(path, "dt"),
-                    c_status = t.column(path, "status"), c_dvy = t.column(path, "dvy"),
-                    c_se = t.column(path, "dvy_se"), c_bal = t.column(path, "balance_residual");
+  const std::size_t c_scene = t.column("scene"), c_int = t.column("integrator"),
+                    c_a = t.column("exponent"), c_dt = t.column("dt"),
+                    c_status = t.column("status"), c_dvy = t.column("dvy"),
+                    c_se = t.column("dvy_se"), c_bal = t.column("balance_residual");
   std::vector<LadderRung> rungs;
-  for (std::size_t k = 0; k < t.rows.size(); ++k) {
-    const std::vector<std::string>& f = t.rows[k];
-    if (f[c_scene] != "capillary") continue;
-    try {
-      LadderRung r;
-      r.integrator = f[c_int];
-      r.exponent = std::stod(f[c_a]);
-      r.dt = std::stod(f[c_dt]);
-      r.stable = f[c_status] == "ok";
-      if (r.stable) {
-        r.dvy = std::stod(f[c_dvy]);
-        r.dvy_se = std::stod(f[c_se]);
-        r.balance_residual = std::stod(f[c_bal]);
-      }
-      rungs.push_back(r);
-    } catch (const std::exception&) {
-      throw std::runtime_error(path + ": line " + std::to_string(k + 2) + " is not a ladder row");
+  t.each_row("a ladder row", [&](const std::vector<std::string>& f) {
+    if (f[c_scene] != "capillary") return;
+    LadderRung r;
+    r.integrator = f[c_int];
+    r.exponent = std::stod(f[c_a]);
+    r.dt = std::stod(f[c_dt]);
+    r.stable = f[c_status] == "ok";
+    if (r.stable) {
+      r.dvy = std::stod(f[c_dvy]);
+      r.dvy_se = std::stod(f[c_se]);
+      r.balance_residual = std::stod(f[c_bal]);
     }
-  }
+    rungs.push_back(r);
+  });
   return rungs;
 }
 
@@ -146,31 +154,24 @@ FsVerdict fs_ladder_verdict(const std::vector<FsRung>& rungs, double balance_tol
 
 std::vector<FsRung> read_fs_ladder_csv(const std::string& path) {
   const CsvTable t = read_csv(path, "F_s ladder CSV");
-  const std::size_t c_L = t.column(path, "L"), c_dt = t.column(path, "dt"),
-                    c_n = t.column(path, "n"), c_fs = t.column(path, "Fs"),
-                    c_se = t.column(path, "Fs_se"), c_tol = t.column(path, "tolerance"),
-                    c_failed = t.column(path, "failed"), c_bal = t.column(path, "worst_balance");
+  const std::size_t c_L = t.column("L"), c_dt = t.column("dt"), c_n = t.column("n"),
+                    c_fs = t.column("Fs"), c_se = t.column("Fs_se"), c_tol = t.column("tolerance"),
+                    c_failed = t.column("failed"), c_bal = t.column("worst_balance");
   std::vector<FsRung> rungs;
-  for (std::size_t k = 0; k < t.rows.size(); ++k) {
-    const std::vector<std::string>& f = t.rows[k];
-    try {
-      FsRung r;
-      r.L = std::stod(f[c_L]);
-      r.dt = std::stod(f[c_dt]);
-      r.n = std::stoi(f[c_n]);
-      r.tolerance = std::stod(f[c_tol]);
-      r.failed = std::stoi(f[c_failed]);
-      r.worst_balance = std::stod(f[c_bal]);
-      if (r.n > 0) {
-        r.Fs = std::stod(f[c_fs]);
-        r.Fs_se = std::stod(f[c_se]);
-      }
-      rungs.push_back(r);
-    } catch (const std::exception&) {
-      throw std::runtime_error(path + ": line " + std::to_string(k + 2) +
-                               " is not an F_s ladder row");
+  t.each_row("an F_s ladder row", [&](const std::vector<std::string>& f) {
+    FsRung r;
+    r.L = std::stod(f[c_L]);
+    r.dt = std::stod(f[c_dt]);
+    r.n = std::stoi(f[c_n]);
+    r.tolerance = std::stod(f[c_tol]);
+    r.failed = std::stoi(f[c_failed]);
+    r.worst_balance = std::stod(f[c_bal]);
+    if (r.n > 0) {
+      r.Fs = std::stod(f[c_fs]);
+      r.Fs_se = std::stod(f[c_se]);
     }
-  }
+    rungs.push_back(r);
+  });
   return rungs;
 }
 
