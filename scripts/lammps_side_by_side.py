@@ -337,13 +337,24 @@ def timing(args, L, prep_h5, capillary, F_e):
         # lifted; the overlap guard stays.
         spec["guards"] = {"max_energy_error": 1e9}
     rows = []
+    for kernel in args.pair_kernels:
+        rows.append(wetsim_timing(args, tag, spec, kernel, capillary))
+    rows += lammps_timing(args, tag, L, F_e, capillary, steps)
+    return rows
+
+
+def wetsim_timing(args, tag, spec_in, kernel, capillary):
+    """One wetsim timing run with numerics.pair_kernel = kernel: its table row."""
+    spec = json.loads(json.dumps(spec_in))
+    spec["numerics"]["pair_kernel"] = kernel
+    code = f"wetsim-{kernel}"
     try:
-        run_dir, wall, res = run_wetsim(args, f"time_{tag}_wetsim", spec)
+        run_dir, wall, res = run_wetsim(args, f"time_{tag}_wetsim_{kernel}", spec)
         perf = res.get("performance", {})
         n = int(res["n_disks"])
         w_steps = int(res["steps_taken"])
         w_rate = find_key(res, "particle_steps_per_second")
-        row = {"code": "wetsim", "scene": tag, "particles": n, "steps": w_steps,
+        row = {"code": code, "scene": tag, "particles": n, "steps": w_steps,
                "wall_s": float(perf.get("wall_seconds", 0.0)), "process_wall_s": wall,
                "particle_steps_per_s": float(w_rate) if w_rate else n * w_steps / wall,
                "max_overlap": res.get("max_overlap"),
@@ -356,9 +367,13 @@ def timing(args, L, prep_h5, capillary, F_e):
                 row["bridges_end"] = int(ser["bridges"][-1])
     except RuntimeError as e:
         log(f"  wetsim timing run FAILED:\n{e}")
-        row = {"code": "wetsim", "scene": tag, "error": str(e)[-2000:]}
-    rows.append(row)
+        row = {"code": code, "scene": tag, "error": str(e)[-2000:]}
+    return row
 
+
+def lammps_timing(args, tag, L, F_e, capillary, steps):
+    """The same scene in LAMMPS: a list of one table row."""
+    rows = []
     data = "snapshot_bond.data" if capillary else "snapshot.data"
     lines = lammps_header(data, L, F_e, capillary)
     if capillary:
@@ -397,7 +412,7 @@ def best_of(args, L, prep_h5, capillary, F_e):
     drifts by tens of percent over minutes): per code the fastest run, with every rate kept."""
     runs = [timing(args, L, prep_h5, capillary, F_e) for _ in range(args.repeat)]
     best = []
-    for code in ("wetsim", "LAMMPS"):
+    for code in [f"wetsim-{k}" for k in args.pair_kernels] + ["LAMMPS"]:
         mine = [r for rows in runs for r in rows if r["code"] == code]
         ok = [r for r in mine if "error" not in r]
         if not ok:
@@ -411,22 +426,24 @@ def best_of(args, L, prep_h5, capillary, F_e):
 
 def print_table(title, rows):
     log(f"\n{title}")
-    log(f"  {'code':8s} {'particles':>9s} {'steps':>7s} {'wall s':>9s} {'particle-steps/s':>17s}"
+    log(f"  {'code':12s} {'particles':>9s} {'steps':>7s} {'wall s':>9s} {'particle-steps/s':>17s}"
         f" {'rebuilds':>8s}")
     for r in rows:
         if "error" in r:
-            log(f"  {r['code']:8s}  failed: see above / summary.json")
+            log(f"  {r['code']:12s}  failed: see above / summary.json")
             continue
         rates = ", ".join(f"{x:.3g}" for x in r.get("all_rates", []))
-        log(f"  {r['code']:8s} {r['particles']:9d} {r['steps']:7d} {r['wall_s']:9.3f}"
+        log(f"  {r['code']:12s} {r['particles']:9d} {r['steps']:7d} {r['wall_s']:9.3f}"
             f" {r['particle_steps_per_s']:17.4g} {str(r.get('rebuilds', '')):>8s}"
             + (f"   (best of {rates})" if rates else ""))
-    ok = [r for r in rows if "error" not in r]
-    if len(ok) == 2:
-        ratio = ok[0]["particle_steps_per_s"] / ok[1]["particle_steps_per_s"]
-        log(f"  ratio wetsim / LAMMPS = {ratio:.3f}")
-        return ratio
-    return None
+    lmp = [r for r in rows if r["code"] == "LAMMPS" and "error" not in r]
+    ratios = {}
+    for r in rows:
+        if r["code"] == "LAMMPS" or "error" in r or not lmp:
+            continue
+        ratios[r["code"]] = r["particle_steps_per_s"] / lmp[0]["particle_steps_per_s"]
+        log(f"  ratio {r['code']} / LAMMPS = {ratios[r['code']]:.3f}")
+    return ratios
 
 
 def main():
@@ -452,6 +469,9 @@ def main():
                     help="field of the capillary timing runs (0.05 heats the scene past the "
                          "overlap guard within 10000 steps at dt = 0.01)")
     ap.add_argument("--timeout", type=float, default=3600, help="seconds per child process")
+    ap.add_argument("--pair-kernels", dest="pair_kernels", default="half,full",
+                    type=lambda v: [k for k in v.split(",") if k],
+                    help="numerics.pair_kernel of wetsim's timing runs, each beside LAMMPS")
     ap.add_argument("--repeat", type=int, default=3,
                     help="timing runs per code, taking turns; the fastest of each is compared")
     args = ap.parse_args()
@@ -512,32 +532,36 @@ def main():
         f"(serial, OMP_NUM_THREADS=1)")
     rows = best_of(args, L, prep_h5, False, args.timing_Fe)
     summary["timing_repulsion"] = {"rows": rows,
-                                   "ratio_wetsim_over_lammps": print_table("repulsion", rows)}
+                                   "ratios_over_lammps": print_table("repulsion", rows)}
 
     # 4. timing, capillary
     log(f"\n[4] timing, capillary bridges (eps = {args.epsilon:g}), F_e = {args.cap_Fe:g}, "
         f"{args.steps} steps")
     crow = best_of(args, L, prep_h5, True, args.cap_Fe)
     cratio = print_table("capillary (LAMMPS: bond_style table + fix bond/create + bond/break)", crow)
-    summary["timing_capillary"] = {"rows": crow, "ratio_wetsim_over_lammps": cratio}
+    summary["timing_capillary"] = {"rows": crow, "ratios_over_lammps": cratio}
     lrep = [r for r in rows if r["code"] == "LAMMPS"][0]
     lcap = [r for r in crow if r["code"] == "LAMMPS"][0]
-    wrep = [r for r in rows if r["code"] == "wetsim"][0]
-    wcap = [r for r in crow if r["code"] == "wetsim"][0]
-    for code, rep, cap in (("LAMMPS", lrep, lcap), ("wetsim", wrep, wcap)):
+    pairs = [("LAMMPS", lrep, lcap)]
+    for k in args.pair_kernels:
+        code = f"wetsim-{k}"
+        pairs.append((code, [r for r in rows if r["code"] == code][0],
+                      [r for r in crow if r["code"] == code][0]))
+    for code, rep, cap in pairs:
         if "error" in rep or "error" in cap:
             continue
         q = cap["particle_steps_per_s"] / rep["particle_steps_per_s"]
         summary["timing_capillary"][f"{code.lower()}_capillary_over_repulsion"] = q
         log(f"  {code} capillary / {code} repulsion speed = {q:.3f}")
-    for tag, w, l in (("repulsion", wrep, lrep), ("capillary", wcap, lcap)):
-        log(f"  {tag}: kinetic energy per disk at the end: wetsim "
-            f"{w.get('kinetic_per_disk_end', float('nan')):.4f}, LAMMPS "
-            f"{l.get('kinetic_per_disk_end', float('nan')):.4f} (start "
-            f"{summary['preparation']['kinetic_per_disk']:.4f})")
-    if "bridges_end" in wcap or "bridges_end" in lcap:
-        log(f"  capillary: bridges at the end: wetsim {wcap.get('bridges_end', '?')}, "
-            f"LAMMPS {lcap.get('bridges_end', '?')}")
+    for code, rep, cap in pairs[1:]:
+        for tag, w, l in (("repulsion", rep, lrep), ("capillary", cap, lcap)):
+            log(f"  {tag}: kinetic energy per disk at the end: {code} "
+                f"{w.get('kinetic_per_disk_end', float('nan')):.4f}, LAMMPS "
+                f"{l.get('kinetic_per_disk_end', float('nan')):.4f} (start "
+                f"{summary['preparation']['kinetic_per_disk']:.4f})")
+        if "bridges_end" in cap or "bridges_end" in lcap:
+            log(f"  capillary: bridges at the end: {code} {cap.get('bridges_end', '?')}, "
+                f"LAMMPS {lcap.get('bridges_end', '?')}")
 
     try:
         summary["load_average"] = os.getloadavg()

@@ -18,3 +18,10 @@ target_link_libraries(sim PUBLIC contract nlohmann_json::nlohmann_json fmt::fmt 
 
 add_executable(wetsim wetsim_main.cpp)
 target_link_libraries(wetsim PRIVATE sim CLI11::CLI11)
+
+# The full-list kernel's AVX-512 rows: this file alone, called only where the CPU has AVX-512
+# (forces/full_pair_kernel.h picks at run time). No contraction into fused multiply-adds, so its
+# lanes give the scalar build's bits. (GCC 12 warns about the undefined lanes its own intrinsics
+# headers start from: not this file's.)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/forces/full_pair_rows_avx512.cpp
+  PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-ffp-contract=off;-Wno-maybe-uninitialized")

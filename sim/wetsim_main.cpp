@@ -73,6 +73,12 @@ int main(int argc, char** argv) {
                    "numerics.bridge_events of the capillary scenes (a list: one row each)")
       ->delimiter(',')
       ->check(CLI::IsMember({"exact", "step"}));
+  bench_cmd
+      ->add_option("--pair-kernel", bopt.pair_kernels,
+                   "numerics.pair_kernel of every scene (a list: one row each); full-scalar is the "
+                   "full kernel without SIMD lanes")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"half", "full", "full-scalar"}));
   bench_cmd->add_flag("--repulsion-all-sizes", bopt.repulsion_only_all_sizes,
                       "repulsion-only scene at every size, not only L = 40");
 

@@ -160,6 +160,46 @@ TEST(CheckpointThreads, ThreadedRunRepeatsAndResumesBitForBit) {
   EXPECT_EQ(a.phase, Phase::kDone);
 }
 
+// The full-list kernel (numerics.pair_kernel "full"): the run repeats and resumes bit for bit
+// (the full list is rebuilt from the restored half list), its scalar lanes give the AVX-512
+// lanes' run, and on three threads it is the serial run (its rows do not depend on the split).
+TEST(CheckpointFullKernel, RepeatsResumesAndIsTheSameRunOnAnyLanesOrThreads) {
+  RunSpec spec = small_ramp_spec("verlet");
+  spec.numerics.pair_kernel = "full";
+  Collected first, resumed, scalar_out, threaded_out;
+  const State a = run(spec, 0, "", first);
+  Engine probe(spec);
+  const std::uint64_t pause = a.forcing_start + steps_for(6.1, probe.dt()) / 64 * 64;
+  std::int64_t bridges = 0;
+  const State b = run(spec, pause, fresh_dir("rt_full"), resumed, &bridges);
+  EXPECT_GT(bridges, 0);
+  expect_same_state(a, b);
+  expect_same_output(first, resumed);
+  EXPECT_EQ(a.phase, Phase::kDone);
+  ASSERT_EQ(pair_kernel_lanes(), PairKernelLanes::kAvx512) << "no AVX-512 lanes to compare";
+  Engine scalar(spec);
+  scalar.forces().set_lanes(PairKernelLanes::kScalar);
+  scalar.initialise();
+  scalar.advance([&] {
+    scalar_out.take(scalar.state());
+    return false;
+  });
+  scalar_out.take(scalar.state());
+  expect_same_state(a, scalar.state());
+  expect_same_output(first, scalar_out);
+  // Threads: the positions and forces are the serial run's. (The run's sums over disks, such
+  // as the energy balance, are split by thread and may differ in the last bits, which is why
+  // threads stays part of the spec.)
+  RunSpec threaded = spec;
+  threaded.numerics.threads = 3;
+  const State t = run(threaded, 0, "", threaded_out);
+  EXPECT_TRUE(same_bits(a.x, t.x));
+  EXPECT_TRUE(same_bits(a.vy, t.vy));
+  EXPECT_TRUE(same_bits(a.fx, t.fx));
+  EXPECT_EQ(a.pairs.bridge_table(a.id), t.pairs.bridge_table(t.id));
+  EXPECT_EQ(a.ruptures, t.ruptures);
+}
+
 // A checkpoint written at some step of the small run, for the corruption tests.
 std::string checkpoint_of_small_run(const std::string& name) {
   const std::string dir = fresh_dir(name);

@@ -41,7 +41,7 @@ TEST(SpecJsonErrors, UnknownKeys) {
             "preparation, forcing, output, checkpoint)");
   EXPECT_EQ(error_of(json::parse(R"({"numerics": {"skni": 0.3}})")),
             "spec: numerics.skni: unknown key (allowed: integrator, dt, skin, check_neighbours, "
-            "threads, bridge_events)");
+            "threads, bridge_events, pair_kernel)");
   EXPECT_NE(error_of(json::parse(R"({"model": {"Phi": 0.7}})")).find("spec: model.Phi: unknown"),
             std::string::npos);
   // A ramp key in a fixed stage is unknown there.
@@ -123,6 +123,7 @@ TEST(SpecJsonErrors, NumericsRanges) {
   expect_refused(R"({"numerics": {"skin": 0}})", "numerics.skin");
   expect_refused(R"({"guards": {"max_overlap": 0}})", "guards.max_overl");
   expect_refused(R"({"numerics": {"threads": 0}})", "numerics.threads");
+  expect_refused(R"({"numerics": {"pair_kernel": "simd"}})", "numerics.pair_kernel");
   expect_refused(R"({"numerics": {"threads": 2.0}})", "numerics.threads: must be an integer");
   expect_refused(R"({"numerics": {"threads": 300}})", "numerics.threads: out of range");
 }

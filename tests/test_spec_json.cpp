@@ -218,6 +218,19 @@ TEST(SpecJson, ThreadsEnterTheCanonicalFormOnlyWhenNotOne) {
   EXPECT_EQ(spec_hash(spec_from_json(spec_to_json(t))), spec_hash(t));
 }
 
+// The pair loop changes the bits, so it is part of the run id, but only when it is not the
+// half loop: every spec from before the full kernel keeps its id.
+TEST(SpecJson, PairKernelEntersTheCanonicalFormOnlyWhenFull) {
+  EXPECT_FALSE(spec_to_json(RunSpec{})["numerics"].contains("pair_kernel"));
+  EXPECT_EQ(spec_hash(spec_from_json(json::parse(R"({"numerics": {"pair_kernel": "half"}})"))),
+            spec_hash(RunSpec{}));
+  const RunSpec f = spec_from_json(json::parse(R"({"numerics": {"pair_kernel": "full"}})"));
+  EXPECT_EQ(f.numerics.pair_kernel, "full");
+  EXPECT_EQ(spec_to_json(f)["numerics"]["pair_kernel"], "full");
+  EXPECT_NE(spec_hash(f), spec_hash(RunSpec{}));
+  EXPECT_EQ(spec_hash(spec_from_json(spec_to_json(f))), spec_hash(f));
+}
+
 // ---- Files ----
 
 class SpecFile : public ::testing::Test {

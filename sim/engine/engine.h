@@ -49,6 +49,7 @@ class Engine {
   double phi_actual() const;
   const ColumnBins& bins() const { return bins_; }
   const ForceField& forces() const { return ff_; }
+  ForceField& forces() { return ff_; }  // for tools (bench: the full kernel's lanes)
   const std::vector<ForcingStep>& plan() const { return plan_; }
   RunFileHeader header(const std::string& spec_json) const;
   SnapshotFrame snapshot() const;

@@ -19,7 +19,8 @@ ForceField::ForceField(const ModelConstants& constants, const ModelParams& model
       half_skin2_(0.25 * numerics.skin * numerics.skin),
       quarter_box2_(0.0625 * model.L * model.L),
       check_(numerics.check_neighbours),
-      threads_(numerics.threads) {}
+      threads_(numerics.threads),
+      full_kernel_(numerics.pair_kernel == "full") {}
 
 void ForceField::bind(const State& s) {
   inv_mass_.resize(s.size());
@@ -83,6 +84,10 @@ PairForceSums ForceField::compute(State& s, const Environment& env, BridgeEvents
   opt.radius_scale = env.radius_scale;
   opt.threads = threads_;
   opt.events = events;
+  if (full_kernel_) {
+    return full_pair_forces(exponent_, s.x, s.y, s.fx, s.fy, full_list_, s.pairs, box_, species_,
+                            bridge_, opt, lanes_);
+  }
   return pair_forces(exponent_, s.x, s.y, s.fx, s.fy, s.pairs, box_, species_, bridge_, opt);
 }
 

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "forces/full_pair_kernel.h"
 #include "forces/pair_forces.h"
 #include "model/box.h"
 #include "model/capillary_bridge.h"
@@ -55,6 +56,11 @@ class ForceField {
   bool capillary() const { return capillary_; }
   std::uint64_t rebuilds() const { return rebuilds_; }
   int threads() const { return threads_; }
+  bool full_kernel() const { return full_kernel_; }
+  // The full kernel's lanes (the best the CPU has, by default). Any choice gives the same bits;
+  // for timing the scalar build beside the SIMD one (`wetsim bench --pair-kernel`).
+  void set_lanes(PairKernelLanes lanes) { lanes_ = lanes; }
+  PairKernelLanes lanes() const { return lanes_; }
 
  private:
   bool needs_rebuild(const State& s) const;
@@ -68,6 +74,9 @@ class ForceField {
   double quarter_box2_;
   bool check_;
   int threads_;
+  bool full_kernel_;             // numerics.pair_kernel "full"
+  FullNeighbourList full_list_;  // derived from s.pairs (full_list.h), for the full kernel
+  PairKernelLanes lanes_ = pair_kernel_lanes();
   std::vector<double> inv_mass_;
   std::uint64_t rebuilds_ = 0;
   mutable std::vector<double> scratch_fx_, scratch_fy_;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "forces/thread_parts.h"
 #include "model/repulsion_law.h"
@@ -65,7 +66,10 @@ PairForceSums loop_rows(std::size_t row_begin, std::size_t row_end, const double
   const std::uint32_t* start = list.row_start().data();
   const std::int32_t* partner = list.partner().data();
   const std::uint8_t* kind = list.kind().data();
-  std::uint8_t* flag = list.bridge().data();
+  // Without commit the flags are only read: through the const view, which leaves the list's
+  // generation (and so a derived full list) alone.
+  std::uint8_t* flag = kCommit ? list.bridge().data()
+                               : const_cast<std::uint8_t*>(std::as_const(list).bridge().data());
   double sigma[3], inv_sigma[3], C[3];
   for (int k = 0; k < 3; ++k) {
     sigma[k] = scale * sp.pair_by_index(k).sigma;

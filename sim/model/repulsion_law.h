@@ -12,7 +12,11 @@ namespace wetsim {
 
 struct RepulsionHalf {  // a = 1/2
   static constexpr double kExponent = 0.5;
-  static double force(double C_ij, double delta) { return C_ij * std::sqrt(delta); }
+  template <class T>  // double, or a lane group of the SIMD kernel (same operations, same bits)
+  static T force(T C_ij, T delta) {
+    using std::sqrt;
+    return C_ij * sqrt(delta);
+  }
   static double energy(double C_ij, double delta) {
     return (2.0 / 3.0) * C_ij * delta * std::sqrt(delta);
   }
@@ -20,7 +24,11 @@ struct RepulsionHalf {  // a = 1/2
 
 struct RepulsionThreeHalves {  // a = 3/2
   static constexpr double kExponent = 1.5;
-  static double force(double C_ij, double delta) { return C_ij * delta * std::sqrt(delta); }
+  template <class T>
+  static T force(T C_ij, T delta) {
+    using std::sqrt;
+    return C_ij * delta * sqrt(delta);
+  }
   static double energy(double C_ij, double delta) {
     return 0.4 * C_ij * delta * delta * std::sqrt(delta);
   }

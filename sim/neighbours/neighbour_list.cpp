@@ -24,6 +24,7 @@ void NeighbourList::rebuild(const std::vector<double>& x, const std::vector<doub
   if (!carry) old_start_.clear();
   build_rows(x, y, species, box, sp);
   if (carry && !old_start_.empty()) carry_bridges();
+  ++generation_;
 }
 
 // Cells as contiguous runs of memory indices (a counting sort, ascending within each cell):
@@ -193,6 +194,7 @@ std::vector<IdPair> NeighbourList::bridge_table(const std::vector<std::int32_t>&
 
 void NeighbourList::set_bridges(const std::vector<IdPair>& table,
                                 const std::vector<std::int32_t>& id) {
+  ++generation_;
   std::vector<std::int32_t> index_of(id.size());
   for (std::size_t i = 0; i < id.size(); ++i) index_of[id[i]] = static_cast<std::int32_t>(i);
   std::fill(bridge_.begin(), bridge_.end(), 0);

@@ -32,8 +32,18 @@ class NeighbourList {
   const std::vector<std::uint32_t>& row_start() const { return row_start_; }
   const std::vector<std::int32_t>& partner() const { return partner_; }
   const std::vector<std::uint8_t>& kind() const { return kind_; }
-  std::vector<std::uint8_t>& bridge() { return bridge_; }
+  // Write access to the flags counts as a change (generation()); read access does not.
+  std::vector<std::uint8_t>& bridge() {
+    ++generation_;
+    return bridge_;
+  }
   const std::vector<std::uint8_t>& bridge() const { return bridge_; }
+  // Changes with every rebuild and every write access to the flags, so that a list derived
+  // from this one (full_list.h) knows when to rebuild itself.
+  std::uint64_t generation() const { return generation_; }
+  // The flags for a derived list that writes back exactly the decisions it holds itself, so
+  // the two stay equal without a rebuild (full_pair_kernel.h).
+  std::uint8_t* bridge_keeping_generation() { return bridge_.data(); }
 
   std::int64_t bridge_count() const;
   // Live bridges as sorted id pairs, and the reverse (after a rebuild from the same positions).
@@ -54,6 +64,7 @@ class NeighbourList {
   std::vector<std::int32_t> partner_;
   std::vector<std::uint8_t> kind_;    // species pair index (0 ss, 1 sl, 2 ll)
   std::vector<std::uint8_t> bridge_;  // 1 = live bridge
+  std::uint64_t generation_ = 1;
   // scratch of rebuild(), kept to avoid reallocation: cell of each disk, the cells' members
   std::vector<std::int32_t> cell_of_disk_, cell_members_;
   std::vector<std::uint32_t> cell_start_, cell_fill_;

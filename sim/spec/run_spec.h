@@ -41,6 +41,10 @@ struct NumericsParams {
   // the step, first order in dt (what gear5 does). "" = the integrator's own, see
   // bridge_event_timing().
   std::string bridge_events;
+  // Which pair loop: "half" (pair_forces.h: each pair once, its force scattered onto both
+  // disks) or "full" (full_pair_kernel.h: each pair in both rows, rows summed in SIMD lanes).
+  // Same forces to rounding; the bits differ, so it is part of the spec.
+  std::string pair_kernel = "half";
   bool operator==(const NumericsParams&) const = default;
 };
 

@@ -37,6 +37,7 @@ using nlohmann::json;
 
 constexpr std::array<std::string_view, 2> kIntegrators{"verlet", "gear5"};
 constexpr std::array<std::string_view, 2> kBridgeEventTimings{"exact", "step"};
+constexpr std::array<std::string_view, 2> kPairKernels{"half", "full"};
 constexpr std::array<std::string_view, 3> kProtocols{"I", "II", "snapshot"};
 constexpr std::array<std::string_view, 3> kStageKinds{"fixed", "ramp", "quench"};
 
@@ -72,6 +73,10 @@ void visit_numerics(V& v, NumericsParams& n) {
     v.choice("bridge_events", timing, kBridgeEventTimings);
   } else {
     v.choice("bridge_events", n.bridge_events, kBridgeEventTimings);
+  }
+  // Written only when not "half", like threads: specs of the half loop keep their run ids.
+  if (!std::is_same_v<V, Writer> || n.pair_kernel != "half") {
+    v.choice("pair_kernel", n.pair_kernel, kPairKernels);
   }
 }
 

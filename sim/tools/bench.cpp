@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 
@@ -16,7 +17,10 @@ struct Scene {
   bool capillary;
   int threads;
   std::string bridge_events;
+  std::string kernel;  // a BenchOptions::pair_kernels entry
 };
+
+bool scalar_lanes(const Scene& sc) { return sc.kernel == "full-scalar"; }
 
 RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
   RunSpec s;
@@ -25,6 +29,7 @@ RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
   s.numerics.integrator = opt.integrator;
   s.numerics.threads = sc.threads;
   s.numerics.bridge_events = sc.bridge_events;
+  s.numerics.pair_kernel = sc.kernel == "half" ? "half" : "full";
   s.numerics.skin = opt.skin;
   s.preparation.inflation_time = 20;
   s.preparation.relax_max_time = 500;
@@ -44,20 +49,30 @@ int bench(const BenchOptions& opt) {
   for (int t : opt.threads) {
     for (double L : opt.sizes) {
       for (const std::string& ev : opt.bridge_events) {
-        scenes.push_back({"capillary", L, true, t, ev});
+        for (const std::string& k : opt.pair_kernels) {
+          scenes.push_back({"capillary", L, true, t, ev, k});
+        }
       }
     }
-    if (opt.repulsion_only_all_sizes) {
-      for (double L : opt.sizes) scenes.push_back({"repulsion-only", L, false, t, ""});
-    } else {
-      scenes.push_back({"repulsion-only", 40, false, t, ""});
+    for (double L : opt.sizes) {
+      if (!opt.repulsion_only_all_sizes && L != 40) continue;
+      for (const std::string& k : opt.pair_kernels) {
+        scenes.push_back({"repulsion-only", L, false, t, "", k});
+      }
+    }
+    if (!opt.repulsion_only_all_sizes &&
+        std::find(opt.sizes.begin(), opt.sizes.end(), 40.0) == opt.sizes.end()) {
+      for (const std::string& k : opt.pair_kernels) {
+        scenes.push_back({"repulsion-only", 40, false, t, "", k});
+      }
     }
   }
   std::cout << fmt::format("wetsim bench: integrator {}, warm-up {} tau\n", opt.integrator,
                            opt.warmup_tau);
-  std::cout << fmt::format("{:<15} {:>5} {:>6} {:>7} {:>6} {:>9} {:>8} {:>9} {:>13} {:>16}\n",
-                           "scene", "L", "N", "threads", "events", "steps", "wall_s", "bridges",
-                           "steps/rebuild", "particle-steps/s");
+  std::cout << fmt::format(
+      "{:<15} {:>5} {:>6} {:>7} {:>6} {:>13} {:>9} {:>8} {:>9} {:>13} {:>16}\n", "scene", "L", "N",
+      "threads", "events", "kernel", "steps", "wall_s", "bridges", "steps/rebuild",
+      "particle-steps/s");
   for (const Scene& sc : scenes) {
     using Clock = std::chrono::steady_clock;
     const RunSpec probe_spec = scene_spec(sc, opt, 1);
@@ -66,6 +81,7 @@ int bench(const BenchOptions& opt) {
     const auto timed_steps = static_cast<std::uint64_t>(std::max(1000.0, opt.particle_steps / n));
     const double duration = opt.warmup_tau + 2.0 * static_cast<double>(timed_steps) * probe.dt();
     Engine e(scene_spec(sc, opt, duration));
+    if (scalar_lanes(sc)) e.forces().set_lanes(PairKernelLanes::kScalar);
     e.initialise();
     const std::uint64_t warm = steps_for(opt.warmup_tau, e.dt());
     e.advance([&] {
@@ -83,9 +99,11 @@ int bench(const BenchOptions& opt) {
     const std::uint64_t steps = e.state().step - start_step;
     const std::uint64_t rebuilds = e.forces().rebuilds() - rebuilds_before;
     std::cout << fmt::format(
-        "{:<15} {:>5} {:>6} {:>7} {:>6} {:>9} {:>8.2f} {:>9} {:>13.1f} "
+        "{:<15} {:>5} {:>6} {:>7} {:>6} {:>13} {:>9} {:>8.2f} {:>9} {:>13.1f} "
         "{:>16.3e}\n",
         sc.name, sc.L, n, sc.threads, sc.capillary ? bridge_event_timing(probe_spec.numerics) : "-",
+        sc.kernel == "half" ? std::string("half")
+                            : fmt::format("full-{}", lanes_name(e.forces().lanes())),
         steps, wall, e.state().pairs.bridge_count(),
         static_cast<double>(steps) / std::max<std::uint64_t>(rebuilds, 1),
         static_cast<double>(steps) * n / wall);

@@ -1,7 +1,8 @@
 // `wetsim bench`: particle-steps per second of the engine on the scenes of issue 2
 // (capillary: phi = 0.7, eps = 0.01, F_e = 0.01, fluidized, a = 1/2; and repulsion-only),
 // measured in memory after a warm-up, with no file output, for one or more thread counts
-// (numerics.threads; each scene runs once per entry) and bridge event timings. Prints a table.
+// (numerics.threads; each scene runs once per entry), bridge event timings and pair kernels.
+// Prints a table.
 #pragma once
 
 #include <string>
@@ -20,6 +21,9 @@ struct BenchOptions {
   // numerics.bridge_events of the capillary scenes, one row each ("" = the integrator's own),
   // so that "exact" and "step" are timed side by side in one run.
   std::vector<std::string> bridge_events{""};
+  // numerics.pair_kernel of every scene, one row each: "half", "full" (the CPU's widest lanes)
+  // or "full-scalar" (the full kernel's scalar build: the same bits as "full").
+  std::vector<std::string> pair_kernels{"half"};
 };
 
 int bench(const BenchOptions& opt);
