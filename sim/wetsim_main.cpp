@@ -75,10 +75,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"exact", "step"}));
   bench_cmd
       ->add_option("--pair-kernel", bopt.pair_kernels,
-                   "numerics.pair_kernel of every scene (a list: one row each); full-scalar is the "
-                   "full kernel without SIMD lanes")
+                   "numerics.pair_kernel of every scene (a list: one row each); full-avx512, "
+                   "full-avx2 and full-scalar hold the full kernel to those lanes")
       ->delimiter(',')
-      ->check(CLI::IsMember({"half", "full", "full-scalar"}));
+      ->check(CLI::IsMember({"half", "full", "full-avx512", "full-avx2", "full-scalar"}));
   bench_cmd->add_flag("--repulsion-all-sizes", bopt.repulsion_only_all_sizes,
                       "repulsion-only scene at every size, not only L = 40");
 

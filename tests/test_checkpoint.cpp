@@ -176,7 +176,7 @@ TEST(CheckpointFullKernel, RepeatsResumesAndIsTheSameRunOnAnyLanesOrThreads) {
   expect_same_state(a, b);
   expect_same_output(first, resumed);
   EXPECT_EQ(a.phase, Phase::kDone);
-  ASSERT_EQ(pair_kernel_lanes(), PairKernelLanes::kAvx512) << "no AVX-512 lanes to compare";
+  ASSERT_NE(pair_kernel_lanes(), PairKernelLanes::kScalar) << "no SIMD lanes to compare";
   Engine scalar(spec);
   scalar.forces().set_lanes(PairKernelLanes::kScalar);
   scalar.initialise();

@@ -1,8 +1,8 @@
 // The full-list pair kernel (forces/full_pair_kernel.h): the full list holds every pair of the
 // half list twice, in order; the kernel's forces equal the half loop's to rounding and its
-// bridge decisions, counts, energy booked and events equal them exactly; the AVX-512 lanes give
-// the scalar build's bits; the forces do not depend on the number of threads; and the kernel
-// follows the half list when that is rebuilt or given new bridges.
+// bridge decisions, counts, energy booked and events equal them exactly; the AVX-512 and AVX2
+// lanes give the scalar build's bits; the forces do not depend on the number of threads; and the
+// kernel follows the half list when that is rebuilt or given new bridges.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -156,32 +156,58 @@ TEST(FullPairKernel, AgreesWithTheHalfLoop) {
   }
 }
 
-// One binary, two builds of the rows: where the CPU has AVX-512 its lanes must give the scalar
-// build's bits (no fused multiply-add, the same lane sums, the same masked lanes).
-TEST(FullPairKernel, Avx512LanesGiveTheScalarBits) {
-  ASSERT_EQ(pair_kernel_lanes(), PairKernelLanes::kAvx512)
-      << "this CPU runs the scalar build only (or WETSIM_PAIR_LANES=scalar is set): the AVX-512 "
-         "lanes cannot be compared with it here";
+// One binary, three builds of the rows: where the CPU has them, the AVX-512 and AVX2 lanes must
+// give the scalar build's bits (no fused multiply-add, the same lane sums, the same lanes left
+// out).
+TEST(FullPairKernel, SimdLanesGiveTheScalarBits) {
+  ASSERT_TRUE(cpu_has_lanes(PairKernelLanes::kAvx512) && cpu_has_lanes(PairKernelLanes::kAvx2))
+      << "this CPU lacks AVX-512 or AVX2: those lanes cannot be compared with the scalar build "
+         "here";
   for (std::uint64_t seed : {20240611u, 4242u, 99u}) {
     const ManyDisks m(seed);
     for (double a : kExponents) {
       for (bool bridges : {true, false}) {
         for (double scale : {1.0, 0.9}) {
-          SCOPED_TRACE(testing::Message() << "seed=" << seed << " a=" << a << " bridges=" << bridges
-                                          << " scale=" << scale);
           const Evaluation s = run_full(m, a, bridges, scale, 1, PairKernelLanes::kScalar);
-          const Evaluation v = run_full(m, a, bridges, scale, 1, PairKernelLanes::kAvx512);
-          EXPECT_TRUE(same_bits(s.fx, v.fx));
-          EXPECT_TRUE(same_bits(s.fy, v.fy));
-          EXPECT_EQ(s.half.bridge(), v.half.bridge());
-          EXPECT_EQ(s.sums.formed, v.sums.formed);
-          EXPECT_EQ(s.sums.ruptures, v.sums.ruptures);
-          EXPECT_EQ(s.sums.max_overlap, v.sums.max_overlap);
-          EXPECT_EQ(std::memcmp(&s.sums.bridge_loss, &v.sums.bridge_loss, sizeof(double)), 0);
-          expect_same_events(s.events, v.events);
+          for (PairKernelLanes lanes : {PairKernelLanes::kAvx512, PairKernelLanes::kAvx2}) {
+            SCOPED_TRACE(testing::Message() << lanes_name(lanes) << " seed=" << seed << " a=" << a
+                                            << " bridges=" << bridges << " scale=" << scale);
+            const Evaluation v = run_full(m, a, bridges, scale, 1, lanes);
+            EXPECT_TRUE(same_bits(s.fx, v.fx));
+            EXPECT_TRUE(same_bits(s.fy, v.fy));
+            EXPECT_EQ(s.half.bridge(), v.half.bridge());
+            EXPECT_EQ(s.sums.formed, v.sums.formed);
+            EXPECT_EQ(s.sums.ruptures, v.sums.ruptures);
+            EXPECT_EQ(s.sums.max_overlap, v.sums.max_overlap);
+            EXPECT_EQ(std::memcmp(&s.sums.bridge_loss, &v.sums.bridge_loss, sizeof(double)), 0);
+            expect_same_events(s.events, v.events);
+          }
         }
       }
     }
+  }
+}
+
+// Rows longer than eight entries use a lane twice (entries e and e + 8): a dense packing with a
+// large skin has them, and every build must still agree.
+TEST(FullPairKernel, LongRowsReuseLanesInOrder) {
+  ManyDisks m(77);
+  m.sp = DiskSpecies(random_disks::kRatio, random_disks::kC, m.eps, 1.5);
+  const NeighbourList half = m.list_for(m.c);
+  FullNeighbourList full;
+  full.sync(half);
+  std::uint32_t longest = 0;
+  for (std::size_t i = 0; i < full.rows(); ++i) {
+    longest = std::max(longest, full.row_start()[i + 1] - full.row_start()[i]);
+  }
+  ASSERT_GT(longest, 16u);
+  const Evaluation s = run_full(m, 0.5, true, 1.0, 1, PairKernelLanes::kScalar);
+  for (PairKernelLanes lanes : {PairKernelLanes::kAvx512, PairKernelLanes::kAvx2}) {
+    SCOPED_TRACE(lanes_name(lanes));
+    const Evaluation v = run_full(m, 0.5, true, 1.0, 1, lanes);
+    EXPECT_TRUE(same_bits(s.fx, v.fx));
+    EXPECT_TRUE(same_bits(s.fy, v.fy));
+    expect_same_events(s.events, v.events);
   }
 }
 

@@ -5,6 +5,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 #include "forces/full_pair_rows.h"
 #include "forces/thread_parts.h"
@@ -94,6 +95,8 @@ void rows(PairKernelLanes lanes, double exponent, bool bridges, const Rows& r, s
           std::size_t end, PairForceSums& sums, BridgeEvents* events) {
   if (lanes == PairKernelLanes::kAvx512) {
     rows_avx512(exponent, bridges, r, begin, end, sums, events);
+  } else if (lanes == PairKernelLanes::kAvx2) {
+    rows_avx2(exponent, bridges, r, begin, end, sums, events);
   } else if (exponent == RepulsionHalf::kExponent) {
     bridges ? rows_scalar<RepulsionHalf, true>(r, begin, end, sums, events)
             : rows_scalar<RepulsionHalf, false>(r, begin, end, sums, events);
@@ -108,18 +111,48 @@ void rows(PairKernelLanes lanes, double exponent, bool bridges, const Rows& r, s
 
 PairKernelLanes pair_kernel_lanes() {
   static const PairKernelLanes lanes = [] {
-    const char* forced = std::getenv("WETSIM_PAIR_LANES");
-    if (forced != nullptr && std::strcmp(forced, "scalar") == 0) return PairKernelLanes::kScalar;
     __builtin_cpu_init();
     const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                         __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
-    return avx512 ? PairKernelLanes::kAvx512 : PairKernelLanes::kScalar;
+    const bool avx2 = __builtin_cpu_supports("avx2");
+    PairKernelLanes best = avx512 ? PairKernelLanes::kAvx512
+                           : avx2 ? PairKernelLanes::kAvx2
+                                  : PairKernelLanes::kScalar;
+    const char* forced = std::getenv("WETSIM_PAIR_LANES");
+    if (forced != nullptr && std::strcmp(forced, "scalar") == 0) best = PairKernelLanes::kScalar;
+    if (forced != nullptr && std::strcmp(forced, "avx2") == 0 && avx2 &&
+        best == PairKernelLanes::kAvx512) {
+      best = PairKernelLanes::kAvx2;
+    }
+    return best;
   }();
   return lanes;
 }
 
+bool cpu_has_lanes(PairKernelLanes lanes) {
+  __builtin_cpu_init();
+  switch (lanes) {
+    case PairKernelLanes::kAvx512:
+      return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+             __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
+    case PairKernelLanes::kAvx2:
+      return __builtin_cpu_supports("avx2");
+    case PairKernelLanes::kScalar:
+      return true;
+  }
+  return false;
+}
+
 const char* lanes_name(PairKernelLanes lanes) {
-  return lanes == PairKernelLanes::kAvx512 ? "avx512" : "scalar";
+  switch (lanes) {
+    case PairKernelLanes::kAvx512:
+      return "avx512";
+    case PairKernelLanes::kAvx2:
+      return "avx2";
+    case PairKernelLanes::kScalar:
+      return "scalar";
+  }
+  return "?";
 }
 
 PairForceSums full_pair_forces(double exponent, const std::vector<double>& x,
@@ -130,6 +163,10 @@ PairForceSums full_pair_forces(double exponent, const std::vector<double>& x,
                                PairKernelLanes lanes) {
   if (exponent != RepulsionHalf::kExponent && exponent != RepulsionThreeHalves::kExponent) {
     throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
+  }
+  if (!cpu_has_lanes(lanes)) {
+    throw std::invalid_argument(std::string("full_pair_forces: this CPU has no ") +
+                                lanes_name(lanes) + " lanes");
   }
   if (opt.energy || !opt.commit) {
     throw std::invalid_argument("full_pair_forces: energy and read-only passes use pair_forces()");

@@ -4,9 +4,10 @@
 // (AVX-512, eight doubles) and the rows split over threads with no per-thread force arrays.
 //
 // Bits: each row adds its entries' forces into eight lane sums (entry e into lane e % 8) and
-// adds the lanes as ((0+4) + (2+6)) + ((1+5) + (3+7)). The scalar build of the kernel does the
-// same operations in the same order, so the AVX-512 and scalar builds give the same bits, and
-// one binary picks the lanes the CPU has at run time (pair_kernel_lanes()). The bits are not
+// adds the lanes as ((0+4) + (2+6)) + ((1+5) + (3+7)). The AVX2 build (four lanes, groups
+// alternating between lanes 0-3 and 4-7) and the scalar build do the same operations in the
+// same order, so all three builds give the same bits, and one binary picks the widest the CPU
+// has at run time (pair_kernel_lanes()). The bits are not
 // those of pair_forces(), whose sums run in another order: which loop a run uses is part of its
 // spec (numerics.pair_kernel). The forces of a row do not depend on numerics.threads.
 #pragma once
@@ -18,11 +19,12 @@
 
 namespace wetsim {
 
-enum class PairKernelLanes { kScalar, kAvx512 };
+enum class PairKernelLanes { kScalar, kAvx2, kAvx512 };
 
-// The widest lanes this CPU runs (AVX-512 F, BW, VL and DQ), unless WETSIM_PAIR_LANES=scalar
-// is set in the environment (to time or test the scalar build on the same machine).
+// The widest lanes this CPU runs: AVX-512 (F, BW, VL and DQ), else AVX2, else scalar; or the
+// narrower build WETSIM_PAIR_LANES names ("avx2" or "scalar", to time or test it here).
 PairKernelLanes pair_kernel_lanes();
+bool cpu_has_lanes(PairKernelLanes lanes);
 const char* lanes_name(PairKernelLanes lanes);
 
 // Overwrites fx, fy. Bridge decisions are committed into both lists; `opt.energy` and

@@ -31,9 +31,11 @@ struct Rows {
 void book_change(const Rows& r, std::size_t i, std::uint32_t k, bool bridged, double s,
                  PairForceSums& sums, BridgeEvents* events);
 
-// Rows [begin, end): the AVX-512 build (full_pair_rows_avx512.cpp; call only where the CPU has
-// it). exponent 0.5 or 1.5.
+// Rows [begin, end): the AVX-512 and AVX2 builds (full_pair_rows_avx512.cpp,
+// full_pair_rows_avx2.cpp; call each only where the CPU has it). exponent 0.5 or 1.5.
 void rows_avx512(double exponent, bool bridges, const Rows& r, std::size_t begin, std::size_t end,
                  PairForceSums& sums, BridgeEvents* events);
+void rows_avx2(double exponent, bool bridges, const Rows& r, std::size_t begin, std::size_t end,
+               PairForceSums& sums, BridgeEvents* events);
 
 }  // namespace wetsim::full_rows

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <iostream>
+#include <optional>
 
 #include "engine/engine.h"
 
@@ -20,7 +21,14 @@ struct Scene {
   std::string kernel;  // a BenchOptions::pair_kernels entry
 };
 
-bool scalar_lanes(const Scene& sc) { return sc.kernel == "full-scalar"; }
+// "full-avx2" etc.: the full kernel held to those lanes (all give the same bits).
+std::optional<PairKernelLanes> forced_lanes(const Scene& sc) {
+  for (PairKernelLanes l :
+       {PairKernelLanes::kScalar, PairKernelLanes::kAvx2, PairKernelLanes::kAvx512}) {
+    if (sc.kernel == std::string("full-") + lanes_name(l)) return l;
+  }
+  return std::nullopt;
+}
 
 RunSpec scene_spec(const Scene& sc, const BenchOptions& opt, double duration) {
   RunSpec s;
@@ -81,7 +89,13 @@ int bench(const BenchOptions& opt) {
     const auto timed_steps = static_cast<std::uint64_t>(std::max(1000.0, opt.particle_steps / n));
     const double duration = opt.warmup_tau + 2.0 * static_cast<double>(timed_steps) * probe.dt();
     Engine e(scene_spec(sc, opt, duration));
-    if (scalar_lanes(sc)) e.forces().set_lanes(PairKernelLanes::kScalar);
+    if (const auto lanes = forced_lanes(sc)) {
+      if (!cpu_has_lanes(*lanes)) {
+        std::cerr << fmt::format("wetsim bench: this CPU has no {} lanes\n", lanes_name(*lanes));
+        return 2;
+      }
+      e.forces().set_lanes(*lanes);
+    }
     e.initialise();
     const std::uint64_t warm = steps_for(opt.warmup_tau, e.dt());
     e.advance([&] {

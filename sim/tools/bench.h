@@ -22,7 +22,7 @@ struct BenchOptions {
   // so that "exact" and "step" are timed side by side in one run.
   std::vector<std::string> bridge_events{""};
   // numerics.pair_kernel of every scene, one row each: "half", "full" (the CPU's widest lanes)
-  // or "full-scalar" (the full kernel's scalar build: the same bits as "full").
+  // or "full-avx2", "full-scalar" (the full kernel held to narrower lanes: the same bits).
   std::vector<std::string> pair_kernels{"half"};
 };
 
