@@ -6,11 +6,12 @@ namespace wetsim {
 
 void FullNeighbourList::sync(const NeighbourList& half) {
   if (built_from_ == half.generation() && !row_start_.empty()) return;
-  const std::uint32_t* hs = half.row_start().data();
+  static const std::uint32_t kNoRows[1] = {0};  // a list never built: no rows
+  const std::uint32_t* hs = half.row_start().empty() ? kNoRows : half.row_start().data();
   const std::int32_t* hp = half.partner().data();
   const std::uint8_t* hk = half.kind().data();
   const std::uint8_t* hb = half.bridge().data();
-  const std::size_t n = half.row_start().size() - 1;
+  const std::size_t n = half.row_start().empty() ? 0 : half.row_start().size() - 1;
   // Row i: the rows j < i that list i (lower part), then row i of the half list (upper part).
   fill_.assign(n + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
