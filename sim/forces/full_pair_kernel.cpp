@@ -97,12 +97,10 @@ void rows(PairKernelLanes lanes, double exponent, bool bridges, const Rows& r, s
     rows_avx512(exponent, bridges, r, begin, end, sums, events);
   } else if (lanes == PairKernelLanes::kAvx2) {
     rows_avx2(exponent, bridges, r, begin, end, sums, events);
-  } else if (exponent == RepulsionHalf::kExponent) {
-    bridges ? rows_scalar<RepulsionHalf, true>(r, begin, end, sums, events)
-            : rows_scalar<RepulsionHalf, false>(r, begin, end, sums, events);
   } else {
-    bridges ? rows_scalar<RepulsionThreeHalves, true>(r, begin, end, sums, events)
-            : rows_scalar<RepulsionThreeHalves, false>(r, begin, end, sums, events);
+    for_law_and_scene(exponent, bridges, [&]<class Law, bool kBridges>() {
+      rows_scalar<Law, kBridges>(r, begin, end, sums, events);
+    });
   }
 }
 

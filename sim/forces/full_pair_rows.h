@@ -8,6 +8,7 @@
 
 #include "forces/bridge_event.h"
 #include "forces/pair_forces.h"
+#include "model/repulsion_law.h"
 
 namespace wetsim::full_rows {
 
@@ -30,6 +31,20 @@ struct Rows {
 // the upper copy (j > i) the count, the energy booked and the event, in row order.
 void book_change(const Rows& r, std::size_t i, std::uint32_t k, bool bridged, double s,
                  PairForceSums& sums, BridgeEvents* events);
+
+// Calls f.template operator()<Law, kBridges>() for the run's law (exponent 0.5 or 1.5) and scene,
+// the one dispatch of the three builds. Safe in the SIMD files: there `f` is a lambda of their
+// own, so this instantiation is internal to them, never a copy the linker could share.
+template <class F>
+void for_law_and_scene(double exponent, bool bridges, F&& f) {
+  if (exponent == RepulsionHalf::kExponent) {
+    bridges ? f.template operator()<RepulsionHalf, true>()
+            : f.template operator()<RepulsionHalf, false>();
+  } else {
+    bridges ? f.template operator()<RepulsionThreeHalves, true>()
+            : f.template operator()<RepulsionThreeHalves, false>();
+  }
+}
 
 // Rows [begin, end): the AVX-512 and AVX2 builds (full_pair_rows_avx512.cpp,
 // full_pair_rows_avx2.cpp; call each only where the CPU has it). exponent 0.5 or 1.5.

@@ -10,7 +10,6 @@
 #include <cstring>
 
 #include "forces/full_pair_rows.h"
-#include "model/repulsion_law.h"
 
 namespace wetsim::full_rows {
 namespace {
@@ -145,13 +144,9 @@ void rows(const Rows& r, std::size_t begin, std::size_t end, PairForceSums& sums
 
 void rows_avx2(double exponent, bool bridges, const Rows& r, std::size_t begin, std::size_t end,
                PairForceSums& sums, BridgeEvents* events) {
-  if (exponent == RepulsionHalf::kExponent) {
-    bridges ? rows<RepulsionHalf, true>(r, begin, end, sums, events)
-            : rows<RepulsionHalf, false>(r, begin, end, sums, events);
-  } else {
-    bridges ? rows<RepulsionThreeHalves, true>(r, begin, end, sums, events)
-            : rows<RepulsionThreeHalves, false>(r, begin, end, sums, events);
-  }
+  for_law_and_scene(exponent, bridges, [&]<class Law, bool kBridges>() {
+    rows<Law, kBridges>(r, begin, end, sums, events);
+  });
 }
 
 }  // namespace wetsim::full_rows
