@@ -75,10 +75,12 @@ TEST(FullList, HoldsEveryPairTwiceLowerPartnersFirst) {
   EXPECT_EQ(full.size(), 2 * half.size());
   std::size_t bridged = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const std::uint32_t b = full.row_start()[i], u = full.upper_start()[i],
-                        e = full.row_start()[i + 1];
+    const std::uint32_t b = full.row_start()[i], u = full.upper_start()[i], e = full.row_end()[i];
     ASSERT_LE(b, u);
     ASSERT_LE(u, e);
+    // Rows start on lane-group boundaries and never share a group.
+    EXPECT_EQ(b % FullNeighbourList::kGroup, 0u);
+    if (i + 1 < n) EXPECT_LE(e, full.row_start()[i + 1]);
     // The upper part is the half list's row, slot for slot.
     ASSERT_EQ(e - u, half.row_start()[i + 1] - half.row_start()[i]);
     for (std::uint32_t k = u; k < e; ++k) {
@@ -148,8 +150,11 @@ TEST(FullPairKernel, AgreesWithTheHalfLoop) {
         // Both copies of each pair hold the committed decision.
         FullNeighbourList fresh;
         fresh.sync(f.half);
-        for (std::size_t k = 0; k < f.full.size(); ++k) {
-          ASSERT_EQ(fresh.bridge()[k], const_cast<FullNeighbourList&>(f.full).bridge()[k]) << k;
+        auto& used = const_cast<FullNeighbourList&>(f.full);
+        for (std::size_t i = 0; i < used.rows(); ++i) {
+          for (std::uint32_t k = used.row_start()[i]; k < used.row_end()[i]; ++k) {
+            ASSERT_EQ(fresh.bridge()[k], used.bridge()[k]) << "row " << i << " entry " << k;
+          }
         }
       }
     }
@@ -198,7 +203,7 @@ TEST(FullPairKernel, LongRowsReuseLanesInOrder) {
   full.sync(half);
   std::uint32_t longest = 0;
   for (std::size_t i = 0; i < full.rows(); ++i) {
-    longest = std::max(longest, full.row_start()[i + 1] - full.row_start()[i]);
+    longest = std::max(longest, full.row_end()[i] - full.row_start()[i]);
   }
   ASSERT_GT(longest, 16u);
   const Evaluation s = run_full(m, 0.5, true, 1.0, 1, PairKernelLanes::kScalar);

@@ -51,7 +51,7 @@ void rows_scalar(const Rows& r, std::size_t begin, std::size_t end, PairForceSum
   for (std::size_t i = begin; i < end; ++i) {
     const double xi = r.x[i], yi = r.y[i];
     double ax[kLanes] = {}, ay[kLanes] = {};
-    const std::uint32_t row_begin = r.row_start[i], row_end = r.row_start[i + 1];
+    const std::uint32_t row_begin = r.row_start[i], row_end = r.row_end[i];
     for (std::uint32_t k = row_begin; k < row_end; ++k) {
       const std::int32_t j = r.partner[k];
       // Box::min_image, spelled out as the lanes do it.
@@ -176,6 +176,7 @@ PairForceSums full_pair_forces(double exponent, const std::vector<double>& x,
   r.fx = fx.data();
   r.fy = fy.data();
   r.row_start = full.row_start();
+  r.row_end = full.row_end();
   r.upper_start = full.upper_start();
   r.half_slot = full.half_slot();
   r.partner = full.partner();

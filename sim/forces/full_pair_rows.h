@@ -17,7 +17,7 @@ inline constexpr int kLanes = 8;
 struct Rows {
   const double *x, *y;
   double *fx, *fy;
-  const std::uint32_t *row_start, *upper_start, *half_slot;
+  const std::uint32_t *row_start, *row_end, *upper_start, *half_slot;  // full_list.h
   const std::int32_t* partner;
   const std::uint8_t* kind;
   std::uint8_t* flag;       // the full list's flags (both copies of each pair)

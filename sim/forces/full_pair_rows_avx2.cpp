@@ -64,12 +64,13 @@ void rows(const Rows& r, std::size_t begin, std::size_t end, PairForceSums& sums
   double* fx = r.fx;
   double* fy = r.fy;
   const std::uint32_t* row_start = r.row_start;
+  const std::uint32_t* row_ends = r.row_end;
   const std::int32_t* partner = r.partner;
   const std::uint8_t* kind = r.kind;
   const std::uint8_t* flag = r.flag;
   for (std::size_t i = begin; i < end; ++i) {
     const __m256d xi = _mm256_set1_pd(x[i]), yi = _mm256_set1_pd(y[i]);
-    const std::uint32_t row_end = row_start[i + 1];
+    const std::uint32_t row_end = row_ends[i];
     // One group of four entries from `base` into the lane sums (acc_x, acc_y).
     auto group = [&](std::uint32_t base, __m256d& acc_x, __m256d& acc_y) {
       const __m256i left = _mm256_set1_epi64x(static_cast<long long>(row_end - base));

@@ -48,13 +48,14 @@ void rows(const Rows& r, std::size_t begin, std::size_t end, PairForceSums& sums
   double* fx = r.fx;
   double* fy = r.fy;
   const std::uint32_t* row_start = r.row_start;
+  const std::uint32_t* row_ends = r.row_end;
   const std::int32_t* partner = r.partner;
   const std::uint8_t* kind = r.kind;
   const std::uint8_t* flag = r.flag;
   for (std::size_t i = begin; i < end; ++i) {
     const __m512d xi = _mm512_set1_pd(x[i]), yi = _mm512_set1_pd(y[i]);
     __m512d ax = zero, ay = zero;
-    const std::uint32_t row_end = row_start[i + 1];
+    const std::uint32_t row_end = row_ends[i];
     for (std::uint32_t base = row_start[i]; base < row_end; base += kLanes) {
       const std::uint32_t left = row_end - base;
       const __mmask8 valid = left >= kLanes ? 0xFF : static_cast<__mmask8>((1u << left) - 1);

@@ -54,9 +54,9 @@ struct PairEval {
 // Rows [row_begin, row_end) of the list, adding into fx, fy (which the caller zeroed).
 template <class Law, bool kBridges, bool kCommit, bool kEnergy>
 PairForceSums loop_rows(std::size_t row_begin, std::size_t row_end, const double* x,
-                        const double* y, double* fx, double* fy, NeighbourList& list,
-                        const Box& box_in, const DiskSpecies& sp, const CapillaryBridge& bridge_in,
-                        double scale, BridgeEvents* events) {
+                        const double* y, double* fx, double* fy, const NeighbourList& list,
+                        std::uint8_t* flag, const Box& box_in, const DiskSpecies& sp,
+                        const CapillaryBridge& bridge_in, double scale, BridgeEvents* events) {
   // Local copies of everything the inner loop reads: through references, the compiler must
   // reload L, L/2, s_c and the sums from memory after every store into fx, fy and the flags
   // (they might alias). Same operations, so the same bits.
@@ -66,10 +66,6 @@ PairForceSums loop_rows(std::size_t row_begin, std::size_t row_end, const double
   const std::uint32_t* start = list.row_start().data();
   const std::int32_t* partner = list.partner().data();
   const std::uint8_t* kind = list.kind().data();
-  // Without commit the flags are only read: through the const view, which leaves the list's
-  // generation (and so a derived full list) alone.
-  std::uint8_t* flag = kCommit ? list.bridge().data()
-                               : const_cast<std::uint8_t*>(std::as_const(list).bridge().data());
   double sigma[3], inv_sigma[3], C[3];
   for (int k = 0; k < 3; ++k) {
     sigma[k] = scale * sp.pair_by_index(k).sigma;
@@ -121,11 +117,16 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
   const std::size_t n = xv.size();
   const double* x = xv.data();
   const double* y = yv.data();
+  // The flags, taken once here and not by each part: write access counts as a change of the
+  // list (NeighbourList::generation(), which the full list watches) and is not thread-safe.
+  // Without commit they are only read, through the const view, which changes nothing.
+  std::uint8_t* flag = kCommit ? list.bridge().data()
+                               : const_cast<std::uint8_t*>(std::as_const(list).bridge().data());
   if (parts <= 1) {
     std::fill(fxv.begin(), fxv.end(), 0.0);
     std::fill(fyv.begin(), fyv.end(), 0.0);
-    return loop_rows<Law, kBridges, kCommit, kEnergy>(0, n, x, y, fxv.data(), fyv.data(), list, box,
-                                                      sp, bridge, scale, events);
+    return loop_rows<Law, kBridges, kCommit, kEnergy>(0, n, x, y, fxv.data(), fyv.data(), list,
+                                                      flag, box, sp, bridge, scale, events);
   }
   // Scratch of the calling thread; bound to references here because inside the parallel
   // region the name of a thread_local would mean each worker's own (empty) copy.
@@ -155,7 +156,7 @@ PairForceSums loop(const std::vector<double>& xv, const std::vector<double>& yv,
       std::fill(fy, fy + n, 0.0);
       const PartRange rows = part_range(n, parts, p);
       part_sums[p] = loop_rows<Law, kBridges, kCommit, kEnergy>(
-          rows.begin, rows.end, x, y, fx, fy, list, box, sp, bridge, scale,
+          rows.begin, rows.end, x, y, fx, fy, list, flag, box, sp, bridge, scale,
           events != nullptr ? &part_events[p] : nullptr);
     }
 #pragma omp for schedule(static, 1)

@@ -5,7 +5,7 @@
 namespace wetsim {
 
 void FullNeighbourList::sync(const NeighbourList& half) {
-  if (built_from_ == half.generation() && !row_start_.empty()) return;
+  if (built_from_ == half.generation() && !row_end_.empty()) return;
   static const std::uint32_t kNoRows[1] = {0};  // a list never built: no rows
   const std::uint32_t* hs = half.row_start().empty() ? kNoRows : half.row_start().data();
   const std::int32_t* hp = half.partner().data();
@@ -17,19 +17,25 @@ void FullNeighbourList::sync(const NeighbourList& half) {
   for (std::size_t i = 0; i < n; ++i) {
     for (std::uint32_t k = hs[i]; k < hs[i + 1]; ++k) ++fill_[hp[k] + 1];
   }
-  row_start_.resize(n + 1);
+  row_start_.resize(n);
+  row_end_.resize(n);
   upper_start_.resize(n);
-  row_start_[0] = 0;
+  std::uint32_t next = 0;
+  size_ = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    upper_start_[i] = row_start_[i] + fill_[i + 1];
-    row_start_[i + 1] = upper_start_[i] + (hs[i + 1] - hs[i]);
+    const std::uint32_t count = fill_[i + 1] + (hs[i + 1] - hs[i]);
+    row_start_[i] = next;
+    upper_start_[i] = next + fill_[i + 1];
+    row_end_[i] = next + count;
+    next += (count + kGroup - 1) / kGroup * kGroup;
+    size_ += count;
   }
-  size_ = row_start_[n];
-  partner_.assign(size_ + kTailPad, 0);
-  kind_.assign(size_ + kTailPad, 0);
-  bridge_.assign(size_ + kTailPad, 0);
-  half_slot_.assign(size_ + kTailPad, 0);
-  std::copy(row_start_.begin(), row_start_.end() - 1, fill_.begin());  // lower cursors
+  // Padding entries: partner 0, kind 0, no bridge; a kernel's masks never let them count.
+  partner_.assign(next, 0);
+  kind_.assign(next, 0);
+  bridge_.assign(next, 0);
+  half_slot_.assign(next, 0);
+  std::copy(row_start_.begin(), row_start_.end(), fill_.begin());  // lower cursors
   // Rows j ascending, so each row's lower part comes out ascending.
   for (std::size_t j = 0; j < n; ++j) {
     std::uint32_t up = upper_start_[j];

@@ -24,23 +24,27 @@ class FullNeighbourList {
   // Rebuilds from `half` if it changed since the last call.
   void sync(const NeighbourList& half);
 
-  std::size_t rows() const { return row_start_.empty() ? 0 : row_start_.size() - 1; }
+  std::size_t rows() const { return row_end_.size(); }
+  // Row i is [row_start()[i], row_end()[i]); its first partner above i is at upper_start()[i].
+  // Rows start at multiples of kGroup: a lane group never reaches into another row, whose
+  // flags another thread may be writing.
   const std::uint32_t* row_start() const { return row_start_.data(); }
-  const std::uint32_t* upper_start() const { return upper_start_.data(); }  // first j > i
+  const std::uint32_t* row_end() const { return row_end_.data(); }
+  const std::uint32_t* upper_start() const { return upper_start_.data(); }
   const std::int32_t* partner() const { return partner_.data(); }
   const std::uint8_t* kind() const { return kind_.data(); }
   std::uint8_t* bridge() { return bridge_.data(); }
   const std::uint32_t* half_slot() const { return half_slot_.data(); }  // the pair in `half`
-  std::size_t size() const { return size_; }
+  std::size_t size() const { return size_; }  // entries, padding not counted
 
-  // Entries past the last row, so that a kernel may read a whole lane group at a row's end
-  // (the lanes beyond the row are masked, never used).
-  static constexpr std::size_t kTailPad = 16;
+  // The widest lane group of a kernel: rows are padded to a multiple of it, and a group may
+  // read its padding (masked lanes, never used).
+  static constexpr std::uint32_t kGroup = 8;
 
  private:
   std::uint64_t built_from_ = 0;  // generation of the half list this was built from
   std::size_t size_ = 0;
-  std::vector<std::uint32_t> row_start_, upper_start_, half_slot_, fill_;
+  std::vector<std::uint32_t> row_start_, row_end_, upper_start_, half_slot_, fill_;
   std::vector<std::int32_t> partner_;
   std::vector<std::uint8_t> kind_, bridge_;
 };
