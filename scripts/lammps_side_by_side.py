@@ -475,6 +475,9 @@ def main():
     ap.add_argument("--repeat", type=int, default=3,
                     help="timing runs per code, taking turns; the fastest of each is compared")
     args = ap.parse_args()
+    bad = [k for k in args.pair_kernels if k not in ("half", "full")]
+    if bad or not args.pair_kernels:
+        ap.error(f"--pair-kernels: {','.join(bad) or 'empty'} (allowed: half, full)")
     args.wetsim = os.path.abspath(args.wetsim)
     args.out = os.path.abspath(args.out)
     os.makedirs(os.path.join(args.out, "lammps"), exist_ok=True)

@@ -68,8 +68,11 @@ def main():
     ap.add_argument("--time-to-answer", default=os.path.join(docs, "time_to_answer.txt"))
     ap.add_argument("--out", default=os.path.join(docs, "speed_vs_error.png"))
     args = ap.parse_args()
-    ladder = read_ladder(args.ladder)
-    bench = read_time_to_answer(args.time_to_answer)
+    try:
+        ladder = read_ladder(args.ladder)
+        bench = read_time_to_answer(args.time_to_answer)
+    except (OSError, KeyError, ValueError) as e:  # missing file, missing column, bad number
+        sys.exit(f"speed_vs_error: cannot read {args.ladder} / {args.time_to_answer}: {e!r}")
     if not ladder or not bench:
         sys.exit(f"speed_vs_error: no rows in {args.ladder} or {args.time_to_answer}")
     sizes = sorted({r["L"] for r in ladder})

@@ -109,20 +109,22 @@ void rows(PairKernelLanes lanes, double exponent, bool bridges, const Rows& r, s
 
 PairKernelLanes pair_kernel_lanes() {
   static const PairKernelLanes lanes = [] {
-    __builtin_cpu_init();
-    const bool avx512 = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
-                        __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq");
-    const bool avx2 = __builtin_cpu_supports("avx2");
-    PairKernelLanes best = avx512 ? PairKernelLanes::kAvx512
-                           : avx2 ? PairKernelLanes::kAvx2
-                                  : PairKernelLanes::kScalar;
-    const char* forced = std::getenv("WETSIM_PAIR_LANES");
-    if (forced != nullptr && std::strcmp(forced, "scalar") == 0) best = PairKernelLanes::kScalar;
-    if (forced != nullptr && std::strcmp(forced, "avx2") == 0 && avx2 &&
-        best == PairKernelLanes::kAvx512) {
-      best = PairKernelLanes::kAvx2;
+    PairKernelLanes best = PairKernelLanes::kScalar;
+    for (PairKernelLanes l : {PairKernelLanes::kAvx512, PairKernelLanes::kAvx2}) {
+      if (cpu_has_lanes(l)) {
+        best = l;
+        break;
+      }
     }
-    return best;
+    const char* forced = std::getenv("WETSIM_PAIR_LANES");
+    if (forced == nullptr || *forced == '\0') return best;
+    // Only narrower: the lanes named, where they are narrower than the CPU's widest.
+    if (std::strcmp(forced, "scalar") == 0) return PairKernelLanes::kScalar;
+    if (std::strcmp(forced, "avx2") == 0) {
+      return best == PairKernelLanes::kAvx512 ? PairKernelLanes::kAvx2 : best;
+    }
+    throw std::runtime_error(std::string("WETSIM_PAIR_LANES: unknown value \"") + forced +
+                             "\" (allowed: avx2, scalar; unset for the CPU's widest lanes)");
   }();
   return lanes;
 }

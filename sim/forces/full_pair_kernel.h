@@ -22,7 +22,8 @@ namespace wetsim {
 enum class PairKernelLanes { kScalar, kAvx2, kAvx512 };
 
 // The widest lanes this CPU runs: AVX-512 (F, BW, VL and DQ), else AVX2, else scalar; or the
-// narrower build WETSIM_PAIR_LANES names ("avx2" or "scalar", to time or test it here).
+// narrower build WETSIM_PAIR_LANES names ("avx2" or "scalar", to time or test it here; any
+// other value throws std::runtime_error naming the variable).
 PairKernelLanes pair_kernel_lanes();
 bool cpu_has_lanes(PairKernelLanes lanes);
 const char* lanes_name(PairKernelLanes lanes);
