@@ -25,6 +25,9 @@ target_link_libraries(wetsim PRIVATE sim CLI11::CLI11)
 # headers start from: not this file's.)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/forces/full_pair_rows_avx512.cpp
   PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-ffp-contract=off;-Wno-maybe-uninitialized")
+# `wetsim bench floor`'s AVX-512 loops, built as those rows are.
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/tools/arithmetic_floor_avx512.cpp
+  PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-ffp-contract=off;-Wno-maybe-uninitialized")
 # Its AVX2 rows likewise, for CPUs without AVX-512 (AVX2 alone: no FMA either).
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/forces/full_pair_rows_avx2.cpp
   PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off;-Wno-maybe-uninitialized")

@@ -5,6 +5,7 @@
 //   wetsim spec SPEC.json | --batch    canonical spec, hash (the run id), disks, planned steps
 //   wetsim bench                       particle-steps per second
 //   wetsim bench checkpoint            checkpoint write time against run.h5 size
+//   wetsim bench floor                 the pair law's arithmetic alone, per pair and lane group
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,7 @@
 #include "io/run_folder.h"
 #include "spec/spec_json.h"
 #include "tools/accuracy_ladder.h"
+#include "tools/arithmetic_floor.h"
 #include "tools/bench.h"
 #include "tools/checkpoint_bench.h"
 #include "tools/inspect.h"
@@ -108,6 +110,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   ckpt->add_option("--dir", copt.dir, "folder for the scratch file");
 
+  auto* floor_cmd = bench_cmd->add_subcommand(
+      "floor", "the a = 1/2 pair law's arithmetic alone on this CPU: the floor under the kernels");
+  ArithmeticFloorOptions fopt;
+  floor_cmd->add_option("--seconds", fopt.seconds, "timed seconds per measurement and turn")
+      ->check(CLI::Range(0.01, 60.0));
+  floor_cmd->add_option("--repeats", fopt.repeats, "turns; the best is printed")
+      ->check(CLI::Range(1, 100));
+
   CLI11_PARSE(app, argc, argv);
 
   try {
@@ -145,6 +155,7 @@ int main(int argc, char** argv) {
       return accuracy_ladder(lopt);
     }
     if (*ckpt) return checkpoint_bench(copt);
+    if (*floor_cmd) return arithmetic_floor(fopt);
     if (*bench_cmd) return bench(bopt);
   } catch (const SpecError& e) {
     std::cerr << "wetsim: " << e.what() << "\n";
