@@ -17,20 +17,13 @@ import argparse
 import csv
 import json
 import os
-import subprocess
 import sys
+
+from study_results import study_results
 
 
 def runs_of(wetsweep, db, study):
-    try:
-        p = subprocess.run([wetsweep, "--db", db, "results", study, "--json"],
-                           capture_output=True, text=True)
-    except OSError as e:
-        sys.exit(f"arrest_times: cannot run {wetsweep}: {e.strerror} (build it, or give --wetsweep)")
-    if p.returncode != 0:
-        sys.exit(f"arrest_times: {wetsweep} results {study} failed (exit {p.returncode}): "
-                 f"{(p.stderr or p.stdout).strip()}")
-    return json.loads(p.stdout[p.stdout.index("{"):])
+    return study_results("arrest_times", wetsweep, db, study)
 
 
 def main():

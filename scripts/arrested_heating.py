@@ -22,24 +22,16 @@ import csv
 import json
 import math
 import os
-import subprocess
 import sys
 
 import h5py
 import numpy as np
 
+from study_results import study_results
+
 
 def runs_of(wetsweep, db, study):
-    try:
-        p = subprocess.run([wetsweep, "--db", db, "results", study, "--json"],
-                           capture_output=True, text=True)
-    except OSError as e:
-        sys.exit(f"arrested_heating: cannot run {wetsweep}: {e.strerror} (build it, or give "
-                 "--wetsweep)")
-    if p.returncode != 0:
-        sys.exit(f"arrested_heating: {wetsweep} results {study} failed (exit {p.returncode}): "
-                 f"{(p.stderr or p.stdout).strip()}")
-    return json.loads(p.stdout[p.stdout.index("{"):])["runs"]
+    return study_results("arrested_heating", wetsweep, db, study)["runs"]
 
 
 def series(path):
