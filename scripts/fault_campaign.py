@@ -150,16 +150,55 @@ def processes_under(folder):
     return [int(p) for p in out.split()]
 
 
+def tail(path, chars=1500):
+    try:
+        with open(path, errors="replace") as f:
+            return f.read()[-chars:]
+    except OSError as e:
+        return f"({path}: {e.strerror})"
+
+
+def stuck_report(args, got_db, cmd, proc, err_path, seconds):
+    """What a round that ran past --round-limit was doing: logged, so a hang is diagnosed from
+    the test's output instead of ending in ctest's timeout with nothing to show."""
+    log(f"  round still running after {seconds:.0f} s (--round-limit {args.round_limit:g}): "
+        f"{' '.join(cmd[-2:])} pid {proc.pid} {'alive' if proc.poll() is None else 'exited'}")
+    log("  its stderr (tail):\n" + tail(err_path))
+    ps = subprocess.run(["pgrep", "-af", "wets"], capture_output=True, text=True, errors="replace")
+    log("  processes:\n" + ps.stdout)
+    st = subprocess.run(wetsweep(args, got_db, "status"), capture_output=True, text=True,
+                        errors="replace", timeout=60)
+    log("  wetsweep status:\n" + st.stdout[-2000:] + st.stderr[-500:])
+
+
 def kill_round(args, rng, studies, got_db, kills, total_before):
-    """One campaign store driven to the end under kills; returns False if a command failed."""
+    """One campaign store driven to the end under kills; returns False if a command failed, a
+    resume kept failing or the round ran past --round-limit."""
     got_runs = os.path.dirname(got_db)
+    os.makedirs(got_runs, exist_ok=True)
     queue = [wetsweep(args, got_db, "launch", p) for p in studies]
     t0 = time.time()
+    failed_resumes = 0  # resumes in a row that exited 1 with no kill between them
+    attempt = 0
     while True:
         cmd = queue[0] if queue else wetsweep(args, got_db, "resume")
-        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                                errors="replace")
+        attempt += 1
+        err_path = os.path.join(got_runs, f"driver{attempt}.stderr")  # kept for a post-mortem
+        err_file = open(err_path, "w")
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=err_file)
+        killed = False
         while True:
+            if time.time() - t0 > args.round_limit:
+                stuck_report(args, got_db, cmd, proc, err_path, time.time() - t0)
+                proc.kill()
+                proc.wait()
+                for pid in processes_under(got_runs):
+                    try:
+                        os.kill(pid, signal.SIGKILL)
+                    except ProcessLookupError:
+                        pass
+                err_file.close()
+                return False
             want_more = sum(kills.values()) < args.kills
             delay = rng.uniform(0.1, 1.5 * args.scale)
             target = rng.choice(["driver", "worker", "worker", "all"])
@@ -168,15 +207,22 @@ def kill_round(args, rng, studies, got_db, kills, total_before):
             except subprocess.TimeoutExpired:
                 pass
             if proc.poll() is not None:
-                err = proc.stderr.read()
+                err_file.close()
                 if proc.returncode != 0:
-                    log(f"  {' '.join(cmd[-2:])} exited {proc.returncode}: {err.strip()[-400:]}")
+                    log(f"  {' '.join(cmd[-2:])} exited {proc.returncode}: "
+                        f"{tail(err_path, 400).strip()}")
                     if proc.returncode != 1:  # 1: failed runs (reported by the checks)
                         return False
                 if queue:
                     queue.pop(0)
                 elif proc.returncode == 0:
                     return True
+                else:
+                    failed_resumes = 0 if killed else failed_resumes + 1
+                    if failed_resumes >= 2:  # the same failure again: resuming will not end it
+                        log(f"  resume exited 1 twice with no kill between: a run failed for good "
+                            f"(stderr in {err_path})")
+                        return False
                 break
             if not want_more:
                 continue  # enough kills: let it finish
@@ -188,6 +234,7 @@ def kill_round(args, rng, studies, got_db, kills, total_before):
                 pid = rng.choice(sorted(pids))
                 os.kill(pid, signal.SIGKILL)
                 kills["worker"] += 1
+                killed = True
                 log(f"  kill {n:3d} at {time.time() - t0:6.1f} s: SIGKILL worker {pid}")
                 continue
             os.kill(proc.pid, signal.SIGKILL)
@@ -198,7 +245,9 @@ def kill_round(args, rng, studies, got_db, kills, total_before):
                     except ProcessLookupError:
                         pass
             proc.wait()
+            err_file.close()
             kills[target] += 1
+            failed_resumes = 0
             log(f"  kill {n:3d} at {time.time() - t0:6.1f} s: SIGKILL {target} "
                 f"(during {' '.join(cmd[-2:]) if queue else 'resume'})")
             break
@@ -524,6 +573,9 @@ def main():
     ap.add_argument("--scale", type=float, default=1.0, help="kill: the studies' durations times this")
     ap.add_argument("--backend", choices=["local", "slurm"], default="local",
                     help="kill: the campaign's backend (the reference always runs locally)")
+    ap.add_argument("--round-limit", type=float, default=240,
+                    help="kill: seconds a round may take before it is reported stuck, with what "
+                         "it was doing (the processes, the store's status, the driver's stderr)")
     ap.add_argument("--interruptions", type=int, default=50)
     ap.add_argument("--flips", type=int, default=50, help="corrupt: flips per file kind")
     ap.add_argument("--tau", type=float, default=1e5)

@@ -57,7 +57,7 @@ double seconds_of(Measurement& m) {
 
 int arithmetic_floor(const ArithmeticFloorOptions& opt) {
   Rng rng(12345);
-  std::vector<double> r2(8 * kGroups), x(4096), y(4096);
+  std::vector<double> r2(8 * kGroups), x(1024), y(1024);  // x, y: 16 KB, as L = 40's disks
   std::vector<int> partner(8 * kGroups);
   for (double& v : r2) v = 0.8 + 0.2 * rng.uniform();
   for (std::size_t k = 0; k < x.size(); ++k) {
@@ -67,8 +67,7 @@ int arithmetic_floor(const ArithmeticFloorOptions& opt) {
   // Partners as a row of a spatially sorted list has them: near the row's own index.
   for (int g = 0; g < kGroups; ++g) {
     for (int l = 0; l < 8; ++l) {
-      const int i = (g * 16) % 4000;
-      partner[8 * g + l] = std::min<int>(4095, i + static_cast<int>(32 * rng.uniform()));
+      partner[8 * g + l] = std::min<int>(1023, 4 * g + static_cast<int>(32 * rng.uniform()));
     }
   }
   const bool avx512 = cpu_has_lanes(PairKernelLanes::kAvx512);
