@@ -13,7 +13,8 @@
 namespace wetsim {
 namespace {
 
-constexpr double kSigma = 1.05, kC = 35.0;  // the loops' constants
+using floor_kernels::kC;
+using floor_kernels::kSigma;
 constexpr int kGroups = 16;
 
 std::vector<double> r2_values() {

@@ -16,8 +16,7 @@ namespace wetsim {
 namespace floor_kernels {
 
 double scalar_law(const double* r2, int groups, long reps) {
-  constexpr double kSigma = 1.05, kC = 35.0;  // as the AVX-512 loops
-  double acc[4] = {0, 0, 0, 0};               // four accumulators: no add chain
+  double acc[4] = {0, 0, 0, 0};  // four accumulators: no add chain
   const int n = 8 * groups;
   for (long k = 0; k < reps; ++k) {
     for (int p = 0; p + 3 < n; p += 4) {

@@ -15,6 +15,10 @@ struct ArithmeticFloorOptions {
 int arithmetic_floor(const ArithmeticFloorOptions& opt);
 
 namespace floor_kernels {
+// The law's constants in every loop: about a small-large pair of the run's C = 100
+// (C_ij = 35) at a contact distance the r^2 values in (0.8, 1) all overlap.
+inline constexpr double kSigma = 1.05, kC = 35.0;
+
 // Each returns a sum of what it computed (so that nothing is optimised away) after `reps`
 // passes over `groups` groups of 8 lanes. r2 holds 8 * groups values in (0.8, 1); partner
 // 8 * groups indices into x, y.

@@ -8,8 +8,6 @@
 namespace wetsim::floor_kernels {
 namespace {
 
-constexpr double kSigma = 1.05, kC = 35.0;
-
 double total(__m512d a) { return _mm512_reduce_add_pd(a); }
 
 __m512d law(__m512d r2, __m512d sigma, __m512d C) {
