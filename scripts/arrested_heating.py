@@ -86,10 +86,13 @@ def main():
     if not rows:
         sys.exit(f"arrested_heating: no finished runs of {args.study} in {args.db}")
     if args.csv:
-        with open(args.csv, "w", newline="") as f:
-            wr = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-            wr.writeheader()
-            wr.writerows(rows)
+        try:
+            with open(args.csv, "w", newline="") as f:
+                wr = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+                wr.writeheader()
+                wr.writerows(rows)
+        except OSError as e:
+            sys.exit(f"arrested_heating: --csv {args.csv}: {e.strerror}")
     groups = {}
     for r in rows:
         groups.setdefault((r["a"], r["L"]), {}).setdefault(r["dt"], []).append(r)

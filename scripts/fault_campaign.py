@@ -150,6 +150,15 @@ def processes_under(folder):
     return [int(p) for p in out.split()]
 
 
+def kill_all_under(folder):
+    """SIGKILL every wetsim process working in a folder under `folder`."""
+    for pid in processes_under(folder):
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except ProcessLookupError:
+            pass
+
+
 def tail(path, chars=1500):
     try:
         with open(path, errors="replace") as f:
@@ -166,9 +175,12 @@ def stuck_report(args, got_db, cmd, proc, err_path, seconds):
     log("  its stderr (tail):\n" + tail(err_path))
     ps = subprocess.run(["pgrep", "-af", "wets"], capture_output=True, text=True, errors="replace")
     log("  processes:\n" + ps.stdout)
-    st = subprocess.run(wetsweep(args, got_db, "status"), capture_output=True, text=True,
-                        errors="replace", timeout=60)
-    log("  wetsweep status:\n" + st.stdout[-2000:] + st.stderr[-500:])
+    try:
+        st = subprocess.run(wetsweep(args, got_db, "status"), capture_output=True, text=True,
+                            errors="replace", timeout=60)
+        log("  wetsweep status:\n" + st.stdout[-2000:] + st.stderr[-500:])
+    except subprocess.TimeoutExpired:
+        log("  wetsweep status: no answer within 60 s")
 
 
 def kill_round(args, rng, studies, got_db, kills, total_before):
@@ -192,11 +204,7 @@ def kill_round(args, rng, studies, got_db, kills, total_before):
                 stuck_report(args, got_db, cmd, proc, err_path, time.time() - t0)
                 proc.kill()
                 proc.wait()
-                for pid in processes_under(got_runs):
-                    try:
-                        os.kill(pid, signal.SIGKILL)
-                    except ProcessLookupError:
-                        pass
+                kill_all_under(got_runs)
                 err_file.close()
                 return False
             want_more = sum(kills.values()) < args.kills
@@ -239,11 +247,7 @@ def kill_round(args, rng, studies, got_db, kills, total_before):
                 continue
             os.kill(proc.pid, signal.SIGKILL)
             if target == "all":
-                for pid in processes_under(got_runs):
-                    try:
-                        os.kill(pid, signal.SIGKILL)
-                    except ProcessLookupError:
-                        pass
+                kill_all_under(got_runs)
             proc.wait()
             err_file.close()
             kills[target] += 1
@@ -334,7 +338,7 @@ def kill_campaign(args):
         before = sum(kills.values())
         log(f" round {rounds}: {got_db}")
         if not kill_round(args, rng, studies, got_db, kills, before):
-            problems.append(f"round {rounds}: a command failed")
+            problems.append(f"round {rounds}: a command failed, or the round ran past --round-limit (above)")
             break
         log(f"  round {rounds} done after {sum(kills.values()) - before} kills")
         problems += [f"round {rounds}: {p}" for p in check_round(args, names, ref_db, got_db)]
@@ -573,15 +577,20 @@ def main():
     ap.add_argument("--scale", type=float, default=1.0, help="kill: the studies' durations times this")
     ap.add_argument("--backend", choices=["local", "slurm"], default="local",
                     help="kill: the campaign's backend (the reference always runs locally)")
-    ap.add_argument("--round-limit", type=float, default=240,
+    ap.add_argument("--round-limit", type=float,
                     help="kill: seconds a round may take before it is reported stuck, with what "
-                         "it was doing (the processes, the store's status, the driver's stderr)")
+                         "it was doing (the processes, the store's status, the driver's stderr); "
+                         "default 240 x --scale")
     ap.add_argument("--interruptions", type=int, default=50)
     ap.add_argument("--flips", type=int, default=50, help="corrupt: flips per file kind")
     ap.add_argument("--tau", type=float, default=1e5)
     ap.add_argument("--every", type=float, default=2.0, help="checkpoint interval of the interrupted run (s)")
     ap.add_argument("--mean-gap", type=float, default=8.0, help="mean seconds between interruptions")
     args = ap.parse_args()
+    if args.round_limit is None:
+        args.round_limit = 240 * args.scale
+    if not args.round_limit > 0:
+        ap.error(f"--round-limit {args.round_limit:g}: give a positive number of seconds")
     args.wetsim = os.path.abspath(os.path.join(args.build, "sim", "wetsim"))
     args.wetsweep = os.path.abspath(os.path.join(args.build, "sweep", "wetsweep"))
     if args.fresh and os.path.isdir(args.work):
