@@ -1,10 +1,11 @@
 # The driver: studies -> runs, local workers, resume, reports. It uses the store and launches
 # wetsim as separate processes; it links nothing of sim/.
 # One folder per room, lowest first (docs/architecture.md, "The parts"): study (definitions,
-# expansion, wetsim's verdict on the specs, registration), plans (adaptive plans), driver
+# expansion, wetsim's verdict on the specs, registration), estimate (F_s from trials: the threshold
+# model, its intervals, survival curves), plans (adaptive plans), driver
 # (launch, resume, the session, workers, ingest), report (results, collapse, figures).
 # Includes name the room: "study/study.h".
-set(SWEEP_ROOMS study plans driver report)
+set(SWEEP_ROOMS study estimate plans driver report)
 set(SWEEP_SOURCES)
 foreach(room ${SWEEP_ROOMS})
   file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)

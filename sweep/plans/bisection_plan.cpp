@@ -102,8 +102,7 @@ class BisectionPlan final : public AdaptivePlan {
     std::vector<double> next;
     std::vector<const BisectionTrial*> extend;  // fluid trials to run twice as long
     if (trials.empty()) {
-      next = {on_grid(b.low, b.tolerance), on_grid(b.high, b.tolerance)};
-      for (double x : cuts(b.low, b.high, c.trials_per_round, b.tolerance)) next.push_back(x);
+      next = first_trials(b.low, b.high, b.tolerance, c.trials_per_round);
     } else {
       // Fluid below an arrested force only says "not arrested yet": extend it first.
       const double top_arrested =
@@ -261,6 +260,12 @@ BisectionStep next_trials(const std::vector<double>& arrested, const std::vector
   s.next.erase(std::unique(s.next.begin(), s.next.end()), s.next.end());
   if (s.next.empty()) s.closed = true;  // the grid cannot cut it finer
   return s;
+}
+
+std::vector<double> first_trials(double low, double high, double tolerance, int k) {
+  std::vector<double> next = {on_grid(low, tolerance), on_grid(high, tolerance)};
+  for (double x : cuts(low, high, k, tolerance)) next.push_back(x);
+  return next;
 }
 
 std::vector<double> fluid_to_extend(const std::vector<double>& arrested,

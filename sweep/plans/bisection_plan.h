@@ -33,6 +33,10 @@ struct BisectionStep {
 BisectionStep next_trials(const std::vector<double>& arrested, const std::vector<double>& fluid,
                           double tolerance, int k);
 
+// Round 0 of a chain: both ends of [low, high] and the k forces cutting it into k + 1 equal
+// parts, on the grid. Exposed for tests.
+std::vector<double> first_trials(double low, double high, double tolerance, int k);
+
 // Fluid forces (with the extensions their trials had) below the highest arrested force whose
 // trials may be extended once more: below F_s fluid is transient and arrest absorbing, so such
 // a trial only says "not arrested yet". Exposed for tests.

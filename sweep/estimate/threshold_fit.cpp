@@ -1,0 +1,267 @@
+// Maximum likelihood for the threshold model: the profile over sigma at each mu, its maximum,
+// and the interval where twice the loss stays within the cutoff. The likelihood may be flat
+// over a range of mu (every seed compatible with one threshold: sigma -> 0); F_s is then that
+// plateau's middle and the interval holds the plateau, so it is never narrower than the
+// brackets the seeds share.
+#include "estimate/threshold_fit.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+#include "estimate/threshold_likelihood.h"
+
+namespace wetsweep {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kChi2_1 = 3.841458820694124;  // 95 % of chi-square with one degree of freedom
+constexpr double kGolden = 0.6180339887498949;
+
+// Maximises f over [a, b] by a grid of n points, then golden section around the best.
+double maximise(const std::function<double(double)>& f, double a, double b, int n, int refine,
+                double* where) {
+  double best = -kInf, at = a;
+  int k_best = 0;
+  for (int k = 0; k < n; ++k) {
+    const double x = a + (b - a) * k / (n - 1);
+    const double v = f(x);
+    if (v > best) best = v, at = x, k_best = k;
+  }
+  double lo = a + (b - a) * std::max(0, k_best - 1) / (n - 1);
+  double hi = a + (b - a) * std::min(n - 1, k_best + 1) / (n - 1);
+  double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
+  double f1 = f(x1), f2 = f(x2);
+  for (int i = 0; i < refine; ++i) {
+    if (f1 >= f2) {
+      hi = x2, x2 = x1, f2 = f1, x1 = hi - kGolden * (hi - lo), f1 = f(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2, x2 = lo + kGolden * (hi - lo), f2 = f(x2);
+    }
+  }
+  for (auto [x, v] : {std::pair{x1, f1}, std::pair{x2, f2}}) {
+    if (v > best) best = v, at = x;
+  }
+  *where = at;
+  return best;
+}
+
+// Where f (decreasing away from x0 in direction dir) falls below `level`: bisection between x0
+// and the first of x0 + dir * step * 2^k that is below. +-inf if none within 2^12 steps.
+double crossing(const std::function<double(double)>& f, double x0, double dir, double step,
+                double level) {
+  double inside = x0, outside = x0;
+  bool found = false;
+  for (int k = 0; k <= 12; ++k) {
+    outside = x0 + dir * step * std::ldexp(1.0, k);
+    if (f(outside) < level) {
+      found = true;
+      break;
+    }
+    inside = outside;
+  }
+  if (!found) return dir * kInf;
+  for (int i = 0; i < 26; ++i) {  // to 2^-26 of the bracket found
+    const double mid = 0.5 * (inside + outside);
+    (f(mid) < level ? outside : inside) = mid;
+  }
+  return 0.5 * (inside + outside);
+}
+
+struct Problem {
+  std::vector<SeedData> seeds;
+  double scale = 1;  // of the forces tried
+  double lo_force = 0, hi_force = 0;
+  double log_sigma_lo = 0, log_sigma_hi = 0;
+};
+
+// max over sigma of log L(mu, sigma), sigma = 0 included; *sigma_at receives the maximiser.
+double profile_mu(const Problem& p, double mu, double* sigma_at = nullptr) {
+  double u = 0;
+  const double v = maximise([&](double us) { return log_likelihood(p.seeds, mu, std::exp(us)); },
+                            p.log_sigma_lo, p.log_sigma_hi, 12, 16, &u);
+  const double v0 = log_likelihood(p.seeds, mu, 0.0);
+  if (sigma_at) *sigma_at = v0 >= v ? 0.0 : std::exp(u);
+  return std::max(v, v0);
+}
+
+double profile_sigma(const Problem& p, double sigma, double mu_hint) {
+  double at = 0;
+  const double half = 2 * p.scale;
+  return maximise([&](double mu) { return log_likelihood(p.seeds, mu, sigma); }, mu_hint - half,
+                  mu_hint + half, 17, 24, &at);
+}
+
+void fall_back_to_brackets(ThresholdEstimate& e, const std::string& why) {
+  e.method = "brackets";
+  e.note = why;
+  double sum = 0, lo = kInf, hi = -kInf;
+  int n = 0;
+  for (const SeedBracket& b : e.brackets) {
+    if (!b.two_sided()) continue;
+    sum += 0.5 * (b.low + b.high);
+    lo = std::min(lo, b.low);
+    hi = std::max(hi, b.high);
+    ++n;
+  }
+  e.has_estimate = n > 0;
+  if (n > 0) {
+    e.Fs = sum / n;
+    e.Fs_low = lo;
+    e.Fs_high = hi;
+  }
+}
+
+}  // namespace
+
+double student_t975(int df) {
+  static constexpr std::array<double, 30> kTable = {
+      12.706205, 4.302653, 3.182446, 2.776445, 2.570582, 2.446912, 2.364624, 2.306004,
+      2.262157,  2.228139, 2.200985, 2.178813, 2.160369, 2.144787, 2.131450, 2.119905,
+      2.109816,  2.100922, 2.093024, 2.085963, 2.079614, 2.073873, 2.068658, 2.063899,
+      2.059539,  2.055529, 2.051831, 2.048407, 2.045230, 2.042272};
+  if (df < 1) return kInf;
+  if (df <= 30) return kTable[df - 1];
+  const double z = 1.959963984540054, v = df;  // Cornish-Fisher expansion beyond the table
+  return z + (z * z * z + z) / (4 * v) +
+         (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * v * v);
+}
+
+double likelihood_cutoff(int seeds) {
+  if (seeds < 2) return kInf;
+  const double t = student_t975(seeds - 1);
+  return seeds * std::log1p(t * t / (seeds - 1));
+}
+
+ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, double horizon,
+                                     const FitOptions& options) {
+  ThresholdEstimate e;
+  e.horizon = horizon;
+  e.brackets = seed_brackets(trials, horizon);
+  Problem p;
+  p.seeds = seed_data(trials, horizon);
+  e.seeds = static_cast<int>(p.seeds.size());
+  bool any_arrested = false, any_fluid = false;
+  p.lo_force = kInf;
+  p.hi_force = -kInf;
+  for (const SeedBracket& b : e.brackets) {
+    e.trials += b.trials;
+    any_arrested |= std::isfinite(b.low);
+    any_fluid |= std::isfinite(b.high) || b.non_monotone > 0;
+  }
+  for (const SeedData& s : p.seeds) {
+    p.lo_force = std::min(p.lo_force, s.cuts.front());
+    p.hi_force = std::max(p.hi_force, s.cuts.back());
+  }
+  if (e.seeds == 0) {
+    e.method = "brackets";
+    e.note = fmt::format("no trial answers at T = {:g} tau", horizon);
+    return e;
+  }
+  if (!any_arrested || !any_fluid) {
+    e.method = "brackets";
+    e.note = !any_arrested ? fmt::format("every trial flowed: F_s < {:.6g}", p.lo_force)
+                           : fmt::format("every trial arrested: F_s > {:.6g}", p.hi_force);
+    return e;
+  }
+  if (e.seeds == 1) {
+    fall_back_to_brackets(e, "one seed: its bracket (a spread over seeds needs two or more)");
+    return e;
+  }
+  p.scale = std::max(p.hi_force - p.lo_force, 0.05 * std::fabs(p.hi_force));
+  p.log_sigma_lo = std::log(1e-4 * p.scale);
+  p.log_sigma_hi = std::log(4 * p.scale);
+
+  // The maximum over mu, then the plateau around it (flat where sigma -> 0 fits every seed).
+  const auto prof = [&](double mu) { return profile_mu(p, mu); };
+  double mu_hat = 0;
+  const double ll_max = maximise(prof, p.lo_force - p.scale, p.hi_force + p.scale, 25, 30, &mu_hat);
+  const double step = 0.05 * p.scale;
+  double sigma_hat = 0;
+  profile_mu(p, mu_hat, &sigma_hat);
+  if (sigma_hat < 1e-3 * p.scale) {  // a plateau is possible only where sigma -> 0 fits
+    const double flat = ll_max - 1e-7;
+    const double plateau_lo = crossing(prof, mu_hat, -1, step, flat);
+    const double plateau_hi = crossing(prof, mu_hat, +1, step, flat);
+    if (std::isfinite(plateau_lo) && std::isfinite(plateau_hi)) {
+      mu_hat = 0.5 * (plateau_lo + plateau_hi);
+    }
+  }
+
+  const double level = ll_max - 0.5 * likelihood_cutoff(e.seeds);
+  const double low = crossing(prof, mu_hat, -1, step, level);
+  const double high = crossing(prof, mu_hat, +1, step, level);
+  if (!std::isfinite(low) || !std::isfinite(high)) {
+    fall_back_to_brackets(
+        e, fmt::format("the likelihood leaves F_s open on the {} side; the seeds' brackets",
+                       std::isfinite(low) ? "upper" : "lower"));
+    return e;
+  }
+  e.method = "profile likelihood";
+  e.has_estimate = true;
+  e.Fs = mu_hat;
+  e.Fs_low = low;
+  e.Fs_high = high;
+  // Never narrower than a bracket every seed shares.
+  bool shared = true;
+  for (const SeedBracket& b : e.brackets) {
+    shared &= b.two_sided() && b.low == e.brackets.front().low && b.high == e.brackets.front().high;
+  }
+  if (shared) {
+    e.Fs_low = std::min(e.Fs_low, e.brackets.front().low);
+    e.Fs_high = std::max(e.Fs_high, e.brackets.front().high);
+  }
+  profile_mu(p, mu_hat, &e.sigma);
+  e.has_sigma = true;
+  if (options.sigma_interval) {
+    // In log sigma; a lower end at the search floor is sigma = 0, an upper one at the ceiling
+    // is unbounded.
+    const double s_level = ll_max - 0.5 * kChi2_1;
+    const auto prof_s = [&](double u) { return profile_sigma(p, std::exp(u), mu_hat); };
+    const double u_hat = std::log(std::max(e.sigma, std::exp(p.log_sigma_lo)));
+    const double u_step = 0.25;
+    const double u_lo = crossing(prof_s, u_hat, -1, u_step, s_level);
+    const double u_hi = crossing(prof_s, u_hat, +1, u_step, s_level);
+    e.sigma_low = !std::isfinite(u_lo) || u_lo <= p.log_sigma_lo ? 0.0 : std::exp(u_lo);
+    e.sigma_high = !std::isfinite(u_hi) || u_hi >= p.log_sigma_hi ? kInf : std::exp(u_hi);
+  } else {
+    e.sigma_low = 0;
+    e.sigma_high = kInf;
+  }
+  return e;
+}
+
+HorizonEstimates estimate_over_horizons(const std::vector<ThresholdTrial>& trials,
+                                        const FitOptions& options) {
+  HorizonEstimates h;
+  for (const ThresholdTrial& t : trials) h.T_max = std::max(h.T_max, t.length);
+  if (h.T_max <= 0) return h;
+  for (double div : {8.0, 4.0, 2.0, 1.0}) {
+    ThresholdEstimate e = estimate_threshold(trials, h.T_max / div, options);
+    if (div == 1.0 || (e.seeds >= 2 && e.method == "profile likelihood"))
+      h.at.push_back(std::move(e));
+  }
+  const ThresholdEstimate& last = h.at.back();
+  const ThresholdEstimate* half = nullptr;
+  for (const ThresholdEstimate& e : h.at) {
+    if (e.horizon == h.T_max / 2) half = &e;
+  }
+  if (last.has_estimate && half && half->has_estimate) {
+    const double moved = last.Fs - half->Fs;
+    const double half_width = 0.5 * (last.Fs_high - last.Fs_low);
+    if (std::fabs(moved) > half_width) {
+      h.converged = false;
+      h.convergence_note = fmt::format(
+          "not converged in T: F_s moved by {:+.3g} ({:+.1f} %) from T = {:g} to {:g} tau, more "
+          "than its half-interval {:.3g}",
+          moved, 100 * moved / last.Fs, h.T_max / 2, h.T_max, half_width);
+    }
+  }
+  return h;
+}
+
+}  // namespace wetsweep

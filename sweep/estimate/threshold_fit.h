@@ -1,0 +1,56 @@
+// F_s of a state point as an estimate over all its protocol-I trials (docs/estimating_Fs.md):
+// the threshold model of threshold_likelihood.h fitted by maximum likelihood, F_s = mu with a
+// 95 % profile-likelihood interval whose cutoff is calibrated to the number of seeds n (the
+// cutoff that makes the profile interval of a normal mean the Student-t interval when the
+// thresholds are seen exactly: n log(1 + t^2_{n-1} / (n - 1)), 3.84 as n grows), and sigma with
+// its own profile interval (cutoff 3.84). The interval narrows with seeds, not with trials of
+// one seed: more trials of one seed only pin that seed's theta_s.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "estimate/threshold_trials.h"
+
+namespace wetsweep {
+
+struct ThresholdEstimate {
+  double horizon = 0;  // tau: verdicts "arrested by T"
+  int seeds = 0, trials = 0;
+  std::vector<SeedBracket> brackets;
+  // "profile likelihood" when fitted; "brackets" when the fit is degenerate (one seed, no
+  // arrested or no fluid verdict, an interval the data leave open): then F_s is the mean of
+  // the two-sided brackets' midpoints, its interval their hull, and `note` says why.
+  std::string method;
+  std::string note;
+  bool has_estimate = false;  // false: not even a bracket (note says what is known)
+  double Fs = 0, Fs_low = 0, Fs_high = 0;
+  bool has_sigma = false;                           // fitted only
+  double sigma = 0, sigma_low = 0, sigma_high = 0;  // sigma_high may be +inf (unbounded)
+};
+
+struct FitOptions {
+  bool sigma_interval = true;  // the design's many fits need only F_s's interval
+};
+
+ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, double horizon,
+                                     const FitOptions& options = {});
+
+// The profile-likelihood cutoff for F_s at n seeds (infinite for n < 2).
+double likelihood_cutoff(int seeds);
+// Student t quantile t_{0.975, df}.
+double student_t975(int df);
+
+// F_s against trial length: estimates at T_max/8, /4, /2 and T_max (T_max the longest trial),
+// where the trials answer with at least two seeds, an arrested and a fluid verdict.
+struct HorizonEstimates {
+  double T_max = 0;
+  std::vector<ThresholdEstimate> at;  // in increasing T; the last is at T_max if present
+  // False when F_s(T_max) and F_s(T_max/2) differ by more than half F_s(T_max)'s interval.
+  bool converged = true;
+  std::string convergence_note;
+};
+HorizonEstimates estimate_over_horizons(const std::vector<ThresholdTrial>& trials,
+                                        const FitOptions& options = {});
+
+}  // namespace wetsweep

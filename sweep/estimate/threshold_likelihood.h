@@ -1,0 +1,51 @@
+// The threshold model's likelihood (docs/estimating_Fs.md, "The model"):
+//   theta_s ~ Normal(mu, sigma)  over seeds (packings) of one state point,
+//   a trial of seed s at force F arrests iff F < theta_s, except that with a small lapse
+//   probability q its verdict is the other one (a non-monotone seed is data, not an error).
+// Between two of a seed's sorted trial forces the verdicts it predicts are constant, so a
+// seed's likelihood is exact and cheap: sum over those intervals I_j of
+//   P(theta in I_j | mu, sigma) * (1-q)^(n - c_j) q^(c_j),   c_j = verdicts contradicting I_j.
+// sigma = 0 is a proper limit (every seed at mu), so complete separation is no singularity.
+#pragma once
+
+#include <vector>
+
+#include "estimate/threshold_trials.h"
+
+namespace wetsweep {
+
+// The lapse probability q: a few per cent of verdicts may contradict a seed's threshold
+// (fluid trials below an arrested one that their extensions did not resolve were about 1 in
+// 20 near F_s at L <= 120); small enough that one contradiction costs a seed ~ log(1/q).
+inline constexpr double kLapse = 0.02;
+
+// One seed's trials reduced to what the likelihood needs.
+struct SeedData {
+  std::int64_t seed = 0;
+  std::vector<double> cuts;          // the sorted distinct forces f_1 < ... < f_m
+  std::vector<int> contradicted;     // c_j for the m + 1 intervals (-inf, f_1), ..., [f_m, inf)
+  std::vector<double> lapse_weight;  // (q / (1 - q))^c_j
+  int trials = 0;
+};
+
+// The seeds' data at a horizon (trials that cannot answer there are left out); seeds with no
+// informative trial are dropped.
+std::vector<SeedData> seed_data(const std::vector<ThresholdTrial>& trials, double horizon);
+
+// log L(mu, sigma) summed over seeds, up to a constant; sigma >= 0.
+double log_likelihood(const std::vector<SeedData>& seeds, double mu, double sigma);
+
+// Mean and variance of theta_s given its own trials, under (mu, sigma): a mixture of
+// truncated normals over the intervals (the design's measure of what a seed still leaves open).
+struct Moments {
+  double mean = 0, variance = 0;
+};
+Moments conditional_theta(const SeedData& seed, double mu, double sigma);
+
+// The probability that a new trial of this seed at force F arrests, under (mu, sigma).
+double arrest_probability(const SeedData& seed, double F, double mu, double sigma);
+
+// Standard normal cumulative distribution.
+double normal_cdf(double z);
+
+}  // namespace wetsweep

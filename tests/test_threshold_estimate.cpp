@@ -1,0 +1,181 @@
+// The threshold estimate of F_s (sweep/estimate): exact values on small cases, the rules that
+// make its interval honest (never narrower than a shared bracket, narrowing with seeds and not
+// with trials of one seed, a degenerate fit said and replaced by the brackets), F_s against
+// trial length, and Kaplan-Meier against a hand computation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "estimate/survival.h"
+#include "estimate/threshold_fit.h"
+#include "estimate/threshold_likelihood.h"
+
+namespace wetsweep {
+namespace {
+
+ThresholdTrial arrested(std::int64_t seed, double F, double at, double length = 1000) {
+  return {seed, F, length, true, at};
+}
+ThresholdTrial fluid(std::int64_t seed, double F, double length = 1000) {
+  return {seed, F, length, false, -1};
+}
+
+// Seed s's trials bisecting [lo, hi] around a known threshold down to `width`.
+void bisect(std::vector<ThresholdTrial>& out, std::int64_t seed, double theta, double lo, double hi,
+            double width) {
+  out.push_back(arrested(seed, lo, 100));
+  out.push_back(fluid(seed, hi));
+  while (hi - lo > width) {
+    const double mid = 0.5 * (lo + hi);
+    if (mid < theta) {
+      out.push_back(arrested(seed, mid, 100));
+      lo = mid;
+    } else {
+      out.push_back(fluid(seed, mid));
+      hi = mid;
+    }
+  }
+}
+
+TEST(ThresholdEstimate, CutoffIsTheStudentTIntervalOfExactThresholds) {
+  EXPECT_NEAR(likelihood_cutoff(3), 3 * std::log1p(4.302653 * 4.302653 / 2), 1e-9);
+  EXPECT_NEAR(likelihood_cutoff(3), 6.984, 1e-3);
+  EXPECT_NEAR(likelihood_cutoff(8), 4.697, 1e-3);
+  EXPECT_NEAR(likelihood_cutoff(100000), 3.841, 1e-3);
+  EXPECT_TRUE(std::isinf(likelihood_cutoff(1)));
+  EXPECT_NEAR(student_t975(40), 2.021075, 5e-5);  // beyond the table: Cornish-Fisher
+}
+
+TEST(ThresholdEstimate, OneSeedFallsBackToItsBracketAndSaysSo) {
+  std::vector<ThresholdTrial> t = {arrested(1, 0.008, 200), fluid(1, 0.010), fluid(1, 0.012)};
+  const ThresholdEstimate e = estimate_threshold(t, 1000);
+  EXPECT_EQ(e.method, "brackets");
+  EXPECT_NE(e.note.find("one seed"), std::string::npos);
+  EXPECT_TRUE(e.has_estimate);
+  EXPECT_DOUBLE_EQ(e.Fs_low, 0.008);
+  EXPECT_DOUBLE_EQ(e.Fs_high, 0.010);
+  EXPECT_DOUBLE_EQ(e.Fs, 0.009);
+}
+
+TEST(ThresholdEstimate, CompleteSeparationOneSidedHasNoEstimate) {
+  std::vector<ThresholdTrial> t = {arrested(1, 0.008, 200), arrested(2, 0.010, 300)};
+  const ThresholdEstimate e = estimate_threshold(t, 1000);
+  EXPECT_FALSE(e.has_estimate);
+  EXPECT_NE(e.note.find("every trial arrested: F_s > 0.01"), std::string::npos);
+}
+
+TEST(ThresholdEstimate, SeedsSharingOneBracketGiveAtLeastThatBracket) {
+  std::vector<ThresholdTrial> t;
+  for (int s = 1; s <= 4; ++s) {
+    t.push_back(arrested(s, 0.00169, 300));
+    t.push_back(fluid(s, 0.00182));
+  }
+  const ThresholdEstimate e = estimate_threshold(t, 1000);
+  EXPECT_EQ(e.method, "profile likelihood");
+  EXPECT_LE(e.Fs_low, 0.00169);
+  EXPECT_GE(e.Fs_high, 0.00182);
+  EXPECT_NEAR(e.Fs, 0.5 * (0.00169 + 0.00182), 1e-7);
+  EXPECT_LT(e.sigma, 1e-5);  // every seed fits one threshold
+}
+
+TEST(ThresholdEstimate, IntervalNarrowsWithSeedsNotWithTrialsOfOneSeed) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> theta(0.009, 0.0005);
+  std::vector<double> thetas;
+  for (int s = 0; s < 16; ++s) thetas.push_back(theta(rng));
+  auto width = [&](int seeds, double tol, int extra_seed_depth) {
+    std::vector<ThresholdTrial> t;
+    for (int s = 0; s < seeds; ++s) {
+      bisect(t, s + 1, thetas[s], 0.006, 0.012,
+             s == 0 ? tol / std::ldexp(1.0, extra_seed_depth) : tol);
+    }
+    const ThresholdEstimate e = estimate_threshold(t, 1000);
+    EXPECT_EQ(e.method, "profile likelihood");
+    EXPECT_GT(e.Fs, e.Fs_low);
+    EXPECT_LT(e.Fs, e.Fs_high);
+    return e.Fs_high - e.Fs_low;
+  };
+  const double w4 = width(4, 1e-4, 0), w16 = width(16, 1e-4, 0);
+  EXPECT_LT(w16, 0.5 * w4);                  // four times the seeds: about half (t and sqrt(n))
+  const double w4_deep = width(4, 1e-4, 8);  // one seed pinned 256 times finer
+  EXPECT_GT(w4_deep, 0.8 * w4);
+}
+
+TEST(ThresholdEstimate, NonMonotoneSeedIsDataNotAnError) {
+  std::vector<ThresholdTrial> t;
+  bisect(t, 1, 0.0090, 0.006, 0.012, 2e-4);
+  bisect(t, 2, 0.0093, 0.006, 0.012, 2e-4);
+  bisect(t, 3, 0.0087, 0.006, 0.012, 2e-4);
+  t.push_back(fluid(3, 0.0070));  // below its arrested trials: one lapse
+  const ThresholdEstimate e = estimate_threshold(t, 1000);
+  EXPECT_EQ(e.method, "profile likelihood");
+  EXPECT_NEAR(e.Fs, 0.009, 0.0006);
+  int non_monotone = 0;
+  for (const SeedBracket& b : e.brackets) non_monotone += b.non_monotone;
+  EXPECT_EQ(non_monotone, 1);
+}
+
+TEST(ThresholdEstimate, LateArrestsMoveFsWithTrialLengthAndAreMarked) {
+  // At 500 tau half the seeds still flow at forces where they arrest by 1000: F_s(T) rises.
+  std::vector<ThresholdTrial> t;
+  for (int s = 1; s <= 6; ++s) {
+    t.push_back(arrested(s, 0.006, 100));
+    t.push_back(arrested(s, 0.008, 700 + 10 * s));  // arrests only after T_max / 2
+    t.push_back(fluid(s, 0.010));
+  }
+  const HorizonEstimates h = estimate_over_horizons(t);
+  EXPECT_DOUBLE_EQ(h.T_max, 1000);
+  ASSERT_GE(h.at.size(), 2u);
+  EXPECT_DOUBLE_EQ(h.at.back().horizon, 1000);
+  EXPECT_GT(h.at.back().Fs, 0.008);
+  EXPECT_FALSE(h.converged);
+  EXPECT_NE(h.convergence_note.find("not converged in T"), std::string::npos);
+}
+
+TEST(ThresholdEstimate, ConvergedWhenArrestsComeEarly) {
+  std::vector<ThresholdTrial> t;
+  for (int s = 1; s <= 6; ++s) {
+    t.push_back(arrested(s, 0.006 + 1e-4 * s, 50));
+    t.push_back(fluid(s, 0.0095 + 1e-4 * s));
+  }
+  const HorizonEstimates h = estimate_over_horizons(t);
+  EXPECT_TRUE(h.converged);
+  EXPECT_EQ(h.at.size(), 4u);  // T_max/8 ... T_max all answer
+}
+
+TEST(Survival, KaplanMeierByHand) {
+  // Arrests at 10, 30, 40; one trial censored (fluid) at 20.
+  std::vector<ThresholdTrial> t = {arrested(1, 0.01, 10), fluid(2, 0.01, 20), arrested(3, 0.01, 30),
+                                   arrested(4, 0.01, 40)};
+  const auto curves = survival_by_force(t);
+  ASSERT_EQ(curves.size(), 1u);
+  const auto& p = curves[0].points;
+  ASSERT_EQ(p.size(), 5u);
+  EXPECT_DOUBLE_EQ(p[1].S, 0.75);
+  EXPECT_EQ(p[2].censored, 1);
+  EXPECT_DOUBLE_EQ(p[2].S, 0.75);
+  EXPECT_DOUBLE_EQ(p[3].S, 0.375);
+  EXPECT_DOUBLE_EQ(p[4].S, 0.0);
+  // Greenwood at t = 10: d/(n(n-d)) = 1/12; band on log(-log S)
+  const double ls = std::log(0.75), half = 1.959963984540054 * std::sqrt(1.0 / 12) / -ls;
+  EXPECT_NEAR(p[1].low, std::exp(-std::exp(std::log(-ls) + half)), 1e-12);
+  EXPECT_NEAR(p[1].high, std::exp(-std::exp(std::log(-ls) - half)), 1e-12);
+  EXPECT_LT(p[1].low, 0.75);
+  EXPECT_GT(p[1].high, 0.75);
+}
+
+TEST(ThresholdLikelihood, ConditionalThetaOfABracketIsTheTruncatedNormal) {
+  std::vector<ThresholdTrial> t = {arrested(1, -1.0, 1), fluid(1, 1.0)};
+  const auto seeds = seed_data(t, 1000);
+  ASSERT_EQ(seeds.size(), 1u);
+  // N(0, 1) truncated to [-1, 1): mean 0, variance 1 - 2 phi(1) / (2 Phi(1) - 1) = 0.291125...
+  const Moments m = conditional_theta(seeds[0], 0.0, 1.0);
+  const double lapse_share = 1e-2;  // the lapse puts a little weight outside the bracket
+  EXPECT_NEAR(m.mean, 0.0, 1e-12);
+  EXPECT_NEAR(m.variance, 0.2911250, lapse_share * 5);
+  EXPECT_NEAR(arrest_probability(seeds[0], 0.0, 0.0, 1.0), 0.5, 1e-12);
+}
+
+}  // namespace
+}  // namespace wetsweep
