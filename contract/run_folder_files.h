@@ -33,6 +33,13 @@ inline constexpr const char* kWorkerLog = "worker.log";
 // folder runs (or resumes) the run by hand.
 inline constexpr const char* kSlurmScriptFile = "wetsim.sbatch";
 
+// The shared folder of prepared packings, beside the run folders (the driver passes
+// --prepared-dir <runs>/prepared to protocol-I and II runs): <preparation hash><suffix> holds
+// one packing at the end of its preparation, written by the first run that prepared it and
+// read by every later run of the same preparation (the trials of one seed).
+inline constexpr const char* kPreparedFolder = "prepared";
+inline constexpr const char* kPreparedSuffix = ".prepared.bin";
+
 // Every file that may hold a checkpoint, newest first.
 inline constexpr std::array<const char*, 3> kCheckpointFiles = {kCheckpointFile, kNewCheckpointFile,
                                                                 kPreviousCheckpointFile};

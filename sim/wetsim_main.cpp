@@ -43,6 +43,9 @@ int main(int argc, char** argv) {
   run->add_option("--continue-from", ropt.continue_from,
                   "a run folder whose final fixed step this run lengthens (at least doubles): "
                   "go on from its continuation.bin");
+  run->add_option("--prepared-dir", ropt.prepared_dir,
+                  "folder of prepared packings shared by runs of one preparation (protocol I "
+                  "or II): start from this spec's if it is there, else prepare and store it");
   run->add_option("--progress-every", ropt.progress_every,
                   "seconds between updates of DIR/progress.json (default 5)");
 

@@ -96,6 +96,11 @@ struct BisectionChain {
   double midpoint() const { return 0.5 * (low + high); }
 };
 
+// The chains of a sequential design (measurement "F_s_design") are its seeds; their key starts
+// with this. Their point's F_s comes from the threshold estimate over all of them, so the
+// point summaries leave them out (a midpoint per seed would mean nothing for a seed with one trial).
+inline constexpr std::string_view kDesignChainPrefix = "design/";
+
 struct BisectionTrial {
   std::string run_id;
   double F_e = 0;

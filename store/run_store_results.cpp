@@ -124,7 +124,8 @@ std::vector<PointValues> collect_points(const Db& db, std::int64_t study,
       p.state_point = c.state_point;
       it = points.end() - 1;
     }
-    it->Fs.push_back(c.midpoint());
+    // A design's seeds give their point no midpoint each (kDesignChainPrefix).
+    if (c.chain.rfind(kDesignChainPrefix, 0) != 0) it->Fs.push_back(c.midpoint());
   }
   return points;
 }

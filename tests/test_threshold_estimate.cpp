@@ -65,18 +65,31 @@ TEST(ThresholdEstimate, CompleteSeparationOneSidedHasNoEstimate) {
   EXPECT_NE(e.note.find("every trial arrested: F_s > 0.01"), std::string::npos);
 }
 
-TEST(ThresholdEstimate, SeedsSharingOneBracketGiveAtLeastThatBracket) {
+TEST(ThresholdEstimate, SeedsSharingOneBracketGiveThatBracket) {
   std::vector<ThresholdTrial> t;
   for (int s = 1; s <= 4; ++s) {
     t.push_back(arrested(s, 0.00169, 300));
     t.push_back(fluid(s, 0.00182));
   }
   const ThresholdEstimate e = estimate_threshold(t, 1000);
-  EXPECT_EQ(e.method, "profile likelihood");
-  EXPECT_LE(e.Fs_low, 0.00169);
-  EXPECT_GE(e.Fs_high, 0.00182);
-  EXPECT_NEAR(e.Fs, 0.5 * (0.00169 + 0.00182), 1e-7);
-  EXPECT_LT(e.sigma, 1e-5);  // every seed fits one threshold
+  EXPECT_EQ(e.method, "brackets");
+  EXPECT_NE(e.note.find("complete separation"), std::string::npos) << e.note;
+  EXPECT_DOUBLE_EQ(e.Fs_low, 0.00169);
+  EXPECT_DOUBLE_EQ(e.Fs_high, 0.00182);
+  EXPECT_NEAR(e.Fs, 0.5 * (0.00169 + 0.00182), 1e-12);
+}
+
+// One trial per seed, every arrested force below every fluid one (what an adaptive staircase
+// gives early on): the likelihood would give the gap between them as the interval, however
+// few the seeds; it is refused, and with no seed bracketed there is no estimate.
+TEST(ThresholdEstimate, SeparatedSingleTrialsGiveNoNarrowInterval) {
+  std::vector<ThresholdTrial> t = {arrested(1, 0.0075, 100), arrested(2, 0.0095, 300),
+                                   fluid(3, 0.00955),        fluid(4, 0.0096),
+                                   fluid(5, 0.0097),         fluid(6, 0.0100)};
+  const ThresholdEstimate e = estimate_threshold(t, 1000);
+  EXPECT_EQ(e.method, "brackets");
+  EXPECT_FALSE(e.has_estimate);
+  EXPECT_NE(e.note.find("complete separation"), std::string::npos) << e.note;
 }
 
 TEST(ThresholdEstimate, IntervalNarrowsWithSeedsNotWithTrialsOfOneSeed) {

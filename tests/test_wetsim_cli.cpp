@@ -197,6 +197,51 @@ TEST(WetsimCli, ExistingRunFolderIsNotOverwritten) {
 // continuation.bin ends with the run.h5 datasets and result.json of the 2D trial run from the
 // start; a spec that differs elsewhere is refused (exit 2); a corrupt continuation state only
 // costs time (the run starts from the beginning, with the same result).
+// Prepare once per seed: a trial that starts from the stored packing of its preparation (another
+// trial of the seed at another force stored it) is bit for bit the trial prepared afresh; a
+// damaged packing is named, the trial prepares afresh to the same bits and stores it again.
+TEST(WetsimCli, TrialFromThePreparedPackingEqualsTheTrialPreparedAfresh) {
+  const std::string dir = fresh_dir("cli_prepared");
+  RunSpec s = testing::small_ramp_spec("verlet");
+  ASSERT_EQ(s.preparation.protocol, "I");
+  ForcingStage st;
+  st.schedule = "fixed";
+  st.F_e = 0.012;
+  st.duration = 30;
+  st.early_stop = true;
+  st.arrested_time = 5;
+  s.forcing.stages = {st};
+  std::ofstream(dir + "/a.json") << spec_to_json(s).dump(2);
+  s.forcing.stages[0].F_e = 0.02;  // another trial of the same seed
+  std::ofstream(dir + "/b.json") << spec_to_json(s).dump(2);
+  const std::string prepared = dir + "/prepared", fresh = dir + "/fresh";
+  ASSERT_EQ(sh(kExe + " run " + dir + "/a.json --out " + fresh + " --quiet").rc, 0);
+  ASSERT_EQ(sh(kExe + " run " + dir + "/b.json --out " + dir + "/b --prepared-dir " + prepared)
+                .rc,
+            0);
+  std::vector<fs::path> files;
+  for (const auto& f : fs::directory_iterator(prepared)) files.push_back(f.path());
+  ASSERT_EQ(files.size(), 1u);
+  EXPECT_NE(files[0].filename().string().find(".prepared.bin"), std::string::npos);
+  Outcome o = sh(kExe + " run " + dir + "/a.json --out " + dir + "/a --prepared-dir " + prepared);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("starts from the prepared packing"), std::string::npos) << o.output;
+  expect_same_runs(dir + "/a", fresh);
+  {
+    std::fstream f(files[0], std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(300);
+    f.put('\x5a');
+  }
+  o = sh(kExe + " run " + dir + "/a.json --out " + dir + "/a2 --prepared-dir " + prepared);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find(files[0].filename().string()), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("preparing afresh"), std::string::npos) << o.output;
+  expect_same_runs(dir + "/a2", fresh);
+  o = sh(kExe + " run " + dir + "/a.json --out " + dir + "/a3 --prepared-dir " + prepared);
+  EXPECT_NE(o.output.find("starts from the prepared packing"), std::string::npos) << o.output;
+  expect_same_runs(dir + "/a3", fresh);
+}
+
 TEST(WetsimCli, ContinuedTrialEqualsTheLongerTrialRunStraight) {
   const std::string dir = fresh_dir("cli_continue");
   RunSpec s = testing::small_ramp_spec("verlet");

@@ -117,7 +117,7 @@ void Engine::after_step(const PairForceSums& sums) {
           if (temper_steps_ > 0) {
             s_.phase = Phase::kTemper;
           } else {
-            enter_forcing();
+            prepared();
           }
         } else if (s_.phase_step >= relax_max_steps_) {
           // Not a time-step problem: no smaller dt helps, so no dt is suggested.
@@ -144,7 +144,7 @@ void Engine::after_step(const PairForceSums& sums) {
       }
       break;
     case Phase::kTemper:
-      if (s_.phase_step >= temper_steps_) enter_forcing();
+      if (s_.phase_step >= temper_steps_) prepared();
       break;
     case Phase::kForcing:
       forcing_bookkeeping(sums);
@@ -152,6 +152,11 @@ void Engine::after_step(const PairForceSums& sums) {
     case Phase::kDone:
       break;
   }
+}
+
+void Engine::prepared() {
+  if (on_prepared_) on_prepared_(s_);
+  enter_forcing();
 }
 
 void Engine::check_guards(const PairForceSums& sums) {

@@ -37,6 +37,13 @@ class Engine {
   void initialise();  // fresh run from the spec's protocol (I, II, or snapshot: call below)
   void initialise_from_snapshot(const StoredSnapshot& snap);
   void restore(State s, const std::vector<IdPair>& bridges);  // from a checkpoint
+  // A protocol-I or II run from the prepared packing of another run of the same preparation
+  // (prepared_state.h): restores it and enters the forcing, bit for bit where preparing
+  // afresh would have entered it.
+  void start_from_prepared(State s, const std::vector<IdPair>& bridges);
+  // Called with the state at the end of the preparation, just before the forcing begins (the
+  // state start_from_prepared takes).
+  void set_on_prepared(std::function<void(State&)> f) { on_prepared_ = std::move(f); }
 
   enum class Stop { kDone, kPaused };
   // Steps until the run is done or should_pause() (asked before every step) says so.
@@ -104,6 +111,8 @@ class Engine {
   std::uint64_t sample_steps_, series_steps_, snapshot_steps_, sort_steps_;
   State s_;
   std::function<void(State&)> before_last_verdict_;
+  std::function<void(State&)> on_prepared_;
+  void prepared();  // the preparation ends: on_prepared_, then the forcing
 };
 
 }  // namespace wetsim

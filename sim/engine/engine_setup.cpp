@@ -158,6 +158,12 @@ void Engine::restore(State s, const std::vector<IdPair>& bridges) {
   ff_.restore_list(s_, bridges);
 }
 
+void Engine::start_from_prepared(State s, const std::vector<IdPair>& bridges) {
+  restore(std::move(s), bridges);
+  s_.wall_seconds = 0;  // this run's own time from here
+  enter_forcing();
+}
+
 RunFileHeader Engine::header(const std::string& spec_json) const {
   RunFileHeader h;
   h.L = spec_.model.L;

@@ -17,6 +17,7 @@
 #include "io/file_util.h"
 #include "io/folder_lock.h"
 #include "io/h5_run_file.h"
+#include "io/prepared_state.h"
 #include "io/result_json.h"
 #include "spec/spec_json.h"
 
@@ -206,6 +207,33 @@ bool continue_run(Engine& e, const RunSpec& spec, const std::string& canonical, 
   return true;
 }
 
+// --prepared-dir: starts `e` from the stored packing of its preparation (true), or arranges for
+// the packing to be stored when its preparation ends (false: prepare afresh). A packing that
+// cannot be stored only costs the next run its preparation.
+bool start_prepared(Engine& e, const RunSpec& spec, const RunOptions& opt) {
+  if (opt.prepared_dir.empty() || !preparation_is_shared(spec)) return false;
+  std::string why;
+  if (auto c = read_prepared(opt.prepared_dir, spec, &why)) {
+    e.start_from_prepared(std::move(c->state), c->bridges);
+    if (!opt.quiet) std::cerr << fmt::format("wetsim: starts from the prepared packing {}\n", c->file);
+    return true;
+  }
+  if (why.find("not prepared yet") == std::string::npos) {
+    std::cerr << fmt::format("wetsim: {}; preparing afresh\n", why);
+  }
+  const std::string dir = opt.prepared_dir;
+  e.set_on_prepared([dir, spec](State& s) {
+    const RowCounts& w = s.written;  // a packing with rows before the forcing is not shared
+    if (!s.pending.empty() || w.series + w.steps + w.snapshots > 0) return;
+    try {
+      write_prepared(dir, spec, s);
+    } catch (const std::exception& err) {
+      std::cerr << fmt::format("wetsim: cannot store the prepared packing ({})\n", err.what());
+    }
+  });
+  return false;
+}
+
 }  // namespace
 
 void install_checkpoint_signals() {
@@ -263,7 +291,7 @@ int run_new(const std::string& spec_path, const std::string& out_dir, const RunO
       throw SpecError(fmt::format("spec: preparation.snapshot_file: {}", err.what()));
     }
     e.initialise_from_snapshot(snap);
-  } else {
+  } else if (!start_prepared(e, spec, opt)) {
     e.initialise();
   }
   write_file_atomically(p.spec, spec_to_json(spec).dump(2) + "\n");

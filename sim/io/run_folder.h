@@ -18,6 +18,9 @@ struct RunOptions {
   // step (and is otherwise the same spec): go on from its continuation.bin, bit for bit what
   // this longer run gives from the start. If that state is missing or corrupt, start afresh.
   std::string continue_from;
+  // Protocol I or II: the folder of prepared packings (prepared_state.h). The run starts from
+  // its preparation's packing there if it verifies, else prepares and stores it.
+  std::string prepared_dir;
 };
 
 // Both return one of contract/exit_codes.h.

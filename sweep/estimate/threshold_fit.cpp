@@ -172,6 +172,23 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
     fall_back_to_brackets(e, "one seed: its bracket (a spread over seeds needs two or more)");
     return e;
   }
+  // Complete separation: every arrested verdict lies below every fluid one, over all seeds.
+  // Then sigma -> 0 explains everything and the likelihood cannot bound the seeds' spread;
+  // its interval would be the gap, however few the seeds (Neyer's test runs on to overlap).
+  double top_arrested = -kInf, bottom_fluid = kInf;
+  for (const ThresholdTrial& t : longest_per_force(trials)) {
+    const Outcome o = outcome_at(t, horizon);
+    if (o == Outcome::kArrested) top_arrested = std::max(top_arrested, t.F);
+    if (o == Outcome::kFluid) bottom_fluid = std::min(bottom_fluid, t.F);
+  }
+  if (top_arrested < bottom_fluid) {
+    fall_back_to_brackets(
+        e, fmt::format("complete separation (every arrested force <= {:.6g} < every fluid force "
+                       "from {:.6g}): the spread over seeds is not resolved; the hull of the "
+                       "seeds' brackets",
+                       top_arrested, bottom_fluid));
+    return e;
+  }
   p.scale = std::max(p.hi_force - p.lo_force, 0.05 * std::fabs(p.hi_force));
   p.log_sigma_lo = std::log(1e-4 * p.scale);
   p.log_sigma_hi = std::log(4 * p.scale);
@@ -206,15 +223,6 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   e.Fs = mu_hat;
   e.Fs_low = low;
   e.Fs_high = high;
-  // Never narrower than a bracket every seed shares.
-  bool shared = true;
-  for (const SeedBracket& b : e.brackets) {
-    shared &= b.two_sided() && b.low == e.brackets.front().low && b.high == e.brackets.front().high;
-  }
-  if (shared) {
-    e.Fs_low = std::min(e.Fs_low, e.brackets.front().low);
-    e.Fs_high = std::max(e.Fs_high, e.brackets.front().high);
-  }
   profile_mu(p, mu_hat, &e.sigma);
   e.has_sigma = true;
   if (options.sigma_interval) {
@@ -242,8 +250,7 @@ HorizonEstimates estimate_over_horizons(const std::vector<ThresholdTrial>& trial
   if (h.T_max <= 0) return h;
   for (double div : {8.0, 4.0, 2.0, 1.0}) {
     ThresholdEstimate e = estimate_threshold(trials, h.T_max / div, options);
-    if (div == 1.0 || (e.seeds >= 2 && e.method == "profile likelihood"))
-      h.at.push_back(std::move(e));
+    if (div == 1.0 || (e.seeds >= 2 && e.has_estimate)) h.at.push_back(std::move(e));
   }
   const ThresholdEstimate& last = h.at.back();
   const ThresholdEstimate* half = nullptr;

@@ -19,8 +19,9 @@ struct ThresholdEstimate {
   int seeds = 0, trials = 0;
   std::vector<SeedBracket> brackets;
   // "profile likelihood" when fitted; "brackets" when the fit is degenerate (one seed, no
-  // arrested or no fluid verdict, an interval the data leave open): then F_s is the mean of
-  // the two-sided brackets' midpoints, its interval their hull, and `note` says why.
+  // arrested or no fluid verdict, complete separation, an interval the data leave open): then
+  // F_s is the mean of the two-sided brackets' midpoints, its interval their hull (so never
+  // narrower than a bracket every seed shares), and `note` says why.
   std::string method;
   std::string note;
   bool has_estimate = false;  // false: not even a bracket (note says what is known)
@@ -42,7 +43,7 @@ double likelihood_cutoff(int seeds);
 double student_t975(int df);
 
 // F_s against trial length: estimates at T_max/8, /4, /2 and T_max (T_max the longest trial),
-// where the trials answer with at least two seeds, an arrested and a fluid verdict.
+// where the trials of at least two seeds give an estimate (T_max always, with its note).
 struct HorizonEstimates {
   double T_max = 0;
   std::vector<ThresholdEstimate> at;  // in increasing T; the last is at T_max if present

@@ -14,9 +14,9 @@ namespace {
 
 double on_grid(double F, double grid) { return std::round(F / grid) * grid; }
 
-// The model's (mu, sigma) for choosing trials: the fit where there is one (sigma no smaller
-// than a quarter of F_s's interval, so that a fit with sigma -> 0 still asks where the seeds'
-// thresholds lie), else the pooled gap between arrested and fluid verdicts, else a widening.
+// The model's (mu, sigma) for choosing trials: the likelihood fit where there is one (sigma no
+// smaller than a quarter of F_s's interval), else the pooled gap between arrested and fluid
+// verdicts, else a widening.
 struct DesignModel {
   double mu = 0, sigma = 0;
   std::string basis;
@@ -33,13 +33,15 @@ DesignModel design_model(const ThresholdEstimate& e, const std::vector<Threshold
     lowest = lowest < 0 ? t.F : std::min(lowest, t.F);
     highest = std::max(highest, t.F);
   }
-  if (e.has_estimate) {
+  if (e.method == "profile likelihood") {
     m.mu = e.Fs;
     m.sigma = std::max(e.has_sigma ? e.sigma : 0.0, 0.25 * (e.Fs_high - e.Fs_low));
     m.basis = e.method;
   } else if (top_arrested > 0 && bottom_fluid > 0) {
+    // Separated (or too few seeds): probe around the pooled gap, with a spread of at least
+    // 2 % of it, so that the new seeds' trials can overlap and resolve the spread.
     m.mu = 0.5 * (top_arrested + bottom_fluid);
-    m.sigma = 0.5 * std::fabs(bottom_fluid - top_arrested);
+    m.sigma = std::max(0.5 * std::fabs(bottom_fluid - top_arrested), 0.02 * m.mu);
     m.basis = "the gap between arrested and fluid verdicts";
   } else if (bottom_fluid < 0) {  // every trial arrested: F_s lies above
     m.mu = 1.5 * highest;

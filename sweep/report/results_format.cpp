@@ -6,6 +6,7 @@
 
 #include "report/eq15.h"
 #include "report/results_view.h"
+#include "report/threshold_report.h"
 
 namespace wetsweep {
 namespace {
@@ -95,18 +96,26 @@ void print_results_json(const ResultsView& v, std::ostream& out) {
 }
 
 void print_results_csv(const ResultsView& v, std::ostream& out) {
-  out << "phi,epsilon,L,n_Fs,Fs_mean,Fs_se,Fs_L_over_8eps,Fs_eq15,n_Ff,Ff_mean,Ff_se\n";
+  out << "phi,epsilon,L,n_Fs,Fs_mean,Fs_se,Fs_L_over_8eps,Fs_eq15,n_Ff,Ff_mean,Ff_se,"
+         "Fs_model,Fs_model_low,Fs_model_high,sigma,sigma_low,sigma_high,seeds,trials,T_max,"
+         "converged_in_T,Fs_model_method\n";
   for (const auto& p : v.points_json) {
     auto f = [&](const char* k) { return p.contains(k) && !p[k].is_null() ? p[k].dump() : ""; };
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", f("phi"), f("epsilon"), f("L"),
-                       f("n_Fs"), f("Fs_mean"), f("Fs_se"), f("Fs_L_over_8eps"), f("Fs_eq15"),
-                       f("n_Ff"), f("Ff_mean"), f("Ff_se"));
+    const nlohmann::json t = p.value("threshold_model", nlohmann::json::object());
+    auto g = [&](const char* k) { return t.contains(k) && !t[k].is_null() ? t[k].dump() : ""; };
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                       f("phi"), f("epsilon"), f("L"), f("n_Fs"), f("Fs_mean"), f("Fs_se"),
+                       f("Fs_L_over_8eps"), f("Fs_eq15"), f("n_Ff"), f("Ff_mean"), f("Ff_se"),
+                       g("F_s"), g("F_s_low"), g("F_s_high"), g("sigma"), g("sigma_low"),
+                       g("sigma_high"), g("seeds"), g("trials"), g("T_max"), g("converged_in_T"),
+                       g("method"));
   }
 }
 
 void print_results_table(const ResultsView& v, std::ostream& out) {
   print_withheld(v.study, v.withheld, out);
   print_points_table(v, out);
+  print_threshold_table(v.threshold, out);
   if (!v.chains_json.empty()) print_chains_table(v, out);
   print_runs_table(v, out);
 }

@@ -7,6 +7,7 @@
 #include <map>
 
 #include "report/reports.h"
+#include "report/threshold_report.h"
 
 namespace wetsweep {
 namespace {
@@ -110,12 +111,16 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
   for (const auto& c : store.chains(study_id)) {
     v.chains_json.push_back(chain_json(store, study_id, c, results, v.withheld, &trial_of));
   }
+  v.threshold = threshold_points(store, study_id, v.withheld);
   std::map<std::string, double> wall_of_point;  // what each point cost, in worker seconds
   for (const auto& r : runs) wall_of_point[r.point_json] += r.wall_seconds;
   v.points_json = json::array();
   for (const auto& p : v.points) {
     json j = state_point_json(p);
     j["wall_seconds"] = wall_of_point[p.point_json];
+    if (const auto t = v.threshold.find(p.point_json); t != v.threshold.end()) {
+      j["threshold_model"] = t->second;
+    }
     v.points_json.push_back(j);
   }
   v.runs_json = json::array();

@@ -21,6 +21,8 @@ struct ResultsView {
   nlohmann::json points_json;  // each as state_point_json, with what it cost (wall_seconds)
   nlohmann::json runs_json;    // each run: state, seed, forces, its role (trial, branch)
   nlohmann::json chains_json;  // bisection chains with their trials; empty for other studies
+  // F_s per point from the threshold model over the chains' trials (threshold_report.h).
+  std::map<std::string, nlohmann::json> threshold;
   std::map<std::string, std::string> withheld;  // runs left out: their files fail verification
 };
 

@@ -118,15 +118,21 @@ void only_keys(const StudyReader& r, const json& obj, const std::string& path,
 // The "bisection" and "branches" objects, each required by its measurement and refused
 // elsewhere.
 void read_adaptive(const StudyReader& r, const json& j, Study& s) {
-  const bool bis = s.measurement == "F_s_bisection", br = s.measurement == "F_f_branches";
+  const bool design = s.measurement == "F_s_design";
+  const bool bis = s.measurement == "F_s_bisection" || design, br = s.measurement == "F_f_branches";
   if (j.contains("bisection") && !bis) {
-    r.fail("bisection", "only allowed with measurement \"F_s_bisection\"");
+    r.fail("bisection", "only allowed with measurement \"F_s_bisection\" or \"F_s_design\"");
+  }
+  if (j.contains("design") && !design) {
+    r.fail("design", "only allowed with measurement \"F_s_design\"");
   }
   if (j.contains("branches") && !br) {
     r.fail("branches", "only allowed with measurement \"F_f_branches\"");
   }
   if (bis) {
-    if (!j.contains("bisection")) r.fail("bisection", "missing (measurement \"F_s_bisection\")");
+    if (!j.contains("bisection")) {
+      r.fail("bisection", fmt::format("missing (measurement \"{}\")", s.measurement));
+    }
     const json& b = j["bisection"];
     only_keys(r, b, "bisection",
               {"low", "high", "tolerance", "duration", "arrested_time", "trials_per_round",
@@ -137,7 +143,9 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
     if (!(x.high > x.low)) {
       r.fail("bisection.high", fmt::format("must exceed low = {} (got {})", x.low, x.high));
     }
-    x.tolerance = positive_number(r, b, "bisection", "tolerance", std::nullopt);
+    // A design rounds its forces to its own grid (design_step.h): no tolerance needed.
+    x.tolerance = positive_number(r, b, "bisection", "tolerance",
+                                  design ? std::optional<double>(0.01 * x.low) : std::nullopt);
     if (b.contains("duration")) {
       x.duration = positive_number(r, b, "bisection", "duration", std::nullopt);
     }
@@ -166,6 +174,16 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
                 {"arrest_rupture_rate_per_disk", "arrest_dvy", "arrest_rupture_rate"});
     }
     s.bisection = x;
+  }
+  if (design) {
+    DesignOptions d;
+    const json& o = j.value("design", json::object());
+    only_keys(r, o, "design", {"target", "budget_tau", "min_seeds"});
+    d.target = positive_number(r, o, "design", "target", d.target);
+    if (d.target >= 1) r.fail("design.target", fmt::format("must be below 1 (got {})", d.target));
+    if (o.contains("budget_tau")) d.budget_tau = positive_number(r, o, "design", "budget_tau", std::nullopt);
+    d.min_seeds = int_in(r, o, "design", "min_seeds", d.min_seeds, 2, 1000);
+    s.design = d;
   }
   if (br) {
     if (!j.contains("branches")) r.fail("branches", "missing (measurement \"F_f_branches\")");
@@ -201,12 +219,12 @@ Study study_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) r.fail("(top level)", "a study is a JSON object");
   static const std::set<std::string> kKeys = {
       "name",         "description", "measurement", "base",    "axes", "zip",
-      "max_attempts", "bisection",   "branches",    "figures", "slurm"};
+      "max_attempts", "bisection",   "design",      "branches",    "figures", "slurm"};
   for (const auto& [k, v] : j.items()) {
     if (!kKeys.count(k)) {
       r.fail(k,
              "unknown key (allowed: name, description, measurement, base, axes, zip, "
-             "max_attempts, bisection, branches, figures, slurm)");
+             "max_attempts, bisection, design, branches, figures, slurm)");
     }
   }
   Study s;
@@ -224,13 +242,13 @@ Study study_from_json(const json& j, const std::string& file) {
       r.fail("name", fmt::format("{} holds a control character", show_value(j["name"])));
     }
   }
-  static const std::set<std::string> kMeasurements = {"F_s", "F_s_F_f", "fixed", "F_s_bisection",
-                                                      "F_f_branches"};
+  static const std::set<std::string> kMeasurements = {
+      "F_s", "F_s_F_f", "fixed", "F_s_bisection", "F_s_design", "F_f_branches"};
   if (!j.value("measurement", json("F_s")).is_string() ||
       !kMeasurements.count(j.value("measurement", std::string("F_s")))) {
     r.fail("measurement",
            fmt::format("got {}; allowed: \"F_s\", \"F_s_F_f\", \"fixed\", \"F_s_bisection\", "
-                       "\"F_f_branches\"",
+                       "\"F_s_design\", \"F_f_branches\"",
                        show_value(j["measurement"])));
   }
   s.measurement = j.value("measurement", std::string("F_s"));

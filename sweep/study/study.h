@@ -65,6 +65,16 @@ struct BisectionSettings {
   int confirm_extensions = 0;
 };
 
+// "F_s_design": F_s per state point by the sequential design of plans/design_step.h. It takes
+// the "bisection" object for the trials (low and high: where F_s is expected; duration,
+// arrested_time; tolerance is not used) and a "design" object for the stopping rule; the
+// seed axis (preparation.seed, a range) is the pool of packings the design may use.
+struct DesignOptions {
+  double target = 0.02;   // stop when F_s's 95 % half-interval <= target F_s
+  double budget_tau = 0;  // worker-tau per state point (0: no limit)
+  int min_seeds = 3;
+};
+
 // "F_f_branches": each run (a ramp down to solidification, maybe a quench) is the parent of
 // `count` ramp-up branches from its last snapshot, kicked by velocity_noise (branch_plan.h).
 struct BranchSettings {
@@ -81,7 +91,8 @@ struct Study {
   nlohmann::json base;
   std::vector<std::vector<Axis>> factors;  // each factor: one axis, or a zipped group
   int max_attempts = 3;
-  std::optional<BisectionSettings> bisection;  // measurement "F_s_bisection"
+  std::optional<BisectionSettings> bisection;  // measurement "F_s_bisection" or "F_s_design"
+  std::optional<DesignOptions> design;         // measurement "F_s_design"
   std::optional<BranchSettings> branches;      // measurement "F_f_branches"
   SlurmOptions slurm;                          // "slurm": how runs go to a Slurm cluster
   nlohmann::json definition;                   // the file's JSON as read

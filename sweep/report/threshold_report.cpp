@@ -1,0 +1,127 @@
+#include "report/threshold_report.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <set>
+
+#include "estimate/survival.h"
+#include "estimate/threshold_fit.h"
+#include "plans/point_trials.h"
+
+namespace wetsweep {
+namespace {
+
+using nlohmann::json;
+
+// A bound as JSON: null where the data leave it open (never a made-up number).
+json bound(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
+
+json estimate_json(const ThresholdEstimate& e) {
+  json j = {{"T", e.horizon}, {"seeds", e.seeds}, {"trials", e.trials}, {"method", e.method}};
+  if (e.has_estimate) {
+    j["F_s"] = e.Fs;
+    j["F_s_low"] = e.Fs_low;
+    j["F_s_high"] = e.Fs_high;
+  } else {
+    j["F_s"] = nullptr;
+  }
+  if (e.has_sigma) {
+    j["sigma"] = e.sigma;
+    j["sigma_low"] = e.sigma_low;
+    j["sigma_high"] = bound(e.sigma_high);
+  }
+  if (!e.note.empty()) j["note"] = e.note;
+  return j;
+}
+
+json brackets_json(const ThresholdEstimate& e) {
+  json out = json::array();
+  for (const SeedBracket& b : e.brackets) {
+    out.push_back({{"seed", b.seed},
+                   {"low", bound(b.low)},
+                   {"high", bound(b.high)},
+                   {"trials", b.trials},
+                   {"non_monotone", b.non_monotone}});
+  }
+  return out;
+}
+
+json survival_json(const std::vector<ThresholdTrial>& trials) {
+  json out = json::array();
+  for (const SurvivalCurve& c : survival_by_force(trials)) {
+    json pts = json::array();
+    for (const SurvivalPoint& p : c.points) {
+      pts.push_back({{"t", p.t},
+                     {"S", p.S},
+                     {"low", p.low},
+                     {"high", p.high},
+                     {"at_risk", p.at_risk},
+                     {"arrested", p.arrested},
+                     {"censored", p.censored}});
+    }
+    out.push_back({{"F_e", c.F}, {"trials", c.trials}, {"points", pts}});
+  }
+  return out;
+}
+
+std::string num(const json& v, const char* f = "{:.5g}") {
+  return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : "-";
+}
+
+}  // namespace
+
+std::map<std::string, json> threshold_points(const wetstore::Store& store, std::int64_t study_id,
+                                             const std::map<std::string, std::string>& withheld) {
+  std::set<std::string> out_of_it;
+  for (const auto& [id, why] : withheld) out_of_it.insert(id);
+  std::map<std::string, json> out;
+  for (const auto& [point, p] : trials_by_point(store, study_id, out_of_it)) {
+    if (p.done.empty()) continue;
+    const HorizonEstimates h = estimate_over_horizons(p.done);
+    json j = estimate_json(h.at.back());
+    j["interval"] =
+        "95 % profile likelihood, cutoff calibrated to the seeds (docs/estimating_Fs.md)";
+    j["T_max"] = h.T_max;
+    j["converged_in_T"] = h.converged;
+    if (!h.converged) j["convergence_note"] = h.convergence_note;
+    j["by_T"] = json::array();
+    for (const ThresholdEstimate& e : h.at) j["by_T"].push_back(estimate_json(e));
+    j["seed_brackets"] = brackets_json(h.at.back());
+    j["survival"] = survival_json(p.done);
+    j["running"] = p.running.size();
+    j["worker_seconds"] = p.worker_seconds;
+    out[point] = j;
+  }
+  return out;
+}
+
+void print_threshold_table(const std::map<std::string, json>& points, std::ostream& out) {
+  if (points.empty()) return;
+  out << "F_s by the threshold model over all trials of each point (95 % interval; sigma: the "
+         "spread over seeds; docs/estimating_Fs.md)\n";
+  out << fmt::format("  {:<28} {:>10} {:>23} {:>9} {:>5} {:>6} {:>7}  {}\n", "point", "F_s",
+                     "[low, high]", "sigma", "seeds", "trials", "T_max", "");
+  for (const auto& [point, j] : points) {
+    const std::string interval =
+        j["F_s"].is_number() ? fmt::format("[{}, {}]", num(j["F_s_low"]), num(j["F_s_high"])) : "-";
+    std::string mark =
+        j["method"] == "brackets" ? "brackets: " + j.value("note", std::string()) : "";
+    if (!j["converged_in_T"].get<bool>())
+      mark += (mark.empty() ? "" : "; ") + std::string("NOT CONVERGED IN T");
+    out << fmt::format("  {:<28} {:>10} {:>23} {:>9} {:>5} {:>6} {:>7g}  {}\n", point,
+                       num(j["F_s"]), interval,
+                       j.contains("sigma") ? num(j["sigma"], "{:.2g}") : "-", j["seeds"].get<int>(),
+                       j["trials"].get<int>(), j["T_max"].get<double>(), mark);
+    std::string by_t;
+    for (const auto& e : j["by_T"]) {
+      by_t += fmt::format("  T {:g}: {}", e["T"].get<double>(),
+                          e["F_s"].is_number() ? fmt::format("{} [{}, {}]", num(e["F_s"]),
+                                                             num(e["F_s_low"]), num(e["F_s_high"]))
+                                               : "-");
+    }
+    out << "    F_s(T):" << by_t << "\n";
+  }
+}
+
+}  // namespace wetsweep
