@@ -61,6 +61,15 @@ foreach(t ${SLURM_TESTS})
                        ENVIRONMENT "SLURM_CONF=${SLURM_DIR}/slurm.conf")
 endforeach()
 
+# The fake worker of the driver-level F_s tests (fake_wetsim.cpp): synthetic verdicts, the spec
+# oracle handed to the real wetsim.
+add_executable(fake_wetsim fake_wetsim.cpp)
+target_include_directories(fake_wetsim PRIVATE ${PROJECT_SOURCE_DIR}/sweep)
+target_link_libraries(fake_wetsim PRIVATE contract nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(fake_wetsim PRIVATE WETSIM_EXE="$<TARGET_FILE:wetsim>")
+add_dependencies(test_fs_coverage fake_wetsim)
+target_compile_definitions(test_fs_coverage PRIVATE FAKE_WETSIM_EXE="$<TARGET_FILE:fake_wetsim>")
+
 # Every test file is in one of the lists above (a new one that is not would silently not run).
 file(GLOB TEST_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
      ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)

@@ -8,15 +8,22 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <string>
+#include <tuple>
 
 #include "estimate/threshold_fit.h"
 #include "plans/bisection_plan.h"
 #include "plans/design_step.h"
+#include "plans/point_trials.h"
+#include "run_store.h"
+#include "shell.h"
 #include "synthetic_thresholds.h"
+#include "temp_dir.h"
 
 namespace wetsweep {
 namespace {
@@ -28,24 +35,41 @@ int studies_per_case() {
   return v ? std::max(1, std::atoi(v)) : 200;
 }
 
+struct Bracket {
+  double low = kLow, high = kHigh, tolerance = kTolerance, duration = kDuration;
+};
+
 std::vector<ThresholdTrial> bisection_study(const synthetic::Law& law, std::uint64_t study,
-                                            int seeds) {
+                                            int seeds, const Bracket& b = {}) {
   std::vector<ThresholdTrial> all;
   for (int seed = 1; seed <= seeds; ++seed) {
     std::vector<double> arrested, fluid;
-    std::vector<double> next = first_trials(kLow, kHigh, kTolerance, 1);
+    std::vector<double> next = first_trials(b.low, b.high, b.tolerance, 1);
     for (int round = 0; round < 12 && !next.empty(); ++round) {
       for (double F : next) {
-        const ThresholdTrial t = synthetic::run_trial(law, study, seed, F, kDuration);
+        const ThresholdTrial t = synthetic::run_trial(law, study, seed, F, b.duration);
         all.push_back(t);
         (t.arrested ? arrested : fluid).push_back(F);
       }
-      const BisectionStep s = next_trials(arrested, fluid, kTolerance, 1);
+      const BisectionStep s = next_trials(arrested, fluid, b.tolerance, 1);
       if (s.closed) break;
       next = s.next;
     }
   }
   return all;
+}
+
+std::vector<ThresholdTrial> run_design(const synthetic::Law& law, std::uint64_t study,
+                                       const DesignSettings& s, int slots) {
+  std::vector<ThresholdTrial> done;
+  for (int round = 0; round < 400; ++round) {
+    const DesignStep step = next_design_trials(done, {}, s, slots);
+    if (step.finished || step.next.empty()) break;
+    for (const PlannedTrial& p : step.next) {
+      done.push_back(synthetic::run_trial(law, study, p.seed, p.F, s.duration));
+    }
+  }
+  return done;
 }
 
 std::vector<ThresholdTrial> design_study(const synthetic::Law& law, std::uint64_t study, int seeds,
@@ -58,15 +82,7 @@ std::vector<ThresholdTrial> design_study(const synthetic::Law& law, std::uint64_
   s.min_seeds = std::min(3, seeds);
   s.max_seeds = seeds;
   s.duration = kDuration;
-  std::vector<ThresholdTrial> done;
-  for (int round = 0; round < 400; ++round) {
-    const DesignStep step = next_design_trials(done, {}, s, 2);
-    if (step.finished || step.next.empty()) break;
-    for (const PlannedTrial& p : step.next) {
-      done.push_back(synthetic::run_trial(law, study, p.seed, p.F, kDuration));
-    }
-  }
-  return done;
+  return run_design(law, study, s, 2);
 }
 
 struct Coverage {
@@ -153,6 +169,96 @@ INSTANTIATE_TEST_SUITE_P(SeedsAndSpread, CoverageCase,
                                std::get<1>(info.param),
                                std::get<2>(info.param) < kTolerance ? "Small" : "Large");
                          });
+
+// The (seed, force, verdict) of trials, sorted, for comparing two ways of getting them.
+std::vector<std::tuple<std::int64_t, double, bool>> verdicts(
+    const std::vector<ThresholdTrial>& ts) {
+  std::vector<std::tuple<std::int64_t, double, bool>> out;
+  for (const ThresholdTrial& t : ts) out.emplace_back(t.seed, t.F, t.arrested);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// The real driver, planners and store with the fake worker (fake_wetsim.cpp) in place of
+// wetsim: on one worker each decision sees every earlier result, so the driver must plan exactly
+// the trials that the planner's step functions plan in memory, and the reported estimate must be
+// the estimator's on them; a relaunch plans nothing new (the same store, the same next trials).
+class DriverWithFakeWorker : public ::testing::Test {
+ protected:
+  static constexpr double kFs = 0.01, kSigma = 0.001;
+  static constexpr int kSalt = 5;
+  std::string dir_ = wetsim::testing::fresh_test_dir(
+      "fs_driver", ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::string db_ = dir_ + "/store/wetsweep.sqlite";
+
+  wetsim::testing::Outcome launch(const nlohmann::json& study) {
+    const std::string path = dir_ + "/study.json";
+    std::ofstream(path) << study.dump(2);
+    return wetsim::testing::sh(fmt::format(
+        "FAKE_FS={} FAKE_SIGMA={} FAKE_SALT={} {} --db {} --jobs 1 --wetsim {} launch {}", kFs,
+        kSigma, kSalt, WETSWEEP_EXE, db_, FAKE_WETSIM_EXE, path));
+  }
+  std::vector<ThresholdTrial> stored_trials(const std::string& name) {
+    const auto store = wetstore::Store::open(db_);
+    const auto by_point = trials_by_point(*store, *store->study_id(name));
+    EXPECT_EQ(by_point.size(), 1u);
+    return by_point.empty() ? std::vector<ThresholdTrial>{} : by_point.begin()->second.done;
+  }
+  static nlohmann::json base() {
+    return {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}};
+  }
+};
+
+TEST_F(DriverWithFakeWorker, DesignStudyPlansWhatTheDesignStepPlans) {
+  const nlohmann::json study = {
+      {"name", "fake_design"},
+      {"measurement", "F_s_design"},
+      {"base", base()},
+      {"axes", {{"preparation.seed", {{"from", 1}, {"to", 30}}}}},
+      {"bisection", {{"low", 0.006}, {"high", 0.016}, {"duration", 200}, {"arrested_time", 50}}},
+      {"design", {{"target", 0.02}, {"budget_tau", 3000}, {"min_seeds", 3}}}};
+  wetsim::testing::Outcome o = launch(study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("budget of 3000 worker-tau spent"), std::string::npos) << o.output;
+  DesignSettings s;
+  s.low = 0.006;
+  s.high = 0.016;
+  s.duration = 200;
+  s.arrested_time = 50;
+  s.target = 0.02;
+  s.budget_tau = 3000;
+  s.max_seeds = 30;
+  const auto expected = run_design({kFs, kSigma, 0}, kSalt, s, 1);
+  const auto stored = stored_trials("fake_design");
+  ASSERT_GE(stored.size(), 10u);
+  EXPECT_EQ(verdicts(stored), verdicts(expected));
+  const ThresholdEstimate a = estimate_threshold(stored, 200),
+                          b = estimate_threshold(expected, 200);
+  EXPECT_EQ(a.Fs, b.Fs);
+  EXPECT_EQ(a.Fs_high - a.Fs_low, b.Fs_high - b.Fs_low);
+  o = launch(study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
+  EXPECT_EQ(stored_trials("fake_design").size(), stored.size());
+}
+
+TEST_F(DriverWithFakeWorker, BisectionStudyPlansWhatTheBisectionRulePlans) {
+  const nlohmann::json study = {{"name", "fake_bisection"},
+                                {"measurement", "F_s_bisection"},
+                                {"base", base()},
+                                {"axes", {{"preparation.seed", {1, 2, 3}}}},
+                                {"bisection",
+                                 {{"low", 0.006},
+                                  {"high", 0.016},
+                                  {"tolerance", 0.0005},
+                                  {"duration", 200},
+                                  {"arrested_time", 50},
+                                  {"trials_per_round", 1}}}};
+  const wetsim::testing::Outcome o = launch(study);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const auto expected = bisection_study({kFs, kSigma, 0}, kSalt, 3, {0.006, 0.016, 0.0005, 200});
+  EXPECT_EQ(verdicts(stored_trials("fake_bisection")), verdicts(expected));
+}
 
 }  // namespace
 }  // namespace wetsweep

@@ -45,6 +45,19 @@ nlohmann::json long_ramp(const std::string& integrator, double hold) {
   return spec_to_json(s);
 }
 
+// The small spec of small_runs.h as one fixed-force trial with an early stop.
+RunSpec small_trial(double F_e, double duration) {
+  RunSpec s = testing::small_ramp_spec("verlet");
+  ForcingStage st;
+  st.schedule = "fixed";
+  st.F_e = F_e;
+  st.duration = duration;
+  st.early_stop = true;
+  st.arrested_time = 5;
+  s.forcing.stages = {st};
+  return s;
+}
+
 bool h5py_available() { return sh("/usr/bin/python3 -c 'import h5py'").rc == 0; }
 
 void expect_same_runs(const std::string& a, const std::string& b) {
@@ -202,22 +215,14 @@ TEST(WetsimCli, ExistingRunFolderIsNotOverwritten) {
 // damaged packing is named, the trial prepares afresh to the same bits and stores it again.
 TEST(WetsimCli, TrialFromThePreparedPackingEqualsTheTrialPreparedAfresh) {
   const std::string dir = fresh_dir("cli_prepared");
-  RunSpec s = testing::small_ramp_spec("verlet");
+  RunSpec s = small_trial(0.012, 30);
   ASSERT_EQ(s.preparation.protocol, "I");
-  ForcingStage st;
-  st.schedule = "fixed";
-  st.F_e = 0.012;
-  st.duration = 30;
-  st.early_stop = true;
-  st.arrested_time = 5;
-  s.forcing.stages = {st};
   std::ofstream(dir + "/a.json") << spec_to_json(s).dump(2);
   s.forcing.stages[0].F_e = 0.02;  // another trial of the same seed
   std::ofstream(dir + "/b.json") << spec_to_json(s).dump(2);
   const std::string prepared = dir + "/prepared", fresh = dir + "/fresh";
   ASSERT_EQ(sh(kExe + " run " + dir + "/a.json --out " + fresh + " --quiet").rc, 0);
-  ASSERT_EQ(sh(kExe + " run " + dir + "/b.json --out " + dir + "/b --prepared-dir " + prepared)
-                .rc,
+  ASSERT_EQ(sh(kExe + " run " + dir + "/b.json --out " + dir + "/b --prepared-dir " + prepared).rc,
             0);
   std::vector<fs::path> files;
   for (const auto& f : fs::directory_iterator(prepared)) files.push_back(f.path());
@@ -244,14 +249,7 @@ TEST(WetsimCli, TrialFromThePreparedPackingEqualsTheTrialPreparedAfresh) {
 
 TEST(WetsimCli, ContinuedTrialEqualsTheLongerTrialRunStraight) {
   const std::string dir = fresh_dir("cli_continue");
-  RunSpec s = testing::small_ramp_spec("verlet");
-  ForcingStage st;
-  st.schedule = "fixed";
-  st.F_e = 0.012;
-  st.duration = 20;
-  st.early_stop = true;
-  st.arrested_time = 5;
-  s.forcing.stages = {st};
+  RunSpec s = small_trial(0.012, 20);
   const std::string d1 = dir + "/d1", d2 = dir + "/d2", straight = dir + "/straight";
   std::ofstream(dir + "/short.json") << spec_to_json(s).dump(2);
   s.forcing.stages[0].duration = 40;

@@ -25,6 +25,16 @@ class DesignPlan final : public AdaptivePlan {
       const std::int64_t seed = t.canonical["preparation"]["seed"].get<std::int64_t>();
       points_[point][seed] = std::move(t);
     }
+    // The design draws seeds first, first + 1, ... (design_step.h): the pool must be a range.
+    for (const auto& [point, seeds] : points_) {
+      const std::int64_t first = seeds.begin()->first, last = seeds.rbegin()->first;
+      if (last - first + 1 != static_cast<std::int64_t>(seeds.size())) {
+        throw StudyError(fmt::format(
+            "study {}: axes.preparation.seed: a design draws its seeds in order, so they must be a "
+            "range without gaps (got {} seeds from {} to {} at {})",
+            ctx_.study.file, seeds.size(), first, last, point));
+      }
+    }
   }
 
   void advance() override {
@@ -96,13 +106,12 @@ class DesignPlan final : public AdaptivePlan {
     }
     if (step.next.empty()) return;
     std::vector<json> specs, points;
-    for (const PlannedTrial& p : step.next) {
-      const auto t = seeds.find(p.seed);
-      if (t == seeds.end()) continue;  // outside the pool: max_seeds keeps the step inside it
-      json spec = t->second.canonical;
+    for (const PlannedTrial& p : step.next) {  // inside the pool: max_seeds is its size
+      const PlannedRun& t = seeds.at(p.seed);
+      json spec = t.canonical;
       spec["forcing"]["schedule"][0]["F_e"] = p.F;
       specs.push_back(std::move(spec));
-      points.push_back(t->second.point);
+      points.push_back(t.point);
     }
     const std::vector<PlannedRun> runs =
         plan_specs(specs, points, ctx_.wetsim, fmt::format("study {}: design", ctx_.study.file));

@@ -1,0 +1,71 @@
+// A fake worker for the driver-level F_s tests (test_fs_coverage.cpp): `run REQUEST --out DIR`
+// answers a fixed-force trial from the synthetic law of synthetic_thresholds.h (F_s, sigma and
+// the study's salt from FAKE_FS, FAKE_SIGMA, FAKE_SALT) without simulating, writing spec.json
+// and a checksummed result.json as wetsim would; every other verb (the spec oracle) is handed
+// to the real wetsim (WETSIM_EXE), so the driver plans exactly as with it.
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "contract/exit_codes.h"
+#include "contract/result_checksum.h"
+#include "contract/run_folder_files.h"
+#include "synthetic_thresholds.h"
+
+namespace {
+
+double env_number(const char* name) {
+  const char* v = std::getenv(name);
+  if (!v) {
+    std::cerr << "fake_wetsim: " << name << " is not set\n";
+    std::exit(wetcontract::kExitBadInput);
+  }
+  return std::atof(v);
+}
+
+int run(const std::string& request, const std::string& dir) {
+  using nlohmann::json;
+  std::ifstream in(request);
+  const json spec = json::parse(in, nullptr, false);
+  if (spec.is_discarded()) {
+    std::cerr << "fake_wetsim: " << request << ": not JSON\n";
+    return wetcontract::kExitBadInput;
+  }
+  const json& stage = spec["forcing"]["schedule"].back();
+  wetsweep::synthetic::Law law{env_number("FAKE_FS"), env_number("FAKE_SIGMA"), 0};
+  const auto t =
+      wetsweep::synthetic::run_trial(law, static_cast<std::uint64_t>(env_number("FAKE_SALT")),
+                                     spec["preparation"]["seed"].get<std::int64_t>(),
+                                     stage["F_e"].get<double>(), stage["duration"].get<double>());
+  std::ofstream(dir + "/" + wetcontract::kSpecFile) << spec.dump(2) << "\n";
+  json r = {{"status", t.arrested ? "arrested" : "done"},
+            {"steps",
+             {{{"F_e", t.F},
+               {"arrest_time", t.arrested ? json(t.arrest_time) : json(nullptr)},
+               {"state", t.arrested ? "arrested" : "fluid"}}}},
+            {"steps_taken", 1},
+            {"performance", {{"wall_seconds", 0.001}, {"particle_steps_per_second", 0}}}};
+  r[wetcontract::kResultChecksumKey] = wetcontract::result_checksum(r);
+  const std::string tmp = dir + "/" + wetcontract::kResultFile + ".tmp";
+  std::ofstream(tmp) << r.dump(2) << "\n";
+  return std::rename(tmp.c_str(), (dir + "/" + wetcontract::kResultFile).c_str()) == 0
+             ? wetcontract::kExitOk
+             : wetcontract::kExitIo;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  if (!args.empty() && args[0] == "run" && args.size() >= 4 && args[2] == "--out") {
+    return run(args[1], args[3]);
+  }
+  execv(WETSIM_EXE, argv);  // the spec oracle and everything else: the real wetsim
+  std::cerr << "fake_wetsim: cannot execute " << WETSIM_EXE << "\n";
+  return wetcontract::kExitIo;
+}
