@@ -68,6 +68,10 @@ target_include_directories(fake_wetsim PRIVATE ${PROJECT_SOURCE_DIR}/sweep)
 target_link_libraries(fake_wetsim PRIVATE contract nlohmann_json::nlohmann_json fmt::fmt)
 target_compile_definitions(fake_wetsim PRIVATE WETSIM_EXE="$<TARGET_FILE:wetsim>")
 add_dependencies(test_fs_coverage fake_wetsim)
+# Trials to a 2 % interval, design against bisection (studies/fs_estimate/coverage.sh).
+add_executable(fs_design_compare fs_design_compare.cpp)
+target_include_directories(fs_design_compare PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fs_design_compare PRIVATE sweep)
 target_compile_definitions(test_fs_coverage PRIVATE FAKE_WETSIM_EXE="$<TARGET_FILE:fake_wetsim>")
 
 # Every test file is in one of the lists above (a new one that is not would silently not run).

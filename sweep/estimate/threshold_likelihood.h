@@ -14,10 +14,14 @@
 
 namespace wetsweep {
 
-// The lapse probability q: a few per cent of verdicts may contradict a seed's threshold
-// (fluid trials below an arrested one that their extensions did not resolve were about 1 in
-// 20 near F_s at L <= 120); small enough that one contradiction costs a seed ~ log(1/q).
-inline constexpr double kLapse = 0.02;
+// The lapse probability q: the chance that a verdict contradicts its seed's threshold. Its size
+// decides whether an outlying seed is read as a spread of thresholds or as a wrong verdict, since
+// one contradiction costs a seed log(1/q) while a spread costs each seed the log of its bracket's
+// probability. Measured on 16 bisection chains at L = 18 (studies/fs_estimate/NOTES.md): with
+// q >= 1e-3 the fit explained the one seed bracketed at [0.01, 0.01025] as a wrong verdict and
+// gave sigma = 1e-5 against a spread of brackets of about 2e-4; with q = 1e-4 it gave sigma =
+// 1.75e-4 [1.1e-4, 2.7e-4]. A non-monotone seed still counts, at that cost.
+inline constexpr double kLapse = 1e-4;
 
 // One seed's trials reduced to what the likelihood needs.
 struct SeedData {
