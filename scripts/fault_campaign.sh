@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The fault campaign's long form (README, "What survives what"): 60 random kill -9 over four
+# The fault campaign's long form (docs/reliability.md): 60 random kill -9 over four
 # small studies, 60 flipped bytes per file kind, a 1e5-tau run interrupted 60 times, and the
 # checkpoint cost against run.h5's size. Seeds are fixed here so the table can be rerun; each
 # part prints its replay command. About 35 min on 2 cores.

@@ -100,7 +100,7 @@ class HeadOnAtDefaultStep : public ::testing::TestWithParam<std::tuple<std::stri
 // eps = 0.01): the pair separates having lost eps to within 2 v dt, never overlapping past the
 // guard. With gear5 that is the one-step resolution of formation and rupture (F_c v dt each);
 // with verlet the bridge events are exact and what remains is the a = 1/2 repulsion's onset at
-// the touch (about C sqrt(v) dt^1.5 / 6; README, "Exact bridge events").
+// the touch (about C sqrt(v) dt^1.5 / 6; studies/time_step/NOTES.md, "Exact bridge events").
 TEST_P(HeadOnAtDefaultStep, LosesEpsWithinOneStepOfResolution) {
   const auto [integ, v] = GetParam();
   const double eps = 0.01;

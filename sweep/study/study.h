@@ -44,14 +44,14 @@ struct Axis {
 // The default trial duration at box size L: max(1000, kTrialTauPerL L) tau. Arrest times of
 // protocol-I packings grow with L, roughly as 4 L (median 80, 149, 338, 439 tau at L = 18,
 // 40, 80, 120 under 0.8, 0.8, 0.91, 0.94 F_s); the slowest arrests of the bisection trials,
-// nearer F_s, took up to 723 tau at L <= 40 (README, "How long arrest takes").
+// nearer F_s, took up to 723 tau at L <= 40 (studies/large_L/NOTES.md, "How long arrest takes").
 inline constexpr double kTrialTauPerL = 25.0;
 inline double default_trial_duration(double L) { return std::max(1000.0, kTrialTauPerL * L); }
 
 struct BisectionSettings {
   double low = 0, high = 0, tolerance = 0;
   // Tau of each trial; a fluid trial runs it all. 0 (the default): default_trial_duration(L),
-  // from the arrest times measured against L (README, "How long arrest takes").
+  // from the arrest times measured against L (studies/large_L/NOTES.md, "How long arrest takes").
   double duration = 0;
   double arrested_time = 200;  // a trial stops early once arrested this long
   int trials_per_round = 0;    // 0: from the workers at launch (1 to 4 per chain)
