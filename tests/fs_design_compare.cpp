@@ -25,12 +25,13 @@ bool within_target(const ThresholdEstimate& e) {
 
 struct Tally {
   int studies = 0, covered = 0, reached = 0;
-  double trials = 0, seeds = 0;
+  double trials = 0, seeds = 0, tau = 0;
   void add(const std::vector<ThresholdTrial>& trials_done, const ThresholdEstimate& e, bool hit) {
     ++studies;
     covered += e.has_estimate && e.Fs_low <= 1 && 1 <= e.Fs_high;
     reached += hit;
     trials += trials_done.size();
+    for (const ThresholdTrial& t : trials_done) tau += trial_cost(t, 200);
     std::set<std::int64_t> s;
     for (const ThresholdTrial& t : trials_done) s.insert(t.seed);
     seeds += s.size();
@@ -38,9 +39,9 @@ struct Tally {
   void print(const char* what, double sigma) const {
     std::printf(
         "to +-2 %%  %-9s sigma %.3f F_s: target reached in %d/%d, coverage %5.1f %%, mean trials "
-        "%6.1f, mean seeds %5.1f\n",
-        what, sigma, reached, studies, 100.0 * covered / studies, trials / studies,
-        seeds / studies);
+        "%6.1f, mean seeds %5.1f, mean worker-tau %7.0f\n",
+        what, sigma, reached, studies, 100.0 * covered / studies, trials / studies, seeds / studies,
+        tau / studies);
   }
 };
 

@@ -407,6 +407,44 @@ TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
   for (const auto& id : mine) EXPECT_FALSE(theirs.count(id)) << id;
 }
 
+// A design study at L = 12: the trials' keys of a bisection, a gapless seed pool, a target.
+json design_study() {
+  return {{"name", "des"},
+          {"measurement", "F_s_design"},
+          {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
+          {"bisection", {{"low", 0.004}, {"high", 0.032}, {"duration", 200}, {"arrested_time", 50}}},
+          {"design", {{"target", 0.05}, {"budget_tau", 1000}}},
+          {"axes", {{"preparation.seed", {{"from", 1}, {"to", 4}}}}}};
+}
+
+TEST(AdaptiveStudies, BadDesignsExit2NamingTheField) {
+  const std::string dir = fresh("bad_design");
+  auto refused = [&](const json& def, const std::string& expect) {
+    const Outcome o = sh(kSweep + " --db " + db(dir) + " launch " + write(dir, "bad", def));
+    EXPECT_EQ(o.rc, 2) << o.output;
+    EXPECT_NE(o.output.find(expect), std::string::npos)
+        << "expected '" << expect << "' in " << o.output;
+  };
+  json d = design_study();
+  d["bisection"]["tolerance"] = 0.001;  // a design chooses its own grid
+  refused(d, "bisection.tolerance: unknown key");
+  d = design_study();
+  d["design"]["target"] = 1.5;
+  refused(d, "design.target: must be below 1");
+  d = design_study();
+  d["design"]["tagret"] = 0.02;
+  refused(d, "design.tagret: unknown key");
+  d = design_study();
+  d["axes"]["preparation.seed"] = {1, 2, 4};
+  refused(d, "axes.preparation.seed: a design draws its seeds in order");
+  d = design_study();
+  d["design"]["min_seeds"] = 5;
+  refused(d, "design.min_seeds: 5 seeds asked for, but the seed axis gives only 4");
+  json b = bisection_study();
+  b["design"] = {{"target", 0.02}};
+  refused(b, "design: only allowed with measurement \"F_s_design\"");
+}
+
 TEST(AdaptiveStudies, BadDefinitionsExit2NamingTheField) {
   const std::string dir = fresh("bad");
   auto refused = [&](const json& def, const std::string& expect) {

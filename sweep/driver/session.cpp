@@ -61,16 +61,10 @@ WorkerStart worker_for(const std::string& wetsim, const RunRecord& run, const fs
     w.fresh_argv.push_back("--continue-from");
     w.fresh_argv.push_back((root / c->source_run_id).string());
   }
-  // Runs of one preparation (the trials of a seed) share its packing: prepared once.
-  const auto spec = nlohmann::json::parse(run.spec_json, nullptr, false);
-  const std::string protocol =
-      spec.is_object() && spec.contains("preparation") && spec["preparation"].contains("protocol")
-          ? spec["preparation"]["protocol"].get<std::string>()
-          : "";
-  if (protocol == "I" || protocol == "II") {
-    w.fresh_argv.push_back("--prepared-dir");
-    w.fresh_argv.push_back((root / kPreparedFolder).string());
-  }
+  // Runs of one preparation (the trials of a seed) share its packing, prepared once; wetsim
+  // decides which runs have such a preparation (protocol I or II) and ignores it for others.
+  w.fresh_argv.push_back("--prepared-dir");
+  w.fresh_argv.push_back((root / kPreparedFolder).string());
   return w;
 }
 

@@ -34,6 +34,11 @@ class DesignPlan final : public AdaptivePlan {
             "range without gaps (got {} seeds from {} to {} at {})",
             ctx_.study.file, seeds.size(), first, last, point));
       }
+      if (static_cast<int>(seeds.size()) < ctx_.study.design->min_seeds) {
+        throw StudyError(fmt::format(
+            "study {}: design.min_seeds: {} seeds asked for, but the seed axis gives only {} at {}",
+            ctx_.study.file, ctx_.study.design->min_seeds, seeds.size(), point));
+      }
     }
   }
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <set>
 
+#include "estimate/threshold_fit.h"
 #include "estimate/threshold_likelihood.h"
 
 namespace wetsweep {
@@ -101,8 +102,13 @@ DesignStep next_design_trials(const std::vector<ThresholdTrial>& done,
   const double cost_fluid = s.duration;
   const double running_cost = 0.5 * (cost_arrested + cost_fluid) * running.size();
 
-  const bool reached = e.method == "profile likelihood" && seeds_done >= s.min_seeds &&
-                       0.5 * (e.Fs_high - e.Fs_low) <= s.target * e.Fs;
+  // At least min_seeds seeds bracketed from both sides: single-trial seeds say little of sigma,
+  // and an interval read off them the first time it meets the target is too often narrow by
+  // chance (studies/fs_estimate/NOTES.md: 87.5 % coverage without this rule, 92.5 % with it).
+  int two_sided = 0;
+  for (const SeedBracket& b : e.brackets) two_sided += b.two_sided();
+  const bool reached = e.method == "profile likelihood" && two_sided >= s.min_seeds &&
+                       seeds_done >= s.min_seeds && 0.5 * (e.Fs_high - e.Fs_low) <= s.target * e.Fs;
   if (reached) {
     step.finished = running.empty();
     step.why = fmt::format(
@@ -138,34 +144,67 @@ DesignStep next_design_trials(const std::vector<ThresholdTrial>& done,
   const double sig2 = model.sigma * model.sigma;
   std::map<std::int64_t, std::vector<ThresholdTrial>> trials_of;
   for (const ThresholdTrial& t : done) trials_of[t.seed].push_back(t);
-  auto expected = [&](std::vector<ThresholdTrial> base, double F, double* p_arrest) {
-    // E Var(theta | base + a trial at F), and the trial's arrest probability.
+  // What a seed's trials tell of its theta_s, as a fraction of an exact observation:
+  // f = 1 - Var(theta | trials) / sigma^2 (0: nothing beyond the population, 1: theta known).
+  auto known = [&](const std::vector<ThresholdTrial>& ts) {
+    const auto d = seed_data(ts, s.duration);
+    if (d.empty()) return 0.0;
+    return std::clamp(1 - conditional_theta(d.front(), model.mu, model.sigma).variance / sig2, 0.0,
+                      1.0);
+  };
+  // A trial's two outcomes: the arrest probability and the seed's f after each.
+  struct Outcomes {
+    double p = 0, f_arrested = 0, f_fluid = 0;
+    double f_expected() const { return p * f_arrested + (1 - p) * f_fluid; }
+  };
+  auto outcomes = [&](const std::vector<ThresholdTrial>& base, double F) {
     const std::int64_t seed = base.empty() ? -1 : base.front().seed;
-    ThresholdTrial a{seed, F, s.duration, true, 0}, f{seed, F, s.duration, false, -1};
     std::vector<ThresholdTrial> with_a = base, with_f = base;
-    with_a.push_back(a);
-    with_f.push_back(f);
-    const SeedData da = seed_data(with_a, s.duration).front();
-    const SeedData df = seed_data(with_f, s.duration).front();
-    double p = 0;
+    with_a.push_back({seed, F, s.duration, true, 0});
+    with_f.push_back({seed, F, s.duration, false, -1});
+    Outcomes o;
     if (base.empty()) {
       const double z = (model.mu - F) / model.sigma;
-      p = (1 - kLapse) * normal_cdf(z) + kLapse * normal_cdf(-z);
+      o.p = (1 - kLapse) * normal_cdf(z) + kLapse * normal_cdf(-z);
     } else {
-      p = arrest_probability(seed_data(base, s.duration).front(), F, model.mu, model.sigma);
+      o.p = arrest_probability(seed_data(base, s.duration).front(), F, model.mu, model.sigma);
     }
-    *p_arrest = p;
-    return p * conditional_theta(da, model.mu, model.sigma).variance +
-           (1 - p) * conditional_theta(df, model.mu, model.sigma).variance;
+    o.f_arrested = known(with_a);
+    o.f_fluid = known(with_f);
+    return o;
+  };
+  // The half-width F_s's interval would have from seeds seen to these fractions: as the
+  // Student-t interval of n = sum f exact thresholds, with sum f^2 - 1 degrees of freedom for
+  // sigma (a seed half known says less of the spread than of the mean).
+  auto width = [&](double sum_f, double sum_f2) {
+    if (sum_f <= 1e-9) return 1e3 * model.sigma;
+    const double nu = std::max(1.0, sum_f2 - 1);
+    const int lo = static_cast<int>(nu);
+    const double t = student_t975(lo) + (nu - lo) * (student_t975(lo + 1) - student_t975(lo));
+    return t * model.sigma / std::sqrt(sum_f);
   };
   auto cost_of = [&](double p) { return p * cost_arrested + (1 - p) * cost_fluid; };
 
+  std::map<std::int64_t, double> f_of;
+  double sum_f = 0, sum_f2 = 0;
+  for (const auto& [seed, ts] : trials_of) {
+    f_of[seed] = known(ts);
+    sum_f += f_of[seed];
+    sum_f2 += f_of[seed] * f_of[seed];
+  }
   std::set<std::int64_t> picked;
   int new_seeds = 0;
   std::int64_t next_seed = seeds.empty() ? s.first_seed : *seeds.rbegin() + 1;
   int n_existing = 0;
   for (int k = 0; k < free_slots; ++k) {
+    const double w_now = width(sum_f, sum_f2);
+    // The expected width after a trial that moves one seed's f from f0 to f_a or f_f.
+    auto gain = [&](double f0, const Outcomes& o) {
+      auto w = [&](double f1) { return width(sum_f - f0 + f1, sum_f2 - f0 * f0 + f1 * f1); };
+      return w_now - (o.p * w(o.f_arrested) + (1 - o.p) * w(o.f_fluid));
+    };
     std::vector<Candidate> cands;
+    std::vector<double> f_after;
     for (const auto& [seed, ts] : trials_of) {
       if (busy.count(seed) || picked.count(seed)) continue;
       const auto data = seed_data(ts, s.duration);
@@ -175,25 +214,33 @@ DesignStep next_design_trials(const std::vector<ThresholdTrial>& done,
       bool tried = false;
       for (const ThresholdTrial& t : ts) tried |= std::fabs(t.F - F) < 0.5 * grid;
       if (tried || F <= 0) continue;
-      double p = 0;
-      const double ev = expected(ts, F, &p);
-      cands.push_back({{seed, F}, m.variance - ev, cost_of(p), false});
+      const Outcomes o = outcomes(ts, F);
+      cands.push_back({{seed, F}, gain(f_of[seed], o), cost_of(o.p), false});
+      f_after.push_back(o.f_expected());
     }
     if (static_cast<int>(seeds.size()) + new_seeds < s.max_seeds) {
       for (double F : {model.mu - model.sigma, model.mu, model.mu + model.sigma}) {
         const double Fg = on_grid(F, grid);
         if (Fg <= 0) continue;
-        double p = 0;
-        const double ev = expected({}, Fg, &p);
-        cands.push_back({{next_seed, Fg}, sig2 - ev, cost_of(p), true});
+        const Outcomes o = outcomes({}, Fg);
+        cands.push_back({{next_seed, Fg}, gain(0.0, o), cost_of(o.p), true});
+        f_after.push_back(o.f_expected());
       }
     }
     if (cands.empty()) break;
-    const Candidate best = *std::max_element(
-        cands.begin(), cands.end(),
-        [](const Candidate& a, const Candidate& b) { return a.score() < b.score(); });
+    const std::size_t b =
+        static_cast<std::size_t>(std::max_element(cands.begin(), cands.end(),
+                                                  [](const Candidate& x, const Candidate& y) {
+                                                    return x.score() < y.score();
+                                                  }) -
+                                 cands.begin());
+    const Candidate& best = cands[b];
     if (best.gain <= 0) break;
     step.next.push_back(best.trial);
+    // Later picks of this round see this trial's expected effect.
+    const double f0 = best.new_seed ? 0.0 : f_of[best.trial.seed];
+    sum_f += f_after[b] - f0;
+    sum_f2 += f_after[b] * f_after[b] - f0 * f0;
     if (best.new_seed) {
       ++new_seeds;
       ++next_seed;
@@ -201,6 +248,15 @@ DesignStep next_design_trials(const std::vector<ThresholdTrial>& done,
       picked.insert(best.trial.seed);
       ++n_existing;
     }
+  }
+  if (step.next.empty() && running.empty()) {
+    step.finished = true;
+    step.why = fmt::format(
+        "no trial adds information within the pool of {} seeds on the grid {:.3g}; F_s = {}",
+        s.max_seeds, grid,
+        e.has_estimate ? fmt::format("{:.6g} [{:.6g}, {:.6g}]", e.Fs, e.Fs_low, e.Fs_high)
+                       : e.note);
+    return step;
   }
   step.why = fmt::format(
       "{} new seed(s), {} trial(s) of existing seeds (model: mu {:.6g}, sigma {:.3g} from {}); "

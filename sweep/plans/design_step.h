@@ -5,11 +5,13 @@
 //     D-optimal sensitivity test (one trial per specimen), and
 //   - another trial of an existing seed inside what its trials leave open of its theta_s,
 // and stops once F_s's 95 % interval is within the target or the budget is spent.
-// What a trial adds: under the fitted model (mu, sigma), seed s holds
-// I_s = (sigma^2 - v_s) / sigma^4 of Fisher information about mu, v_s = Var(theta_s | its
-// trials) (the information of a measurement of theta_s with error variance m_s, v_s being
-// its posterior variance: 1/v_s = 1/sigma^2 + 1/m_s), so a trial's gain is the expected drop
-// of v_s (an existing seed) or sigma^2 - E v (a new one), divided by its expected worker-tau.
+// What a trial adds: under the fitted model (mu, sigma) seed s is known to a fraction
+// f_s = 1 - Var(theta_s | its trials) / sigma^2 of an exact observation, and F_s's half-interval
+// is taken as the Student-t one of sum f exact thresholds with sum f^2 - 1 degrees of freedom
+// (a half-known seed says less of the spread than of the mean). A trial's gain is the expected
+// drop of that width over its two outcomes, divided by its expected worker-tau.
+// It stops once the interval is within the target from at least min_seeds seeds bracketed on
+// both sides, or once the budget is spent.
 // A pure function of the trials: the same store plans the same next trials.
 #pragma once
 
@@ -39,8 +41,9 @@ struct PlannedTrial {
 
 struct DesignStep {
   std::vector<PlannedTrial> next;
-  bool finished = false;  // target reached, or budget spent and nothing running
-  std::string why;        // one line: what it chose and why, or why it stopped
+  // Target reached, budget spent or no trial left that adds information, and nothing running.
+  bool finished = false;
+  std::string why;  // one line: what it chose and why, or why it stopped
   ThresholdEstimate estimate;
   double spent_tau = 0;  // worker-tau of the trials done
 };

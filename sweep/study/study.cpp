@@ -134,18 +134,21 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
       r.fail("bisection", fmt::format("missing (measurement \"{}\")", s.measurement));
     }
     const json& b = j["bisection"];
-    only_keys(r, b, "bisection",
-              {"low", "high", "tolerance", "duration", "arrested_time", "trials_per_round",
-               "max_rounds", "max_extensions", "confirm_extensions"});
+    // A design chooses its own forces (on its grid), rounds and seeds: only the trials' keys.
+    if (design) {
+      only_keys(r, b, "bisection", {"low", "high", "duration", "arrested_time"});
+    } else {
+      only_keys(r, b, "bisection",
+                {"low", "high", "tolerance", "duration", "arrested_time", "trials_per_round",
+                 "max_rounds", "max_extensions", "confirm_extensions"});
+    }
     BisectionSettings x;
     x.low = positive_number(r, b, "bisection", "low", std::nullopt);
     x.high = positive_number(r, b, "bisection", "high", std::nullopt);
     if (!(x.high > x.low)) {
       r.fail("bisection.high", fmt::format("must exceed low = {} (got {})", x.low, x.high));
     }
-    // A design rounds its forces to its own grid (design_step.h): no tolerance needed.
-    x.tolerance = positive_number(r, b, "bisection", "tolerance",
-                                  design ? std::optional<double>(0.01 * x.low) : std::nullopt);
+    if (!design) x.tolerance = positive_number(r, b, "bisection", "tolerance", std::nullopt);
     if (b.contains("duration")) {
       x.duration = positive_number(r, b, "bisection", "duration", std::nullopt);
     }
