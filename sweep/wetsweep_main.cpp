@@ -4,7 +4,8 @@
 //   wetsweep sync [STUDY]            one pass over the Slurm studies: book ended jobs, submit
 //   wetsweep verify [STUDY]          every run folder checked against the store
 //   wetsweep status [STUDY]          counts per state; progress of unfinished runs
-//   wetsweep results STUDY [--csv|--json]   F_s, F_f per state point beside Eq. (15)
+//   wetsweep results STUDY [--csv|--json|--trials]   F_s, F_f per state point beside Eq. (15)
+//   wetsweep estimate TRIALS.csv... [--json]  the threshold model over pooled trials files
 //   wetsweep collapse STUDY... [--csv|--json] the data collapse and the fits of B (Eq. 15)
 //   wetsweep plot STUDY... [--out DIR]        figures (PNG + CSV), each file named
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
@@ -20,6 +21,7 @@
 #include <nlohmann/json.hpp>
 
 #include "driver/driver.h"
+#include "report/estimate_command.h"
 #include "report/reports.h"
 #include "report/verify.h"
 #include "run_store.h"
@@ -107,6 +109,14 @@ int main(int argc, char** argv) {
   bool csv = false, as_json = false;
   results_cmd->add_flag("--csv", csv, "CSV of the state points");
   results_cmd->add_flag("--json", as_json, "JSON of state points and runs");
+  bool trials_csv = false;
+  results_cmd->add_flag("--trials", trials_csv,
+                        "CSV of the protocol-I trials, one per row (for wetsweep estimate)");
+  auto* estimate_cmd = app.add_subcommand(
+      "estimate", "the threshold model of F_s over trials files (results --trials), pooled");
+  std::vector<std::string> trials_files;
+  estimate_cmd->add_option("trials", trials_files, "trials files (CSV)")->required();
+  estimate_cmd->add_flag("--json", as_json, "JSON of the points' threshold models");
   auto* collapse_cmd = app.add_subcommand("collapse", "F_s L/(8 eps) against Eq. (15), fits of B");
   std::vector<std::string> collapse_studies;
   collapse_cmd->add_option("studies", collapse_studies, "studies to pool")->required();
@@ -122,7 +132,7 @@ int main(int argc, char** argv) {
       "the figure script (default: the installed one, else studies/figures.py of the "
       "source tree wetsweep was built from)");
   for (auto* sub : {launch_cmd, resume_cmd, sync_cmd, verify_cmd, status_cmd, results_cmd,
-                    collapse_cmd, plot_cmd}) {
+                    estimate_cmd, collapse_cmd, plot_cmd}) {
     sub->fallthrough();
   }
 
@@ -168,9 +178,15 @@ int main(int argc, char** argv) {
                             as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
                             find_wetsim(opt.wetsim), std::cout);
     }
+    if (*estimate_cmd) {
+      return print_estimate(trials_files, as_json ? Format::kJson : Format::kTable, std::cout,
+                            std::cerr);
+    }
     if (*results_cmd) {
       return print_results(opt.db, study_name,
-                           as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
+                           trials_csv ? Format::kTrials
+                           : as_json  ? Format::kJson
+                                      : (csv ? Format::kCsv : Format::kTable),
                            find_wetsim(opt.wetsim), std::cout, std::cerr);
     }
   } catch (const wetstore::StoreError& e) {

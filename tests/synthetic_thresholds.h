@@ -5,6 +5,9 @@
 //   at force F < theta_s the trial arrests at t_a = tau F / (theta_s - F) (slower near the
 //   threshold), else it flows: so "arrested by T" holds iff F < theta_s T / (tau + T), and the
 //   truth at horizon T is F_s(T) = F_s T / (tau + T), sigma(T) = sigma T / (tau + T).
+// With within-seed noise w the verdict at F compares F with theta_s + w e(seed, F), e standard
+// normal of (study, seed, F): a non-monotone seed, and the same verdict each time at one force,
+// as the deterministic simulation gives (noisy_likelihood.h).
 #pragma once
 
 #include <cmath>
@@ -17,7 +20,8 @@ namespace wetsweep::synthetic {
 
 struct Law {
   double Fs = 1, sigma = 0.1;
-  double tau = 0;  // 0: every arrest at t = 50 (no dependence on the trial length)
+  double tau = 0;    // 0: every arrest at t = 50 (no dependence on the trial length)
+  double noise = 0;  // w
   double Fs_at(double T) const { return tau > 0 ? Fs * T / (tau + T) : Fs; }
 };
 
@@ -45,7 +49,11 @@ inline double theta(const Law& law, std::uint64_t study, std::int64_t seed) {
 
 inline ThresholdTrial run_trial(const Law& law, std::uint64_t study, std::int64_t seed, double F,
                                 double duration) {
-  const double th = theta(law, study, seed);
+  double th = theta(law, study, seed);
+  if (law.noise > 0) {
+    const auto at_F = static_cast<std::int64_t>(std::llround(F * 1e9));
+    th += law.noise * z_of(mix(study ^ 0x5eedULL) + static_cast<std::uint64_t>(seed), at_F);
+  }
   ThresholdTrial t{seed, F, duration, false, -1};
   if (F < th) {
     const double ta = law.tau > 0 ? law.tau * F / (th - F) : 50.0;

@@ -86,24 +86,44 @@ std::vector<ThresholdTrial> design_study(const synthetic::Law& law, std::uint64_
 }
 
 struct Coverage {
-  int studies = 0, covered = 0, no_estimate = 0;
+  int studies = 0, covered = 0, no_estimate = 0, noise_fitted = 0;
   double trials = 0, width = 0;
   double rate() const { return static_cast<double>(covered) / studies; }
 };
 
-Coverage measure(bool design, int seeds, double sigma, std::uint64_t salt) {
-  const synthetic::Law law{1.0, sigma, 0};
+// Per-seed bisection twice over, on two grids (as when a study's chains and another's trials
+// of the same packings are pooled): each chain alone is monotone, the pool is not wherever a
+// seed's verdicts are noisy.
+std::vector<ThresholdTrial> pooled_bisection_study(const synthetic::Law& law, std::uint64_t study,
+                                                   int seeds) {
+  std::vector<ThresholdTrial> all = bisection_study(law, study, seeds);
+  const std::vector<ThresholdTrial> other =
+      bisection_study(law, study, seeds, {kLow + 0.3 * kTolerance, kHigh - 0.4 * kTolerance});
+  all.insert(all.end(), other.begin(), other.end());
+  return all;
+}
+
+enum class Planner { kBisection, kDesign, kPooledBisection };
+
+Coverage measure(Planner planner, int seeds, double sigma, std::uint64_t salt, double noise = 0,
+                 bool fit_noise = true, int studies = 0) {
+  const bool design = planner == Planner::kDesign;
+  const synthetic::Law law{1.0, sigma, 0, noise};
   Coverage c;
   FitOptions fast;
   fast.sigma_interval = false;
-  const int n = studies_per_case();
+  fast.within_seed_noise = fit_noise;
+  const int n = studies > 0 ? studies : studies_per_case();
   for (int k = 0; k < n; ++k) {
     const std::uint64_t study = salt * 1000003ULL + k;
     const auto trials = design ? design_study(law, study, seeds, 0.0, 10 * seeds * kDuration)
-                               : bisection_study(law, study, seeds);
+                        : planner == Planner::kPooledBisection
+                            ? pooled_bisection_study(law, study, seeds)
+                            : bisection_study(law, study, seeds);
     const ThresholdEstimate e = estimate_threshold(trials, kDuration, fast);
     ++c.studies;
     c.trials += trials.size();
+    c.noise_fitted += e.noise_fitted;
     if (!e.has_estimate) {
       ++c.no_estimate;
       continue;
@@ -114,10 +134,13 @@ Coverage measure(bool design, int seeds, double sigma, std::uint64_t salt) {
   c.trials /= n;
   c.width /= std::max(1, n - c.no_estimate);
   std::cout << fmt::format(
-      "coverage {:9} seeds {} sigma/tol {:5.2f}: {:4d}/{:4d} = {:5.1f} % (no estimate {}), mean "
-      "trials {:5.1f}, mean width {:.4f} F_s\n",
-      design ? "design" : "bisection", seeds, sigma / kTolerance, c.covered, c.studies,
-      100 * c.rate(), c.no_estimate, c.trials, c.width);
+      "coverage {:9} seeds {} sigma/tol {:5.2f} noise/tol {:4.2f}: {:4d}/{:4d} = {:5.1f} % (no "
+      "estimate {}, noise fitted {}), mean trials {:5.1f}, mean width {:.4f} F_s\n",
+      design                                 ? "design"
+      : planner == Planner::kPooledBisection ? "pooled"
+                                             : "bisection",
+      seeds, sigma / kTolerance, noise / kTolerance, c.covered, c.studies, 100 * c.rate(),
+      c.no_estimate, c.noise_fitted, c.trials, c.width);
   return c;
 }
 
@@ -136,7 +159,7 @@ class CoverageCase : public ::testing::TestWithParam<std::tuple<bool, int, doubl
 TEST_P(CoverageCase, IntervalCoversTheTrueFsAtTheNominalRate) {
   const auto [design, seeds, sigma] = GetParam();
   const Coverage c =
-      measure(design, seeds, sigma,
+      measure(design ? Planner::kDesign : Planner::kBisection, seeds, sigma,
               17 + seeds + (design ? 100 : 0) + static_cast<std::uint64_t>(1000 * sigma));
   if (!design && sigma < kTolerance) {
     // Per-seed bisection with sigma far below its tolerance closes every seed on the same
@@ -153,9 +176,34 @@ TEST_P(CoverageCase, IntervalCoversTheTrueFsAtTheNominalRate) {
 // so far that it over-covers; the coverage reached is printed for the notes.
 TEST(Coverage, TwoSeedsIntervalIsWideAndCovers) {
   for (bool design : {false, true}) {
-    const Coverage c = measure(design, 2, 4 * kTolerance, 2);
+    const Coverage c =
+        measure(design ? Planner::kDesign : Planner::kBisection, 2, 4 * kTolerance, 2);
     EXPECT_GE(c.rate(), 0.93);
     EXPECT_EQ(c.no_estimate, 0);
+  }
+}
+
+// Seeds whose verdicts are noisy near their thresholds. One bisection chain per seed is
+// monotone whatever the noise (it never tries below an arrested or above a fluid force) and
+// sigma absorbs it; two chains per seed pooled contradict each other. With the noise w = 2
+// sigma (contradictions as wide as twice the spread over seeds) the constant lapse alone reads
+// each contradiction as a wrong verdict and its interval under-covers (88-92 % at 200 studies,
+// studies/fs_estimate/NOTES.md); the fitted noise (noisy_likelihood.h) must cover. Its fits
+// cost about 0.1 s each, so ctest runs half the studies of the other cases (the binomial slack
+// widens accordingly); coverage.sh runs the full number.
+TEST(Coverage, NoisySeedsPooledOverTwoChainsCoverWithTheFittedNoise) {
+  for (int seeds : {4, 8}) {
+    const int n = std::max(1, studies_per_case() / 2);
+    const double sigma = 0.5 * kTolerance, noise = kTolerance;
+    const Coverage fitted =
+        measure(Planner::kPooledBisection, seeds, sigma, 31 + seeds, noise, true, n);
+    const Coverage lapse =
+        measure(Planner::kPooledBisection, seeds, sigma, 31 + seeds, noise, false, n);
+    const double se = std::sqrt(0.95 * 0.05 / n), slack = std::max(0.0, 2.5 * se - 0.02);
+    EXPECT_GE(fitted.rate(), 0.93 - slack);
+    EXPECT_EQ(fitted.no_estimate, 0);
+    EXPECT_GT(fitted.noise_fitted, n / 2);
+    EXPECT_GT(fitted.rate(), lapse.rate());
   }
 }
 
@@ -258,6 +306,58 @@ TEST_F(DriverWithFakeWorker, BisectionStudyPlansWhatTheBisectionRulePlans) {
   ASSERT_EQ(o.rc, 0) << o.output;
   const auto expected = bisection_study({kFs, kSigma, 0}, kSalt, 3, {0.006, 0.016, 0.0005, 200});
   EXPECT_EQ(verdicts(stored_trials("fake_bisection")), verdicts(expected));
+
+  // results --trials, then estimate on that file, gives results' own threshold model; the
+  // same file twice pools to the same (one packing at one force is one verdict).
+  const std::string csv = dir_ + "/trials.csv";
+  const auto exported = wetsim::testing::sh(
+      fmt::format("{} --db {} results fake_bisection --trials > {}", WETSWEEP_EXE, db_, csv));
+  ASSERT_EQ(exported.rc, 0) << exported.output;
+  const auto results = wetsim::testing::sh(
+      fmt::format("{} --db {} results fake_bisection --json", WETSWEEP_EXE, db_));
+  ASSERT_EQ(results.rc, 0) << results.output;
+  const nlohmann::json model =
+      nlohmann::json::parse(results.output)["points"][0]["threshold_model"];
+  for (const std::string files : {csv, csv + " " + csv}) {
+    const auto estimated =
+        wetsim::testing::sh(fmt::format("{} estimate {} --json", WETSWEEP_EXE, files));
+    ASSERT_EQ(estimated.rc, 0) << estimated.output;
+    const nlohmann::json e = nlohmann::json::parse(estimated.output).begin().value();
+    for (const char* key : {"F_s", "F_s_low", "F_s_high", "sigma", "seeds", "trials", "by_T",
+                            "seed_brackets", "survival"}) {
+      EXPECT_EQ(e[key], model[key]) << key;
+    }
+  }
+}
+
+// A trials file that is not one is refused with exit 2, naming the file, the line and the
+// field; nothing is estimated from the rest.
+TEST_F(DriverWithFakeWorker, MalformedTrialsFilesExit2NamingLineAndField) {
+  const std::string header = "point,seed,F_e,length,arrested,arrest_time\n";
+  const std::string good = "\"{}\",1,0.01,1000,1,120\n";
+  for (const auto& [body, expected] : std::vector<std::pair<std::string, std::string>>{
+           {"seed,F\n", ":1: not a trials file"},
+           {header + good + "\"{}\",1,0.01,1000,2,\n", ":3: arrested: must be 0 or 1"},
+           {header + "\"{}\",x,0.01,1000,1,10\n", ":2: seed: not a finite number"},
+           {header + "\"{}\",1,nan,1000,1,10\n", ":2: F_e: not a finite number"},
+           {header + "\"{}\",1,0.01,1000,1,2000\n", ":2: arrest_time: must lie in [0, length"},
+           {header + "\"{}\",1,0.01,1000,0,5\n", ":2: arrest_time: must be empty"},
+           {header + "\"{}\",1,0.01,-5,0,\n", ":2: length: must be > 0"},
+           {header + "\"{},1,0.01,1000,0,\n", ":2: a quote is not closed"},
+           {header + "\"{}\",1,0.01\n", ":2: 3 fields, expected 6"},
+           {header, "no trials in"}}) {
+    const std::string file = dir_ + "/bad.csv";
+    std::ofstream(file) << body;
+    const auto o = wetsim::testing::sh(fmt::format("{} estimate {}", WETSWEEP_EXE, file));
+    EXPECT_EQ(o.rc, 2) << body << o.output;
+    EXPECT_NE(o.output.find(expected), std::string::npos) << body << o.output;
+  }
+  const auto missing =
+      wetsim::testing::sh(fmt::format("{} estimate {}/none.csv", WETSWEEP_EXE, dir_));
+  EXPECT_EQ(missing.rc, 2);
+  EXPECT_NE(missing.output.find("none.csv: cannot read the trials file: No such file"),
+            std::string::npos)
+      << missing.output;
 }
 
 }  // namespace

@@ -120,10 +120,15 @@ TEST(ThresholdEstimate, NonMonotoneSeedIsDataNotAnError) {
   bisect(t, 1, 0.0090, 0.006, 0.012, 2e-4);
   bisect(t, 2, 0.0093, 0.006, 0.012, 2e-4);
   bisect(t, 3, 0.0087, 0.006, 0.012, 2e-4);
-  t.push_back(fluid(3, 0.0070));  // below its arrested trials: one lapse
+  t.push_back(fluid(3, 0.0070));  // below its arrested trials: a lapse, or noise
   const ThresholdEstimate e = estimate_threshold(t, 1000);
-  EXPECT_EQ(e.method, "profile likelihood");
+  EXPECT_EQ(e.method, "profile likelihood, within-seed noise fitted");
   EXPECT_NEAR(e.Fs, 0.009, 0.0006);
+  FitOptions lapse_only;
+  lapse_only.within_seed_noise = false;
+  const ThresholdEstimate l = estimate_threshold(t, 1000, lapse_only);
+  EXPECT_EQ(l.method, "profile likelihood");
+  EXPECT_NEAR(l.Fs, 0.009, 0.0006);
   int non_monotone = 0;
   for (const SeedBracket& b : e.brackets) non_monotone += b.non_monotone;
   EXPECT_EQ(non_monotone, 1);

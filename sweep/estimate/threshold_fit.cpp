@@ -13,6 +13,8 @@
 #include <functional>
 #include <limits>
 
+#include "estimate/noisy_likelihood.h"
+#include "estimate/optimise.h"
 #include "estimate/threshold_likelihood.h"
 
 namespace wetsweep {
@@ -20,78 +22,69 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kChi2_1 = 3.841458820694124;  // 95 % of chi-square with one degree of freedom
-constexpr double kGolden = 0.6180339887498949;
-
-// Maximises f over [a, b] by a grid of n points, then golden section around the best.
-double maximise(const std::function<double(double)>& f, double a, double b, int n, int refine,
-                double* where) {
-  double best = -kInf, at = a;
-  int k_best = 0;
-  for (int k = 0; k < n; ++k) {
-    const double x = a + (b - a) * k / (n - 1);
-    const double v = f(x);
-    if (v > best) best = v, at = x, k_best = k;
-  }
-  double lo = a + (b - a) * std::max(0, k_best - 1) / (n - 1);
-  double hi = a + (b - a) * std::min(n - 1, k_best + 1) / (n - 1);
-  double x1 = hi - kGolden * (hi - lo), x2 = lo + kGolden * (hi - lo);
-  double f1 = f(x1), f2 = f(x2);
-  for (int i = 0; i < refine; ++i) {
-    if (f1 >= f2) {
-      hi = x2, x2 = x1, f2 = f1, x1 = hi - kGolden * (hi - lo), f1 = f(x1);
-    } else {
-      lo = x1, x1 = x2, f1 = f2, x2 = lo + kGolden * (hi - lo), f2 = f(x2);
-    }
-  }
-  for (auto [x, v] : {std::pair{x1, f1}, std::pair{x2, f2}}) {
-    if (v > best) best = v, at = x;
-  }
-  *where = at;
-  return best;
-}
-
-// Where f (decreasing away from x0 in direction dir) falls below `level`: bisection between x0
-// and the first of x0 + dir * step * 2^k that is below. +-inf if none within 2^12 steps.
-double crossing(const std::function<double(double)>& f, double x0, double dir, double step,
-                double level) {
-  double inside = x0, outside = x0;
-  bool found = false;
-  for (int k = 0; k <= 12; ++k) {
-    outside = x0 + dir * step * std::ldexp(1.0, k);
-    if (f(outside) < level) {
-      found = true;
-      break;
-    }
-    inside = outside;
-  }
-  if (!found) return dir * kInf;
-  for (int i = 0; i < 26; ++i) {  // to 2^-26 of the bracket found
-    const double mid = 0.5 * (inside + outside);
-    (f(mid) < level ? outside : inside) = mid;
-  }
-  return 0.5 * (inside + outside);
-}
 
 struct Problem {
   std::vector<SeedData> seeds;
   double scale = 1;  // of the forces tried
   double lo_force = 0, hi_force = 0;
   double log_sigma_lo = 0, log_sigma_hi = 0;
+  // Within-seed noise w, fitted only where a seed contradicts itself (elsewhere the data do not
+  // identify it: a seed's bracket then bounds theta_s + noise, and sigma absorbs it). It is a
+  // nuisance profiled over a grid of kNoiseGrid values, each with its seeds' quadrature nodes
+  // computed once (noisy_likelihood.h).
+  bool noisy = false;
+  std::vector<std::vector<NoisySeed>> by_noise;
 };
 
-// max over sigma of log L(mu, sigma), sigma = 0 included; *sigma_at receives the maximiser.
-double profile_mu(const Problem& p, double mu, double* sigma_at = nullptr) {
+constexpr int kNoiseGrid = 9;
+constexpr double kNoiseLo = 3e-3, kNoiseHi = 0.5;  // of the force scale
+
+double noisy_log_likelihood(const std::vector<NoisySeed>& seeds, double mu, double sigma) {
+  double ll = 0;
+  for (const NoisySeed& s : seeds) ll += std::log(std::max(s.probability(mu, sigma), 1e-300));
+  return ll;
+}
+
+// max over the nuisance parameters (sigma, and w when noisy) of log L at mu; *sigma_at and
+// *noise_at receive the maximiser.
+double profile_mu(const Problem& p, double mu, double* sigma_at = nullptr,
+                  double* noise_at = nullptr) {
+  if (p.noisy) {
+    double best = -kInf;
+    for (const std::vector<NoisySeed>& seeds : p.by_noise) {
+      double u = 0;
+      const double v =
+          maximise([&](double us) { return noisy_log_likelihood(seeds, mu, std::exp(us)); },
+                   p.log_sigma_lo, p.log_sigma_hi, 8, 12, &u);
+      if (v > best) {
+        best = v;
+        if (sigma_at) *sigma_at = std::exp(u);
+        if (noise_at) *noise_at = seeds.front().noise();
+      }
+    }
+    return best;
+  }
   double u = 0;
   const double v = maximise([&](double us) { return log_likelihood(p.seeds, mu, std::exp(us)); },
                             p.log_sigma_lo, p.log_sigma_hi, 12, 16, &u);
   const double v0 = log_likelihood(p.seeds, mu, 0.0);
   if (sigma_at) *sigma_at = v0 >= v ? 0.0 : std::exp(u);
+  if (noise_at) *noise_at = 0;
   return std::max(v, v0);
 }
 
 double profile_sigma(const Problem& p, double sigma, double mu_hint) {
   double at = 0;
   const double half = 2 * p.scale;
+  if (p.noisy) {
+    double best = -kInf;
+    for (const std::vector<NoisySeed>& seeds : p.by_noise) {
+      best =
+          std::max(best, maximise([&](double mu) { return noisy_log_likelihood(seeds, mu, sigma); },
+                                  mu_hint - half, mu_hint + half, 9, 16, &at));
+    }
+    return best;
+  }
   return maximise([&](double mu) { return log_likelihood(p.seeds, mu, sigma); }, mu_hint - half,
                   mu_hint + half, 17, 24, &at);
 }
@@ -192,11 +185,34 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   p.scale = std::max(p.hi_force - p.lo_force, 0.05 * std::fabs(p.hi_force));
   p.log_sigma_lo = std::log(1e-4 * p.scale);
   p.log_sigma_hi = std::log(4 * p.scale);
-
-  // The maximum over mu, then the plateau around it (flat where sigma -> 0 fits every seed).
   const auto prof = [&](double mu) { return profile_mu(p, mu); };
   double mu_hat = 0;
-  const double ll_max = maximise(prof, p.lo_force - p.scale, p.hi_force + p.scale, 25, 30, &mu_hat);
+  const bool noisy = options.within_seed_noise &&
+                     std::any_of(p.seeds.begin(), p.seeds.end(),
+                                 [](const SeedData& s) { return s.self_contradicting(); });
+  if (noisy) {
+    // Where to look for w: the grid value best at the step model's maximum (cheap), and its
+    // neighbours (the likelihood is one hump in w; a third of the cost of the whole grid).
+    maximise(prof, p.lo_force - p.scale, p.hi_force + p.scale, 25, 30, &mu_hat);
+    p.noisy = true;
+    for (int k = 0; k < kNoiseGrid; ++k) {
+      const double w = p.scale * kNoiseLo * std::pow(kNoiseHi / kNoiseLo, k / (kNoiseGrid - 1.0));
+      std::vector<NoisySeed>& seeds = p.by_noise.emplace_back();
+      for (const SeedData& s : p.seeds) seeds.emplace_back(s, w);
+    }
+    double noise_at = 0;
+    profile_mu(p, mu_hat, nullptr, &noise_at);
+    std::size_t k = 0;
+    while (k + 1 < p.by_noise.size() && p.by_noise[k].front().noise() < noise_at) ++k;
+    const std::size_t from = k > 0 ? k - 1 : 0, to = std::min(p.by_noise.size(), k + 2);
+    p.by_noise = {std::make_move_iterator(p.by_noise.begin() + from),
+                  std::make_move_iterator(p.by_noise.begin() + to)};
+  }
+  const int halvings = p.noisy ? 16 : 26;  // the noisy profile is costlier; 2^-16 is plenty
+
+  // The maximum over mu, then the plateau around it (flat where sigma -> 0 fits every seed).
+  const double ll_max = maximise(prof, p.lo_force - p.scale, p.hi_force + p.scale,
+                                 p.noisy ? 15 : 25, p.noisy ? 20 : 30, &mu_hat);
   const double step = 0.05 * p.scale;
   double sigma_hat = 0;
   profile_mu(p, mu_hat, &sigma_hat);
@@ -210,8 +226,8 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   }
 
   const double level = ll_max - 0.5 * likelihood_cutoff(e.seeds);
-  const double low = crossing(prof, mu_hat, -1, step, level);
-  const double high = crossing(prof, mu_hat, +1, step, level);
+  const double low = crossing(prof, mu_hat, -1, step, level, halvings);
+  const double high = crossing(prof, mu_hat, +1, step, level, halvings);
   if (!std::isfinite(low) || !std::isfinite(high)) {
     fall_back_to_brackets(
         e, fmt::format("the likelihood leaves F_s open on the {} side; the seeds' brackets",
@@ -223,8 +239,10 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   e.Fs = mu_hat;
   e.Fs_low = low;
   e.Fs_high = high;
-  profile_mu(p, mu_hat, &e.sigma);
+  profile_mu(p, mu_hat, &e.sigma, &e.noise);
   e.has_sigma = true;
+  e.noise_fitted = p.noisy;
+  if (p.noisy) e.method = "profile likelihood, within-seed noise fitted";
   if (options.sigma_interval) {
     // In log sigma; a lower end at the search floor is sigma = 0, an upper one at the ceiling
     // is unbounded.
@@ -232,8 +250,8 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
     const auto prof_s = [&](double u) { return profile_sigma(p, std::exp(u), mu_hat); };
     const double u_hat = std::log(std::max(e.sigma, std::exp(p.log_sigma_lo)));
     const double u_step = 0.25;
-    const double u_lo = crossing(prof_s, u_hat, -1, u_step, s_level);
-    const double u_hi = crossing(prof_s, u_hat, +1, u_step, s_level);
+    const double u_lo = crossing(prof_s, u_hat, -1, u_step, s_level, halvings);
+    const double u_hi = crossing(prof_s, u_hat, +1, u_step, s_level, halvings);
     e.sigma_low = !std::isfinite(u_lo) || u_lo <= p.log_sigma_lo ? 0.0 : std::exp(u_lo);
     e.sigma_high = !std::isfinite(u_hi) || u_hi >= p.log_sigma_hi ? kInf : std::exp(u_hi);
   } else {

@@ -28,10 +28,17 @@ struct ThresholdEstimate {
   double Fs = 0, Fs_low = 0, Fs_high = 0;
   bool has_sigma = false;                           // fitted only
   double sigma = 0, sigma_low = 0, sigma_high = 0;  // sigma_high may be +inf (unbounded)
+  // The within-seed noise w (noisy_likelihood.h), fitted where a seed contradicts itself;
+  // otherwise 0 and not fitted (monotone seeds do not identify it; sigma absorbs it).
+  bool noise_fitted = false;
+  double noise = 0;
 };
 
 struct FitOptions {
   bool sigma_interval = true;  // the design's many fits need only F_s's interval
+  // Fit the within-seed noise where a seed contradicts itself; false: the step model with the
+  // constant lapse alone (for comparing the two, studies/fs_estimate/NOTES.md).
+  bool within_seed_noise = true;
 };
 
 ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, double horizon,

@@ -6,20 +6,14 @@
 #include <map>
 #include <numbers>
 
+#include "estimate/noisy_likelihood.h"
+
 namespace wetsweep {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double normal_pdf(double z) { return std::exp(-0.5 * z * z) / std::sqrt(2 * std::numbers::pi); }
-
-// P(a <= theta < b) for theta ~ N(mu, sigma), accurate in both tails.
-double interval_probability(double a, double b, double mu, double sigma) {
-  if (sigma <= 0) return (mu >= a && mu < b) ? 1.0 : 0.0;
-  const double za = (a - mu) / sigma, zb = (b - mu) / sigma;
-  if (za > 0) return normal_cdf(-za) - normal_cdf(-zb);
-  return normal_cdf(zb) - normal_cdf(za);
-}
 
 // The interval bounds of seed k's interval j.
 double lower(const SeedData& s, std::size_t j) { return j == 0 ? -kInf : s.cuts[j - 1]; }
@@ -65,6 +59,13 @@ std::vector<double> interval_weights(const SeedData& s, double mu, double sigma)
 
 double normal_cdf(double z) { return 0.5 * std::erfc(-z / std::numbers::sqrt2); }
 
+double interval_probability(double a, double b, double mu, double sigma) {
+  if (sigma <= 0) return (mu >= a && mu < b) ? 1.0 : 0.0;
+  const double za = (a - mu) / sigma, zb = (b - mu) / sigma;
+  if (za > 0) return normal_cdf(-za) - normal_cdf(-zb);
+  return normal_cdf(zb) - normal_cdf(za);
+}
+
 std::vector<SeedData> seed_data(const std::vector<ThresholdTrial>& trials, double horizon) {
   std::map<std::int64_t, std::vector<std::pair<double, bool>>> verdicts;  // (F, arrested)
   for (const ThresholdTrial& t : longest_per_force(trials)) {
@@ -76,7 +77,10 @@ std::vector<SeedData> seed_data(const std::vector<ThresholdTrial>& trials, doubl
     SeedData s;
     s.seed = seed;
     s.trials = static_cast<int>(v.size());
-    for (const auto& [f, a] : v) s.cuts.push_back(f);
+    for (const auto& [f, a] : v) {
+      s.cuts.push_back(f);
+      (a ? s.arrested_at : s.fluid_at).push_back(f);
+    }
     std::sort(s.cuts.begin(), s.cuts.end());
     s.cuts.erase(std::unique(s.cuts.begin(), s.cuts.end()), s.cuts.end());
     // theta in interval j = [f_j, f_{j+1}): forces f_1..f_j lie below theta (they should
@@ -95,7 +99,18 @@ std::vector<SeedData> seed_data(const std::vector<ThresholdTrial>& trials, doubl
   return out;
 }
 
-double log_likelihood(const std::vector<SeedData>& seeds, double mu, double sigma) {
+bool SeedData::self_contradicting() const {
+  return !contradicted.empty() && *std::min_element(contradicted.begin(), contradicted.end()) > 0;
+}
+
+double log_likelihood(const std::vector<SeedData>& seeds, double mu, double sigma, double noise) {
+  if (noise > 0) {
+    double ll = 0;
+    for (const SeedData& s : seeds) {
+      ll += std::log(std::max(noisy_seed_probability(s, mu, sigma, noise), 1e-300));
+    }
+    return ll;
+  }
   // One erfc per cut: the tail that is small there (Phi below mu, 1 - Phi above), so that each
   // interval's probability is a difference of like tails and keeps its digits.
   double ll = 0;

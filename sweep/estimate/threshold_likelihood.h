@@ -29,15 +29,22 @@ struct SeedData {
   std::vector<double> cuts;          // the sorted distinct forces f_1 < ... < f_m
   std::vector<int> contradicted;     // c_j for the m + 1 intervals (-inf, f_1), ..., [f_m, inf)
   std::vector<double> lapse_weight;  // (q / (1 - q))^c_j
+  std::vector<double> arrested_at;   // the forces it arrested at, and
+  std::vector<double> fluid_at;      // those it flowed at (the within-seed noise needs them)
   int trials = 0;
+  // No threshold explains every verdict (min_j c_j > 0): the seed contradicts itself.
+  bool self_contradicting() const;
 };
 
 // The seeds' data at a horizon (trials that cannot answer there are left out); seeds with no
 // informative trial are dropped.
 std::vector<SeedData> seed_data(const std::vector<ThresholdTrial>& trials, double horizon);
 
-// log L(mu, sigma) summed over seeds, up to a constant; sigma >= 0.
-double log_likelihood(const std::vector<SeedData>& seeds, double mu, double sigma);
+// log L(mu, sigma) summed over seeds, up to a constant; sigma >= 0. With noise w > 0 a trial
+// at F arrests with probability q + (1 - 2q) Phi((theta_s - F) / w) (noisy_likelihood.h);
+// w = 0 is the step of the exact form above.
+double log_likelihood(const std::vector<SeedData>& seeds, double mu, double sigma,
+                      double noise = 0);
 
 // Mean and variance of theta_s given its own trials, under (mu, sigma): a mixture of
 // truncated normals over the intervals (the design's measure of what a seed still leaves open).
@@ -51,5 +58,8 @@ double arrest_probability(const SeedData& seed, double F, double mu, double sigm
 
 // Standard normal cumulative distribution.
 double normal_cdf(double z);
+// P(a <= theta < b) for theta ~ N(mu, sigma) (a point mass at mu when sigma = 0), accurate in
+// both tails.
+double interval_probability(double a, double b, double mu, double sigma);
 
 }  // namespace wetsweep

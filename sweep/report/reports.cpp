@@ -12,6 +12,7 @@
 #include "report/eq15.h"
 #include "report/results_view.h"
 #include "report/store_access.h"
+#include "report/threshold_report.h"
 #include "run_store.h"
 
 namespace wetsweep {
@@ -103,8 +104,13 @@ int print_results(const std::string& db, const std::string& study, Format format
   auto store = open_existing(db);
   const std::int64_t id = study_or_throw(*store, study);
   const ResultsView view = gather_results(*store, id, study, reported_points(*store, id, wetsim));
-  if (format == Format::kCsv) print_withheld(study, view.withheld, err);  // the CSV stays clean
+  if (format == Format::kCsv || format == Format::kTrials) {
+    print_withheld(study, view.withheld, err);  // the CSV stays clean
+  }
   switch (format) {
+    case Format::kTrials:
+      print_trials_csv(*store, id, view.withheld, out);
+      break;
     case Format::kJson:
       print_results_json(view, out);
       break;

@@ -13,7 +13,7 @@
 
 namespace wetsweep {
 
-enum class Format { kTable, kCsv, kJson };
+enum class Format { kTable, kCsv, kJson, kTrials };  // kTrials: results --trials
 
 int print_status(const std::string& db, const std::optional<std::string>& study, std::ostream& out);
 // `wetsweep collapse STUDY...`: the state points of the studies, y = F_s L/(8 eps) against

@@ -8,6 +8,7 @@
 #include "estimate/survival.h"
 #include "estimate/threshold_fit.h"
 #include "plans/point_trials.h"
+#include "report/trials_csv.h"
 
 namespace wetsweep {
 namespace {
@@ -31,6 +32,7 @@ json estimate_json(const ThresholdEstimate& e) {
     j["sigma_low"] = e.sigma_low;
     j["sigma_high"] = bound(e.sigma_high);
   }
+  if (e.noise_fitted) j["within_seed_noise"] = e.noise;
   if (!e.note.empty()) j["note"] = e.note;
   return j;
 }
@@ -69,31 +71,48 @@ std::string num(const json& v, const char* f = "{:.5g}") {
   return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : "-";
 }
 
+std::set<std::string> withheld_ids(const std::map<std::string, std::string>& withheld) {
+  std::set<std::string> ids;
+  for (const auto& [id, why] : withheld) ids.insert(id);
+  return ids;
+}
+
 }  // namespace
+
+json threshold_point_json(const std::vector<ThresholdTrial>& trials) {
+  const HorizonEstimates h = estimate_over_horizons(trials);
+  json j = estimate_json(h.at.back());
+  j["interval"] = "95 % profile likelihood, cutoff calibrated to the seeds (docs/estimating_Fs.md)";
+  j["T_max"] = h.T_max;
+  j["converged_in_T"] = h.converged;
+  if (!h.converged) j["convergence_note"] = h.convergence_note;
+  j["by_T"] = json::array();
+  for (const ThresholdEstimate& e : h.at) j["by_T"].push_back(estimate_json(e));
+  j["seed_brackets"] = brackets_json(h.at.back());
+  j["survival"] = survival_json(trials);
+  return j;
+}
 
 std::map<std::string, json> threshold_points(const wetstore::Store& store, std::int64_t study_id,
                                              const std::map<std::string, std::string>& withheld) {
-  std::set<std::string> out_of_it;
-  for (const auto& [id, why] : withheld) out_of_it.insert(id);
   std::map<std::string, json> out;
-  for (const auto& [point, p] : trials_by_point(store, study_id, out_of_it)) {
+  for (const auto& [point, p] : trials_by_point(store, study_id, withheld_ids(withheld))) {
     if (p.done.empty()) continue;
-    const HorizonEstimates h = estimate_over_horizons(p.done);
-    json j = estimate_json(h.at.back());
-    j["interval"] =
-        "95 % profile likelihood, cutoff calibrated to the seeds (docs/estimating_Fs.md)";
-    j["T_max"] = h.T_max;
-    j["converged_in_T"] = h.converged;
-    if (!h.converged) j["convergence_note"] = h.convergence_note;
-    j["by_T"] = json::array();
-    for (const ThresholdEstimate& e : h.at) j["by_T"].push_back(estimate_json(e));
-    j["seed_brackets"] = brackets_json(h.at.back());
-    j["survival"] = survival_json(p.done);
+    json j = threshold_point_json(p.done);
     j["running"] = p.running.size();
     j["worker_seconds"] = p.worker_seconds;
     out[point] = j;
   }
   return out;
+}
+
+void print_trials_csv(const wetstore::Store& store, std::int64_t study_id,
+                      const std::map<std::string, std::string>& withheld, std::ostream& out) {
+  std::map<std::string, std::vector<ThresholdTrial>> by_point;
+  for (const auto& [point, p] : trials_by_point(store, study_id, withheld_ids(withheld))) {
+    by_point[point] = p.done;
+  }
+  write_trials_csv(by_point, out);
 }
 
 void print_threshold_table(const std::map<std::string, json>& points, std::ostream& out) {
@@ -107,6 +126,9 @@ void print_threshold_table(const std::map<std::string, json>& points, std::ostre
         j["F_s"].is_number() ? fmt::format("[{}, {}]", num(j["F_s_low"]), num(j["F_s_high"])) : "-";
     std::string mark =
         j["method"] == "brackets" ? "brackets: " + j.value("note", std::string()) : "";
+    if (j.contains("within_seed_noise"))
+      mark += fmt::format("within-seed noise w = {:.2g} (seeds contradict themselves)",
+                          j["within_seed_noise"].get<double>());
     if (!j["converged_in_T"].get<bool>())
       mark += (mark.empty() ? "" : "; ") + std::string("NOT CONVERGED IN T");
     out << fmt::format("  {:<28} {:>10} {:>23} {:>9} {:>5} {:>6} {:>7g}  {}\n", point,

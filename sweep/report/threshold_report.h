@@ -10,6 +10,7 @@
 #include <ostream>
 #include <string>
 
+#include "estimate/threshold_trials.h"
 #include "run_store.h"
 
 namespace wetsweep {
@@ -18,6 +19,14 @@ namespace wetsweep {
 std::map<std::string, nlohmann::json> threshold_points(
     const wetstore::Store& store, std::int64_t study_id,
     const std::map<std::string, std::string>& withheld);
+
+// One point's threshold model as JSON (what results --json gives under threshold_model).
+nlohmann::json threshold_point_json(const std::vector<ThresholdTrial>& trials);
+
+// `results --trials`: the points' protocol-I trials as CSV (trials_csv.h), withheld runs left
+// out, for pooling with other studies' trials in `wetsweep estimate`.
+void print_trials_csv(const wetstore::Store& store, std::int64_t study_id,
+                      const std::map<std::string, std::string>& withheld, std::ostream& out);
 
 // The table's section: one line per point, then F_s(T) per point.
 void print_threshold_table(const std::map<std::string, nlohmann::json>& points, std::ostream& out);
