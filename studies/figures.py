@@ -156,6 +156,47 @@ def fig45_loop(study, out):
     save(fig, base + ".png")
 
 
+def fs_with_interval(p):
+    """F_s of a point and its 95 % interval [low, high]: the threshold model's where it has one,
+    else the mean over runs with +-1.96 standard errors, else the mean alone (no bar)."""
+    t = p.get("threshold_model") or {}
+    if t.get("F_s") is not None:
+        return t["F_s"], t["F_s_low"], t["F_s_high"], "model"
+    se = p.get("Fs_se")
+    if se is not None:
+        return p["Fs_mean"], p["Fs_mean"] - 1.96 * se, p["Fs_mean"] + 1.96 * se, "mean"
+    return p["Fs_mean"], p["Fs_mean"], p["Fs_mean"], "none"
+
+
+def fig6_fs_against_T(study, pts, out):
+    """F_s(T) L/(8 eps) against the trial length T per point: where the estimate still moves."""
+    curves = [p for p in pts if len((p.get("threshold_model") or {}).get("by_T", [])) >= 2]
+    if not curves:
+        return
+    base = os.path.join(out, f"{study['file_stem']}_fig6_Fs_of_T")
+    rows = []
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for p in sorted(curves, key=lambda q: (q["phi"], q["L"])):
+        s = p["L"] / (8 * p["epsilon"])
+        est = [e for e in p["threshold_model"]["by_T"] if e.get("F_s") is not None]
+        Ts = [e["T"] for e in est]
+        ys = [e["F_s"] * s for e in est]
+        lo = [(e["F_s"] - e["F_s_low"]) * s for e in est]
+        hi = [(e["F_s_high"] - e["F_s"]) * s for e in est]
+        ax.errorbar(Ts, ys, yerr=[lo, hi], fmt="o-", ms=3, capsize=2,
+                    label=f"$\\phi$ = {p['phi']:.2f}, L = {p['L']:g}")
+        for e in est:
+            rows.append([p["phi"], p["epsilon"], p["L"], e["T"], e["seeds"], e["trials"],
+                         e["F_s"] * s, e["F_s_low"] * s, e["F_s_high"] * s])
+    write_csv(base + ".csv", ["phi", "epsilon", "L", "T", "seeds", "trials", "Fs_L_over_8eps",
+                              "low", "high"], rows)
+    ax.set_xscale("log")
+    ax.set_xlabel(r"trial length $T$ ($\tau$)")
+    ax.set_ylabel(r"$F_s(T)\,L/(8\varepsilon)$, 95 % interval")
+    ax.legend(fontsize=7)
+    save(fig, base + ".png")
+
+
 def fig678_dependence(study, out):
     pts = [p for p in study["points"] if p["n_Fs"] > 0]
     for key, name, xf, label in (("L", "fig6_vs_inverse_L", lambda p: 1 / p["L"], "1/L"),
@@ -168,13 +209,17 @@ def fig678_dependence(study, out):
         fig, ax = plt.subplots(figsize=(6, 4))
         for p in pts:
             s = p["L"] / (8 * p["epsilon"])
-            rows.append([p["phi"], p["epsilon"], p["L"], p["n_Fs"], p["Fs_mean"] * s, p["Fs_se"] * s,
+            fs, lo, hi, source = fs_with_interval(p)
+            t = p.get("threshold_model") or {}
+            rows.append([p["phi"], p["epsilon"], p["L"], p["n_Fs"], t.get("seeds", ""),
+                         fs * s, lo * s, hi * s, source,
                          p.get("n_Ff", 0), p["Ff_mean"] * s if p.get("n_Ff", 0) else "",
-                         p["Ff_se"] * s if p.get("n_Ff", 0) else ""])
-            ax.errorbar(xf(p), p["Fs_mean"] * s, yerr=p["Fs_se"] * s, fmt="+k")
+                         p["Ff_se"] * s if p.get("n_Ff", 0) and p.get("Ff_se") is not None else ""])
+            ax.errorbar(xf(p), fs * s, yerr=[[(fs - lo) * s], [(hi - fs) * s]], fmt="+k", capsize=2)
             if p.get("n_Ff", 0) > 0:
-                ax.errorbar(xf(p), p["Ff_mean"] * s, yerr=p["Ff_se"] * s, fmt="*b")
-        write_csv(base + ".csv", ["phi", "epsilon", "L", "n", "Fs_L_over_8eps", "se", "n_Ff", "Ff_L_over_8eps", "Ff_se"], rows)
+                ax.errorbar(xf(p), p["Ff_mean"] * s, yerr=(p.get("Ff_se") or 0) * s, fmt="*b")
+        write_csv(base + ".csv", ["phi", "epsilon", "L", "n", "seeds", "Fs_L_over_8eps", "low",
+                                  "high", "interval_from", "n_Ff", "Ff_L_over_8eps", "Ff_se"], rows)
         if key == "L":  # the paper's Fig. 6: F_s L / (8 eps) close to 2 and 5, independent of L
             xs = sorted({1 / p["L"] for p in pts} | {0.0})
             for phi, level, colour in ((0.70, 2.0, "g"), (0.82, 5.0, "m")):
@@ -182,12 +227,13 @@ def fig678_dependence(study, out):
                     ax.plot(xs, [level] * len(xs), colour + "--", lw=0.8,
                             label=f"paper F_s L/(8 eps) ~ {level:g} (phi {phi:.2f})")
             ax.legend(fontsize=7)
+            fig6_fs_against_T(study, pts, out)
         if key == "L" and any(p.get("n_Ff", 0) > 0 for p in pts):
             xs = sorted(1 / p["L"] for p in pts)
             ax.plot(xs, [1.9 + 60 * x for x in xs], "b:", lw=0.8, label="paper F_f fit 1.9 + 60/L (phi 0.7)")
             ax.legend(fontsize=7)
         ax.set_xlabel(label)
-        ax.set_ylabel("F L / (8 eps)  (+ F_s, * F_f)")
+        ax.set_ylabel("F L / (8 eps)  (+ F_s, 95 % interval; * F_f)")
         save(fig, base + ".png")
 
 
@@ -196,14 +242,20 @@ def fig9_collapse(manifest, out):
     if not c or not c.get("points"):
         return
     base = os.path.join(out, "fig9_collapse")
-    write_csv(base + ".csv", ["study", "phi", "epsilon", "L", "x", "y", "y_se"],
-              [[p["study"], p["phi"], p["epsilon"], p["L"], p["x"], p["y"], p["y_se"]] for p in c["points"]])
+    write_csv(base + ".csv", ["study", "phi", "epsilon", "L", "x", "y", "low", "high", "source"],
+              [[p["study"], p["phi"], p["epsilon"], p["L"], p["x"], p["y"], p.get("y_low", p["y"]),
+                p.get("y_high", p["y"]), p.get("source", "")] for p in c["points"]])
     fig, ax = plt.subplots(figsize=(5, 5))
     for p in c["points"]:
-        ax.errorbar(p["x"], p["y"], yerr=p["y_se"], fmt="o", ms=3)
+        lo, hi = p.get("y_low", p["y"]), p.get("y_high", p["y"])
+        if hi <= lo and p.get("y_se") is not None:
+            lo, hi = p["y"] - 1.96 * p["y_se"], p["y"] + 1.96 * p["y_se"]
+        ax.errorbar(p["x"], p["y"], yerr=[[p["y"] - lo], [hi - p["y"]]], fmt="o", ms=3, capsize=2)
     xs = [0, max(p["x"] for p in c["points"]) * 1.1]
-    B = c["fit_B"]["B"]
-    ax.plot(xs, [B * x for x in xs], "g--", label=f"B = {B:.3f} +- {c['fit_B']['B_se']:.3f}")
+    fb = c["fit_B"]
+    B = fb["B"]
+    band = f" [{fb['B_low']:.3f}, {fb['B_high']:.3f}]" if "B_low" in fb else ""
+    ax.plot(xs, [B * x for x in xs], "g--", label=f"B = {B:.3f}{band} (95 %, {fb.get('weighting', '')})")
     ax.plot(xs, [0.45 * x for x in xs], "k:", label="paper B = 0.45")
     ax.set_xlabel("-ln sqrt(2 eps) sqrt(phi / (phi_rcp - phi))")
     ax.set_ylabel("F_s L / (8 eps)")

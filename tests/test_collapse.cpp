@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "report/collapse.h"
 #include "report/eq15.h"
@@ -44,6 +45,62 @@ TEST(Collapse, PrefactorErrorCoversScatter) {
   EXPECT_GT(f.B_se, 0.0);
   EXPECT_LT(std::fabs(f.B - 0.45), 3 * f.B_se);
   EXPECT_LT(f.B_se, 0.02);
+}
+
+// Weighted by the points' intervals: B is the inverse-variance estimate sum(w x y) / sum(w x^2)
+// and, where the scatter is within the intervals, B_se = 1 / sqrt(sum(w x^2)) (the intervals
+// propagated); where the scatter exceeds them it is widened by the Birge ratio.
+TEST(Collapse, PrefactorWeightedByIntervalsPropagatesThem) {
+  std::vector<CollapsePoint> pts(3);
+  const double x[] = {1.0, 2.0, 3.0}, y[] = {0.46, 0.89, 1.36}, se[] = {0.01, 0.02, 0.04};
+  double sxy = 0, sxx = 0;
+  for (int i = 0; i < 3; ++i) {
+    pts[i].x = x[i];
+    pts[i].y = y[i];
+    pts[i].y_se = se[i];
+    sxy += x[i] * y[i] / (se[i] * se[i]);
+    sxx += x[i] * x[i] / (se[i] * se[i]);
+  }
+  const LinearFit f = fit_prefactor(pts);
+  EXPECT_EQ(f.weighting, "intervals");
+  EXPECT_NEAR(f.B, sxy / sxx, 1e-14);
+  double chi2 = 0;
+  for (int i = 0; i < 3; ++i) chi2 += std::pow((y[i] - f.B * x[i]) / se[i], 2);
+  EXPECT_NEAR(f.chi2_per_dof, chi2 / 2, 1e-12);
+  EXPECT_NEAR(f.B_se, std::sqrt(std::max(1.0, chi2 / 2) / sxx), 1e-14);
+  EXPECT_NEAR(f.B_high - f.B, 4.302653 * f.B_se, 1e-6);  // t_{0.975, 2}
+  // Scatter far beyond the intervals: the Birge ratio widens B_se.
+  pts[1].y = 1.2;
+  const LinearFit g = fit_prefactor(pts);
+  EXPECT_GT(g.chi2_per_dof, 1.0);
+  EXPECT_GT(g.B_se, 1 / std::sqrt(sxx) * 1.5);
+  // One point without an interval: unweighted, and it says so.
+  pts[2].y_se = 0;
+  const LinearFit h = fit_prefactor(pts);
+  EXPECT_EQ(h.weighting, "scatter");
+  EXPECT_NE(h.note.find("1 of 3 points have no interval"), std::string::npos) << h.note;
+}
+
+// The weighted B's 95 % interval covers the true B at about the nominal rate when the points
+// scatter by their standard errors (normal draws, fixed seed, 400 collapses of 8 points).
+TEST(Collapse, WeightedPrefactorIntervalCovers) {
+  std::mt19937_64 rng(11);
+  std::normal_distribution<double> z;
+  int covered = 0;
+  const int n = 400;
+  for (int k = 0; k < n; ++k) {
+    std::vector<CollapsePoint> pts(8);
+    for (int i = 0; i < 8; ++i) {
+      pts[i].x = 1 + 0.5 * i;
+      pts[i].y_se = 0.01 * (1 + i % 3);
+      pts[i].y = 0.45 * pts[i].x + pts[i].y_se * z(rng);
+    }
+    const LinearFit f = fit_prefactor(pts);
+    covered += f.B_low <= 0.45 && 0.45 <= f.B_high;
+  }
+  // Nominal 95 %; the Birge ratio's max(1, .) makes it a little conservative.
+  EXPECT_GE(covered, 0.93 * n);
+  EXPECT_LE(covered, 0.995 * n);
 }
 
 TEST(Collapse, FreeFitRecoversPhiRcpAndAlpha) {

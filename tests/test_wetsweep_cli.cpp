@@ -105,7 +105,19 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   ASSERT_EQ(r["runs"].size(), 4u);
   for (const auto& run : r["runs"]) EXPECT_EQ(run["state"], "done") << run.dump();
   ASSERT_EQ(r["points"].size(), 2u);  // two phi, seeds averaged
-  for (const auto& p : r["points"]) EXPECT_GT(p["Fs_eq15"].get<double>(), 0.0);
+  for (const auto& p : r["points"]) {
+    EXPECT_GT(p["Fs_eq15"].get<double>(), 0.0);
+    // A ramp's F_s carries its step (0.01) and the seeds' spread: the threshold model over the
+    // seeds' ramp brackets is never narrower than a step, and a standard error that the two
+    // seeds cannot give (both on one step) is null, not 0.
+    ASSERT_TRUE(p.contains("threshold_model")) << p.dump();
+    const json& t = p["threshold_model"];
+    ASSERT_TRUE(t["F_s"].is_number()) << t.dump();
+    EXPECT_GE(t["F_s_high"].get<double>() - t["F_s_low"].get<double>(), 0.01 - 1e-12) << t.dump();
+    EXPECT_LE(t["F_s_low"].get<double>(), t["F_s"].get<double>());
+    EXPECT_GE(t["F_s_high"].get<double>(), t["F_s"].get<double>());
+    EXPECT_TRUE(p["Fs_se"].is_null() || p["Fs_se"].get<double>() > 0) << p.dump();
+  }
   o = sh(kSweep + " --db " + db(dir) + " launch " + study);
   ASSERT_EQ(o.rc, 0) << o.output;
   EXPECT_NE(o.output.find("4 runs, 0 new"), std::string::npos) << o.output;
@@ -130,6 +142,18 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   o = sh(kSweep + " --db " + db(dir) + " collapse tiny");
   EXPECT_EQ(o.rc, 0) << o.output;
   EXPECT_NE(o.output.find("B = "), std::string::npos) << o.output;
+  o = sh(kSweep + " --db " + db(dir) + " collapse tiny --json");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  {  // every point has its ramp interval, so the fit is weighted and B has an interval
+    const json c = json::parse(o.output);
+    EXPECT_EQ(c["fit_B"]["weighting"], "intervals") << c.dump();
+    EXPECT_LT(c["fit_B"]["B_low"].get<double>(), c["fit_B"]["B"].get<double>());
+    EXPECT_GT(c["fit_B"]["B_high"].get<double>(), c["fit_B"]["B"].get<double>());
+    for (const auto& p : c["points"]) EXPECT_EQ(p["source"], "threshold model") << p.dump();
+    // two points at two phi: the free fit cannot run, and its parameters are null, not 0
+    EXPECT_FALSE(c["fit_free"]["converged"].get<bool>());
+    EXPECT_TRUE(c["fit_free"]["B"].is_null()) << c["fit_free"].dump();
+  }
   if (sh("/usr/bin/python3 -c 'import h5py, matplotlib'").rc != 0) {
     FAIL() << "no /usr/bin/python3 with h5py and matplotlib (scripts/setup.sh installs them)";
   }

@@ -1,9 +1,14 @@
 #include "report/collapse.h"
 
+#include <fmt/format.h>
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
+
+#include "estimate/threshold_fit.h"
 
 namespace wetsweep {
 
@@ -15,18 +20,32 @@ LinearFit fit_prefactor(std::vector<CollapsePoint>& points) {
   LinearFit f;
   f.n = static_cast<int>(points.size());
   if (f.n < 1) return f;
-  Eigen::VectorXd x(f.n), y(f.n);
+  int unweighted = 0;
+  for (const CollapsePoint& p : points) unweighted += !(p.y_se > 0);
+  Eigen::VectorXd x(f.n), y(f.n), w = Eigen::VectorXd::Ones(f.n);
   for (int i = 0; i < f.n; ++i) {
     x[i] = points[i].x;
     y[i] = points[i].y;
+    if (unweighted == 0) w[i] = 1 / (points[i].y_se * points[i].y_se);
   }
-  // Ordinary least squares through the origin (the seeds' standard errors are often zero at
-  // this resolution, so they make poor weights); the error comes from the scatter.
-  const Eigen::MatrixXd A = x;
-  f.B = A.colPivHouseholderQr().solve(y)(0);
+  const double sxx = (w.array() * x.array() * x.array()).sum();
+  f.B = (w.array() * x.array() * y.array()).sum() / sxx;
   const Eigen::VectorXd r = y - f.B * x;
   f.rms = std::sqrt(r.squaredNorm() / f.n);
-  f.B_se = f.n > 1 ? std::sqrt(r.squaredNorm() / (f.n - 1) / x.squaredNorm()) : 0.0;
+  if (unweighted == 0) {
+    f.weighting = "intervals";
+    const double chi2 = (w.array() * r.array() * r.array()).sum();
+    f.chi2_per_dof = f.n > 1 ? chi2 / (f.n - 1) : 0.0;
+    f.B_se = std::sqrt(std::max(1.0, f.chi2_per_dof) / sxx);
+  } else {
+    f.weighting = "scatter";
+    f.note = fmt::format("{} of {} points have no interval; unweighted, B's error from the scatter",
+                         unweighted, f.n);
+    f.B_se = f.n > 1 ? std::sqrt(r.squaredNorm() / (f.n - 1) / sxx) : 0.0;
+  }
+  const double t = f.n > 1 ? student_t975(f.n - 1) : std::numeric_limits<double>::infinity();
+  f.B_low = f.B - t * f.B_se;
+  f.B_high = f.B + t * f.B_se;
   for (int i = 0; i < f.n; ++i) {
     points[i].fit = f.B * x[i];
     points[i].residual = r[i];
@@ -47,7 +66,11 @@ FreeFit fit_free(const std::vector<CollapsePoint>& points) {
     f.note = "needs at least 4 state points at 2 or more packing fractions";
     return f;
   }
-  // Parameters p = (B, phi_rcp, alpha); model y = B l (phi / (phi_rcp - phi))^alpha.
+  // Parameters p = (B, phi_rcp, alpha); model y = B l (phi / (phi_rcp - phi))^alpha. Residuals
+  // in units of each point's standard error where every point has one (as fit (1)).
+  const bool weighted =
+      std::all_of(points.begin(), points.end(), [](const CollapsePoint& q) { return q.y_se > 0; });
+  f.weighting = weighted ? "intervals" : "scatter";
   Eigen::Vector3d p(0.45, std::max(0.84, phi_max + 0.01), 0.5);
   auto residuals = [&](const Eigen::Vector3d& q, Eigen::VectorXd& r, Eigen::MatrixXd* J) {
     r.resize(f.n);
@@ -58,11 +81,12 @@ FreeFit fit_free(const std::vector<CollapsePoint>& points) {
       const double l = -std::log(std::sqrt(2.0 * pt.state_point.epsilon));
       const double g = phi / (q[1] - phi);
       const double m = q[0] * l * std::pow(g, q[2]);
-      r[i] = pt.y - m;
+      const double u = weighted ? 1 / pt.y_se : 1.0;
+      r[i] = (pt.y - m) * u;
       if (J) {  // derivatives of the model (r = y - m, so J = -dm/dq)
-        (*J)(i, 0) = -m / q[0];
-        (*J)(i, 1) = m * q[2] / (q[1] - phi);  // dm/dphi_rcp = -m alpha / (phi_rcp - phi)
-        (*J)(i, 2) = -m * std::log(g);
+        (*J)(i, 0) = -m / q[0] * u;
+        (*J)(i, 1) = m * q[2] / (q[1] - phi) * u;  // dm/dphi_rcp = -m alpha / (phi_rcp - phi)
+        (*J)(i, 2) = -m * std::log(g) * u;
       }
     }
   };
@@ -104,9 +128,19 @@ FreeFit fit_free(const std::vector<CollapsePoint>& points) {
   f.B = p[0];
   f.phi_rcp = p[1];
   f.alpha = p[2];
-  f.rms = std::sqrt(cost / f.n);
+  {  // the rms in units of y, whatever the weighting
+    double sum = 0;
+    for (int i = 0; i < f.n; ++i) {
+      const double e = weighted ? r[i] * points[i].y_se : r[i];
+      sum += e * e;
+    }
+    f.rms = std::sqrt(sum / f.n);
+  }
   if (f.n > 3) {
-    const Eigen::Matrix3d cov = (cost / (f.n - 3)) * (J.transpose() * J).inverse();
+    // Weighted: the intervals propagated, widened by the Birge ratio where the scatter exceeds
+    // them; unweighted: from the scatter.
+    const double s2 = weighted ? std::max(1.0, cost / (f.n - 3)) : cost / (f.n - 3);
+    const Eigen::Matrix3d cov = s2 * (J.transpose() * J).inverse();
     f.B_se = std::sqrt(cov(0, 0));
     f.phi_rcp_se = std::sqrt(cov(1, 1));
     f.alpha_se = std::sqrt(cov(2, 2));

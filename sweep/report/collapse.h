@@ -1,7 +1,9 @@
 // The data collapse of Eq. (15): F_s L / (8 eps) against the scaling variable
 //   x = -ln sqrt(2 eps) sqrt(phi / (phi_rcp - phi)),
 // with two least-squares fits (Eigen): (1) y = B x with phi_rcp = 0.84 as in the paper, B with
-// its standard error and the residual of every point; (2) y = B (-ln sqrt(2 eps))
+// its standard error, a 95 % interval and the residual of every point, weighted by the points'
+// intervals where every point has one (the threshold model's 95 % interval of F_s, read as
+// +-1.96 standard errors); (2) y = B (-ln sqrt(2 eps))
 // (phi / (phi_rcp - phi))^alpha with B, phi_rcp and alpha free (Levenberg-Marquardt), each
 // with its standard error from the covariance s^2 (J^T J)^-1.
 #pragma once
@@ -18,22 +20,35 @@ struct CollapsePoint {
   wetstore::StatePoint state_point;
   int n = 0;
   double Fs = 0, Fs_se = 0;
-  double y = 0, y_se = 0;  // F_s L / (8 eps) and its standard error
-  double x = 0;            // the scaling variable at phi_rcp = 0.84
-  double fit = 0;          // B x of fit (1)
-  double residual = 0;     // y - B x
+  double y = 0, y_se = 0;  // F_s L / (8 eps) and its standard error (0: none known)
+  // The threshold model's 95 % interval of y where the point has one (else y_low = y_high = y),
+  // and where y comes from: "threshold model" or "mean over runs".
+  double y_low = 0, y_high = 0;
+  std::string source = "mean over runs";
+  double x = 0;         // the scaling variable at phi_rcp = 0.84
+  double fit = 0;       // B x of fit (1)
+  double residual = 0;  // y - B x
 };
 
 struct LinearFit {
   double B = 0, B_se = 0, rms = 0;
+  double B_low = 0, B_high = 0;  // 95 %: B -+ t_{n-1} B_se
   int n = 0;
+  // "intervals": weights 1 / y_se^2, B_se = sqrt(max(1, chi^2 / (n - 1)) / sum w x^2) (the
+  // intervals propagated, widened by the Birge ratio where the scatter exceeds them);
+  // "scatter": ordinary least squares, B_se from the scatter, because some point has no
+  // interval (`note` names how many).
+  std::string weighting;
+  std::string note;
+  double chi2_per_dof = 0;  // weighted only
 };
 
 struct FreeFit {
   bool converged = false;
   double B = 0, B_se = 0, phi_rcp = 0, phi_rcp_se = 0, alpha = 0, alpha_se = 0, rms = 0;
   int n = 0, iterations = 0;
-  std::string note;  // why there is no fit, when there is none
+  std::string weighting;  // as LinearFit's
+  std::string note;       // why there is no fit, when there is none
 };
 
 double scaling_variable(double phi, double eps, double phi_rcp = 0.84, double alpha = 0.5);

@@ -8,6 +8,7 @@
 #include "report/collapse.h"
 #include "report/eq15.h"
 #include "report/reports.h"
+#include "report/threshold_report.h"
 #include "report/verified_points.h"
 #include "run_store.h"
 
@@ -23,6 +24,7 @@ std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
     if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
     const ReportedPoints reported = reported_points(store, *id, wetsim);
     print_withheld(name, reported.withheld, err);
+    const auto models = threshold_points(store, *id, reported.withheld);
     for (const auto& p : reported.points) {
       const wetstore::StatePoint& sp = p.state_point;
       if (p.n_Fs == 0 || !(sp.phi < kPaperPhiRcp)) continue;
@@ -34,7 +36,21 @@ std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
       c.Fs_se = p.Fs_se;
       const double scale = sp.L / (8.0 * sp.epsilon);
       c.y = p.Fs_mean * scale;
-      c.y_se = p.Fs_se * scale;
+      c.y_se = p.n_Fs > 1 ? p.Fs_se * scale : 0.0;
+      c.y_low = c.y_high = c.y;
+      // The threshold model's F_s and interval where it has one: it is what results prints, and
+      // its interval is never a bare 0 (a shared bracket at least).
+      if (const auto m = models.find(p.point_json);
+          m != models.end() && m->second["F_s"].is_number()) {
+        const nlohmann::json& t = m->second;
+        c.Fs = t["F_s"].get<double>();
+        c.y = c.Fs * scale;
+        c.y_low = t["F_s_low"].get<double>() * scale;
+        c.y_high = t["F_s_high"].get<double>() * scale;
+        c.y_se = (c.y_high - c.y_low) / (2 * 1.959963984540054);
+        c.Fs_se = c.y_se / scale;
+        c.source = "threshold model";
+      }
       c.x = scaling_variable(sp.phi, sp.epsilon, kPaperPhiRcp);
       pts.push_back(c);
     }
@@ -44,9 +60,15 @@ std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
 
 nlohmann::json collapse_point_json(const CollapsePoint& p) {
   const wetstore::StatePoint& sp = p.state_point;
-  return {{"study", p.study}, {"phi", sp.phi}, {"epsilon", sp.epsilon}, {"L", sp.L},
-          {"n", p.n},         {"Fs", p.Fs},    {"Fs_se", p.Fs_se},      {"y", p.y},
-          {"y_se", p.y_se},   {"x", p.x},      {"fit", p.fit},          {"residual", p.residual}};
+  nlohmann::json j = {{"study", p.study},  {"phi", sp.phi},    {"epsilon", sp.epsilon},
+                      {"L", sp.L},         {"n", p.n},         {"Fs", p.Fs},
+                      {"y", p.y},          {"y_low", p.y_low}, {"y_high", p.y_high},
+                      {"x", p.x},          {"fit", p.fit},     {"residual", p.residual},
+                      {"source", p.source}};
+  // No standard error is null, never a bare 0 (one run, or runs that all agree).
+  j["Fs_se"] = p.Fs_se > 0 ? nlohmann::json(p.Fs_se) : nlohmann::json(nullptr);
+  j["y_se"] = p.y_se > 0 ? nlohmann::json(p.y_se) : nlohmann::json(nullptr);
+  return j;
 }
 
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
@@ -63,9 +85,19 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
 
   if (format == Format::kJson) {
     nlohmann::json j;
-    j["fit_B"] = {{"B", lin.B},        {"B_se", lin.B_se},        {"rms", lin.rms},
-                  {"n", lin.n},        {"phi_rcp", kPaperPhiRcp}, {"alpha", 0.5},
+    j["fit_B"] = {{"B", lin.B},
+                  {"B_se", lin.B_se},
+                  {"B_low", lin.B_low},
+                  {"B_high", lin.B_high},
+                  {"interval", "95 %: B -+ t_{n-1} B_se"},
+                  {"weighting", lin.weighting},
+                  {"rms", lin.rms},
+                  {"n", lin.n},
+                  {"phi_rcp", kPaperPhiRcp},
+                  {"alpha", 0.5},
                   {"paper_B", kPaperB}};
+    if (lin.weighting == "intervals") j["fit_B"]["chi2_per_dof"] = lin.chi2_per_dof;
+    if (!lin.note.empty()) j["fit_B"]["note"] = lin.note;
     j["fit_free"] = {{"converged", free.converged},
                      {"B", free.B},
                      {"B_se", free.B_se},
@@ -75,36 +107,51 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
                      {"alpha_se", free.alpha_se},
                      {"rms", free.rms},
                      {"n", free.n},
+                     {"weighting", free.weighting},
                      {"note", free.note}};
+    if (!free.converged) {  // no fit: its parameters are unknown, not 0
+      for (const char* k : {"B", "B_se", "phi_rcp", "phi_rcp_se", "alpha", "alpha_se", "rms"}) {
+        j["fit_free"][k] = nullptr;
+      }
+    }
     for (const auto& p : pts) j["points"].push_back(collapse_point_json(p));
     out << j.dump(2) << "\n";
     return 0;
   }
   if (format == Format::kCsv) {
-    out << "study,phi,epsilon,L,n,Fs,Fs_se,Fs_L_over_8eps,se,x,fit,residual\n";
+    out << "study,phi,epsilon,L,n,Fs,Fs_se,Fs_L_over_8eps,se,low,high,x,fit,residual,source\n";
+    const auto se = [](double v) { return v > 0 ? fmt::format("{}", v) : std::string(); };
     for (const auto& p : pts) {
       const wetstore::StatePoint& sp = p.state_point;
-      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", p.study, sp.phi, sp.epsilon, sp.L,
-                         p.n, p.Fs, p.Fs_se, p.y, p.y_se, p.x, p.fit, p.residual);
+      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.study, sp.phi,
+                         sp.epsilon, sp.L, p.n, p.Fs, se(p.Fs_se), p.y, se(p.y_se), p.y_low,
+                         p.y_high, p.x, p.fit, p.residual, p.source);
     }
     return 0;
   }
   out << fmt::format(
       "data collapse of Eq. (15): y = F_s L/(8 eps) against x = -ln sqrt(2 eps) "
       "sqrt(phi/(0.84 - phi))\n");
-  out << fmt::format("{:<12} {:>6} {:>7} {:>5} {:>3} {:>8} {:>7} {:>7} {:>7} {:>8}\n", "study",
-                     "phi", "eps", "L", "n", "y", "+-", "x", "B x", "residual");
+  out << fmt::format("{:<12} {:>6} {:>7} {:>5} {:>3} {:>8} {:>17} {:>7} {:>7} {:>8}  {}\n", "study",
+                     "phi", "eps", "L", "n", "y", "[95 %]", "x", "B x", "residual", "y from");
   for (const auto& p : pts) {
+    const std::string interval = p.y_high > p.y_low
+                                     ? fmt::format("[{:.3f}, {:.3f}]", p.y_low, p.y_high)
+                                 : p.y_se > 0 ? fmt::format("+-{:.3f} (se)", p.y_se)
+                                              : std::string("none");
     out << fmt::format(
-        "{:<12} {:>6.3f} {:>7.4g} {:>5.4g} {:>3} {:>8.3f} {:>7.3f} {:>7.3f} "
-        "{:>7.3f} {:>8.3f}\n",
-        p.study, p.state_point.phi, p.state_point.epsilon, p.state_point.L, p.n, p.y, p.y_se, p.x,
-        p.fit, p.residual);
+        "{:<12} {:>6.3f} {:>7.4g} {:>5.4g} {:>3} {:>8.3f} {:>17} {:>7.3f} {:>7.3f} {:>8.3f}  {}\n",
+        p.study, p.state_point.phi, p.state_point.epsilon, p.state_point.L, p.n, p.y, interval, p.x,
+        p.fit, p.residual, p.source);
   }
   out << fmt::format(
-      "fit y = B x (phi_rcp = 0.84, alpha = 1/2): B = {:.4f} +- {:.4f} over {} "
-      "points, rms residual {:.3f}; paper B = 0.45 +- 0.05\n",
-      lin.B, lin.B_se, lin.n, lin.rms);
+      "fit y = B x (phi_rcp = 0.84, alpha = 1/2): B = {:.4f} +- {:.4f}, 95 % [{:.4f}, {:.4f}], "
+      "over {} points, {}, rms residual {:.3f}; paper B = 0.45 +- 0.05\n",
+      lin.B, lin.B_se, lin.B_low, lin.B_high, lin.n,
+      lin.weighting == "intervals"
+          ? fmt::format("weighted by the points' intervals (chi^2/dof {:.2f})", lin.chi2_per_dof)
+          : lin.note,
+      lin.rms);
   if (free.note.empty() || free.converged) {
     out << fmt::format(
         "fit with phi_rcp and alpha free: B = {:.4f} +- {:.4f}, phi_rcp = {:.4f} "

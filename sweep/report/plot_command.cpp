@@ -8,6 +8,7 @@
 
 #include "report/collapse.h"
 #include "report/reports.h"
+#include "report/threshold_report.h"
 #include "report/verified_points.h"
 #include "run_store.h"
 
@@ -46,7 +47,15 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
     if (def.contains("figures")) s["figures"] = def["figures"];
     const ReportedPoints reported = reported_points(*store, *id, wetsim);
     print_withheld(name, reported.withheld, std::cerr);
-    for (const auto& p : reported.points) s["points"].push_back(state_point_json(p));
+    const auto models = threshold_points(*store, *id, reported.withheld);
+    for (const auto& p : reported.points) {
+      json j = state_point_json(p);
+      if (const auto m = models.find(p.point_json); m != models.end()) {
+        j["threshold_model"] = m->second;
+        j["threshold_model"].erase("survival");  // the figures need the estimates only
+      }
+      s["points"].push_back(j);
+    }
     for (const auto& r : store->runs(*id)) {
       s["runs"].push_back({{"run_id", r.run_id},
                            {"dir", (root / r.run_id).string()},
@@ -58,7 +67,13 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
   std::vector<CollapsePoint> pts = collapse_points(*store, studies, wetsim, std::cerr);
   if (pts.size() >= 2) {
     const LinearFit fit = fit_prefactor(pts);
-    json c = {{"fit_B", {{"B", fit.B}, {"B_se", fit.B_se}, {"n", fit.n}}},
+    json c = {{"fit_B",
+               {{"B", fit.B},
+                {"B_se", fit.B_se},
+                {"B_low", fit.B_low},
+                {"B_high", fit.B_high},
+                {"weighting", fit.weighting},
+                {"n", fit.n}}},
               {"points", json::array()}};
     for (const auto& p : pts) c["points"].push_back(collapse_point_json(p));
     manifest["collapse"] = c;

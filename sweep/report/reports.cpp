@@ -34,14 +34,17 @@ json state_point_json(const wetstore::PointSummary& p) {
             {"n_Fs", p.n_Fs},
             {"n_Ff", p.n_Ff},
             {"Fs_eq15", std::isfinite(eq) ? json(eq) : json(nullptr)}};
+  // A standard error of 0 (one run, or runs that all gave the same value) resolves nothing:
+  // null, and the threshold model's interval says what the data resolve.
+  const auto se = [](int n, double v) { return n > 1 && v > 0 ? json(v) : json(nullptr); };
   if (p.n_Fs > 0) {
     j["Fs_mean"] = p.Fs_mean;
-    j["Fs_se"] = p.Fs_se;
+    j["Fs_se"] = se(p.n_Fs, p.Fs_se);
     j["Fs_L_over_8eps"] = p.Fs_mean * sp.L / (8.0 * sp.epsilon);
   }
   if (p.n_Ff > 0) {
     j["Ff_mean"] = p.Ff_mean;
-    j["Ff_se"] = p.Ff_se;
+    j["Ff_se"] = se(p.n_Ff, p.Ff_se);
   }
   return j;
 }

@@ -19,8 +19,9 @@ std::string num(double v, const char* f = "{:.5g}") {
 
 void print_points_table(const ResultsView& v, std::ostream& out) {
   out << fmt::format(
-      "study {}: F_s and F_f per state point (mean +- standard error over n "
-      "runs), beside Eq. (15) with B = {}, phi_rcp = {}\n",
+      "study {}: F_s and F_f per state point (mean +- standard error over n runs; - where the "
+      "runs cannot give one: one run, or all alike; the threshold model's interval below), "
+      "beside Eq. (15) with B = {}, phi_rcp = {}\n",
       v.study, kPaperB, kPaperPhiRcp);
   out << fmt::format("{:>6} {:>8} {:>6} {:>3} {:>10} {:>9} {:>11} {:>10} {:>3} {:>10} {:>9}\n",
                      "phi", "eps", "L", "n", "F_s", "+-", "F_sL/8eps", "Eq.15", "n", "F_f", "+-");
@@ -30,9 +31,9 @@ void print_points_table(const ResultsView& v, std::ostream& out) {
     out << fmt::format(
         "{:>6.3f} {:>8.4g} {:>6.4g} {:>3} {:>10} {:>9} {:>11} {:>10} {:>3} {:>10} {:>9}\n", sp.phi,
         sp.epsilon, sp.L, p.n_Fs, p.n_Fs ? num(p.Fs_mean) : "-",
-        p.n_Fs ? num(p.Fs_se, "{:.2g}") : "-",
+        p.n_Fs > 1 && p.Fs_se > 0 ? num(p.Fs_se, "{:.2g}") : "-",
         p.n_Fs ? num(p.Fs_mean * sp.L / (8 * sp.epsilon), "{:.3f}") : "-", num(eq), p.n_Ff,
-        p.n_Ff ? num(p.Ff_mean) : "-", p.n_Ff ? num(p.Ff_se, "{:.2g}") : "-");
+        p.n_Ff ? num(p.Ff_mean) : "-", p.n_Ff > 1 && p.Ff_se > 0 ? num(p.Ff_se, "{:.2g}") : "-");
   }
 }
 

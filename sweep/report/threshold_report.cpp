@@ -93,9 +93,48 @@ json threshold_point_json(const std::vector<ThresholdTrial>& trials) {
   return j;
 }
 
+// A ramp run's F_s bracket [low, high] (the last step it flowed at, the first it arrested at)
+// as the threshold model's data: its seed arrested at low and flowed at high. Its hold times do
+// not answer "arrested by T" for a T of our choosing, so these points get one estimate, at the
+// ramp's own resolution, and no F_s(T).
+std::map<std::string, std::vector<ThresholdTrial>> ramp_brackets(
+    const wetstore::Store& store, std::int64_t study_id, const std::set<std::string>& withheld) {
+  std::map<std::string, wetstore::RunResult> results;
+  for (auto& r : store.results(study_id)) results[r.run_id] = r;
+  std::map<std::string, std::vector<ThresholdTrial>> out;
+  for (const wetstore::RunRecord& run : store.runs(study_id)) {
+    if (withheld.count(run.run_id) || run.state != wetstore::RunState::kDone) continue;
+    const auto r = results.find(run.run_id);
+    if (r == results.end() || !r->second.F_s) continue;
+    const wetstore::CriticalValue& c = *r->second.F_s;
+    if (!(c.high > c.low)) continue;
+    const json spec = json::parse(run.spec_json, nullptr, false);
+    const json* seed =
+        spec.is_object() && spec.contains("preparation") && spec["preparation"].contains("seed")
+            ? &spec["preparation"]["seed"]
+            : nullptr;
+    if (!seed || !seed->is_number_integer()) continue;
+    const std::int64_t s = seed->get<std::int64_t>();
+    out[run.point_json].push_back({s, c.low, 1, true, 0});
+    out[run.point_json].push_back({s, c.high, 1, false, -1});
+  }
+  return out;
+}
+
 std::map<std::string, json> threshold_points(const wetstore::Store& store, std::int64_t study_id,
                                              const std::map<std::string, std::string>& withheld) {
   std::map<std::string, json> out;
+  for (const auto& [point, trials] : ramp_brackets(store, study_id, withheld_ids(withheld))) {
+    const ThresholdEstimate e = estimate_threshold(trials, 1);
+    json j = estimate_json(e);
+    j.erase("T");
+    j["source"] = "ramp brackets: each seed's F_s between the step it flowed at and the next";
+    j["interval"] = "95 % profile likelihood over the seeds' ramp brackets (docs/estimating_Fs.md)";
+    j["converged_in_T"] = true;
+    j["by_T"] = json::array();
+    j["seed_brackets"] = brackets_json(e);
+    out[point] = j;
+  }
   for (const auto& [point, p] : trials_by_point(store, study_id, withheld_ids(withheld))) {
     if (p.done.empty()) continue;
     json j = threshold_point_json(p.done);
@@ -131,10 +170,12 @@ void print_threshold_table(const std::map<std::string, json>& points, std::ostre
                           j["within_seed_noise"].get<double>());
     if (!j["converged_in_T"].get<bool>())
       mark += (mark.empty() ? "" : "; ") + std::string("NOT CONVERGED IN T");
-    out << fmt::format("  {:<28} {:>10} {:>23} {:>9} {:>5} {:>6} {:>7g}  {}\n", point,
-                       num(j["F_s"]), interval,
-                       j.contains("sigma") ? num(j["sigma"], "{:.2g}") : "-", j["seeds"].get<int>(),
-                       j["trials"].get<int>(), j["T_max"].get<double>(), mark);
+    if (j.contains("source")) mark += (mark.empty() ? "" : "; ") + std::string("ramp brackets");
+    out << fmt::format("  {:<28} {:>10} {:>23} {:>9} {:>5} {:>6} {:>7}  {}\n", point, num(j["F_s"]),
+                       interval, j.contains("sigma") ? num(j["sigma"], "{:.2g}") : "-",
+                       j["seeds"].get<int>(), j["trials"].get<int>(),
+                       j.contains("T_max") ? num(j["T_max"], "{:g}") : "-", mark);
+    if (j["by_T"].empty()) continue;
     std::string by_t;
     for (const auto& e : j["by_T"]) {
       by_t += fmt::format("  T {:g}: {}", e["T"].get<double>(),

@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""Shear bands of the long-lived flowing states below F_s (flow_profiles_L*.json).
+
+The cosine body force F_e cos(2 pi x / L) puts the largest shear stress at x = L/4 and 3L/4
+(where the force vanishes); a yield-stress packing shears only where the stress exceeds its
+yield stress, so close to F_s the shear rate dv_y/dx concentrates in bands around those two
+lines. Per forcing stage (each its own time window) this prints and writes:
+  t_end, <Delta v_y> of the stage, max |dv_y/dx|, and the band width: the length of x (in
+  units of the mean disk diameter ~ 1) over which |dv_y/dx| exceeds half its maximum, per
+  band, averaged over the two bands; and that width over L.
+A width that stays at a few diameters while L grows means the flow is localised in bands
+whose width does not scale with L.
+
+Usage: flow_profiles.py OUT_PREFIX RUN_DIR...   (writes OUT_PREFIX.csv and OUT_PREFIX.png)
+"""
+import csv
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+
+def band_width(x, rate, L):
+    """Half-maximum width of |rate| around L/4 and 3L/4 (periodic in x), and each band's."""
+    a = np.abs(rate)
+    dx = x[1] - x[0]
+    widths = []
+    for centre in (0.25 * L, 0.75 * L):
+        # the half of the box around this line
+        d = (x - centre + 0.5 * L) % L - 0.5 * L
+        half = np.abs(d) < 0.25 * L
+        if not half.any() or a[half].max() <= 0:
+            widths.append(float("nan"))
+            continue
+        widths.append(float(np.count_nonzero(a[half] >= 0.5 * a[half].max()) * dx))
+    return float(np.nanmean(widths)), widths
+
+
+def main():
+    if len(sys.argv) < 3:
+        sys.exit(__doc__)
+    prefix, dirs = sys.argv[1], sys.argv[2:]
+    rows = []
+    fig, axes = plt.subplots(len(dirs), 2, figsize=(9, 2.6 * len(dirs)), squeeze=False)
+    for k, d in enumerate(dirs):
+        with h5py.File(os.path.join(d, "run.h5"), "r") as f:
+            x = f["observables/profiles/x"][:]
+            vy = f["observables/profiles/v_y"][:]
+            rate = f["observables/profiles/dvy_dx"][:]
+            t_end = f["observables/steps/t_end"][:]
+            dvy = f["observables/steps/dvy"][:]
+            arrested = f["observables/steps/arrested"][:]
+            F = f["observables/steps/F_e"][:]
+            L = float(f["particles/all/box/edges"][0])
+        n = len(t_end)
+        cmap = plt.get_cmap("viridis")
+        for i in range(n):
+            w, (w1, w2) = band_width(x, rate[i], L)
+            rows.append([os.path.basename(d.rstrip("/")), L, F[i], t_end[i], dvy[i], int(arrested[i]),
+                         float(np.abs(rate[i]).max()), w1, w2, w, w / L])
+            c = cmap(i / max(1, n - 1))
+            axes[k][0].plot(x, vy[i], color=c, lw=0.8)
+            axes[k][1].plot(x, rate[i], color=c, lw=0.8)
+        axes[k][0].set_ylabel(r"$v_y(x)$")
+        axes[k][1].set_ylabel(r"$dv_y/dx$")
+        axes[k][0].set_title(f"L = {L:g}, F_e = {F[0]:.4g}, {os.path.basename(d.rstrip('/'))}",
+                             fontsize=8)
+        for ax in axes[k]:
+            for line in (0.25 * L, 0.75 * L):
+                ax.axvline(line, color="grey", lw=0.5, ls=":")
+    for ax in axes[-1]:
+        ax.set_xlabel(r"$x$ (mean disk diameters); colour: time, early (dark) to late (light)")
+    fig.tight_layout()
+    fig.savefig(prefix + ".png", dpi=120)
+    header = ["run", "L", "F_e", "t_end", "dvy", "arrested", "max_rate", "band1_width",
+              "band2_width", "band_width", "band_width_over_L"]
+    with open(prefix + ".csv", "w", newline="") as out:
+        w = csv.writer(out)
+        w.writerow(header)
+        w.writerows(rows)
+    print(" ".join(header))
+    for r in rows:
+        print(" ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in r))
+
+
+if __name__ == "__main__":
+    main()
