@@ -3,6 +3,7 @@
 //   wetsim run --resume DIR            continue from DIR's newest valid checkpoint
 //   wetsim inspect DIR|FILE            verify checksums, print a summary
 //   wetsim spec SPEC.json | --batch    canonical spec, hash (the run id), disks, planned steps
+//   wetsim spec --schema               the JSON Schema of a spec
 //   wetsim bench                       particle-steps per second
 //   wetsim bench checkpoint            checkpoint write time against run.h5 size
 //   wetsim bench floor                 the pair law's arithmetic alone, per pair and lane group
@@ -59,6 +60,10 @@ int main(int argc, char** argv) {
   spec->add_option("spec", spec_only, "run specification (JSON)");
   spec->add_flag("--batch", batch,
                  "read one JSON spec per line on stdin, write one JSON answer per line");
+  bool schema = false;
+  spec->add_flag("--schema", schema,
+                 "print the JSON Schema (draft 2020-12) of a spec: every key with its type, range, "
+                 "default, unit and meaning");
 
   auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the test scenes");
   BenchOptions bopt;
@@ -141,6 +146,10 @@ int main(int argc, char** argv) {
     }
     if (*insp) return inspect(insp_path);
     if (*spec) {
+      if (schema) {
+        std::cout << wetsim::spec_schema().dump(2) << "\n";
+        return 0;
+      }
       if (batch) return spec_batch(std::cin, std::cout);
       if (spec_only.empty()) {
         std::cerr << "wetsim spec: give SPEC.json or --batch\n";

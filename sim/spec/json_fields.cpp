@@ -75,18 +75,30 @@ const json* Reader::peek(std::string_view key) const {
   return it == obj_.end() ? nullptr : &*it;
 }
 
-void Reader::number(std::string_view key, double& out, const Range& r) {
+void Reader::number(std::string_view key, double& out, const Range& r, const Doc&) {
   number(key, out, r.describe(key), [&r](double x) { return r.contains(x); });
 }
 
-void Reader::boolean(std::string_view key, bool& out) {
+void Reader::number_of(std::string_view key, double& out, std::span<const double> values,
+                       const Doc&) {
+  std::string allowed;
+  for (double v : values) allowed += fmt::format("{}{}", allowed.empty() ? "" : " or ", v);
+  number(key, out, allowed, [values](double x) {
+    for (double v : values) {
+      if (x == v) return true;
+    }
+    return false;
+  });
+}
+
+void Reader::boolean(std::string_view key, bool& out, const Doc&) {
   const json* v = take(key);
   if (v == nullptr) return;
   if (!v->is_boolean()) fail(key_path(key), "wrong type", v, "true or false");
   out = v->get<bool>();
 }
 
-void Reader::choice(std::string_view key, std::string& out, Choices choices) {
+void Reader::choice(std::string_view key, std::string& out, Choices choices, const Doc&) {
   const json* v = take(key);
   if (v == nullptr) return;
   if (!v->is_string()) fail(key_path(key), "wrong type", v, join(choices));
@@ -100,7 +112,7 @@ void Reader::choice(std::string_view key, std::string& out, Choices choices) {
   fail(key_path(key), "unknown value", v, join(choices));
 }
 
-void Reader::text(std::string_view key, std::string& out, std::string_view allowed) {
+void Reader::text(std::string_view key, std::string& out, std::string_view allowed, const Doc&) {
   const json* v = take(key);
   if (v == nullptr) return;
   if (!v->is_string()) fail(key_path(key), "wrong type", v, allowed);
@@ -121,17 +133,22 @@ void Reader::finish() const {
 
 // ---- Writer ----
 
-void Writer::number(std::string_view key, double& x, const Range& /*r*/) {
+void Writer::number(std::string_view key, double& x, const Range& /*r*/, const Doc&) {
   out_[std::string(key)] = x;
 }
 
-void Writer::boolean(std::string_view key, bool& b) { out_[std::string(key)] = b; }
+void Writer::number_of(std::string_view key, double& x, std::span<const double> /*values*/,
+                       const Doc&) {
+  out_[std::string(key)] = x;
+}
 
-void Writer::choice(std::string_view key, std::string& s, Choices /*choices*/) {
+void Writer::boolean(std::string_view key, bool& b, const Doc&) { out_[std::string(key)] = b; }
+
+void Writer::choice(std::string_view key, std::string& s, Choices /*choices*/, const Doc&) {
   out_[std::string(key)] = s;
 }
 
-void Writer::text(std::string_view key, std::string& s, std::string_view /*allowed*/) {
+void Writer::text(std::string_view key, std::string& s, std::string_view /*allowed*/, const Doc&) {
   out_[std::string(key)] = s;
 }
 

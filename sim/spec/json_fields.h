@@ -57,6 +57,13 @@ struct Range {
 constexpr Range positive() { return {0, true}; }
 constexpr Range non_negative() { return {0, false}; }
 
+// What a field means and its unit, for the JSON Schema and the reference generated from it
+// (schema_writer.h); the Reader and the Writer ignore it.
+struct Doc {
+  std::string_view text;
+  std::string_view unit = "";
+};
+
 // Reads the fields of one JSON object: typed, range-checked, with defaults left in place for
 // absent keys. Remembers every key asked for, so that finish() can reject the rest by name
 // and list what would have been accepted. `obj` must outlive the Reader.
@@ -72,7 +79,7 @@ class Reader {
   const nlohmann::json* peek(std::string_view key) const;
 
   template <class Ok>
-  void number(std::string_view key, double& out, std::string_view allowed, Ok ok) {
+  void number(std::string_view key, double& out, std::string_view allowed, Ok ok, const Doc& = {}) {
     const nlohmann::json* v = take(key);
     if (v == nullptr) {
       // Only stage durations have no valid default: say that they must be given.
@@ -85,12 +92,15 @@ class Reader {
     if (!ok(x)) fail(key_path(key), "out of range", v, allowed);
     out = x == 0 ? 0.0 : x;  // -0.0 would canonicalise differently from 0.0
   }
-  void number(std::string_view key, double& out, const Range& r);
+  void number(std::string_view key, double& out, const Range& r, const Doc& = {});
+  // One of a few values (the repulsion exponents the force law is compiled for).
+  void number_of(std::string_view key, double& out, std::span<const double> values,
+                 const Doc& = {});
 
   // Integers must be JSON integers: 2.0 is refused because a seed that came out of float
   // arithmetic is a bug upstream, and 2 and 2.0 would otherwise hash differently.
   template <class Int>
-  void integer(std::string_view key, Int& out, Int lo, std::string_view allowed) {
+  void integer(std::string_view key, Int& out, Int lo, std::string_view allowed, const Doc& = {}) {
     const nlohmann::json* v = take(key);
     if (v == nullptr) return;
     if (v->is_number_float()) fail(key_path(key), "must be an integer", v, allowed);
@@ -110,9 +120,9 @@ class Reader {
     out = x;
   }
 
-  void boolean(std::string_view key, bool& out);
-  void choice(std::string_view key, std::string& out, Choices choices);
-  void text(std::string_view key, std::string& out, std::string_view allowed);
+  void boolean(std::string_view key, bool& out, const Doc& = {});
+  void choice(std::string_view key, std::string& out, Choices choices, const Doc& = {});
+  void text(std::string_view key, std::string& out, std::string_view allowed, const Doc& = {});
 
   // Rejects keys nobody asked for; a typo must not silently run with a default.
   void finish() const;
@@ -129,17 +139,20 @@ class Writer {
  public:
   nlohmann::json& out() { return out_; }
   template <class Ok>
-  void number(std::string_view key, double& x, std::string_view /*allowed*/, Ok /*ok*/) {
+  void number(std::string_view key, double& x, std::string_view /*allowed*/, Ok /*ok*/,
+              const Doc& = {}) {
     out_[std::string(key)] = x;
   }
-  void number(std::string_view key, double& x, const Range& r);
+  void number(std::string_view key, double& x, const Range& r, const Doc& = {});
+  void number_of(std::string_view key, double& x, std::span<const double> values, const Doc& = {});
   template <class Int>
-  void integer(std::string_view key, Int& x, Int /*lo*/, std::string_view /*allowed*/) {
+  void integer(std::string_view key, Int& x, Int /*lo*/, std::string_view /*allowed*/,
+               const Doc& = {}) {
     out_[std::string(key)] = x;
   }
-  void boolean(std::string_view key, bool& b);
-  void choice(std::string_view key, std::string& s, Choices choices);
-  void text(std::string_view key, std::string& s, std::string_view allowed);
+  void boolean(std::string_view key, bool& b, const Doc& = {});
+  void choice(std::string_view key, std::string& s, Choices choices, const Doc& = {});
+  void text(std::string_view key, std::string& s, std::string_view allowed, const Doc& = {});
 
  private:
   nlohmann::json out_ = nlohmann::json::object();

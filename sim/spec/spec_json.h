@@ -21,6 +21,10 @@ RunSpec spec_from_file(const std::string& path);  // SpecError also for unreadab
 nlohmann::json spec_to_json(const RunSpec& spec);
 std::string canonical_spec_string(const RunSpec& spec);
 
+// The JSON Schema (draft 2020-12) of a spec, walked from the same field descriptions as the
+// reader and the writer (schema_writer.h): `wetsim spec --schema`.
+nlohmann::json spec_schema();
+
 // 64-bit FNV-1a of the canonical string, as 16 lower-case hex digits for ids.
 std::uint64_t spec_hash(const RunSpec& spec);
 std::string spec_hash_hex(const RunSpec& spec);

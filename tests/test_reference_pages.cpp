@@ -1,0 +1,139 @@
+// The references generated from the code (scripts/reference_pages.py: the run spec's JSON
+// Schema from `wetsim spec --schema`, its key reference, both tools' commands and options from
+// their --help) must be what is committed under docs/reference/, so that they cannot go stale;
+// the schema's defaults must be the canonical spec's; every spec under specs/ must name the
+// schema and validate against it, and a broken spec must be refused by field.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "shell.h"
+#include "temp_dir.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using wetsim::testing::sh;
+
+const fs::path kSource = fs::path(TEST_SOURCE_DIR).parent_path();
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+json spec_schema() {
+  const auto o = sh(std::string(WETSIM_EXE) + " spec --schema");
+  EXPECT_EQ(o.rc, 0) << o.output;
+  return json::parse(o.output);
+}
+
+TEST(ReferencePages, CommittedPagesAreWhatTheCodeGenerates) {
+  const std::string dir = wetsim::testing::fresh_test_dir("reference", "pages");
+  const auto o = sh("/usr/bin/python3 " + (kSource / "scripts/reference_pages.py").string() + " " +
+                    WETGRANULAR_BUILD_DIR + " " + dir);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  int pages = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    ++pages;
+    const fs::path committed = kSource / "docs/reference" / e.path().filename();
+    ASSERT_TRUE(fs::exists(committed)) << committed << " is not committed";
+    EXPECT_EQ(read(e.path()), read(committed))
+        << committed << " differs from what the code generates: run "
+        << "scripts/reference_pages.py build docs/reference and commit the result";
+  }
+  EXPECT_EQ(pages, 4);
+}
+
+// Every default in the schema is the value the canonical spec of {} holds: the schema walks the
+// same descriptions as the writer, and this checks it.
+TEST(ReferencePages, SchemaDefaultsAreTheCanonicalSpecs) {
+  const std::string dir = wetsim::testing::fresh_test_dir("reference", "defaults");
+  std::ofstream(dir + "/empty.json") << "{}";
+  const auto o = sh(std::string(WETSIM_EXE) + " spec " + dir + "/empty.json");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const json canonical = json::parse(o.output.substr(0, o.output.rfind("\nhash ")));
+  const json schema = spec_schema();
+  int compared = 0;
+  for (const auto& [section, value] : canonical.items()) {
+    if (section == "spec_version") {
+      EXPECT_EQ(schema["properties"]["spec_version"]["const"], value);
+      continue;
+    }
+    if (section == "forcing") continue;  // a stage list; its kinds are compared below
+    const json& props = schema["properties"][section]["properties"];
+    for (const auto& [key, v] : value.items()) {
+      ASSERT_TRUE(props.contains(key)) << section << "." << key << " missing from the schema";
+      if (!props[key].contains("default")) {  // resolved from other fields (bridge_events)
+        EXPECT_NE(props[key]["description"].get<std::string>().find("Default:"), std::string::npos)
+            << section << "." << key;
+        continue;
+      }
+      EXPECT_EQ(props[key]["default"], v) << section << "." << key;
+      ++compared;
+    }
+  }
+  const json& ramp =
+      schema["properties"]["forcing"]["oneOf"][0]["properties"]["schedule"]["items"]["oneOf"][1];
+  ASSERT_EQ(ramp["properties"]["schedule"]["const"], "ramp");
+  for (const auto& [key, v] : canonical["forcing"]["schedule"][0].items()) {
+    EXPECT_EQ(ramp["properties"][key]["default"], v) << "ramp stage " << key;
+    ++compared;
+  }
+  EXPECT_GT(compared, 30);
+}
+
+// jsonschema (Debian's python3-jsonschema) judges the files; the schema is the one the code
+// prints now.
+std::string validate(const std::string& schema_file, const std::string& file) {
+  const auto o =
+      sh("/usr/bin/python3 -c 'import json, sys\n"
+         "from jsonschema import Draft202012Validator as V\n"
+         "s = json.load(open(sys.argv[1])); V.check_schema(s)\n"
+         "for e in sorted(V(s).iter_errors(json.load(open(sys.argv[2]))), key=str):\n"
+         "    print(\"/\".join(map(str, e.absolute_path)) + \": \" + e.message)\n' " +
+         schema_file + " " + file);
+  EXPECT_EQ(o.rc, 0) << "python3-jsonschema missing? (scripts/setup.sh installs it)\n" << o.output;
+  return o.output;
+}
+
+TEST(ReferencePages, EverySpecNamesAndValidatesAgainstTheSchema) {
+  const std::string dir = wetsim::testing::fresh_test_dir("reference", "validate");
+  const std::string schema = dir + "/run_spec.schema.json";
+  std::ofstream(schema) << spec_schema().dump(2);
+  int specs = 0;
+  for (const auto& e : fs::directory_iterator(kSource / "specs")) {
+    if (e.path().extension() != ".json") continue;
+    ++specs;
+    const json j = json::parse(read(e.path()));
+    EXPECT_EQ(j.value("$schema", ""), "../docs/reference/run_spec.schema.json") << e.path();
+    EXPECT_EQ(validate(schema, e.path().string()), "") << e.path();
+    // and wetsim takes the $schema key as a pointer, not as part of the spec: the same run id
+    json without = j;
+    without.erase("$schema");
+    std::ofstream(dir + "/without.json") << without.dump();
+    const auto with_key = sh(std::string(WETSIM_EXE) + " spec " + e.path().string());
+    const auto without_key = sh(std::string(WETSIM_EXE) + " spec " + dir + "/without.json");
+    ASSERT_EQ(with_key.rc, 0) << with_key.output;
+    EXPECT_EQ(with_key.output, without_key.output) << e.path();
+  }
+  EXPECT_GT(specs, 0);
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"model": {"phi": 0.95}})", "model/phi: 0.95 is greater than or equal to"},
+           {R"({"model": {"duraton": 1}})", "'duraton' was unexpected"},
+           {R"({"numerics": {"integrator": "rk4"}})", "numerics/integrator: 'rk4' is not one of"},
+           {R"({"model": {"exponent": 1.0}})", "model/exponent: 1.0 is not one of"},
+           {R"({"forcing": {"schedule": [{"schedule": "fixed", "F_e": 0.01}]}})", "forcing: "}}) {
+    std::ofstream(dir + "/bad.json") << text;
+    EXPECT_NE(validate(schema, dir + "/bad.json").find(field), std::string::npos) << text;
+  }
+}
+
+}  // namespace
