@@ -6,6 +6,8 @@ cannot go stale (tests/test_reference_pages.cpp fails when the committed pages d
   run_spec.md            every key of a run spec: type, range, default, unit, meaning
   wetsim.md, wetsweep.md every command and option, from the tools' own --help, and wetsim's
                          exit codes from contract/exit_codes.h
+  versions.md            the format versions (spec, checkpoint, store schema, H5MD), read from
+                         the constants that define them
 
 Usage: scripts/reference_pages.py BUILD_DIR OUT_DIR   (e.g. build docs/reference)
 """
@@ -115,6 +117,37 @@ def exit_codes():
     return "\n".join(rows) + "\n"
 
 
+def constant(path, pattern):
+    text = open(os.path.join(ROOT, path)).read()
+    m = re.search(pattern, text)
+    if not m:
+        sys.exit(f"reference_pages.py: {path}: no match for {pattern}")
+    return m.groups()
+
+
+def versions_page():
+    spec, = constant("sim/spec/run_spec.h", r"kSpecVersion = (\d+);")
+    ckpt, = constant("contract/checkpoint_header.h", r"kCheckpointVersion = (\d+);")
+    oldest, = constant("contract/checkpoint_header.h", r"kOldestCheckpointVersion = (\d+);")
+    schema, = constant("store/run_store.h", r"kSchemaVersion = (\d+);")
+    h5md = constant("sim/io/h5_run_file.cpp",
+                    r'attr\("h5md", "version", std::vector<std::int32_t>\{(\d+), (\d+)\}\)')
+    rows = [
+        ("run spec", spec, "`kSpecVersion`, `sim/spec/run_spec.h`",
+         "part of the canonical spec and so of every run id; a spec of another version is refused "
+         "with what changed"),
+        ("checkpoint", f"{ckpt} (reads {oldest})", "`kCheckpointVersion`, `contract/checkpoint_header.h`",
+         "older checkpoints are read for `inspect`"),
+        ("store schema", schema, "`kSchemaVersion`, `store/run_store.h`",
+         "SQLite `user_version`; an older store is migrated forward, a newer one refused"),
+        ("H5MD", ".".join(h5md), "`sim/io/h5_run_file.cpp`", "the layout of `run.h5`"),
+    ]
+    out = [GENERATED, "# Format versions\n", "| format | version | defined by | note |",
+           "|---|---|---|---|"]
+    out += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in rows]
+    return "\n".join(out) + "\n"
+
+
 def cli_page(exe, title, extra=""):
     top = run(exe, "--help")
     out = [GENERATED, f"# `{os.path.basename(exe)}` reference\n", title + "\n", "```text",
@@ -138,6 +171,7 @@ def main():
         "run_spec.md": run_spec_page(schema),
         "wetsim.md": cli_page(wetsim, "The engine: one run of one state point.",
                               "\n## Exit codes (`contract/exit_codes.h`)\n\n" + exit_codes()),
+        "versions.md": versions_page(),
         "wetsweep.md": cli_page(wetsweep, "The orchestrator: studies, workers, the store, "
                                           "reports. Its exit codes are in docs/studies.md."),
     }

@@ -9,7 +9,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <regex>
 #include <string>
+#include <vector>
 
 #include "shell.h"
 #include "temp_dir.h"
@@ -49,7 +51,49 @@ TEST(ReferencePages, CommittedPagesAreWhatTheCodeGenerates) {
         << committed << " differs from what the code generates: run "
         << "scripts/reference_pages.py build docs/reference and commit the result";
   }
-  EXPECT_EQ(pages, 4);
+  EXPECT_EQ(pages, 5);
+}
+
+// No hand-written page states a current format version other than the code's (versions.md,
+// generated and checked above): "store schema N", "checkpoint format N" and "spec version N
+// (`kSpecVersion`" anywhere under docs/ and studies/ must name today's N.
+TEST(ReferencePages, HandWrittenPagesStateTheCodesVersions) {
+  const std::string v = read(kSource / "docs/reference/versions.md");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(v, m, std::regex(R"(\| run spec \| (\d+) \|)")));
+  const std::string spec = m[1];
+  ASSERT_TRUE(std::regex_search(v, m, std::regex(R"(\| checkpoint \| (\d+) )")));
+  const std::string checkpoint = m[1];
+  ASSERT_TRUE(std::regex_search(v, m, std::regex(R"(\| store schema \| (\d+) \|)")));
+  const std::string schema = m[1];
+  const std::vector<std::pair<std::regex, std::string>> claims = {
+      {std::regex(R"(store schema (\d+))"), schema},
+      {std::regex(R"(checkpoint format (\d+))"), checkpoint},
+      {std::regex(R"(spec version (\d+) \(`kSpecVersion`)"), spec}};
+  int pages = 0;
+  for (const fs::path& root : {kSource / "docs", kSource / "studies", kSource / "README.md"}) {
+    std::vector<fs::path> files;
+    if (fs::is_regular_file(root)) {
+      files.push_back(root);
+    } else {
+      for (const auto& e : fs::recursive_directory_iterator(root)) {
+        if (e.path().extension() == ".md" && e.path().parent_path().filename() != "reference") {
+          files.push_back(e.path());
+        }
+      }
+    }
+    for (const fs::path& f : files) {
+      ++pages;
+      const std::string text = read(f);
+      for (const auto& [re, current] : claims) {
+        for (auto it = std::sregex_iterator(text.begin(), text.end(), re);
+             it != std::sregex_iterator(); ++it) {
+          EXPECT_EQ((*it)[1].str(), current) << f << ": \"" << (*it)[0].str() << "\"";
+        }
+      }
+    }
+  }
+  EXPECT_GT(pages, 10);
 }
 
 // Every default in the schema is the value the canonical spec of {} holds: the schema walks the
