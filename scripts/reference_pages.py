@@ -129,7 +129,7 @@ def versions_page():
     spec, = constant("sim/spec/run_spec.h", r"kSpecVersion = (\d+);")
     ckpt, = constant("contract/checkpoint_header.h", r"kCheckpointVersion = (\d+);")
     oldest, = constant("contract/checkpoint_header.h", r"kOldestCheckpointVersion = (\d+);")
-    schema, = constant("store/run_store.h", r"kSchemaVersion = (\d+);")
+    schema, = constant("store/schema_version.h", r"kSchemaVersion = (\d+);")
     h5md = constant("sim/io/h5_run_file.cpp",
                     r'attr\("h5md", "version", std::vector<std::int32_t>\{(\d+), (\d+)\}\)')
     rows = [
@@ -138,7 +138,7 @@ def versions_page():
          "with what changed"),
         ("checkpoint", f"{ckpt} (reads {oldest})", "`kCheckpointVersion`, `contract/checkpoint_header.h`",
          "older checkpoints are read for `inspect`"),
-        ("store schema", schema, "`kSchemaVersion`, `store/run_store.h`",
+        ("store schema", schema, "`kSchemaVersion`, `store/schema_version.h`",
          "SQLite `user_version`; an older store is migrated forward, a newer one refused"),
         ("H5MD", ".".join(h5md), "`sim/io/h5_run_file.cpp`", "the layout of `run.h5`"),
     ]

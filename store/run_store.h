@@ -16,16 +16,11 @@
 #include <string_view>
 #include <vector>
 
+#include "schema_version.h"
 #include "state_point.h"
+#include "store_error.h"
 
 namespace wetstore {
-
-class StoreError : public std::runtime_error {  // message names the database file and why
- public:
-  using std::runtime_error::runtime_error;
-};
-
-inline constexpr int kSchemaVersion = 7;
 
 enum class RunState { kPending, kRunning, kInterrupted, kDone, kFailed };
 const char* to_string(RunState s);
@@ -98,7 +93,8 @@ struct BisectionChain {
 
 // The chains of a sequential design (measurement "F_s_design") are its seeds; their key starts
 // with this. Their point's F_s comes from the threshold estimate over all of them, so the
-// point summaries leave them out (a midpoint per seed would mean nothing for a seed with one trial).
+// point summaries leave them out (a midpoint per seed would mean nothing for a seed with one
+// trial).
 inline constexpr std::string_view kDesignChainPrefix = "design/";
 
 struct BisectionTrial {

@@ -4,6 +4,8 @@
 
 #include <array>
 
+#include "schema_version.h"
+
 namespace wetstore {
 namespace {
 

@@ -9,8 +9,8 @@
 #include <string_view>
 #include <type_traits>
 
-#include "run_store.h"
 #include "state_point.h"
+#include "store_error.h"
 
 struct sqlite3;
 struct sqlite3_stmt;

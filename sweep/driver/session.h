@@ -7,7 +7,7 @@
 #include <memory>
 #include <vector>
 
-#include "driver/driver.h"
+#include "driver/driver_options.h"
 #include "driver/executor.h"
 #include "plans/adaptive_plan.h"
 #include "run_store.h"
