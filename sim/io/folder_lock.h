@@ -7,17 +7,16 @@
 
 #include <string>
 
+#include "contract/file_lock.h"
+
 namespace wetsim {
 
 class FolderLock {
  public:
   explicit FolderLock(const std::string& dir);  // throws IoError naming the holder
-  ~FolderLock();
-  FolderLock(const FolderLock&) = delete;
-  FolderLock& operator=(const FolderLock&) = delete;
 
  private:
-  int fd_ = -1;
+  wetcontract::FileLock lock_;
 };
 
 }  // namespace wetsim

@@ -1,11 +1,8 @@
 #include "driver/driver_lock.h"
 
-#include <fcntl.h>
 #include <fmt/format.h>
-#include <sys/file.h>
 #include <unistd.h>
 
-#include <cerrno>
 #include <cstring>
 #include <ctime>
 
@@ -17,34 +14,35 @@ std::string host_name() {
   return buf;
 }
 
-DriverLock::DriverLock(const std::string& db_path) {
-  const std::string path = db_path + ".lock";
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0) throw LockError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-    char holder[512] = {0};
-    const ssize_t n = ::pread(fd_, holder, sizeof holder - 1, 0);
-    ::close(fd_);
-    fd_ = -1;
-    std::string who = n > 0 ? std::string(holder, static_cast<std::size_t>(n)) : "unknown";
-    while (!who.empty() && (who.back() == '\n' || who.back() == ' ')) who.pop_back();
-    throw LockError(
-        fmt::format("the store {} is in use by another driver ({}); wait for it to "
-                    "finish or stop it (Ctrl-C / kill PID) and run wetsweep resume",
-                    db_path, who));
-  }
+namespace {
+std::string me() {
   const std::time_t now = std::time(nullptr);
   char when[64];
   std::strftime(when, sizeof when, "%Y-%m-%d %H:%M:%S UTC", std::gmtime(&now));
-  const std::string me =
-      fmt::format("wetsweep pid {} on host {} since {}\n", ::getpid(), host_name(), when);
-  if (::ftruncate(fd_, 0) == 0) {
-    [[maybe_unused]] const ssize_t w = ::pwrite(fd_, me.data(), me.size(), 0);
-  }
+  return fmt::format("wetsweep pid {} on host {} since {}", ::getpid(), host_name(), when);
 }
+}  // namespace
 
-DriverLock::~DriverLock() {
-  if (fd_ >= 0) ::close(fd_);  // closing releases the flock
+DriverLock::DriverLock(const std::string& db_path) : lock_(db_path + ".lock", me()) {
+  using State = wetcontract::FileLock::State;
+  switch (lock_.state()) {
+    case State::kHeld:
+      return;
+    case State::kCannotOpen:
+      throw LockError(
+          fmt::format("{}.lock: cannot open: {}", db_path, std::strerror(lock_.error())));
+    case State::kBusy:
+      throw LockError(fmt::format(
+          "the store {} is in use by another driver ({}); wait for it to finish or stop it "
+          "(Ctrl-C / kill PID) and run wetsweep resume",
+          db_path, lock_.other_holder().empty() ? "unknown" : lock_.other_holder()));
+    case State::kUnsupported:
+      // The driver is the store's only writer; without a lock that cannot be promised.
+      throw LockError(
+          fmt::format("{}.lock: no lock on this file system ({}); keep the store on a local disk "
+                      "(--runs puts the run folders on the shared one)",
+                      db_path, std::strerror(lock_.error())));
+  }
 }
 
 }  // namespace wetsweep

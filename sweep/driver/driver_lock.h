@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "contract/file_lock.h"
+
 namespace wetsweep {
 
 class LockError : public std::runtime_error {
@@ -16,12 +18,9 @@ class LockError : public std::runtime_error {
 class DriverLock {
  public:
   explicit DriverLock(const std::string& db_path);  // throws LockError naming the holder
-  ~DriverLock();
-  DriverLock(const DriverLock&) = delete;
-  DriverLock& operator=(const DriverLock&) = delete;
 
  private:
-  int fd_ = -1;
+  wetcontract::FileLock lock_;
 };
 
 std::string host_name();
