@@ -1,5 +1,5 @@
 """What `wetsweep results STUDY --json` says about a study, for the analysis scripts beside this
-file (scripts/arrest_times.py, scripts/arrested_heating.py): one place that runs wetsweep and
+file (studies/large_L/arrest_times.py, studies/time_step/arrested_heating.py): one place that runs wetsweep and
 turns its failures into an error that names the tool, the study and the reason."""
 import json
 import subprocess

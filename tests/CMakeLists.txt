@@ -85,17 +85,17 @@ foreach(src ${TEST_SOURCES})
   endif()
 endforeach()
 
-# The fault campaign's short form (scripts/fault_campaign.py): at least 20 random kill -9 of the
+# The fault campaign's short form (studies/reliability/fault_campaign.py): at least 20 random kill -9 of the
 # driver, single workers and everything, over four small studies (fixed, ramp, bisection,
 # branches), then every run bit for bit against a straight reference and the store checked.
 # The seed is drawn from the clock and printed first: replay a failure with --seed.
 add_test(NAME FaultCampaign.TwentyKillsLoseNothingLocally
-         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/fault_campaign.py kill
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/studies/reliability/fault_campaign.py kill
                  --build ${CMAKE_BINARY_DIR} --work ${CMAKE_BINARY_DIR}/fault_campaign/local
                  --kills 20 --fresh)
 set_tests_properties(FaultCampaign.TwentyKillsLoseNothingLocally PROPERTIES TIMEOUT 600)
 add_test(NAME FaultCampaign.KillsLoseNothingOnSlurm
-         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/fault_campaign.py kill
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/studies/reliability/fault_campaign.py kill
                  --build ${CMAKE_BINARY_DIR} --work ${CMAKE_BINARY_DIR}/fault_campaign/slurm
                  --kills 10 --backend slurm --fresh)
 set_tests_properties(FaultCampaign.KillsLoseNothingOnSlurm PROPERTIES TIMEOUT 600

@@ -1,5 +1,5 @@
 // The default time step follows from the accuracy ladder: the verdict rule (ladder_verdict.h)
-// on hand-made rungs, and on the ladder run committed in docs/accuracy_ladder.csv, whose
+// on hand-made rungs, and on the ladder run committed in tests/data/accuracy_ladder.csv, whose
 // verdict the engine's default dt must reproduce for every integrator and exponent.
 #include <gtest/gtest.h>
 
@@ -108,7 +108,7 @@ TEST(FsLadderVerdict, SeedsOnOneValueStillCarryTheBisectionResolution) {
 // rungs that matter, and adds the balance of its trials, arrested ones included. Their verdict
 // is the engine's default dt for that scene.
 TEST(LadderVerdict, EngineDefaultsFollowTheCommittedLadders) {
-  const std::string docs = std::string(TEST_SOURCE_DIR) + "/../docs/";
+  const std::string docs = std::string(TEST_SOURCE_DIR) + "/data/";  // written by the ladders
   const auto verdicts = ladder_verdicts(read_ladder_csv(docs + "accuracy_ladder.csv"));
   const FsVerdict fs_verdict = fs_ladder_verdict(read_fs_ladder_csv(docs + "fs_dt_ladder.csv"));
   ASSERT_EQ(fs_verdict.sizes, (std::vector<double>{18, 40}));

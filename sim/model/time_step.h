@@ -5,7 +5,7 @@
 // tiny; the loaded contact is what limits the error: dt <= T / n_T over the pairs. The rupture
 // distance bounds it too: dt <= s_c / (n_a v_ref), v_ref = 1 (the fastest relative speeds of the
 // fluidized state). n_T and n_a come from the ladders (`wetsim bench accuracy`,
-// docs/accuracy_ladder.csv, and the F_s ladder, docs/fs_dt_ladder.csv; their verdicts in
+// tests/data/accuracy_ladder.csv, and the F_s ladder, tests/data/fs_dt_ladder.csv; their verdicts in
 // ladder_verdict.h, which tests/test_ladder_verdict.cpp checks this rule against):
 //   - bridge events booked at the end of the step (numerics.bridge_events "step": gear5, and
 //     repulsion-only scenes): each event costs about F_c v dt / 2, so the energy balance is

@@ -9,7 +9,7 @@
 //     50-tau blocks: below it a difference is noise), the energy-balance residual over the
 //     energy throughput, the trajectory deviation at t = 1, and wall seconds per tau.
 // Prints a table and, per integrator and exponent, the largest dt whose <Delta v_y> is within
-// 1 % of the smallest rung's; writes the rows as CSV when asked (studies/accuracy_plot.py draws
+// 1 % of the smallest rung's; writes the rows as CSV when asked (studies/performance/accuracy_plot.py draws
 // error against cost from it).
 #pragma once
 

@@ -1,6 +1,6 @@
 // What the accuracy ladder (accuracy_ladder.h) concludes, as code, so that the default time
 // step can be checked against the ladder's own numbers (tests/test_ladder_verdict.cpp reads the
-// committed docs/accuracy_ladder.csv). Per integrator and exponent, over the capillary rungs:
+// committed tests/data/accuracy_ladder.csv). Per integrator and exponent, over the capillary rungs:
 //   dt_dvy:     the largest dt such that it and every smaller stable rung give <Delta v_y>
 //               within the tolerance (1 %) of the smallest rung, or within two combined
 //               standard errors where the noise is larger than that;
@@ -46,7 +46,7 @@ std::vector<LadderVerdict> ladder_verdicts(const std::vector<LadderRung>& rungs,
 // the file and the line if it cannot be read.
 std::vector<LadderRung> read_ladder_csv(const std::string& path);
 
-// The F_s ladder (issue 13, studies/fs_dt_ladder.json, docs/fs_dt_ladder.csv): F_s by bisection
+// The F_s ladder (issue 13, studies/time_step/fs_dt_ladder.json, tests/data/fs_dt_ladder.csv): F_s by bisection
 // over the seeds, per box size and dt. A rung agrees with the smallest dt of its L when the two
 // F_s differ by at most two combined errors, each the standard error over the seeds but at
 // least the bisection's resolution, tolerance / 2: a seed's F_s is the midpoint of a final
@@ -73,7 +73,7 @@ struct FsVerdict {
 double fs_rung_error(const FsRung& r);
 FsVerdict fs_ladder_verdict(const std::vector<FsRung>& rungs, double balance_tolerance = 0.01);
 
-// The rows of docs/fs_dt_ladder.csv (columns L, dt, n, Fs, Fs_se, tolerance, failed,
+// The rows of tests/data/fs_dt_ladder.csv (columns L, dt, n, Fs, Fs_se, tolerance, failed,
 // worst_balance). Throws
 // std::runtime_error naming the file and the line if it cannot be read.
 std::vector<FsRung> read_fs_ladder_csv(const std::string& path);

@@ -10,7 +10,7 @@ when --fs gives it), the arrest times, their median and 90th percentile, and for
 candidate trial duration D the fraction of the runs that arrest at all (by the longest time
 watched) that would still be flowing at D: the chance that a fluid verdict after D is wrong.
 
-  scripts/arrest_times.py --db runs/wetsweep.sqlite STUDY... [--durations 500,1000,2000]
+  studies/large_L/arrest_times.py --db runs/wetsweep.sqlite STUDY... [--durations 500,1000,2000]
                           [--csv FILE] [--wetsweep build/sweep/wetsweep]
 """
 import argparse
@@ -30,7 +30,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1])
     ap.add_argument("studies", nargs="+")
     ap.add_argument("--db", default="runs/wetsweep.sqlite")
-    ap.add_argument("--wetsweep", default=os.path.join(os.path.dirname(__file__), "..", "build",
+    ap.add_argument("--wetsweep", default=os.path.join(os.path.dirname(__file__), "..", "..", "build",
                                                        "sweep", "wetsweep"))
     ap.add_argument("--durations", default="250,500,1000,2000,4000")
     ap.add_argument("--csv", help="one row per run: L, phi, F_e, seed, arrested, time")

@@ -2,10 +2,10 @@
 """Speed against error of F_s (issue 13): one plot of the seconds an F_s costs against how far
 it lies from the smallest time step's, from the two committed measurements:
 
-  docs/fs_dt_ladder.csv   the F_s ladder (scripts/fs_dt_ladder.sh): F_s by bisection per L and
+  tests/data/fs_dt_ladder.csv   the F_s ladder (studies/time_step/fs_dt_ladder.sh): F_s by bisection per L and
                           dt with the current build (exact bridge events), four seeds, and the
                           worker seconds of each rung;
-  docs/time_to_answer.txt the headline benchmark (scripts/time_to_answer.sh): wall seconds on
+  studies/time_step/time_to_answer.txt the headline benchmark (studies/time_step/time_to_answer.sh): wall seconds on
                           two cores to F_s from three seeds, old build (c34df60, bridge events
                           at the step's end) and new, and a dt = 2.5e-4 reference at L = 18.
 
@@ -17,7 +17,7 @@ ladder's cost is its worker seconds per seed times 3 seeds / 2 cores, i.e. what 
 three-seed, two-core wall time would be if the workers never waited: an estimate, drawn as open
 symbols; the benchmark's are measured wall seconds, drawn filled. Rungs with failed trials
 (dt = 5e-3: every chain tripped the energy guard) have no F_s and are listed, not drawn.
-Usage: /usr/bin/python3 scripts/speed_vs_error.py [--out docs/speed_vs_error.png]
+Usage: /usr/bin/python3 studies/time_step/speed_vs_error.py [--out studies/time_step/speed_vs_error.png]
 Prints the table it plots.
 """
 import argparse
@@ -61,12 +61,12 @@ def read_time_to_answer(path):
 
 
 def main():
-    here = os.path.dirname(os.path.abspath(__file__))
-    docs = os.path.join(os.path.dirname(here), "docs")
+    here = os.path.dirname(os.path.abspath(__file__))  # studies/time_step
+    root = os.path.dirname(os.path.dirname(here))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--ladder", default=os.path.join(docs, "fs_dt_ladder.csv"))
-    ap.add_argument("--time-to-answer", default=os.path.join(docs, "time_to_answer.txt"))
-    ap.add_argument("--out", default=os.path.join(docs, "speed_vs_error.png"))
+    ap.add_argument("--ladder", default=os.path.join(root, "tests", "data", "fs_dt_ladder.csv"))
+    ap.add_argument("--time-to-answer", default=os.path.join(here, "time_to_answer.txt"))
+    ap.add_argument("--out", default=os.path.join(here, "speed_vs_error.png"))
     args = ap.parse_args()
     try:
         ladder = read_ladder(args.ladder)

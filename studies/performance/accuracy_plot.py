@@ -2,7 +2,7 @@
 """Error against cost from `wetsim bench accuracy --csv FILE`: one panel per error measure
 (energy error per tau, trajectory deviation at t = 1, relative error of <Delta v_y>, energy
 balance residual), each curve one scene, exponent and integrator, against wall seconds per tau.
-Usage: /usr/bin/python3 studies/accuracy_plot.py ladder.csv out.png"""
+Usage: /usr/bin/python3 studies/performance/accuracy_plot.py ladder.csv out.png"""
 import csv
 import sys
 

@@ -15,7 +15,7 @@ Prints, per dt, the energy error of
         mean and worst over 7 phases of the touch within the step;
   bound: a bridged pair oscillating about its rest overlap (F_c / C)^2 with amplitude A,
         after 300 tau, relative to its oscillation energy.
-  /usr/bin/python3 scripts/contact_onset_model.py
+  /usr/bin/python3 studies/time_step/contact_onset_model.py
 """
 MU, C, A_EXP, F_C = 0.1, 35.0, 0.5, 1.0
 

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """What bounds the time step at a = 1/2: how fast Verlet heats an arrested packing (issue 13).
 
-Reads the runs of studies/arrested_heating.json (fixed force, no early stop, energy guard
+Reads the runs of studies/time_step/arrested_heating.json (fixed force, no early stop, energy guard
 lifted) from a wetsweep store and, from each run's run.h5, the energy-balance series over a
 window after arrest (default t = 200 ... 600 tau since the force was switched on):
   heating  = the slope of energy_residual (kinetic + potential + bridge loss + drag work -
@@ -14,7 +14,7 @@ only at ruptures: what the integrator makes, ruptures take out, and the balance'
 grows steadily. Prints one row per (a, L, dt), the mean over seeds, and the order of the
 heating between successive dt (log of the ratio of rates over log of the ratio of steps).
 
-  scripts/arrested_heating.py --db STORE [--study arrested_heating] [--window 200,600]
+  studies/time_step/arrested_heating.py --db STORE [--study arrested_heating] [--window 200,600]
                               [--csv FILE] [--wetsweep build/sweep/wetsweep]
 """
 import argparse
@@ -51,7 +51,7 @@ def main():
     ap.add_argument("--study", default="arrested_heating")
     ap.add_argument("--window", default="200,600", help="t from,to (tau since the force began)")
     ap.add_argument("--csv", help="one row per run")
-    ap.add_argument("--wetsweep", default=os.path.join(os.path.dirname(__file__), "..", "build",
+    ap.add_argument("--wetsweep", default=os.path.join(os.path.dirname(__file__), "..", "..", "build",
                                                        "sweep", "wetsweep"))
     args = ap.parse_args()
     try:

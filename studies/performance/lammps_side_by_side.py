@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Side-by-side benchmark of wetsim against LAMMPS on the same scene (run by hand, not a test).
 
-Entry point: scripts/lammps_side_by_side.sh (installs LAMMPS if missing). Run with /usr/bin/python3
+Entry point: studies/performance/lammps_side_by_side.sh (installs LAMMPS if missing). Run with /usr/bin/python3
 (it needs h5py and numpy). Steps:
 
  1. wetsim prepares one configuration: a protocol-I packing (phi 0.7, a = 3/2 Hertz repulsion,
@@ -448,7 +448,7 @@ def print_table(title, rows):
 
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
-    repo = os.path.dirname(here)
+    repo = os.path.dirname(os.path.dirname(here))  # studies/performance -> the repository
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--L", type=float, default=40.0)
     ap.add_argument("--steps", type=int, default=10000, help="steps of the timing runs")

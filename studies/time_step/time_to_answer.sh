@@ -5,19 +5,19 @@
 # own default dt, taking turns in the same run (L = 18 old, new; L = 40 old, new); then each
 # F_s's difference to a reference measured by the current build at --reference-dt, in units
 # of the combined standard error over the seeds.
-#   bash scripts/time_to_answer.sh [--old REV] [--L 18,40] [--seeds 3] [--reference-dt 2.5e-4]
+#   bash studies/time_step/time_to_answer.sh [--old REV] [--L 18,40] [--seeds 3] [--reference-dt 2.5e-4]
 #                                  [--reference-L 18,40] [--no-reference] [--new-dt LIST]
 #                                  [--out DIR]
 # --new-dt adds, after each L's old and new rows, the current build at those dt (e.g. 2.5e-3:
 # what a larger step would give, beside the default).
-# The bisection of every build is the F_s ladder's (studies/fs_dt_ladder.json, read here): its
+# The bisection of every build is the F_s ladder's (studies/time_step/fs_dt_ladder.json, read here): its
 # settings and, per L, its zipped bracket and tolerance ([0.004, 0.016] and 0.00025 at L = 18,
 # [0.0025, 0.0067] and 0.00015 at L = 40), trials of up to 1000 tau that stop once arrested for
 # 200 tau. An L the ladder has no bracket for is refused.
 # Prerequisites: scripts/setup.sh (it builds build/, the current build). About an hour with the
 # reference at L = 40; the stores stay in DIR, so a second call reuses finished chains.
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 root=$(pwd)
 old=c34df60  # the last commit before issue 13's first change
 sizes=18,40
@@ -59,13 +59,13 @@ old_sweep=$out/old-build/sweep/wetsweep
 
 study() {  # study FILE L [DT]: one bisection chain per seed
   local file=$1 L=$2 dt=${3:-0}
-  /usr/bin/python3 - "$file" "$L" "$dt" "$seeds" "$root/studies/fs_dt_ladder.json" <<'EOF'
+  /usr/bin/python3 - "$file" "$L" "$dt" "$seeds" "$root/studies/time_step/fs_dt_ladder.json" <<'EOF'
 import json, sys
 path, L, dt, seeds = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), int(sys.argv[4])
 ladder = json.load(open(sys.argv[5]))
 zipped = ladder["zip"][0]
 if L not in zipped["model.L"]:
-    sys.exit(f"time_to_answer: --L {L:g}: studies/fs_dt_ladder.json has a bracket only for "
+    sys.exit(f"time_to_answer: --L {L:g}: studies/time_step/fs_dt_ladder.json has a bracket only for "
              f"L = {', '.join(f'{x:g}' for x in zipped['model.L'])}")
 k = zipped["model.L"].index(L)
 bisection = dict(ladder["bisection"])

@@ -2,9 +2,9 @@
 # Validation of issue 2: ramp down at phi = 0.7, eps = 0.01, L = 18 (1000 tau at F_e = 0.02,
 # then steps of 0.0005 held 300 tau, down to 0.004), 5 seeds, two at a time; prints each F_s
 # and F_s L / (8 eps) as mean +- standard error. The paper has 1.96; accepted: 1.6 .. 2.4.
-# Usage: scripts/validate_fs_L18.sh [SEEDS] [JOBS] [INTEGRATOR]   (about 1 min per seed)
+# Usage: studies/time_step/validate_fs_L18.sh [SEEDS] [JOBS] [INTEGRATOR]   (about 1 min per seed)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 seeds=${1:-5}
 jobs=${2:-2}
 integrator=${3:-verlet}

@@ -1,18 +1,18 @@
 #!/usr/bin/env bash
-# The F_s ladder (issue 13): runs studies/fs_dt_ladder.json (F_s by bisection at phi 0.70,
+# The F_s ladder (issue 13): runs studies/time_step/fs_dt_ladder.json (F_s by bisection at phi 0.70,
 # eps 0.01, L = 18 and 40, dt = 5e-3 ... 5e-4, four seeds each) and writes its table, one row
 # per (L, dt): the seeds with an F_s, their mean and standard error, the bisection tolerance,
 # the trials that failed, the worst energy-balance residual of the trials (arrested ones
 # included, over the guard's throughput: injected + drag + |bridge loss| + N eps, from each
 # run.h5) and the worker seconds. tests/test_ladder_verdict.cpp reads the committed
-# docs/fs_dt_ladder.csv.
-#   bash scripts/fs_dt_ladder.sh [--db STORE] [--csv FILE] [--jobs N]
+# tests/data/fs_dt_ladder.csv.
+#   bash studies/time_step/fs_dt_ladder.sh [--db STORE] [--csv FILE] [--jobs N]
 # About 45 min on this 2-core machine; interrupted, the same command resumes the study.
 # Prerequisites: scripts/setup.sh (it builds build/ and installs python3-h5py).
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 db=build/fs_dt_ladder/store.sqlite
-csv=docs/fs_dt_ladder.csv
+csv=tests/data/fs_dt_ladder.csv
 jobs=$(nproc)
 while [ $# -gt 0 ]; do
   case $1 in
@@ -26,7 +26,7 @@ sweep=build/sweep/wetsweep
 # launch exits 1 when a run failed: at the largest steps trials stop on the energy guard, and
 # those failures are part of the ladder (the rung's `failed`); the table below still follows.
 rc=0
-"$sweep" --db "$db" --jobs "$jobs" launch studies/fs_dt_ladder.json || rc=$?
+"$sweep" --db "$db" --jobs "$jobs" launch studies/time_step/fs_dt_ladder.json || rc=$?
 if [ "$rc" -ne 0 ] && [ "$rc" -ne 1 ]; then exit "$rc"; fi
 "$sweep" --db "$db" results fs_dt_ladder --json > "$csv.json"
 /usr/bin/python3 - "$csv.json" "$(dirname "$db")" > "$csv.tmp" <<'PY'

@@ -7,15 +7,15 @@
 # allocation from its worker.log: submission to start (the store's started_at against the
 # batch script's first line) and signal to checkpoint (Slurm's warning against wetsim's exit
 # 75). Prints the wall times and those numbers; exits non-zero if any result differs.
-#   bash scripts/slurm_side_by_side.sh [OUT] [STUDY.json ...]
-#   (default OUT runs/slurm-side-by-side; studies: studies/demo.json studies/fig3_bisection.json)
+#   bash studies/performance/slurm_side_by_side.sh [OUT] [STUDY.json ...]
+#   (default OUT runs/slurm-side-by-side; studies: studies/demo.json studies/paper_figures/fig3_bisection.json)
 set -euo pipefail
-cd "$(dirname "$0")/.."
+cd "$(dirname "$0")/../.."
 root=$(pwd)
 out=$(realpath -m "${1:-runs/slurm-side-by-side}")
 shift || true
 studies=("$@")
-[ ${#studies[@]} -gt 0 ] || studies=(studies/demo.json studies/fig3_bisection.json)
+[ ${#studies[@]} -gt 0 ] || studies=(studies/demo.json studies/paper_figures/fig3_bisection.json)
 build=$(realpath -m "${BUILD:-build}")  # BUILD=folder: another build
 sweep=$build/sweep/wetsweep
 wetsim=$build/sim/wetsim
