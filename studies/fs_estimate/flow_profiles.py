@@ -6,8 +6,9 @@ The cosine body force F_e cos(2 pi x / L) puts the largest shear stress at x = L
 yield stress, so close to F_s the shear rate dv_y/dx concentrates in bands around those two
 lines. Per forcing stage (each its own time window) this prints and writes:
   t_end, <Delta v_y> of the stage, max |dv_y/dx|, and the band width: the length of x (in
-  units of the mean disk diameter ~ 1) over which |dv_y/dx| exceeds half its maximum, per
-  band, averaged over the two bands; and that width over L.
+  units of R_s + R_l = 1, the mean disk diameter) over which |dv_y/dx| exceeds half its
+  maximum, per band, averaged over the two bands; and that width over L. For a Newtonian
+  fluid (dv_y/dx ~ sin(2 pi x / L)) the width is L/3; an arrested stage's width is noise.
 A width that stays at a few diameters while L grows means the flow is localised in bands
 whose width does not scale with L.
 
@@ -74,7 +75,9 @@ def main():
             for line in (0.25 * L, 0.75 * L):
                 ax.axvline(line, color="grey", lw=0.5, ls=":")
     for ax in axes[-1]:
-        ax.set_xlabel(r"$x$ (mean disk diameters); colour: time, early (dark) to late (light)")
+        ax.set_xlabel(r"$x$ ($R_s + R_l$)")
+    fig.suptitle("one curve per 100 tau stage, early (dark) to late (light); dotted: x = L/4, 3L/4",
+                 fontsize=8)
     fig.tight_layout()
     fig.savefig(prefix + ".png", dpi=120)
     header = ["run", "L", "F_e", "t_end", "dvy", "arrested", "max_rate", "band1_width",
