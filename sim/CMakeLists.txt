@@ -2,9 +2,10 @@
 # spec.json in and a run folder out.
 # One folder per room, lowest first (docs/architecture.md): spec (the run's definition), model
 # (species, laws, bridge, field), neighbours, forces, integrate, engine (one run in memory),
-# io (files of a run folder), tools (benchmarks, inspection). Includes name the room:
-# "model/box.h".
-set(SIM_ROOMS spec model neighbours state forces integrate engine io tools)
+# io (files of a run folder); tools (benchmarks, inspection, the spec command) are a library of
+# their own that only wetsim links, so that the tests' library holds no benchmark. Includes
+# name the room: "model/box.h".
+set(SIM_ROOMS spec model neighbours state forces integrate engine io)
 set(SIM_SOURCES)
 foreach(room ${SIM_ROOMS})
   file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
@@ -16,8 +17,13 @@ target_include_directories(sim SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sim PUBLIC contract nlohmann_json::nlohmann_json fmt::fmt PRIVATE ${HDF5_C_LIBRARIES}
                       OpenMP::OpenMP_CXX)
 
+file(GLOB SIM_TOOLS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tools/*.cpp)
+add_library(sim_tools STATIC ${SIM_TOOLS_SOURCES})
+target_include_directories(sim_tools SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(sim_tools PUBLIC sim PRIVATE ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX)
+
 add_executable(wetsim wetsim_main.cpp)
-target_link_libraries(wetsim PRIVATE sim CLI11::CLI11)
+target_link_libraries(wetsim PRIVATE sim_tools CLI11::CLI11)
 
 # The full-list kernel's AVX-512 rows: this file alone, called only where the CPU has AVX-512
 # (forces/full_pair_kernel.h picks at run time). No contraction into fused multiply-adds, so its

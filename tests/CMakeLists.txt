@@ -24,8 +24,15 @@ function(wet_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# The benchmarks' own tests (their arithmetic, the ladders' verdicts) link the tools library;
+# every other engine test links the engine alone.
+set(SIM_TOOLS_TESTS test_arithmetic_floor test_ladder_verdict)
 foreach(t ${SIM_TESTS})
-  wet_test(${t} sim)
+  if(t IN_LIST SIM_TOOLS_TESTS)
+    wet_test(${t} sim_tools)
+  else()
+    wet_test(${t} sim)
+  endif()
 endforeach()
 # The store test opens a second, raw connection to check what the store wrote.
 foreach(t ${STORE_TESTS})
