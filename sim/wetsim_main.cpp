@@ -7,6 +7,9 @@
 //   wetsim bench                       particle-steps per second
 //   wetsim bench checkpoint            checkpoint write time against run.h5 size
 //   wetsim bench floor                 the pair law's arithmetic alone, per pair and lane group
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <CLI/CLI.hpp>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -17,6 +20,7 @@
 #include "io/h5_run_file.h"
 #include "io/run_folder.h"
 #include "spec/spec_json.h"
+#include "spec/variants.h"
 #include "tools/accuracy_ladder.h"
 #include "tools/arithmetic_floor.h"
 #include "tools/bench.h"
@@ -68,8 +72,11 @@ int main(int argc, char** argv) {
   auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the test scenes");
   BenchOptions bopt;
   bench_cmd->add_option("--L", bopt.sizes, "box sizes")->delimiter(',');
-  bench_cmd->add_option("--integrator", bopt.integrator, "verlet or gear5")
-      ->check(CLI::IsMember({"verlet", "gear5"}));
+  bench_cmd
+      ->add_option("--integrator", bopt.integrator,
+                   fmt::format("{}", fmt::join(wetsim::kIntegratorNames, " or ")))
+      ->check(CLI::IsMember(std::vector<std::string>(wetsim::kIntegratorNames.begin(),
+                                                     wetsim::kIntegratorNames.end())));
   bench_cmd->add_option("--particle-steps", bopt.particle_steps, "timed work per scene");
   bench_cmd->add_option("--skin", bopt.skin, "numerics.skin of every scene")
       ->check(CLI::Range(0.01, 2.0));

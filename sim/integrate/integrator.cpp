@@ -1,9 +1,13 @@
 #include "integrate/integrator.h"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
 #include <stdexcept>
 
 #include "integrate/gear_predictor_corrector.h"
 #include "integrate/velocity_verlet.h"
+#include "spec/variants.h"
 
 namespace wetsim {
 
@@ -13,14 +17,23 @@ std::unique_ptr<Integrator> make_integrator(const std::string& name, double dt,
     throw std::invalid_argument("unknown bridge event timing '" + bridge_events +
                                 "' (allowed: exact, step)");
   }
-  if (name == "verlet") return std::make_unique<VelocityVerlet>(dt, bridge_events == "exact");
-  if (name == "gear5") {
-    if (bridge_events == "exact") {
-      throw std::invalid_argument("exact bridge events are built for verlet, not gear5");
-    }
-    return std::make_unique<GearPredictorCorrector>(dt);
+  const IntegratorVariant* v = find_integrator(name);
+  if (!v) {
+    throw std::invalid_argument(fmt::format("unknown integrator '{}' (allowed: {})", name,
+                                            fmt::join(kIntegratorNames, ", ")));
   }
-  throw std::invalid_argument("unknown integrator '" + name + "' (allowed: verlet, gear5)");
+  const bool exact = bridge_events == "exact";
+  if (exact && !v->exact_bridge_events) {
+    throw std::invalid_argument(
+        fmt::format("exact bridge events are built for verlet, not {}", v->name));
+  }
+  switch (v->kind) {
+    case IntegratorKind::kVerlet:
+      return std::make_unique<VelocityVerlet>(dt, exact);
+    case IntegratorKind::kGear5:
+      return std::make_unique<GearPredictorCorrector>(dt);
+  }
+  throw std::logic_error("make_integrator: a variant without a case");
 }
 
 }  // namespace wetsim

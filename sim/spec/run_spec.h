@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "spec/variants.h"
+
 namespace wetsim {
 
 // Bump when the meaning of a field changes: it is part of the canonical spec and so of the hash.
@@ -48,9 +50,11 @@ struct NumericsParams {
   bool operator==(const NumericsParams&) const = default;
 };
 
+// The integrator's own timing (spec/variants.h) where the spec names none.
 inline std::string bridge_event_timing(const NumericsParams& n) {
   if (!n.bridge_events.empty()) return n.bridge_events;
-  return n.integrator == "verlet" ? "exact" : "step";
+  const IntegratorVariant* v = find_integrator(n.integrator);
+  return std::string(v ? v->default_bridge_events : "step");
 }
 
 // Guards that stop a run that went numerically wrong (exit 3) instead of producing garbage.

@@ -28,6 +28,7 @@
 #include "model/time_step.h"
 #include "spec/json_fields.h"
 #include "spec/schema_writer.h"
+#include "spec/variants.h"
 
 namespace wetsim {
 
@@ -36,12 +37,8 @@ namespace {
 
 using nlohmann::json;
 
-constexpr std::array<std::string_view, 2> kIntegrators{"verlet", "gear5"};
-constexpr std::array<std::string_view, 2> kBridgeEventTimings{"exact", "step"};
-constexpr std::array<std::string_view, 2> kPairKernels{"half", "full"};
 constexpr std::array<std::string_view, 3> kProtocols{"I", "II", "snapshot"};
 constexpr std::array<std::string_view, 3> kStageKinds{"fixed", "ramp", "quench"};
-constexpr std::array<double, 2> kRepulsionExponents{0.5, 1.5};
 
 // ---- Section descriptions (one per struct of run_spec.h, keys = field names) ----
 
@@ -71,7 +68,7 @@ void visit_model(V& v, ModelParams& m) {
 
 template <class V>
 void visit_numerics(V& v, NumericsParams& n) {
-  v.choice("integrator", n.integrator, kIntegrators,
+  v.choice("integrator", n.integrator, kIntegratorNames,
            {"Time integrator: velocity Verlet (kick-drift-kick) or Gear's fifth-order "
             "predictor-corrector."});
   v.number("dt", n.dt, Range{0, false, 0.1, true},
@@ -101,7 +98,7 @@ void visit_numerics(V& v, NumericsParams& n) {
   }
   // Written only when not "half", like threads: specs of the half loop keep their run ids.
   if (!std::is_same_v<V, Writer> || n.pair_kernel != "half") {
-    v.choice("pair_kernel", n.pair_kernel, kPairKernels,
+    v.choice("pair_kernel", n.pair_kernel, kPairKernelNames,
              {"Pair loop: half (each pair once) or full (each pair in both rows, SIMD lanes). "
               "Same forces to rounding; the bits differ, so part of the run id when not half."});
   }
@@ -266,10 +263,12 @@ void check_cross(const RunSpec& s) {
     fail("model.L", "L too small for the neighbour cutoff", s.model.L,
          fmt::format("L >= 3 * (2 R_l + epsilon + numerics.skin) = {:.6g}", 3 * cutoff));
   }
-  if (s.numerics.integrator == "gear5" && bridge_event_timing(s.numerics) == "exact") {
+  if (const IntegratorVariant* integrator = find_integrator(s.numerics.integrator);
+      integrator && !integrator->exact_bridge_events &&
+      bridge_event_timing(s.numerics) == "exact") {
     const json v = s.numerics.bridge_events;
     fail("numerics.bridge_events", "exact bridge events are built for verlet's kick-drift-kick", &v,
-         "\"step\" with integrator gear5 (or leave it out)");
+         fmt::format("\"step\" with integrator {} (or leave it out)", integrator->name));
   }
   if (s.numerics.threads > 256) {
     fail("numerics.threads", "out of range", s.numerics.threads, "integer 1 .. 256");
