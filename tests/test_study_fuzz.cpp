@@ -1,10 +1,11 @@
 // Garbage in, for study definitions: 10,000 mutated studies (tests/fuzz_json.h, seeded with
-// every study in studies/; case k is replayable by its index) read and expanded as `wetsweep
+// every study under studies/; case k is replayable by its index) read and expanded as `wetsweep
 // launch` does before it asks wetsim about the specs. Each is accepted or refused with a
 // StudyError naming the study file; any other exception, a crash, a hang or an expansion that
 // runs away (a huge range, a product of axes) fails.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -18,11 +19,14 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(StudyFuzz, TenThousandBrokenStudiesAreRefusedByNameNeverACrash) {
-  std::vector<nlohmann::json> seeds;
-  for (const auto& e : fs::directory_iterator(TEST_SOURCE_DIR "/../studies")) {
-    if (e.path().extension() == ".json")
-      seeds.push_back(nlohmann::json::parse(std::ifstream(e.path())));
+  // Every study under studies/ (its topic folders included), in a fixed order.
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(TEST_SOURCE_DIR "/../studies")) {
+    if (e.path().extension() == ".json") files.push_back(e.path());
   }
+  std::sort(files.begin(), files.end());
+  std::vector<nlohmann::json> seeds;
+  for (const fs::path& f : files) seeds.push_back(nlohmann::json::parse(std::ifstream(f)));
   ASSERT_GE(seeds.size(), 10u);
   wetsim::testing::JsonFuzzer fuzz(seeds, 20261216);
   const std::string file = wetsim::testing::fresh_test_dir("study_fuzz", "cases") + "/study.json";

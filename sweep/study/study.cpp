@@ -10,6 +10,7 @@
 #include <set>
 
 #include "contract/json_depth.h"
+#include "study/study_fields.h"
 
 namespace wetsweep {
 namespace {
@@ -81,30 +82,6 @@ class StudyReader {
   std::string file_;
 };
 
-double positive_number(const StudyReader& r, const json& obj, const std::string& path,
-                       const char* key, std::optional<double> fallback) {
-  if (!obj.contains(key)) {
-    if (!fallback) r.fail(path + "." + key, "missing");
-    return *fallback;
-  }
-  const json& v = obj[key];
-  if (!v.is_number() || !(v.get<double>() > 0)) {
-    r.fail(path + "." + key, fmt::format("must be a number > 0 (got {})", r.show(v)));
-  }
-  return v.get<double>();
-}
-
-int int_in(const StudyReader& r, const json& obj, const std::string& path, const char* key,
-           int fallback, int lo, int hi) {
-  if (!obj.contains(key)) return fallback;
-  const json& v = obj[key];
-  if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
-    r.fail(path + "." + key,
-           fmt::format("must be an integer from {} to {} (got {})", lo, hi, r.show(v)));
-  }
-  return v.get<int>();
-}
-
 void only_keys(const StudyReader& r, const json& obj, const std::string& path,
                const std::set<std::string>& keys) {
   if (!obj.is_object()) r.fail(path, "wrong type (allowed: object)");
@@ -118,6 +95,9 @@ void only_keys(const StudyReader& r, const json& obj, const std::string& path,
 // The "bisection" and "branches" objects, each required by its measurement and refused
 // elsewhere.
 void read_adaptive(const StudyReader& r, const json& j, Study& s) {
+  const FieldReader::Fail fail = [&r](const std::string& path, const std::string& why) {
+    r.fail(path, why);
+  };
   const bool design = s.measurement == "F_s_design";
   const bool bis = s.measurement == "F_s_bisection" || design, br = s.measurement == "F_f_branches";
   if (j.contains("bisection") && !bis) {
@@ -134,36 +114,19 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
       r.fail("bisection", fmt::format("missing (measurement \"{}\")", s.measurement));
     }
     const json& b = j["bisection"];
-    // A design chooses its own forces (on its grid), rounds and seeds: only the trials' keys.
-    if (design) {
-      only_keys(r, b, "bisection", {"low", "high", "duration", "arrested_time"});
-    } else {
-      only_keys(r, b, "bisection",
-                {"low", "high", "tolerance", "duration", "arrested_time", "trials_per_round",
-                 "max_rounds", "max_extensions", "confirm_extensions"});
-    }
     BisectionSettings x;
-    x.low = positive_number(r, b, "bisection", "low", std::nullopt);
-    x.high = positive_number(r, b, "bisection", "high", std::nullopt);
+    FieldReader fields(b, "bisection", fail);
+    visit_bisection(fields, x, design);
+    fields.finish();
     if (!(x.high > x.low)) {
       r.fail("bisection.high", fmt::format("must exceed low = {} (got {})", x.low, x.high));
     }
-    if (!design) x.tolerance = positive_number(r, b, "bisection", "tolerance", std::nullopt);
-    if (b.contains("duration")) {
-      x.duration = positive_number(r, b, "bisection", "duration", std::nullopt);
-    }
-    x.arrested_time = positive_number(r, b, "bisection", "arrested_time", x.arrested_time);
     // Without a duration, each L gets default_trial_duration(L), at least 1000 tau.
     const double shortest = x.duration > 0 ? x.duration : default_trial_duration(0);
     if (x.arrested_time >= shortest) {
       r.fail("bisection.arrested_time",
              fmt::format("must be below duration = {} (got {})", shortest, x.arrested_time));
     }
-    x.trials_per_round = int_in(r, b, "bisection", "trials_per_round", 0, 1, 8);
-    x.max_rounds = int_in(r, b, "bisection", "max_rounds", x.max_rounds, 2, 100);
-    x.max_extensions = int_in(r, b, "bisection", "max_extensions", x.max_extensions, 0, 10);
-    x.confirm_extensions =
-        int_in(r, b, "bisection", "confirm_extensions", x.confirm_extensions, 0, 10);
     if (x.confirm_extensions > x.max_extensions) {
       r.fail("bisection.confirm_extensions",
              fmt::format("must not exceed max_extensions = {} (got {})", x.max_extensions,
@@ -180,37 +143,20 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
   }
   if (design) {
     DesignOptions d;
-    const json& o = j.value("design", json::object());
-    only_keys(r, o, "design", {"target", "budget_tau", "min_seeds"});
-    d.target = positive_number(r, o, "design", "target", d.target);
+    const json o = j.value("design", json::object());
+    FieldReader fields(o, "design", fail);
+    visit_design(fields, d);
+    fields.finish();
     if (d.target >= 1) r.fail("design.target", fmt::format("must be below 1 (got {})", d.target));
-    if (o.contains("budget_tau")) d.budget_tau = positive_number(r, o, "design", "budget_tau", std::nullopt);
-    d.min_seeds = int_in(r, o, "design", "min_seeds", d.min_seeds, 2, 1000);
     s.design = d;
   }
   if (br) {
     if (!j.contains("branches")) r.fail("branches", "missing (measurement \"F_f_branches\")");
     const json& b = j["branches"];
-    only_keys(r, b, "branches", {"count", "velocity_noise", "snapshot_frame", "forcing"});
     BranchSettings x;
-    x.count = int_in(r, b, "branches", "count", x.count, 1, 1000);
-    if (b.contains("velocity_noise")) {
-      if (!b["velocity_noise"].is_number() || b["velocity_noise"].get<double>() < 0) {
-        r.fail("branches.velocity_noise",
-               fmt::format("must be a number >= 0 (got {})", r.show(b["velocity_noise"])));
-      }
-      x.velocity_noise = b["velocity_noise"];
-    }
-    if (b.contains("snapshot_frame")) {
-      if (!b["snapshot_frame"].is_number_integer() || b["snapshot_frame"].get<long long>() < -1) {
-        r.fail("branches.snapshot_frame", "must be an integer >= -1 (-1 = the last frame)");
-      }
-      x.snapshot_frame = b["snapshot_frame"];
-    }
-    if (!b.contains("forcing") || !b["forcing"].is_object()) {
-      r.fail("branches.forcing", "missing or not an object (the branches' ramp up)");
-    }
-    x.forcing = b["forcing"];
+    FieldReader fields(b, "branches", fail);
+    visit_branches(fields, x);
+    fields.finish();
     s.branches = x;
   }
 }
@@ -220,9 +166,9 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
 Study study_from_json(const json& j, const std::string& file) {
   const StudyReader r(file);
   if (!j.is_object()) r.fail("(top level)", "a study is a JSON object");
-  static const std::set<std::string> kKeys = {
-      "name",         "description", "measurement", "base",    "axes", "zip",
-      "max_attempts", "bisection",   "design",      "branches",    "figures", "slurm"};
+  static const std::set<std::string> kKeys = {"name",   "description", "measurement",  "base",
+                                              "axes",   "zip",         "max_attempts", "bisection",
+                                              "design", "branches",    "figures",      "slurm"};
   for (const auto& [k, v] : j.items()) {
     if (!kKeys.count(k)) {
       r.fail(k,
