@@ -4,6 +4,8 @@ cannot go stale (tests/test_reference_pages.cpp fails when the committed pages d
 
   run_spec.schema.json   `wetsim spec --schema` (JSON Schema, draft 2020-12)
   run_spec.md            every key of a run spec: type, range, default, unit, meaning
+  study.schema.json      `wetsweep schema`: a study definition (its "base" refers to the above)
+  study.md               every key of a study
   wetsim.md, wetsweep.md every command and option, from the tools' own --help, and wetsim's
                          exit codes from contract/exit_codes.h
   versions.md            the format versions (spec, checkpoint, store schema, H5MD), read from
@@ -93,6 +95,26 @@ def run_spec_page(schema):
     return "\n".join(out)
 
 
+def study_page(schema):
+    out = [GENERATED, f"# Study reference ({schema['title']})\n", schema["description"] + "\n",
+           "The JSON Schema is `study.schema.json` beside this page (its `base` refers to "
+           "`run_spec.schema.json`); a study names it with `\"$schema\"`. How to write and run "
+           "studies is in `../studies.md`.\n"]
+    props = schema["properties"]
+    top = {k: v for k, v in props.items()
+           if k not in ("bisection", "design", "branches", "slurm")}
+    out.append("## Top level\n")
+    out.append(table(top, schema.get("required", []), ""))
+    for key in ("bisection", "design", "branches", "slurm"):
+        p = props[key]
+        out.append(f"## `{key}`\n\n{p['description']}\n")
+        for variant in p.get("oneOf", [p]):
+            if "oneOf" in p:
+                out.append(f"{variant['description']}\n")
+            out.append(table(variant["properties"], variant.get("required", []), f"{key}."))
+    return "\n".join(out)
+
+
 def subcommands(help_text):
     names, inside = [], False
     for line in help_text.splitlines():
@@ -166,9 +188,12 @@ def main():
     wetsweep = os.path.join(build, "sweep", "wetsweep")
     os.makedirs(out_dir, exist_ok=True)
     schema = json.loads(run(wetsim, "spec", "--schema"))
+    study = json.loads(run(wetsweep, "schema"))
     pages = {
         "run_spec.schema.json": json.dumps(schema, indent=2) + "\n",
         "run_spec.md": run_spec_page(schema),
+        "study.schema.json": json.dumps(study, indent=2) + "\n",
+        "study.md": study_page(study),
         "wetsim.md": cli_page(wetsim, "The engine: one run of one state point.",
                               "\n## Exit codes (`contract/exit_codes.h`)\n\n" + exit_codes()),
         "versions.md": versions_page(),

@@ -6,6 +6,7 @@
 //   wetsweep status [STUDY]          counts per state; progress of unfinished runs
 //   wetsweep results STUDY [--csv|--json|--trials]   F_s, F_f per state point beside Eq. (15)
 //   wetsweep estimate TRIALS.csv... [--json]  the threshold model over pooled trials files
+//   wetsweep schema                            the JSON Schema of a study definition
 //   wetsweep collapse STUDY... [--csv|--json] the data collapse and the fits of B (Eq. 15)
 //   wetsweep plot STUDY... [--out DIR]        figures (PNG + CSV), each file named
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
@@ -26,6 +27,7 @@
 #include "report/verify.h"
 #include "run_store.h"
 #include "study/spec_oracle.h"
+#include "study/study_schema.h"
 
 namespace {
 
@@ -122,6 +124,8 @@ int main(int argc, char** argv) {
   collapse_cmd->add_option("studies", collapse_studies, "studies to pool")->required();
   collapse_cmd->add_flag("--csv", csv, "CSV of the points");
   collapse_cmd->add_flag("--json", as_json, "JSON of the points and fits");
+  auto* schema_cmd =
+      app.add_subcommand("schema", "print the JSON Schema (draft 2020-12) of a study definition");
   auto* plot_cmd = app.add_subcommand("plot", "figures (PNG + CSV) of studies, named as written");
   std::vector<std::string> plot_studies;
   std::string plot_out = "figures", plot_script;
@@ -177,6 +181,10 @@ int main(int argc, char** argv) {
       return print_collapse(opt.db, collapse_studies,
                             as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
                             find_wetsim(opt.wetsim), std::cout);
+    }
+    if (*schema_cmd) {
+      std::cout << study_schema().dump(2) << "\n";
+      return 0;
     }
     if (*estimate_cmd) {
       return print_estimate(trials_files, as_json ? Format::kJson : Format::kTable, std::cout,

@@ -51,7 +51,7 @@ TEST(ReferencePages, CommittedPagesAreWhatTheCodeGenerates) {
         << committed << " differs from what the code generates: run "
         << "scripts/reference_pages.py build docs/reference and commit the result";
   }
-  EXPECT_EQ(pages, 5);
+  EXPECT_EQ(pages, 7);
 }
 
 // No hand-written page states a current format version other than the code's (versions.md,
@@ -135,15 +135,19 @@ TEST(ReferencePages, SchemaDefaultsAreTheCanonicalSpecs) {
 }
 
 // jsonschema (Debian's python3-jsonschema) judges the files; the schema is the one the code
-// prints now.
+// prints now, its $refs resolved beside it (the study's "base" refers to run_spec.schema.json).
 std::string validate(const std::string& schema_file, const std::string& file) {
-  const auto o =
-      sh("/usr/bin/python3 -c 'import json, sys\n"
-         "from jsonschema import Draft202012Validator as V\n"
-         "s = json.load(open(sys.argv[1])); V.check_schema(s)\n"
-         "for e in sorted(V(s).iter_errors(json.load(open(sys.argv[2]))), key=str):\n"
-         "    print(\"/\".join(map(str, e.absolute_path)) + \": \" + e.message)\n' " +
-         schema_file + " " + file);
+  // check_schema comes last: called first, this jsonschema (4.10) no longer resolves the
+  // relative $ref of the study's "base".
+  const auto o = sh(
+      "/usr/bin/python3 -c 'import json, sys, pathlib\n"
+      "from jsonschema import Draft202012Validator as V, RefResolver\n"
+      "p = pathlib.Path(sys.argv[1]).resolve(); s = json.load(open(p))\n"
+      "v = V(s, resolver=RefResolver(base_uri=p.as_uri(), referrer=s))\n"
+      "for e in sorted(v.iter_errors(json.load(open(sys.argv[2]))), key=str):\n"
+      "    print(\"/\".join(map(str, e.absolute_path)) + \": \" + e.message)\n"
+      "V.check_schema(s)\n' " +
+      schema_file + " " + file);
   EXPECT_EQ(o.rc, 0) << "python3-jsonschema missing? (scripts/setup.sh installs it)\n" << o.output;
   return o.output;
 }
@@ -178,6 +182,49 @@ TEST(ReferencePages, EverySpecNamesAndValidatesAgainstTheSchema) {
     std::ofstream(dir + "/bad.json") << text;
     EXPECT_NE(validate(schema, dir + "/bad.json").find(field), std::string::npos) << text;
   }
+}
+
+TEST(ReferencePages, EveryStudyNamesAndValidatesAgainstTheSchema) {
+  const std::string dir = wetsim::testing::fresh_test_dir("reference", "studies");
+  std::ofstream(dir + "/run_spec.schema.json") << spec_schema().dump(2);
+  const auto printed = sh(std::string(WETSWEEP_EXE) + " schema");
+  ASSERT_EQ(printed.rc, 0) << printed.output;
+  const std::string schema = dir + "/study.schema.json";
+  std::ofstream(schema) << printed.output;
+  int studies = 0;
+  for (const auto& e : fs::recursive_directory_iterator(kSource / "studies")) {
+    if (e.path().extension() != ".json") continue;
+    ++studies;
+    const json j = json::parse(read(e.path()));
+    const fs::path expected =
+        fs::relative(kSource / "docs/reference/study.schema.json", e.path().parent_path());
+    EXPECT_EQ(j.value("$schema", ""), expected.string()) << e.path();
+    EXPECT_EQ(validate(schema, e.path().string()), "") << e.path();
+  }
+  EXPECT_GT(studies, 20);
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {R"({"name": "x", "measurement": "F_s_bisection"})", "'bisection' is a required"},
+           {R"({"name": "x", "measurment": "F_s"})", "'measurment' was unexpected"},
+           {R"({"name": "x", "axes": {"model.phi": []}})", "axes/model.phi: [] is not valid"},
+           {R"({"name": "x", "slurm": {"time": "soon"}})", "slurm/time: 'soon' does not match"},
+           {R"({"name": "x", "measurement": "F_s_design",
+                "bisection": {"low": 1, "high": 2, "tolerance": 0.1}})",
+            "'tolerance' was unexpected"},
+           {R"({"name": "x", "base": {"model": {"phi": 0.95}}})", "base/model/phi: 0.95"},
+           {R"({"name": "x", "figures": ["fig9"]})", "figures/0: 'fig9' is not one of"}}) {
+    std::ofstream(dir + "/bad.json") << text;
+    EXPECT_NE(validate(schema, dir + "/bad.json").find(field), std::string::npos) << text;
+  }
+  // wetsweep reads $schema as a pointer and refuses one that is not a string, by name.
+  std::ofstream(dir + "/bad.json") << R"({"$schema": 3, "name": "x"})";
+  const auto bad = sh(std::string(WETSWEEP_EXE) + " --db " + dir + "/s.sqlite launch " + dir +
+                      "/bad.json --dry-run 1e7");
+  EXPECT_EQ(bad.rc, 2) << bad.output;
+  EXPECT_NE(bad.output.find("$schema: wrong type"), std::string::npos) << bad.output;
+  const auto demo = sh(std::string(WETSWEEP_EXE) + " --db " + dir + "/s.sqlite --wetsim " +
+                       WETSIM_EXE + " launch " + (kSource / "studies/demo.json").string() +
+                       " --dry-run 1e7");
+  EXPECT_EQ(demo.rc, 0) << demo.output;
 }
 
 }  // namespace

@@ -527,7 +527,7 @@ json spec_schema() {
   props["checkpoint"] = section_schema(
       d.checkpoint, [](auto& v, auto& s) { visit_checkpoint(v, s); }, "Checkpoints.");
   return {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
-          {"$id", fmt::format("wetsim-run-spec-{}", kSpecVersion)},
+          {"$id", "run_spec.schema.json"},
           {"title", fmt::format("wetsim run spec, version {}", kSpecVersion)},
           {"description",
            "One run of wetsim. Every key is optional and has the default shown unless marked "

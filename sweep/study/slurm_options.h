@@ -18,6 +18,17 @@ struct SlurmOptions {
   std::vector<std::string> extra;         // further sbatch options, each "--name[=value]"
 };
 
+// The forms the reader checks (std::regex, ECMAScript) and the schema states (JSON Schema
+// "pattern", also ECMAScript), defined once. A name: nothing that could end the #SBATCH line.
+inline constexpr const char* kSlurmNamePattern = R"(^[A-Za-z0-9_.+-]{1,64}$)";
+// M, M:S, H:M:S, D-H, D-H:M, D-H:M:S; at most 6 digits a field, so no sum can overflow.
+inline constexpr const char* kSlurmTimePattern =
+    R"(^(?:(\d{1,6})-)?(\d{1,6})(?::(\d{1,6}))?(?::(\d{1,6}))?$)";
+inline constexpr const char* kSlurmMemoryPattern = R"(^[1-9][0-9]{0,9}[KMGT]?$)";
+inline constexpr const char* kSbatchOptionPattern = R"(^--[a-z][a-z0-9-]*(=[^\s'"\\]+)?$)";
+inline constexpr int kSignalSecondsMin = 10, kSignalSecondsMax = 65535;  // Slurm's limit
+inline constexpr int kThrottleMax = 100000;
+
 // The "slurm" block of study `file`; throws StudyError naming slurm.KEY and the reason.
 SlurmOptions read_slurm_options(const nlohmann::json& block, const std::string& file);
 

@@ -166,35 +166,43 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
 Study study_from_json(const json& j, const std::string& file) {
   const StudyReader r(file);
   if (!j.is_object()) r.fail("(top level)", "a study is a JSON object");
-  static const std::set<std::string> kKeys = {"name",   "description", "measurement",  "base",
-                                              "axes",   "zip",         "max_attempts", "bisection",
-                                              "design", "branches",    "figures",      "slurm"};
+  static const std::set<std::string> kKeys = {
+      "name",      "description", "measurement", "base",    "axes",  "zip",    "max_attempts",
+      "bisection", "design",      "branches",    "figures", "slurm", "$schema"};
   for (const auto& [k, v] : j.items()) {
     if (!kKeys.count(k)) {
       r.fail(k,
              "unknown key (allowed: name, description, measurement, base, axes, zip, "
-             "max_attempts, bisection, design, branches, figures, slurm)");
+             "max_attempts, bisection, design, branches, figures, slurm, $schema)");
     }
+  }
+  // An editor's pointer to the schema (study_schema.h); it changes nothing of the study, so
+  // the definition the store keeps leaves it out.
+  if (j.contains("$schema") && !j["$schema"].is_string()) {
+    r.fail("$schema", "wrong type (allowed: a string, the schema's path or URI)");
   }
   Study s;
   s.file = file;
   s.definition = j;
+  s.definition.erase("$schema");
   if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty()) {
     r.fail("name", "missing or not a non-empty string");
   }
   s.name = j["name"];
   // Any text a line can show: the store binds it as a value, and figure files get a safe stem
   // of it (plot_command.cpp). No control character, nothing a terminal line cannot hold.
-  if (s.name.size() > 100) r.fail("name", fmt::format("{} bytes, more than 100", s.name.size()));
+  if (s.name.size() > kMaxStudyNameBytes) {
+    r.fail("name", fmt::format("{} bytes, more than {}", s.name.size(), kMaxStudyNameBytes));
+  }
   for (const char c : s.name) {
     if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
       r.fail("name", fmt::format("{} holds a control character", show_value(j["name"])));
     }
   }
-  static const std::set<std::string> kMeasurements = {
-      "F_s", "F_s_F_f", "fixed", "F_s_bisection", "F_s_design", "F_f_branches"};
-  if (!j.value("measurement", json("F_s")).is_string() ||
-      !kMeasurements.count(j.value("measurement", std::string("F_s")))) {
+  const auto named = [](const auto& list, const json& v) {
+    return v.is_string() && std::find(list.begin(), list.end(), v.get<std::string>()) != list.end();
+  };
+  if (!named(kMeasurements, j.value("measurement", json("F_s")))) {
     r.fail("measurement",
            fmt::format("got {}; allowed: \"F_s\", \"F_s_F_f\", \"fixed\", \"F_s_bisection\", "
                        "\"F_s_design\", \"F_f_branches\"",
@@ -206,12 +214,10 @@ Study study_from_json(const json& j, const std::string& file) {
   read_adaptive(r, j, s);
   if (j.contains("slurm")) s.slurm = read_slurm_options(j["slurm"], file);
   if (j.contains("figures")) {  // which figures `wetsweep plot` draws for this study
-    static const std::set<std::string> kFigures = {"fig1", "fig2", "fig3", "fig45",
-                                                   "fig6", "fig7", "fig8"};
     if (!j["figures"].is_array()) r.fail("figures", "wrong type (allowed: a list of names)");
     for (std::size_t i = 0; i < j["figures"].size(); ++i) {
       const json& f = j["figures"][i];
-      if (!f.is_string() || !kFigures.count(f.get<std::string>())) {
+      if (!named(kFigureNames, f)) {
         r.fail(
             fmt::format("figures[{}]", i),
             fmt::format("got {}; allowed: fig1, fig2, fig3, fig45, fig6, fig7, fig8", r.show(f)));

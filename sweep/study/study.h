@@ -18,10 +18,12 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "study/slurm_options.h"
@@ -32,6 +34,13 @@ class StudyError : public std::runtime_error {  // "study FILE: <json path>: <re
  public:
   using std::runtime_error::runtime_error;
 };
+
+// What "measurement" and "figures" may name, for the reader and the schema (study_schema.h).
+inline constexpr std::array<std::string_view, 6> kMeasurements{
+    "F_s", "F_s_F_f", "fixed", "F_s_bisection", "F_s_design", "F_f_branches"};
+inline constexpr std::array<std::string_view, 7> kFigureNames{"fig1", "fig2", "fig3", "fig45",
+                                                              "fig6", "fig7", "fig8"};
+inline constexpr std::size_t kMaxStudyNameBytes = 100;
 
 struct Axis {
   std::string path;  // dotted spec path, e.g. "model.phi"

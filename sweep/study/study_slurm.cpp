@@ -12,7 +12,7 @@ namespace wetsweep {
 
 long long slurm_time_seconds(const std::string& t) {
   // At most 6 digits a field: no value can overflow the sum below (std::stoll would throw).
-  static const std::regex kTime(R"(^(?:(\d{1,6})-)?(\d{1,6})(?::(\d{1,6}))?(?::(\d{1,6}))?$)");
+  static const std::regex kTime(kSlurmTimePattern);
   std::smatch m;
   if (!std::regex_match(t, m, kTime)) return -1;
   auto num = [&](int i) { return m[i].matched ? std::stoll(m[i].str()) : 0LL; };
@@ -41,7 +41,7 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
     }
   }
   // A name Slurm accepts, and nothing that could end the #SBATCH line.
-  static const std::regex kName(R"(^[A-Za-z0-9_.+-]{1,64}$)");
+  static const std::regex kName(kSlurmNamePattern);
   auto name = [&](const char* key) -> std::string {
     if (!b.contains(key)) return "";
     const auto& v = b[key];
@@ -65,7 +65,7 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
     o.time_limit = v.get<std::string>();
   }
   if (b.contains("memory")) {
-    static const std::regex kMemory(R"(^[1-9][0-9]{0,9}[KMGT]?$)");
+    static const std::regex kMemory(kSlurmMemoryPattern);
     const auto& v = b["memory"];
     if (!v.is_string() || !std::regex_match(v.get<std::string>(), kMemory)) {
       fail("memory",
@@ -75,10 +75,11 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
   }
   if (b.contains("signal_seconds")) {
     const auto& v = b["signal_seconds"];
-    if (!v.is_number_integer() || v.get<long long>() < 10 || v.get<long long>() > 65535) {
-      fail("signal_seconds", fmt::format("got {}; allowed: an integer from 10 to 65535 (Slurm's "
+    if (!v.is_number_integer() || v.get<long long>() < kSignalSecondsMin ||
+        v.get<long long>() > kSignalSecondsMax) {
+      fail("signal_seconds", fmt::format("got {}; allowed: an integer from {} to {} (Slurm's "
                                          "limit)",
-                                         show_value(v)));
+                                         show_value(v), kSignalSecondsMin, kSignalSecondsMax));
     }
     o.signal_seconds = v.get<int>();
   }
@@ -90,14 +91,14 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
   }
   if (b.contains("throttle")) {
     const auto& v = b["throttle"];
-    if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 100000) {
-      fail("throttle", fmt::format("got {}; allowed: an integer from 1 to 100000 (tasks at once)",
-                                   show_value(v)));
+    if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > kThrottleMax) {
+      fail("throttle", fmt::format("got {}; allowed: an integer from 1 to {} (tasks at once)",
+                                   show_value(v), kThrottleMax));
     }
     o.throttle = v.get<int>();
   }
   if (b.contains("extra")) {
-    static const std::regex kOption(R"(^--[a-z][a-z0-9-]*(=[^\s'"\\]+)?$)");
+    static const std::regex kOption(kSbatchOptionPattern);
     const auto& v = b["extra"];
     if (!v.is_array()) fail("extra", "wrong type (allowed: a list of sbatch options)");
     for (std::size_t i = 0; i < v.size(); ++i) {
