@@ -161,7 +161,7 @@ PairForceSums full_pair_forces(double exponent, const std::vector<double>& x,
                                NeighbourList& half, const Box& box, const DiskSpecies& sp,
                                const CapillaryBridge& bridge, const PairForceOptions& opt,
                                PairKernelLanes lanes) {
-  if (exponent != RepulsionHalf::kExponent && exponent != RepulsionThreeHalves::kExponent) {
+  if (!has_repulsion_law(exponent)) {
     throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
   }
   if (!cpu_has_lanes(lanes)) {

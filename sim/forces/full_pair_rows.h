@@ -37,13 +37,9 @@ void book_change(const Rows& r, std::size_t i, std::uint32_t k, bool bridged, do
 // own, so this instantiation is internal to them, never a copy the linker could share.
 template <class F>
 void for_law_and_scene(double exponent, bool bridges, F&& f) {
-  if (exponent == RepulsionHalf::kExponent) {
-    bridges ? f.template operator()<RepulsionHalf, true>()
-            : f.template operator()<RepulsionHalf, false>();
-  } else {
-    bridges ? f.template operator()<RepulsionThreeHalves, true>()
-            : f.template operator()<RepulsionThreeHalves, false>();
-  }
+  with_repulsion_law(exponent, [&]<class Law>() {
+    bridges ? f.template operator()<Law, true>() : f.template operator()<Law, false>();
+  });
 }
 
 // Rows [begin, end): the AVX-512 and AVX2 builds (full_pair_rows_avx512.cpp,

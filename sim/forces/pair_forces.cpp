@@ -245,13 +245,13 @@ PairForceSums pair_forces(double exponent, const std::vector<double>& x,
                           std::vector<double>& fy, NeighbourList& list, const Box& box,
                           const DiskSpecies& sp, const CapillaryBridge& bridge,
                           const PairForceOptions& opt) {
-  if (exponent == RepulsionHalf::kExponent) {
-    return dispatch_law<RepulsionHalf>(x, y, fx, fy, list, box, sp, bridge, opt);
+  PairForceSums sums;
+  if (!with_repulsion_law(exponent, [&]<class Law>() {
+        sums = dispatch_law<Law>(x, y, fx, fy, list, box, sp, bridge, opt);
+      })) {
+    throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
   }
-  if (exponent == RepulsionThreeHalves::kExponent) {
-    return dispatch_law<RepulsionThreeHalves>(x, y, fx, fy, list, box, sp, bridge, opt);
-  }
-  throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
+  return sums;
 }
 
 PairForceSums brute_force_pair_forces(
@@ -261,18 +261,14 @@ PairForceSums brute_force_pair_forces(
     const CapillaryBridge& bridge, bool bridges, double radius_scale) {
   const auto& b = bridged;
   const double s = radius_scale;
-  if (exponent == RepulsionHalf::kExponent) {
-    return bridges
-               ? brute_force<RepulsionHalf, true>(x, y, fx, fy, species, b, box, sp, bridge, s)
-               : brute_force<RepulsionHalf, false>(x, y, fx, fy, species, b, box, sp, bridge, s);
+  PairForceSums sums;
+  if (!with_repulsion_law(exponent, [&]<class Law>() {
+        sums = bridges ? brute_force<Law, true>(x, y, fx, fy, species, b, box, sp, bridge, s)
+                       : brute_force<Law, false>(x, y, fx, fy, species, b, box, sp, bridge, s);
+      })) {
+    throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
   }
-  if (exponent == RepulsionThreeHalves::kExponent) {
-    return bridges ? brute_force<RepulsionThreeHalves, true>(x, y, fx, fy, species, b, box, sp,
-                                                             bridge, s)
-                   : brute_force<RepulsionThreeHalves, false>(x, y, fx, fy, species, b, box, sp,
-                                                              bridge, s);
-  }
-  throw std::invalid_argument("repulsion exponent must be 0.5 or 1.5");
+  return sums;
 }
 
 }  // namespace wetsim

@@ -6,7 +6,11 @@
 // C_ij delta^(a+1) / (a+1), zero at contact.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <utility>
+
+#include "spec/variants.h"
 
 namespace wetsim {
 
@@ -33,5 +37,32 @@ struct RepulsionThreeHalves {  // a = 3/2
     return 0.4 * C_ij * delta * delta * std::sqrt(delta);
   }
 };
+
+// Every law the force loops are compiled for, in one list: the one dispatch from a spec's
+// exponent to a law is with_repulsion_law below, and the spec accepts exactly these exponents.
+template <class... Laws>
+struct RepulsionLawList {
+  static constexpr std::array<double, sizeof...(Laws)> kExponents{Laws::kExponent...};
+};
+using RepulsionLaws = RepulsionLawList<RepulsionHalf, RepulsionThreeHalves>;
+static_assert(RepulsionLaws::kExponents == kRepulsionExponents,
+              "spec/variants.h's kRepulsionExponents must list the compiled laws");
+
+namespace detail {
+template <class F, class... Laws>
+bool with_law(double exponent, F&& f, RepulsionLawList<Laws...>) {
+  return ((exponent == Laws::kExponent ? (f.template operator()<Laws>(), true) : false) || ...);
+}
+}  // namespace detail
+
+// Calls f.template operator()<Law>() for the law of this exponent; false if none is compiled.
+template <class F>
+bool with_repulsion_law(double exponent, F&& f) {
+  return detail::with_law(exponent, std::forward<F>(f), RepulsionLaws{});
+}
+
+inline bool has_repulsion_law(double exponent) {
+  return with_repulsion_law(exponent, []<class Law>() {});
+}
 
 }  // namespace wetsim
