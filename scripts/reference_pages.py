@@ -6,8 +6,8 @@ cannot go stale (tests/test_reference_pages.cpp fails when the committed pages d
   run_spec.md            every key of a run spec: type, range, default, unit, meaning
   study.schema.json      `wetsweep schema`: a study definition (its "base" refers to the above)
   study.md               every key of a study
-  wetsim.md, wetsweep.md every command and option, from the tools' own --help, and wetsim's
-                         exit codes from contract/exit_codes.h
+  wetsim.md, wetsweep.md every command and option, from the tools' own --help, which ends
+                         with the exit codes (contract/exit_codes.h)
   versions.md            the format versions (spec, checkpoint, store schema, H5MD), read from
                          the constants that define them
 
@@ -130,15 +130,6 @@ def subcommands(help_text):
     return names
 
 
-def exit_codes():
-    rows = ["| code | meaning |", "|---|---|"]
-    for line in open(os.path.join(ROOT, "contract", "exit_codes.h")):
-        m = re.match(r"inline constexpr int kExit\w+ = (\d+);\s*//\s*(.*)", line)
-        if m:
-            rows.append(f"| {m.group(1)} | {cell(m.group(2))} |")
-    return "\n".join(rows) + "\n"
-
-
 def constant(path, pattern):
     text = open(os.path.join(ROOT, path)).read()
     m = re.search(pattern, text)
@@ -194,11 +185,13 @@ def main():
         "run_spec.md": run_spec_page(schema),
         "study.schema.json": json.dumps(study, indent=2) + "\n",
         "study.md": study_page(study),
-        "wetsim.md": cli_page(wetsim, "The engine: one run of one state point.",
-                              "\n## Exit codes (`contract/exit_codes.h`)\n\n" + exit_codes()),
+        "wetsim.md": cli_page(wetsim, "The engine: one run of one state point. Its exit codes "
+                                      "close its --help (`contract/exit_codes.h`, one table "
+                                      "for both tools)."),
         "versions.md": versions_page(),
         "wetsweep.md": cli_page(wetsweep, "The orchestrator: studies, workers, the store, "
-                                          "reports. Its exit codes are in docs/studies.md."),
+                                          "reports. Its exit codes close its --help "
+                                          "(`contract/exit_codes.h`, one table for both tools)."),
     }
     for name, text in pages.items():
         with open(os.path.join(out_dir, name), "w") as f:

@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
   floor_cmd->add_option("--repeats", fopt.repeats, "turns; the best is printed")
       ->check(CLI::Range(1, 100));
 
+  app.footer(exit_code_footer(false));  // after the subcommands: only the top --help has it
   CLI11_PARSE(app, argc, argv);
 
   try {

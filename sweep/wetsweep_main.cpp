@@ -21,6 +21,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "contract/exit_codes.h"
 #include "driver/driver.h"
 #include "report/estimate_command.h"
 #include "report/reports.h"
@@ -140,6 +141,8 @@ int main(int argc, char** argv) {
     sub->fallthrough();
   }
 
+  // After the subcommands, so that only the top --help ends with the table.
+  app.footer(wetcontract::exit_code_footer(true));
   CLI11_PARSE(app, argc, argv);
   nlohmann::json overrides = nlohmann::json::object();
   for (const auto& [key, value] : slurm_text) {
