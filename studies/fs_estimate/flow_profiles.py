@@ -9,6 +9,9 @@ lines. Per forcing stage (each its own time window) this prints and writes:
   units of R_s + R_l = 1, the mean disk diameter) over which |dv_y/dx| exceeds half its
   maximum, per band, averaged over the two bands; and that width over L. For a Newtonian
   fluid (dv_y/dx ~ sin(2 pi x / L)) the width is L/3; an arrested stage's width is noise.
+  central_share: the share of |dv_y/dx| (each half of the box around its band's line) that lies
+  within L/8 of the line: 0.707 for the Newtonian sine, towards 1 as the shear localises
+  (less noisy than the width, which one spiky bin can halve).
 A width that stays at a few diameters while L grows means the flow is localised in bands
 whose width does not scale with L.
 
@@ -42,6 +45,16 @@ def band_width(x, rate, L):
     return float(np.nanmean(widths)), widths
 
 
+def central_share(x, rate, L):
+    a = np.abs(rate)
+    total = inner = 0.0
+    for centre in (0.25 * L, 0.75 * L):
+        d = (x - centre + 0.5 * L) % L - 0.5 * L
+        total += a[np.abs(d) < 0.25 * L].sum()
+        inner += a[np.abs(d) < 0.125 * L].sum()
+    return float(inner / total) if total > 0 else float("nan")
+
+
 def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
@@ -63,7 +76,8 @@ def main():
         for i in range(n):
             w, (w1, w2) = band_width(x, rate[i], L)
             rows.append([os.path.basename(d.rstrip("/")), L, F[i], t_end[i], dvy[i], int(arrested[i]),
-                         float(np.abs(rate[i]).max()), w1, w2, w, w / L])
+                         float(np.abs(rate[i]).max()), w1, w2, w, w / L,
+                         central_share(x, rate[i], L)])
             c = cmap(i / max(1, n - 1))
             axes[k][0].plot(x, vy[i], color=c, lw=0.8)
             axes[k][1].plot(x, rate[i], color=c, lw=0.8)
@@ -81,7 +95,7 @@ def main():
     fig.tight_layout()
     fig.savefig(prefix + ".png", dpi=120)
     header = ["run", "L", "F_e", "t_end", "dvy", "arrested", "max_rate", "band1_width",
-              "band2_width", "band_width", "band_width_over_L"]
+              "band2_width", "band_width", "band_width_over_L", "central_share"]
     with open(prefix + ".csv", "w", newline="") as out:
         w = csv.writer(out)
         w.writerow(header)
