@@ -25,6 +25,20 @@ constexpr std::array<double, 4> kNode = {0.1834346424956498, 0.5255324099163290,
 constexpr std::array<double, 4> kWeight = {0.3626837833783620, 0.3137066458778873,
                                            0.2223810344533745, 0.1012285362903763};
 
+// The 8-point Gauss-Legendre nodes of `panels` equal panels of [a, b]: f(theta, w) at each,
+// w the node's weight on [-1, 1]; returns the half-width of a panel, the factor of the sum.
+template <class F>
+double gauss_legendre(double a, double b, int panels, F&& f) {
+  const double h = (b - a) / panels;
+  for (int k = 0; k < panels; ++k) {
+    const double centre = a + (k + 0.5) * h;
+    for (std::size_t i = 0; i < kNode.size(); ++i) {
+      for (double sign : {-1.0, 1.0}) f(centre + sign * kNode[i] * 0.5 * h, kWeight[i]);
+    }
+  }
+  return 0.5 * h;
+}
+
 // The product of the trials' p at theta.
 double verdicts_probability(const SeedData& s, double theta, double noise) {
   double p = 1;
@@ -55,19 +69,11 @@ double window_integral(const SeedData& s, double a, double b, double mu, double 
   if (!(b > a)) return 0;
   const double width = 2 * std::min(noise, sigma);
   const int panels = std::max(1, static_cast<int>(std::ceil((b - a) / width)));
-  const double h = (b - a) / panels;
   double sum = 0;
-  for (int k = 0; k < panels; ++k) {
-    const double centre = a + (k + 0.5) * h;
-    for (std::size_t i = 0; i < kNode.size(); ++i) {
-      for (double sign : {-1.0, 1.0}) {
-        const double theta = centre + sign * kNode[i] * 0.5 * h;
-        sum +=
-            kWeight[i] * normal_density(theta, mu, sigma) * verdicts_probability(s, theta, noise);
-      }
-    }
-  }
-  return 0.5 * h * sum;
+  const double half = gauss_legendre(a, b, panels, [&](double theta, double w) {
+    sum += w * normal_density(theta, mu, sigma) * verdicts_probability(s, theta, noise);
+  });
+  return half * sum;
 }
 
 // The windows [f - reach, f + reach] around the sorted forces, merged where they overlap.
@@ -118,17 +124,11 @@ NoisySeed::NoisySeed(const SeedData& seed, double noise) : seed_(seed), noise_(n
   gaps_of(seed_, windows, gaps_, gap_value_);
   for (const auto& [a, b] : windows) {
     const int panels = std::max(1, static_cast<int>(std::ceil((b - a) / (2 * noise_))));
-    const double h = (b - a) / panels;
-    for (int k = 0; k < panels; ++k) {
-      const double centre = a + (k + 0.5) * h;
-      for (std::size_t i = 0; i < kNode.size(); ++i) {
-        for (double sign : {-1.0, 1.0}) {
-          const double theta = centre + sign * kNode[i] * 0.5 * h;
-          node_.push_back(theta);
-          node_weight_.push_back(0.5 * h * kWeight[i] * verdicts_probability(seed_, theta, noise_));
-        }
-      }
-    }
+    const double half = 0.5 * (b - a) / panels;
+    gauss_legendre(a, b, panels, [&](double theta, double w) {
+      node_.push_back(theta);
+      node_weight_.push_back(half * w * verdicts_probability(seed_, theta, noise_));
+    });
   }
 }
 
@@ -138,17 +138,11 @@ double NoisySeed::probability(double mu, double sigma) const {
     // The normal is narrower than any step of the product: 4 panels of 4 sigma cover it to
     // 1e-15 of its mass, and the product barely bends across one.
     double sum = 0;
-    for (int k = 0; k < 4; ++k) {
-      const double centre = mu + (k - 1.5) * 4 * sigma;
-      for (std::size_t i = 0; i < kNode.size(); ++i) {
-        for (double sign : {-1.0, 1.0}) {
-          const double theta = centre + sign * kNode[i] * 2 * sigma;
-          sum += kWeight[i] * normal_density(theta, mu, sigma) *
-                 verdicts_probability(seed_, theta, noise_);
-        }
-      }
-    }
-    return 2 * sigma * sum;
+    const double half =
+        gauss_legendre(mu - 8 * sigma, mu + 8 * sigma, 4, [&](double theta, double w) {
+          sum += w * normal_density(theta, mu, sigma) * verdicts_probability(seed_, theta, noise_);
+        });
+    return half * sum;
   }
   double total = 0;
   for (std::size_t k = 0; k < gaps_.size(); ++k) {
