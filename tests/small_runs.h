@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include "spec/run_spec.h"
@@ -35,6 +36,20 @@ inline RunSpec small_ramp_spec(const std::string& integrator) {
   s.output.sample_every = 0.05;
   s.output.snapshot_every = 3;
   return s;
+}
+
+// One fixed-force stage; with an early stop once arrested for `arrested_time` tau.
+inline ForcingStage fixed_stage(double F_e, double duration,
+                                std::optional<double> arrested_time = {}) {
+  ForcingStage st;
+  st.schedule = "fixed";
+  st.F_e = F_e;
+  st.duration = duration;
+  if (arrested_time) {
+    st.early_stop = true;
+    st.arrested_time = *arrested_time;
+  }
+  return st;
 }
 
 inline std::string fresh_dir(const std::string& name) {

@@ -28,11 +28,7 @@ using nlohmann::json;
 RunSpec fixed_spec(double F_e, double duration, std::uint64_t seed = 1) {
   RunSpec s = testing::small_ramp_spec("verlet");
   s.preparation.seed = seed;
-  ForcingStage st;
-  st.schedule = "fixed";
-  st.F_e = F_e;
-  st.duration = duration;
-  s.forcing.stages = {st};
+  s.forcing.stages = {testing::fixed_stage(F_e, duration)};
   s.output.snapshot_every = 0;
   return s;
 }

@@ -11,6 +11,7 @@
 #include "engine/column_bins.h"
 #include "engine/engine.h"
 #include "model/time_step.h"
+#include "small_runs.h"
 #include "two_body.h"
 
 namespace wetsim {
@@ -23,11 +24,7 @@ RunSpec packing(double phi, double exponent, double L = 10) {
   s.model.exponent = exponent;
   s.preparation.inflation_time = 20;
   s.preparation.relax_max_time = 200;
-  ForcingStage f;
-  f.schedule = "fixed";
-  f.F_e = 0.02;
-  f.duration = 20;
-  s.forcing.stages = {f};
+  s.forcing.stages = {testing::fixed_stage(0.02, 20)};
   s.output.series_every = 1;
   s.output.sample_every = 0.05;
   return s;

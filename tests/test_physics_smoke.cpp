@@ -9,19 +9,14 @@
 
 #include "engine/critical_forces.h"
 #include "engine/engine.h"
+#include "small_runs.h"
 
 namespace wetsim {
 namespace {
 
 RunSpec fixed_force(double F_e, double duration) {
   RunSpec s;
-  ForcingStage f;
-  f.schedule = "fixed";
-  f.F_e = F_e;
-  f.duration = duration;
-  f.early_stop = true;
-  f.arrested_time = 200;
-  s.forcing.stages = {f};
+  s.forcing.stages = {testing::fixed_stage(F_e, duration, 200)};
   s.output.series_every = 10;
   return s;
 }

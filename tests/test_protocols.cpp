@@ -159,10 +159,7 @@ TEST(Protocols, VelocityNoiseKicksASnapshotWithoutNetMomentum) {
 
 TEST(Protocols, DragQuenchRemovesTheMotionAndStagesRunInOrder) {
   RunSpec s = testing::small_ramp_spec("gear5");
-  ForcingStage fluid;
-  fluid.schedule = "fixed";
-  fluid.F_e = 0.05;
-  fluid.duration = 10;
+  const ForcingStage fluid = testing::fixed_stage(0.05, 10);
   ForcingStage quench;
   quench.schedule = "quench";
   quench.duration = 15;

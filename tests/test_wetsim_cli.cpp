@@ -48,13 +48,7 @@ nlohmann::json long_ramp(const std::string& integrator, double hold) {
 // The small spec of small_runs.h as one fixed-force trial with an early stop.
 RunSpec small_trial(double F_e, double duration) {
   RunSpec s = testing::small_ramp_spec("verlet");
-  ForcingStage st;
-  st.schedule = "fixed";
-  st.F_e = F_e;
-  st.duration = duration;
-  st.early_stop = true;
-  st.arrested_time = 5;
-  s.forcing.stages = {st};
+  s.forcing.stages = {testing::fixed_stage(F_e, duration, 5)};
   return s;
 }
 
