@@ -409,21 +409,27 @@ TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
 
 // A design study at L = 12: the trials' keys of a bisection, a gapless seed pool, a target.
 json design_study() {
-  return {{"name", "des"},
-          {"measurement", "F_s_design"},
-          {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
-          {"bisection", {{"low", 0.004}, {"high", 0.032}, {"duration", 200}, {"arrested_time", 50}}},
-          {"design", {{"target", 0.05}, {"budget_tau", 1000}}},
-          {"axes", {{"preparation.seed", {{"from", 1}, {"to", 4}}}}}};
+  return {
+      {"name", "des"},
+      {"measurement", "F_s_design"},
+      {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
+      {"bisection", {{"low", 0.004}, {"high", 0.032}, {"duration", 200}, {"arrested_time", 50}}},
+      {"design", {{"target", 0.05}, {"budget_tau", 1000}}},
+      {"axes", {{"preparation.seed", {{"from", 1}, {"to", 4}}}}}};
+}
+
+// `launch` of the study `def` in dir exits 2 with a message holding `expect`.
+void expect_refused(const std::string& dir, const json& def, const std::string& expect) {
+  const Outcome o = sh(kSweep + " --db " + db(dir) + " launch " + write(dir, "bad", def));
+  EXPECT_EQ(o.rc, 2) << o.output;
+  EXPECT_NE(o.output.find(expect), std::string::npos)
+      << "expected '" << expect << "' in " << o.output;
 }
 
 TEST(AdaptiveStudies, BadDesignsExit2NamingTheField) {
   const std::string dir = fresh("bad_design");
-  auto refused = [&](const json& def, const std::string& expect) {
-    const Outcome o = sh(kSweep + " --db " + db(dir) + " launch " + write(dir, "bad", def));
-    EXPECT_EQ(o.rc, 2) << o.output;
-    EXPECT_NE(o.output.find(expect), std::string::npos)
-        << "expected '" << expect << "' in " << o.output;
+  const auto refused = [&](const json& def, const std::string& expect) {
+    expect_refused(dir, def, expect);
   };
   json d = design_study();
   d["bisection"]["tolerance"] = 0.001;  // a design chooses its own grid
@@ -447,11 +453,8 @@ TEST(AdaptiveStudies, BadDesignsExit2NamingTheField) {
 
 TEST(AdaptiveStudies, BadDefinitionsExit2NamingTheField) {
   const std::string dir = fresh("bad");
-  auto refused = [&](const json& def, const std::string& expect) {
-    const Outcome o = sh(kSweep + " --db " + db(dir) + " launch " + write(dir, "bad", def));
-    EXPECT_EQ(o.rc, 2) << o.output;
-    EXPECT_NE(o.output.find(expect), std::string::npos)
-        << "expected '" << expect << "' in " << o.output;
+  const auto refused = [&](const json& def, const std::string& expect) {
+    expect_refused(dir, def, expect);
   };
   json b = bisection_study();
   b.erase("bisection");
