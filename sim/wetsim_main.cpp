@@ -11,6 +11,8 @@
 #include <fmt/ranges.h>
 
 #include <CLI/CLI.hpp>
+#include <cerrno>
+#include <cstring>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -154,9 +156,11 @@ int main(int argc, char** argv) {
     }
     if (*insp) return inspect(insp_path);
     if (*spec) {
-      if (schema) {
-        std::cout << wetsim::spec_schema().dump(2) << "\n";
-        return 0;
+      if (schema) {  // on a full disk an I/O error, not a silent success
+        std::cout << wetsim::spec_schema().dump(2) << std::endl;
+        if (std::cout) return kExitOk;
+        std::cerr << "wetsim spec: cannot write the schema: " << std::strerror(errno) << "\n";
+        return kExitIo;
       }
       if (batch) return spec_batch(std::cin, std::cout);
       if (spec_only.empty()) {

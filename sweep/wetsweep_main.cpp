@@ -16,6 +16,8 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -43,6 +45,15 @@ std::string default_figure_script() {
     if (std::filesystem::exists(installed)) return installed.string();
   }
   return WETGRANULAR_SOURCE_DIR "/studies/figures.py";
+}
+
+// A report must reach its reader: stdout on a full disk (or a closed pipe) is an I/O error,
+// exit 4, not a silent success with half a table.
+int printed(int rc) {
+  std::cout.flush();
+  if (std::cout) return rc;
+  std::cerr << "wetsweep: cannot write the output: " << std::strerror(errno) << "\n";
+  return 4;
 }
 
 }  // namespace
@@ -166,14 +177,14 @@ int main(int argc, char** argv) {
       return sync(study_name.empty() ? std::nullopt : std::optional<std::string>(study_name), opt);
     }
     if (*verify_cmd) {
-      return verify_runs(opt.db,
-                         study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
-                         find_wetsim(opt.wetsim), std::cout);
+      return printed(verify_runs(
+          opt.db, study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
+          find_wetsim(opt.wetsim), std::cout));
     }
     if (*status_cmd) {
-      return print_status(
+      return printed(print_status(
           opt.db, study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
-          std::cout);
+          std::cout));
     }
     if (*plot_cmd) {
       if (plot_script.empty()) plot_script = default_figure_script();
@@ -181,24 +192,24 @@ int main(int argc, char** argv) {
                           std::cout);
     }
     if (*collapse_cmd) {
-      return print_collapse(opt.db, collapse_studies,
-                            as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
-                            find_wetsim(opt.wetsim), std::cout);
+      return printed(print_collapse(opt.db, collapse_studies,
+                                    as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
+                                    find_wetsim(opt.wetsim), std::cout));
     }
     if (*schema_cmd) {
       std::cout << study_schema().dump(2) << "\n";
-      return 0;
+      return printed(0);
     }
     if (*estimate_cmd) {
-      return print_estimate(trials_files, as_json ? Format::kJson : Format::kTable, std::cout,
-                            std::cerr);
+      return printed(print_estimate(trials_files, as_json ? Format::kJson : Format::kTable,
+                                    std::cout, std::cerr));
     }
     if (*results_cmd) {
-      return print_results(opt.db, study_name,
-                           trials_csv ? Format::kTrials
-                           : as_json  ? Format::kJson
-                                      : (csv ? Format::kCsv : Format::kTable),
-                           find_wetsim(opt.wetsim), std::cout, std::cerr);
+      return printed(print_results(opt.db, study_name,
+                                   trials_csv ? Format::kTrials
+                                   : as_json  ? Format::kJson
+                                              : (csv ? Format::kCsv : Format::kTable),
+                                   find_wetsim(opt.wetsim), std::cout, std::cerr));
     }
   } catch (const wetstore::StoreError& e) {
     std::cerr << "wetsweep: " << e.what() << "\n";

@@ -352,6 +352,19 @@ TEST_F(DriverWithFakeWorker, MalformedTrialsFilesExit2NamingLineAndField) {
     EXPECT_EQ(o.rc, 2) << body << o.output;
     EXPECT_NE(o.output.find(expected), std::string::npos) << body << o.output;
   }
+  const auto folder = wetsim::testing::sh(fmt::format("{} estimate {}", WETSWEEP_EXE, dir_));
+  EXPECT_EQ(folder.rc, 2);
+  EXPECT_NE(folder.output.find("cannot read the trials file: is a directory"), std::string::npos)
+      << folder.output;
+  // A full disk under the output is an I/O error, not a silent success (the subshell keeps
+  // stderr on the pipe while stdout goes to /dev/full).
+  const std::string good_file = dir_ + "/good.csv";
+  std::ofstream(good_file) << header << good;
+  const auto full =
+      wetsim::testing::sh(fmt::format("({} estimate {} > /dev/full)", WETSWEEP_EXE, good_file));
+  EXPECT_EQ(full.rc, 4) << full.output;
+  EXPECT_NE(full.output.find("cannot write the output: No space left on device"), std::string::npos)
+      << full.output;
   const auto missing =
       wetsim::testing::sh(fmt::format("{} estimate {}/none.csv", WETSWEEP_EXE, dir_));
   EXPECT_EQ(missing.rc, 2);

@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -139,15 +139,15 @@ TEST(ReferencePages, SchemaDefaultsAreTheCanonicalSpecs) {
 std::string validate(const std::string& schema_file, const std::string& file) {
   // check_schema comes last: called first, this jsonschema (4.10) no longer resolves the
   // relative $ref of the study's "base".
-  const auto o = sh(
-      "/usr/bin/python3 -c 'import json, sys, pathlib\n"
-      "from jsonschema import Draft202012Validator as V, RefResolver\n"
-      "p = pathlib.Path(sys.argv[1]).resolve(); s = json.load(open(p))\n"
-      "v = V(s, resolver=RefResolver(base_uri=p.as_uri(), referrer=s))\n"
-      "for e in sorted(v.iter_errors(json.load(open(sys.argv[2]))), key=str):\n"
-      "    print(\"/\".join(map(str, e.absolute_path)) + \": \" + e.message)\n"
-      "V.check_schema(s)\n' " +
-      schema_file + " " + file);
+  const auto o =
+      sh("/usr/bin/python3 -c 'import json, sys, pathlib\n"
+         "from jsonschema import Draft202012Validator as V, RefResolver\n"
+         "p = pathlib.Path(sys.argv[1]).resolve(); s = json.load(open(p))\n"
+         "v = V(s, resolver=RefResolver(base_uri=p.as_uri(), referrer=s))\n"
+         "for e in sorted(v.iter_errors(json.load(open(sys.argv[2]))), key=str):\n"
+         "    print(\"/\".join(map(str, e.absolute_path)) + \": \" + e.message)\n"
+         "V.check_schema(s)\n' " +
+         schema_file + " " + file);
   EXPECT_EQ(o.rc, 0) << "python3-jsonschema missing? (scripts/setup.sh installs it)\n" << o.output;
   return o.output;
 }
@@ -221,9 +221,19 @@ TEST(ReferencePages, EveryStudyNamesAndValidatesAgainstTheSchema) {
                       "/bad.json --dry-run 1e7");
   EXPECT_EQ(bad.rc, 2) << bad.output;
   EXPECT_NE(bad.output.find("$schema: wrong type"), std::string::npos) << bad.output;
-  const auto demo = sh(std::string(WETSWEEP_EXE) + " --db " + dir + "/s.sqlite --wetsim " +
-                       WETSIM_EXE + " launch " + (kSource / "studies/demo.json").string() +
-                       " --dry-run 1e7");
+  // Both schemas to a full disk: an I/O error, exit 4, not a silent success (the subshell keeps
+  // stderr on the pipe while stdout goes to /dev/full).
+  const auto full_study = sh("(" + std::string(WETSWEEP_EXE) + " schema > /dev/full)");
+  EXPECT_EQ(full_study.rc, 4) << full_study.output;
+  EXPECT_NE(full_study.output.find("No space left on device"), std::string::npos)
+      << full_study.output;
+  const auto full_spec = sh("(" + std::string(WETSIM_EXE) + " spec --schema > /dev/full)");
+  EXPECT_EQ(full_spec.rc, 4) << full_spec.output;
+  EXPECT_NE(full_spec.output.find("No space left on device"), std::string::npos)
+      << full_spec.output;
+  const auto demo =
+      sh(std::string(WETSWEEP_EXE) + " --db " + dir + "/s.sqlite --wetsim " + WETSIM_EXE +
+         " launch " + (kSource / "studies/demo.json").string() + " --dry-run 1e7");
   EXPECT_EQ(demo.rc, 0) << demo.output;
 }
 

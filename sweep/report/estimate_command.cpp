@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 
@@ -16,6 +17,11 @@ int print_estimate(const std::vector<std::string>& files, Format format, std::os
                    std::ostream& err) {
   std::map<std::string, std::vector<ThresholdTrial>> by_point;
   for (const std::string& file : files) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(file, ec)) {
+      err << fmt::format("wetsweep: {}: cannot read the trials file: is a directory\n", file);
+      return 2;
+    }
     std::ifstream in(file);
     if (!in) {
       err << fmt::format("wetsweep: {}: cannot read the trials file: {}\n", file,
