@@ -62,7 +62,12 @@ def main():
     rows = []
     fig, axes = plt.subplots(len(dirs), 2, figsize=(9, 2.6 * len(dirs)), squeeze=False)
     for k, d in enumerate(dirs):
-        with h5py.File(os.path.join(d, "run.h5"), "r") as f:
+        path = os.path.join(d, "run.h5")
+        try:
+            f = h5py.File(path, "r")
+        except OSError as e:
+            sys.exit(f"flow_profiles.py: {path}: cannot read: {e}")
+        with f:
             x = f["observables/profiles/x"][:]
             vy = f["observables/profiles/v_y"][:]
             rate = f["observables/profiles/dvy_dx"][:]
