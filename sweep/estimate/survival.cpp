@@ -4,10 +4,10 @@
 #include <cmath>
 #include <map>
 
+#include "estimate/threshold_likelihood.h"
+
 namespace wetsweep {
 namespace {
-
-constexpr double kZ = 1.959963984540054;
 
 SurvivalCurve kaplan_meier(double F, std::vector<std::pair<double, bool>> times) {
   SurvivalCurve c;
@@ -29,7 +29,7 @@ SurvivalCurve kaplan_meier(double F, std::vector<std::pair<double, bool>> times)
       if (S > 0 && S < 1) {
         // Var(log(-log S)) = greenwood / log(S)^2
         const double ls = std::log(S);
-        const double half = kZ * std::sqrt(greenwood) / std::fabs(ls);
+        const double half = kZ975 * std::sqrt(greenwood) / std::fabs(ls);
         p.low = std::exp(-std::exp(std::log(-ls) + half));
         p.high = std::exp(-std::exp(std::log(-ls) - half));
       } else if (S == 0) {

@@ -119,7 +119,7 @@ double student_t975(int df) {
       2.059539,  2.055529, 2.051831, 2.048407, 2.045230, 2.042272};
   if (df < 1) return kInf;
   if (df <= 30) return kTable[df - 1];
-  const double z = 1.959963984540054, v = df;  // Cornish-Fisher expansion beyond the table
+  const double z = kZ975, v = df;  // Cornish-Fisher expansion beyond the table
   return z + (z * z * z + z) / (4 * v) +
          (5 * std::pow(z, 5) + 16 * z * z * z + 3 * z) / (96 * v * v);
 }

@@ -56,6 +56,9 @@ Moments conditional_theta(const SeedData& seed, double mu, double sigma);
 // The probability that a new trial of this seed at force F arrests, under (mu, sigma).
 double arrest_probability(const SeedData& seed, double F, double mu, double sigma);
 
+// The standard normal's 97.5 % quantile: a 95 % interval is +-kZ975 standard errors.
+inline constexpr double kZ975 = 1.959963984540054;
+
 // Standard normal cumulative distribution.
 double normal_cdf(double z);
 // P(a <= theta < b) for theta ~ N(mu, sigma) (a point mass at mu when sigma = 0), accurate in

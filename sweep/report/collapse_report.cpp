@@ -5,6 +5,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "estimate/threshold_likelihood.h"
 #include "report/collapse.h"
 #include "report/eq15.h"
 #include "report/reports.h"
@@ -47,7 +48,7 @@ std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
         c.y = c.Fs * scale;
         c.y_low = t["F_s_low"].get<double>() * scale;
         c.y_high = t["F_s_high"].get<double>() * scale;
-        c.y_se = (c.y_high - c.y_low) / (2 * 1.959963984540054);
+        c.y_se = (c.y_high - c.y_low) / (2 * kZ975);
         c.Fs_se = c.y_se / scale;
         c.source = "threshold model";
       }
