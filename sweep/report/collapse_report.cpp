@@ -15,46 +15,52 @@
 
 namespace wetsweep {
 
+void add_collapse_points(const std::string& name, const ReportedPoints& reported,
+                         const std::map<std::string, nlohmann::json>& models,
+                         std::vector<CollapsePoint>& pts) {
+  for (const auto& p : reported.points) {
+    const wetstore::StatePoint& sp = p.state_point;
+    if (p.n_Fs == 0 || !(sp.phi < kPaperPhiRcp)) continue;
+    CollapsePoint c;
+    c.study = name;
+    c.state_point = sp;
+    c.n = p.n_Fs;
+    c.Fs = p.Fs_mean;
+    c.Fs_se = p.Fs_se;
+    const double scale = sp.L / (8.0 * sp.epsilon);
+    c.y = p.Fs_mean * scale;
+    c.y_se = p.n_Fs > 1 ? p.Fs_se * scale : 0.0;
+    c.y_low = c.y_high = c.y;
+    // The threshold model's F_s and interval where it has one: it is what results prints, and
+    // its interval is never a bare 0 (a shared bracket at least).
+    if (const auto m = models.find(p.point_json);
+        m != models.end() && m->second["F_s"].is_number()) {
+      const nlohmann::json& t = m->second;
+      c.Fs = t["F_s"].get<double>();
+      c.y = c.Fs * scale;
+      c.y_low = t["F_s_low"].get<double>() * scale;
+      c.y_high = t["F_s_high"].get<double>() * scale;
+      c.y_se = (c.y_high - c.y_low) / (2 * kZ975);
+      c.Fs_se = c.y_se / scale;
+      c.source = "threshold model";
+    }
+    c.x = scaling_variable(sp.phi, sp.epsilon, kPaperPhiRcp);
+    pts.push_back(c);
+  }
+}
+
 std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
                                            const std::vector<std::string>& studies,
                                            const std::string& wetsim, std::ostream& err) {
-  const std::string& db = store.path();
   std::vector<CollapsePoint> pts;
   for (const std::string& name : studies) {
     const auto id = store.study_id(name);
-    if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
+    if (!id) {
+      throw wetstore::StoreError(fmt::format("{}: no study named '{}'", store.path(), name));
+    }
     const ReportedPoints reported = reported_points(store, *id, wetsim);
     print_withheld(name, reported.withheld, err);
-    const auto models = threshold_points(store, *id, reported.withheld);
-    for (const auto& p : reported.points) {
-      const wetstore::StatePoint& sp = p.state_point;
-      if (p.n_Fs == 0 || !(sp.phi < kPaperPhiRcp)) continue;
-      CollapsePoint c;
-      c.study = name;
-      c.state_point = sp;
-      c.n = p.n_Fs;
-      c.Fs = p.Fs_mean;
-      c.Fs_se = p.Fs_se;
-      const double scale = sp.L / (8.0 * sp.epsilon);
-      c.y = p.Fs_mean * scale;
-      c.y_se = p.n_Fs > 1 ? p.Fs_se * scale : 0.0;
-      c.y_low = c.y_high = c.y;
-      // The threshold model's F_s and interval where it has one: it is what results prints, and
-      // its interval is never a bare 0 (a shared bracket at least).
-      if (const auto m = models.find(p.point_json);
-          m != models.end() && m->second["F_s"].is_number()) {
-        const nlohmann::json& t = m->second;
-        c.Fs = t["F_s"].get<double>();
-        c.y = c.Fs * scale;
-        c.y_low = t["F_s_low"].get<double>() * scale;
-        c.y_high = t["F_s_high"].get<double>() * scale;
-        c.y_se = (c.y_high - c.y_low) / (2 * kZ975);
-        c.Fs_se = c.y_se / scale;
-        c.source = "threshold model";
-      }
-      c.x = scaling_variable(sp.phi, sp.epsilon, kPaperPhiRcp);
-      pts.push_back(c);
-    }
+    add_collapse_points(name, reported, threshold_points(store, *id, reported.withheld), pts);
   }
   return pts;
 }

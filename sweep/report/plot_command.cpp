@@ -27,6 +27,7 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
   auto store = wetstore::Store::open(db);
   const fs::path root = store->runs_folder();
   json manifest = {{"store", db}, {"studies", json::array()}};
+  std::vector<CollapsePoint> collapse;  // gathered with each study's points: verified once
   for (const std::string& name : studies) {
     const auto id = store->study_id(name);
     if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
@@ -56,6 +57,7 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
       }
       s["points"].push_back(j);
     }
+    add_collapse_points(name, reported, models, collapse);
     for (const auto& r : store->runs(*id)) {
       s["runs"].push_back({{"run_id", r.run_id},
                            {"dir", (root / r.run_id).string()},
@@ -64,7 +66,7 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
     }
     manifest["studies"].push_back(s);
   }
-  std::vector<CollapsePoint> pts = collapse_points(*store, studies, wetsim, std::cerr);
+  std::vector<CollapsePoint>& pts = collapse;
   if (pts.size() >= 2) {
     const LinearFit fit = fit_prefactor(pts);
     json c = {{"fit_B",

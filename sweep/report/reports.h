@@ -2,6 +2,7 @@
 // driver lock; SQLite in WAL mode lets them read while a driver writes).
 #pragma once
 
+#include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "report/collapse.h"
+#include "report/verified_points.h"
 #include "run_store.h"
 
 namespace wetsweep {
@@ -23,6 +25,10 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
 std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
                                            const std::vector<std::string>& studies,
                                            const std::string& wetsim, std::ostream& err);
+// The same for one study whose points and threshold models are already at hand (plot).
+void add_collapse_points(const std::string& name, const ReportedPoints& reported,
+                         const std::map<std::string, nlohmann::json>& models,
+                         std::vector<CollapsePoint>& pts);
 // One state point as JSON (results --json and the plot manifest): its axis values, phi, eps,
 // L, the counts, Eq. (15)'s F_s, and F_s (with F_s L/(8 eps)) and F_f where measured.
 nlohmann::json state_point_json(const wetstore::PointSummary& p);
