@@ -8,8 +8,11 @@ cannot go stale (tests/test_reference_pages.cpp fails when the committed pages d
   study.md               every key of a study
   wetsim.md, wetsweep.md every command and option, from the tools' own --help, which ends
                          with the exit codes (contract/exit_codes.h)
-  versions.md            the format versions (spec, checkpoint, store schema, H5MD), read from
-                         the constants that define them
+  versions.md            the format versions (spec, checkpoint, store schema, result.json,
+                         H5MD), read from the constants that define them
+  result.schema.json, progress.schema.json, spec_answer.schema.json
+                         `wetsim formats`: the documents of the worker contract
+  run_folder_documents.md  every member of those documents
 
 Usage: scripts/reference_pages.py BUILD_DIR OUT_DIR   (e.g. build docs/reference)
 """
@@ -133,6 +136,57 @@ def subcommands(help_text):
     return names
 
 
+def document_rows(schema, prefix, rows):
+    """One row per member, nested objects and arrays of objects flattened (steps[].F_e)."""
+    required = schema.get("required", [])
+    for key, p in schema["properties"].items():
+        inner = p
+        optional = "anyOf" in p
+        if optional:
+            inner = next(a for a in p["anyOf"] if a.get("type") != "null")
+        kind = inner.get("type", "any JSON")
+        if kind == "array" and inner["items"].get("type") == "object":
+            rows.append(f"| `{prefix}{key}` | array of objects | "
+                        f"{'required' if key in required else 'null when absent'} | "
+                        f"{cell(p.get('description', ''))} |")
+            document_rows(inner["items"], f"{prefix}{key}[].", rows)
+        elif kind == "object" and "properties" in inner:
+            rows.append(f"| `{prefix}{key}` | object | "
+                        f"{'required' if key in required else 'null when absent'} | "
+                        f"{cell(p.get('description', '') or inner.get('description', ''))} |")
+            document_rows(inner, f"{prefix}{key}.", rows)
+        else:
+            if kind == "array":
+                kind = f"array of {inner['items'].get('type')}"
+            rows.append(f"| `{prefix}{key}` | {kind} | "
+                        f"{'required' if key in required else 'null when absent'} | "
+                        f"{cell(p.get('description', ''))} |")
+
+
+def documents_page(schemas):
+    out = [GENERATED, "# Run-folder documents\n",
+           "The JSON documents of the worker contract (`contract/result_document.h`, "
+           "`contract/progress_document.h`, `contract/spec_answer.h`). Each is a struct whose "
+           "members are listed once; wetsim's writer, the driver's readers and this page walk "
+           "that list. Their JSON Schemas are `result.schema.json`, `progress.schema.json` and "
+           "`spec_answer.schema.json` beside this page (`wetsim formats` prints all three). "
+           "A reader ignores members it does not know (result.json's `checksum`, a newer "
+           "writer's); an optional member is written as null.\n"]
+    for name, schema in schemas.items():
+        out += [f"## `{name}`\n", schema["description"] + "\n",
+                "| member | type | presence | meaning |", "|---|---|---|---|"]
+        rows = []
+        document_rows(schema, "", rows)
+        out += rows
+        out.append("")
+    out.append("result.json ends with `checksum`, the 64-bit FNV-1a in hex of the document "
+               "without it, dumped compactly (`contract/result_checksum.h`). Format 1 (no "
+               "`format` member) put a fixed-force run's verdict in `status` (`done` for fluid) "
+               "and every finished run's last verdict in `final_state`; readers take it as "
+               "format 2 with `outcome` = `final_state`.\n")
+    return "\n".join(out)
+
+
 def constant(path, pattern):
     text = open(os.path.join(ROOT, path)).read()
     m = re.search(pattern, text)
@@ -146,6 +200,7 @@ def versions_page():
     ckpt, = constant("contract/checkpoint_header.h", r"kCheckpointVersion = (\d+);")
     oldest, = constant("contract/checkpoint_header.h", r"kOldestCheckpointVersion = (\d+);")
     schema, = constant("store/schema_version.h", r"kSchemaVersion = (\d+);")
+    result, = constant("contract/result_document.h", r"kResultFormat = (\d+);")
     h5md = constant("sim/io/h5_run_file.cpp",
                     r'attr\("h5md", "version", std::vector<std::int32_t>\{(\d+), (\d+)\}\)')
     rows = [
@@ -156,6 +211,8 @@ def versions_page():
          "older checkpoints are read for `inspect`"),
         ("store schema", schema, "`kSchemaVersion`, `store/schema_version.h`",
          "SQLite `user_version`; an older store is migrated forward, a newer one refused"),
+        ("result.json", result, "`kResultFormat`, `contract/result_document.h`",
+         "its `format` member; format 1 (no member) is still read"),
         ("H5MD", ".".join(h5md), "`sim/io/h5_run_file.cpp`", "the layout of `run.h5`"),
     ]
     out = [GENERATED, "# Format versions\n", "| format | version | defined by | note |",
@@ -186,6 +243,7 @@ def main():
         sys.exit(f"reference_pages.py: {out_dir}: {e}")
     schema = json.loads(run(wetsim, "spec", "--schema"))
     study = json.loads(run(wetsweep, "schema"))
+    documents = json.loads(run(wetsim, "formats"))
     pages = {
         "run_spec.schema.json": json.dumps(schema, indent=2) + "\n",
         "run_spec.md": run_spec_page(schema),
@@ -195,6 +253,10 @@ def main():
                                       "close its --help (`contract/exit_codes.h`, one table "
                                       "for both tools)."),
         "versions.md": versions_page(),
+        "result.schema.json": json.dumps(documents["result.json"], indent=2) + "\n",
+        "progress.schema.json": json.dumps(documents["progress.json"], indent=2) + "\n",
+        "spec_answer.schema.json": json.dumps(documents["spec --batch"], indent=2) + "\n",
+        "run_folder_documents.md": documents_page(documents),
         "wetsweep.md": cli_page(wetsweep, "The orchestrator: studies, workers, the store, "
                                           "reports. Its exit codes close its --help "
                                           "(`contract/exit_codes.h`, one table for both tools)."),

@@ -4,6 +4,7 @@
 //   wetsim inspect DIR|FILE            verify checksums, print a summary
 //   wetsim spec SPEC.json | --batch    canonical spec, hash (the run id), disks, planned steps
 //   wetsim spec --schema               the JSON Schema of a spec
+//   wetsim formats                     the JSON Schemas of the run-folder documents
 //   wetsim bench                       particle-steps per second
 //   wetsim bench checkpoint            checkpoint write time against run.h5 size
 //   wetsim bench floor                 the pair law's arithmetic alone, per pair and lane group
@@ -27,6 +28,7 @@
 #include "tools/arithmetic_floor.h"
 #include "tools/bench.h"
 #include "tools/checkpoint_bench.h"
+#include "tools/document_schemas.h"
 #include "tools/inspect.h"
 #include "tools/spec_command.h"
 
@@ -70,6 +72,10 @@ int main(int argc, char** argv) {
   spec->add_flag("--schema", schema,
                  "print the JSON Schema (draft 2020-12) of a spec: every key with its type, range, "
                  "default, unit and meaning");
+
+  auto* formats = app.add_subcommand(
+      "formats",
+      "print the JSON Schemas of result.json, progress.json and spec --batch's answers");
 
   auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on the test scenes");
   BenchOptions bopt;
@@ -155,6 +161,12 @@ int main(int argc, char** argv) {
       return run_new(spec_path, out_dir, ropt);
     }
     if (*insp) return inspect(insp_path);
+    if (*formats) {
+      std::cout << wetsim::document_schemas().dump(2) << std::endl;
+      if (std::cout) return kExitOk;
+      std::cerr << "wetsim formats: cannot write the schemas: " << std::strerror(errno) << "\n";
+      return kExitIo;
+    }
     if (*spec) {
       if (schema) {  // on a full disk an I/O error, not a silent success
         std::cout << wetsim::spec_schema().dump(2) << std::endl;

@@ -49,6 +49,11 @@ struct RunRecord {
   double wall_seconds = 0;
   std::int64_t exit_code = 0;
   std::string error;  // why it failed (or why the last attempt failed)
+  int threads = 1;    // the cores it occupies (numerics.threads, from wetsim's answer)
+  // The forcing time its last stage runs at most (tau), from wetsim's answer: a bisection
+  // trial's length.
+  double final_stage_duration = 0;
+  std::int64_t seed = 0;  // of its preparation (preparation.seed), from wetsim's answer
   friend bool operator==(const RunRecord&, const RunRecord&) = default;
 };
 
@@ -58,7 +63,7 @@ struct CriticalValue {
 
 struct RunResult {
   std::string run_id;
-  std::string status;  // done, arrested (failed runs have no result row)
+  std::string outcome;  // fluid, arrested or undetermined (failed runs have no result row)
   std::optional<CriticalValue> F_s, F_f;
   double particle_steps_per_second = 0;
   std::string result_json;  // result.json as the worker wrote it

@@ -14,7 +14,7 @@ namespace wetstore {
 namespace {
 
 constexpr std::string_view kResultColumns =
-    "x.run_id, x.status, x.Fs, x.Fs_low, x.Fs_high, x.Ff, x.Ff_low, x.Ff_high, "
+    "x.run_id, x.outcome, x.Fs, x.Fs_low, x.Fs_high, x.Ff, x.Ff_low, x.Ff_high, "
     "x.particle_steps_per_second, x.result_json";
 
 // A critical force occupies three columns starting at `first`; NULL estimate = not measured.
@@ -27,7 +27,7 @@ std::optional<CriticalValue> read_critical(const Statement& st, int first) {
 RunResult read_result(const Statement& st) {
   RunResult r;
   r.run_id = st.column_text(0);
-  r.status = st.column_text(1);
+  r.outcome = st.column_text(1);
   r.F_s = read_critical(st, 2);
   r.F_f = read_critical(st, 5);
   r.particle_steps_per_second = st.column_double(8);
@@ -151,10 +151,10 @@ void Store::store_result(const RunResult& result, std::int64_t last_checkpoint_s
   transaction([&] {
     // REPLACE: a run recomputed after a fix supersedes its old result.
     Statement ins(impl_->db,
-                  "INSERT OR REPLACE INTO results (run_id, status, Fs, Fs_low, Fs_high, Ff, "
+                  "INSERT OR REPLACE INTO results (run_id, outcome, Fs, Fs_low, Fs_high, Ff, "
                   "Ff_low, Ff_high, particle_steps_per_second, result_json) "
                   "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
-    ins.bind(1, result.run_id).bind(2, result.status);
+    ins.bind(1, result.run_id).bind(2, result.outcome);
     bind_critical(ins, 3, result.F_s);
     bind_critical(ins, 6, result.F_f);
     ins.bind(9, result.particle_steps_per_second).bind(10, result.result_json).run();

@@ -12,7 +12,7 @@ namespace {
 constexpr std::string_view kAllRuns =
     "SELECT r.run_id, r.spec, r.point, r.phi, r.epsilon, r.L, r.cost, r.state, r.attempts, "
     "r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, r.wall_seconds, "
-    "r.exit_code, r.error, r.job FROM runs r";
+    "r.exit_code, r.error, r.job, r.threads, r.final_stage_duration, r.seed FROM runs r";
 
 // The runs of study ?1, in the columns of kAllRuns; each carries that study's point (schema
 // v4), not the one it was registered with, which a run shared by two studies got from
@@ -20,7 +20,7 @@ constexpr std::string_view kAllRuns =
 constexpr std::string_view kRunsOfStudy =
     "SELECT r.run_id, r.spec, COALESCE(s.point, r.point), r.phi, r.epsilon, r.L, r.cost, "
     "r.state, r.attempts, r.last_checkpoint_step, r.host, r.pid, r.started_at, r.finished_at, "
-    "r.wall_seconds, r.exit_code, r.error, r.job FROM runs r "
+    "r.wall_seconds, r.exit_code, r.error, r.job, r.threads, r.final_stage_duration, r.seed FROM runs r "
     "JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1";
 
 RunRecord read_run(const Statement& st) {
@@ -41,6 +41,9 @@ RunRecord read_run(const Statement& st) {
   r.exit_code = st.column_int64(15);
   r.error = st.column_text(16);
   r.job = st.column_text(17);
+  r.threads = static_cast<int>(st.column_int64(18));
+  r.final_stage_duration = st.column_double(19);
+  r.seed = st.column_int64(20);
   return r;
 }
 
@@ -65,13 +68,13 @@ bool Store::insert_run(const RunRecord& r) {
     Statement st(impl_->db,
                  "INSERT OR IGNORE INTO runs (run_id, spec, point, phi, epsilon, L, cost, state, "
                  "attempts, last_checkpoint_step, host, pid, started_at, finished_at, "
-                 "wall_seconds, exit_code, error, job) "
+                 "wall_seconds, exit_code, error, job, threads, final_stage_duration, seed) "
                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, ?15, "
-                 "?16, ?17, ?18)");
+                 "?16, ?17, ?18, ?19, ?20, ?21)");
     st.bind_all(r.run_id, r.spec_json, r.point_json, r.state_point, r.cost, to_string(r.state),
                 r.attempts, r.last_checkpoint_step, r.host, unless_zero(r.pid),
                 unless_zero(r.started_at), unless_zero(r.finished_at), r.wall_seconds, r.exit_code,
-                r.error, r.job)
+                r.error, r.job, r.threads, r.final_stage_duration, r.seed)
         .run();
     inserted = impl_->db.changes() == 1;
   });

@@ -166,7 +166,32 @@ ALTER TABLE studies ADD COLUMN backend TEXT NOT NULL DEFAULT 'local';
 ALTER TABLE studies ADD COLUMN backend_options TEXT NOT NULL DEFAULT '{}';
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7};
+// Version 8: the driver stops reading specs (wetsim's answer to `spec --batch` tells it what
+// it needs). A run keeps the cores it occupies (numerics.threads), which the scheduler read
+// from the stored spec, the time its last stage runs at most, which the F_s estimate read as
+// a bisection trial's length (earlier runs take their last stage's duration: a trial's stage
+// is fixed; a ramp's gets 0, which no trial has), and its preparation's seed, which the
+// reports read. A result keeps the run's outcome (fluid, arrested, undetermined: its
+// last step's verdict) instead of the status of result.json format 1, which said "done" for
+// a fluid fixed-force run and for every finished ramp; the rows of earlier runs take their
+// last step's verdict from the result.json the store kept.
+constexpr std::string_view kV8 = R"sql(
+ALTER TABLE runs ADD COLUMN threads INTEGER NOT NULL DEFAULT 1;
+UPDATE runs SET threads = COALESCE(
+  CASE WHEN json_valid(spec) THEN json_extract(spec, '$.numerics.threads') END, 1);
+ALTER TABLE runs ADD COLUMN final_stage_duration REAL NOT NULL DEFAULT 0;
+UPDATE runs SET final_stage_duration = COALESCE(
+  CASE WHEN json_valid(spec) THEN json_extract(spec, '$.forcing.schedule[#-1].duration') END, 0);
+ALTER TABLE runs ADD COLUMN seed INTEGER NOT NULL DEFAULT 0;
+UPDATE runs SET seed = COALESCE(
+  CASE WHEN json_valid(spec) THEN json_extract(spec, '$.preparation.seed') END, 0);
+ALTER TABLE results RENAME COLUMN status TO outcome;
+UPDATE results SET outcome = COALESCE(
+  CASE WHEN json_valid(result_json) THEN json_extract(result_json, '$.final_state') END,
+  CASE outcome WHEN 'done' THEN 'fluid' ELSE outcome END);
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7, kV8};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

@@ -5,6 +5,6 @@
 
 namespace wetstore {
 
-inline constexpr int kSchemaVersion = 7;
+inline constexpr int kSchemaVersion = 8;
 
 }  // namespace wetstore

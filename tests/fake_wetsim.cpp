@@ -14,6 +14,7 @@
 
 #include "contract/exit_codes.h"
 #include "contract/result_checksum.h"
+#include "contract/result_document.h"
 #include "contract/run_folder_files.h"
 #include "synthetic_thresholds.h"
 
@@ -43,13 +44,18 @@ int run(const std::string& request, const std::string& dir) {
                                      spec["preparation"]["seed"].get<std::int64_t>(),
                                      stage["F_e"].get<double>(), stage["duration"].get<double>());
   std::ofstream(dir + "/" + wetcontract::kSpecFile) << spec.dump(2) << "\n";
-  json r = {{"status", t.arrested ? "arrested" : "done"},
-            {"steps",
-             {{{"F_e", t.F},
-               {"arrest_time", t.arrested ? json(t.arrest_time) : json(nullptr)},
-               {"state", t.arrested ? "arrested" : "fluid"}}}},
-            {"steps_taken", 1},
-            {"performance", {{"wall_seconds", 0.001}, {"particle_steps_per_second", 0}}}};
+  wetcontract::ResultDocument d;
+  d.spec_hash = "fake";
+  d.outcome = t.arrested ? wetcontract::kOutcomeArrested : wetcontract::kOutcomeFluid;
+  d.steps_taken = 1;
+  d.performance.wall_seconds = 0.001;
+  wetcontract::StepRecord step;
+  step.kind = "fixed";
+  step.F_e = t.F;
+  step.arrest_time = t.arrested ? std::optional<double>(t.arrest_time) : std::nullopt;
+  step.state = *d.outcome;
+  d.steps.push_back(step);
+  json r = wetcontract::write_document(d);
   r[wetcontract::kResultChecksumKey] = wetcontract::result_checksum(r);
   const std::string tmp = dir + "/" + wetcontract::kResultFile + ".tmp";
   std::ofstream(tmp) << r.dump(2) << "\n";

@@ -83,15 +83,27 @@ inline std::string old_run_insert(const std::string& id, const std::string& poin
          "', 0.7, 0.01, 18, 10, 'pending')";
 }
 
+// A result as the stores before schema 8 kept it (results.status "done"), and the run's
+// state as store_result set it: today's store_result writes schema 8's outcome column.
+inline void old_store_result(Raw& raw, const std::string& id, double fs, std::int64_t step,
+                             double wall, double finished) {
+  raw.exec("INSERT INTO results (run_id, status, Fs, Fs_low, Fs_high, result_json) VALUES ('" +
+           id + "', 'done', " + std::to_string(fs) + ", " + std::to_string(fs - 0.0005) + ", " +
+           std::to_string(fs + 0.0005) + R"(, '{"status":"done"}'))");
+  raw.exec("UPDATE runs SET state = 'done', last_checkpoint_step = " + std::to_string(step) +
+           ", wall_seconds = " + std::to_string(wall) + ", finished_at = " +
+           std::to_string(finished) + " WHERE run_id = '" + id + "'");
+}
+
 inline RunResult make_result(const std::string& id, std::optional<double> fs,
                              std::optional<double> ff = std::nullopt) {
   RunResult r;
   r.run_id = id;
-  r.status = "done";
+  r.outcome = "fluid";
   if (fs) r.F_s = CriticalValue{*fs, *fs - 0.0005, *fs + 0.0005};
   if (ff) r.F_f = CriticalValue{*ff, *ff - 0.0005, *ff + 0.0005};
   r.particle_steps_per_second = 1.5e7;
-  r.result_json = R"({"status":"done"})";
+  r.result_json = R"({"format":2,"status":"done","outcome":"fluid"})";
   return r;
 }
 

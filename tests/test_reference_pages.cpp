@@ -51,7 +51,7 @@ TEST(ReferencePages, CommittedPagesAreWhatTheCodeGenerates) {
         << committed << " differs from what the code generates: run "
         << "scripts/reference_pages.py build docs/reference and commit the result";
   }
-  EXPECT_EQ(pages, 7);
+  EXPECT_EQ(pages, 11);
 }
 
 // No hand-written page states a current format version other than the code's (versions.md,
@@ -66,8 +66,12 @@ TEST(ReferencePages, HandWrittenPagesStateTheCodesVersions) {
   const std::string checkpoint = m[1];
   ASSERT_TRUE(std::regex_search(v, m, std::regex(R"(\| store schema \| (\d+) \|)")));
   const std::string schema = m[1];
+  ASSERT_TRUE(std::regex_search(v, m, std::regex(R"(\| result.json \| (\d+) \|)")));
+  const std::string result = m[1];
   const std::vector<std::pair<std::regex, std::string>> claims = {
       {std::regex(R"(store schema (\d+))"), schema},
+      {std::regex(R"(schema version (?:is )?\**(\d+))"), schema},
+      {std::regex(R"(result\.json format (\d+))"), result},
       {std::regex(R"(checkpoint format (\d+))"), checkpoint},
       {std::regex(R"(spec version (\d+) \(`kSpecVersion`)"), spec}};
   int pages = 0;

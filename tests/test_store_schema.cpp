@@ -44,8 +44,8 @@ TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
       raw.exec(old_run_insert(id, R"({"phi":0.7})"));
       v1->link_run(study, id);
     }
-    v1->store_result(make_result("a", 0.008), 100, 12.5, 1000.0);
-    v1->store_result(make_result("b", 0.010), 200, 13.5, 1001.0);
+    old_store_result(raw, "a", 0.008, 100, 12.5, 1000.0);
+    old_store_result(raw, "b", 0.010, 200, 13.5, 1001.0);
     EXPECT_THROW(v1->refresh_points(study), StoreError);  // no state_points table at v1
   }
   {
@@ -90,7 +90,7 @@ TEST_F(StoreTest, MigratesVersion5DroppingRunsDir) {
     raw.exec(
         "UPDATE runs SET state = 'running', attempts = 1, host = 'node', pid = 42, "
         "started_at = 100.5 WHERE run_id = 'a'");
-    v5->store_result(make_result("a", 0.009), 300, 12.5, 1000.0);
+    old_store_result(raw, "a", 0.009, 300, 12.5, 1000.0);
     BisectionChain c;
     c.chain = "c1";
     c.point_json = point;
@@ -123,6 +123,7 @@ TEST_F(StoreTest, MigratesVersion5DroppingRunsDir) {
   EXPECT_EQ(a.wall_seconds, 12.5);
   EXPECT_EQ(a.finished_at, 1000.0);
   EXPECT_EQ(store->result("a")->F_s->estimate, 0.009);
+  EXPECT_EQ(store->result("a")->outcome, "fluid");  // v8: format 1's "done" of a fixed run
   ASSERT_EQ(store->trials(study, "c1").size(), 1u);
   store->refresh_points(study);
   ASSERT_EQ(store->points(study).size(), 1u);
@@ -175,7 +176,7 @@ TEST_F(StoreTest, MigratesVersion6ToBackendsAndJobs) {
     v6->link_run(study, "a", point);
   }
   auto store = Store::open(path_);
-  EXPECT_EQ(store->schema_version(), 7);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
   const auto study = *store->study_id("fig3");
   EXPECT_EQ(store->study_backend(study), (std::pair<std::string, std::string>{"local", "{}"}));
   EXPECT_EQ(store->run("a")->job, "");
@@ -192,6 +193,46 @@ TEST_F(StoreTest, MigratesVersion6ToBackendsAndJobs) {
   EXPECT_EQ(store->run("a")->job, "1234_5");
   Raw raw(path_);
   EXPECT_EQ(raw.text("SELECT pid IS NULL FROM runs WHERE run_id = 'a'"), "1");
+}
+
+// Version 8: a run's cores, its last stage's length and its seed come from the stored spec, a
+// result's outcome from the stored result.json's final_state (format 1), else from its status
+// ("done" meant fluid for a fixed-force run).
+TEST_F(StoreTest, MigratesVersion7ToThreadsTrialLengthsAndOutcomes) {
+  {
+    auto v7 = Store::create_at_version(path_, 7);
+    Raw raw(path_);  // v7's columns, by hand
+    const auto run = [&](const std::string& id, const std::string& spec) {
+      raw.exec("INSERT INTO runs (run_id, spec, point, cost, state) VALUES ('" + id + "', '" +
+               spec + "', '{}', 5, 'done')");
+    };
+    run("trial", R"({"forcing":{"schedule":[{"schedule":"fixed","duration":1000}]}})");
+    run("wide", R"({"numerics":{"threads":2},"preparation":{"seed":9},"forcing":{"schedule":[{"schedule":"ramp"}]}})");
+    run("ramp", R"({"forcing":{"schedule":[{"schedule":"ramp"}]}})");
+    run("odd", "not JSON");
+    const auto result = [&](const std::string& id, const std::string& status,
+                            const std::string& json) {
+      raw.exec("INSERT INTO results (run_id, status, result_json) VALUES ('" + id + "', '" +
+               status + "', '" + json + "')");
+    };
+    result("trial", "done", R"({"status":"done","final_state":"fluid"})");
+    result("wide", "done", R"({"status":"done","final_state":"arrested"})");
+    result("ramp", "undetermined", "{}");
+    result("odd", "done", "not JSON");
+  }
+  auto store = Store::open(path_);
+  EXPECT_EQ(store->schema_version(), kSchemaVersion);
+  EXPECT_EQ(store->run("trial")->threads, 1);
+  EXPECT_EQ(store->run("wide")->threads, 2);
+  EXPECT_EQ(store->run("odd")->threads, 1);
+  EXPECT_EQ(store->run("wide")->seed, 9);
+  EXPECT_EQ(store->run("trial")->seed, 0);
+  EXPECT_EQ(store->run("trial")->final_stage_duration, 1000.0);
+  EXPECT_EQ(store->run("ramp")->final_stage_duration, 0.0);
+  EXPECT_EQ(store->result("trial")->outcome, "fluid");
+  EXPECT_EQ(store->result("wide")->outcome, "arrested");  // a ramp's "done", its last verdict
+  EXPECT_EQ(store->result("ramp")->outcome, "undetermined");
+  EXPECT_EQ(store->result("odd")->outcome, "fluid");
 }
 
 }  // namespace

@@ -98,7 +98,9 @@ TEST(WetsimCli, InterruptedAndResumedRunEqualsStraightRun) {
 
 TEST(WetsimCli, SigtermCheckpointsAndSigkillLosesNothing) {
   const std::string dir = fresh_dir("cli_signals");
-  const std::string spec = write_spec(dir, long_ramp("verlet", 100));
+  // Holds of 400 tau: the signals at 0.6 and 0.7 s must come before the end, and with holds of
+  // 100 the whole run took 0.67 s on a fast machine.
+  const std::string spec = write_spec(dir, long_ramp("verlet", 400));
   const std::string a = dir + "/a", t = dir + "/term", k = dir + "/kill";
   ASSERT_EQ(sh(kExe + " run " + spec + " --out " + a + " --quiet").rc, 0);
   // SIGTERM: checkpoint, exit 75.
@@ -188,7 +190,10 @@ TEST(WetsimCli, TooLargeTimeStepStopsWithExit3AndAdvice) {
   EXPECT_NE(o.output.find("try numerics.dt"), std::string::npos) << o.output;
   const auto r = nlohmann::json::parse(std::ifstream(dir + "/r/result.json"));
   EXPECT_EQ(r["status"], "failed");
-  EXPECT_FALSE(r.contains("critical"));
+  EXPECT_EQ(r["exit_code"], 3);
+  EXPECT_TRUE(r["outcome"].is_null());  // a failed run found nothing
+  EXPECT_TRUE(r["critical"]["F_s"].is_null());
+  EXPECT_TRUE(r["steps"].empty());
 }
 
 TEST(WetsimCli, ExistingRunFolderIsNotOverwritten) {

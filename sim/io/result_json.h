@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "contract/result_document.h"
 #include "engine/engine.h"
 
 namespace wetsim {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "contract/exit_codes.h"
+#include "contract/progress_document.h"
 #include "contract/run_folder_files.h"
 #include "engine/engine.h"
 #include "io/checkpoint.h"
@@ -66,18 +67,19 @@ void write_progress(const Paths& p, const Engine& e, std::uint64_t first_step,
       session_seconds > 0 ? static_cast<double>(s.step - first_step) / session_seconds : 0.0;
   const double left = planned > s.step ? static_cast<double>(planned - s.step) : 0.0;
   const bool forcing = s.phase == Phase::kForcing || s.phase == Phase::kDone;
-  const nlohmann::json j = {
-      {"step", s.step},
-      {"planned_steps", planned},
-      {"phase", static_cast<int>(s.phase)},
-      {"forcing_time", forcing ? static_cast<double>(s.step - s.forcing_start) * e.dt() : 0.0},
-      {"forcing_step", s.forcing_index},
-      {"forcing_steps", e.plan().size()},
-      {"F_e", forcing ? e.environment().F_e : 0.0},
-      {"particle_steps_per_second", rate * static_cast<double>(s.size())},
-      {"eta_seconds_at_most", rate > 0 ? left / rate : -1.0},
-      {"updated",
-       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count()}};
+  wetcontract::ProgressDocument d;
+  d.step = s.step;
+  d.planned_steps = planned;
+  d.phase = static_cast<int>(s.phase);
+  d.forcing_time = forcing ? static_cast<double>(s.step - s.forcing_start) * e.dt() : 0.0;
+  d.forcing_step = static_cast<std::int64_t>(s.forcing_index);
+  d.forcing_steps = static_cast<std::int64_t>(e.plan().size());
+  d.F_e = forcing ? e.environment().F_e : 0.0;
+  d.particle_steps_per_second = rate * static_cast<double>(s.size());
+  d.eta_seconds_at_most = rate > 0 ? left / rate : -1.0;
+  d.updated =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const nlohmann::json j = wetcontract::write_document(d);
   const std::string tmp = p.progress + ".tmp";
   {
     std::ofstream out(tmp);

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "contract/exit_codes.h"
+#include "contract/spec_answer.h"
 #include "driver/driver_lock.h"
 #include "driver/executor.h"
 #include "driver/progress_view.h"
@@ -218,8 +219,8 @@ void check_branches(const Study& study, const PlannedRun& parent, const DriverOp
       plan_specs({branch_spec(parent.canonical, parent.run_id, *study.branches, 0)}, {parent.point},
                  find_wetsim(opt.wetsim), fmt::format("study {}: branches", study.file))
           .front();
-  for (const json& st : b.canonical["forcing"]["schedule"]) {
-    if (st["schedule"] == "ramp" && st["stop"].get<double>() > st["start"].get<double>()) return;
+  for (const wetcontract::StageAnswer& st : b.stages) {
+    if (st.kind == wetcontract::kStageRampUp) return;
   }
   throw StudyError(
       fmt::format("study {}: branches.forcing: needs a ramp up (stop > start)", study.file));

@@ -9,7 +9,9 @@
 #include <nlohmann/json.hpp>
 
 #include "contract/checkpoint_header.h"
+#include "contract/exit_codes.h"
 #include "contract/result_checksum.h"
+#include "contract/result_document.h"
 #include "contract/run_folder_files.h"
 
 namespace wetsweep {
@@ -19,10 +21,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using wetstore::RunState;
 
-std::optional<wetstore::CriticalValue> critical(const json& r, const char* name) {
-  if (!r.contains("critical") || !r["critical"].contains(name)) return std::nullopt;
-  const json& c = r["critical"][name];
-  return wetstore::CriticalValue{c["estimate"], c["low"], c["high"]};
+std::optional<wetstore::CriticalValue> critical(const std::optional<wetcontract::CriticalForce>& c) {
+  if (!c) return std::nullopt;
+  return wetstore::CriticalValue{c->estimate, c->low, c->high};
 }
 
 }  // namespace
@@ -59,41 +60,43 @@ std::string log_tail(const fs::path& log, std::size_t max_chars) {
   return text.size() > max_chars ? "..." + text.substr(text.size() - max_chars) : text;
 }
 
-wetstore::RunResult result_row(const std::string& run_id, const json& r) {
+wetstore::RunResult result_row(const std::string& run_id, const wetcontract::ResultDocument& d,
+                               const json& file) {
   wetstore::RunResult res;
   res.run_id = run_id;
-  res.status = r.value("status", std::string("done"));
-  res.F_s = critical(r, "F_s");
-  res.F_f = critical(r, "F_f");
-  res.particle_steps_per_second =
-      r.value("performance", json::object()).value("particle_steps_per_second", 0.0);
-  res.result_json = r.dump();
+  res.outcome = d.outcome.value_or(wetcontract::kOutcomeUndetermined);
+  res.F_s = critical(d.critical.F_s);
+  res.F_f = critical(d.critical.F_f);
+  res.particle_steps_per_second = d.performance.particle_steps_per_second;
+  res.result_json = file.dump();
   return res;
 }
 
 // Takes a finished run folder's result.json into the store.
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::path& dir) {
+  const fs::path file = dir / wetcontract::kResultFile;
   json r;
+  wetcontract::ResultDocument d;
   try {
-    std::ifstream in(dir / wetcontract::kResultFile);
+    std::ifstream in(file);
     r = json::parse(in);
     if (const std::string why = wetcontract::result_checksum_problem(r); !why.empty())
       throw std::runtime_error(why);
+    d = wetcontract::read_result(r, file.string());
   } catch (const std::exception& e) {
     store.mark_state(run.run_id, RunState::kFailed,
-                     fmt::format("{}: result.json unreadable: {}",
-                                 (dir / wetcontract::kResultFile).string(), e.what()),
-                     0, run.last_checkpoint_step, run.wall_seconds, now_unix());
+                     fmt::format("{}: result.json unreadable: {}", file.string(), e.what()), 0,
+                     run.last_checkpoint_step, run.wall_seconds, now_unix());
     return;
   }
-  const double wall = r.value("performance", json::object()).value("wall_seconds", 0.0);
-  const std::int64_t steps = r.value("steps_taken", std::int64_t{0});
-  if (r.value("status", std::string()) == "failed") {  // steps_taken is where it failed
-    store.mark_state(run.run_id, RunState::kFailed, r.value("error", std::string("failed")),
-                     r.value("exit_code", 3), checkpoint_step(dir), wall, now_unix());
+  if (d.status == wetcontract::kStatusFailed) {  // steps_taken is where it failed
+    store.mark_state(run.run_id, RunState::kFailed, d.error.value_or("failed"),
+                     d.exit_code.value_or(wetcontract::kExitUnstable), checkpoint_step(dir),
+                     d.performance.wall_seconds, now_unix());
     return;
   }
-  store.store_result(result_row(run.run_id, r), steps, wall, now_unix());
+  store.store_result(result_row(run.run_id, d, r), static_cast<std::int64_t>(d.steps_taken),
+                     d.performance.wall_seconds, now_unix());
 }
 
 }  // namespace wetsweep

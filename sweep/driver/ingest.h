@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "contract/result_document.h"
 #include "run_store.h"
 
 namespace wetsweep {
@@ -19,8 +20,9 @@ bool has_checkpoint(const std::filesystem::path& dir);
 // The checksum is wetsim's to verify; this only reports progress.
 std::int64_t checkpoint_step(const std::filesystem::path& dir);
 std::string log_tail(const std::filesystem::path& log, std::size_t max_chars = 600);
-// The store's row for a done run's result.json (status, F_s, F_f, speed, the JSON itself).
-wetstore::RunResult result_row(const std::string& run_id, const nlohmann::json& result);
+// The store's row for a done run's result.json (outcome, F_s, F_f, speed, the file's JSON).
+wetstore::RunResult result_row(const std::string& run_id, const wetcontract::ResultDocument& d,
+                               const nlohmann::json& file);
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run,
             const std::filesystem::path& dir);
 

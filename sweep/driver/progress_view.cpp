@@ -5,6 +5,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "contract/progress_document.h"
 #include "contract/run_folder_files.h"
 #include "driver/ingest.h"
 
@@ -16,15 +17,17 @@ std::optional<RunProgress> read_progress(const fs::path& dir) {
   std::ifstream in(dir / wetcontract::kProgressFile);
   if (!in) return std::nullopt;
   try {
-    const auto j = nlohmann::json::parse(in);
+    const auto d = wetcontract::read_document<wetcontract::ProgressDocument>(
+        nlohmann::json::parse(in), wetcontract::kProgressFile);
     RunProgress p;
-    p.forcing_time = j.value("forcing_time", 0.0);
-    p.particle_steps_per_second = j.value("particle_steps_per_second", 0.0);
-    p.eta_seconds_at_most = j.value("eta_seconds_at_most", -1.0);
-    const double planned = j.value("planned_steps", 0.0);
-    p.fraction = planned > 0 ? std::min(1.0, j.value("step", 0.0) / planned) : 0.0;
-    p.age_seconds = now_unix() - j.value("updated", 0.0);
-    p.step = j.value("step", std::int64_t{0});
+    p.forcing_time = d.forcing_time;
+    p.particle_steps_per_second = d.particle_steps_per_second;
+    p.eta_seconds_at_most = d.eta_seconds_at_most;
+    p.fraction = d.planned_steps > 0
+                     ? std::min(1.0, static_cast<double>(d.step) / static_cast<double>(d.planned_steps))
+                     : 0.0;
+    p.age_seconds = now_unix() - d.updated;
+    p.step = static_cast<std::int64_t>(d.step);
     return p;
   } catch (const std::exception&) {
     return std::nullopt;  // being replaced right now: next time

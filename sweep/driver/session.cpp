@@ -11,7 +11,6 @@
 #include <fstream>
 #include <iostream>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <thread>
 
 #include "contract/exit_codes.h"
@@ -69,12 +68,7 @@ WorkerStart worker_for(const std::string& wetsim, const RunRecord& run, const fs
 }
 
 // A run with numerics.threads = t takes t cores of the pool (all of them if it has fewer).
-int threads_of(const RunRecord& run) {
-  const auto spec = nlohmann::json::parse(run.spec_json, nullptr, false);
-  if (spec.is_discarded() || !spec.contains("numerics")) return 1;
-  const auto& t = spec["numerics"];
-  return t.contains("threads") && t["threads"].is_number_integer() ? t["threads"].get<int>() : 1;
-}
+int threads_of(const RunRecord& run) { return std::max(1, run.threads); }
 
 class Session {
  public:

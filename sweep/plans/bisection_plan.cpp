@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "contract/result_document.h"
 #include "study/registration.h"
 #include "study/spec_oracle.h"
 
@@ -53,7 +54,7 @@ class BisectionPlan final : public AdaptivePlan {
       } else {
         c.chain = key;
         c.point_json = t.point.dump();
-        c.seed = t.canonical["preparation"]["seed"].get<std::int64_t>();
+        c.seed = static_cast<std::int64_t>(t.seed);
         c.state_point = t.state_point;
         c.trials_per_round = width;
         c.tolerance = b.tolerance;
@@ -91,13 +92,13 @@ class BisectionPlan final : public AdaptivePlan {
     std::vector<double> arrested, fluid;
     for (const auto& [f, tr] : latest) {
       const auto res = ctx_.store.result(tr.run_id);
-      const std::string status = res ? res->status : "";
-      if (status == "undetermined") {
+      const std::string outcome = res ? res->outcome : "";
+      if (outcome == wetcontract::kOutcomeUndetermined) {
         return fail(c, fmt::format("trial {} at F_e = {}: verdict undetermined (a column bin at "
                                    "x = 0 or L/2 stayed empty; raise output.bin_width)",
                                    tr.run_id, f));
       }
-      (status == "arrested" ? arrested : fluid).push_back(f);
+      (outcome == wetcontract::kOutcomeArrested ? arrested : fluid).push_back(f);
     }
     std::vector<double> next;
     std::vector<const BisectionTrial*> extend;  // fluid trials to run twice as long

@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "contract/result_document.h"
 #include "study/registration.h"
 #include "study/spec_oracle.h"
 
@@ -30,11 +31,10 @@ class BranchPlan final : public AdaptivePlan {
       if (r.state != RunState::kDone) continue;
       const auto res = ctx_.store.result(r.run_id);
       if (!res) continue;
-      const json result = json::parse(res->result_json);
       // A solidified parent: its ramp down found F_s and it ended arrested (a quench after
       // a ramp that never solidified would also end at rest, but not in a state the ramp
       // made solid).
-      if (!res->F_s || result.value("final_state", std::string()) != "arrested") {
+      if (!res->F_s || res->outcome != wetcontract::kOutcomeArrested) {
         if (warned_.insert(r.run_id).second) {
           say(
               fmt::format("parent {} {} did not solidify: no state to branch from (ramp "

@@ -22,7 +22,7 @@ class DesignPlan final : public AdaptivePlan {
   explicit DesignPlan(const PlanContext& ctx) : ctx_(ctx) {
     for (PlannedRun& t : plan_runs(ctx_.study, ctx_.wetsim)) {
       const std::string point = t.point.dump();
-      const std::int64_t seed = t.canonical["preparation"]["seed"].get<std::int64_t>();
+      const auto seed = static_cast<std::int64_t>(t.seed);
       points_[point][seed] = std::move(t);
     }
     // The design draws seeds first, first + 1, ... (design_step.h): the pool must be a range.

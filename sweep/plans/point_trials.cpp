@@ -4,10 +4,26 @@
 
 #include <nlohmann/json.hpp>
 
-namespace wetsweep {
+#include "contract/result_document.h"
 
-using nlohmann::json;
+namespace wetsweep {
+namespace {
+
 using wetstore::RunState;
+
+// When an arrested trial's early stop found it at rest; its length where the stored result
+// does not say (arrested by the end, no earlier).
+double arrest_time(const std::string& result_json, double length) {
+  try {
+    const wetcontract::ResultDocument d =
+        wetcontract::read_result(nlohmann::json::parse(result_json), "the stored result.json");
+    return !d.steps.empty() && d.steps.back().arrest_time ? *d.steps.back().arrest_time : length;
+  } catch (const std::exception&) {
+    return length;
+  }
+}
+
+}  // namespace
 
 std::map<std::string, PointTrials> trials_by_point(const wetstore::Store& store,
                                                    std::int64_t study_id,
@@ -29,24 +45,16 @@ std::map<std::string, PointTrials> trials_by_point(const wetstore::Store& store,
       }
       const auto res = store.result(t.run_id);
       if (!res) continue;
-      if (res->status == "undetermined") {
+      if (res->outcome == wetcontract::kOutcomeUndetermined) {
         p.undetermined.push_back(t.run_id);
         continue;
       }
       ThresholdTrial tr;
       tr.seed = c.seed;
       tr.F = t.F_e;
-      const json spec = json::parse(run->spec_json);
-      tr.length = spec["forcing"]["schedule"].back()["duration"].get<double>();
-      tr.arrested = res->status == "arrested";
-      if (tr.arrested) {
-        const json r = json::parse(res->result_json, nullptr, false);
-        const json* steps = r.is_object() && r.contains("steps") ? &r["steps"] : nullptr;
-        const json* last = steps && steps->is_array() && !steps->empty() ? &steps->back() : nullptr;
-        tr.arrest_time = last && last->contains("arrest_time") && (*last)["arrest_time"].is_number()
-                             ? (*last)["arrest_time"].get<double>()
-                             : tr.length;  // not recorded: arrested by the end, no earlier
-      }
+      tr.length = run->final_stage_duration;
+      tr.arrested = res->outcome == wetcontract::kOutcomeArrested;
+      if (tr.arrested) tr.arrest_time = arrest_time(res->result_json, tr.length);
       p.worker_seconds += run->wall_seconds;
       p.done.push_back(tr);
     }

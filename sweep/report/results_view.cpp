@@ -17,11 +17,6 @@ using nlohmann::json;
 using ResultsByRun = std::map<std::string, wetstore::RunResult>;
 using TrialsByRun = std::map<std::string, wetstore::BisectionTrial>;
 
-// A trial's or run's verdict as stored (result.json's status of a fixed-force run).
-const char* outcome_of(const std::string& status) {
-  return status == "arrested" ? "arrested" : status == "undetermined" ? "undetermined" : "fluid";
-}
-
 // One chain with its trials; records each trial under its run id in *trial_of.
 json chain_json(const wetstore::Store& store, std::int64_t id, const wetstore::BisectionChain& c,
                 const ResultsByRun& results, const std::map<std::string, std::string>& withheld,
@@ -36,7 +31,7 @@ json chain_json(const wetstore::Store& store, std::int64_t id, const wetstore::B
                   {"F_e", t.F_e},
                   {"round", t.round},
                   {"extension", t.extension},
-                  {"outcome", res == results.end() ? "pending" : outcome_of(res->second.status)}});
+                  {"outcome", res == results.end() ? "pending" : res->second.outcome}});
   }
   json cj = {{"chain", c.chain},
              {"point", json::parse(c.point_json)},
@@ -67,8 +62,7 @@ json run_json(const wetstore::Store& store, const wetstore::RunRecord& r,
             {"wall_seconds", r.wall_seconds},
             {"started_at", r.started_at},
             {"finished_at", r.finished_at}};
-  const json spec = json::parse(r.spec_json);
-  j["seed"] = spec["preparation"]["seed"];
+  j["seed"] = r.seed;
   const auto result = results.find(r.run_id);
   if (const auto w = withheld.find(r.run_id); w != withheld.end()) {
     j["withheld"] = w->second;  // and no forces: they are not reported
@@ -79,7 +73,7 @@ json run_json(const wetstore::Store& store, const wetstore::RunRecord& r,
   if (const auto t = trial_of.find(r.run_id); t != trial_of.end()) {
     j["trial_F_e"] = t->second.F_e;
     j["round"] = t->second.round;
-    if (result != results.end()) j["outcome"] = outcome_of(result->second.status);
+    if (result != results.end()) j["outcome"] = result->second.outcome;
   }
   if (const auto c = store.continuation(r.run_id)) {  // an extended trial
     j["continues"] = c->source_run_id;

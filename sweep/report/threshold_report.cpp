@@ -108,13 +108,7 @@ std::map<std::string, std::vector<ThresholdTrial>> ramp_brackets(
     if (r == results.end() || !r->second.F_s) continue;
     const wetstore::CriticalValue& c = *r->second.F_s;
     if (!(c.high > c.low)) continue;
-    const json spec = json::parse(run.spec_json, nullptr, false);
-    const json* seed =
-        spec.is_object() && spec.contains("preparation") && spec["preparation"].contains("seed")
-            ? &spec["preparation"]["seed"]
-            : nullptr;
-    if (!seed || !seed->is_number_integer()) continue;
-    const std::int64_t s = seed->get<std::int64_t>();
+    const std::int64_t s = run.seed;
     out[run.point_json].push_back({s, c.low, 1, true, 0});
     out[run.point_json].push_back({s, c.high, 1, false, -1});
   }

@@ -20,14 +20,23 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using wetstore::RunState;
 
-// The columns reports read (status, F_s, F_f): the store's against those of the file's row.
+// The columns reports read (outcome, F_s, F_f): the store's against those of the file's row.
 bool same_numbers(const wetstore::RunResult& a, const wetstore::RunResult& b) {
   const auto same = [](const std::optional<wetstore::CriticalValue>& x,
                        const std::optional<wetstore::CriticalValue>& y) {
     return x.has_value() == y.has_value() &&
            (!x || (x->estimate == y->estimate && x->low == y->low && x->high == y->high));
   };
-  return a.status == b.status && same(a.F_s, b.F_s) && same(a.F_f, b.F_f);
+  return a.outcome == b.outcome && same(a.F_s, b.F_s) && same(a.F_f, b.F_f);
+}
+
+// The store's row for the file; nothing where the file is not a result.json this build reads.
+std::optional<wetstore::RunResult> file_row(const std::string& run_id, const json& file) {
+  try {
+    return result_row(run_id, wetcontract::read_result(file, wetcontract::kResultFile), file);
+  } catch (const wetcontract::DocumentError&) {
+    return std::nullopt;
+  }
 }
 
 }  // namespace
@@ -79,7 +88,7 @@ std::string run_folder_problem(const wetstore::Store& store, const wetstore::Run
           fmt::format("{}: missing, though the run is done", (dir / kResultFile).string()));
     } else if (const json copy = stored ? json::parse(stored->result_json, nullptr, false) : json();
                !stored || file.is_discarded() || copy.is_discarded() || !(file == copy) ||
-               !same_numbers(*stored, result_row(r.run_id, file))) {
+               !file_row(r.run_id, file) || !same_numbers(*stored, *file_row(r.run_id, file))) {
       problems.push_back(
           fmt::format("{}: not the result the store ingested", (dir / kResultFile).string()));
     }

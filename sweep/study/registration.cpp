@@ -9,6 +9,9 @@ wetstore::RunRecord run_record(const PlannedRun& p) {
   r.point_json = p.point.dump();
   r.state_point = p.state_point;
   r.cost = p.cost;
+  r.threads = p.threads;
+  r.seed = static_cast<std::int64_t>(p.seed);
+  r.final_stage_duration = p.stages.empty() ? 0 : p.stages.back().duration;
   return r;
 }
 

@@ -8,6 +8,8 @@
 #include <fstream>
 #include <set>
 
+#include "contract/spec_answer.h"
+
 namespace wetsweep {
 namespace {
 
@@ -34,7 +36,8 @@ std::string where_in_study(const Study& s, const ExpandedRun& run, const std::st
   return path.empty() ? "base" : "base." + path;
 }
 
-std::vector<json> ask_wetsim(const std::vector<json>& runs, const std::string& wetsim) {
+std::vector<wetcontract::SpecReply> ask_wetsim(const std::vector<json>& runs,
+                                               const std::string& wetsim) {
   const fs::path tmp =
       fs::temp_directory_path() / fmt::format("wetsweep_specs_{}.jsonl", ::getpid());
   {
@@ -51,35 +54,43 @@ std::vector<json> ask_wetsim(const std::vector<json>& runs, const std::string& w
   while ((n = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
   const int rc = pclose(p);
   fs::remove(tmp);
-  std::vector<json> answers;
+  std::vector<wetcontract::SpecReply> answers;
+  std::string problem;
   std::size_t start = 0;
-  while (start < text.size()) {
+  while (start < text.size() && problem.empty()) {
     const std::size_t end = text.find('\n', start);
-    answers.push_back(json::parse(text.substr(start, end - start)));
+    const std::string where = fmt::format("{} spec --batch, answer {}", wetsim, answers.size() + 1);
+    try {
+      answers.push_back(
+          wetcontract::read_spec_reply(json::parse(text.substr(start, end - start)), where));
+    } catch (const std::exception& e) {  // not JSON, or not the contract's answer
+      problem = fmt::format("; {}", e.what());
+    }
     if (end == std::string::npos) break;
     start = end + 1;
   }
-  if (rc != 0 || answers.size() != runs.size()) {
+  if (rc != 0 || answers.size() != runs.size() || !problem.empty()) {
     throw StudyError(
-        fmt::format("{} spec --batch failed (exit status {}, {} of {} answers); "
+        fmt::format("{} spec --batch failed (exit status {}, {} of {} answers{}); "
                     "is --wetsim right?",
-                    wetsim, rc, answers.size(), runs.size()));
+                    wetsim, rc, answers.size(), runs.size(), problem));
   }
   return answers;
 }
 
-PlannedRun planned_from(const json& answer, const json& point) {
+PlannedRun planned_from(const wetcontract::SpecAnswer& a, const json& point) {
   PlannedRun r;
-  r.run_id = answer["hash"];
-  r.canonical = answer["spec"];
+  r.run_id = a.hash;
+  r.canonical = a.spec;
   r.point = point;
-  r.n_disks = answer["n_disks"];
-  r.planned_steps = answer["planned_steps"];
-  r.dt = answer["dt"];
+  r.n_disks = static_cast<int>(a.n_disks);
+  r.planned_steps = a.planned_steps;
+  r.dt = a.dt;
   r.cost = static_cast<double>(r.n_disks) * static_cast<double>(r.planned_steps);
-  const json& model = r.canonical["model"];
-  r.state_point = {model.at("phi").get<double>(), model.at("epsilon").get<double>(),
-                   model.at("L").get<double>()};
+  r.threads = a.threads;
+  r.seed = a.seed;
+  r.stages = a.stages;
+  r.state_point = {a.phi, a.epsilon, a.L};
   return r;
 }
 
@@ -98,13 +109,11 @@ json trial_forcing(const BisectionSettings& b, const json& base_forcing, double 
 std::vector<PlannedRun> plan_specs(const std::vector<json>& specs, const std::vector<json>& points,
                                    const std::string& wetsim, const std::string& context) {
   if (specs.empty()) return {};
-  const std::vector<json> answers = ask_wetsim(specs, wetsim);
+  const std::vector<wetcontract::SpecReply> answers = ask_wetsim(specs, wetsim);
   std::vector<PlannedRun> out;
   for (std::size_t k = 0; k < specs.size(); ++k) {
-    if (answers[k].contains("error")) {
-      throw StudyError(fmt::format("{}: {}", context, answers[k]["error"].get<std::string>()));
-    }
-    out.push_back(planned_from(answers[k], points[k]));
+    if (!answers[k].answer) throw StudyError(fmt::format("{}: {}", context, answers[k].error));
+    out.push_back(planned_from(*answers[k].answer, points[k]));
   }
   return out;
 }
@@ -119,19 +128,18 @@ std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim)
   }
   std::vector<json> specs;
   for (const ExpandedRun& r : runs) specs.push_back(r.spec);
-  const std::vector<json> answers = ask_wetsim(specs, wetsim);
+  const std::vector<wetcontract::SpecReply> answers = ask_wetsim(specs, wetsim);
   std::vector<PlannedRun> out;
   std::set<std::string> ids;
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    const json& a = answers[k];
-    if (a.contains("error")) {
-      const auto [path, why] = split_error(a["error"].get<std::string>());
+    if (!answers[k].answer) {
+      const auto [path, why] = split_error(answers[k].error);
       throw StudyError(
           fmt::format("study {}: {}: {}", study.file, where_in_study(study, runs[k], path), why));
     }
-    const std::string mismatch = measurement_mismatch(study.measurement, a["spec"]);
+    PlannedRun r = planned_from(*answers[k].answer, runs[k].point);
+    const std::string mismatch = measurement_mismatch(study.measurement, r.stages);
     if (!mismatch.empty()) throw StudyError(fmt::format("study {}: {}", study.file, mismatch));
-    PlannedRun r = planned_from(a, runs[k].point);
     r.bisection = runs[k].bisection;
     if (!ids.insert(r.run_id).second) continue;  // two axis combinations, one run
     out.push_back(std::move(r));

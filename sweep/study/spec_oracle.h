@@ -1,7 +1,8 @@
 // The driver asks wetsim, never a copy of its rules, what a spec means: expanded specs go
-// through `wetsim spec --batch`, which returns each one's canonical form, run id, disk count
-// and planned steps, or the validation error, which is then reported at the study path
-// (axis entry or base field) that produced it.
+// through `wetsim spec --batch`, which returns each one's canonical form, run id, disk count,
+// planned steps, threads, state point, seed and stage kinds (contract/spec_answer.h), or the
+// validation error, which is then reported at the study path (axis entry or base field) that
+// produced it. The driver reads no key of a spec itself.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "contract/spec_answer.h"
 #include "state_point.h"
 #include "study/study.h"
 
@@ -22,7 +24,10 @@ struct PlannedRun {
   std::uint64_t planned_steps = 0;
   double dt = 0;
   double cost = 0;                             // N x planned steps: what the scheduler sorts by
-  wetstore::StatePoint state_point;            // from the canonical spec's model
+  int threads = 1;                             // cores it occupies
+  std::uint64_t seed = 0;                      // of its preparation
+  std::vector<wetcontract::StageAnswer> stages;  // its forcing stages, in order
+  wetstore::StatePoint state_point;            // the canonical spec's model
   std::optional<BisectionSettings> bisection;  // a bisection template's own settings
 };
 

@@ -26,6 +26,7 @@
 #include <string_view>
 #include <vector>
 
+#include "contract/spec_answer.h"
 #include "study/slurm_options.h"
 
 namespace wetsweep {
@@ -122,8 +123,10 @@ std::string show_value(const nlohmann::json& v);
 Study study_from_json(const nlohmann::json& j, const std::string& file);
 std::vector<ExpandedRun> expand(const Study& s);
 
-// Checks a canonical spec's forcing against the study's measurement; returns "" if it fits.
-std::string measurement_mismatch(const std::string& measurement, const nlohmann::json& canonical);
+// Checks a spec's forcing stages (wetsim's answer, contract/spec_answer.h) against the study's
+// measurement; returns "" if they fit.
+std::string measurement_mismatch(const std::string& measurement,
+                                 const std::vector<wetcontract::StageAnswer>& stages);
 
 // Sets a dotted path in a JSON object, creating objects on the way; "a.b[1].c" goes through
 // element 1 of the existing array a.b (throws StudyError if there is none).

@@ -1,24 +1,21 @@
-// Whether a study's runs measure what the study says: a canonical spec's forcing schedule
-// against the measurement (a ramp down for F_s, a ramp down then up for F_s_F_f, ...). It is
-// judged on wetsim's canonical form, so defaults count as wetsim fills them in.
+// Whether a study's runs measure what the study says: a spec's forcing stages against the
+// measurement (a ramp down for F_s, a ramp down then up for F_s_F_f, ...). The stages are
+// wetsim's answer for the canonical form, so defaults count as wetsim fills them in.
+#include "contract/spec_answer.h"
 #include "study/study.h"
 
 namespace wetsweep {
 
-using nlohmann::json;
-
-std::string measurement_mismatch(const std::string& measurement, const json& canonical) {
-  const json& stages = canonical.at("forcing").at("schedule");
+std::string measurement_mismatch(const std::string& measurement,
+                                 const std::vector<wetcontract::StageAnswer>& stages) {
+  using namespace wetcontract;
   int first_down = -1, up_after_down = -1;
   bool only_fixed = true;
   for (std::size_t i = 0; i < stages.size(); ++i) {
-    const json& st = stages[i];
-    const std::string kind = st.at("schedule");
-    if (kind != "fixed") only_fixed = false;
-    if (kind != "ramp") continue;
-    const bool down = st.at("stop").get<double>() < st.at("start").get<double>();
-    if (down && first_down < 0) first_down = static_cast<int>(i);
-    if (!down && first_down >= 0 && up_after_down < 0) up_after_down = static_cast<int>(i);
+    if (stages[i].kind != kStageFixed) only_fixed = false;
+    if (stages[i].kind == kStageRampDown && first_down < 0) first_down = static_cast<int>(i);
+    if (stages[i].kind == kStageRampUp && first_down >= 0 && up_after_down < 0)
+      up_after_down = static_cast<int>(i);
   }
   if (measurement == "F_s" && first_down < 0) {
     return "measurement \"F_s\" needs a ramp down in base.forcing";
