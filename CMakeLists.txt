@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(wetgranular LANGUAGES C CXX)
+project(wetgranular VERSION 1.0.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -25,6 +25,7 @@ find_package(SQLite3 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 add_subdirectory(contract)
+add_subdirectory(cli)
 add_subdirectory(sim)
 add_subdirectory(store)
 add_subdirectory(sweep)

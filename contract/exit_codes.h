@@ -23,8 +23,11 @@ struct ExitCodeMeaning {
 inline constexpr ExitCodeMeaning kExitCodeTable[] = {
     {kExitOk, "result.json written", "every run done (slurm --detach: submitted)"},
     {kExitSomeRunsFailed, "", "some runs failed (results names them)"},
-    {kExitBadInput, "the spec or a file it names is refused (the message names the field)",
-     "bad study or input (the message names the field)"},
+    {kExitBadInput,
+     "the spec, a file it names or the command line is refused (the message names the field or "
+     "word, and the nearest valid one)",
+     "bad input: a study, key, command or option (named, with the nearest valid one), or a "
+     "store, study or run folder that is not there"},
     {kExitUnstable, "the run went numerically wrong; result.json says why", ""},
     {kExitIo, "a file could not be read or written (disk full, ...)",
      "a store, file or batch-system error"},

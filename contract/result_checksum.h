@@ -21,12 +21,13 @@ inline std::string result_checksum(nlohmann::json j) {
   return fmt::format("{:016x}", fnv1a(j.dump()));
 }
 
-// "" if `j` verifies; else what is wrong. A result.json without the member (written before
-// checksums) is accepted: only the store's copy can vouch for it.
+// "" if `j` verifies; else what is wrong. A file without the member does not verify: nothing
+// vouches for it (result.json files from before checksums, or edited by hand, are named by
+// `wetsim inspect` and `wetsweep verify`).
 inline std::string result_checksum_problem(const nlohmann::json& j) {
   if (!j.is_object()) return "not a JSON object";
   const auto it = j.find(kResultChecksumKey);
-  if (it == j.end()) return "";
+  if (it == j.end()) return "no checksum: not a result.json as wetsim writes it";
   if (!it->is_string()) return "its checksum is not a string";
   const std::string want = result_checksum(j);
   if (it->get<std::string>() != want)

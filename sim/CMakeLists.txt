@@ -23,7 +23,7 @@ target_include_directories(sim_tools SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sim_tools PUBLIC sim PRIVATE ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX)
 
 add_executable(wetsim wetsim_main.cpp)
-target_link_libraries(wetsim PRIVATE sim_tools CLI11::CLI11)
+target_link_libraries(wetsim PRIVATE sim_tools cli)
 
 # The full-list kernel's AVX-512 rows: this file alone, called only where the CPU has AVX-512
 # (forces/full_pair_kernel.h picks at run time). No contraction into fused multiply-adds, so its

@@ -17,6 +17,7 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "cli/usage.h"
 #include "contract/exit_codes.h"
 #include "io/checkpoint.h"
 #include "io/file_util.h"
@@ -27,6 +28,7 @@
 #include "tools/accuracy_ladder.h"
 #include "tools/arithmetic_floor.h"
 #include "tools/bench.h"
+#include "tools/build_info.h"
 #include "tools/checkpoint_bench.h"
 #include "tools/document_schemas.h"
 #include "tools/inspect.h"
@@ -39,6 +41,8 @@ int main(int argc, char** argv) {
       "wetsim: one run of sheared bidisperse wet disks (capillary bridges, cosine "
       "body force)"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", wetcli::version_text("wetsim", wetsim::kernels_text()),
+                       "the version, the git commit, the build type and this CPU's pair kernels");
 
   auto* run = app.add_subcommand("run", "run a spec into a folder, or resume a folder");
   std::string spec_path, out_dir, resume_dir;
@@ -61,6 +65,9 @@ int main(int argc, char** argv) {
   auto* insp = app.add_subcommand("inspect", "verify and summarise a run folder or file");
   std::string insp_path;
   insp->add_option("path", insp_path, "run folder, checkpoint file or run.h5")->required();
+  bool insp_partial = false;
+  insp->add_flag("--partial", insp_partial,
+                 "a run folder that has not ended: verify what it holds, require nothing");
 
   auto* spec = app.add_subcommand("spec", "print the canonical spec and its hash");
   std::string spec_only;
@@ -142,7 +149,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 100));
 
   app.footer(exit_code_footer(false));  // after the subcommands: only the top --help has it
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = wetcli::parse(app, argc, argv, "wetsim"); rc >= 0) return rc;
 
   try {
     if (*run) {
@@ -160,7 +167,7 @@ int main(int argc, char** argv) {
       }
       return run_new(spec_path, out_dir, ropt);
     }
-    if (*insp) return inspect(insp_path);
+    if (*insp) return inspect(insp_path, insp_partial);
     if (*formats) {
       std::cout << wetsim::document_schemas().dump(2) << std::endl;
       if (std::cout) return kExitOk;

@@ -16,6 +16,6 @@ target_include_directories(sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sweep PUBLIC store contract nlohmann_json::nlohmann_json fmt::fmt PRIVATE Eigen3::Eigen)
 
 add_executable(wetsweep wetsweep_main.cpp)
-target_link_libraries(wetsweep PRIVATE sweep CLI11::CLI11)
+target_link_libraries(wetsweep PRIVATE sweep cli)
 # Where the figure script is found when wetsweep is run from its build folder, wherever that is.
 target_compile_definitions(wetsweep PRIVATE WETGRANULAR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

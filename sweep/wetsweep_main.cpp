@@ -23,10 +23,12 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "cli/usage.h"
 #include "contract/exit_codes.h"
 #include "driver/driver.h"
 #include "report/estimate_command.h"
 #include "report/reports.h"
+#include "report/store_access.h"
 #include "report/verify.h"
 #include "run_store.h"
 #include "study/spec_oracle.h"
@@ -68,7 +70,10 @@ int main(int argc, char** argv) {
   app.add_option("--runs", opt.runs_folder,
                  "the folder of the run folders, if not beside the store (on a cluster: the "
                  "shared file system, the store on the driver's local disk); the store keeps it");
-  app.add_option("--jobs", opt.jobs, "worker processes (default: the cores this process may use)");
+  app.add_option("--jobs", opt.jobs, "worker processes (default: the cores this process may use)")
+      ->check(CLI::Range(1, 4096));
+  app.set_version_flag("--version", wetcli::version_text("wetsweep"),
+                       "the version, the git commit and the build type");
   app.add_option("--wetsim", opt.wetsim, "the engine executable (default: beside wetsweep)");
   app.add_option("--backend", opt.backend,
                  "where runs execute: local or slurm (default: where the study ran last; local)")
@@ -154,7 +159,7 @@ int main(int argc, char** argv) {
 
   // After the subcommands, so that only the top --help ends with the table.
   app.footer(wetcontract::exit_code_footer(true));
-  CLI11_PARSE(app, argc, argv);
+  if (const int rc = wetcli::parse(app, argc, argv, "wetsweep"); rc >= 0) return rc;
   nlohmann::json overrides = nlohmann::json::object();
   for (const auto& [key, value] : slurm_text) {
     if (app.count("--slurm-" + key) > 0) overrides[key] = value;
@@ -168,6 +173,9 @@ int main(int argc, char** argv) {
   opt.slurm_overrides = overrides.dump();
   opt.live = isatty(STDERR_FILENO) != 0;
   try {
+    // A report reads the run folders where the store keeps them; --runs elsewhere is refused.
+    if (*verify_cmd || *status_cmd || *results_cmd || *collapse_cmd || *plot_cmd)
+      check_runs_folder(opt.db, opt.runs_folder);
     if (*launch_cmd) return launch(study_file, opt);
     if (*resume_cmd) {
       return resume(study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
@@ -211,6 +219,9 @@ int main(int argc, char** argv) {
                                               : (csv ? Format::kCsv : Format::kTable),
                                    find_wetsim(opt.wetsim), std::cout, std::cerr));
     }
+  } catch (const StudyError& e) {  // bad input: a study, store or run that is not there
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return wetcontract::kExitBadInput;
   } catch (const wetstore::StoreError& e) {
     std::cerr << "wetsweep: " << e.what() << "\n";
     return 4;

@@ -2,10 +2,12 @@
 // answers a fixed-force trial from the synthetic law of synthetic_thresholds.h (F_s, sigma and
 // the study's salt from FAKE_FS, FAKE_SIGMA, FAKE_SALT) without simulating, writing spec.json
 // and a checksummed result.json as wetsim would; every other verb (the spec oracle) is handed
-// to the real wetsim (WETSIM_EXE), so the driver plans exactly as with it.
+// to the real wetsim (WETSIM_EXE), so the driver plans exactly as with it, but `inspect` of its
+// own folders, which hold no run.h5.
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -45,7 +47,7 @@ int run(const std::string& request, const std::string& dir) {
                                      stage["F_e"].get<double>(), stage["duration"].get<double>());
   std::ofstream(dir + "/" + wetcontract::kSpecFile) << spec.dump(2) << "\n";
   wetcontract::ResultDocument d;
-  d.spec_hash = "fake";
+  d.spec_hash = std::filesystem::path(dir).filename().string();  // the folder is the run id
   d.outcome = t.arrested ? wetcontract::kOutcomeArrested : wetcontract::kOutcomeFluid;
   d.steps_taken = 1;
   d.performance.wall_seconds = 0.001;
@@ -64,6 +66,26 @@ int run(const std::string& request, const std::string& dir) {
              : wetcontract::kExitIo;
 }
 
+// `inspect DIR [--partial]` of a folder this fake wrote: it holds no run.h5 and no checkpoint,
+// so the real inspect would call it incomplete; its result.json is checked as the real one is.
+int inspect(const std::string& dir) {
+  const std::string file = dir + "/" + wetcontract::kResultFile;
+  std::ifstream in(file);
+  const nlohmann::json r = nlohmann::json::parse(in, nullptr, false);
+  if (const std::string why = wetcontract::result_checksum_problem(r); !why.empty()) {
+    std::cout << file << ": " << why << "\n";
+    return wetcontract::kExitIo;
+  }
+  try {
+    wetcontract::read_result(r, file);
+  } catch (const wetcontract::DocumentError& e) {
+    std::cout << e.what() << "\n";
+    return wetcontract::kExitIo;
+  }
+  std::cout << file << ": OK (checksum verified)\n";
+  return wetcontract::kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -71,6 +93,7 @@ int main(int argc, char** argv) {
   if (!args.empty() && args[0] == "run" && args.size() >= 4 && args[2] == "--out") {
     return run(args[1], args[3]);
   }
+  if (args.size() >= 2 && args[0] == "inspect") return inspect(args[1]);
   execv(WETSIM_EXE, argv);  // the spec oracle and everything else: the real wetsim
   std::cerr << "fake_wetsim: cannot execute " << WETSIM_EXE << "\n";
   return wetcontract::kExitIo;

@@ -311,10 +311,12 @@ TEST_F(DriverWithFakeWorker, BisectionStudyPlansWhatTheBisectionRulePlans) {
   // same file twice pools to the same (one packing at one force is one verdict).
   const std::string csv = dir_ + "/trials.csv";
   const auto exported = wetsim::testing::sh(
-      fmt::format("{} --db {} results fake_bisection --trials > {}", WETSWEEP_EXE, db_, csv));
+      fmt::format("{} --db {} --wetsim {} results fake_bisection --trials > {}", WETSWEEP_EXE,
+                  db_, FAKE_WETSIM_EXE, csv));
   ASSERT_EQ(exported.rc, 0) << exported.output;
   const auto results = wetsim::testing::sh(
-      fmt::format("{} --db {} results fake_bisection --json", WETSWEEP_EXE, db_));
+      fmt::format("{} --db {} --wetsim {} results fake_bisection --json", WETSWEEP_EXE, db_,
+                  FAKE_WETSIM_EXE));
   ASSERT_EQ(results.rc, 0) << results.output;
   const nlohmann::json model =
       nlohmann::json::parse(results.output)["points"][0]["threshold_model"];

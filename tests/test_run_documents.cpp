@@ -133,7 +133,9 @@ TEST(RunDocuments, FormatOneFilesOfTheOldWetsimAreRead) {
     EXPECT_EQ(d.format, 1);
     EXPECT_EQ(d.status, c.status);
     EXPECT_EQ(d.outcome.has_value(), c.outcome != nullptr);
-    if (c.outcome) EXPECT_EQ(*d.outcome, c.outcome);
+    if (c.outcome) {
+      EXPECT_EQ(*d.outcome, c.outcome);
+    }
     EXPECT_EQ(d.spec_hash.size(), 16u);
     EXPECT_GT(d.n_disks, 0);
   }

@@ -172,8 +172,14 @@ TEST(WetsimCli, ForeignOrCorruptCheckpointIsRefusedNamingTheFile) {
   EXPECT_EQ(o.rc, 4);
   EXPECT_NE(o.output.find(r2 + "/checkpoint.bin"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("another run"), std::string::npos) << o.output;
-  // inspect verifies the checksum of a good file and flags a damaged one.
-  EXPECT_EQ(sh(kExe + " inspect " + r1).rc, 0);
+  // inspect verifies the checksum of a good file and flags a damaged one; the folder of an
+  // interrupted run is no complete run, but with --partial what it holds verifies.
+  o = sh(kExe + " inspect " + r1);
+  EXPECT_EQ(o.rc, 4);
+  EXPECT_NE(o.output.find("not a complete run folder: result.json missing (it has a checkpoint"),
+            std::string::npos)
+      << o.output;
+  EXPECT_EQ(sh(kExe + " inspect " + r1 + " --partial").rc, 0);
   fs::resize_file(fs::path(r1) / "checkpoint.bin", 100);
   o = sh(kExe + " inspect " + r1 + "/checkpoint.bin");
   EXPECT_EQ(o.rc, 4);

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
+#include "contract/nearest_word.h"
 #include "spec/spec_error.h"
 
 namespace wetsim {
@@ -119,6 +122,18 @@ void Reader::text(std::string_view key, std::string& out, std::string_view allow
   out = v->get<std::string>();
 }
 
+void Reader::fail_missing(std::string_view key, std::string_view allowed) const {
+  // A required key that is absent is often a misspelt one present: name that one.
+  std::vector<std::string> unknown;
+  for (const auto& [k, value] : obj_.items()) {
+    if (std::find(known_.begin(), known_.end(), k) == known_.end() && k != key) unknown.push_back(k);
+  }
+  const std::string typo = wetcontract::nearest_word(key, unknown);
+  if (!typo.empty())
+    fail(key_path(typo), fmt::format("unknown key; did you mean {}?", key), nullptr, "");
+  fail(key_path(key), "missing", nullptr, allowed);
+}
+
 void Reader::finish() const {
   for (const auto& [key, value] : obj_.items()) {
     bool known = false;
@@ -126,7 +141,7 @@ void Reader::finish() const {
     if (!known) {
       std::string allowed;
       for (const std::string& k : known_) allowed += (allowed.empty() ? "" : ", ") + k;
-      fail(key_path(key), "unknown key", nullptr, allowed);
+      fail(key_path(key), "unknown key" + wetcontract::did_you_mean(key, known_), nullptr, allowed);
     }
   }
 }

@@ -83,7 +83,7 @@ class Reader {
     const nlohmann::json* v = take(key);
     if (v == nullptr) {
       // Only stage durations have no valid default: say that they must be given.
-      if (!ok(out)) fail(key_path(key), "missing", nullptr, allowed);
+      if (!ok(out)) fail_missing(key, allowed);
       return;
     }
     if (!v->is_number()) fail(key_path(key), "wrong type", v, allowed);
@@ -128,6 +128,7 @@ class Reader {
   void finish() const;
 
  private:
+  [[noreturn]] void fail_missing(std::string_view key, std::string_view allowed) const;
   const nlohmann::json& obj_;
   std::string path_;
   std::vector<std::string> known_;

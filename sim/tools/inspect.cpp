@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "contract/result_checksum.h"
+#include "contract/result_document.h"
 #include "contract/run_folder_files.h"
 #include "io/checkpoint.h"
 #include "io/file_util.h"
@@ -69,9 +70,49 @@ bool show_h5(const std::string& path) {
   }
 }
 
+// The result's verdict in the physicist's terms: the outcome and the critical forces.
+std::string result_summary(const ResultDocument& d) {
+  if (d.status == kStatusFailed)
+    return fmt::format("failed (exit {}): {}", d.exit_code.value_or(0), d.error.value_or("?"));
+  std::string s = fmt::format("done, outcome {}", d.outcome.value_or("?"));
+  for (const auto& [name, c] : {std::pair{"F_s", d.critical.F_s}, std::pair{"F_f", d.critical.F_f}}) {
+    if (c) s += fmt::format(", {} = {:.6g} in [{:.6g}, {:.6g}]", name, c->estimate, c->low, c->high);
+  }
+  if (!d.steps.empty() && d.steps.back().kind == "fixed") {
+    const StepRecord& st = d.steps.back();
+    s += fmt::format(" at F_e = {:.6g}", st.F_e);
+    if (st.dvy) s += fmt::format(", <Delta v_y> = {:.4g}", *st.dvy);
+    if (st.arrest_time) s += fmt::format(", arrested after {:.4g} tau", *st.arrest_time);
+  }
+  return s;
+}
+
+// result.json: its checksum (a file without one does not verify), its members, and that it is
+// the result of the folder's spec.
+bool show_result(const fs::path& file, const std::string& run_id) {
+  try {
+    const auto j = nlohmann::json::parse(read_text_file(file.string()));
+    if (const std::string why = result_checksum_problem(j); !why.empty()) {
+      std::cout << file.string() << ": " << why << "\n";
+      return false;
+    }
+    const ResultDocument d = read_result(j, file.string());
+    if (!run_id.empty() && d.spec_hash != run_id) {
+      std::cout << fmt::format("{}: the result of run {}, not of this folder's run {}\n",
+                               file.string(), d.spec_hash, run_id);
+      return false;
+    }
+    std::cout << fmt::format("{}: OK (checksum verified): {}\n", file.string(), result_summary(d));
+    return true;
+  } catch (const std::exception& e) {
+    std::cout << file.string() << ": unreadable: " << e.what() << "\n";
+    return false;
+  }
+}
+
 }  // namespace
 
-int inspect(const std::string& path) {
+int inspect(const std::string& path, bool partial) {
   if (!fs::exists(path)) {
     std::cout << path << ": does not exist\n";
     return 4;
@@ -82,11 +123,25 @@ int inspect(const std::string& path) {
   }
   bool ok = true;
   const fs::path d(path);
+  // A complete run has its spec, its run file and its result; a run that has not ended (with
+  // --partial) may lack any of them, but what it has must verify.
+  std::string missing;
+  for (const char* name : {kSpecFile, kRunFile, kResultFile}) {
+    if (!fs::exists(d / name)) missing += (missing.empty() ? "" : ", ") + std::string(name);
+  }
+  if (!partial && !missing.empty()) {
+    std::cout << fmt::format("{}: not a complete run folder: {} missing{}\n", path, missing,
+                             fs::exists(d / kCheckpointFile)
+                                 ? fmt::format(" (it has a checkpoint: wetsim run --resume {})", path)
+                                 : "");
+    ok = false;
+  }
+  std::string run_id;
   if (fs::exists(d / kSpecFile)) {
     try {
       const RunSpec spec = spec_from_file((d / kSpecFile).string());
-      std::cout << fmt::format("{}: OK, run id {}\n", (d / kSpecFile).string(),
-                               spec_hash_hex(spec));
+      run_id = spec_hash_hex(spec);
+      std::cout << fmt::format("{}: OK, run id {}\n", (d / kSpecFile).string(), run_id);
     } catch (const SpecError& e) {
       std::cout << e.what() << "\n";
       ok = false;
@@ -96,21 +151,7 @@ int inspect(const std::string& path) {
     if (fs::exists(d / name)) ok = show_checkpoint((d / name).string()) && ok;
   }
   if (fs::exists(d / kRunFile)) ok = show_h5((d / kRunFile).string()) && ok;
-  if (fs::exists(d / kResultFile)) {
-    try {
-      const auto j = nlohmann::json::parse(read_text_file((d / kResultFile).string()));
-      if (const std::string why = wetcontract::result_checksum_problem(j); !why.empty()) {
-        std::cout << (d / kResultFile).string() << ": " << why << "\n";
-        return 4;
-      }
-      std::cout << fmt::format("{}: status {}\n", (d / kResultFile).string(),
-                               j.value("status", "?"));
-      if (j.contains("critical")) std::cout << "  critical: " << j["critical"].dump() << "\n";
-    } catch (const std::exception& e) {
-      std::cout << (d / kResultFile).string() << ": unreadable: " << e.what() << "\n";
-      ok = false;
-    }
-  }
+  if (fs::exists(d / kResultFile)) ok = show_result(d / kResultFile, run_id) && ok;
   return ok ? 0 : 4;
 }
 

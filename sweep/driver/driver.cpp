@@ -263,7 +263,7 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
 int resume(const std::optional<std::string>& study_name, const DriverOptions& opt) {
   return guarded([&] {
     if (!fs::exists(opt.db)) {
-      throw wetstore::StoreError(opt.db + ": no such store; launch a study first");
+      throw StudyError(opt.db + ": no such store; launch a study first");
     }
     DriverLock lock(opt.db);
     install_stop_handlers();
@@ -289,7 +289,7 @@ int resume(const std::optional<std::string>& study_name, const DriverOptions& op
 int sync(const std::optional<std::string>& study_name, const DriverOptions& opt) {
   return guarded([&] {
     if (!fs::exists(opt.db)) {
-      throw wetstore::StoreError(opt.db + ": no such store; launch a study first");
+      throw StudyError(opt.db + ": no such store; launch a study first");
     }
     std::optional<DriverLock> lock;
     try {

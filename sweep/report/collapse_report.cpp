@@ -9,6 +9,7 @@
 #include "report/collapse.h"
 #include "report/eq15.h"
 #include "report/reports.h"
+#include "report/store_access.h"
 #include "report/threshold_report.h"
 #include "report/verified_points.h"
 #include "run_store.h"
@@ -54,10 +55,7 @@ std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
                                            const std::string& wetsim, std::ostream& err) {
   std::vector<CollapsePoint> pts;
   for (const std::string& name : studies) {
-    const auto id = store.study_id(name);
-    if (!id) {
-      throw wetstore::StoreError(fmt::format("{}: no study named '{}'", store.path(), name));
-    }
+    const auto id = std::optional<std::int64_t>(study_or_throw(store, name));
     const ReportedPoints reported = reported_points(store, *id, wetsim);
     print_withheld(name, reported.withheld, err);
     add_collapse_points(name, reported, threshold_points(store, *id, reported.withheld), pts);
@@ -80,8 +78,7 @@ nlohmann::json collapse_point_json(const CollapsePoint& p) {
 
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
                    const std::string& wetsim, std::ostream& out) {
-  if (!std::filesystem::exists(db)) throw wetstore::StoreError(db + ": no such store");
-  auto store = wetstore::Store::open(db);
+  auto store = open_existing(db);
   std::vector<CollapsePoint> pts = collapse_points(*store, studies, wetsim, std::cerr);
   if (pts.empty()) {
     out << "no state point with an F_s in " << fmt::format("{}", fmt::join(studies, ", ")) << "\n";

@@ -8,6 +8,7 @@
 
 #include "report/collapse.h"
 #include "report/reports.h"
+#include "report/store_access.h"
 #include "report/threshold_report.h"
 #include "report/verified_points.h"
 #include "run_store.h"
@@ -20,17 +21,15 @@ using nlohmann::json;
 int plot_figures(const std::string& db, const std::vector<std::string>& studies,
                  const std::string& out_dir, const std::string& script, const std::string& wetsim,
                  std::ostream& out) {
-  if (!fs::exists(db)) throw wetstore::StoreError(db + ": no such store");
   if (!fs::exists(script)) {
     throw wetstore::StoreError(fmt::format("{}: figure script not found (--script PATH)", script));
   }
-  auto store = wetstore::Store::open(db);
+  auto store = open_existing(db);
   const fs::path root = store->runs_folder();
   json manifest = {{"store", db}, {"studies", json::array()}};
   std::vector<CollapsePoint> collapse;  // gathered with each study's points: verified once
   for (const std::string& name : studies) {
-    const auto id = store->study_id(name);
-    if (!id) throw wetstore::StoreError(fmt::format("{}: no study named '{}'", db, name));
+    const auto id = std::optional<std::int64_t>(study_or_throw(*store, name));
     const json def = json::parse(store->study_definition(name));
     // File names from the study's name: what is not a letter, digit, '_', '-' or '.' becomes
     // '_' (a name may hold '/', quotes, anything printable).

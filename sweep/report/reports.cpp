@@ -65,8 +65,7 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
       queue_error = e.what();
     }
   }
-  for (const std::string& name : store->study_names()) {
-    if (study && name != *study) continue;
+  for (const std::string& name : studies_or_throw(*store, study)) {
     const std::int64_t id = *store->study_id(name);
     const auto c = store->counts(id);
     const std::string backend = store->study_backend(id).first;

@@ -4,22 +4,50 @@
 
 #include <filesystem>
 
+#include "contract/nearest_word.h"
+
 namespace wetsweep {
 
 std::unique_ptr<wetstore::Store> open_existing(const std::string& db) {
-  if (!std::filesystem::exists(db)) throw wetstore::StoreError(db + ": no such store");
+  if (!std::filesystem::exists(db))
+    throw NotFound(db + ": no such store (wetsweep launch STUDY.json makes one)");
   return wetstore::Store::open(db);
 }
 
 std::int64_t study_or_throw(const wetstore::Store& s, const std::string& name) {
   const auto id = s.study_id(name);
   if (!id) {
+    const std::vector<std::string> names = s.study_names();
     std::string known;
-    for (const auto& n : s.study_names()) known += (known.empty() ? "" : ", ") + n;
-    throw wetstore::StoreError(fmt::format("{}: no study named '{}' (studies: {})", s.path(), name,
-                                           known.empty() ? "none" : known));
+    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+    throw NotFound(fmt::format("{}: no study named '{}'{} (studies: {})", s.path(), name,
+                               wetcontract::did_you_mean(name, names),
+                               known.empty() ? "none" : known));
   }
   return *id;
+}
+
+void check_runs_folder(const std::string& db, const std::string& runs) {
+  if (runs.empty()) return;
+  const auto store = open_existing(db);
+  const std::filesystem::path kept = std::filesystem::path(store->runs_folder()).lexically_normal();
+  const std::filesystem::path given = std::filesystem::absolute(runs).lexically_normal();
+  if (kept != given)
+    throw NotFound(fmt::format(
+        "--runs {}: the store {} keeps its run folders in {} (a report reads them there)", runs,
+        db, kept.string()));
+}
+
+std::vector<std::string> studies_or_throw(const wetstore::Store& s,
+                                          const std::optional<std::string>& name) {
+  if (name) {
+    study_or_throw(s, *name);
+    return {*name};
+  }
+  std::vector<std::string> names = s.study_names();
+  if (names.empty())
+    throw NotFound(s.path() + ": holds no study (wetsweep launch STUDY.json registers one)");
+  return names;
 }
 
 }  // namespace wetsweep

@@ -7,10 +7,26 @@
 #include <string>
 
 #include "run_store.h"
+#include "study/study.h"
 
 namespace wetsweep {
 
+// What a command was asked about does not exist (a store, a study, a run): bad input, exit 2,
+// like every other study error.
+class NotFound : public StudyError {
+ public:
+  using StudyError::StudyError;
+};
+
+// Throws NotFound naming the path.
 std::unique_ptr<wetstore::Store> open_existing(const std::string& db);
+// Throws NotFound naming the store, the studies there and the nearest name.
 std::int64_t study_or_throw(const wetstore::Store& s, const std::string& name);
+// A report reads the run folders where the store keeps them: `--runs` elsewhere is refused by
+// name (a report never writes the store, so it cannot record another place).
+void check_runs_folder(const std::string& db, const std::string& runs);
+// Every study of the store, or only `name`; NotFound when there is none to report on.
+std::vector<std::string> studies_or_throw(const wetstore::Store& s,
+                                          const std::optional<std::string>& name);
 
 }  // namespace wetsweep

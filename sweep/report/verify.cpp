@@ -48,17 +48,22 @@ std::string run_folder_problem(const wetstore::Store& store, const wetstore::Run
     return r.state == RunState::kPending ? "" : fmt::format("{}: no run folder", dir.string());
   }
   std::vector<std::string> problems;
-  const CommandOutput o = run_command({wetsim, "inspect", dir.string()}, 600);
+  // A run that has not ended is checked for what it holds; a done one must be complete.
+  std::vector<std::string> inspect = {wetsim, "inspect", dir.string()};
+  if (r.state != RunState::kDone) inspect.push_back("--partial");
+  const CommandOutput o = run_command(inspect, 600);
   if (o.status != 0) {
     // wetsim names each file and what failed; its OK lines are left out.
     std::istringstream lines(o.out + o.err);
     for (std::string line; std::getline(lines, line);) {
       if (line.empty() || line[0] == ' ' || line.find(": OK") != std::string::npos) continue;
-      if (line.find(": status ") != std::string::npos) continue;
       problems.push_back(line);
     }
     if (problems.empty()) problems.push_back(o.failure("wetsim inspect " + dir.string()));
-  } else if (fs::exists(dir / kSpecFile) && o.out.find("run id " + r.run_id) == std::string::npos) {
+  }
+  // A spec.json that parses, of another run (inspect says whose it is).
+  const std::string spec_ok = (dir / kSpecFile).string() + ": OK, run id ";
+  if (o.out.find(spec_ok) != std::string::npos && o.out.find(spec_ok + r.run_id) == std::string::npos) {
     problems.push_back(
         fmt::format("{}: the spec is not run {}'s", (dir / kSpecFile).string(), r.run_id));
   }

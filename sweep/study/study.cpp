@@ -10,6 +10,7 @@
 #include <set>
 
 #include "contract/json_depth.h"
+#include "contract/nearest_word.h"
 #include "study/study_fields.h"
 
 namespace wetsweep {
@@ -50,7 +51,7 @@ class StudyReader {
     }
     for (const auto& [k, x] : v.items()) {
       if (k != "from" && k != "to" && k != "step") {
-        fail(path + "." + k, "unknown key (allowed: from, to, step)");
+        fail(path + "." + k, unknown_key(k, {"from", "to", "step"}));
       }
       if (!x.is_number())
         fail(path + "." + k, fmt::format("wrong type (got {}; allowed: number)", show(x)));
@@ -85,10 +86,8 @@ class StudyReader {
 void only_keys(const StudyReader& r, const json& obj, const std::string& path,
                const std::set<std::string>& keys) {
   if (!obj.is_object()) r.fail(path, "wrong type (allowed: object)");
-  std::string allowed;
-  for (const auto& k : keys) allowed += (allowed.empty() ? "" : ", ") + k;
   for (const auto& [k, v] : obj.items()) {
-    if (!keys.count(k)) r.fail(path + "." + k, "unknown key (allowed: " + allowed + ")");
+    if (!keys.count(k)) r.fail(path + "." + k, unknown_key(k, {keys.begin(), keys.end()}));
   }
 }
 
@@ -170,11 +169,7 @@ Study study_from_json(const json& j, const std::string& file) {
       "name",      "description", "measurement", "base",    "axes",  "zip",    "max_attempts",
       "bisection", "design",      "branches",    "figures", "slurm", "$schema"};
   for (const auto& [k, v] : j.items()) {
-    if (!kKeys.count(k)) {
-      r.fail(k,
-             "unknown key (allowed: name, description, measurement, base, axes, zip, "
-             "max_attempts, bisection, design, branches, figures, slurm, $schema)");
-    }
+    if (!kKeys.count(k)) r.fail(k, unknown_key(k, {kKeys.begin(), kKeys.end()}));
   }
   // An editor's pointer to the schema (study_schema.h); it changes nothing of the study, so
   // the definition the store keeps leaves it out.
@@ -271,6 +266,11 @@ Study study_from_json(const json& j, const std::string& file) {
            fmt::format("{:.3g} runs in all, more than {} (split the study)", runs, kMaxStudyRuns));
   }
   return s;
+}
+
+std::string unknown_key(const std::string& key, const std::vector<std::string>& allowed) {
+  return fmt::format("unknown key{} (allowed: {})", wetcontract::did_you_mean(key, allowed),
+                     fmt::join(allowed, ", "));
 }
 
 std::string show_value(const json& v) {

@@ -118,6 +118,8 @@ struct ExpandedRun {
 };
 
 Study read_study(const std::string& file);
+// "unknown key; did you mean X? (allowed: a, b, c)": a misspelt key is named with the one meant.
+std::string unknown_key(const std::string& key, const std::vector<std::string>& allowed);
 // A value as an error message quotes it: JSON, cut to 60 characters.
 std::string show_value(const nlohmann::json& v);
 Study study_from_json(const nlohmann::json& j, const std::string& file);

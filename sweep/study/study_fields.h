@@ -83,7 +83,7 @@ class FieldReader {
     std::sort(allowed.begin(), allowed.end());
     for (const auto& [k, v] : obj_.items()) {
       if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-        fail_(at(k), fmt::format("unknown key (allowed: {})", fmt::join(allowed, ", ")));
+        fail_(at(k), unknown_key(k, allowed));
       }
     }
   }

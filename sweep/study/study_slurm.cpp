@@ -35,9 +35,7 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
       "partition", "account", "qos", "time", "memory", "signal_seconds", "throttle", "extra"};
   for (const auto& [k, v] : b.items()) {
     if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) {
-      fail(k,
-           "unknown key (allowed: partition, account, qos, time, memory, signal_seconds, "
-           "throttle, extra)");
+      fail(k, unknown_key(k, kKeys));
     }
   }
   // A name Slurm accepts, and nothing that could end the #SBATCH line.
