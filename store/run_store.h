@@ -158,6 +158,11 @@ class Store {
                          const std::string& options_json);
   std::pair<std::string, std::string> study_backend(std::int64_t study) const;
 
+  // Removes the study: its links, bisection chains and trials, point summaries, and the runs
+  // no other study has and no remaining run starts from (with their results, branch and
+  // continuation rows). Returns those runs' ids (their folders are the caller's to remove).
+  std::vector<std::string> forget_study(std::int64_t study);
+
   bool insert_run(const RunRecord& r);  // INSERT OR IGNORE: false if the id exists already
   // Idempotent. `point` is the run's state point in this study (default: the point it was
   // registered with); runs(study) and the point summaries use the link's point.

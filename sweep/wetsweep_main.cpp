@@ -9,6 +9,8 @@
 //   wetsweep schema                            the JSON Schema of a study definition
 //   wetsweep collapse STUDY... [--csv|--json] the data collapse and the fits of B (Eq. 15)
 //   wetsweep plot STUDY... [--out DIR]        figures (PNG + CSV), each file named
+//   wetsweep studies [--json]                 the store's studies with their runs per state
+//   wetsweep forget STUDY [--delete-runs]     remove a study (and its run folders)
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
 // --wetsim PATH, --backend local|slurm, --slurm-KEY VALUE (the study's "slurm" block).
 #include <fmt/format.h>
@@ -26,9 +28,12 @@
 #include "cli/usage.h"
 #include "contract/exit_codes.h"
 #include "driver/driver.h"
+#include "driver/driver_lock.h"
+#include "driver/forget.h"
+#include "driver/store_access.h"
 #include "report/estimate_command.h"
 #include "report/reports.h"
-#include "report/store_access.h"
+#include "report/studies_list.h"
 #include "report/verify.h"
 #include "run_store.h"
 #include "study/spec_oracle.h"
@@ -141,6 +146,16 @@ int main(int argc, char** argv) {
   collapse_cmd->add_option("studies", collapse_studies, "studies to pool")->required();
   collapse_cmd->add_flag("--csv", csv, "CSV of the points");
   collapse_cmd->add_flag("--json", as_json, "JSON of the points and fits");
+  auto* studies_cmd = app.add_subcommand("studies", "the store's studies, with their runs per state");
+  studies_cmd->add_flag("--json", as_json, "JSON, one object per study");
+  auto* forget_cmd = app.add_subcommand(
+      "forget", "remove a study from the store (its run folders too with --delete-runs)");
+  std::string forget_name;
+  bool delete_runs = false;
+  forget_cmd->add_option("study", forget_name, "the study")->required();
+  forget_cmd->add_flag("--delete-runs", delete_runs,
+                       "also delete the run folders of the runs that go (says how many and "
+                       "how large first)");
   auto* schema_cmd =
       app.add_subcommand("schema", "print the JSON Schema (draft 2020-12) of a study definition");
   auto* plot_cmd = app.add_subcommand("plot", "figures (PNG + CSV) of studies, named as written");
@@ -153,7 +168,7 @@ int main(int argc, char** argv) {
       "the figure script (default: the installed one, else studies/figures.py of the "
       "source tree wetsweep was built from)");
   for (auto* sub : {launch_cmd, resume_cmd, sync_cmd, verify_cmd, status_cmd, results_cmd,
-                    estimate_cmd, collapse_cmd, plot_cmd}) {
+                    estimate_cmd, collapse_cmd, plot_cmd, studies_cmd, forget_cmd}) {
     sub->fallthrough();
   }
 
@@ -204,6 +219,8 @@ int main(int argc, char** argv) {
                                     as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
                                     find_wetsim(opt.wetsim), std::cout));
     }
+    if (*studies_cmd) return printed(print_studies(opt.db, as_json, std::cout));
+    if (*forget_cmd) return printed(forget(forget_name, delete_runs, opt, std::cout));
     if (*schema_cmd) {
       std::cout << study_schema().dump(2) << "\n";
       return printed(0);
@@ -222,6 +239,9 @@ int main(int argc, char** argv) {
   } catch (const StudyError& e) {  // bad input: a study, store or run that is not there
     std::cerr << "wetsweep: " << e.what() << "\n";
     return wetcontract::kExitBadInput;
+  } catch (const LockError& e) {  // forget while a driver holds the store
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 4;
   } catch (const wetstore::StoreError& e) {
     std::cerr << "wetsweep: " << e.what() << "\n";
     return 4;

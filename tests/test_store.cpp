@@ -338,5 +338,34 @@ TEST(NetworkFileSystem, TempFolderIsLocal) {
   EXPECT_FALSE(on_network_file_system("relative.sqlite"));
 }
 
+// Forgetting a study removes the runs that are its alone, and keeps a run another study has
+// and a run that a kept run starts from (a branch's parent, an extended trial's source), up
+// the chain: a kept branch keeps its parent, which keeps the trial it continues.
+TEST_F(StoreTest, ForgetStudyKeepsSharedRunsAndWhatKeptRunsStartFrom) {
+  auto store = Store::open(path_);
+  const auto a = store->upsert_study("a", "{}");
+  const auto b = store->upsert_study("b", "{}");
+  for (const char* id : {"alone", "shared", "source", "parent", "branch", "chain", "ext"})
+    store->insert_run(make_run(id, 1));
+  for (const char* id : {"alone", "shared", "source", "parent", "chain", "ext"}) store->link_run(a, id);
+  for (const char* id : {"shared", "branch"}) store->link_run(b, id);
+  store->add_continuation({"parent", "source", 1});  // parent goes on from source ...
+  store->add_branch({"branch", "parent", "snap.h5", 0, 0});  // ... and b's branch from parent
+  store->add_continuation({"ext", "chain", 1});  // a's own extension: goes with a
+  store->store_result(make_result("alone", 0.01), 1, 1, 1);
+  store->store_result(make_result("shared", 0.02), 1, 1, 1);
+  const std::vector<std::string> gone = store->forget_study(a);
+  EXPECT_EQ(gone, (std::vector<std::string>{"alone", "chain", "ext"}));
+  EXPECT_FALSE(store->study_id("a"));
+  EXPECT_FALSE(store->run("alone"));
+  EXPECT_FALSE(store->result("alone"));
+  EXPECT_FALSE(store->continuation("ext"));
+  for (const char* id : {"shared", "source", "parent", "branch"}) EXPECT_TRUE(store->run(id)) << id;
+  EXPECT_EQ(store->result("shared")->F_s->estimate, 0.02);
+  EXPECT_EQ(store->runs(b).size(), 2u);
+  Raw raw(path_);
+  EXPECT_EQ(raw.text("PRAGMA foreign_key_check"), "");
+}
+
 }  // namespace
 }  // namespace wetstore

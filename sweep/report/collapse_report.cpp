@@ -5,11 +5,11 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "driver/store_access.h"
 #include "estimate/threshold_likelihood.h"
 #include "report/collapse.h"
 #include "report/eq15.h"
 #include "report/reports.h"
-#include "report/store_access.h"
 #include "report/threshold_report.h"
 #include "report/verified_points.h"
 #include "run_store.h"

@@ -6,9 +6,9 @@
 #include <iostream>
 #include <nlohmann/json.hpp>
 
+#include "driver/store_access.h"
 #include "report/collapse.h"
 #include "report/reports.h"
-#include "report/store_access.h"
 #include "report/threshold_report.h"
 #include "report/verified_points.h"
 #include "run_store.h"

@@ -9,9 +9,9 @@
 #include "driver/executor.h"
 #include "driver/progress_view.h"
 #include "driver/slurm_queue.h"
+#include "driver/store_access.h"
 #include "report/eq15.h"
 #include "report/results_view.h"
-#include "report/store_access.h"
 #include "report/threshold_report.h"
 #include "run_store.h"
 

@@ -11,7 +11,7 @@
 #include "contract/run_folder_files.h"
 #include "driver/command.h"
 #include "driver/ingest.h"
-#include "report/store_access.h"
+#include "driver/store_access.h"
 
 namespace wetsweep {
 namespace {

@@ -1,4 +1,4 @@
-#include "report/store_access.h"
+#include "driver/store_access.h"
 
 #include <fmt/format.h>
 
