@@ -9,7 +9,14 @@ import numpy as np
 
 def datasets(f):
     out = {}
-    f.visititems(lambda name, obj: out.setdefault(name, obj[()]) if isinstance(obj, h5py.Dataset) else None)
+
+    # visititems stops at the first callback that returns anything but None, so this one
+    # returns nothing (a lambda around setdefault returned the value and compared one dataset).
+    def take(name, obj):
+        if isinstance(obj, h5py.Dataset):
+            out[name] = obj[()]
+
+    f.visititems(take)
     return out
 
 

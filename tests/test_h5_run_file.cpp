@@ -1,5 +1,6 @@
 // run.h5: exact round trips, atomic append and truncate (a truncated and re-appended file holds
-// bit for bit the datasets of an uninterrupted one), errors that name the file, H5MD via h5py.
+// bit for bit the datasets of an uninterrupted one), errors that name the file, H5MD via h5py,
+// and a finished run's file describing itself (units, descriptions, codes, dt, one frame a step).
 #include "io/h5_run_file.h"
 
 #if __has_include(<hdf5/serial/hdf5.h>)
@@ -19,9 +20,16 @@
 #include <functional>
 #include <limits>
 #include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <type_traits>
 #include <vector>
+
+#include "engine/engine.h"
+#include "io/run_folder.h"
+#include "small_runs.h"
+#include "spec/spec_json.h"
 
 namespace wetsim {
 namespace {
@@ -420,6 +428,177 @@ TEST_F(H5RunFile, ReadableByH5pyAsH5md) {
                           " " + std::to_string(c2.series) + " " + std::to_string(c2.steps) + " " +
                           std::to_string(kB);
   EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+}
+
+// A finished run's run.h5, written by wetsim's own code path (run_new), once per test process.
+// The small ramp then a fixed step: step ends at 12 and 18 tau fall on the 3-tau periodic
+// snapshots, the case that used to write a frame twice. numerics.dt = 0: derived.
+class FinishedRun : public ::testing::Test {
+ protected:
+  static RunSpec spec() {
+    RunSpec s = testing::small_ramp_spec("verlet");
+    s.forcing.stages.push_back(testing::fixed_stage(0.03, 2));
+    return s;
+  }
+  static void SetUpTestSuite() {
+    dir_ = testing::fresh_dir("h5_finished_run");
+    const std::string spec_path = dir_ + "/spec_in.json";
+    std::ofstream(spec_path) << spec_to_json(spec()).dump(2);
+    RunOptions opt;
+    opt.quiet = true;
+    rc_ = run_new(spec_path, dir_ + "/run", opt);
+    file_ = H5Fopen((dir_ + "/run/run.h5").c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  }
+  static void TearDownTestSuite() {
+    if (file_ >= 0) H5Fclose(file_);
+    fs::remove_all(dir_);
+  }
+  void SetUp() override {
+    ASSERT_EQ(rc_, 0);
+    ASSERT_GE(file_, 0);
+  }
+
+  static inline std::string dir_;
+  static inline int rc_ = -1;
+  static inline hid_t file_ = -1;
+};
+
+// The string attribute `name` of `obj` ("" when it is missing).
+std::string string_attr(hid_t obj, const char* name) {
+  if (H5Aexists(obj, name) <= 0) return "";
+  const hid_t a = H5Aopen(obj, name, H5P_DEFAULT), t = H5Tcopy(H5T_C_S1);
+  H5Tset_size(t, H5T_VARIABLE);
+  H5Tset_cset(t, H5T_CSET_UTF8);
+  char* v = nullptr;
+  std::string out;
+  if (H5Aread(a, t, &v) >= 0 && v) out = v;
+  H5free_memory(v);
+  H5Tclose(t);
+  H5Aclose(a);
+  return out;
+}
+
+// Every object of the file (the root as "/"), opened, with its path.
+void for_each_object(hid_t file, const std::function<void(const std::string&, hid_t)>& fn) {
+  fn("/", file);
+  struct Visit {
+    const std::function<void(const std::string&, hid_t)>* fn;
+    static herr_t op(hid_t group, const char* name, const H5L_info_t*, void* d) {
+      const hid_t obj = H5Oopen(group, name, H5P_DEFAULT);
+      if (obj < 0) return -1;
+      (*static_cast<Visit*>(d)->fn)(name, obj);
+      H5Oclose(obj);
+      return 0;
+    }
+  } visit{&fn};
+  EXPECT_GE(H5Lvisit(file, H5_INDEX_NAME, H5_ITER_INC, Visit::op, &visit), 0);
+}
+
+std::vector<std::int64_t> int_dataset(hid_t obj) {
+  const hid_t space = H5Dget_space(obj);
+  std::vector<std::int64_t> v(H5Sget_simple_extent_npoints(space));
+  if (!v.empty()) {
+    EXPECT_GE(H5Dread(obj, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
+  }
+  H5Sclose(space);
+  return v;
+}
+std::vector<double> double_dataset(hid_t file, const std::string& name) {
+  const hid_t d = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
+  EXPECT_GE(d, 0) << name;
+  const hid_t space = H5Dget_space(d);
+  std::vector<double> v(H5Sget_simple_extent_npoints(space));
+  if (!v.empty()) {
+    EXPECT_GE(H5Dread(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), 0);
+  }
+  H5Sclose(space);
+  H5Dclose(d);
+  return v;
+}
+
+// "0 fluid, 1 arrested, -1 undetermined" as {0: fluid, 1: arrested, -1: undetermined}.
+std::map<std::int64_t, std::string> parse_codes(const std::string& codes) {
+  std::map<std::int64_t, std::string> out;
+  std::istringstream in(codes);
+  for (std::string item; std::getline(in, item, ',');) {
+    std::istringstream one(item);
+    std::int64_t code = 0;
+    std::string name;
+    if (one >> code >> name) out[code] = name;
+  }
+  return out;
+}
+
+TEST_F(FinishedRun, EveryDatasetAndGroupHasAUnitAndADescription) {
+  int objects = 0;
+  for_each_object(file_, [&](const std::string& name, hid_t obj) {
+    ++objects;
+    EXPECT_NE(string_attr(obj, "unit"), "") << name << " has no unit";
+    EXPECT_NE(string_attr(obj, "description"), "") << name << " has no description";
+  });
+  EXPECT_EQ(objects, 1 + 15 + 46);                     // the root, 15 groups, 46 datasets
+  EXPECT_EQ(string_attr(file_, "creator"), "wetsim");  // beside what was there before
+}
+
+TEST_F(FinishedRun, CodesNameEveryValueInTheData) {
+  std::map<std::string, std::string> coded;
+  for_each_object(file_, [&](const std::string& name, hid_t obj) {
+    const std::string codes = string_attr(obj, "codes");
+    if (codes.empty()) return;
+    coded[name] = codes;
+    ASSERT_EQ(H5Iget_type(obj), H5I_DATASET) << name;
+    const auto names = parse_codes(codes);
+    for (std::int64_t v : int_dataset(obj))
+      EXPECT_TRUE(names.count(v)) << name << " holds " << v << ", not in \"" << codes << "\"";
+  });
+  for (const char* name :
+       {"observables/steps/kind", "observables/steps/arrested", "particles/all/species"})
+    EXPECT_TRUE(coded.count(name)) << name << " has no codes attribute";
+  // The names are the code's own (result.json's words).
+  EXPECT_EQ(parse_codes(coded["observables/steps/kind"]),
+            (std::map<std::int64_t, std::string>{{0, step_kind_name(StepKind::kFixed)},
+                                                 {1, step_kind_name(StepKind::kInitialHold)},
+                                                 {2, step_kind_name(StepKind::kRampStep)},
+                                                 {3, step_kind_name(StepKind::kQuench)}}));
+  EXPECT_EQ(parse_codes(coded["observables/steps/arrested"]),
+            (std::map<std::int64_t, std::string>{
+                {0, verdict_name(0)}, {1, verdict_name(1)}, {-1, verdict_name(-1)}}));
+}
+
+TEST_F(FinishedRun, DtUsedIsTheEnginesForADerivedDt) {
+  ASSERT_EQ(spec().numerics.dt, 0.0);  // "derive it"
+  const Engine e(spec());
+  ASSERT_GT(H5Aexists(file_, "dt_used"), 0) << "no dt_used attribute on the root";
+  ASSERT_GT(H5Aexists(file_, "n_disks"), 0) << "no n_disks attribute on the root";
+  double dt = 0;
+  std::int64_t n = 0;
+  const hid_t a = H5Aopen(file_, "dt_used", H5P_DEFAULT),
+              b = H5Aopen(file_, "n_disks", H5P_DEFAULT);
+  EXPECT_GE(H5Aread(a, H5T_NATIVE_DOUBLE, &dt), 0);
+  EXPECT_GE(H5Aread(b, H5T_NATIVE_INT64, &n), 0);
+  H5Aclose(a);
+  H5Aclose(b);
+  expect_bits(std::vector<double>{dt}, std::vector<double>{e.dt()}, "dt_used");
+  EXPECT_EQ(n, Engine::disk_count(spec().model));
+  EXPECT_EQ(std::size_t(n), double_dataset(file_, "particles/all/radius").size());
+}
+
+TEST_F(FinishedRun, EverySnapshotIsWrittenOnce) {
+  for (const char* table : {"particles/all/position", "particles/all/velocity",
+                            "particles/all/image", "connectivity/bridges"}) {
+    SCOPED_TRACE(table);
+    const hid_t d = H5Dopen2(file_, (std::string(table) + "/step").c_str(), H5P_DEFAULT);
+    ASSERT_GE(d, 0);
+    const std::vector<std::int64_t> steps = int_dataset(d);
+    H5Dclose(d);
+    const std::vector<double> times = double_dataset(file_, std::string(table) + "/time");
+    ASSERT_GE(steps.size(), 8u);  // the forcing's start, 5 step ends, the 3-tau frames
+    ASSERT_EQ(times.size(), steps.size());
+    for (std::size_t f = 1; f < steps.size(); ++f) {
+      EXPECT_LT(steps[f - 1], steps[f]) << "frames " << f - 1 << " and " << f;
+      EXPECT_LT(times[f - 1], times[f]) << "frames " << f - 1 << " and " << f;
+    }
+  }
 }
 
 }  // namespace

@@ -10,6 +10,14 @@
 #include "engine/engine.h"
 
 namespace wetsim {
+namespace {
+
+// Whether t_steps into the forcing is a periodic snapshot's step (snapshot_every > 0).
+bool periodic_snapshot_at(std::uint64_t t_steps, std::uint64_t every) {
+  return every > 0 && t_steps % every == 0;
+}
+
+}  // namespace
 
 void Engine::enter_forcing() {
   s_.phase = Phase::kForcing;
@@ -105,9 +113,7 @@ void Engine::forcing_bookkeeping(const PairForceSums& sums) {
     quiet = fs.early_stop && quiet_window_arrested();
   }
   if (t_steps % series_steps_ == 0) emit_series_row();
-  if (snapshot_steps_ > 0 && t_steps % snapshot_steps_ == 0) {
-    s_.pending.snapshots.push_back(snapshot());
-  }
+  if (periodic_snapshot_at(t_steps, snapshot_steps_)) s_.pending.snapshots.push_back(snapshot());
   if (s_.forcing_step >= fs.steps || quiet) {
     // The last fixed step ran its whole duration: keep its state as it is before the verdict,
     // from which a longer trial (twice the duration or more) can go on bit for bit.
@@ -206,7 +212,11 @@ void Engine::finish_forcing_step(bool early) {
                                row.dvy_harmonic, row.rupture_rate_per_disk, row.arrested,
                                arrest_time});
   s_.pending.steps.push_back(std::move(row));
-  s_.pending.snapshots.push_back(snapshot());
+  // A step that ends on a periodic snapshot's step has its frame already: one frame per step.
+  // (That frame, taken before the continuation state is saved, is also the one a longer trial
+  // holds there.)
+  if (!periodic_snapshot_at(s_.step - s_.forcing_start, snapshot_steps_))
+    s_.pending.snapshots.push_back(snapshot());
 
   // Next step; a ramp with stop_at_transition ends at its first change of state.
   std::size_t next = s_.forcing_index + 1;

@@ -176,6 +176,7 @@ RunFileHeader Engine::header(const std::string& spec_json) const {
   }
   h.bin_centres = bins_.centres();
   h.spec_json = spec_json;
+  h.dt = dt_;  // numerics.dt = 0 means "derive it": the file records the value derived
   return h;
 }
 

@@ -4,9 +4,14 @@
 
 #include <fmt/format.h>
 
+#include <initializer_list>
 #include <type_traits>
+#include <utility>
 
+#include "engine/forcing_plan.h"
 #include "io/h5_util.h"
+#include "model/disk_species.h"
+#include "state/state.h"
 
 namespace wetsim {
 namespace {
@@ -32,49 +37,126 @@ const std::string kSeries = "observables/series/", kSteps = "observables/steps/"
                   kProfiles = "observables/profiles/", kBridges = "connectivity/bridges/",
                   kParticles = "particles/all/";
 
+// What a dataset or group holds: its `unit` and `description` attributes and, for integer
+// codes, a `codes` attribute ("0 fluid, 1 arrested, -1 undetermined"). Each object's Doc sits
+// where the object is declared or created, so that the file cannot describe a dataset it no
+// longer holds.
+struct Doc {
+  const char* unit;
+  const char* description;
+  std::string (*codes)() = nullptr;
+};
+
+// The reduced units of docs/architecture.md ("The model"): lengths in D = R_s + R_l, time in
+// tau, forces in F_c (masses in rho D^2, so energies in F_c D).
+constexpr const char *kOne = "1", *kLength = "R_s + R_l", *kTime = "tau", *kForce = "F_c",
+                     *kVelocity = "(R_s + R_l) / tau", *kRate = "1 / tau",
+                     *kEnergy = "F_c (R_s + R_l)", *kDensity = "1 / (R_s + R_l)^2";
+// Groups: members carry their own units; the h5md metadata holds no quantity at all.
+constexpr const char *kMembers = "see members", *kNone = "none";
+
+// "code name, code name, ...", the names being those the code itself prints (result.json).
+std::string code_list(std::initializer_list<std::pair<std::int32_t, const char*>> codes) {
+  std::string out;
+  for (const auto& [code, name] : codes)
+    out += fmt::format("{}{} {}", out.empty() ? "" : ", ", code, name);
+  return out;
+}
+std::string step_kind_codes() {
+  const auto c = [](StepKind k) { return std::pair{std::int32_t(k), step_kind_name(k)}; };
+  return code_list({c(StepKind::kFixed), c(StepKind::kInitialHold), c(StepKind::kRampStep),
+                    c(StepKind::kQuench)});
+}
+std::string verdict_codes() {
+  const auto c = [](StepVerdict v) {
+    return std::pair{std::int32_t(v), verdict_name(std::int32_t(v))};
+  };
+  return code_list(
+      {c(StepVerdict::kFluid), c(StepVerdict::kArrested), c(StepVerdict::kUndetermined)});
+}
+std::string species_codes() {  // disk_species.h has no names for them: the docs' words
+  return code_list({{kSmall, "small"}, {kLarge, "large"}});
+}
+
 template <class F>
-void series_columns(F&& f) {
-  f("t", &SeriesRow::t);
-  f("F_e", &SeriesRow::F_e);
-  f("dvy", &SeriesRow::dvy);
-  f("dvy_harmonic", &SeriesRow::dvy_harmonic);
-  f("bridges", &SeriesRow::bridges);
-  f("rupture_rate_per_disk", &SeriesRow::rupture_rate_per_disk);
-  f("v_com_x", &SeriesRow::v_com_x);
-  f("v_com_y", &SeriesRow::v_com_y);
-  f("kinetic", &SeriesRow::kinetic);
-  f("potential", &SeriesRow::potential);
-  f("injected", &SeriesRow::injected);
-  f("dissipated", &SeriesRow::dissipated);
-  f("drag_dissipated", &SeriesRow::drag_dissipated);
-  f("bridge_loss", &SeriesRow::bridge_loss);
-  f("energy_residual", &SeriesRow::energy_residual);
+void series_columns(F&& f) {  // under kSeries, one row per output.series_every
+  f("t", &SeriesRow::t, Doc{kTime, "Time since the forcing began."});
+  f("F_e", &SeriesRow::F_e, Doc{kForce, "Amplitude F_e of the field F_e cos(2 pi x / L) (Eq. 3)."});
+  f("dvy", &SeriesRow::dvy,
+    Doc{kVelocity,
+        "Delta v_y (Eq. 6) from the column bins over the interval; NaN when a bin at x = 0 or L/2 "
+        "stayed empty."});
+  f("dvy_harmonic", &SeriesRow::dvy_harmonic,
+    Doc{kVelocity,
+        "(2/N) sum (v_y - <v_y>) cos(2 pi x / L) averaged over the interval, <v_y> the mean over "
+        "disks."});
+  f("bridges", &SeriesRow::bridges, Doc{kOne, "Number of live capillary bridges."});
+  f("rupture_rate_per_disk", &SeriesRow::rupture_rate_per_disk,
+    Doc{kRate, "Bridge ruptures per disk per tau over the interval."});
+  f("v_com_x", &SeriesRow::v_com_x,
+    Doc{kVelocity, "x of the mass-weighted centre-of-mass velocity."});
+  f("v_com_y", &SeriesRow::v_com_y,
+    Doc{kVelocity, "y of the mass-weighted centre-of-mass velocity."});
+  f("kinetic", &SeriesRow::kinetic, Doc{kEnergy, "Kinetic energy of all disks."});
+  f("potential", &SeriesRow::potential, Doc{kEnergy, "Repulsion plus bridge potential energy."});
+  f("injected", &SeriesRow::injected,
+    Doc{kEnergy, "Work done by the field since the forcing began."});
+  f("dissipated", &SeriesRow::dissipated,
+    Doc{kEnergy, "eps times the bridge ruptures since the forcing began."});
+  f("drag_dissipated", &SeriesRow::drag_dissipated,
+    Doc{kEnergy, "Work done against the drag since the forcing began."});
+  f("bridge_loss", &SeriesRow::bridge_loss,
+    Doc{kEnergy,
+        "Mechanical energy lost at bridge events since the forcing began (F_c s at a rupture, -F_c "
+        "s at a formation)."});
+  f("energy_residual", &SeriesRow::energy_residual,
+    Doc{kEnergy,
+        "kinetic + potential + bridge_loss + drag_dissipated - injected, less its value when the "
+        "forcing began: the integration error."});
 }
 template <class F>
-void step_columns(F&& f) {  // under kSteps
-  f("stage", &StepRow::stage);
-  f("kind", &StepRow::kind);
-  f("F_e", &StepRow::F_e);
-  f("t_start", &StepRow::t_start);
-  f("t_end", &StepRow::t_end);
-  f("dvy", &StepRow::dvy);
-  f("dvy_harmonic", &StepRow::dvy_harmonic);
-  f("rupture_rate_per_disk", &StepRow::rupture_rate_per_disk);
-  f("arrested", &StepRow::arrested);
+void step_columns(F&& f) {  // under kSteps, one row per forcing step
+  f("stage", &StepRow::stage, Doc{kOne, "Index of the step's stage in forcing.schedule."});
+  f("kind", &StepRow::kind, Doc{kOne, "Kind of forcing step.", step_kind_codes});
+  f("F_e", &StepRow::F_e, Doc{kForce, "Field amplitude F_e during the step."});
+  f("t_start", &StepRow::t_start, Doc{kTime, "Time since the forcing began at the step's start."});
+  f("t_end", &StepRow::t_end, Doc{kTime, "Time since the forcing began at the step's end."});
+  f("dvy", &StepRow::dvy,
+    Doc{kVelocity,
+        "Delta v_y (Eq. 6) over the step's second half (or the early stop's window); NaN when a "
+        "bin at x = 0 or L/2 stayed empty."});
+  f("dvy_harmonic", &StepRow::dvy_harmonic,
+    Doc{kVelocity, "The harmonic of series/dvy_harmonic over the step's second half."});
+  f("rupture_rate_per_disk", &StepRow::rupture_rate_per_disk,
+    Doc{kRate,
+        "Bridge ruptures per disk per tau over the second half (or the early stop's window)."});
+  f("arrested", &StepRow::arrested, Doc{kOne, "The step's verdict.", verdict_codes});
 }
 template <class F>
-void profile_columns(F&& f) {  // under kProfiles, [T, B]
-  f("v_y", &StepRow::v_y);
-  f("dvy_dx", &StepRow::dvy_dx);
-  f("n_small", &StepRow::n_small);
-  f("n_large", &StepRow::n_large);
+void profile_columns(F&& f) {  // under kProfiles, [T, B]: per step, per column bin
+  f("v_y", &StepRow::v_y, Doc{kVelocity, "Mean v_y per column bin over the step's second half."});
+  f("dvy_dx", &StepRow::dvy_dx,
+    Doc{kRate, "Shear rate dv_y/dx per column bin (central differences of v_y)."});
+  f("n_small", &StepRow::n_small,
+    Doc{kDensity, "Number density of small disks per column bin over the step's second half."});
+  f("n_large", &StepRow::n_large,
+    Doc{kDensity, "Number density of large disks per column bin over the step's second half."});
 }
 template <class F>
 void frame_elements(F&& f) {  // H5MD time-dependent elements under kParticles, value [F, N, 2]
-  f("position", &SnapshotFrame::position);
-  f("velocity", &SnapshotFrame::velocity);
-  f("image", &SnapshotFrame::image);
+  f("position", &SnapshotFrame::position,
+    Doc{kLength, "Position (x, y) of each disk by id, wrapped into [0, L)."});
+  f("velocity", &SnapshotFrame::velocity,
+    Doc{kVelocity, "Velocity (v_x, v_y) of each disk by id."});
+  f("image", &SnapshotFrame::image,
+    Doc{kOne,
+        "Periodic image counters (x, y) of each disk by id: the unwrapped position is position + "
+        "image * L."});
 }
+// The step and time of every frame (each element's, and the bridges').
+const Doc kFrameStep{kOne,
+                     "Integration step of each snapshot frame, counted from the run's start."};
+const Doc kFrameTime{kTime, "Time of each snapshot frame since the forcing began."};
 
 // One member of every row; vector members are concatenated.
 template <class Row, class M>
@@ -114,12 +196,12 @@ Held held(const h5::File& f) {
       f.error(fmt::format("inconsistent file: {} holds {} rows, not {}", name, f.rows(name), want));
   };
   h.counts.series = f.rows(kSeries + "t");
-  series_columns([&](const char* c, auto) { same(kSeries + c, h.counts.series); });
+  series_columns([&](const char* c, auto, const Doc&) { same(kSeries + c, h.counts.series); });
   h.counts.steps = f.rows(kSteps + "stage");
-  step_columns([&](const char* c, auto) { same(kSteps + c, h.counts.steps); });
-  profile_columns([&](const char* c, auto) { same(kProfiles + c, h.counts.steps); });
+  step_columns([&](const char* c, auto, const Doc&) { same(kSteps + c, h.counts.steps); });
+  profile_columns([&](const char* c, auto, const Doc&) { same(kProfiles + c, h.counts.steps); });
   const std::uint64_t frames = h.counts.snapshots = f.rows(kParticles + "position/step");
-  frame_elements([&](const char* e, auto) {
+  frame_elements([&](const char* e, auto, const Doc&) {
     for (const char* c : {"/step", "/time", "/value"}) same(kParticles + e + c, frames);
   });
   same(kBridges + "step", frames);
@@ -136,55 +218,131 @@ Held held(const std::string& path) {
   return h;
 }
 
+// Writes `d` onto the object `name`.
+void document(h5::File& f, const std::string& name, const Doc& d) {
+  f.describe(name, d.unit, d.description);
+  if (d.codes) f.attr(name, "codes", d.codes());
+}
+void group(h5::File& f, std::string name, const Doc& d) {
+  if (name.ends_with('/')) name.pop_back();  // the table prefixes (kSeries, ...) name groups
+  f.group(name);
+  document(f, name, d);
+}
+template <class T>
+void fixed(h5::File& f, const std::string& name, const std::vector<T>& v, hsize_t rows,
+           const Doc& d) {
+  f.fixed(name, v, {rows});
+  document(f, name, d);
+}
+template <class T>
+void extendible(h5::File& f, const std::string& name, const std::vector<hsize_t>& inner,
+                hsize_t chunk, const Doc& d) {
+  f.extendible<T>(name, inner, chunk);
+  document(f, name, d);
+}
+
+void create_root(h5::File& f, const RunFileHeader& h) {
+  document(f, "/",
+           Doc{kMembers,
+               "One wetsim run: time series, per-step averages and profiles, and snapshot frames "
+               "in the H5MD 1.1 layout; attribute spec holds the canonical spec, dt_used the time "
+               "step the run took (tau), n_disks the number of disks."});
+  f.attr("/", "spec", h.spec_json);
+  f.attr("/", "creator", std::string("wetsim"));
+  if (h.dt > 0) f.scalar_attr("/", "dt_used", h.dt);  // synthetic files (tests, benchmarks): none
+  f.scalar_attr("/", "n_disks", std::int64_t(h.radius.size()));
+}
+
+void create_h5md(h5::File& f) {
+  group(f, "h5md", Doc{kNone, "H5MD metadata: the version of the H5MD specification followed."});
+  f.attr("h5md", "version", std::vector<std::int32_t>{1, 1});
+  group(f, "h5md/author", Doc{kNone, "H5MD metadata: who wrote the file."});
+  f.attr("h5md/author", "name", std::string("wetsim user"));
+  group(f, "h5md/creator", Doc{kNone, "H5MD metadata: the program that wrote the file."});
+  f.attr("h5md/creator", "name", std::string("wetsim"));
+  f.attr("h5md/creator", "version", std::string("0.1"));
+}
+
+void create_particles(h5::File& f, const RunFileHeader& h) {
+  const hsize_t n = h.radius.size();
+  group(f, "particles", Doc{kMembers, "H5MD particles: the disks, in one group (all)."});
+  group(f, kParticles,
+        Doc{kMembers,
+            "Every disk: the box, per-disk constants by id, and the snapshot frames as H5MD "
+            "time-dependent elements."});
+  group(f, kParticles + "box", Doc{kMembers, "The periodic square box (H5MD box)."});
+  f.attr(kParticles + "box", "dimension", std::vector<std::int32_t>{2});
+  f.attr(kParticles + "box", "boundary", {"periodic", "periodic"}, false);
+  fixed(f, kParticles + "box/edges", std::vector<double>{h.L, h.L}, 2,
+        Doc{kLength, "Side lengths (L, L) of the box."});
+  fixed(f, kParticles + "radius", h.radius, n, Doc{kLength, "Radius of each disk, by id."});
+  fixed(f, kParticles + "species", h.species, n,
+        Doc{kOne, "Species of each disk, by id.", species_codes});
+  std::vector<std::int32_t> ids(n);
+  for (hsize_t i = 0; i < n; ++i) ids[i] = std::int32_t(i);
+  fixed(f, kParticles + "id", ids, n, Doc{kOne, "Id of each disk (its index in every frame)."});
+  frame_elements([&](const char* e, auto m, const Doc& d) {
+    const std::string g = kParticles + e;
+    group(f, g, d);
+    extendible<std::int64_t>(f, g + "/step", {}, 64, kFrameStep);
+    extendible<double>(f, g + "/time", {}, 64, kFrameTime);
+    extendible<typename member_t<decltype(m)>::value_type>(f, g + "/value", {n, 2}, 1, d);
+  });
+}
+
+void create_connectivity(h5::File& f) {
+  group(f, "connectivity", Doc{kMembers, "H5MD connectivity: the liquid bridges."});
+  group(f, "connectivity/bridges",
+        Doc{kMembers,
+            "Liquid bridges of every snapshot frame, as pairs of particle ids (lower id first, "
+            "sorted). value holds the pairs of all frames one after the other; frame f's pairs are "
+            "rows offset[f] to offset[f+1] (exclusive) of value. step and time are those of the "
+            "frames."});
+  extendible<std::int32_t>(
+      f, kBridges + "value", {2}, 1024,
+      Doc{kOne, "Bridged pairs of particle ids, all frames one after the other."});
+  extendible<std::int64_t>(
+      f, kBridges + "offset", {}, 64,
+      Doc{kOne, "Frame f's pairs are rows offset[f] to offset[f+1] of value."});
+  f.append(kBridges + "offset", std::vector<std::int64_t>{0}, 1);
+  extendible<std::int64_t>(f, kBridges + "step", {}, 64, kFrameStep);
+  extendible<double>(f, kBridges + "time", {}, 64, kFrameTime);
+}
+
+void create_observables(h5::File& f, const RunFileHeader& h) {
+  const hsize_t bins = h.bin_centres.size();
+  group(f, "observables", Doc{kMembers, "Measurements during the forcing."});
+  group(f, kSeries, Doc{kMembers, "One row every output.series_every tau of the forcing."});
+  series_columns([&](const char* c, auto m, const Doc& d) {
+    extendible<member_t<decltype(m)>>(f, kSeries + c, {}, 1024, d);
+  });
+  group(f, kSteps, Doc{kMembers, "One row per forcing step: its averages and verdict."});
+  step_columns([&](const char* c, auto m, const Doc& d) {
+    extendible<member_t<decltype(m)>>(f, kSteps + c, {}, 64, d);
+  });
+  group(
+      f, kProfiles,
+      Doc{kMembers,
+          "Column-bin profiles, one row per forcing step, one column per bin (bins cut along x)."});
+  fixed(f, kProfiles + "x", h.bin_centres, bins, Doc{kLength, "x of each column bin's centre."});
+  profile_columns([&](const char* c, auto, const Doc& d) {
+    extendible<double>(f, kProfiles + c, {bins}, 64, d);
+  });
+}
+
 }  // namespace
 
 void h5_create_run_file(const std::string& path, const RunFileHeader& h) {
   h5::quiet();
-  const hsize_t n = h.radius.size(), bins = h.bin_centres.size();
-  if (h.species.size() != n)
-    fail(path, fmt::format("{} species for {} radii", h.species.size(), n));
+  if (h.species.size() != h.radius.size())
+    fail(path, fmt::format("{} species for {} radii", h.species.size(), h.radius.size()));
   h5::TmpGuard guard{path + ".tmp"};
   h5::File f(path, guard.tmp, h5::File::Mode::kCreate);
-  f.attr("/", "spec", h.spec_json);
-  f.attr("/", "creator", std::string("wetsim"));
-  f.group("h5md");
-  f.attr("h5md", "version", std::vector<std::int32_t>{1, 1});
-  f.group("h5md/author");
-  f.attr("h5md/author", "name", std::string("wetsim user"));
-  f.group("h5md/creator");
-  f.attr("h5md/creator", "name", std::string("wetsim"));
-  f.attr("h5md/creator", "version", std::string("0.1"));
-  f.group(kParticles + "box");
-  f.attr(kParticles + "box", "dimension", std::vector<std::int32_t>{2});
-  f.attr(kParticles + "box", "boundary", {"periodic", "periodic"}, false);
-  f.fixed(kParticles + "box/edges", std::vector<double>{h.L, h.L}, {2});
-  f.fixed(kParticles + "radius", h.radius, {n});
-  f.fixed(kParticles + "species", h.species, {n});
-  std::vector<std::int32_t> ids(n);
-  for (hsize_t i = 0; i < n; ++i) ids[i] = std::int32_t(i);
-  f.fixed(kParticles + "id", ids, {n});
-  frame_elements([&](const char* e, auto m) {
-    f.extendible<std::int64_t>(kParticles + e + "/step", {}, 64);
-    f.extendible<double>(kParticles + e + "/time", {}, 64);
-    f.extendible<typename member_t<decltype(m)>::value_type>(kParticles + e + "/value", {n, 2}, 1);
-  });
-  f.group("connectivity/bridges");
-  f.attr("connectivity/bridges", "description",
-         std::string("Liquid bridges of every snapshot frame, as pairs of particle ids (lower id "
-                     "first, sorted). value holds the pairs of all frames one after the other; "
-                     "frame f's pairs are rows offset[f] to offset[f+1] (exclusive) of value. "
-                     "step and time are those of the frames."));
-  f.extendible<std::int32_t>(kBridges + "value", {2}, 1024);
-  f.extendible<std::int64_t>(kBridges + "offset", {}, 64);
-  f.append(kBridges + "offset", std::vector<std::int64_t>{0}, 1);
-  f.extendible<std::int64_t>(kBridges + "step", {}, 64);
-  f.extendible<double>(kBridges + "time", {}, 64);
-  series_columns(
-      [&](const char* c, auto m) { f.extendible<member_t<decltype(m)>>(kSeries + c, {}, 1024); });
-  step_columns(
-      [&](const char* c, auto m) { f.extendible<member_t<decltype(m)>>(kSteps + c, {}, 64); });
-  f.fixed(kProfiles + "x", h.bin_centres, {bins});
-  profile_columns([&](const char* c, auto) { f.extendible<double>(kProfiles + c, {bins}, 64); });
+  create_root(f, h);
+  create_h5md(f);
+  create_particles(f, h);
+  create_connectivity(f);
+  create_observables(f, h);
   f.close();
   h5::commit(path, guard.tmp);
   guard.keep = true;
@@ -205,13 +363,13 @@ RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const Row
     const Held h = held(f);
     expect_counts(h);
     for (const StepRow& s : rows.steps)
-      profile_columns([&](const char* c, auto m) {
+      profile_columns([&](const char* c, auto m, const Doc&) {
         if ((s.*m).size() != h.bins)
           fail(path,
                fmt::format("step profile {} has {} bins, the file {}", c, (s.*m).size(), h.bins));
       });
     for (const SnapshotFrame& fr : rows.snapshots) {
-      frame_elements([&](const char* e, auto m) {
+      frame_elements([&](const char* e, auto m, const Doc&) {
         if ((fr.*m).size() != 2 * h.n)
           fail(path, fmt::format("snapshot {} of step {} holds {} values for {} particles", e,
                                  fr.step, (fr.*m).size(), h.n));
@@ -223,19 +381,19 @@ RowCounts h5_append(const std::string& path, const OutputBuffer& rows, const Row
           fail(path,
                fmt::format("snapshot of step {}: bridge to particle {} of {}", fr.step, id, h.n));
     }
-    series_columns([&](const char* c, auto m) {
+    series_columns([&](const char* c, auto m, const Doc&) {
       f.append(kSeries + c, gather(rows.series, m), rows.series.size());
     });
-    step_columns([&](const char* c, auto m) {
+    step_columns([&](const char* c, auto m, const Doc&) {
       f.append(kSteps + c, gather(rows.steps, m), rows.steps.size());
     });
-    profile_columns([&](const char* c, auto m) {
+    profile_columns([&](const char* c, auto m, const Doc&) {
       f.append(kProfiles + c, gather(rows.steps, m), rows.steps.size());
     });
     const hsize_t frames = rows.snapshots.size();
     const auto step = gather(rows.snapshots, &SnapshotFrame::step);
     const auto time = gather(rows.snapshots, &SnapshotFrame::time);
-    frame_elements([&](const char* e, auto m) {
+    frame_elements([&](const char* e, auto m, const Doc&) {
       f.append(kParticles + e + "/step", step, frames);
       f.append(kParticles + e + "/time", time, frames);
       f.append(kParticles + e + "/value", gather(rows.snapshots, m), frames);
@@ -273,10 +431,10 @@ void check_cut(const std::string& path, const RowCounts& have, const RowCounts& 
 // has seen them (a check of the offsets' length then speaks before the read can fail).
 template <class F>
 void row_datasets(const h5::File& f, const RowCounts& c, F&& fn) {
-  series_columns([&](const char* col, auto) { fn(kSeries + col, c.series, "series"); });
-  step_columns([&](const char* col, auto) { fn(kSteps + col, c.steps, "step"); });
-  profile_columns([&](const char* col, auto) { fn(kProfiles + col, c.steps, "step"); });
-  frame_elements([&](const char* e, auto) {
+  series_columns([&](const char* col, auto, const Doc&) { fn(kSeries + col, c.series, "series"); });
+  step_columns([&](const char* col, auto, const Doc&) { fn(kSteps + col, c.steps, "step"); });
+  profile_columns([&](const char* col, auto, const Doc&) { fn(kProfiles + col, c.steps, "step"); });
+  frame_elements([&](const char* e, auto, const Doc&) {
     for (const char* col : {"/step", "/time", "/value"})
       fn(kParticles + e + col, c.snapshots, "snapshot");
   });
@@ -340,16 +498,35 @@ RowCounts h5_verify(const std::string& path) {
   };
   for (const char* fixed : {"box/edges", "radius", "species", "id"}) read(kParticles + fixed);
   read(kProfiles + "x");
-  series_columns([&](const char* c, auto) { read(kSeries + c); });
-  step_columns([&](const char* c, auto) { read(kSteps + c); });
-  profile_columns([&](const char* c, auto) { read(kProfiles + c); });
-  frame_elements([&](const char* e, auto) {
+  series_columns([&](const char* c, auto, const Doc&) { read(kSeries + c); });
+  step_columns([&](const char* c, auto, const Doc&) { read(kSteps + c); });
+  profile_columns([&](const char* c, auto, const Doc&) { read(kProfiles + c); });
+  frame_elements([&](const char* e, auto, const Doc&) {
     for (const char* c : {"/step", "/time", "/value"}) read(kParticles + e + c);
   });
   for (const char* c : {"value", "offset", "step", "time"}) read(kBridges + c);
   (void)f.read_attr("/", "spec");
   f.close();
   return h.counts;
+}
+
+RunTable h5_read_table(const std::string& path, bool steps) {
+  h5::quiet();
+  h5::File f(path, path, h5::File::Mode::kRead);
+  (void)held(f);  // every column of the table holds the same number of rows
+  RunTable t;
+  const auto column = [&](const std::string& group, const char* name, const Doc& d) {
+    t.names.push_back(name);
+    t.units.push_back(d.unit);
+    t.columns.push_back(f.read_all<double>(group + name));
+  };
+  if (steps) {
+    step_columns([&](const char* c, auto, const Doc& d) { column(kSteps, c, d); });
+  } else {
+    series_columns([&](const char* c, auto, const Doc& d) { column(kSeries, c, d); });
+  }
+  f.close();
+  return t;
 }
 
 RowCounts h5_counts(const std::string& path) {

@@ -6,6 +6,9 @@
 // to the checkpoint's counts, so the file then holds exactly the rows an uninterrupted run
 // would hold. An append costs the rows it writes, not the file's length. Files written before
 // this scheme (the older HDF5 format) are still changed by copy and rename.
+// Self-description: every group and dataset carries `unit` and `description` attributes,
+// integer codes a `codes` attribute, the root `dt_used` and `n_disks` (h5_run_file.cpp, where
+// each dataset is declared). Nothing here reads them, so files written before them resume.
 #pragma once
 
 #include <cstdint>
@@ -41,6 +44,15 @@ RowCounts h5_verify(const std::string& path);
 
 // Reads the counts actually present.
 RowCounts h5_counts(const std::string& path);
+
+// One table of run.h5 as columns: the time series (one row per output.series_every) or the
+// forcing steps (one row per step), each column with its name and unit as the file
+// describes it, for `wetsim series`.
+struct RunTable {
+  std::vector<std::string> names, units;
+  std::vector<std::vector<double>> columns;  // columns[c][row]
+};
+RunTable h5_read_table(const std::string& path, bool steps);
 
 StoredSnapshot h5_read_snapshot(const std::string& path, std::int64_t frame /* -1 = last */);
 

@@ -153,6 +153,12 @@ void File::attr(const std::string& obj, const char* name, const std::vector<std:
   write_attr(*this, file_, obj, name, t, t, s, p.data());
 }
 
+void File::scalar_attr_raw(const std::string& obj, const char* name, hid_t ftype, hid_t mtype,
+                           const void* v) {
+  Id s(check(H5Screate(H5S_SCALAR), "cannot create dataspace"), H5Sclose);
+  write_attr(*this, file_, obj, name, ftype, mtype, s, v);
+}
+
 void File::delete_attr(const std::string& obj, const char* name) {
   check(H5Adelete_by_name(file_, obj.c_str(), name, H5P_DEFAULT),
         fmt::format("cannot delete attribute {} of {}", name, obj));

@@ -86,6 +86,15 @@ class File {
   void attr(const std::string& obj, const char* name, const std::string& v) {
     attr(obj, name, std::vector<std::string>{v}, true);
   }
+  template <class T>  // a scalar number (double, int32, int64)
+  void scalar_attr(const std::string& obj, const char* name, T v) {
+    scalar_attr_raw(obj, name, file_type<T>(), mem_type<T>(), &v);
+  }
+  // The `unit` and `description` string attributes that make an object self-describing.
+  void describe(const std::string& obj, const std::string& unit, const std::string& description) {
+    attr(obj, "unit", unit);
+    attr(obj, "description", description);
+  }
   std::string read_attr(const std::string& obj, const char* name) const;
   void delete_attr(const std::string& obj, const char* name);
 
@@ -126,6 +135,8 @@ class File {
   Id space(const std::vector<hsize_t>& dims) const;
   Id vlen_string() const;
   Id dopen(const std::string& name) const;
+  void scalar_attr_raw(const std::string& obj, const char* name, hid_t ftype, hid_t mtype,
+                       const void* v);
   std::vector<hsize_t> checked_dims(const std::string& name, hsize_t start, hsize_t rows) const;
   static hsize_t row_size(const std::vector<hsize_t>& dims);
   void fixed_raw(const std::string& name, hid_t ftype, hid_t mtype,

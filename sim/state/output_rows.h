@@ -76,6 +76,7 @@ struct RunFileHeader {  // written once at creation; time independent
   std::vector<std::int32_t> species;  // by id: 0 small, 1 large
   std::vector<double> bin_centres;    // x of each column bin
   std::string spec_json;              // canonical spec, stored as an attribute
+  double dt = 0;                      // the time step the run takes (tau); 0: not a run's file
 };
 
 // For starting a run from another run's snapshot (preparation protocol "snapshot").
