@@ -172,4 +172,24 @@ inline ResultDocument read_result(nlohmann::json j, const std::string& where) {
   return d;
 }
 
+// What a run found, in the physicist's terms, for wetsim's last line, inspect and the driver's
+// log: "arrested at F_e = 0.0085, <Delta v_y> = 0.0012, after 340 tau", "F_s = 0.00875 in
+// [0.0085, 0.009]", or why it failed.
+inline std::string describe_outcome(const ResultDocument& d) {
+  if (d.status == kStatusFailed)
+    return fmt::format("failed (exit {}): {}", d.exit_code.value_or(0), d.error.value_or("?"));
+  std::string s = d.outcome.value_or("?");
+  if (!d.steps.empty() && d.steps.back().kind == "fixed") {
+    const StepRecord& st = d.steps.back();
+    s += fmt::format(" at F_e = {:.6g}", st.F_e);
+    if (st.dvy) s += fmt::format(", <Delta v_y> = {:.3g}", *st.dvy);
+    if (st.arrest_time) s += fmt::format(", after {:.4g} tau", *st.arrest_time);
+  }
+  for (const auto& [name, c] :
+       {std::pair{"F_s", d.critical.F_s}, std::pair{"F_f", d.critical.F_f}}) {
+    if (c) s += fmt::format(", {} = {:.6g} in [{:.6g}, {:.6g}]", name, c->estimate, c->low, c->high);
+  }
+  return s;
+}
+
 }  // namespace wetcontract

@@ -5,6 +5,7 @@
 //   wetsim spec SPEC.json | --batch    canonical spec, hash (the run id), disks, planned steps
 //   wetsim spec --schema               the JSON Schema of a spec
 //   wetsim formats                     the JSON Schemas of the run-folder documents
+//   wetsim series DIR [--steps]        the time series (or forcing steps) as CSV
 //   wetsim bench                       particle-steps per second
 //   wetsim bench checkpoint            checkpoint write time against run.h5 size
 //   wetsim bench floor                 the pair law's arithmetic alone, per pair and lane group
@@ -32,6 +33,7 @@
 #include "tools/checkpoint_bench.h"
 #include "tools/document_schemas.h"
 #include "tools/inspect.h"
+#include "tools/series_command.h"
 #include "tools/spec_command.h"
 
 int main(int argc, char** argv) {
@@ -79,6 +81,13 @@ int main(int argc, char** argv) {
   spec->add_flag("--schema", schema,
                  "print the JSON Schema (draft 2020-12) of a spec: every key with its type, range, "
                  "default, unit and meaning");
+
+  auto* series = app.add_subcommand(
+      "series", "a run's time series (or --steps: its forcing steps) as CSV, units on a comment line");
+  std::string series_path;
+  bool series_steps = false;
+  series->add_option("path", series_path, "run folder or run.h5")->required();
+  series->add_flag("--steps", series_steps, "the forcing steps instead of the time series");
 
   auto* formats = app.add_subcommand(
       "formats",
@@ -168,6 +177,7 @@ int main(int argc, char** argv) {
       return run_new(spec_path, out_dir, ropt);
     }
     if (*insp) return inspect(insp_path, insp_partial);
+    if (*series) return print_series(series_path, series_steps, std::cout);
     if (*formats) {
       std::cout << wetsim::document_schemas().dump(2) << std::endl;
       if (std::cout) return kExitOk;

@@ -9,6 +9,7 @@
 //   wetsweep schema                            the JSON Schema of a study definition
 //   wetsweep collapse STUDY... [--csv|--json] the data collapse and the fits of B (Eq. 15)
 //   wetsweep plot STUDY... [--out DIR]        figures (PNG + CSV), each file named
+//   wetsweep series RUN [--steps]             a run's time series (or steps) as CSV
 //   wetsweep studies [--json]                 the store's studies with their runs per state
 //   wetsweep forget STUDY [--delete-runs]     remove a study (and its run folders)
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
@@ -33,6 +34,7 @@
 #include "driver/store_access.h"
 #include "report/estimate_command.h"
 #include "report/reports.h"
+#include "report/run_series.h"
 #include "report/studies_list.h"
 #include "report/verify.h"
 #include "run_store.h"
@@ -136,6 +138,10 @@ int main(int argc, char** argv) {
   bool trials_csv = false;
   results_cmd->add_flag("--trials", trials_csv,
                         "CSV of the protocol-I trials, one per row (for wetsweep estimate)");
+  bool runs_table = false;
+  results_cmd->add_flag("--runs-table", runs_table,
+                        "one row per run (point, seed, outcome, forces, realised phi, dt, "
+                        "attempts, wall time): CSV, or JSON with --json; for pandas");
   auto* estimate_cmd = app.add_subcommand(
       "estimate", "the threshold model of F_s over trials files (results --trials), pooled");
   std::vector<std::string> trials_files;
@@ -146,6 +152,13 @@ int main(int argc, char** argv) {
   collapse_cmd->add_option("studies", collapse_studies, "studies to pool")->required();
   collapse_cmd->add_flag("--csv", csv, "CSV of the points");
   collapse_cmd->add_flag("--json", as_json, "JSON of the points and fits");
+  auto* series_cmd =
+      app.add_subcommand("series", "a run's time series (or --steps: its forcing steps) as CSV");
+  std::string series_run;
+  bool series_steps = false;
+  series_cmd->add_option("run", series_run, "run id, or its first digits (as status prints them)")
+      ->required();
+  series_cmd->add_flag("--steps", series_steps, "the forcing steps instead of the time series");
   auto* studies_cmd = app.add_subcommand("studies", "the store's studies, with their runs per state");
   studies_cmd->add_flag("--json", as_json, "JSON, one object per study");
   auto* forget_cmd = app.add_subcommand(
@@ -168,7 +181,7 @@ int main(int argc, char** argv) {
       "the figure script (default: the installed one, else studies/figures.py of the "
       "source tree wetsweep was built from)");
   for (auto* sub : {launch_cmd, resume_cmd, sync_cmd, verify_cmd, status_cmd, results_cmd,
-                    estimate_cmd, collapse_cmd, plot_cmd, studies_cmd, forget_cmd}) {
+                    estimate_cmd, collapse_cmd, plot_cmd, studies_cmd, forget_cmd, series_cmd}) {
     sub->fallthrough();
   }
 
@@ -220,6 +233,10 @@ int main(int argc, char** argv) {
                                     find_wetsim(opt.wetsim), std::cout));
     }
     if (*studies_cmd) return printed(print_studies(opt.db, as_json, std::cout));
+    if (*series_cmd) {
+      return printed(print_run_series(opt.db, series_run, series_steps, find_wetsim(opt.wetsim),
+                                      std::cout));
+    }
     if (*forget_cmd) return printed(forget(forget_name, delete_runs, opt, std::cout));
     if (*schema_cmd) {
       std::cout << study_schema().dump(2) << "\n";
@@ -231,7 +248,8 @@ int main(int argc, char** argv) {
     }
     if (*results_cmd) {
       return printed(print_results(opt.db, study_name,
-                                   trials_csv ? Format::kTrials
+                                   runs_table ? (as_json ? Format::kRunsJson : Format::kRunsCsv)
+                                   : trials_csv ? Format::kTrials
                                    : as_json  ? Format::kJson
                                               : (csv ? Format::kCsv : Format::kTable),
                                    find_wetsim(opt.wetsim), std::cout, std::cerr));

@@ -37,12 +37,12 @@ void expect_refused(const char* spec, const std::string& fragment) {
 
 TEST(SpecJsonErrors, UnknownKeys) {
   EXPECT_EQ(error_of(json::parse(R"({"modle": {}})")),
-            "spec: modle: unknown key (allowed: spec_version, model, numerics, guards, "
+            "spec: modle: unknown key; did you mean model? (allowed: spec_version, model, numerics, guards, "
             "preparation, forcing, output, checkpoint, $schema)");
   EXPECT_EQ(error_of(json::parse(R"({"$schema": 3})")),
             "spec: $schema: wrong type (got 3; allowed: a string (the schema's path or URI))");
   EXPECT_EQ(error_of(json::parse(R"({"numerics": {"skni": 0.3}})")),
-            "spec: numerics.skni: unknown key (allowed: integrator, dt, skin, check_neighbours, "
+            "spec: numerics.skni: unknown key; did you mean skin? (allowed: integrator, dt, skin, check_neighbours, "
             "threads, bridge_events, pair_kernel)");
   EXPECT_NE(error_of(json::parse(R"({"model": {"Phi": 0.7}})")).find("spec: model.Phi: unknown"),
             std::string::npos);

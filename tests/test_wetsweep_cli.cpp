@@ -301,11 +301,10 @@ TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
   // A worker signalled before its first step checkpoints at step 0, which is right; but the
   // runs that had been going must show where their checkpoint stands.
   bool some_progress = false;
-  for (std::size_t at = st.output.find("interrupted attempts 1 checkpoint at step ");
-       at != std::string::npos;
-       at = st.output.find("interrupted attempts 1 checkpoint at step ", at + 1)) {
-    const std::size_t num = at + std::string("interrupted attempts 1 checkpoint at step ").size();
-    some_progress = some_progress || std::stoll(st.output.substr(num)) > 0;
+  const std::string marker = "interrupted, attempts 1, checkpoint at step ";
+  for (std::size_t at = st.output.find(marker); at != std::string::npos;
+       at = st.output.find(marker, at + 1)) {
+    some_progress = some_progress || std::stoll(st.output.substr(at + marker.size())) > 0;
   }
   EXPECT_TRUE(some_progress) << "no interrupted run with its checkpoint step: " << st.output;
   const Outcome go = sh(kSweep + " --db " + db(dir) + " resume");

@@ -12,6 +12,7 @@
 
 #include "contract/exit_codes.h"
 #include "contract/progress_document.h"
+#include "contract/result_document.h"
 #include "contract/run_folder_files.h"
 #include "engine/engine.h"
 #include "io/checkpoint.h"
@@ -161,8 +162,13 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
     write_file_atomically(p.result, failure_json(e, hash_hex, err.what(), kExitUnstable).dump(2));
     return kExitUnstable;
   }
-  write_file_atomically(p.result, result_json(e, hash_hex).dump(2));
-  if (!opt.quiet) std::cerr << fmt::format("wetsim: finished; {}\n", p.result);
+  const nlohmann::json result = result_json(e, hash_hex);
+  write_file_atomically(p.result, result.dump(2));
+  if (!opt.quiet) {
+    std::cerr << fmt::format("wetsim: finished: {}; {}\n",
+                             wetcontract::describe_outcome(wetcontract::read_result(result, p.result)),
+                             p.result);
+  }
   return kExitOk;
 }
 

@@ -70,23 +70,6 @@ bool show_h5(const std::string& path) {
   }
 }
 
-// The result's verdict in the physicist's terms: the outcome and the critical forces.
-std::string result_summary(const ResultDocument& d) {
-  if (d.status == kStatusFailed)
-    return fmt::format("failed (exit {}): {}", d.exit_code.value_or(0), d.error.value_or("?"));
-  std::string s = fmt::format("done, outcome {}", d.outcome.value_or("?"));
-  for (const auto& [name, c] : {std::pair{"F_s", d.critical.F_s}, std::pair{"F_f", d.critical.F_f}}) {
-    if (c) s += fmt::format(", {} = {:.6g} in [{:.6g}, {:.6g}]", name, c->estimate, c->low, c->high);
-  }
-  if (!d.steps.empty() && d.steps.back().kind == "fixed") {
-    const StepRecord& st = d.steps.back();
-    s += fmt::format(" at F_e = {:.6g}", st.F_e);
-    if (st.dvy) s += fmt::format(", <Delta v_y> = {:.4g}", *st.dvy);
-    if (st.arrest_time) s += fmt::format(", arrested after {:.4g} tau", *st.arrest_time);
-  }
-  return s;
-}
-
 // result.json: its checksum (a file without one does not verify), its members, and that it is
 // the result of the folder's spec.
 bool show_result(const fs::path& file, const std::string& run_id) {
@@ -102,7 +85,8 @@ bool show_result(const fs::path& file, const std::string& run_id) {
                                file.string(), d.spec_hash, run_id);
       return false;
     }
-    std::cout << fmt::format("{}: OK (checksum verified): {}\n", file.string(), result_summary(d));
+    std::cout << fmt::format("{}: OK (checksum verified): {}, outcome {}\n", file.string(),
+                             d.status, describe_outcome(d));
     return true;
   } catch (const std::exception& e) {
     std::cout << file.string() << ": unreadable: " << e.what() << "\n";

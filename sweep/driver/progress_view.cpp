@@ -8,6 +8,7 @@
 #include "contract/progress_document.h"
 #include "contract/run_folder_files.h"
 #include "driver/ingest.h"
+#include "driver/run_label.h"
 
 namespace wetsweep {
 
@@ -28,10 +29,21 @@ std::optional<RunProgress> read_progress(const fs::path& dir) {
                      : 0.0;
     p.age_seconds = now_unix() - d.updated;
     p.step = static_cast<std::int64_t>(d.step);
+    p.forcing = d.phase >= 3;  // forcing, done (sim/state/state.h: Phase)
+    p.F_e = d.F_e;
+    p.forcing_step = d.forcing_step;
+    p.forcing_steps = d.forcing_steps;
     return p;
   } catch (const std::exception&) {
     return std::nullopt;  // being replaced right now: next time
   }
+}
+
+std::string progress_label(const RunProgress& p) {
+  if (!p.forcing) return "preparing";
+  return fmt::format("F_e = {:.6g}, forcing step {}/{}, t = {:.0f} tau", p.F_e,
+                     std::min(p.forcing_step + 1, p.forcing_steps), p.forcing_steps,
+                     p.forcing_time);
 }
 
 std::string format_duration(double s) {
@@ -55,11 +67,10 @@ std::string ProgressView::summary(const wetstore::Store& store,
   for (const auto& [id, r] : running) {
     const auto p = read_progress(root / r.run_id);
     if (!p) {
-      s += fmt::format(" | {} preparing", r.run_id.substr(0, 8));
+      s += fmt::format(" | {}: starting", run_label(r));
       continue;
     }
-    s += fmt::format(" | {} {:.0f}% t={:.0f} {:.2g} p-steps/s ETA<{}", r.run_id.substr(0, 8),
-                     100 * p->fraction, p->forcing_time, p->particle_steps_per_second,
+    s += fmt::format(" | {}: {}, ETA<{}", run_label(r), progress_label(*p),
                      format_duration(p->eta_seconds_at_most));
   }
   return s;

@@ -25,7 +25,12 @@ struct RunProgress {  // a worker's progress.json
   double fraction = 0;  // step / planned steps
   double age_seconds = 0;
   std::int64_t step = 0;  // at the latest update (always written at a checkpoint)
+  bool forcing = false;   // past the preparation
+  double F_e = 0;
+  std::int64_t forcing_step = 0, forcing_steps = 0;
 };
+// "preparing" or "F_e = 0.0085, forcing step 8/16, t = 340 tau".
+std::string progress_label(const RunProgress& p);
 std::optional<RunProgress> read_progress(const std::filesystem::path& dir);
 std::string format_duration(double seconds);
 

@@ -20,6 +20,7 @@
 #include "driver/ingest.h"
 #include "driver/orphans.h"
 #include "driver/progress_view.h"
+#include "driver/run_label.h"
 #include "study/spec_oracle.h"
 
 namespace wetsweep {
@@ -257,9 +258,7 @@ class Session {
     return q;
   }
 
-  static std::string describe(const RunRecord& r) {
-    return fmt::format("{} {}", r.run_id, r.point_json);
-  }
+  static std::string describe(const RunRecord& r) { return run_label(r); }
 
   // Books a worker's end; returns the run if it should be started again.
   std::optional<RunRecord> finished(const RunRecord& r, const WorkerEnd& e, bool stopping,
@@ -292,7 +291,9 @@ class Session {
     if (!e.cluster_end.empty()) return ended_by_cluster(r, e, checkpoint_step(dir), view);
     if (!e.signaled && e.code == kExitOk) {
       ingest(store_, r, dir);
-      view.log(fmt::format("wetsweep: finished {}", describe(r)));
+      const auto result = store_.result(r.run_id);
+      const std::string found = result ? outcome_label(*result) : "";
+      view.log(fmt::format("wetsweep: finished {}{}", describe(r), found.empty() ? "" : ": " + found));
       return std::nullopt;
     }
     const std::int64_t step = checkpoint_step(dir);

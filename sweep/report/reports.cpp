@@ -8,6 +8,7 @@
 
 #include "driver/executor.h"
 #include "driver/progress_view.h"
+#include "driver/run_label.h"
 #include "driver/slurm_queue.h"
 #include "driver/store_access.h"
 #include "report/eq15.h"
@@ -75,9 +76,10 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
                        backend == "local" ? "" : " (on " + backend + ")");
     for (const auto& r : store->runs(id)) {
       if (r.state == RunState::kDone) continue;
-      std::string line = fmt::format("  {} {:<11} attempts {} checkpoint at step {} {}", r.run_id,
-                                     wetstore::to_string(r.state), r.attempts,
-                                     r.last_checkpoint_step, r.point_json);
+      std::string line = fmt::format("  {} {}, attempts {}", run_label(r),
+                                     wetstore::to_string(r.state), r.attempts);
+      if (r.state != RunState::kPending)
+        line += fmt::format(", checkpoint at step {}", r.last_checkpoint_step);
       if (r.state == RunState::kRunning && !r.job.empty()) {
         if (queue && queue->contains(r.job)) {
           line += fmt::format("  job {} {}", r.job, queue->at(r.job).state);
@@ -88,11 +90,12 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
         }
       }
       if (const auto p = read_progress(root / r.run_id)) {
-        line += fmt::format("  t = {:.0f} tau, {:.0f}% of planned steps, {:.3g} particle-steps/s",
-                            p->forcing_time, 100 * p->fraction, p->particle_steps_per_second);
-        if (r.state == RunState::kRunning) {
-          line += fmt::format(", ETA at most {}", format_duration(p->eta_seconds_at_most));
-        }
+        line += fmt::format(": {}, {:.3g} particle-steps/s", progress_label(*p),
+                            p->particle_steps_per_second);
+        // What is left of the planned steps at the speed it last ran (an upper bound: an early
+        // stop or a ramp that stops at its transition ends sooner).
+        line += fmt::format(", at most {} {}", format_duration(p->eta_seconds_at_most),
+                            r.state == RunState::kRunning ? "to go" : "of work left");
       }
       if (!r.error.empty()) line += "\n      " + r.error.substr(0, 300);
       out << line << "\n";
@@ -106,10 +109,14 @@ int print_results(const std::string& db, const std::string& study, Format format
   auto store = open_existing(db);
   const std::int64_t id = study_or_throw(*store, study);
   const ResultsView view = gather_results(*store, id, study, reported_points(*store, id, wetsim));
-  if (format == Format::kCsv || format == Format::kTrials) {
+  if (format == Format::kCsv || format == Format::kTrials || format == Format::kRunsCsv) {
     print_withheld(study, view.withheld, err);  // the CSV stays clean
   }
   switch (format) {
+    case Format::kRunsCsv:
+    case Format::kRunsJson:
+      print_run_rows(view, format == Format::kRunsJson, out);
+      break;
     case Format::kTrials:
       print_trials_csv(*store, id, view.withheld, out);
       break;

@@ -15,7 +15,8 @@
 
 namespace wetsweep {
 
-enum class Format { kTable, kCsv, kJson, kTrials };  // kTrials: results --trials
+// kTrials: results --trials; kRunsCsv, kRunsJson: results --runs-table [--json].
+enum class Format { kTable, kCsv, kJson, kTrials, kRunsCsv, kRunsJson };
 
 int print_status(const std::string& db, const std::optional<std::string>& study, std::ostream& out);
 // `wetsweep collapse STUDY...`: the state points of the studies, y = F_s L/(8 eps) against

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <map>
 
+#include "driver/run_label.h"
 #include "report/eq15.h"
 #include "report/results_view.h"
 #include "report/threshold_report.h"
@@ -67,7 +69,10 @@ void print_chains_table(const ResultsView& v, std::ostream& out) {
 
 void print_runs_table(const ResultsView& v, std::ostream& out) {
   out << fmt::format("runs ({}):\n", v.runs_json.size());
-  for (const auto& r : v.runs_json) {
+  std::map<std::string, const RunRow*> row_of;
+  for (const RunRow& row : v.rows) row_of[row.run.run_id] = &row;
+  for (const json& r : v.runs_json) {
+    const RunRow& row = *row_of.at(r["run_id"].get<std::string>());
     std::string role;
     if (r.contains("trial_F_e")) {
       role = fmt::format(" trial F_e {} {}", num(r["trial_F_e"].get<double>()),
@@ -78,10 +83,10 @@ void print_runs_table(const ResultsView& v, std::ostream& out) {
           fmt::format(" branch {} of {}", r["branch"].get<int>(), r["parent"].get<std::string>());
     }
     out << fmt::format(
-        "  {} seed {:<3} {:<11} attempts {} F_s {} F_f {}{} {}{}{}\n",
-        r["run_id"].get<std::string>(), r["seed"].dump(), r["state"].get<std::string>(),
-        r["attempts"].get<int>(), r.contains("F_s") ? num(r["F_s"].get<double>()) : "-",
-        r.contains("F_f") ? num(r["F_f"].get<double>()) : "-", role, r["point"].dump(),
+        "  {} {:<11} attempts {} {} F_s {} F_f {}{}{}{}\n", run_label(row.run),
+        r["state"].get<std::string>(), r["attempts"].get<int>(), row.outcome.value_or("-"),
+        r.contains("F_s") ? num(r["F_s"].get<double>()) : "-",
+        r.contains("F_f") ? num(r["F_f"].get<double>()) : "-", role,
         r.contains("error") ? "  error: " + r["error"].get<std::string>().substr(0, 120) : "",
         r.contains("withheld") ? "  WITHHELD: " + r["withheld"].get<std::string>() : "");
   }
@@ -96,26 +101,73 @@ void print_results_json(const ResultsView& v, std::ostream& out) {
   out << all.dump(2) << "\n";
 }
 
+// A CSV cell of a JSON value: numbers with the twelve digits they carry (run_rows.cpp), text
+// as it is, "" for none.
+std::string csv_cell(const json& obj, const char* key) {
+  if (!obj.contains(key) || obj[key].is_null()) return "";
+  const json& v = obj[key];
+  if (v.is_number_float()) return fmt::format("{:.12g}", v.get<double>());
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
 void print_results_csv(const ResultsView& v, std::ostream& out) {
   out << "phi,epsilon,L,n_Fs,Fs_mean,Fs_se,Fs_L_over_8eps,Fs_eq15,n_Ff,Ff_mean,Ff_se,"
          "Fs_model,Fs_model_low,Fs_model_high,sigma,sigma_low,sigma_high,seeds,trials,T_max,"
-         "converged_in_T,Fs_model_method\n";
+         "converged_in_T,Fs_model_method,n_arrested,n_fluid,n_undetermined,dvy_mean,dvy_se,"
+         "arrest_time_median\n";
   for (const auto& p : v.points_json) {
-    auto f = [&](const char* k) { return p.contains(k) && !p[k].is_null() ? p[k].dump() : ""; };
-    const nlohmann::json t = p.value("threshold_model", nlohmann::json::object());
-    auto g = [&](const char* k) { return t.contains(k) && !t[k].is_null() ? t[k].dump() : ""; };
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                       f("phi"), f("epsilon"), f("L"), f("n_Fs"), f("Fs_mean"), f("Fs_se"),
-                       f("Fs_L_over_8eps"), f("Fs_eq15"), f("n_Ff"), f("Ff_mean"), f("Ff_se"),
-                       g("F_s"), g("F_s_low"), g("F_s_high"), g("sigma"), g("sigma_low"),
-                       g("sigma_high"), g("seeds"), g("trials"), g("T_max"), g("converged_in_T"),
-                       g("method"));
+    auto f = [&](const char* k) { return csv_cell(p, k); };
+    const json t = p.value("threshold_model", json::object());
+    auto g = [&](const char* k) { return csv_cell(t, k); };
+    const json x = p.value("fixed_force", json::object());
+    auto h = [&](const char* k) { return csv_cell(x, k); };
+    out << fmt::format(
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        f("phi"), f("epsilon"), f("L"), f("n_Fs"), f("Fs_mean"), f("Fs_se"), f("Fs_L_over_8eps"),
+        f("Fs_eq15"), f("n_Ff"), f("Ff_mean"), f("Ff_se"), g("F_s"), g("F_s_low"), g("F_s_high"),
+        g("sigma"), g("sigma_low"), g("sigma_high"), g("seeds"), g("trials"), g("T_max"),
+        g("converged_in_T"), g("method"), h("arrested"), h("fluid"), h("undetermined"),
+        h("dvy_mean"), h("dvy_se"), h("arrest_time_median"));
+  }
+}
+
+void print_run_rows(const ResultsView& v, bool as_json, std::ostream& out) {
+  if (as_json) {
+    out << runs_table_json(v.rows).dump(2) << "\n";
+  } else {
+    print_runs_csv(v.rows, out);
+  }
+}
+
+// Per point, the runs that end at one force: how many arrested, flowed or could not tell.
+static void print_fixed_force_table(const ResultsView& v, std::ostream& out) {
+  out << "fixed-force runs per point: arrested / fluid / undetermined, <Delta v_y> +- standard "
+         "error over the runs (- for one run), median arrest time of the arrested (tau)\n";
+  for (const auto& p : v.points) {
+    const auto f = v.fixed_force.find(p.point_json);
+    if (f == v.fixed_force.end()) continue;
+    const json& x = f->second;
+    std::string forces;
+    for (const auto& F : x["F_e"]) forces += (forces.empty() ? "" : ", ") + num(F.get<double>());
+    out << fmt::format("  phi {} eps {} L {} at F_e {}: {} / {} / {}, <Delta v_y> {} +- {}, "
+                       "median arrest time {}\n",
+                       p.state_point.phi, p.state_point.epsilon, p.state_point.L, forces,
+                       x["arrested"].get<int>(), x["fluid"].get<int>(), x["undetermined"].get<int>(),
+                       x["dvy_mean"].is_null() ? "-" : num(x["dvy_mean"].get<double>(), "{:.3g}"),
+                       x["dvy_se"].is_null() ? "-" : num(x["dvy_se"].get<double>(), "{:.2g}"),
+                       x["arrest_time_median"].is_null()
+                           ? "-"
+                           : num(x["arrest_time_median"].get<double>(), "{:.4g}"));
   }
 }
 
 void print_results_table(const ResultsView& v, std::ostream& out) {
   print_withheld(v.study, v.withheld, out);
-  print_points_table(v, out);
+  // A study of fixed forces measures no critical force: its table is the outcomes'.
+  bool critical = !v.threshold.empty();
+  for (const auto& p : v.points) critical = critical || p.n_Fs > 0 || p.n_Ff > 0;
+  if (critical || v.fixed_force.empty()) print_points_table(v, out);
+  if (!v.fixed_force.empty()) print_fixed_force_table(v, out);
   print_threshold_table(v.threshold, out);
   if (!v.chains_json.empty()) print_chains_table(v, out);
   print_runs_table(v, out);

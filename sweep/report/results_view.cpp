@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include <set>
+
 #include <map>
 
 #include "report/reports.h"
@@ -106,6 +108,10 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
     v.chains_json.push_back(chain_json(store, study_id, c, results, v.withheld, &trial_of));
   }
   v.threshold = threshold_points(store, study_id, v.withheld);
+  v.rows = run_rows(store, study_id, v.withheld);
+  std::set<std::string> trials;
+  for (const auto& [id, t] : trial_of) trials.insert(id);
+  v.fixed_force = fixed_force_points(v.rows, trials);
   std::map<std::string, double> wall_of_point;  // what each point cost, in worker seconds
   for (const auto& r : runs) wall_of_point[r.point_json] += r.wall_seconds;
   v.points_json = json::array();
@@ -114,6 +120,9 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
     j["wall_seconds"] = wall_of_point[p.point_json];
     if (const auto t = v.threshold.find(p.point_json); t != v.threshold.end()) {
       j["threshold_model"] = t->second;
+    }
+    if (const auto f = v.fixed_force.find(p.point_json); f != v.fixed_force.end()) {
+      j["fixed_force"] = f->second;
     }
     v.points_json.push_back(j);
   }

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "report/run_rows.h"
 #include "report/verified_points.h"
 #include "run_store.h"
 
@@ -24,6 +25,9 @@ struct ResultsView {
   // F_s per point from the threshold model over the chains' trials (threshold_report.h).
   std::map<std::string, nlohmann::json> threshold;
   std::map<std::string, std::string> withheld;  // runs left out: their files fail verification
+  std::vector<RunRow> rows;                      // one per run (run_rows.h)
+  // Per point, the runs that end at a fixed force: outcomes, <Delta v_y>, arrest times.
+  std::map<std::string, nlohmann::json> fixed_force;
 };
 
 // `reported` gives the points and the withheld runs (verified_points.h).
@@ -33,5 +37,7 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
 void print_results_json(const ResultsView& v, std::ostream& out);
 void print_results_csv(const ResultsView& v, std::ostream& out);  // the points only
 void print_results_table(const ResultsView& v, std::ostream& out);
+// `results --runs-table`: one row per run, CSV or JSON (run_rows.h).
+void print_run_rows(const ResultsView& v, bool as_json, std::ostream& out);
 
 }  // namespace wetsweep
