@@ -31,6 +31,7 @@
 #include "driver/driver.h"
 #include "driver/driver_lock.h"
 #include "driver/forget.h"
+#include "driver/worker_pool.h"
 #include "driver/store_access.h"
 #include "report/estimate_command.h"
 #include "report/reports.h"
@@ -111,12 +112,14 @@ int main(int argc, char** argv) {
   auto* launch_cmd = app.add_subcommand("launch", "register a study and run what is not done");
   std::string study_file;
   launch_cmd->add_option("study", study_file, "study definition (JSON)")->required();
-  launch_cmd
-      ->add_option("--dry-run", opt.dry_run_speed,
-                   "list the runs and their cost only, timing them at this many "
-                   "particle-steps/s per worker (e.g. 5e7)")
-      ->expected(0, 1)
-      ->default_str("5e7");
+  auto* dry_run =
+      launch_cmd
+          ->add_option("--dry-run", opt.dry_run_speed,
+                       "list the runs, what the store has done of them, and the time the rest "
+                       "takes at the speed measured on this store's runs (else by a short "
+                       "wetsim bench), or at this many particle-steps/s per worker")
+          ->expected(0, 1)
+          ->default_str("0");
   app.add_flag("--retry-failed", opt.retry_failed,
                "start failed runs again from scratch (launch and resume)");
   auto* resume_cmd = app.add_subcommand("resume", "continue every unfinished run");
@@ -200,6 +203,7 @@ int main(int argc, char** argv) {
   if (!slurm_extra.empty()) overrides["extra"] = slurm_extra;
   opt.slurm_overrides = overrides.dump();
   opt.live = isatty(STDERR_FILENO) != 0;
+  opt.dry_run = dry_run->count() > 0;
   try {
     // A report reads the run folders where the store keeps them; --runs elsewhere is refused.
     if (*verify_cmd || *status_cmd || *results_cmd || *collapse_cmd || *plot_cmd)
@@ -220,7 +224,7 @@ int main(int argc, char** argv) {
     if (*status_cmd) {
       return printed(print_status(
           opt.db, study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
-          std::cout));
+          opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores(), std::cout));
     }
     if (*plot_cmd) {
       if (plot_script.empty()) plot_script = default_figure_script();

@@ -43,7 +43,7 @@ foreach(t ${SWEEP_TESTS})
   wet_test(${t} sweep)
 endforeach()
 foreach(t ${CLI_TESTS})
-  wet_test(${t} nlohmann_json::nlohmann_json)
+  wet_test(${t} nlohmann_json::nlohmann_json fmt::fmt)
 endforeach()
 
 # The Slurm tests run on a one-node cluster on localhost that the fixture `slurm` starts before

@@ -3,6 +3,7 @@
 // fluid and undetermined, <Delta v_y> +- its standard error and the median arrest time, the
 // same numbers as the per-run table (`results --runs-table`, for pandas); `wetsweep series`
 // gives a run's time series as CSV, value for value what run.h5 holds.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -157,6 +158,43 @@ TEST_F(FixedForceStudy, SeriesIsWhatRunH5Holds) {
   const Outcome none = sh(sweep() + "series ffffffff");
   EXPECT_EQ(none.rc, 2) << none.output;
   EXPECT_NE(none.output.find("no run ffffffff"), std::string::npos) << none.output;
+}
+
+TEST_F(FixedForceStudy, StatusAndDryRunKnowWhatIsDone) {
+  ASSERT_EQ(launch_->rc, 0) << launch_->output;
+  const Outcome st = sh(sweep() + "status fx");
+  EXPECT_NE(st.output.find("worker time "), std::string::npos) << st.output;
+  EXPECT_NE(st.output.find(" spent, nothing left"), std::string::npos) << st.output;
+  const Outcome again = sh(sweep() + "launch " + dir_ + "/fx.json --dry-run");
+  ASSERT_EQ(again.rc, 0) << again.output;
+  EXPECT_NE(again.output.find("6 runs, 6 of them done in "), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("at most 0 of "), std::string::npos) << again.output;
+  EXPECT_NE(again.output.find("(measured over 6 finished run(s) of this store)"),
+            std::string::npos)
+      << again.output;
+  // A new store: everything is left; timed at the speed given, on the workers given.
+  const Outcome fresh = sh(kSweep + " --db " + dir_ + "/new/w.sqlite --jobs 1 launch " + dir_ +
+                           "/fx.json --dry-run 1e6");
+  ASSERT_EQ(fresh.rc, 0) << fresh.output;
+  double total = 0;  // N x planned steps over the listed runs
+  std::istringstream lines(fresh.output);
+  for (std::string line; std::getline(lines, line);) {
+    std::istringstream words(line);
+    std::string id, disks_word, steps_word;
+    double disks = 0, steps = 0;
+    if (words >> id >> disks >> disks_word >> steps >> steps_word && disks_word == "disks")
+      total += disks * steps;
+  }
+  EXPECT_GT(total, 0) << fresh.output;
+  EXPECT_NE(fresh.output.find("none run yet"), std::string::npos) << fresh.output;
+  EXPECT_NE(fresh.output.find(fmt::format("at most {:.3g} of {:.3g} particle-steps left", total,
+                                          total)),
+            std::string::npos)
+      << fresh.output;
+  EXPECT_NE(fresh.output.find(fmt::format("(as given) on 1 workers: at most {:.0f}s", total / 1e6)),
+            std::string::npos)
+      << fresh.output;
+  EXPECT_FALSE(std::filesystem::exists(dir_ + "/new/w.sqlite"));  // a dry run writes nothing
 }
 
 TEST(PhysicsOutput, WetsimRunEndsWithItsOutcome) {

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <thread>
 
 #include "shell.h"
@@ -307,6 +308,11 @@ TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
     some_progress = some_progress || std::stoll(st.output.substr(at + marker.size())) > 0;
   }
   EXPECT_TRUE(some_progress) << "no interrupted run with its checkpoint step: " << st.output;
+  // The study as a whole: what it cost so far and, at the speed its runs last ran, what is left.
+  EXPECT_TRUE(std::regex_search(
+      st.output, std::regex(R"(worker time \S+ spent; at most \S+ left at \S+ particle-steps/s per )"
+                            R"(worker \(as \d of its unfinished runs last ran\): ETA at most \S+ on )")))
+      << st.output;
   const Outcome go = sh(kSweep + " --db " + db(dir) + " resume");
   ASSERT_EQ(go.rc, 0) << go.output;
   const json after = results(dir);

@@ -20,6 +20,7 @@
 #include "driver/progress_view.h"
 #include "driver/session.h"
 #include "driver/slurm_executor.h"
+#include "driver/work_left.h"
 #include "driver/worker_pool.h"
 #include "plans/adaptive_plan.h"
 #include "plans/branch_plan.h"
@@ -188,27 +189,52 @@ std::vector<DrivenStudy> stored_studies(Store& store, const std::optional<std::s
   return out;
 }
 
-// The runs a launch would register, with their cost; nothing is written. Planned steps are
-// an upper bound (ramps that stop at their transition end earlier), so is the time.
+// The runs a launch would register, with their cost and what the store has done of them;
+// nothing is written. The rest is timed at the speed given, else the one measured on the
+// store's own runs, else by a short wetsim bench. Planned steps are an upper bound (ramps
+// that stop at their transition end earlier), so is the time.
 int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
               const DriverOptions& opt) {
-  double total = 0;
+  std::unique_ptr<Store> store;
+  if (fs::exists(opt.db)) store = Store::open(opt.db);
+  const fs::path root = store ? fs::path(store->runs_folder()) : fs::path();
+  double total = 0, left = 0;
+  int done = 0;
   for (const PlannedRun& p : planned) {
-    std::cout << fmt::format("{} {:>6} disks {:>11} steps  dt {:<7} {}\n", p.run_id, p.n_disks,
-                             p.planned_steps, p.dt, p.point.dump());
+    const auto known = store ? store->run(p.run_id) : std::nullopt;
+    const double rest = known ? work_left(*known, root) : p.cost;
+    const std::string state = known ? wetstore::to_string(known->state) : "new";
+    done += known && known->state == wetstore::RunState::kDone;
+    std::cout << fmt::format("{} {:>6} disks {:>11} steps  dt {:<7} {:<11} {}\n", p.run_id,
+                             p.n_disks, p.planned_steps, p.dt, state, p.point.dump());
     total += p.cost;
+    left += rest;
   }
+  std::optional<Speed> speed;
+  if (opt.dry_run_speed > 0) speed = Speed{opt.dry_run_speed, "as given"};
+  if (!speed && store) speed = measured_speed(*store, std::nullopt);
+  if (!speed) speed = benchmark_speed(find_wetsim(opt.wetsim));
   const int workers = opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores();
-  std::cout << fmt::format(
-      "study {}: {} runs, at most {:.3g} particle-steps; at {:.3g} particle-steps/s per worker "
-      "on {} workers: at most {}{}\n",
-      study.name, planned.size(), total, opt.dry_run_speed, workers,
-      format_duration(total / (opt.dry_run_speed * workers)),
-      study.bisection  ? " (these are the chains' first trials; later rounds add about as much "
-                         "per round)"
-      : study.branches ? fmt::format(" (the parents only; their {} branches each come on top)",
-                                     study.branches->count)
-                       : std::string());
+  std::cout << fmt::format("study {}: {} runs, {}; at most {:.3g} of {:.3g} particle-steps left",
+                           study.name, planned.size(),
+                           store ? fmt::format("{} of them done in {}", done, opt.db)
+                                 : fmt::format("none run yet (no store at {})", opt.db),
+                           left, total);
+  if (speed) {
+    std::cout << fmt::format("; at {:.3g} particle-steps/s per worker ({}) on {} workers: at "
+                             "most {}",
+                             speed->particle_steps_per_second, speed->source, workers,
+                             format_duration(left / (speed->particle_steps_per_second * workers)));
+  } else {
+    std::cout << "; no speed to time them at (give --dry-run SPEED)";
+  }
+  std::cout << (study.bisection  ? " (these are the chains' first trials; later rounds add about "
+                                   "as much per round)"
+                : study.branches ? fmt::format(" (the parents only; their {} branches each come "
+                                               "on top)",
+                                               study.branches->count)
+                                 : std::string())
+            << "\n";
   return 0;
 }
 
@@ -233,7 +259,7 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     const Study study = read_study(study_file);
     const std::vector<PlannedRun> planned = plan_runs(study, find_wetsim(opt.wetsim));
     if (study.branches && !planned.empty()) check_branches(study, planned.front(), opt);
-    if (opt.dry_run_speed > 0) return list_runs(study, planned, opt);
+    if (opt.dry_run) return list_runs(study, planned, opt);
     fs::create_directories(fs::absolute(opt.db).parent_path());
     DriverLock lock(opt.db);
     install_stop_handlers();

@@ -13,8 +13,8 @@ struct DriverOptions {
   std::string wetsim;         // the engine executable ("" = beside wetsweep)
   bool live = false;          // a terminal: redraw a progress line instead of logging lines
   bool retry_failed = false;  // start failed runs again from scratch (after fixing the cause)
-  double dry_run_speed = 0;   // > 0: launch only lists the runs and their cost, estimating the
-                              // time at this many particle-steps per second per worker
+  bool dry_run = false;       // launch only lists the runs, what is done and what the rest costs,
+  double dry_run_speed = 0;   // timed at this many particle-steps/s per worker (0: measured)
   std::string backend;        // "local" or "slurm"; "": the one the study last ran on (local)
   std::string slurm_overrides =
       "{}";                 // JSON object: keys of the "slurm" block from the command line

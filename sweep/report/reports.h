@@ -18,7 +18,9 @@ namespace wetsweep {
 // kTrials: results --trials; kRunsCsv, kRunsJson: results --runs-table [--json].
 enum class Format { kTable, kCsv, kJson, kTrials, kRunsCsv, kRunsJson };
 
-int print_status(const std::string& db, const std::optional<std::string>& study, std::ostream& out);
+// `workers`: how many run at once locally (for the study-wide ETA).
+int print_status(const std::string& db, const std::optional<std::string>& study, int workers,
+                 std::ostream& out);
 // `wetsweep collapse STUDY...`: the state points of the studies, y = F_s L/(8 eps) against
 // the scaling variable of Eq. (15), and the two fits of collapse.h.
 // The state points with an F_s of the named studies, as collapse points (collapse.h).
