@@ -6,8 +6,9 @@ cd "$(dirname "$0")/.."
 
 packages=(g++ cmake make pkg-config libeigen3-dev libsqlite3-dev nlohmann-json3-dev libhdf5-dev
           libgtest-dev libcli11-dev libfmt-dev python3 python3-h5py python3-numpy
-          python3-matplotlib python3-jsonschema procps)  # procps: pgrep, which the driver tests
-          # use; python3-jsonschema: the schema tests (tests/test_reference_pages.cpp)
+          python3-matplotlib python3-jsonschema procps chromium)  # procps: pgrep, which the
+          # driver tests use; python3-jsonschema: the schema tests (test_reference_pages.cpp);
+          # chromium: the report's test renders its page headless (test_html_report.cpp)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -10,6 +10,7 @@
 //   wetsweep collapse STUDY... [--csv|--json] the data collapse and the fits of B (Eq. 15)
 //   wetsweep plot STUDY... [--out DIR]        figures (PNG + CSV), each file named
 //   wetsweep series RUN [--steps]             a run's time series (or steps) as CSV
+//   wetsweep report STUDY... | --all [--out DIR]  self-contained HTML pages (and an index)
 //   wetsweep studies [--json]                 the store's studies with their runs per state
 //   wetsweep forget STUDY [--delete-runs]     remove a study (and its run folders)
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
@@ -34,6 +35,7 @@
 #include "driver/worker_pool.h"
 #include "driver/store_access.h"
 #include "report/estimate_command.h"
+#include "report/html_report.h"
 #include "report/reports.h"
 #include "report/run_series.h"
 #include "report/studies_list.h"
@@ -162,6 +164,15 @@ int main(int argc, char** argv) {
   series_cmd->add_option("run", series_run, "run id, or its first digits (as status prints them)")
       ->required();
   series_cmd->add_flag("--steps", series_steps, "the forcing steps instead of the time series");
+  auto* report_cmd = app.add_subcommand(
+      "report", "a self-contained HTML page per study (figures beside it); --all: and an index");
+  ReportOptions report;
+  report.out_dir = "report";
+  report_cmd->add_option("studies", report.studies, "studies to report on");
+  report_cmd->add_flag("--all", report.all, "every study of the store, and DIR/index.html");
+  report_cmd->add_option("--out", report.out_dir, "folder for the pages (default: report)");
+  std::string report_script;
+  report_cmd->add_option("--script", report_script, "the figure script (as for plot)");
   auto* studies_cmd = app.add_subcommand("studies", "the store's studies, with their runs per state");
   studies_cmd->add_flag("--json", as_json, "JSON, one object per study");
   auto* forget_cmd = app.add_subcommand(
@@ -184,7 +195,8 @@ int main(int argc, char** argv) {
       "the figure script (default: the installed one, else studies/figures.py of the "
       "source tree wetsweep was built from)");
   for (auto* sub : {launch_cmd, resume_cmd, sync_cmd, verify_cmd, status_cmd, results_cmd,
-                    estimate_cmd, collapse_cmd, plot_cmd, studies_cmd, forget_cmd, series_cmd}) {
+                    estimate_cmd, collapse_cmd, plot_cmd, studies_cmd, forget_cmd, series_cmd,
+                    report_cmd}) {
     sub->fallthrough();
   }
 
@@ -206,7 +218,7 @@ int main(int argc, char** argv) {
   opt.dry_run = dry_run->count() > 0;
   try {
     // A report reads the run folders where the store keeps them; --runs elsewhere is refused.
-    if (*verify_cmd || *status_cmd || *results_cmd || *collapse_cmd || *plot_cmd)
+    if (*verify_cmd || *status_cmd || *results_cmd || *collapse_cmd || *plot_cmd || *report_cmd)
       check_runs_folder(opt.db, opt.runs_folder);
     if (*launch_cmd) return launch(study_file, opt);
     if (*resume_cmd) {
@@ -237,6 +249,17 @@ int main(int argc, char** argv) {
                                     find_wetsim(opt.wetsim), std::cout));
     }
     if (*studies_cmd) return printed(print_studies(opt.db, as_json, std::cout));
+    if (*report_cmd) {
+      if (report.studies.empty() == !report.all) {
+        std::cerr << "wetsweep report: name the studies, or give --all\n";
+        return 2;
+      }
+      report.db = opt.db;
+      report.wetsim = find_wetsim(opt.wetsim);
+      report.figure_script = report_script.empty() ? default_figure_script() : report_script;
+      report.workers = opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores();
+      return printed(write_reports(report, std::cout));
+    }
     if (*series_cmd) {
       return printed(print_run_series(opt.db, series_run, series_steps, find_wetsim(opt.wetsim),
                                       std::cout));

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "driver/store_access.h"
@@ -18,6 +19,14 @@ namespace wetsweep {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+std::string file_stem(const std::string& study) {
+  std::string stem = study;
+  for (char& c : stem) {
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) c = '_';
+  }
+  return stem;
+}
+
 int plot_figures(const std::string& db, const std::vector<std::string>& studies,
                  const std::string& out_dir, const std::string& script, const std::string& wetsim,
                  std::ostream& out) {
@@ -31,14 +40,7 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
   for (const std::string& name : studies) {
     const auto id = std::optional<std::int64_t>(study_or_throw(*store, name));
     const json def = json::parse(store->study_definition(name));
-    // File names from the study's name: what is not a letter, digit, '_', '-' or '.' becomes
-    // '_' (a name may hold '/', quotes, anything printable).
-    std::string stem = name;
-    for (char& c : stem) {
-      if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.')) {
-        c = '_';
-      }
-    }
+    const std::string stem = file_stem(name);
     json s = {{"name", name},
               {"file_stem", stem},
               {"measurement", def.value("measurement", std::string("F_s"))},
@@ -57,11 +59,23 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
       s["points"].push_back(j);
     }
     add_collapse_points(name, reported, models, collapse);
+    // Each run with what a legend names it by (state point, seed) and what it found.
+    std::map<std::string, wetstore::RunResult> results;
+    for (auto& res : store->results(*id)) results[res.run_id] = res;
     for (const auto& r : store->runs(*id)) {
-      s["runs"].push_back({{"run_id", r.run_id},
-                           {"dir", (root / r.run_id).string()},
-                           {"state", wetstore::to_string(r.state)},
-                           {"point", json::parse(r.point_json)}});
+      json run = {{"run_id", r.run_id},
+                  {"dir", (root / r.run_id).string()},
+                  {"state", wetstore::to_string(r.state)},
+                  {"point", json::parse(r.point_json)},
+                  {"phi", r.state_point.phi},
+                  {"epsilon", r.state_point.epsilon},
+                  {"L", r.state_point.L},
+                  {"seed", r.seed},
+                  {"outcome", nullptr},
+                  {"withheld", reported.withheld.count(r.run_id) > 0}};
+      if (const auto res = results.find(r.run_id); res != results.end())
+        run["outcome"] = res->second.outcome;
+      s["runs"].push_back(run);
     }
     manifest["studies"].push_back(s);
   }

@@ -11,8 +11,8 @@
 #include "driver/run_label.h"
 #include "driver/slurm_queue.h"
 #include "driver/store_access.h"
-#include "driver/work_left.h"
 #include "report/eq15.h"
+#include "report/study_eta.h"
 #include "report/results_view.h"
 #include "report/threshold_report.h"
 #include "run_store.h"
@@ -51,52 +51,6 @@ json state_point_json(const wetstore::PointSummary& p) {
   return j;
 }
 
-namespace {
-
-// "worker time 12m spent; at most 34m left at 1.7e+07 particle-steps/s (measured over ...):
-// ETA at most 17m on 2 workers": the study as a whole.
-std::string study_eta(const wetstore::Store& store, std::int64_t id, const fs::path& root,
-                      int workers, const std::string& backend, bool adaptive) {
-  double spent = 0, left = 0;
-  for (const auto& r : store.runs(id)) {
-    spent += r.wall_seconds;
-    left += work_left(r, root);
-  }
-  std::string s = fmt::format("  worker time {} spent", format_duration(spent));
-  if (left <= 0) return s + ", nothing left" + (adaptive ? " that is registered" : "");
-  std::optional<Speed> speed = measured_speed(store, id);
-  if (!speed) speed = measured_speed(store, std::nullopt);
-  if (!speed) {  // nothing finished yet: the speed its unfinished runs last reported
-    double sum = 0;
-    int n = 0;
-    for (const auto& r : store.runs(id)) {
-      const auto p = r.state == RunState::kPending ? std::nullopt : read_progress(root / r.run_id);
-      if (p && p->particle_steps_per_second > 0) {
-        sum += p->particle_steps_per_second;
-        ++n;
-      }
-    }
-    if (n > 0) speed = Speed{sum / n, fmt::format("as {} of its unfinished runs last ran", n)};
-  }
-  if (!speed) {
-    return s + fmt::format("; {:.3g} particle-steps left, at a speed not measured yet (no run "
-                           "of this store has finished; launch --dry-run times this machine)",
-                           left);
-  }
-  const double worker_seconds = left / speed->particle_steps_per_second;
-  s += fmt::format("; at most {} left at {:.3g} particle-steps/s per worker ({})",
-                   format_duration(worker_seconds), speed->particle_steps_per_second,
-                   speed->source);
-  s += backend == "local"
-           ? fmt::format(": ETA at most {} on {} workers", format_duration(worker_seconds / workers),
-                         workers)
-           : ": on " + backend + " the cluster decides how many run at once";
-  if (adaptive) s += " (adaptive: later rounds add runs; this counts those registered)";
-  return s;
-}
-
-}  // namespace
-
 int print_status(const std::string& db, const std::optional<std::string>& study, int workers,
                  std::ostream& out) {
   auto store = open_existing(db);
@@ -121,11 +75,7 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
                        name, c.at(RunState::kPending), c.at(RunState::kRunning),
                        c.at(RunState::kInterrupted), c.at(RunState::kDone), c.at(RunState::kFailed),
                        backend == "local" ? "" : " (on " + backend + ")");
-    const auto def = nlohmann::json::parse(store->study_definition(name), nullptr, false);
-    const std::string measurement = def.is_object() ? def.value("measurement", "") : "";
-    const bool adaptive = measurement == "F_s_bisection" || measurement == "F_s_design" ||
-                          measurement == "F_f_branches";
-    out << study_eta(*store, id, root, workers, backend, adaptive) << "\n";
+    out << study_eta(*store, id, root, workers) << "\n";
     for (const auto& r : store->runs(id)) {
       if (r.state == RunState::kDone) continue;
       std::string line = fmt::format("  {} {}, attempts {}", run_label(r),

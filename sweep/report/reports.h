@@ -42,6 +42,9 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
 // `wetsweep plot STUDY... --out DIR`: writes DIR/manifest.json (state points, runs and their
 // folders, the collapse fit) and runs the figure script on it (studies/figures.py,
 // matplotlib), which writes every figure as PNG plus CSV and names each file.
+// File names from a study's name: what is not a letter, digit, '_', '-' or '.' becomes '_'
+// (a name may hold '/', quotes, anything printable).
+std::string file_stem(const std::string& study);
 int plot_figures(const std::string& db, const std::vector<std::string>& studies,
                  const std::string& out_dir, const std::string& script, const std::string& wetsim,
                  std::ostream& out);
