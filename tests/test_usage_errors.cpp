@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 #include <regex>
 #include <string>
+#include <vector>
 
 #include "shell.h"
 #include "temp_dir.h"
@@ -93,6 +94,11 @@ TEST(UsageErrors, MisspeltKeysAreNamedWithTheKeyMeant) {
   std::ofstream(dir + "/top.json") << R"({"name": "t", "measuremnt": "F_s", "base": {}})";
   expect_says(sh(kSweep + " --db " + dir + "/s.sqlite launch " + dir + "/top.json"), 2,
               "measuremnt: unknown key; did you mean measurement?");
+  // A study file that cannot be read says why.
+  expect_says(sh(kSweep + " --db " + dir + "/s.sqlite launch " + dir + "/nosuch.json"), 2,
+              "nosuch.json: cannot read the file: No such file or directory");
+  expect_says(sh(kSweep + " --db " + dir + "/s.sqlite launch " + dir), 2,
+              "cannot read the file: is a directory");
 }
 
 TEST(UsageErrors, WhatIsNotThereIsNamedWithExit2) {
@@ -121,7 +127,9 @@ TEST(UsageErrors, RunsFolderElsewhereIsRefusedByReports) {
   const std::string dir = fresh("runs");
   const std::string store = dir + "/store/wetsweep.sqlite";
   ASSERT_EQ(sh(kSweep + " --db " + store + " --jobs 2 launch " + one_run_study(dir)).rc, 0);
-  for (const char* cmd : {"verify", "status", "results one", "collapse one"}) {
+  for (const std::string& cmd : std::vector<std::string>{
+           "verify", "status", "results one", "collapse one", "plot one --out " + dir + "/fig",
+           "report one --out " + dir + "/r"}) {
     expect_says(sh(kSweep + " --db " + store + " --runs " + dir + "/elsewhere " + cmd), 2,
                 "--runs " + dir + "/elsewhere: the store " + store + " keeps its run folders in " +
                     dir + "/store");

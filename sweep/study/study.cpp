@@ -5,7 +5,10 @@
 
 #include <fmt/format.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 
@@ -279,9 +282,14 @@ std::string show_value(const json& v) {
 }
 
 Study read_study(const std::string& file) {
+  // The reason, not only the fact: a typo in the path, a folder, a file without read permission.
+  if (std::filesystem::is_directory(file))
+    throw StudyError(fmt::format("study {}: cannot read the file: is a directory", file));
   std::ifstream in(file);
-  if (!in) throw StudyError(fmt::format("study {}: cannot read the file", file));
+  if (!in)
+    throw StudyError(fmt::format("study {}: cannot read the file: {}", file, std::strerror(errno)));
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw StudyError(fmt::format("study {}: cannot read the file: read error", file));
   if (wetcontract::json_nesting_depth(text) > wetcontract::kMaxJsonDepth) {
     throw StudyError(fmt::format("study {}: nests arrays and objects more than {} deep", file,
                                  wetcontract::kMaxJsonDepth));
