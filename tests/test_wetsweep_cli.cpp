@@ -164,10 +164,33 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   // not a snapshot (Fig. 1 belongs to fixed-force studies unless "figures" asks for it).
   EXPECT_EQ(o.output.find("fig1_snapshot"), std::string::npos) << o.output;
   for (const char* f : {"tiny_fig2_profiles.csv", "tiny_fig3_dvy_vs_t.png",
-                        "tiny_fig45_dvy_vs_Fe.png", "tiny_fig7_vs_phi.csv", "fig9_collapse.png"}) {
+                        "tiny_fig45_dvy_vs_Fe.png", "tiny_fig7_vs_phi.csv", "fig9_collapse.png",
+                        "tiny_phase_diagram.png"}) {  // two phi with an F_s: a phase diagram
     EXPECT_NE(o.output.find(f), std::string::npos) << f << " not named in: " << o.output;
     EXPECT_GT(fs::file_size(fs::path(dir) / "fig" / f), 100u) << f;
   }
+  // Figures for a talk: each PNG has its vector copy, whose text is searchable; the symbols are
+  // set as symbols with units, the legends name seeds and phi (never run ids), Figs. 7 and 9
+  // draw Eq. (15).
+  const auto svg = [&](const std::string& name) {
+    std::ifstream in(fs::path(dir) / "fig" / (name + ".svg"));
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  int pngs = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(dir) / "fig")) {
+    if (e.path().extension() != ".png") continue;
+    ++pngs;
+    EXPECT_TRUE(fs::exists(fs::path(e.path()).replace_extension(".svg"))) << e.path();
+  }
+  EXPECT_GE(pngs, 6);
+  const std::string fig3 = svg("tiny_fig3_dvy_vs_t"), fig7 = svg("tiny_fig7_vs_phi");
+  EXPECT_NE(fig3.find("seed 1"), std::string::npos);
+  EXPECT_NE(fig3.find("\xcf\x84"), std::string::npos);  // t in tau, as the symbol (UTF-8)
+  for (const json& run : results(dir)["runs"])
+    EXPECT_EQ(fig3.find(run["run_id"].get<std::string>().substr(0, 8)), std::string::npos);
+  EXPECT_NE(fig7.find("Eq. (15)"), std::string::npos);
+  EXPECT_NE(svg("fig9_collapse").find("Eq. (15)"), std::string::npos);
+  EXPECT_EQ(fig7.find(">phi<"), std::string::npos);  // no ASCII symbol names
 }
 
 // `cmake --install` gives a prefix that works on its own: the installed wetsweep finds the
