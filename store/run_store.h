@@ -57,6 +57,20 @@ struct RunRecord {
   friend bool operator==(const RunRecord&, const RunRecord&) = default;
 };
 
+// One attempt of a run (schema 9): where and when it ran and how it ended.
+struct Attempt {
+  int attempt = 0;      // 1, 2, ... as runs.attempts counts them
+  std::string backend;  // local or slurm
+  std::string host;
+  std::int64_t pid = 0;  // local: the worker process
+  std::string job;       // slurm: "1234_5"
+  double started_at = 0, ended_at = 0;  // unix seconds; ended_at 0 while it runs
+  std::string end_state;  // the state the driver booked at its end ("" while it runs)
+  std::int64_t exit_code = 0;
+  std::string reason;  // why it ended so (empty for done)
+  std::int64_t step = 0;  // the checkpoint step reached
+};
+
 struct CriticalValue {
   double estimate = 0, low = 0, high = 0;
 };
@@ -177,8 +191,12 @@ class Store {
                               std::optional<RunState> state = std::nullopt) const;
   std::map<RunState, int> counts(std::optional<std::int64_t> study) const;
 
+  // Every attempt of the run since schema 9, oldest first.
+  std::vector<Attempt> attempts(const std::string& run_id) const;
+
   // State transitions. mark_running increments attempts and records host, pid (0 for none),
-  // started_at and the batch job ("" for none).
+  // started_at and the batch job ("" for none), and opens the attempt's record; mark_state and
+  // store_result close it with the state booked, the exit code, the reason and the step.
   void mark_running(const std::string& run_id, const std::string& host, std::int64_t pid,
                     double started_at, const std::string& job = "");
   // Any other state; pid is cleared; error, exit code, checkpoint step and wall time recorded.

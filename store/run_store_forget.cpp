@@ -55,7 +55,8 @@ std::vector<std::string> Store::forget_study(std::int64_t study) {
     }
     // The rows that refer to a run first, all of them, then the runs (foreign keys).
     for (const char* sql :
-         {"DELETE FROM results WHERE run_id = ?1", "DELETE FROM branches WHERE run_id = ?1",
+         {"DELETE FROM results WHERE run_id = ?1", "DELETE FROM attempts WHERE run_id = ?1",
+          "DELETE FROM branches WHERE run_id = ?1",
           "DELETE FROM continuations WHERE run_id = ?1", "DELETE FROM runs WHERE run_id = ?1"}) {
       for (const std::string& id : gone) Statement(db, sql).bind(1, id).run();
     }

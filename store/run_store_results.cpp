@@ -169,6 +169,8 @@ void Store::store_result(const RunResult& result, std::int64_t last_checkpoint_s
     if (impl_->db.changes() != 1) {
       throw StoreError(fmt::format("{}: no run {} in the store", path_, result.run_id));
     }
+    close_attempt(impl_->db, result.run_id, RunState::kDone, "", 0, last_checkpoint_step,
+                  finished_at);
   });
 }
 

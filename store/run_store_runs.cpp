@@ -155,7 +155,48 @@ void Store::mark_running(const std::string& run_id, const std::string& host, std
     st.bind_all(run_id, host, unless_zero(pid), started_at, to_string(RunState::kRunning), job)
         .run();
     expect_one_row(impl_->db, run_id);
+    Statement rec(impl_->db,
+                  "INSERT OR REPLACE INTO attempts (run_id, attempt, backend, host, pid, job, "
+                  "started_at) SELECT ?1, attempts, ?2, ?3, ?4, ?5, ?6 FROM runs WHERE run_id = ?1");
+    rec.bind_all(run_id, job.empty() ? "local" : "slurm", host, unless_zero(pid), job, started_at)
+        .run();
   });
+}
+
+void close_attempt(const Db& db, const std::string& run_id, RunState state,
+                   const std::string& reason, std::int64_t exit_code, std::int64_t step,
+                   double ended_at) {
+  Statement st(db,
+               "UPDATE attempts SET ended_at = ?2, end_state = ?3, exit_code = ?4, reason = ?5, "
+               "step = ?6 WHERE run_id = ?1 AND ended_at IS NULL AND attempt = "
+               "(SELECT attempts FROM runs WHERE run_id = ?1)");
+  st.bind_all(run_id, ended_at > 0 ? ended_at : unix_now(),
+              to_string(state), exit_code, reason, step)
+      .run();
+}
+
+std::vector<Attempt> Store::attempts(const std::string& run_id) const {
+  Statement st(impl_->db,
+               "SELECT attempt, backend, host, pid, job, started_at, ended_at, end_state, "
+               "exit_code, reason, step FROM attempts WHERE run_id = ?1 ORDER BY attempt");
+  st.bind(1, run_id);
+  std::vector<Attempt> out;
+  while (st.step()) {
+    Attempt a;
+    a.attempt = static_cast<int>(st.column_int64(0));
+    a.backend = st.column_text(1);
+    a.host = st.column_text(2);
+    a.pid = st.column_int64(3);
+    a.job = st.column_text(4);
+    a.started_at = st.column_double(5);
+    a.ended_at = st.column_double(6);
+    a.end_state = st.column_text(7);
+    a.exit_code = st.column_int64(8);
+    a.reason = st.column_text(9);
+    a.step = st.column_int64(10);
+    out.push_back(a);
+  }
+  return out;
 }
 
 void Store::mark_state(const std::string& run_id, RunState state, const std::string& error,
@@ -175,6 +216,7 @@ void Store::mark_state(const std::string& run_id, RunState state, const std::str
                 unless_zero(finished_at))
         .run();
     expect_one_row(impl_->db, run_id);
+    close_attempt(impl_->db, run_id, state, error, exit_code, last_checkpoint_step, finished_at);
   });
 }
 

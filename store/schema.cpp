@@ -191,7 +191,30 @@ UPDATE results SET outcome = COALESCE(
   CASE outcome WHEN 'done' THEN 'fluid' ELSE outcome END);
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7, kV8};
+// Version 9: every attempt of every run on record, not only their count: where it ran (the
+// backend, host, pid or Slurm job), when it started and ended, how the driver booked its end
+// (done, interrupted, failed, pending again), the exit code, why (the error text, with
+// Slurm's end state and reason where the cluster ended it) and the checkpoint step reached.
+// Attempts made before this version are not known (runs.attempts still counts them).
+constexpr std::string_view kV9 = R"sql(
+CREATE TABLE attempts (
+  run_id TEXT NOT NULL REFERENCES runs(run_id),
+  attempt INTEGER NOT NULL,
+  backend TEXT NOT NULL,
+  host TEXT,
+  pid INTEGER,
+  job TEXT,
+  started_at REAL NOT NULL,
+  ended_at REAL,
+  end_state TEXT,
+  exit_code INTEGER,
+  reason TEXT,
+  step INTEGER,
+  PRIMARY KEY (run_id, attempt)
+);
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7, kV8, kV9};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

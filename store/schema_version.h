@@ -5,6 +5,6 @@
 
 namespace wetstore {
 
-inline constexpr int kSchemaVersion = 8;
+inline constexpr int kSchemaVersion = 9;
 
 }  // namespace wetstore

@@ -23,4 +23,10 @@ BisectionChain read_chain(const Statement& st);
 // Unix seconds now, with the sub-second part: created_at and updated_at of studies.
 double unix_now();
 
+// Closes the run's open attempt record (schema 9) with the state booked at its end, the
+// reason, the exit code and the checkpoint step; ended_at 0: now. No open record: nothing.
+void close_attempt(const Db& db, const std::string& run_id, RunState state,
+                   const std::string& reason, std::int64_t exit_code, std::int64_t step,
+                   double ended_at);
+
 }  // namespace wetstore

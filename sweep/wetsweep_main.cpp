@@ -11,6 +11,7 @@
 //   wetsweep plot STUDY... [--out DIR]        figures (PNG + CSV), each file named
 //   wetsweep series RUN [--steps]             a run's time series (or steps) as CSV
 //   wetsweep report STUDY... | --all [--out DIR]  self-contained HTML pages (and an index)
+//   wetsweep history RUN [--json]             every attempt of a run
 //   wetsweep studies [--json]                 the store's studies with their runs per state
 //   wetsweep forget STUDY [--delete-runs]     remove a study (and its run folders)
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
@@ -37,6 +38,7 @@
 #include "report/estimate_command.h"
 #include "report/html_report.h"
 #include "report/reports.h"
+#include "report/run_history.h"
 #include "report/run_series.h"
 #include "report/studies_list.h"
 #include "report/verify.h"
@@ -143,7 +145,9 @@ int main(int argc, char** argv) {
   bool trials_csv = false;
   results_cmd->add_flag("--trials", trials_csv,
                         "CSV of the protocol-I trials, one per row (for wetsweep estimate)");
-  bool runs_table = false;
+  bool runs_table = false, with_history = false;
+  results_cmd->add_flag("--history", with_history,
+                        "with --runs-table --json: each run's attempts (as wetsweep history)");
   results_cmd->add_flag("--runs-table", runs_table,
                         "one row per run (point, seed, outcome, forces, realised phi, dt, "
                         "attempts, wall time): CSV, or JSON with --json; for pandas");
@@ -173,6 +177,11 @@ int main(int argc, char** argv) {
   report_cmd->add_option("--out", report.out_dir, "folder for the pages (default: report)");
   std::string report_script;
   report_cmd->add_option("--script", report_script, "the figure script (as for plot)");
+  auto* history_cmd = app.add_subcommand(
+      "history", "every attempt of a run: where, when, how it ended, why, the step reached");
+  std::string history_run;
+  history_cmd->add_option("run", history_run, "run id, or its first digits")->required();
+  history_cmd->add_flag("--json", as_json, "JSON");
   auto* studies_cmd = app.add_subcommand("studies", "the store's studies, with their runs per state");
   studies_cmd->add_flag("--json", as_json, "JSON, one object per study");
   auto* forget_cmd = app.add_subcommand(
@@ -196,7 +205,7 @@ int main(int argc, char** argv) {
       "source tree wetsweep was built from)");
   for (auto* sub : {launch_cmd, resume_cmd, sync_cmd, verify_cmd, status_cmd, results_cmd,
                     estimate_cmd, collapse_cmd, plot_cmd, studies_cmd, forget_cmd, series_cmd,
-                    report_cmd}) {
+                    report_cmd, history_cmd}) {
     sub->fallthrough();
   }
 
@@ -249,6 +258,7 @@ int main(int argc, char** argv) {
                                     find_wetsim(opt.wetsim), std::cout));
     }
     if (*studies_cmd) return printed(print_studies(opt.db, as_json, std::cout));
+    if (*history_cmd) return printed(print_history(opt.db, history_run, as_json, std::cout));
     if (*report_cmd) {
       if (report.studies.empty() == !report.all) {
         std::cerr << "wetsweep report: name the studies, or give --all\n";
@@ -275,7 +285,9 @@ int main(int argc, char** argv) {
     }
     if (*results_cmd) {
       return printed(print_results(opt.db, study_name,
-                                   runs_table ? (as_json ? Format::kRunsJson : Format::kRunsCsv)
+                                   runs_table ? (!as_json       ? Format::kRunsCsv
+                                                 : with_history ? Format::kRunsHistory
+                                                                : Format::kRunsJson)
                                    : trials_csv ? Format::kTrials
                                    : as_json  ? Format::kJson
                                               : (csv ? Format::kCsv : Format::kTable),

@@ -367,5 +367,43 @@ TEST_F(StoreTest, ForgetStudyKeepsSharedRunsAndWhatKeptRunsStartFrom) {
   EXPECT_EQ(raw.text("PRAGMA foreign_key_check"), "");
 }
 
+// Every attempt on record (schema 9): each start opens one, each booked end closes it with
+// the state, exit code, reason and step; a result closes it as done.
+TEST_F(StoreTest, EveryAttemptIsOnRecord) {
+  auto store = Store::open(path_);
+  const auto study = store->upsert_study("s", "{}");
+  store->insert_run(make_run("r", 1));
+  store->link_run(study, "r");
+  EXPECT_TRUE(store->attempts("r").empty());
+  store->mark_running("r", "node1", 4242, 100.0);
+  ASSERT_EQ(store->attempts("r").size(), 1u);
+  EXPECT_EQ(store->attempts("r")[0].end_state, "");  // running
+  store->mark_state("r", RunState::kInterrupted, "killed by signal 9", -1, 5000, 10, 110.0);
+  store->mark_running("r", "node2", 0, 120.0, "77_3");
+  store->store_result(make_result("r", 0.01), 9000, 25, 130.0);
+  const std::vector<Attempt> a = store->attempts("r");
+  ASSERT_EQ(a.size(), 2u);
+  EXPECT_EQ(a[0].attempt, 1);
+  EXPECT_EQ(a[0].backend, "local");
+  EXPECT_EQ(a[0].host, "node1");
+  EXPECT_EQ(a[0].pid, 4242);
+  EXPECT_EQ(a[0].started_at, 100.0);
+  EXPECT_EQ(a[0].ended_at, 110.0);
+  EXPECT_EQ(a[0].end_state, "interrupted");
+  EXPECT_EQ(a[0].exit_code, -1);
+  EXPECT_EQ(a[0].reason, "killed by signal 9");
+  EXPECT_EQ(a[0].step, 5000);
+  EXPECT_EQ(a[1].attempt, 2);
+  EXPECT_EQ(a[1].backend, "slurm");
+  EXPECT_EQ(a[1].job, "77_3");
+  EXPECT_EQ(a[1].end_state, "done");
+  EXPECT_EQ(a[1].ended_at, 130.0);
+  EXPECT_EQ(a[1].step, 9000);
+  EXPECT_EQ(store->run("r")->attempts, 2);
+  // Forgetting the study takes its runs' history with them.
+  store->forget_study(study);
+  EXPECT_TRUE(store->attempts("r").empty());
+}
+
 }  // namespace
 }  // namespace wetstore

@@ -233,6 +233,8 @@ TEST_F(StoreTest, MigratesVersion7ToThreadsTrialLengthsAndOutcomes) {
   EXPECT_EQ(store->result("wide")->outcome, "arrested");  // a ramp's "done", its last verdict
   EXPECT_EQ(store->result("ramp")->outcome, "undetermined");
   EXPECT_EQ(store->result("odd")->outcome, "fluid");
+  // Version 9: the history starts empty (earlier attempts were only counted).
+  EXPECT_TRUE(store->attempts("trial").empty());
 }
 
 }  // namespace

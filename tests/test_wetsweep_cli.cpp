@@ -287,6 +287,22 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
       const Outcome log =
           sh("cat " + dir + "/store/" + run["run_id"].get<std::string>() + "/worker.log");
       EXPECT_NE(log.output.find("resuming"), std::string::npos) << log.output;
+      // Both attempts on record: the killed one, ended by a signal with its checkpoint step,
+      // and the one that finished.
+      const std::string id = run["run_id"];
+      const Outcome h = sh(kSweep + " --db " + db(dir) + " history " + id.substr(0, 8) + " --json");
+      ASSERT_EQ(h.rc, 0) << h.output;
+      const json hist = json::parse(h.output)["history"];
+      ASSERT_EQ(hist.size(), 2u) << h.output;
+      EXPECT_EQ(hist[0]["attempt"], 1);
+      EXPECT_EQ(hist[0]["backend"], "local");
+      EXPECT_NE(hist[0]["end_state"], "done") << hist[0];
+      EXPECT_GT(hist[0]["step"].get<std::int64_t>(), 0) << hist[0];
+      EXPECT_GE(hist[0]["ended_at"].get<double>(), hist[0]["started_at"].get<double>());
+      EXPECT_FALSE(hist[0]["reason"].get<std::string>().empty()) << hist[0];
+      EXPECT_EQ(hist[1]["end_state"], "done");
+      EXPECT_EQ(hist[1]["exit_code"], 0);
+      EXPECT_LE(hist[0]["ended_at"].get<double>(), hist[1]["started_at"].get<double>());
     }
   }
   EXPECT_EQ(retried, 1);

@@ -27,6 +27,21 @@ std::int64_t study_or_throw(const wetstore::Store& s, const std::string& name) {
   return *id;
 }
 
+std::string run_id_or_throw(const wetstore::Store& store, const std::string& prefix) {
+  std::vector<std::string> ids, matches;
+  for (const auto& r : store.runs(std::nullopt)) {
+    ids.push_back(r.run_id);
+    if (r.run_id.rfind(prefix, 0) == 0) matches.push_back(r.run_id);
+  }
+  if (matches.size() == 1) return matches.front();
+  if (matches.empty()) {
+    throw NotFound(fmt::format("{}: no run {}{}", store.path(), prefix,
+                               wetcontract::did_you_mean(prefix, ids)));
+  }
+  throw NotFound(fmt::format("{}: {} runs start with {} ({}, ...): give more digits", store.path(),
+                             matches.size(), prefix, matches.front()));
+}
+
 void check_runs_folder(const std::string& db, const std::string& runs) {
   if (runs.empty()) return;
   const auto store = open_existing(db);

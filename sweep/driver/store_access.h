@@ -22,6 +22,9 @@ class NotFound : public StudyError {
 std::unique_ptr<wetstore::Store> open_existing(const std::string& db);
 // Throws NotFound naming the store, the studies there and the nearest name.
 std::int64_t study_or_throw(const wetstore::Store& s, const std::string& name);
+// The one run whose id is or starts with `prefix` (as the log and status print 8 digits);
+// NotFound naming the nearest id, or the ambiguity.
+std::string run_id_or_throw(const wetstore::Store& store, const std::string& prefix);
 // A report reads the run folders where the store keeps them: `--runs` elsewhere is refused by
 // name (a report never writes the store, so it cannot record another place).
 void check_runs_folder(const std::string& db, const std::string& runs);

@@ -117,7 +117,9 @@ int print_results(const std::string& db, const std::string& study, Format format
   switch (format) {
     case Format::kRunsCsv:
     case Format::kRunsJson:
-      print_run_rows(view, format == Format::kRunsJson, out);
+    case Format::kRunsHistory:
+      print_run_rows(view, format != Format::kRunsCsv, out,
+                     format == Format::kRunsHistory ? store.get() : nullptr);
       break;
     case Format::kTrials:
       print_trials_csv(*store, id, view.withheld, out);

@@ -15,8 +15,9 @@
 
 namespace wetsweep {
 
-// kTrials: results --trials; kRunsCsv, kRunsJson: results --runs-table [--json].
-enum class Format { kTable, kCsv, kJson, kTrials, kRunsCsv, kRunsJson };
+// kTrials: results --trials; kRunsCsv, kRunsJson: results --runs-table [--json] (kRunsHistory:
+// with --history, each run's attempts too).
+enum class Format { kTable, kCsv, kJson, kTrials, kRunsCsv, kRunsJson, kRunsHistory };
 
 // `workers`: how many run at once locally (for the study-wide ETA).
 int print_status(const std::string& db, const std::optional<std::string>& study, int workers,

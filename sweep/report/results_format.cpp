@@ -131,9 +131,10 @@ void print_results_csv(const ResultsView& v, std::ostream& out) {
   }
 }
 
-void print_run_rows(const ResultsView& v, bool as_json, std::ostream& out) {
+void print_run_rows(const ResultsView& v, bool as_json, std::ostream& out,
+                    const wetstore::Store* store) {
   if (as_json) {
-    out << runs_table_json(v.rows).dump(2) << "\n";
+    out << runs_table_json(v.rows, store).dump(2) << "\n";
   } else {
     print_runs_csv(v.rows, out);
   }

@@ -38,6 +38,8 @@ void print_results_json(const ResultsView& v, std::ostream& out);
 void print_results_csv(const ResultsView& v, std::ostream& out);  // the points only
 void print_results_table(const ResultsView& v, std::ostream& out);
 // `results --runs-table`: one row per run, CSV or JSON (run_rows.h).
-void print_run_rows(const ResultsView& v, bool as_json, std::ostream& out);
+// With `store` (results --runs-table --json --history): each run's attempts too.
+void print_run_rows(const ResultsView& v, bool as_json, std::ostream& out,
+                    const wetstore::Store* store = nullptr);
 
 }  // namespace wetsweep

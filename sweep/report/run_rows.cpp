@@ -7,6 +7,7 @@
 #include <set>
 
 #include "contract/result_document.h"
+#include "report/run_history.h"
 
 namespace wetsweep {
 namespace {
@@ -88,7 +89,7 @@ void print_runs_csv(const std::vector<RunRow>& rows, std::ostream& out) {
   }
 }
 
-json runs_table_json(const std::vector<RunRow>& rows) {
+json runs_table_json(const std::vector<RunRow>& rows, const wetstore::Store* store) {
   json all = json::array();
   for (const RunRow& r : rows) {
     const auto bracket = [](const std::optional<wetstore::CriticalValue>& c) {
@@ -113,6 +114,7 @@ json runs_table_json(const std::vector<RunRow>& rows) {
               {"attempts", r.run.attempts},
               {"wall_seconds", r.run.wall_seconds}};
     if (!r.withheld.empty()) j["withheld"] = r.withheld;
+    if (store) j["history"] = attempts_json(store->attempts(r.run.run_id));
     all.push_back(j);
   }
   return all;

@@ -30,7 +30,9 @@ std::vector<RunRow> run_rows(const wetstore::Store& store, std::int64_t study_id
                              const std::map<std::string, std::string>& withheld);
 
 void print_runs_csv(const std::vector<RunRow>& rows, std::ostream& out);
-nlohmann::json runs_table_json(const std::vector<RunRow>& rows);
+// With `store`: each run's attempts too ("history", as `wetsweep history`).
+nlohmann::json runs_table_json(const std::vector<RunRow>& rows,
+                               const wetstore::Store* store = nullptr);
 
 // Per point (its label), over the runs that end at a fixed force and are no bisection trial:
 // the counts by outcome, <Delta v_y> mean and standard error (null for fewer than two), the
