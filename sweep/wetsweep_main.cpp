@@ -109,6 +109,14 @@ int main(int argc, char** argv) {
   app.add_flag("--detach", opt.detach,
                "slurm: submit what is ready and return; `wetsweep sync` (e.g. from cron) takes "
                "it from there");
+  app.add_option("--notify", opt.notify,
+                 "a shell command run when a study finishes, a run fails or nothing ends for "
+                 "--notify-stall minutes; the event in WETSWEEP_* variables (default: the "
+                 "study's \"notify\" key)");
+  app.add_option("--notify-stall", opt.notify_stall_minutes,
+                 "minutes without a run ending, while runs run, before a \"stalled\" notice "
+                 "(default 60)")
+      ->check(CLI::Range(0.001, 1e6));
   app.add_option("--poll-seconds", opt.poll_seconds,
                  "slurm: seconds between looks at the queue while waiting (default 5)")
       ->check(CLI::Range(0.1, 3600.0));

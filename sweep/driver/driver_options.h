@@ -19,6 +19,8 @@ struct DriverOptions {
   std::string slurm_overrides =
       "{}";                 // JSON object: keys of the "slurm" block from the command line
   bool detach = false;      // slurm: submit what is ready and return (sync takes it from there)
+  std::string notify;       // a command for study events ("": the study's "notify" key, if any)
+  double notify_stall_minutes = 60;  // nothing ended this long while runs run: "stalled"
   double poll_seconds = 5;  // slurm: between looks at the queue while waiting
 };
 

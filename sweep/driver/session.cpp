@@ -18,6 +18,7 @@
 #include "driver/driver_lock.h"
 #include "driver/executor.h"
 #include "driver/ingest.h"
+#include "driver/notifier.h"
 #include "driver/orphans.h"
 #include "driver/progress_view.h"
 #include "driver/run_label.h"
@@ -104,6 +105,7 @@ class Session {
                            executor_->describe(), store_.path()));
     }
     bool stopping = false;
+    Notifier notify(store_, opt_, studies_);
     for (;;) {
       if (g_stop.load() != 0 && !stopping) {
         stopping = true;
@@ -126,7 +128,9 @@ class Session {
           advance_plans(view);
           queue = todo(running);
         }
+        if (!stopping) notify.after_ends(view);  // after the plans: a study is done when they are
       }
+      notify.idle(running.size(), view);
       if (!stopping) start_ready(queue, running, view);
       if (once_ || ((stopping || queue.empty()) && running.empty())) break;
       view.update(store_, running, root_);

@@ -170,7 +170,7 @@ Study study_from_json(const json& j, const std::string& file) {
   if (!j.is_object()) r.fail("(top level)", "a study is a JSON object");
   static const std::set<std::string> kKeys = {
       "name",      "description", "measurement", "base",    "axes",  "zip",    "max_attempts",
-      "bisection", "design",      "branches",    "figures", "slurm", "$schema"};
+      "bisection", "design",      "branches",    "figures", "slurm", "notify",  "$schema"};
   for (const auto& [k, v] : j.items()) {
     if (!kKeys.count(k)) r.fail(k, unknown_key(k, {kKeys.begin(), kKeys.end()}));
   }
@@ -227,6 +227,15 @@ Study study_from_json(const json& j, const std::string& file) {
       r.fail("max_attempts", "must be an integer >= 1");
     }
     s.max_attempts = j["max_attempts"];
+  }
+  if (j.contains("notify")) {  // run through /bin/sh: one line of text, nothing else
+    const json& n = j["notify"];
+    if (!n.is_string() || n.get<std::string>().empty() || n.get<std::string>().size() > 4096 ||
+        n.get<std::string>().find_first_of(std::string("\0\n", 2)) != std::string::npos) {
+      r.fail("notify", fmt::format("got {}; allowed: one line of shell command, at most 4096 "
+                                   "characters",
+                                   r.show(n)));
+    }
   }
   // What a value of a spec field may be (phi, epsilon, a seed) is wetsim's to judge
   // (spec_oracle.h): plan_runs reports its verdict at the axis entry that gave the value.

@@ -141,6 +141,15 @@ json study_schema() {
         {"minimum", 1},
         {"default", 3},
         {"description", "Worker starts of a run before it is failed."}}},
+      {"notify",
+       {{"type", "string"},
+        {"minLength", 1},
+        {"maxLength", 4096},
+        {"pattern", "^[^\\n]*$"},
+        {"description",
+         "A shell command run when the study finishes, a run fails or nothing ends for "
+         "--notify-stall minutes, with WETSWEEP_EVENT, WETSWEEP_STUDY, WETSWEEP_RUN, "
+         "WETSWEEP_MESSAGE and the counts in its environment (wetsweep --notify overrides it)."}}},
       {"figures",
        {{"type", "array"},
         {"items", {{"enum", enum_of(kFigureNames)}}},
