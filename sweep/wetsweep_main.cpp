@@ -145,6 +145,11 @@ int main(int argc, char** argv) {
   verify_cmd->add_option("study", study_name, "only this study");
   auto* status_cmd = app.add_subcommand("status", "states and progress");
   status_cmd->add_option("study", study_name, "only this study");
+  StatusOptions status_opt;
+  status_cmd->add_flag("--runs", status_opt.list_runs,
+                       "list every unfinished run, pending ones too, 100 per page");
+  status_cmd->add_option("--page", status_opt.page, "with --runs: which page (from 1)")
+      ->check(CLI::Range(1, 100000000));
   auto* results_cmd = app.add_subcommand("results", "critical forces per state point");
   results_cmd->add_option("study", study_name, "the study")->required();
   bool csv = false, as_json = false;
@@ -251,9 +256,10 @@ int main(int argc, char** argv) {
           find_wetsim(opt.wetsim), std::cout));
     }
     if (*status_cmd) {
+      status_opt.workers = opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores();
       return printed(print_status(
           opt.db, study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
-          opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores(), std::cout));
+          status_opt, std::cout));
     }
     if (*plot_cmd) {
       if (plot_script.empty()) plot_script = default_figure_script();

@@ -51,8 +51,9 @@ json state_point_json(const wetstore::PointSummary& p) {
   return j;
 }
 
-int print_status(const std::string& db, const std::optional<std::string>& study, int workers,
-                 std::ostream& out) {
+int print_status(const std::string& db, const std::optional<std::string>& study,
+                 const StatusOptions& opt, std::ostream& out) {
+  const int workers = opt.workers;
   auto store = open_existing(db);
   const fs::path root = store->runs_folder();
   // What the cluster says of the runs in Slurm jobs, asked once: a job that has left the
@@ -76,8 +77,23 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
                        c.at(RunState::kInterrupted), c.at(RunState::kDone), c.at(RunState::kFailed),
                        backend == "local" ? "" : " (on " + backend + ")");
     out << study_eta(*store, id, root, workers) << "\n";
-    for (const auto& r : store->runs(id)) {
-      if (r.state == RunState::kDone) continue;
+    // By default the runs that need a look (running, interrupted, failed), at most
+    // kStatusLines of them; --runs pages through every unfinished run, pending ones too.
+    std::vector<wetstore::RunRecord> listed;
+    std::size_t more = 0;
+    const std::size_t first = opt.list_runs ? static_cast<std::size_t>(opt.page - 1) * kStatusPage : 0;
+    const std::size_t cap = opt.list_runs ? kStatusPage : kStatusLines;
+    std::size_t seen = 0;
+    for (auto& r : store->runs(id)) {
+      if (r.state == RunState::kDone || (!opt.list_runs && r.state == RunState::kPending)) continue;
+      if (seen++ < first) continue;
+      if (listed.size() < cap) {
+        listed.push_back(std::move(r));
+      } else {
+        ++more;
+      }
+    }
+    for (const auto& r : listed) {
       std::string line = fmt::format("  {} {}, attempts {}", run_label(r),
                                      wetstore::to_string(r.state), r.attempts);
       if (r.state != RunState::kPending)
@@ -101,6 +117,12 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
       }
       if (!r.error.empty()) line += "\n      " + r.error.substr(0, 300);
       out << line << "\n";
+    }
+    if (more > 0) {
+      out << fmt::format("  ... {} more; wetsweep status {} --runs --page {} lists the next {}\n",
+                         more, name, opt.list_runs ? opt.page + 1 : 1, kStatusPage);
+    } else if (opt.list_runs && listed.empty() && opt.page > 1) {
+      out << fmt::format("  (page {} is past the last unfinished run)\n", opt.page);
     }
   }
   return 0;

@@ -19,9 +19,17 @@ namespace wetsweep {
 // with --history, each run's attempts too).
 enum class Format { kTable, kCsv, kJson, kTrials, kRunsCsv, kRunsJson, kRunsHistory };
 
-// `workers`: how many run at once locally (for the study-wide ETA).
-int print_status(const std::string& db, const std::optional<std::string>& study, int workers,
-                 std::ostream& out);
+// `status [STUDY] [--runs [--page N]]`: per study the counts, the worker time and ETA, and the
+// runs that need a look (running, interrupted, failed; at most kStatusLines); with --runs
+// every unfinished run, pending too, kStatusPage per page.
+inline constexpr std::size_t kStatusLines = 20, kStatusPage = 100;
+struct StatusOptions {
+  int workers = 1;  // how many run at once locally (for the study-wide ETA)
+  bool list_runs = false;
+  int page = 1;
+};
+int print_status(const std::string& db, const std::optional<std::string>& study,
+                 const StatusOptions& opt, std::ostream& out);
 // `wetsweep collapse STUDY...`: the state points of the studies, y = F_s L/(8 eps) against
 // the scaling variable of Eq. (15), and the two fits of collapse.h.
 // The state points with an F_s of the named studies, as collapse points (collapse.h).
