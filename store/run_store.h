@@ -81,6 +81,9 @@ struct RunResult {
   std::optional<CriticalValue> F_s, F_f;
   double particle_steps_per_second = 0;
   std::string result_json;  // result.json as the worker wrote it
+  // The run folder's files as ingested (name, size, mtime of each), so that a report can tell
+  // a folder that has not changed since from one it must verify again; "" for none.
+  std::string files_stamp;
 };
 
 struct PointSummary {  // one state point of a study: mean, standard error, n over its runs

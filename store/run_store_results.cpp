@@ -15,7 +15,7 @@ namespace {
 
 constexpr std::string_view kResultColumns =
     "x.run_id, x.outcome, x.Fs, x.Fs_low, x.Fs_high, x.Ff, x.Ff_low, x.Ff_high, "
-    "x.particle_steps_per_second, x.result_json";
+    "x.particle_steps_per_second, x.result_json, x.files_stamp";
 
 // A critical force occupies three columns starting at `first`; NULL estimate = not measured.
 std::optional<CriticalValue> read_critical(const Statement& st, int first) {
@@ -32,6 +32,7 @@ RunResult read_result(const Statement& st) {
   r.F_f = read_critical(st, 5);
   r.particle_steps_per_second = st.column_double(8);
   r.result_json = st.column_text(9);
+  r.files_stamp = st.column_text(10);  // NULL (ingested before schema 10) reads as ""
   return r;
 }
 
@@ -152,12 +153,18 @@ void Store::store_result(const RunResult& result, std::int64_t last_checkpoint_s
     // REPLACE: a run recomputed after a fix supersedes its old result.
     Statement ins(impl_->db,
                   "INSERT OR REPLACE INTO results (run_id, outcome, Fs, Fs_low, Fs_high, Ff, "
-                  "Ff_low, Ff_high, particle_steps_per_second, result_json) "
-                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+                  "Ff_low, Ff_high, particle_steps_per_second, result_json, files_stamp) "
+                  "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
     ins.bind(1, result.run_id).bind(2, result.outcome);
     bind_critical(ins, 3, result.F_s);
     bind_critical(ins, 6, result.F_f);
-    ins.bind(9, result.particle_steps_per_second).bind(10, result.result_json).run();
+    ins.bind(9, result.particle_steps_per_second).bind(10, result.result_json);
+    if (result.files_stamp.empty()) {
+      ins.bind(11, std::nullopt);
+    } else {
+      ins.bind(11, result.files_stamp);
+    }
+    ins.run();
     Statement done(impl_->db,
                    "UPDATE runs SET state = ?5, finished_at = ?2, wall_seconds = ?3, "
                    "last_checkpoint_step = ?4, pid = NULL, error = '', exit_code = 0 "

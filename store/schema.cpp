@@ -214,7 +214,15 @@ CREATE TABLE attempts (
 );
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7, kV8, kV9};
+// Version 10: a result keeps the stamp of its run folder's files at ingest (name, size and
+// modification time of spec.json, run.h5 and result.json): a report verifies again only the
+// folders whose stamp changed (and those ingested before, which have none), so that it reads
+// 10^5 runs in seconds; `verify` still reads every byte.
+constexpr std::string_view kV10 = R"sql(
+ALTER TABLE results ADD COLUMN files_stamp TEXT;
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7, kV8, kV9, kV10};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

@@ -5,6 +5,6 @@
 
 namespace wetstore {
 
-inline constexpr int kSchemaVersion = 9;
+inline constexpr int kSchemaVersion = 10;
 
 }  // namespace wetstore

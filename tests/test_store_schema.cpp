@@ -235,6 +235,8 @@ TEST_F(StoreTest, MigratesVersion7ToThreadsTrialLengthsAndOutcomes) {
   EXPECT_EQ(store->result("odd")->outcome, "fluid");
   // Version 9: the history starts empty (earlier attempts were only counted).
   EXPECT_TRUE(store->attempts("trial").empty());
+  // Version 10: results ingested before carry no stamp (a report verifies them in full).
+  EXPECT_EQ(store->result("trial")->files_stamp, "");
 }
 
 }  // namespace

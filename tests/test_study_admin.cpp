@@ -90,4 +90,27 @@ TEST(StudyAdmin, ForgetRemovesOnlyWhatIsTheStudysAlone) {
   EXPECT_NE(empty.output.find("holds no study"), std::string::npos) << empty.output;
 }
 
+// A report reads again only the run folders whose files changed since ingest (their stamp:
+// names, sizes, modification times): with an unchanged folder it needs no wetsim at all, a
+// touched file sends that one run through wetsim inspect again, and a run that still verifies
+// there stays in.
+TEST(StudyAdmin, ReportsReadAgainOnlyFoldersThatChanged) {
+  const std::string dir = wetsim::testing::fresh_test_dir("admin_test", "stamps");
+  const std::string s = kSweep + " --db " + dir + "/store/w.sqlite --jobs 2 ";
+  ASSERT_EQ(sh(s + "launch " + study(dir, "one", {1, 2})).rc, 0);
+  const Outcome fast = sh(s + "--wetsim /bin/false results one --json");
+  EXPECT_EQ(fast.rc, 0) << fast.output;  // no folder was read: nothing was asked of wetsim
+  const json runs = json::parse(fast.output)["runs"];
+  ASSERT_EQ(runs.size(), 2u);
+  const std::string touched = runs[0]["run_id"];
+  ASSERT_EQ(sh("touch " + dir + "/store/" + touched + "/run.h5").rc, 0);
+  const Outcome slow = sh(s + "--wetsim /bin/false results one --json");
+  EXPECT_EQ(slow.rc, 1) << slow.output;  // that folder is read again, and /bin/false fails it
+  const json withheld = json::parse(slow.output.substr(slow.output.find('{')))["withheld"];
+  EXPECT_EQ(withheld.size(), 1u) << slow.output;
+  EXPECT_TRUE(withheld.contains(touched)) << slow.output;
+  EXPECT_EQ(sh(s + "results one").rc, 0);  // with wetsim it verifies: same bytes, new time
+  EXPECT_EQ(sh(s + "verify").rc, 0);
+}
+
 }  // namespace

@@ -60,6 +60,18 @@ std::string log_tail(const fs::path& log, std::size_t max_chars) {
   return text.size() > max_chars ? "..." + text.substr(text.size() - max_chars) : text;
 }
 
+std::string folder_stamp(const fs::path& dir) {
+  std::string s;
+  for (const char* name : {wetcontract::kSpecFile, wetcontract::kRunFile, wetcontract::kResultFile}) {
+    std::error_code ec;
+    const auto size = fs::file_size(dir / name, ec);
+    const auto time = ec ? fs::file_time_type() : fs::last_write_time(dir / name, ec);
+    s += ec ? fmt::format("{} -;", name)
+            : fmt::format("{} {} {};", name, size, time.time_since_epoch().count());
+  }
+  return s;
+}
+
 wetstore::RunResult result_row(const std::string& run_id, const wetcontract::ResultDocument& d,
                                const json& file) {
   wetstore::RunResult res;
@@ -95,7 +107,9 @@ void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::pa
                      d.performance.wall_seconds, now_unix());
     return;
   }
-  store.store_result(result_row(run.run_id, d, r), static_cast<std::int64_t>(d.steps_taken),
+  wetstore::RunResult row = result_row(run.run_id, d, r);
+  row.files_stamp = folder_stamp(dir);
+  store.store_result(row, static_cast<std::int64_t>(d.steps_taken),
                      d.performance.wall_seconds, now_unix());
 }
 

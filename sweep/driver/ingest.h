@@ -23,6 +23,9 @@ std::string log_tail(const std::filesystem::path& log, std::size_t max_chars = 6
 // The store's row for a done run's result.json (outcome, F_s, F_f, speed, the file's JSON).
 wetstore::RunResult result_row(const std::string& run_id, const wetcontract::ResultDocument& d,
                                const nlohmann::json& file);
+// "spec.json 812 1703412345123456789;run.h5 ...;result.json ...": each file of a finished run
+// folder with its size and modification time (ns), "name -" for one that is missing.
+std::string folder_stamp(const std::filesystem::path& dir);
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run,
             const std::filesystem::path& dir);
 

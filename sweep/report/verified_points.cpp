@@ -2,18 +2,40 @@
 
 #include <fmt/format.h>
 
+#include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 
+#include "contract/result_checksum.h"
+#include "driver/ingest.h"
 #include "report/verify.h"
 
 namespace wetsweep {
+
+namespace {
+
+// A done run whose folder has not changed since ingest (its stamp), whose stored copy of
+// result.json still carries its own checksum and whose stored columns are that copy's: what
+// a full verification would find again, known without reading the folder.
+bool unchanged_since_ingest(const wetstore::RunResult& res, const std::filesystem::path& dir) {
+  if (res.files_stamp.empty() || res.files_stamp != folder_stamp(dir)) return false;
+  const auto copy = nlohmann::json::parse(res.result_json, nullptr, false);
+  if (copy.is_discarded() || !wetcontract::result_checksum_problem(copy).empty()) return false;
+  return stored_columns_match(res, copy);
+}
+
+}  // namespace
 
 ReportedPoints reported_points(const wetstore::Store& store, std::int64_t study_id,
                                const std::string& wetsim) {
   ReportedPoints out;
   const std::filesystem::path root = store.runs_folder();
+  std::map<std::string, wetstore::RunResult> results;
+  for (auto& res : store.results(study_id)) results[res.run_id] = std::move(res);
   for (const auto& r : store.runs(study_id)) {
     if (r.state != wetstore::RunState::kDone) continue;  // only done runs give numbers
+    const auto res = results.find(r.run_id);
+    if (res != results.end() && unchanged_since_ingest(res->second, root / r.run_id)) continue;
     std::string why = run_folder_problem(store, r, root / r.run_id, wetsim);
     if (why.empty()) continue;
     out.withheld.emplace(r.run_id, std::move(why));

@@ -1,7 +1,10 @@
 // The state points a report may show: a study's done runs are checked first (verify.h), and a
 // run whose folder fails is withheld, with the bisection chains it is a trial of; the points
 // are then computed without them. `results`, `collapse` and `plot` all report through this,
-// so no number they print comes from a file that does not verify.
+// so no number they print comes from a file that does not verify. A run whose folder's files
+// have the stamp they had at ingest (names, sizes, modification times), and whose stored
+// copy of result.json still verifies and gives its stored columns, is not read again:
+// `verify` reads every byte.
 #pragma once
 
 #include <cstdint>

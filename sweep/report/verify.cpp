@@ -41,6 +41,11 @@ std::optional<wetstore::RunResult> file_row(const std::string& run_id, const jso
 
 }  // namespace
 
+bool stored_columns_match(const wetstore::RunResult& stored, const json& result) {
+  const auto row = file_row(stored.run_id, result);
+  return row && same_numbers(stored, *row);
+}
+
 std::string run_folder_problem(const wetstore::Store& store, const wetstore::RunRecord& r,
                                const fs::path& dir, const std::string& wetsim) {
   using namespace wetcontract;
@@ -93,7 +98,7 @@ std::string run_folder_problem(const wetstore::Store& store, const wetstore::Run
           fmt::format("{}: missing, though the run is done", (dir / kResultFile).string()));
     } else if (const json copy = stored ? json::parse(stored->result_json, nullptr, false) : json();
                !stored || file.is_discarded() || copy.is_discarded() || !(file == copy) ||
-               !file_row(r.run_id, file) || !same_numbers(*stored, *file_row(r.run_id, file))) {
+               !stored_columns_match(*stored, file)) {
       problems.push_back(
           fmt::format("{}: not the result the store ingested", (dir / kResultFile).string()));
     }

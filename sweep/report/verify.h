@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -18,6 +19,10 @@ namespace wetsweep {
 // What is wrong with one run's folder, each problem naming its file; "" if nothing.
 std::string run_folder_problem(const wetstore::Store& store, const wetstore::RunRecord& run,
                                const std::filesystem::path& dir, const std::string& wetsim);
+
+// Whether the store's columns of a result (outcome, F_s, F_f) are those of `result`, a
+// result.json (the file, or the store's copy of it).
+bool stored_columns_match(const wetstore::RunResult& stored, const nlohmann::json& result);
 
 int verify_runs(const std::string& db, const std::optional<std::string>& study,
                 const std::string& wetsim, std::ostream& out);
