@@ -257,7 +257,7 @@ void check_branches(const Study& study, const PlannedRun& parent, const DriverOp
 int launch(const std::string& study_file, const DriverOptions& opt) {
   return guarded([&] {
     const Study study = read_study(study_file);
-    const std::vector<PlannedRun> planned = plan_runs(study, find_wetsim(opt.wetsim));
+    std::vector<PlannedRun> planned = plan_runs(study, find_wetsim(opt.wetsim));
     if (study.branches && !planned.empty()) check_branches(study, planned.front(), opt);
     if (opt.dry_run) return list_runs(study, planned, opt);
     fs::create_directories(fs::absolute(opt.db).parent_path());
@@ -281,6 +281,9 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     choose_backend(*store, s, opt, true);
     std::cerr << fmt::format("wetsweep: study {}: {} {}, {} new\n", study.name, planned.size(),
                              study.bisection ? "bisection chains" : "runs", added);
+    // Registered: the store holds them now. Each plan holds its spec as a JSON tree (some
+    // 15 kB); a study of 10^5 runs would keep 1.5 GB of them through the whole session.
+    std::vector<PlannedRun>().swap(planned);
     if (s.backend == "slurm") return drive_on_slurm(*store, opt, {s}, opt.detach);
     return drive_locally(*store, opt, {s});
   });

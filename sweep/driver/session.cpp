@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -99,13 +100,18 @@ class Session {
       reset_failed();
       advance_plans(view);
     }
-    std::vector<RunRecord> queue = todo(running);
+    std::deque<RunRecord> queue = todo(running);
     if (!once_) {
       view.log(fmt::format("wetsweep: {} runs to do on {} (store {})", queue.size(),
                            executor_->describe(), store_.path()));
     }
     bool stopping = false;
     Notifier notify(store_, opt_, studies_);
+    // How long to wait between looks at the workers: 2 ms after a turn in which one ended,
+    // doubling up to 100 ms while none does. Short runs (a bisection trial of a second, a
+    // fake worker) are booked as fast as they end; long ones cost a look every 100 ms.
+    std::chrono::milliseconds pause(2);
+    auto last_refresh = std::chrono::steady_clock::now();
     for (;;) {
       if (g_stop.load() != 0 && !stopping) {
         stopping = true;
@@ -121,7 +127,12 @@ class Session {
         if (const auto again = finished(r, e, stopping, view)) queue.insert(queue.begin(), *again);
       }
       if (!ended.empty()) {  // only when results may have come in
-        refresh_points();
+        // The point summaries cost a pass over the study's results: at most every 2 s (they
+        // are the plans' and the status line's, and are refreshed again at the end).
+        if (!plans_.empty() || std::chrono::steady_clock::now() - last_refresh > kRefreshEvery) {
+          refresh_points();
+          last_refresh = std::chrono::steady_clock::now();
+        }
         if (!plans_.empty() && !stopping) {
           // The results may call for new runs (the next bisection round, branches of a
           // parent that solidified): the store is the queue.
@@ -134,7 +145,9 @@ class Session {
       if (!stopping) start_ready(queue, running, view);
       if (once_ || ((stopping || queue.empty()) && running.empty())) break;
       view.update(store_, running, root_);
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      pause = ended.empty() ? std::min(pause * 2, std::chrono::milliseconds(100))
+                            : std::chrono::milliseconds(2);
+      std::this_thread::sleep_for(pause);
     }
     view.done();
     refresh_points();
@@ -180,7 +193,7 @@ class Session {
   }
 
   // Starts what the queue's front allows: a batch of runs, as many as there are free slots.
-  void start_ready(std::vector<RunRecord>& queue, std::map<std::string, RunRecord>& running,
+  void start_ready(std::deque<RunRecord>& queue, std::map<std::string, RunRecord>& running,
                    ProgressView& view) {
     std::vector<WorkerStart> batch;
     std::map<std::string, RunRecord> starting;
@@ -188,8 +201,8 @@ class Session {
     while (!queue.empty()) {
       const int slots = std::min(threads_of(queue.front()), executor_->capacity());
       if (executor_->free_slots() - taken < slots) break;  // the front run waits for its cores
-      RunRecord r = queue.front();
-      queue.erase(queue.begin());
+      RunRecord r = std::move(queue.front());
+      queue.pop_front();
       const fs::path dir = root_ / r.run_id;
       if (fs::exists(dir / kResultFile)) {  // finished while no driver watched
         ingest(store_, r, dir);
@@ -246,7 +259,7 @@ class Session {
     if (!plans_.empty()) refresh_points();  // closed chains give their points an F_s
   }
 
-  std::vector<RunRecord> todo(const std::map<std::string, RunRecord>& running) const {
+  std::deque<RunRecord> todo(const std::map<std::string, RunRecord>& running) const {
     std::map<std::string, RunRecord> all;
     for (const auto id : studies_) {
       for (const RunRecord& r : store_.runs(id)) {
@@ -254,7 +267,7 @@ class Session {
         if (waiting && !running.contains(r.run_id)) all[r.run_id] = r;
       }
     }
-    std::vector<RunRecord> q;
+    std::deque<RunRecord> q;
     for (auto& [id, r] : all) q.push_back(r);
     std::sort(q.begin(), q.end(), [](const RunRecord& a, const RunRecord& b) {
       return a.cost != b.cost ? a.cost > b.cost : a.run_id < b.run_id;
@@ -358,6 +371,8 @@ class Session {
                          why, step));
     return store_.run(r.run_id);
   }
+
+  static constexpr std::chrono::seconds kRefreshEvery{2};
 
   void refresh_points() {
     for (const auto id : studies_) store_.refresh_points(id);

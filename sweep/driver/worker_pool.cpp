@@ -49,6 +49,35 @@ int WorkerPool::active() const {
   return n;
 }
 
+namespace {
+
+// What a worker needs between vfork and execv, made beforehand: the child runs in the driver's
+// memory until it execs, so it may only make system calls, never allocate.
+struct Exec {
+  char* const* args;
+  int log;
+  const cpu_set_t* affinity;  // nullptr: not pinned
+  const char* failed;         // the line to write if execv fails
+  std::size_t failed_size;
+};
+
+[[noreturn]] void exec_worker(const Exec* e) {
+  if (e->affinity) sched_setaffinity(0, sizeof *e->affinity, e->affinity);
+  ::dup2(e->log, STDOUT_FILENO);
+  ::dup2(e->log, STDERR_FILENO);
+  const int devnull = ::open("/dev/null", O_RDONLY);
+  if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
+  // The driver handles SIGINT itself and passes SIGTERM on; restore defaults for wetsim (a
+  // vfork child has its own signal dispositions: the driver's stay).
+  ::signal(SIGINT, SIG_DFL);
+  ::signal(SIGTERM, SIG_DFL);
+  ::execv(e->args[0], e->args);
+  [[maybe_unused]] const ssize_t w = ::write(STDERR_FILENO, e->failed, e->failed_size);
+  ::_exit(127);
+}
+
+}  // namespace
+
 pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string& log_path,
                         int slots) {
   slots = std::clamp(slots, 1, capacity());
@@ -57,8 +86,8 @@ pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string&
     if (slot_[k] == 0) mine.push_back(k);
   }
   if (static_cast<int>(mine.size()) < slots) throw std::logic_error("worker pool: no free slot");
-  bool pinned = true;
-  for (std::size_t k : mine) pinned = pinned && cores_[k] >= 0;
+  const bool pinned =
+      std::all_of(mine.begin(), mine.end(), [&](std::size_t k) { return cores_[k] >= 0; });
   const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (log < 0) {
     throw std::runtime_error(
@@ -67,30 +96,20 @@ pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string&
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
-  const pid_t pid = ::fork();
+  // vfork, not fork: fork copied the driver's page tables for every worker, a cost that grew
+X
+  // copy_page_range and unmap_page_range).
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (std::size_t k : mine)
+    if (cores_[k] >= 0) CPU_SET(cores_[k], &set);
+  const std::string failed = fmt::format("wetsweep: cannot execute {}\n", argv[0]);
+  const Exec plan{args.data(), log, pinned ? &set : nullptr, failed.c_str(), failed.size()};
+  const pid_t pid = ::vfork();
+  if (pid == 0) exec_worker(&plan);
   if (pid < 0) {
     ::close(log);
     throw std::runtime_error(fmt::format("fork failed: {}", std::strerror(errno)));
-  }
-  if (pid == 0) {  // the worker
-    if (pinned) {
-      cpu_set_t set;
-      CPU_ZERO(&set);
-      for (std::size_t k : mine) CPU_SET(cores_[k], &set);
-      sched_setaffinity(0, sizeof set, &set);
-    }
-    ::dup2(log, STDOUT_FILENO);
-    ::dup2(log, STDERR_FILENO);
-    const int devnull = ::open("/dev/null", O_RDONLY);
-    if (devnull >= 0) ::dup2(devnull, STDIN_FILENO);
-    // The driver handles SIGINT itself and passes SIGTERM on; restore defaults for wetsim.
-    ::signal(SIGINT, SIG_DFL);
-    ::signal(SIGTERM, SIG_DFL);
-    ::execv(args[0], args.data());
-    const std::string msg =
-        fmt::format("wetsweep: cannot execute {}: {}\n", argv[0], std::strerror(errno));
-    [[maybe_unused]] const ssize_t w = ::write(STDERR_FILENO, msg.data(), msg.size());
-    ::_exit(127);
   }
   ::close(log);
   for (std::size_t k : mine) slot_[k] = pid;
