@@ -193,6 +193,19 @@ class Store {
   std::vector<RunRecord> runs(std::optional<std::int64_t> study,
                               std::optional<RunState> state = std::nullopt) const;
   std::map<RunState, int> counts(std::optional<std::int64_t> study) const;
+  // A study's wall seconds over all its runs and the cost (N x planned steps) of its pending
+  // ones, summed in SQL: status reads them without loading 10^5 runs.
+  struct Totals {
+    double wall_seconds = 0, pending_cost = 0;
+  };
+  Totals totals(std::int64_t study) const;
+  // Over the finished runs of a study (or of the store) with a measured speed: their
+  // particle-steps (speed x wall seconds), their wall seconds and how many they are.
+  struct Throughput {
+    double particle_steps = 0, wall_seconds = 0;
+    int runs = 0;
+  };
+  Throughput throughput(std::optional<std::int64_t> study) const;
 
   // Every attempt of the run since schema 9, oldest first.
   std::vector<Attempt> attempts(const std::string& run_id) const;

@@ -118,7 +118,13 @@ std::optional<RunRecord> Store::run(const std::string& run_id) const {
 std::vector<RunRecord> Store::runs(std::optional<std::int64_t> study,
                                    std::optional<RunState> state) const {
   std::string sql(study ? kRunsOfStudy : kAllRuns);
-  if (state) sql += " WHERE r.state = ?2";
+  if (state) {
+    // Runs in one state first (the index on state), then their link: without CROSS JOIN
+    // SQLite walks all the study's links and reads every run's row, spec and all, to test its
+    // state (1 s at 10^5 runs for the few that run).
+    if (study) sql.replace(sql.find(" JOIN study_runs"), 5, " CROSS JOIN");
+    sql += " WHERE r.state = ?2";
+  }
   // run_id breaks ties so that the order, and with it the schedule, is reproducible.
   sql += " ORDER BY r.cost DESC, r.run_id ASC";
   Statement st(impl_->db, sql);
@@ -142,6 +148,28 @@ std::map<RunState, int> Store::counts(std::optional<std::int64_t> study) const {
   if (study) st.bind(1, *study);
   while (st.step()) out[run_state_from(st.column_text(0))] = static_cast<int>(st.column_int64(1));
   return out;
+}
+
+Store::Totals Store::totals(std::int64_t study) const {
+  Statement st(impl_->db,
+               "SELECT COALESCE(SUM(r.wall_seconds), 0), "
+               "COALESCE(SUM(CASE WHEN r.state = 'pending' THEN r.cost ELSE 0 END), 0) "
+               "FROM runs r JOIN study_runs s ON s.run_id = r.run_id AND s.study_id = ?1");
+  st.bind(1, study);
+  st.step();
+  return {st.column_double(0), st.column_double(1)};
+}
+
+Store::Throughput Store::throughput(std::optional<std::int64_t> study) const {
+  std::string sql =
+      "SELECT COALESCE(SUM(x.particle_steps_per_second * r.wall_seconds), 0), "
+      "COALESCE(SUM(r.wall_seconds), 0), COUNT(*) FROM results x JOIN runs r ON r.run_id = x.run_id "
+      "WHERE r.state = 'done' AND r.wall_seconds > 0 AND x.particle_steps_per_second > 0";
+  if (study) sql += " AND r.run_id IN (SELECT run_id FROM study_runs WHERE study_id = ?1)";
+  Statement st(impl_->db, sql);
+  if (study) st.bind(1, *study);
+  st.step();
+  return {st.column_double(0), st.column_double(1), static_cast<int>(st.column_int64(2))};
 }
 
 void Store::mark_running(const std::string& run_id, const std::string& host, std::int64_t pid,

@@ -222,7 +222,15 @@ constexpr std::string_view kV10 = R"sql(
 ALTER TABLE results ADD COLUMN files_stamp TEXT;
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7, kV8, kV9, kV10};
+// Version 11: covering indexes for what status sums over a study (counts per state, wall
+// seconds, the cost left, the speed of finished runs), so that it reads the indexes and not
+// every row with its spec and result.json: 1.1 s at 10^5 runs without them.
+constexpr std::string_view kV11 = R"sql(
+CREATE INDEX runs_summary ON runs(run_id, state, cost, wall_seconds);
+CREATE INDEX results_speed ON results(run_id, particle_steps_per_second);
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7, kV8, kV9, kV10, kV11};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

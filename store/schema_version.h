@@ -5,6 +5,6 @@
 
 namespace wetstore {
 
-inline constexpr int kSchemaVersion = 10;
+inline constexpr int kSchemaVersion = 11;
 
 }  // namespace wetstore

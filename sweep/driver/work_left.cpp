@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <map>
 #include <sstream>
 
 #include "driver/command.h"
@@ -12,30 +11,11 @@ namespace wetsweep {
 
 std::optional<Speed> measured_speed(const wetstore::Store& store,
                                     std::optional<std::int64_t> study) {
-  std::vector<std::int64_t> studies;
-  if (study) {
-    studies.push_back(*study);
-  } else {
-    for (const std::string& name : store.study_names()) studies.push_back(*store.study_id(name));
-  }
-  std::map<std::string, std::pair<double, double>> runs;  // id -> (particle-steps, seconds)
-  for (const std::int64_t id : studies) {
-    std::map<std::string, double> wall;
-    for (const auto& r : store.runs(id, wetstore::RunState::kDone)) wall[r.run_id] = r.wall_seconds;
-    for (const auto& res : store.results(id)) {
-      const auto w = wall.find(res.run_id);
-      if (w == wall.end() || !(w->second > 0) || !(res.particle_steps_per_second > 0)) continue;
-      runs[res.run_id] = {res.particle_steps_per_second * w->second, w->second};
-    }
-  }
-  if (runs.empty()) return std::nullopt;
-  double steps = 0, seconds = 0;
-  for (const auto& [id, r] : runs) {
-    steps += r.first;
-    seconds += r.second;
-  }
-  return Speed{steps / seconds, fmt::format("measured over {} finished run(s) of {}", runs.size(),
-                                            study ? "this study" : "this store")};
+  const wetstore::Store::Throughput t = store.throughput(study);
+  if (t.runs == 0) return std::nullopt;
+  return Speed{t.particle_steps / t.wall_seconds,
+               fmt::format("measured over {} finished run(s) of {}", t.runs,
+                           study ? "this study" : "this store")};
 }
 
 std::optional<Speed> benchmark_speed(const std::string& wetsim) {

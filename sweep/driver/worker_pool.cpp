@@ -97,8 +97,8 @@ pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string&
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   // vfork, not fork: fork copied the driver's page tables for every worker, a cost that grew
-X
-  // copy_page_range and unmap_page_range).
+  // with the driver's memory (about half of perf's samples of a launch of 5,000 short runs,
+  // in the kernel's copy_page_range and unmap_page_range).
   cpu_set_t set;
   CPU_ZERO(&set);
   for (std::size_t k : mine)

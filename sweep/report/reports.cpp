@@ -84,7 +84,14 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
     const std::size_t first = opt.list_runs ? static_cast<std::size_t>(opt.page - 1) * kStatusPage : 0;
     const std::size_t cap = opt.list_runs ? kStatusPage : kStatusLines;
     std::size_t seen = 0;
-    for (auto& r : store->runs(id)) {
+    std::vector<wetstore::RunRecord> candidates;  // without --runs: the few that need a look
+    if (opt.list_runs) {
+      candidates = store->runs(id);
+    } else {
+      for (const RunState state : {RunState::kRunning, RunState::kInterrupted, RunState::kFailed})
+        for (auto& r : store->runs(id, state)) candidates.push_back(std::move(r));
+    }
+    for (auto& r : candidates) {
       if (r.state == RunState::kDone || (!opt.list_runs && r.state == RunState::kPending)) continue;
       if (seen++ < first) continue;
       if (listed.size() < cap) {

@@ -26,10 +26,11 @@ std::string study_eta(const wetstore::Store& store, std::int64_t id, const fs::p
                       int workers) {
   const std::string backend = store.study_backend(id).first;
   const bool adaptive = is_adaptive(store, id);
-  double spent = 0, left = 0;
-  for (const auto& r : store.runs(id)) {
-    spent += r.wall_seconds;
-    left += work_left(r, root);
+  const wetstore::Store::Totals t = store.totals(id);
+  const double spent = t.wall_seconds;
+  double left = t.pending_cost;  // the runs begun have less left: their progress says how much
+  for (const RunState state : {RunState::kRunning, RunState::kInterrupted}) {
+    for (const auto& r : store.runs(id, state)) left += work_left(r, root);
   }
   std::string s = fmt::format("  worker time {} spent", format_duration(spent));
   if (left <= 0) return s + ", nothing left" + (adaptive ? " that is registered" : "");
@@ -38,11 +39,13 @@ std::string study_eta(const wetstore::Store& store, std::int64_t id, const fs::p
   if (!speed) {  // nothing finished yet: the speed its unfinished runs last reported
     double sum = 0;
     int n = 0;
-    for (const auto& r : store.runs(id)) {
-      const auto p = r.state == RunState::kPending ? std::nullopt : read_progress(root / r.run_id);
-      if (p && p->particle_steps_per_second > 0) {
-        sum += p->particle_steps_per_second;
-        ++n;
+    for (const RunState state : {RunState::kRunning, RunState::kInterrupted}) {
+      for (const auto& r : store.runs(id, state)) {
+        const auto p = read_progress(root / r.run_id);
+        if (p && p->particle_steps_per_second > 0) {
+          sum += p->particle_steps_per_second;
+          ++n;
+        }
       }
     }
     if (n > 0) speed = Speed{sum / n, fmt::format("as {} of its unfinished runs last ran", n)};

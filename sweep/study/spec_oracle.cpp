@@ -78,10 +78,10 @@ std::vector<wetcontract::SpecReply> ask_wetsim(const std::vector<json>& runs,
   return answers;
 }
 
-PlannedRun planned_from(const wetcontract::SpecAnswer& a, const json& point) {
+PlannedRun planned_from(wetcontract::SpecAnswer a, const json& point) {
   PlannedRun r;
   r.run_id = a.hash;
-  r.canonical = a.spec;
+  r.canonical = std::move(a.spec);
   r.point = point;
   r.n_disks = static_cast<int>(a.n_disks);
   r.planned_steps = a.planned_steps;
@@ -113,7 +113,7 @@ std::vector<PlannedRun> plan_specs(const std::vector<json>& specs, const std::ve
   std::vector<PlannedRun> out;
   for (std::size_t k = 0; k < specs.size(); ++k) {
     if (!answers[k].answer) throw StudyError(fmt::format("{}: {}", context, answers[k].error));
-    out.push_back(planned_from(*answers[k].answer, points[k]));
+    out.push_back(planned_from(*std::move(answers[k].answer), points[k]));
   }
   return out;
 }
@@ -126,9 +126,12 @@ std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim)
           trial_forcing(*r.bisection, r.spec.value("forcing", json::object()), r.bisection->low);
     }
   }
+  // One JSON tree per spec is some 15 kB: each copy is let go as soon as it has served (a
+  // study of 10^5 runs held three copies at once, 1.4 GB).
   std::vector<json> specs;
-  for (const ExpandedRun& r : runs) specs.push_back(r.spec);
-  const std::vector<wetcontract::SpecReply> answers = ask_wetsim(specs, wetsim);
+  for (ExpandedRun& r : runs) specs.push_back(std::move(r.spec));
+  std::vector<wetcontract::SpecReply> answers = ask_wetsim(specs, wetsim);
+  std::vector<json>().swap(specs);
   std::vector<PlannedRun> out;
   std::set<std::string> ids;
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -137,7 +140,8 @@ std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim)
       throw StudyError(
           fmt::format("study {}: {}: {}", study.file, where_in_study(study, runs[k], path), why));
     }
-    PlannedRun r = planned_from(*answers[k].answer, runs[k].point);
+    PlannedRun r = planned_from(std::move(*answers[k].answer), runs[k].point);
+    answers[k].answer.reset();
     const std::string mismatch = measurement_mismatch(study.measurement, r.stages);
     if (!mismatch.empty()) throw StudyError(fmt::format("study {}: {}", study.file, mismatch));
     r.bisection = runs[k].bisection;
