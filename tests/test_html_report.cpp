@@ -134,6 +134,12 @@ TEST(HtmlReport, PageInChromiumHoldsTheResultsAndEveryFigure) {
     }
   }
   EXPECT_GE(compared, 18);
+  // The CSV prints the digits a value carries: F_s = 0.0035000000000000005 in JSON (the midpoint
+  // of 0.001 and 0.006 in doubles) is 0.0035 there.
+  ASSERT_EQ(r["points"][0]["Fs_mean"].dump(), "0.0035000000000000005");
+  const Outcome csv = sh(s + "results tiny --csv");
+  EXPECT_NE(csv.output.find(",0.0035,"), std::string::npos) << csv.output;
+  EXPECT_EQ(csv.output.find("00000000"), std::string::npos) << csv.output;
   // Every run, with its id, and a link to its worker.log that exists.
   for (const json& run : r["runs"]) {
     const std::string id = run["run_id"];
