@@ -237,6 +237,10 @@ class Store {
   void add_branch(const Branch& b);
   std::vector<Branch> branches_of(const std::string& parent_run_id) const;  // by index
   std::optional<Branch> branch(const std::string& run_id) const;
+  // The branches and continuations among a study's runs, by run id: one query each, for
+  // reports over 10^5 runs (a lookup per run prepared a statement per run).
+  std::map<std::string, Branch> branches_in(std::int64_t study) const;
+  std::map<std::string, Continuation> continuations_in(std::int64_t study) const;
 
   // Recomputes the per-state-point table of a study from its runs' results, and from its
   // closed bisection chains (each gives one F_s: the midpoint of its bracket).

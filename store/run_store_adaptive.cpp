@@ -111,6 +111,31 @@ std::vector<Branch> Store::branches_of(const std::string& parent_run_id) const {
   return out;
 }
 
+std::map<std::string, Branch> Store::branches_in(std::int64_t study) const {
+  Statement st(impl_->db, std::string(kBranchColumns) +
+                              "WHERE run_id IN (SELECT run_id FROM study_runs WHERE study_id = ?1)");
+  st.bind(1, study);
+  std::map<std::string, Branch> out;
+  while (st.step()) {
+    Branch b = read_branch(st);
+    out.emplace(b.run_id, std::move(b));
+  }
+  return out;
+}
+
+std::map<std::string, Continuation> Store::continuations_in(std::int64_t study) const {
+  Statement st(impl_->db,
+               "SELECT run_id, source_run_id, extension FROM continuations WHERE run_id IN "
+               "(SELECT run_id FROM study_runs WHERE study_id = ?1)");
+  st.bind(1, study);
+  std::map<std::string, Continuation> out;
+  while (st.step()) {
+    out.emplace(st.column_text(0), Continuation{st.column_text(0), st.column_text(1),
+                                                static_cast<int>(st.column_int64(2))});
+  }
+  return out;
+}
+
 std::optional<Branch> Store::branch(const std::string& run_id) const {
   Statement st(impl_->db, std::string(kBranchColumns) + "WHERE run_id = ?1");
   st.bind(1, run_id);

@@ -215,9 +215,10 @@ CREATE TABLE attempts (
 )sql";
 
 // Version 10: a result keeps the stamp of its run folder's files at ingest (name, size and
-// modification time of spec.json, run.h5 and result.json): a report verifies again only the
-// folders whose stamp changed (and those ingested before, which have none), so that it reads
-// 10^5 runs in seconds; `verify` still reads every byte.
+// modification time of spec.json, run.h5 and result.json) and of its own row (a checksum the
+// driver computes): a report verifies again only the runs whose stamp changed (and those
+// ingested before, which have none), so that it reads 10^5 runs in seconds; `verify` still
+// reads every byte.
 constexpr std::string_view kV10 = R"sql(
 ALTER TABLE results ADD COLUMN files_stamp TEXT;
 )sql";

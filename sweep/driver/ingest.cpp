@@ -10,6 +10,7 @@
 
 #include "contract/checkpoint_header.h"
 #include "contract/exit_codes.h"
+#include "contract/fnv_hash.h"
 #include "contract/result_checksum.h"
 #include "contract/result_document.h"
 #include "contract/run_folder_files.h"
@@ -72,6 +73,15 @@ std::string folder_stamp(const fs::path& dir) {
   return s;
 }
 
+std::string result_stamp(const wetstore::RunResult& row, const fs::path& dir) {
+  const auto critical = [](const std::optional<wetstore::CriticalValue>& c) {
+    return c ? fmt::format("{} {} {}", c->estimate, c->low, c->high) : std::string("-");
+  };
+  const std::string text = fmt::format("{}\n{}\n{}\n{}", row.outcome, critical(row.F_s),
+                                       critical(row.F_f), row.result_json);
+  return fmt::format("{}row {:016x}", folder_stamp(dir), wetcontract::fnv1a(text));
+}
+
 wetstore::RunResult result_row(const std::string& run_id, const wetcontract::ResultDocument& d,
                                const json& file) {
   wetstore::RunResult res;
@@ -108,7 +118,7 @@ void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::pa
     return;
   }
   wetstore::RunResult row = result_row(run.run_id, d, r);
-  row.files_stamp = folder_stamp(dir);
+  row.files_stamp = result_stamp(row, dir);
   store.store_result(row, static_cast<std::int64_t>(d.steps_taken),
                      d.performance.wall_seconds, now_unix());
 }

@@ -26,6 +26,10 @@ wetstore::RunResult result_row(const std::string& run_id, const wetcontract::Res
 // "spec.json 812 1703412345123456789;run.h5 ...;result.json ...": each file of a finished run
 // folder with its size and modification time (ns), "name -" for one that is missing.
 std::string folder_stamp(const std::filesystem::path& dir);
+// What the store keeps as a result's stamp: its folder's stamp and the FNV-1a of the row itself
+// (outcome, F_s, F_f and the stored result.json), so that a report can trust a result whose
+// folder and row are both as they were at ingest without parsing anything.
+std::string result_stamp(const wetstore::RunResult& row, const std::filesystem::path& dir);
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run,
             const std::filesystem::path& dir);
 

@@ -54,9 +54,14 @@ json chain_json(const wetstore::Store& store, std::int64_t id, const wetstore::B
   return cj;
 }
 
-json run_json(const wetstore::Store& store, const wetstore::RunRecord& r,
-              const ResultsByRun& results, const TrialsByRun& trial_of,
-              const std::map<std::string, std::string>& withheld) {
+// A study's branches and continuations, read once for all its runs.
+struct Lineage {
+  std::map<std::string, wetstore::Branch> branches;
+  std::map<std::string, wetstore::Continuation> continuations;
+};
+
+json run_json(const Lineage& lineage, const wetstore::RunRecord& r, const ResultsByRun& results,
+              const TrialsByRun& trial_of, const std::map<std::string, std::string>& withheld) {
   json j = {{"run_id", r.run_id},
             {"point", json::parse(r.point_json)},
             {"state", wetstore::to_string(r.state)},
@@ -77,14 +82,14 @@ json run_json(const wetstore::Store& store, const wetstore::RunRecord& r,
     j["round"] = t->second.round;
     if (result != results.end()) j["outcome"] = result->second.outcome;
   }
-  if (const auto c = store.continuation(r.run_id)) {  // an extended trial
-    j["continues"] = c->source_run_id;
-    j["extension"] = c->extension;
+  if (const auto c = lineage.continuations.find(r.run_id); c != lineage.continuations.end()) {
+    j["continues"] = c->second.source_run_id;  // an extended trial
+    j["extension"] = c->second.extension;
   }
-  if (const auto b = store.branch(r.run_id)) {
-    j["parent"] = b->parent_run_id;
-    j["branch"] = b->branch;
-    j["snapshot_file"] = b->snapshot_file;
+  if (const auto b = lineage.branches.find(r.run_id); b != lineage.branches.end()) {
+    j["parent"] = b->second.parent_run_id;
+    j["branch"] = b->second.branch;
+    j["snapshot_file"] = b->second.snapshot_file;
   }
   if (!r.error.empty()) j["error"] = r.error;
   return j;
@@ -108,7 +113,7 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
     v.chains_json.push_back(chain_json(store, study_id, c, results, v.withheld, &trial_of));
   }
   v.threshold = threshold_points(store, study_id, v.withheld);
-  v.rows = run_rows(store, study_id, v.withheld);
+  v.rows = run_rows(runs, results, v.withheld);
   std::set<std::string> trials;
   for (const auto& [id, t] : trial_of) trials.insert(id);
   v.fixed_force = fixed_force_points(v.rows, trials);
@@ -127,8 +132,9 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
     v.points_json.push_back(j);
   }
   v.runs_json = json::array();
+  const Lineage lineage{store.branches_in(study_id), store.continuations_in(study_id)};
   for (const auto& r : runs)
-    v.runs_json.push_back(run_json(store, r, results, trial_of, v.withheld));
+    v.runs_json.push_back(run_json(lineage, r, results, trial_of, v.withheld));
   return v;
 }
 

@@ -32,12 +32,11 @@ json or_null(const std::optional<double>& v) { return v && std::isfinite(*v) ? j
 
 }  // namespace
 
-std::vector<RunRow> run_rows(const wetstore::Store& store, std::int64_t study_id,
+std::vector<RunRow> run_rows(const std::vector<wetstore::RunRecord>& runs,
+                             const std::map<std::string, wetstore::RunResult>& results,
                              const std::map<std::string, std::string>& withheld) {
-  std::map<std::string, wetstore::RunResult> results;
-  for (auto& r : store.results(study_id)) results[r.run_id] = r;
   std::vector<RunRow> rows;
-  for (const wetstore::RunRecord& run : store.runs(study_id)) {
+  for (const wetstore::RunRecord& run : runs) {
     RunRow row;
     row.run = run;
     if (const auto w = withheld.find(run.run_id); w != withheld.end()) {

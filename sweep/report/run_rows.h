@@ -26,7 +26,8 @@ struct RunRow {
   std::optional<std::int64_t> n_disks;
 };
 
-std::vector<RunRow> run_rows(const wetstore::Store& store, std::int64_t study_id,
+std::vector<RunRow> run_rows(const std::vector<wetstore::RunRecord>& runs,
+                             const std::map<std::string, wetstore::RunResult>& results,
                              const std::map<std::string, std::string>& withheld);
 
 void print_runs_csv(const std::vector<RunRow>& rows, std::ostream& out);

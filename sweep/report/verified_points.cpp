@@ -3,10 +3,8 @@
 #include <fmt/format.h>
 
 #include <map>
-#include <nlohmann/json.hpp>
 #include <set>
 
-#include "contract/result_checksum.h"
 #include "driver/ingest.h"
 #include "report/verify.h"
 
@@ -14,14 +12,11 @@ namespace wetsweep {
 
 namespace {
 
-// A done run whose folder has not changed since ingest (its stamp), whose stored copy of
-// result.json still carries its own checksum and whose stored columns are that copy's: what
-// a full verification would find again, known without reading the folder.
+// A done run whose folder and stored row are as they were at ingest (its stamp: the files'
+// sizes and times, and a checksum of the row): what a full verification would find again,
+// known without reading the folder or parsing the row.
 bool unchanged_since_ingest(const wetstore::RunResult& res, const std::filesystem::path& dir) {
-  if (res.files_stamp.empty() || res.files_stamp != folder_stamp(dir)) return false;
-  const auto copy = nlohmann::json::parse(res.result_json, nullptr, false);
-  if (copy.is_discarded() || !wetcontract::result_checksum_problem(copy).empty()) return false;
-  return stored_columns_match(res, copy);
+  return !res.files_stamp.empty() && res.files_stamp == result_stamp(res, dir);
 }
 
 }  // namespace
