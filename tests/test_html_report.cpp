@@ -15,6 +15,7 @@
 
 #include "shell.h"
 #include "temp_dir.h"
+#include "tiny_study.h"
 
 namespace {
 
@@ -25,12 +26,7 @@ using wetsim::testing::sh;
 
 const std::string kSweep = WETSWEEP_EXE;
 
-std::string read(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using wetsim::testing::read_file;
 
 std::string unescape(std::string s) {
   for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
@@ -95,7 +91,7 @@ TEST(HtmlReport, PageInChromiumHoldsTheResultsAndEveryFigure) {
   ASSERT_TRUE(fs::exists(dir + "/report/index.html")) << rep.output;
 
   // Self-contained: no address outside the folder, no script or style fetched.
-  const std::string text = read(page);
+  const std::string text = read_file(page);
   EXPECT_EQ(text.find("http://"), std::string::npos);
   EXPECT_EQ(text.find("https://"), std::string::npos);
   EXPECT_EQ(text.find("<link"), std::string::npos);
@@ -148,11 +144,11 @@ TEST(HtmlReport, PageInChromiumHoldsTheResultsAndEveryFigure) {
   }
   EXPECT_NE(text.find("href=\"../store/"), std::string::npos);
   EXPECT_NE(dom.find("seed 2"), std::string::npos);
-  EXPECT_NE(read(dir + "/report/index.html").find("href=\"tiny.html\""), std::string::npos);
+  EXPECT_NE(read_file(dir + "/report/index.html").find("href=\"tiny.html\""), std::string::npos);
 
   // A damaged result.json: its run is withheld, on the page and in the exit status.
   const std::string victim = r["runs"][0]["run_id"];
-  std::string result = read(dir + "/store/" + victim + "/result.json");
+  std::string result = read_file(dir + "/store/" + victim + "/result.json");
   result.replace(result.find("\"n_disks\": 1"), 12, "\"n_disks\": 9");  // 124 -> 924
   std::ofstream(dir + "/store/" + victim + "/result.json") << result;
   const Outcome again = sh(s + "report tiny --out " + dir + "/report");

@@ -13,6 +13,7 @@
 
 #include "shell.h"
 #include "temp_dir.h"
+#include "tiny_study.h"
 
 namespace {
 
@@ -25,15 +26,8 @@ const std::string kSweep = WETSWEEP_EXE;
 // Two seeds at the default dt (they finish) and two at dt = 0.05 (numerically unstable:
 // they fail with exit 3, which is not retried). `hold` sets how long the good ones run.
 std::string write_study(const std::string& dir, double hold, const json& extra = json::object()) {
-  json j = {{"name", "nt"},
-            {"measurement", "F_s"},
-            {"base",
-             {{"model", {{"L", 12}}},
-              {"preparation", {{"inflation_time", 5}}},
-              {"forcing",
-               {{"schedule", "ramp"}, {"start", 0.04}, {"stop", 0.02}, {"step", 0.01},
-                {"hold", hold}, {"initial_hold", hold}}}}},
-            {"axes", {{"preparation.seed", {1, 2}}, {"numerics.dt", {0.001, 0.05}}}}};
+  json j = wetsim::testing::tiny_ramp_study("nt", hold);
+  j["axes"] = {{"preparation.seed", {1, 2}}, {"numerics.dt", {0.001, 0.05}}};
   j.update(extra);
   std::ofstream(dir + "/nt.json") << j.dump(2);
   return dir + "/nt.json";

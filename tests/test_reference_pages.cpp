@@ -15,6 +15,7 @@
 
 #include "shell.h"
 #include "temp_dir.h"
+#include "tiny_study.h"
 
 namespace {
 
@@ -24,12 +25,7 @@ using wetsim::testing::sh;
 
 const fs::path kSource = fs::path(TEST_SOURCE_DIR).parent_path();
 
-std::string read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using wetsim::testing::read_file;
 
 json spec_schema() {
   const auto o = sh(std::string(WETSIM_EXE) + " spec --schema");
@@ -47,7 +43,7 @@ TEST(ReferencePages, CommittedPagesAreWhatTheCodeGenerates) {
     ++pages;
     const fs::path committed = kSource / "docs/reference" / e.path().filename();
     ASSERT_TRUE(fs::exists(committed)) << committed << " is not committed";
-    EXPECT_EQ(read(e.path()), read(committed))
+    EXPECT_EQ(read_file(e.path()), read_file(committed))
         << committed << " differs from what the code generates: run "
         << "scripts/reference_pages.py build docs/reference and commit the result";
   }
@@ -58,7 +54,7 @@ TEST(ReferencePages, CommittedPagesAreWhatTheCodeGenerates) {
 // generated and checked above): "store schema N", "checkpoint format N" and "spec version N
 // (`kSpecVersion`" anywhere under docs/ and studies/ must name today's N.
 TEST(ReferencePages, HandWrittenPagesStateTheCodesVersions) {
-  const std::string v = read(kSource / "docs/reference/versions.md");
+  const std::string v = read_file(kSource / "docs/reference/versions.md");
   std::smatch m;
   ASSERT_TRUE(std::regex_search(v, m, std::regex(R"(\| run spec \| (\d+) \|)")));
   const std::string spec = m[1];
@@ -88,7 +84,7 @@ TEST(ReferencePages, HandWrittenPagesStateTheCodesVersions) {
     }
     for (const fs::path& f : files) {
       ++pages;
-      const std::string text = read(f);
+      const std::string text = read_file(f);
       for (const auto& [re, current] : claims) {
         for (auto it = std::sregex_iterator(text.begin(), text.end(), re);
              it != std::sregex_iterator(); ++it) {
@@ -164,7 +160,7 @@ TEST(ReferencePages, EverySpecNamesAndValidatesAgainstTheSchema) {
   for (const auto& e : fs::directory_iterator(kSource / "specs")) {
     if (e.path().extension() != ".json") continue;
     ++specs;
-    const json j = json::parse(read(e.path()));
+    const json j = json::parse(read_file(e.path()));
     EXPECT_EQ(j.value("$schema", ""), "../docs/reference/run_spec.schema.json") << e.path();
     EXPECT_EQ(validate(schema, e.path().string()), "") << e.path();
     // and wetsim takes the $schema key as a pointer, not as part of the spec: the same run id
@@ -199,7 +195,7 @@ TEST(ReferencePages, EveryStudyNamesAndValidatesAgainstTheSchema) {
   for (const auto& e : fs::recursive_directory_iterator(kSource / "studies")) {
     if (e.path().extension() != ".json") continue;
     ++studies;
-    const json j = json::parse(read(e.path()));
+    const json j = json::parse(read_file(e.path()));
     const fs::path expected =
         fs::relative(kSource / "docs/reference/study.schema.json", e.path().parent_path());
     EXPECT_EQ(j.value("$schema", ""), expected.string()) << e.path();

@@ -11,6 +11,7 @@
 
 #include "shell.h"
 #include "temp_dir.h"
+#include "tiny_study.h"
 
 namespace {
 
@@ -23,15 +24,8 @@ const std::string kSweep = WETSWEEP_EXE;
 
 // Seeds `seeds` of one 124-disk ramp of about 0.2 s each.
 std::string study(const std::string& dir, const std::string& name, const json& seeds) {
-  const json j = {{"name", name},
-                  {"measurement", "F_s"},
-                  {"base",
-                   {{"model", {{"L", 12}}},
-                    {"preparation", {{"inflation_time", 5}}},
-                    {"forcing",
-                     {{"schedule", "ramp"}, {"start", 0.04}, {"stop", 0.02}, {"step", 0.01},
-                      {"hold", 2}, {"initial_hold", 2}}}}},
-                  {"axes", {{"preparation.seed", seeds}}}};
+  json j = wetsim::testing::tiny_ramp_study(name, 2);
+  j["axes"] = {{"preparation.seed", seeds}};
   const std::string path = dir + "/" + name + ".json";
   std::ofstream(path) << j.dump(2);
   return path;

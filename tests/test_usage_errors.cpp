@@ -13,6 +13,7 @@
 
 #include "shell.h"
 #include "temp_dir.h"
+#include "tiny_study.h"
 
 namespace {
 
@@ -35,14 +36,7 @@ void expect_says(const Outcome& o, int rc, const std::string& text) {
 
 // One run of 124 disks, about 0.2 s: its study, in `dir`.
 std::string one_run_study(const std::string& dir) {
-  const json j = {{"name", "one"},
-                  {"measurement", "F_s"},
-                  {"base",
-                   {{"model", {{"L", 12}}},
-                    {"preparation", {{"inflation_time", 5}}},
-                    {"forcing",
-                     {{"schedule", "ramp"}, {"start", 0.04}, {"stop", 0.02}, {"step", 0.01},
-                      {"hold", 2}, {"initial_hold", 2}}}}}};
+  const json j = wetsim::testing::tiny_ramp_study("one", 2);
   std::ofstream(dir + "/one.json") << j.dump(2);
   return dir + "/one.json";
 }
