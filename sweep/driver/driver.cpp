@@ -281,8 +281,8 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     choose_backend(*store, s, opt, true);
     std::cerr << fmt::format("wetsweep: study {}: {} {}, {} new\n", study.name, planned.size(),
                              study.bisection ? "bisection chains" : "runs", added);
-    // Registered: the store holds them now. Each plan holds its spec as a JSON tree (some
-    // 15 kB); a study of 10^5 runs would keep 1.5 GB of them through the whole session.
+    // Registered: the store holds them now. Each plan holds its spec as a JSON tree, which a
+    // study of 10^5 runs would otherwise keep through the whole session.
     std::vector<PlannedRun>().swap(planned);
     if (s.backend == "slurm") return drive_on_slurm(*store, opt, {s}, opt.detach);
     return drive_locally(*store, opt, {s});
