@@ -319,6 +319,9 @@ int main(int argc, char** argv) {
   } catch (const std::filesystem::filesystem_error& e) {  // e.g. a figure folder not writable
     std::cerr << "wetsweep: " << e.what() << "\n";
     return 4;
+  } catch (const std::exception& e) {  // anything else (a damaged stored text): an error, never a crash
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 4;
   }
   return 0;
 }

@@ -233,14 +233,16 @@ int write_reports(const ReportOptions& opt, std::ostream& out) {
     const ResultsView v = gather_results(*store, id, name, reported_points(*store, id, opt.wetsim));
     const std::string definition = store->study_definition(name);
     const fs::path definition_file = out_dir / (stem + ".study.json");
-    write_file(definition_file, json::parse(definition).dump(2) + "\n");
+    // The store's text of the definition; a damaged one is shown as it is, not parsed.
+    const json def = json::parse(definition, nullptr, false);
+    const std::string shown = def.is_discarded() ? definition : def.dump(2);
+    write_file(definition_file, shown + "\n");
     int images = 0;
-    const json def = json::parse(definition);
     std::string body = fmt::format(
         "<h1>Study {}</h1>\n<p>measurement <b>{}</b>{}; store <code>{}</code>, run folders "
         "<code>{}</code>; written {}.</p>\n",
-        escape(name), escape(def.value("measurement", "?")),
-        def.contains("description") ? " &mdash; " + escape(def["description"].get<std::string>()) : "",
+        escape(name), escape((def.is_object() ? def.value("measurement", "?") : "?")),
+        def.is_object() && def.contains("description") && def["description"].is_string() ? " &mdash; " + escape(def["description"].get<std::string>()) : "",
         escape(store->path()), escape(root.string()), now_utc());
     if (!v.withheld.empty())
       body += fmt::format("<p class=\"withheld\">{} run(s) withheld: their files do not verify "
@@ -250,7 +252,7 @@ int write_reports(const ReportOptions& opt, std::ostream& out) {
     body += points_section(v);
     body += figures_section(figures, out_dir, &images);
     body += runs_section(v, root, out_dir);
-    body += "<h2 id=\"definition\">Definition</h2>\n<pre>" + escape(json::parse(definition).dump(2)) +
+    body += "<h2 id=\"definition\">Definition</h2>\n<pre>" + escape(shown) +
             "</pre>\n";
     body += reproduce_section(opt.db, name, definition_file.filename().string());
     const fs::path page_file = out_dir / (stem + ".html");
@@ -261,7 +263,7 @@ int write_reports(const ReportOptions& opt, std::ostream& out) {
     index_rows += fmt::format("<tr><td class=\"text\"><a href=\"{}\">{}</a></td><td class=\"text\">{}"
                               "</td><td>{}</td><td>{}</td><td>{}</td></tr>\n",
                               escape(page_file.filename().string()), escape(name),
-                              escape(def.value("measurement", "?")), v.rows.size(),
+                              escape((def.is_object() ? def.value("measurement", "?") : "?")), v.rows.size(),
                               c.at(wetstore::RunState::kDone), c.at(wetstore::RunState::kFailed));
   }
   if (opt.all) {
