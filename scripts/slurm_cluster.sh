@@ -4,6 +4,7 @@
 #   bash scripts/slurm_cluster.sh install       Debian's munge, slurmctld, slurmd, slurm-client
 #   bash scripts/slurm_cluster.sh start [DIR]   start munged, slurmctld, slurmd; wait for idle
 #   bash scripts/slurm_cluster.sh stop  [DIR]   stop them again, leaving nothing running
+#   bash scripts/slurm_cluster.sh stop-controller [DIR]   slurmctld alone (start brings it back)
 #   bash scripts/slurm_cluster.sh status [DIR]  what runs
 #   eval "$(bash scripts/slurm_cluster.sh env [DIR])"   SLURM_CONF for sbatch, squeue, ...
 # DIR (default /tmp/wetgranular-slurm) holds the cluster's state, logs and job-completion file
@@ -16,6 +17,12 @@ set -euo pipefail
 cmd=${1:-}
 W=${2:-/tmp/wetgranular-slurm}
 NODE=localhost
+# A second cluster beside the first (a test of the queue's limits) takes other ports and adds
+# its own lines to slurm.conf: SLURM_CLUSTER_PORT (slurmctld's; slurmd takes the next one) and
+# SLURM_CLUSTER_EXTRA (lines such as "MaxJobCount=4", one per line; each replaces the line of its key).
+CTLD_PORT=${SLURM_CLUSTER_PORT:-6817}
+D_PORT=$((CTLD_PORT + 1))
+EXTRA=${SLURM_CLUSTER_EXTRA:-}
 # The cluster's own configuration, not /etc/slurm/slurm.conf: a machine's real Slurm setup is
 # never touched. Clients find it through SLURM_CONF (the tests set it; see `env` below).
 CONF=$W/slurm.conf
@@ -80,8 +87,8 @@ SlurmUser=root
 SlurmdUser=root
 AuthType=auth/munge
 CredType=cred/munge
-SlurmctldPort=6817
-SlurmdPort=6818
+SlurmctldPort=$CTLD_PORT
+SlurmdPort=$D_PORT
 StateSaveLocation=$W/state/ctld
 SlurmdSpoolDir=$W/state/d
 SlurmctldPidFile=$W/state/slurmctld.pid
@@ -110,6 +117,13 @@ InactiveLimit=0
 NodeName=$NODE NodeAddr=127.0.0.1 CPUs=$cpus RealMemory=$mem State=UNKNOWN
 PartitionName=debug Nodes=$NODE Default=YES MaxTime=INFINITE State=UP
 EOF
+  # Each extra line replaces the line of its key.
+  local line
+  while IFS= read -r line; do
+    [ -z "$line" ] && continue
+    sed -i "/^${line%%=*}=/d" "$CONF"
+    printf '%s\n' "$line" >> "$CONF"
+  done <<< "$EXTRA"
 }
 
 start_munge() {
@@ -126,19 +140,41 @@ start_munge() {
 
 start() {
   command -v slurmctld >/dev/null || die "slurmctld not installed (run: $0 install)"
-  if [ -r "$W/state/slurmctld.pid" ] && alive "$(cat "$W/state/slurmctld.pid")"; then
+  local ctld=0 d=0
+  [ -r "$W/state/slurmctld.pid" ] && alive "$(cat "$W/state/slurmctld.pid")" && ctld=1
+  [ -r "$W/state/slurmd.pid" ] && alive "$(cat "$W/state/slurmd.pid")" && d=1
+  if [ $ctld -eq 1 ] && [ $d -eq 1 ]; then
     log "already running ($W)"
     return 0
   fi
-  write_conf
+  # Only what is not running starts: after stop-controller, the controller comes back to the
+  # node and jobs it left running, from its saved state.
+  [ $ctld -eq 0 ] && [ $d -eq 0 ] && write_conf
   start_munge
-  setsid slurmctld -D -f "$CONF" > "$W/log/slurmctld.out" 2>&1 < /dev/null &
-  echo $! > "$W/state/slurmctld.pid"
-  wait_for 30 bash -c 'scontrol ping | grep -q UP' || die "slurmctld did not come up"
-  setsid slurmd -D -f "$CONF" -N "$NODE" > "$W/log/slurmd.out" 2>&1 < /dev/null &
-  echo $! > "$W/state/slurmd.pid"
-  wait_for 60 bash -c '[ "$(sinfo -h -o %T | head -n1)" = idle ]' || die "the node did not become idle"
-  log "up: node $NODE idle, $(nproc) CPUs, state in $W"
+  if [ $ctld -eq 0 ]; then
+    setsid slurmctld -D -f "$CONF" >> "$W/log/slurmctld.out" 2>&1 < /dev/null &
+    echo $! > "$W/state/slurmctld.pid"
+    wait_for 30 bash -c 'scontrol ping | grep -q UP' || die "slurmctld did not come up"
+  fi
+  if [ $d -eq 0 ]; then
+    setsid slurmd -D -f "$CONF" -N "$NODE" >> "$W/log/slurmd.out" 2>&1 < /dev/null &
+    echo $! > "$W/state/slurmd.pid"
+  fi
+  wait_for 60 bash -c 'case "$(sinfo -h -o %T | head -n1)" in idle|mixed|allocated) exit 0;; esac; exit 1' ||
+    die "the node did not come up"
+  log "up: node $NODE, $(nproc) CPUs, state in $W"
+}
+
+# The controller alone goes (as when it crashes or its host is down): sbatch and squeue fail,
+# and the jobs already running go on on the node.
+stop_controller() {
+  local pid
+  [ -r "$W/state/slurmctld.pid" ] || die "no controller in $W"
+  pid=$(cat "$W/state/slurmctld.pid")
+  kill -TERM "$pid" 2>/dev/null || true
+  end=$((SECONDS + 20))
+  end_or_kill "$pid"
+  log "controller stopped; the node and its jobs go on"
 }
 
 # Waits up to the deadline `end` for pid $1 to end, then kills it.
@@ -185,10 +221,11 @@ case "$cmd" in
   install) install_packages ;;
   start) start ;;
   stop) stop ;;
+  stop-controller) stop_controller ;;
   status) status ;;
   env) echo "export SLURM_CONF=$CONF" ;;
   *)
-    echo "usage: $0 install | start [DIR] | stop [DIR] | status [DIR] | env [DIR]" >&2
+    echo "usage: $0 install | start [DIR] | stop [DIR] | stop-controller [DIR] | status [DIR] | env [DIR]" >&2
     exit 2
     ;;
 esac

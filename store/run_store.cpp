@@ -212,4 +212,29 @@ void Store::set_runs_folder(const std::string& folder) {
   });
 }
 
+std::optional<std::string> Store::setting(const std::string& key) const {
+  Statement st(impl_->db, "SELECT value FROM settings WHERE key = ?1");
+  st.bind(1, key);
+  if (st.step()) return st.column_text(0);
+  return std::nullopt;
+}
+
+void Store::set_setting(const std::string& key, const std::string& value) {
+  if (key == "runs_folder") throw StoreError(path_ + ": runs_folder is set by set_runs_folder");
+  transaction([&] {
+    Statement up(impl_->db,
+                 "INSERT INTO settings (key, value) VALUES (?1, ?2) "
+                 "ON CONFLICT (key) DO UPDATE SET value = excluded.value");
+    up.bind(1, key).bind(2, value).run();
+  });
+}
+
+void Store::erase_setting(const std::string& key) {
+  if (key == "runs_folder") throw StoreError(path_ + ": runs_folder is set by set_runs_folder");
+  transaction([&] {
+    Statement del(impl_->db, "DELETE FROM settings WHERE key = ?1");
+    del.bind(1, key).run();
+  });
+}
+
 }  // namespace wetstore

@@ -161,6 +161,11 @@ class Store {
   std::string runs_folder() const;
   void set_runs_folder(const std::string& folder);
   int schema_version() const;
+  // What else belongs to the store as a whole (the driver's back-off from a refusing batch
+  // system, say), as text by key; "runs_folder" is set_runs_folder's alone.
+  std::optional<std::string> setting(const std::string& key) const;
+  void set_setting(const std::string& key, const std::string& value);
+  void erase_setting(const std::string& key);
 
   // Runs body inside BEGIN IMMEDIATE ... COMMIT (ROLLBACK if it throws). Nested calls join
   // the outer transaction. Every write method below opens its own if none is active.

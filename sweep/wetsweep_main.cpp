@@ -120,6 +120,13 @@ int main(int argc, char** argv) {
   app.add_option("--poll-seconds", opt.poll_seconds,
                  "slurm: seconds between looks at the queue while waiting (default 5)")
       ->check(CLI::Range(0.1, 3600.0));
+  app.add_option("--backoff-first", opt.backoff_first_seconds,
+                 "slurm: seconds to wait after sbatch or squeue is refused, doubling after each "
+                 "refusal in a row (default 30); nothing fails meanwhile")
+      ->check(CLI::Range(0.1, 86400.0));
+  app.add_option("--backoff-max", opt.backoff_max_seconds,
+                 "slurm: the most seconds to wait between tries (default 900)")
+      ->check(CLI::Range(0.1, 86400.0));
 
   auto* launch_cmd = app.add_subcommand("launch", "register a study and run what is not done");
   std::string study_file;

@@ -15,6 +15,7 @@ set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_session t
 set(CLI_TESTS test_faults test_wetsweep_cli test_reference_pages test_usage_errors
     test_study_admin test_physics_output test_html_report test_notify)
 set(SLURM_TESTS test_slurm_cluster test_slurm_driver)
+set(SLURM_LIMIT_TESTS test_slurm_limits)
 
 function(wet_test name)
   add_executable(${name} ${name}.cpp)
@@ -70,6 +71,31 @@ foreach(t ${SLURM_TESTS})
                        ENVIRONMENT "SLURM_CONF=${SLURM_DIR}/slurm.conf")
 endforeach()
 
+# The queue's limits are tried on a second one-node cluster beside the first (its own ports and
+# folder), whose slurm.conf sets them low: MaxArraySize 3, MaxJobCount 6, finished jobs kept
+# 5 s (MinJobAge); its controller is stopped and started again by the test itself.
+set(SLURM_LIMITED_DIR ${CMAKE_BINARY_DIR}/slurm_limited)
+set(SLURM_LIMITS "MaxArraySize=3\nMaxJobCount=6\nMinJobAge=5")
+add_test(NAME slurm_limited_start
+         COMMAND env SLURM_CLUSTER_PORT=6827 "SLURM_CLUSTER_EXTRA=${SLURM_LIMITS}"
+                 bash ${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh start ${SLURM_LIMITED_DIR})
+add_test(NAME slurm_limited_stop
+         COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh stop ${SLURM_LIMITED_DIR})
+set_tests_properties(slurm_limited_start PROPERTIES FIXTURES_SETUP slurm_limited TIMEOUT 180)
+set_tests_properties(slurm_limited_stop PROPERTIES FIXTURES_CLEANUP slurm_limited TIMEOUT 60)
+foreach(t ${SLURM_LIMIT_TESTS})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE sweep GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE SLURM_DIR="${SLURM_LIMITED_DIR}"
+    SLURM_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh"
+    TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+    WETSIM_EXE="$<TARGET_FILE:wetsim>" WETSWEEP_EXE="$<TARGET_FILE:wetsweep>")
+  add_dependencies(${t} wetsim wetsweep)
+  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                       FIXTURES_REQUIRED slurm_limited
+                       ENVIRONMENT "SLURM_CONF=${SLURM_LIMITED_DIR}/slurm.conf")
+endforeach()
+
 # The fake worker of the driver-level F_s tests (fake_wetsim.cpp): synthetic verdicts, the spec
 # oracle handed to the real wetsim.
 add_executable(fake_wetsim fake_wetsim.cpp)
@@ -89,7 +115,8 @@ file(GLOB TEST_SOURCES RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS
 foreach(src ${TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   if(NOT name IN_LIST SIM_TESTS AND NOT name IN_LIST STORE_TESTS AND NOT name IN_LIST SWEEP_TESTS
-     AND NOT name IN_LIST CLI_TESTS AND NOT name IN_LIST SLURM_TESTS)
+     AND NOT name IN_LIST CLI_TESTS AND NOT name IN_LIST SLURM_TESTS
+     AND NOT name IN_LIST SLURM_LIMIT_TESTS)
     message(FATAL_ERROR "tests/${src} is in no list of tests/CMakeLists.txt")
   endif()
 endforeach()

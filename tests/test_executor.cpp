@@ -38,7 +38,8 @@ TEST(LocalExecutor, EndsComeBackByRunWithStatusOrSignal) {
   auto ex = make_local_executor(2);
   ASSERT_EQ(ex->capacity(), 2);
   const auto places = ex->start({one("exits3", dir + "/a", {"/bin/sh", "-c", "exit 3"}),
-                                 one("killed", dir + "/b", {"/bin/sh", "-c", "kill -9 $$"})});
+                                 one("killed", dir + "/b", {"/bin/sh", "-c", "kill -9 $$"})})
+                          .places;
   ASSERT_EQ(places.size(), 2u);
   const WorkerPlace a = places[0], b = places[1];
   EXPECT_EQ(a.run_id, "exits3");

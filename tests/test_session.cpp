@@ -7,8 +7,11 @@
 #include <deque>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "contract/checkpoint_header.h"
+#include "driver/backoff.h"
+#include "driver/ingest.h"
 #include "driver/session.h"
 #include "store_fixture.h"
 
@@ -22,6 +25,11 @@ using wetstore::Store;
 struct Script {
   std::vector<WorkerStart> started;
   std::deque<std::vector<WorkerEnd>> polls;  // what successive polls return
+  int room = 1000;              // what the queue's limits take
+  std::string refuse;           // start() takes one run, then is refused with this (passes)
+  std::string fail;             // start() takes one run, then refuses for good with this
+  std::string queue_down;       // poll(), room() and reattach() throw this
+  int starts = 0;               // calls of start()
 };
 
 // Like the Slurm executor: its workers outlive the driver and are taken up again by job.
@@ -33,21 +41,34 @@ class ScriptedExecutor final : public Executor {
   std::string describe() const override { return "scripted"; }
   bool outlives_driver() const override { return true; }
   void stop_all() override {}
-  std::vector<WorkerPlace> start(const std::vector<WorkerStart>& batch) override {
-    std::vector<WorkerPlace> places;
+  int room() override {
+    if (!s_.queue_down.empty()) throw ExecutorError(s_.queue_down);
+    return s_.room;
+  }
+  std::string room_limit() const override { return "MaxJobCount 3"; }
+  Started start(const std::vector<WorkerStart>& batch) override {
+    ++s_.starts;
+    Started started;
     for (const WorkerStart& w : batch) {
+      if (!started.places.empty() && !(s_.refuse.empty() && s_.fail.empty())) {
+        (s_.refuse.empty() ? started.error : started.refused) = s_.refuse + s_.fail;
+        break;
+      }
       s_.started.push_back(w);
-      places.push_back({w.run_id, "slurm", 0, "8_" + std::to_string(s_.started.size() - 1)});
+      started.places.push_back(
+          {w.run_id, "slurm", 0, "8_" + std::to_string(s_.started.size() - 1)});
     }
-    return places;
+    return started;
   }
   std::vector<WorkerEnd> poll() override {
+    if (!s_.queue_down.empty()) throw ExecutorError(s_.queue_down);
     if (s_.polls.empty()) return {};
     auto ends = s_.polls.front();
     s_.polls.pop_front();
     return ends;
   }
   std::vector<WorkerPlace> reattach(const std::vector<wetstore::RunRecord>& running) override {
+    if (!s_.queue_down.empty()) throw ExecutorError(s_.queue_down);
     std::vector<WorkerPlace> places;
     for (const auto& r : running) places.push_back({r.run_id, "slurm", 0, r.job});
     return places;
@@ -67,11 +88,23 @@ class SessionTest : public wetstore::testing::StoreTest {
     for (int k = 0; k < attempts; ++k) store.mark_running("r", "slurm", 0, 10.0 + k, "7_0");
     return id;
   }
-  int one_pass(Store& store, std::int64_t id, Script& script) {
+  int one_pass(Store& store, std::int64_t id, Script& script, double backoff_first = 30,
+               double backoff_max = 900) {
     DriverOptions opt;
     opt.db = path_;
     opt.wetsim = "/bin/true";
+    opt.backoff_first_seconds = backoff_first;
+    opt.backoff_max_seconds = backoff_max;
     return run_session(store, opt, {id}, 3, {}, std::make_unique<ScriptedExecutor>(script), true);
+  }
+  // A study of `n` pending runs p0, p1, ...
+  std::int64_t study_with_pending_runs(Store& store, int n) {
+    const auto id = store.upsert_study("s", R"({"name":"s"})");
+    for (int k = 0; k < n; ++k) {
+      EXPECT_TRUE(store.insert_run(wetstore::testing::make_run("p" + std::to_string(k), 5)));
+      store.link_run(id, "p" + std::to_string(k));
+    }
+    return id;
   }
   fs::path run_dir() const { return fs::path(path_).parent_path() / "r"; }
 };
@@ -128,6 +161,98 @@ TEST_F(SessionTest, AnEndWithNoRecordCountsOnlyWithoutANewerCheckpoint) {
   EXPECT_EQ(r.error,
             "no record of how job 8_0 ended, and no newer checkpoint after 4 attempts "
             "(max_attempts 3)");
+}
+
+// sbatch refused after the first array: that one is booked, the rest stay pending, and the
+// driver asks again only after the back-off, which doubles with each refusal in a row up to
+// its cap, and is cleared when the batch system takes jobs again.
+TEST_F(SessionTest, ARefusedSubmissionBacksOffExponentiallyAndFailsNothing) {
+  auto store = Store::open(path_);
+  const auto id = study_with_pending_runs(*store, 4);
+  Script script;
+  script.refuse = "sbatch exited 1: QOSMaxSubmitJobPerUserLimit";
+  const double before = now_unix();
+  EXPECT_EQ(one_pass(*store, id, script, 0.2, 0.5), kSessionInProgress);
+  EXPECT_EQ(script.started.size(), 1u);
+  auto counts = store->counts(id);
+  EXPECT_EQ(counts[RunState::kRunning], 1);
+  EXPECT_EQ(counts[RunState::kPending], 3);
+  EXPECT_EQ(counts[RunState::kFailed], 0);
+  auto b = read_backoff(*store, BackoffFrom::kSubmit);
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->refusals, 1);
+  EXPECT_EQ(b->reason, script.refuse);
+  EXPECT_NEAR(b->next_try - before, 0.2, 0.15);
+  EXPECT_NE(describe_waits(*store, now_unix()).find("Slurm refused submissions 1 time in a row"),
+            std::string::npos);
+  // Within the back-off: nothing is asked of sbatch.
+  EXPECT_EQ(one_pass(*store, id, script, 0.2, 0.5), kSessionInProgress);
+  EXPECT_EQ(script.starts, 1);
+  // After it: asked again, refused again: 0.4 s; then 0.5 s (the cap), not 0.8.
+  for (const double delay : {0.4, 0.5}) {
+    std::this_thread::sleep_for(std::chrono::duration<double>(b->next_try - now_unix() + 0.02));
+    const double t = now_unix();
+    one_pass(*store, id, script, 0.2, 0.5);
+    b = read_backoff(*store, BackoffFrom::kSubmit);
+    ASSERT_TRUE(b);
+    EXPECT_NEAR(b->next_try - t, delay, 0.1);
+  }
+  EXPECT_EQ(b->refusals, 3);
+  EXPECT_EQ(store->counts(id)[RunState::kRunning], 3);  // one more each time it was asked
+  // The queue takes jobs again: the last run is submitted and the back-off is gone.
+  script.refuse.clear();
+  std::this_thread::sleep_for(std::chrono::duration<double>(b->next_try - now_unix() + 0.02));
+  one_pass(*store, id, script, 0.2, 0.5);
+  EXPECT_EQ(store->counts(id)[RunState::kRunning], 4);
+  EXPECT_FALSE(read_backoff(*store, BackoffFrom::kSubmit));
+  EXPECT_EQ(describe_waits(*store, now_unix()), "");
+}
+
+// The queue's limits leave room for two: two are submitted, and the store says why the rest
+// wait; a refusal that would come again books what was submitted, then stops the driver.
+TEST_F(SessionTest, QueueLimitsHoldRunsBackAndAHardRefusalStopsAfterBookingTheSubmitted) {
+  auto store = Store::open(path_);
+  const auto id = study_with_pending_runs(*store, 5);
+  Script script;
+  script.room = 2;
+  EXPECT_EQ(one_pass(*store, id, script), kSessionInProgress);
+  EXPECT_EQ(script.started.size(), 2u);
+  EXPECT_EQ(read_held(*store), "3 runs wait for room in the queue: MaxJobCount 3");
+  EXPECT_NE(describe_waits(*store, now_unix()).find("held back: 3 runs wait"), std::string::npos);
+  script.room = 1000;
+  script.fail = "Invalid partition name specified";
+  EXPECT_THROW(one_pass(*store, id, script), ExecutorError);
+  EXPECT_EQ(store->counts(id)[RunState::kRunning], 3);
+  EXPECT_EQ(store->counts(id)[RunState::kPending], 2);
+  EXPECT_EQ(read_held(*store), "");
+}
+
+// squeue does not answer: nothing is booked or submitted, the jobs go on, and the next look
+// comes after the back-off; when the queue answers again, the ends are booked.
+TEST_F(SessionTest, AnUnreadableQueueIsLookedAtAgainAfterTheBackOff) {
+  auto store = Store::open(path_);
+  const auto id = study_with_running_run(*store, 1);
+  Script script;
+  script.queue_down = "squeue exited 1: Unable to contact slurm controller (connect failure)";
+  EXPECT_EQ(one_pass(*store, id, script, 0.3), kSessionInProgress);
+  EXPECT_EQ(store->run("r")->state, RunState::kRunning);
+  auto b = read_backoff(*store, BackoffFrom::kQueue);
+  ASSERT_TRUE(b);
+  EXPECT_EQ(b->reason, script.queue_down);
+  script.queue_down.clear();
+  WorkerEnd end;
+  end.run_id = "r";
+  end.job = "7_0";
+  end.code = 75;
+  script.polls.push_back({end});
+  EXPECT_EQ(one_pass(*store, id, script, 0.3), kSessionInProgress);  // within the back-off
+  EXPECT_EQ(store->run("r")->job, "7_0");
+  EXPECT_EQ(script.polls.size(), 1u);  // not polled
+  std::this_thread::sleep_for(std::chrono::duration<double>(b->next_try - now_unix() + 0.02));
+  EXPECT_EQ(one_pass(*store, id, script, 0.3), kSessionInProgress);
+  EXPECT_TRUE(script.polls.empty());
+  EXPECT_EQ(store->run("r")->job, "8_0");  // booked as interrupted, and submitted again
+  EXPECT_FALSE(read_backoff(*store, BackoffFrom::kQueue));
 }
 
 }  // namespace

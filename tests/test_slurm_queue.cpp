@@ -69,6 +69,53 @@ TEST(SlurmQueue, SacctLinesAndConfigValuesAreRead) {
   EXPECT_EQ(config_value(config, "MaxJobCount"), std::nullopt);
 }
 
+// What sbatch prints when it refuses, as Slurm 22.05 words it (the reason on the line before
+// the policy line; the full-controller and dead-controller lines as this machine's one-node
+// cluster printed them with MaxJobCount reached and slurmctld stopped).
+TEST(SlurmQueue, RefusalsThatPassAreToldFromThoseThatWouldComeAgain) {
+  const std::string policy =
+      "sbatch: error: Batch job submission failed: Job violates accounting/QOS policy (job "
+      "submit limit, user's size and/or time limits)\n";
+  struct Case {
+    std::string text;
+    bool queued, passes;
+  };
+  const std::vector<Case> cases = {
+      {"sbatch: error: QOSMaxSubmitJobPerUserLimit\n" + policy, true, true},
+      {"sbatch: error: AssocMaxSubmitJobLimit\n" + policy, true, true},
+      {"sbatch: error: qosmaxsubmitjobperuserlimit\n" + policy, false, true},
+      {policy, true, true},    // no reason line: the user's own jobs are what fills it
+      {policy, false, false},  // nothing of the user queued: the job itself breaks it
+      {"sbatch: error: QOSMaxWallDurationPerJobLimit\n" + policy, true, false},
+      {"sbatch: error: Slurm temporarily unable to accept job, sleeping and retrying\n", false,
+       true},
+      {"sbatch: error: Batch job submission failed: Unable to contact slurm controller (connect "
+       "failure)\n",
+       false, true},
+      {"sbatch: error: Batch job submission failed: Socket timed out on send/recv operation\n",
+       false, true},
+      {"sbatch: error: Batch job submission failed: Invalid partition name specified\n", true,
+       false},
+      {"sbatch: error: Batch job submission failed: Invalid job array specification\n", true,
+       false},
+  };
+  for (const Case& c : cases) {
+    const SbatchRefusal r = classify_sbatch_refusal(c.text, c.queued);
+    EXPECT_EQ(r.passes, c.passes) << c.text << " (user has jobs queued: " << c.queued << ")";
+    EXPECT_FALSE(r.why.empty());
+  }
+  EXPECT_EQ(classify_sbatch_refusal("sbatch: error: AssocMaxSubmitJobLimit\n" + policy, true).why,
+            "the per-user job limit (MaxSubmitJobs)");
+}
+
+// sacctmgr -n -P prints one limit per association or QOS line, empty where none is set.
+TEST(SlurmQueue, TheTightestJobLimitIsReadFromSacctmgr) {
+  EXPECT_EQ(parse_job_limit("\n\n"), std::nullopt);
+  EXPECT_EQ(parse_job_limit("500\n\n200\n"), 200);
+  EXPECT_EQ(parse_job_limit("junk\n-3\n0\n12|\n"), 12);  // 0 and junk set nothing
+  EXPECT_EQ(parse_job_limit("99999999999999\n"), std::nullopt);  // not a number Slurm keeps
+}
+
 TEST(SlurmQueue, TheClusterEndsACancelledTimedOutFailedOrPreemptedJobNotTheRun) {
   for (const char* s :
        {"CANCELLED", "TIMEOUT", "NODE_FAIL", "PREEMPTED", "BOOT_FAIL", "DEADLINE"}) {

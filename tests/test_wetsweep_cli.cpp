@@ -415,8 +415,9 @@ TEST(Wetsweep, BadStudyExits2NamingTheField) {
 }
 
 // A dead scheduler: sbatch, squeue and scontrol answer as they do when slurmctld is down.
-// launch and sync exit 4 naming the tool and what it said; the runs stay pending, and the
-// local backend finishes them. A store whose path sbatch could not read is refused by name.
+// A launch that returns (--detach) and sync exit 4 naming the tool and what it said, and the
+// store keeps the back-off (status shows it); the runs stay pending, and the local backend
+// finishes them. A store whose path sbatch could not read is refused by name.
 TEST(Wetsweep, DeadSchedulerGivesAClearErrorAndLosesNothing) {
   const std::string dir = fresh("dead_slurm");
   const std::string bin = dir + "/bin";
@@ -429,25 +430,34 @@ TEST(Wetsweep, DeadSchedulerGivesAClearErrorAndLosesNothing) {
   }
   const std::string study = write_study(dir, 4);
   const std::string path = "PATH=" + bin + ":$PATH ";
-  Outcome o = sh(path + kSweep + " --db " + db(dir) + " --backend slurm launch " + study);
+  const std::string quick = " --backoff-first 0.1 --backoff-max 0.1 ";
+  Outcome o = sh(path + kSweep + " --db " + db(dir) + quick + "--backend slurm launch --detach " +
+                 study);
   EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find("the Slurm queue could not be read 1 time in a row"), std::string::npos)
+      << o.output;
   EXPECT_NE(o.output.find("squeue exited 1: squeue: error: Unable to contact slurm controller"),
             std::string::npos)
       << o.output;
   o = sh(kSweep + " --db " + db(dir) + " status");
   EXPECT_NE(o.output.find("pending 4, running 0"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("(on slurm)"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("the Slurm queue could not be read"), std::string::npos) << o.output;
   // squeue and scontrol answer (nothing queued), sbatch still cannot submit.
   std::ofstream(bin + "/squeue") << "#!/bin/sh\nexit 0\n";
   std::ofstream(bin + "/scontrol") << "#!/bin/sh\necho 'MaxArraySize            = 1001'\n";
-  o = sh(path + kSweep + " --db " + db(dir) + " sync");
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // past the back-off
+  o = sh(path + kSweep + " --db " + db(dir) + quick + " sync");
   EXPECT_EQ(o.rc, 4) << o.output;
-  EXPECT_NE(o.output.find("sbatch"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("Slurm refused submissions 1 time in a row"), std::string::npos)
+      << o.output;
   EXPECT_NE(o.output.find("exited 1: sbatch: error: Unable to contact slurm controller"),
             std::string::npos)
       << o.output;
   o = sh(kSweep + " --db " + db(dir) + " status");
   EXPECT_NE(o.output.find("pending 4, running 0"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("could not be read"), std::string::npos) << o.output;  // it answered
+  EXPECT_NE(o.output.find("Slurm refused submissions"), std::string::npos) << o.output;
   // The same study in a folder with a space: refused before anything is submitted.
   const std::string spaced = dir + "/with space";
   fs::create_directories(spaced);

@@ -15,8 +15,10 @@
 
 #include "contract/exit_codes.h"
 #include "contract/spec_answer.h"
+#include "driver/backoff.h"
 #include "driver/driver_lock.h"
 #include "driver/executor.h"
+#include "driver/ingest.h"
 #include "driver/progress_view.h"
 #include "driver/session.h"
 #include "driver/slurm_executor.h"
@@ -138,7 +140,16 @@ int drive_on_slurm(Store& store, const DriverOptions& opt, const std::vector<Dri
       if (rc != kSessionInProgress) answer[s.id] = rc;
     }
     if (answer.size() == all.size()) break;
-    if (single_pass) return 0;
+    if (single_pass) {
+      // Not a silent success: runs wait because the batch system refused; the store keeps the
+      // back-off, and the next sync (from cron, say) respects it.
+      const std::string waits = describe_waits(store, now_unix());
+      if (waits.find("Slurm") != std::string::npos) {
+        std::cerr << "wetsweep: " << waits;
+        return wetcontract::kExitIo;
+      }
+      return 0;
+    }
     if (stop_requested()) {
       std::cerr << fmt::format(
           "wetsweep: stopped; the Slurm jobs go on. Take them up again with: wetsweep sync --db "
@@ -349,7 +360,7 @@ int sync(const std::optional<std::string>& study_name, const DriverOptions& opt)
     }
     const int rc = drive_on_slurm(*store, opt, studies, true);
     for (const DrivenStudy& s : studies) print_summary(*store, s);
-    if (rc == wetcontract::kExitInterrupted) return rc;
+    if (rc == wetcontract::kExitInterrupted || rc == wetcontract::kExitIo) return rc;
     for (const DrivenStudy& s : studies) {
       if (store->counts(s.id)[wetstore::RunState::kFailed] > 0) return 1;
     }

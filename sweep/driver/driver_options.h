@@ -22,6 +22,10 @@ struct DriverOptions {
   std::string notify;       // a command for study events ("": the study's "notify" key, if any)
   double notify_stall_minutes = 60;  // nothing ended this long while runs run: "stalled"
   double poll_seconds = 5;  // slurm: between looks at the queue while waiting
+  // slurm: after a refusal (sbatch turned away, squeue unanswered), wait this long before
+  // asking again, doubling after each refusal in a row up to the most (backoff.h).
+  double backoff_first_seconds = 30;
+  double backoff_max_seconds = 900;
 };
 
 }  // namespace wetsweep

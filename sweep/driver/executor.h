@@ -51,15 +51,31 @@ struct WorkerPlace {
   std::string job;
 };
 
+// What start() did with a batch: the workers it started, and why it left the others for later
+// (they go back to the session's queue). `refused`: the batch system turned the submission
+// away for a reason that passes (a limit, a busy or unreachable controller); the session backs
+// off (backoff.h). `error`: a refusal that would only come again (a partition that does not
+// exist); the session books the workers started before it, then stops with the error.
+struct Started {
+  std::vector<WorkerPlace> places;
+  std::string refused;
+  std::string error;
+};
+
 class Executor {
  public:
   virtual ~Executor() = default;
   virtual int capacity() const = 0;          // slots in all
   virtual int free_slots() const = 0;        // slots not taken now
   virtual std::string describe() const = 0;  // "2 local workers", "Slurm job arrays"
-  // Starts the workers (each on at most the capacity), their stdout and stderr appended to
-  // their folder's worker.log. Throws ExecutorError if none could be started.
-  virtual std::vector<WorkerPlace> start(const std::vector<WorkerStart>& batch) = 0;
+  // How many more workers the batch system takes now (its queue limits), and which limit that
+  // is; throws ExecutorError when the batch system cannot say (its controller is down).
+  virtual int room() { return 1 << 30; }
+  virtual std::string room_limit() const { return ""; }
+  // Starts the workers it can (each on at most the capacity), their stdout and stderr appended
+  // to their folder's worker.log. Throws ExecutorError if it could start none for a reason
+  // that would come again.
+  virtual Started start(const std::vector<WorkerStart>& batch) = 0;
   virtual std::vector<WorkerEnd> poll() = 0;  // workers that ended since the last call
   virtual void stop_all() = 0;                // every worker: checkpoint and stop (exit 75)
   // Whether workers go on without the driver (batch jobs): a stopping driver then leaves them

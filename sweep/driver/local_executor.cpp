@@ -22,15 +22,15 @@ class LocalExecutor final : public Executor {
     return std::to_string(pool_.capacity()) + " local workers";
   }
 
-  std::vector<WorkerPlace> start(const std::vector<WorkerStart>& batch) override {
-    std::vector<WorkerPlace> places;
+  Started start(const std::vector<WorkerStart>& batch) override {
+    Started started;
     for (const WorkerStart& w : batch) {
       const pid_t pid = pool_.start(w.resume_now ? w.resume_argv : w.fresh_argv,
                                     w.dir + "/" + wetcontract::kWorkerLog, w.slots);
       run_of_[pid] = w.run_id;
-      places.push_back({w.run_id, host_name(), pid, ""});
+      started.places.push_back({w.run_id, host_name(), pid, ""});
     }
-    return places;
+    return started;
   }
 
   std::vector<WorkerEnd> poll() override {

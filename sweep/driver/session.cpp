@@ -16,6 +16,7 @@
 
 #include "contract/exit_codes.h"
 #include "contract/run_folder_files.h"
+#include "driver/backoff.h"
 #include "driver/driver_lock.h"
 #include "driver/executor.h"
 #include "driver/ingest.h"
@@ -90,7 +91,20 @@ class Session {
 
   int run() {
     std::map<std::string, RunRecord> running;  // by run id
-    reattach(running);
+    // A batch system that refused: this pass asks nothing of it before the time set.
+    const double now = now_unix();
+    if (executor_->outlives_driver()) {
+      if (backing_off(store_, BackoffFrom::kQueue, now)) return kSessionInProgress;
+      submit_wait_until_ =
+          read_backoff(store_, BackoffFrom::kSubmit).value_or(Backoff{}).next_try;
+    }
+    try {
+      reattach(running);
+    } catch (const ExecutorError& e) {
+      if (!executor_->outlives_driver()) throw;
+      queue_refused(e.what());
+      return kSessionInProgress;
+    }
     stop_orphans(store_, host_name(), root_, running);
     ProgressView view(opt_.live && !once_, std::cerr, studies_);
     // The plans first: a relaunch unlinked every run, and they link their trials and branches
@@ -120,7 +134,18 @@ class Session {
             fmt::format("wetsweep: stopping: asking {} workers to checkpoint", running.size()));
         executor_->stop_all();
       }
-      const std::vector<WorkerEnd> ended = executor_->poll();
+      std::vector<WorkerEnd> ended;
+      try {
+        ended = executor_->poll();
+        if (queue_refusals_) {
+          clear_backoff(store_, BackoffFrom::kQueue);
+          queue_refusals_ = false;
+        }
+      } catch (const ExecutorError& e) {
+        if (!executor_->outlives_driver()) throw;
+        queue_refused(e.what());  // its jobs go on; the next pass books their ends
+        break;
+      }
       for (const WorkerEnd& e : ended) {
         const RunRecord r = running.at(e.run_id);
         running.erase(e.run_id);
@@ -192,13 +217,24 @@ class Session {
     }
   }
 
-  // Starts what the queue's front allows: a batch of runs, as many as there are free slots.
+  // Starts what the queue's front allows: a batch of runs, as many as there are free slots
+  // and room in the batch system's queue. Runs it could not start go back to the front.
   void start_ready(std::deque<RunRecord>& queue, std::map<std::string, RunRecord>& running,
                    ProgressView& view) {
+    if (queue.empty() || now_unix() < submit_wait_until_) return;  // backing off
+    int room = 0;
+    try {
+      room = executor_->room();
+    } catch (const ExecutorError& e) {
+      if (!executor_->outlives_driver()) throw;
+      queue_refused(e.what());
+      return;
+    }
     std::vector<WorkerStart> batch;
     std::map<std::string, RunRecord> starting;
+    std::vector<RunRecord> order;  // the batch's runs as they left the queue
     int taken = 0;
-    while (!queue.empty()) {
+    while (!queue.empty() && static_cast<int>(batch.size()) < room) {
       const int slots = std::min(threads_of(queue.front()), executor_->capacity());
       if (executor_->free_slots() - taken < slots) break;  // the front run waits for its cores
       RunRecord r = std::move(queue.front());
@@ -210,10 +246,18 @@ class Session {
       }
       batch.push_back(worker_for(wetsim_, r, dir, store_, root_, slots));
       starting[r.run_id] = r;
+      order.push_back(r);
       taken += slots;
     }
+    if (executor_->outlives_driver()) {
+      note_held(store_, queue.empty() || static_cast<int>(batch.size()) < room
+                            ? ""
+                            : fmt::format("{} runs wait for room in the queue: {}", queue.size(),
+                                          executor_->room_limit()));
+    }
     if (batch.empty()) return;
-    for (const WorkerPlace& place : executor_->start(batch)) {
+    const Started started = executor_->start(batch);
+    for (const WorkerPlace& place : started.places) {
       store_.mark_running(place.run_id, place.host, place.pid, now_unix(), place.job);
       RunRecord r = starting.at(place.run_id);
       r.attempts += 1;
@@ -223,6 +267,33 @@ class Session {
                       place.job.empty() ? fmt::format("pid {}", place.pid) : "job " + place.job));
       running[place.run_id] = r;
     }
+    for (auto it = order.rbegin(); it != order.rend(); ++it) {
+      if (!running.contains(it->run_id)) queue.push_front(*it);
+    }
+    if (!started.error.empty()) throw ExecutorError(started.error);
+    if (!started.refused.empty()) {
+      const Backoff b = note_refusal(store_, BackoffFrom::kSubmit, started.refused, now_unix(),
+                                     opt_.backoff_first_seconds, opt_.backoff_max_seconds);
+      submit_wait_until_ = b.next_try;
+      view.log(fmt::format("wetsweep: {} run(s) not submitted ({} refusal{} in a row): {}; "
+                           "trying again in {:.3g} s",
+                           queue.size(), b.refusals, b.refusals == 1 ? "" : "s", started.refused,
+                           b.next_try - now_unix()));
+    } else if (submit_wait_until_ > 0) {
+      clear_backoff(store_, BackoffFrom::kSubmit);  // the batch system takes jobs again
+      submit_wait_until_ = 0;
+    }
+  }
+
+  // The batch system's queue could not be read: ask again after the back-off.
+  void queue_refused(const std::string& why) {
+    const Backoff b = note_refusal(store_, BackoffFrom::kQueue, why, now_unix(),
+                                   opt_.backoff_first_seconds, opt_.backoff_max_seconds);
+    queue_refusals_ = true;
+    std::cerr << fmt::format(
+        "wetsweep: cannot read the batch system's queue ({} time{} in a row): {}; its jobs go "
+        "on, and the driver looks again in {:.3g} s\n",
+        b.refusals, b.refusals == 1 ? "" : "s", why, b.next_try - now_unix());
   }
 
   // A failed run's folder holds the failure (result.json) and maybe checkpoints of the state
@@ -387,6 +458,8 @@ class Session {
   std::unique_ptr<Executor> executor_;  // where the workers run
   bool once_;                           // one pass: book the ends, start what is ready, return
   fs::path root_;
+  double submit_wait_until_ = 0;  // backing off from a refusing sbatch until then (unix s)
+  bool queue_refusals_ = true;    // a queue back-off may be on record: clear it once polled
 };
 
 }  // namespace

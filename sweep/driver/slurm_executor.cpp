@@ -7,6 +7,7 @@
 #include <chrono>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <regex>
 
 #include "contract/fnv_hash.h"
@@ -62,20 +63,33 @@ class SlurmExecutor final : public Executor {
   }
   void stop_all() override {}  // the jobs go on; the next driver takes them up again
 
-  std::vector<WorkerPlace> start(const std::vector<WorkerStart>& batch) override {
+  int room() override {
+    if (!room_) room_ = cluster_.room_in_queue(options_.qos, room_limit_);
+    return *room_;
+  }
+  std::string room_limit() const override { return room_limit_; }
+
+  Started start(const std::vector<WorkerStart>& batch) override {
     check_plain_path(root_);
     std::map<int, std::vector<const WorkerStart*>> by_cpus;  // one array per core count
     for (const WorkerStart& w : batch) by_cpus[w.slots].push_back(&w);
-    std::vector<WorkerPlace> places;
+    Started started;
     for (const auto& [cpus, group] : by_cpus) {
       std::size_t next = 0;
       for (const int n : array_chunks(static_cast<int>(group.size()), cluster_.max_array_size())) {
         std::vector<const WorkerStart*> chunk(group.begin() + next, group.begin() + next + n);
         next += static_cast<std::size_t>(n);
-        for (WorkerPlace& p : submit(chunk, cpus)) places.push_back(std::move(p));
+        try {
+          for (WorkerPlace& p : submit(chunk, cpus)) started.places.push_back(std::move(p));
+        } catch (const SubmitRefused& e) {
+          (e.refusal.passes ? started.refused : started.error) =
+              fmt::format("{}: {}", e.refusal.why, e.what());
+          return started;  // the rest waits: the session backs off, or stops
+        }
+        if (room_) *room_ = std::max(0, *room_ - n);
       }
     }
-    return places;
+    return started;
   }
 
   std::vector<WorkerEnd> poll() override {
@@ -173,7 +187,16 @@ class SlurmExecutor final : public Executor {
     const SlurmArray array{"wetsweep-" + tag_ + "-" + name, folder.string(),
                            static_cast<int>(runs.size()), cpus};
     write_file(folder / kArrayScript, slurm_array_script(options_, array));
-    const std::string id = cluster_.submit({}, (folder / kArrayScript).string());
+    std::string id;
+    try {
+      id = cluster_.submit({}, (folder / kArrayScript).string());
+    } catch (const SubmitRefused& e) {
+      // Refused for certain: nothing of it is queued. An sbatch that did not answer may have
+      // queued it all the same; its folder stays, so that the next pass's reattach (by job
+      // name and runs.txt) finds its tasks before the runs are submitted again.
+      if (!e.uncertain) fs::remove_all(folder);
+      throw;
+    }
     std::vector<WorkerPlace> places;
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const std::string job = fmt::format("{}_{}", id, i);
@@ -189,6 +212,8 @@ class SlurmExecutor final : public Executor {
   SlurmCluster cluster_;
   std::map<std::string, std::string> watched_;  // run id by job
   int submissions_ = 0;
+  std::optional<int> room_;  // read once a pass (a driver's pass makes a new executor)
+  std::string room_limit_;
 };
 
 }  // namespace

@@ -1,7 +1,11 @@
 #include "driver/slurm_queue.h"
 
 #include <fmt/format.h>
+#include <pwd.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <climits>
 
 #include <fstream>
 #include <sstream>
@@ -126,6 +130,49 @@ bool ended_by_cluster(const std::string& state) {
   return false;
 }
 
+SbatchRefusal classify_sbatch_refusal(const std::string& text, bool user_has_queued_jobs) {
+  std::string lower = text;  // Slurm's reason words come in either case ("QOSMaxSubmit...")
+  for (char& c : lower) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  auto has = [&](const char* what) { return lower.find(what) != std::string::npos; };
+  // The reason sbatch prints on the line before "Job violates accounting/QOS policy".
+  if (has("wallduration") || has("maxtres") || has("mintres")) {
+    return {false, "the job's own size or time breaks a limit (it would be refused again)"};
+  }
+  if (has("qosmaxsubmitjob")) return {true, "the QOS's job limit (MaxSubmitJobsPerUser)"};
+  if (has("maxsubmitjob")) return {true, "the per-user job limit (MaxSubmitJobs)"};
+  // Slurm says this of every association or QOS limit, the job count among them: it passes
+  // only if the user's own jobs in the queue are what hits it.
+  if (has("violates accounting/qos policy")) {
+    return {user_has_queued_jobs,
+            user_has_queued_jobs ? "an accounting or QOS limit while this user's jobs are queued"
+                                 : "an accounting or QOS policy (with nothing of this user "
+                                   "queued: the job itself breaks it)"};
+  }
+  if (has("temporarily unable to accept job") || has("resource temporarily unavailable")) {
+    return {true, "the controller is full or busy (MaxJobCount)"};
+  }
+  if (has("unable to contact slurm controller") || has("socket timed out") ||
+      has("zero bytes were transmitted") || has("connection refused") || has("connect failure")) {
+    return {true, "the controller does not answer"};
+  }
+  return {false, "sbatch refused the job"};
+}
+
+std::optional<int> parse_job_limit(const std::string& text) {
+  std::optional<int> least;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    for (const std::string& f : split(trim(line), '|')) {
+      if (f.empty() || f.size() > 9 || f.find_first_not_of("0123456789") != std::string::npos) {
+        continue;
+      }
+      const int v = std::stoi(f);
+      if (v > 0 && (!least || v < *least)) least = v;
+    }
+  }
+  return least;
+}
+
 std::map<std::string, QueuedTask> SlurmCluster::queued() const {
   const CommandOutput o = run_command({"squeue", "-h", "-r", "-u", user_id(), "-o", "%i|%T|%j"});
   if (!o.ok()) throw ExecutorError(o.failure("squeue"));
@@ -176,7 +223,19 @@ std::string SlurmCluster::submit(const std::vector<std::string>& args,
   std::vector<std::string> argv = {"sbatch", "--parsable"};
   argv.insert(argv.end(), args.begin(), args.end());
   argv.push_back(script);
-  const CommandOutput o = run_command(argv);
+  constexpr double kSbatchSeconds = 30;
+  const CommandOutput o = run_command(argv, kSbatchSeconds);
+  if (o.timed_out) {
+    throw SubmitRefused(
+        fmt::format("sbatch {} did not answer in {:.0f} s ({})", script, kSbatchSeconds,
+                    trim(o.err).empty() ? "no word from it" : trim(o.err)),
+        classify_sbatch_refusal(o.err.empty() ? "Socket timed out" : o.err, true), true);
+  }
+  if (o.status > 0) {
+    const bool mine = !queued().empty();
+    throw SubmitRefused(o.failure("sbatch " + script), classify_sbatch_refusal(o.err, mine),
+                        false);
+  }
   if (!o.ok()) throw ExecutorError(o.failure("sbatch " + script));
   // --parsable prints "jobid" or "jobid;cluster".
   const std::string id = trim(o.out).substr(0, trim(o.out).find(';'));
@@ -203,6 +262,57 @@ int SlurmCluster::max_array_size() const {
   } catch (const std::exception&) {
     return 1001;
   }
+}
+
+int SlurmCluster::room_in_queue(const std::string& qos, std::string& why) const {
+  int room = INT_MAX;
+  auto tighter = [&](int left, std::string what) {
+    if (left < room) {
+      room = std::max(0, left);
+      why = std::move(what);
+    }
+  };
+  const std::string cfg = config();
+  const auto max_jobs = config_value(cfg, "MaxJobCount");
+  if (max_jobs && max_jobs->find_first_not_of("0123456789") == std::string::npos &&
+      !max_jobs->empty() && max_jobs->size() < 10) {
+    // Every job record of every user, one line per array task already split off.
+    const CommandOutput o = run_command({"squeue", "-h", "-r", "-t", "all", "-o", "%i"});
+    if (!o.ok()) throw ExecutorError(o.failure("squeue"));
+    const int records = static_cast<int>(std::count(o.out.begin(), o.out.end(), '\n'));
+    // The controller refused the job that would have made the count MaxJobCount - 1 less
+    // one on Slurm 22.05 (3 records in, MaxJobCount 4): keep one below that.
+    const int limit = std::stoi(*max_jobs);
+    tighter(limit - 1 - records,
+            fmt::format("the controller's MaxJobCount {} ({} job records now, finished ones "
+                        "included for MinJobAge)",
+                        limit, records));
+  }
+  const auto accounting = config_value(cfg, "AccountingStorageType");
+  if (accounting && accounting->find("slurmdbd") != std::string::npos) {
+    const passwd* pw = ::getpwuid(::getuid());
+    const std::string user = pw ? pw->pw_name : user_id();
+    const int mine = static_cast<int>(queued().size());
+    const CommandOutput a = run_command(
+        {"sacctmgr", "-n", "-P", "show", "assoc", "where", "user=" + user, "format=MaxSubmit"});
+    if (a.ok()) {
+      if (const auto limit = parse_job_limit(a.out)) {
+        tighter(*limit - mine, fmt::format("MaxSubmitJobs {} of user {} ({} queued)", *limit,
+                                           user, mine));
+      }
+    }
+    if (!qos.empty()) {
+      const CommandOutput q = run_command(
+          {"sacctmgr", "-n", "-P", "show", "qos", "where", "name=" + qos, "format=MaxSubmitPU"});
+      if (q.ok()) {
+        if (const auto limit = parse_job_limit(q.out)) {
+          tighter(*limit - mine, fmt::format("MaxSubmitJobsPerUser {} of QOS {} ({} queued)",
+                                             *limit, qos, mine));
+        }
+      }
+    }
+  }
+  return room;
 }
 
 }  // namespace wetsweep

@@ -7,6 +7,7 @@
 
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,29 @@ std::optional<std::string> config_value(const std::string& config_text, const st
 // preemption): the run was not at fault and goes on from its checkpoint.
 bool ended_by_cluster(const std::string& state);
 
+// Why sbatch turned a submission away, read from what it printed: whether the refusal passes
+// (a per-user or QOS limit on jobs queued, a controller that is full, busy or unreachable:
+// back off and try again) or would come again (an unknown partition, an invalid array, a job
+// that breaks a policy while the user has nothing queued: an error for the user to fix).
+struct SbatchRefusal {
+  bool passes = false;
+  std::string why;  // in a few words, for status: "the per-user job limit (MaxSubmitJobs)"
+};
+SbatchRefusal classify_sbatch_refusal(const std::string& text, bool user_has_queued_jobs);
+
+// Limits on jobs in the queue, as `sacctmgr -n -P` prints one column of them (MaxSubmit of
+// the user's associations, MaxSubmitPU of a QOS): the smallest positive one, nullopt if none.
+std::optional<int> parse_job_limit(const std::string& text);
+
+// sbatch refused a submission (SlurmCluster::submit).
+class SubmitRefused : public std::runtime_error {
+ public:
+  SubmitRefused(const std::string& what, SbatchRefusal refusal, bool uncertain)
+      : std::runtime_error(what), refusal(std::move(refusal)), uncertain(uncertain) {}
+  SbatchRefusal refusal;
+  bool uncertain;  // sbatch did not answer in time: the job may be in the queue all the same
+};
+
 // The cluster, through its tools. Each call throws ExecutorError (executor.h) naming the tool
 // and what it said when the tool fails or does not answer.
 class SlurmCluster {
@@ -47,9 +71,16 @@ class SlurmCluster {
   std::map<std::string, QueuedTask> queued() const;  // this user's tasks still in the queue
   // How each of `jobs` ended, for those some record knows.
   std::map<std::string, JobEnd> ends(const std::vector<std::string>& jobs) const;
-  // sbatch --parsable ARGS SCRIPT: the job id.
+  // sbatch --parsable ARGS SCRIPT: the job id. Throws SubmitRefused when sbatch refuses or
+  // does not answer within 30 s (it retries by itself while the controller is full, for
+  // minutes), ExecutorError when it cannot run at all.
   std::string submit(const std::vector<std::string>& args, const std::string& script) const;
   int max_array_size() const;  // MaxArraySize: array indices run from 0 to this - 1
+  // How many more jobs this user may put in the queue now, under the controller's MaxJobCount
+  // (every user's job records, finished ones kept MinJobAge seconds included) and, where
+  // accounting runs, the user's MaxSubmitJobs and the QOS's MaxSubmitJobsPerUser; each array
+  // task counts as a job. `why` says which limit is the tightest.
+  int room_in_queue(const std::string& qos, std::string& why) const;
 
  private:
   std::string config() const;

@@ -6,7 +6,9 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "driver/backoff.h"
 #include "driver/executor.h"
+#include "driver/ingest.h"
 #include "driver/progress_view.h"
 #include "driver/run_label.h"
 #include "driver/slurm_queue.h"
@@ -56,6 +58,8 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
   const int workers = opt.workers;
   auto store = open_existing(db);
   const fs::path root = store->runs_folder();
+  // Why runs wait that no study says: the batch system refused, or its limits hold runs back.
+  out << describe_waits(*store, now_unix());
   // What the cluster says of the runs in Slurm jobs, asked once: a job that has left the
   // queue ended, and the next sync books how.
   std::optional<std::map<std::string, QueuedTask>> queue;

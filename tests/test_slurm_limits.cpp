@@ -1,0 +1,138 @@
+// The Slurm backend against a cluster's limits, on the second one-node cluster that the
+// fixture `slurm_limited` starts with MaxArraySize 3, MaxJobCount 6 and MinJobAge 5 s in its
+// own slurm.conf: the driver reads the limits from the cluster, keeps every array within
+// MaxArraySize and the controller's job records below MaxJobCount, says in status what holds
+// runs back, waits out a controller that stops answering (backing off, failing nothing), and
+// ends with every run done.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+#include "driver/backoff.h"
+#include "run_store.h"
+#include "shell.h"
+#include "temp_dir.h"
+#include "tiny_study.h"
+
+namespace wetsweep {
+namespace {
+
+namespace fs = std::filesystem;
+using wetsim::testing::Outcome;
+using wetsim::testing::sh;
+
+const std::string kSweep = WETSWEEP_EXE;
+
+bool wait_for(const std::function<bool()>& done, int seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    if (done()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  return done();
+}
+
+// The most job records the controller held at once, as squeue -t all lists them, sampled
+// every 100 ms in a thread until `stop`.
+struct RecordWatch {
+  std::atomic<bool> stop{false};
+  std::atomic<int> most{0};
+  std::jthread thread{[this] {
+    while (!stop) {
+      const Outcome o = sh("squeue -h -r -t all -o %i 2>/dev/null");
+      if (o.rc == 0) {
+        const int n = static_cast<int>(std::count(o.output.begin(), o.output.end(), '\n'));
+        most = std::max(most.load(), n);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+  }};
+};
+
+TEST(SlurmLimits, ArraysAndJobsStayWithinTheLimitsAndADeadControllerIsWaitedOut) {
+  const std::string dir = wetsim::testing::fresh_test_dir("slurm_limits", "limits");
+  const std::string db = dir + "/store/w.sqlite";
+  nlohmann::json study = wetsim::testing::tiny_ramp_study("limits", 2);
+  study["axes"] = {{"model.phi", {0.68, 0.72}}, {"preparation.seed", {{"from", 1}, {"to", 4}}}};
+  std::ofstream(dir + "/limits.json") << study.dump(2);
+  RecordWatch watch;
+  const pid_t driver = fork();
+  if (driver == 0) {
+    const std::string log = dir + "/driver.log";
+    execl("/bin/sh", "sh", "-c",
+          (kSweep + " --db " + db +
+           " --backend slurm --poll-seconds 0.5 --backoff-first 1 --backoff-max 4 launch " + dir +
+           "/limits.json > " + log + " 2>&1")
+              .c_str(),
+          nullptr);
+    _exit(127);
+  }
+  auto store_says = [&](const std::function<bool(wetstore::Store&)>& what) {
+    if (!fs::exists(db)) return false;
+    try {
+      auto store = wetstore::Store::open(db);
+      return what(*store);
+    } catch (const std::exception&) {
+      return false;  // not created yet
+    }
+  };
+  // Room for 6 - 1 job records: five runs go, three wait, and the store says why.
+  EXPECT_TRUE(wait_for(
+      [&] {
+        return store_says([](wetstore::Store& s) {
+          return read_held(s).find("wait for room in the queue: the controller's MaxJobCount 6") !=
+                 std::string::npos;
+        });
+      },
+      60))
+      << sh("cat " + dir + "/driver.log").output;
+  // The controller goes; the node's jobs go on. The driver cannot read the queue: it backs off.
+  ASSERT_EQ(sh("bash " SLURM_SCRIPT " stop-controller " SLURM_DIR).rc, 0);
+  EXPECT_TRUE(wait_for(
+      [&] {
+        return store_says([](wetstore::Store& s) {
+          return read_backoff(s, BackoffFrom::kQueue).has_value();
+        });
+      },
+      60))
+      << sh("cat " + dir + "/driver.log").output;
+  Outcome o = sh(kSweep + " --db " + db + " status");
+  EXPECT_NE(o.output.find("the Slurm queue could not be read"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("failed 0"), std::string::npos) << o.output;
+  // It comes back; the driver goes on and finishes.
+  ASSERT_EQ(sh("bash " SLURM_SCRIPT " start " SLURM_DIR).rc, 0);
+  int status = 0;
+  ASSERT_TRUE(wait_for([&] { return waitpid(driver, &status, WNOHANG) == driver; }, 400))
+      << sh("cat " + dir + "/driver.log").output;
+  watch.stop = true;
+  const std::string log = sh("cat " + dir + "/driver.log").output;
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << log;
+  EXPECT_NE(log.find("cannot read the batch system's queue"), std::string::npos) << log;
+  o = sh(kSweep + " --db " + db + " status");
+  EXPECT_NE(o.output.find("done 8, failed 0"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("held back"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("could not be read"), std::string::npos) << o.output;
+  // Every array within MaxArraySize, every run in one; never MaxJobCount records at once.
+  int tasks = 0;
+  for (const auto& e : fs::directory_iterator(dir + "/store/slurm")) {
+    const std::string list = wetsim::testing::read_file(e.path() / "runs.txt");
+    const int n = static_cast<int>(std::count(list.begin(), list.end(), '\n'));
+    EXPECT_LE(n, 3) << e.path();
+    tasks += n;
+  }
+  EXPECT_GE(tasks, 8);
+  EXPECT_LT(watch.most.load(), 6);
+  EXPECT_GT(watch.most.load(), 0);
+}
+
+}  // namespace
+}  // namespace wetsweep
