@@ -31,6 +31,7 @@
 #include "cli/usage.h"
 #include "contract/exit_codes.h"
 #include "driver/driver.h"
+#include "driver/pilot.h"
 #include "driver/driver_lock.h"
 #include "driver/forget.h"
 #include "driver/worker_pool.h"
@@ -103,6 +104,11 @@ int main(int argc, char** argv) {
     app.add_option("--slurm-" + flag, slurm_number[key],
                    fmt::format("slurm.{} of the study, overridden", key));
   }
+  int pack_cpus = 0;
+  app.add_option("--slurm-pack", pack_cpus,
+                 "slurm.pack.cpus of the study, overridden: pack runs into allocations of this "
+                 "many CPUs, run by pilots (0: one task per run)")
+      ->check(CLI::Range(0, 4096));
   std::vector<std::string> slurm_extra;
   app.add_option("--slurm-extra", slurm_extra,
                  "slurm.extra of the study, overridden (repeat it: --slurm-extra=--exclusive)");
@@ -223,9 +229,28 @@ int main(int argc, char** argv) {
       "--script", plot_script,
       "the figure script (default: the installed one, else studies/figures.py of the "
       "source tree wetsweep was built from)");
+  auto* pilot_cmd = app.add_subcommand(
+      "pilot",
+      "inside a packed Slurm allocation (the driver submits it): run ready runs of the pool back "
+      "to back on this node's CPUs until none is left or the warning signal comes");
+  PilotOptions pilot;
+  std::string pilot_pool;
+  pilot_cmd->add_option("--pool", pilot_pool, "the pool folder (RUNS/slurm/pool)")->required();
+  pilot_cmd->add_option("--cpus", pilot.cpus, "CPUs to run on")->check(CLI::Range(1, 4096));
+  pilot_cmd->add_option("--walltime", pilot.walltime_seconds,
+                        "the allocation's time limit in seconds (0: none)")
+      ->check(CLI::Range(0.0, 1e9));
+  pilot_cmd->add_option("--signal-seconds", pilot.signal_seconds,
+                        "the warning signal comes this long before the limit")
+      ->check(CLI::Range(0.0, 1e9));
+  pilot_cmd->add_option("--idle-seconds", pilot.idle_seconds,
+                        "how long to wait for work when none can start (default 60)")
+      ->check(CLI::Range(0.0, 1e9));
+  pilot_cmd->add_flag("--start-late", pilot.start_late,
+                      "start a run that will not end before the warning (it checkpoints then)");
   for (auto* sub : {launch_cmd, resume_cmd, sync_cmd, verify_cmd, status_cmd, results_cmd,
                     estimate_cmd, collapse_cmd, plot_cmd, studies_cmd, forget_cmd, series_cmd,
-                    report_cmd, history_cmd}) {
+                    report_cmd, history_cmd, pilot_cmd}) {
     sub->fallthrough();
   }
 
@@ -242,6 +267,9 @@ int main(int argc, char** argv) {
     if (app.count("--slurm-" + flag) > 0) overrides[key] = value;
   }
   if (!slurm_extra.empty()) overrides["extra"] = slurm_extra;
+  if (app.count("--slurm-pack") > 0) {
+    overrides["pack"] = pack_cpus > 0 ? nlohmann::json{{"cpus", pack_cpus}} : nlohmann::json();
+  }
   opt.slurm_overrides = overrides.dump();
   opt.live = isatty(STDERR_FILENO) != 0;
   opt.dry_run = dry_run->count() > 0;
@@ -250,6 +278,10 @@ int main(int argc, char** argv) {
     if (*verify_cmd || *status_cmd || *results_cmd || *collapse_cmd || *plot_cmd || *report_cmd)
       check_runs_folder(opt.db, opt.runs_folder);
     if (*launch_cmd) return launch(study_file, opt);
+    if (*pilot_cmd) {
+      pilot.pool = pilot_pool;
+      return run_pilot(pilot);
+    }
     if (*resume_cmd) {
       return resume(study_name.empty() ? std::nullopt : std::optional<std::string>(study_name),
                     opt);

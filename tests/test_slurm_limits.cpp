@@ -20,6 +20,7 @@
 #include "driver/backoff.h"
 #include "run_store.h"
 #include "shell.h"
+#include "slurm_helpers.h"
 #include "temp_dir.h"
 #include "tiny_study.h"
 
@@ -30,16 +31,8 @@ namespace fs = std::filesystem;
 using wetsim::testing::Outcome;
 using wetsim::testing::sh;
 
-const std::string kSweep = WETSWEEP_EXE;
-
-bool wait_for(const std::function<bool()>& done, int seconds) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
-  while (std::chrono::steady_clock::now() < until) {
-    if (done()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  return done();
-}
+using slurm_testing::kSweep;
+using slurm_testing::wait_for;
 
 // The most job records the controller held at once, as squeue -t all lists them, sampled
 // every 100 ms in a thread until `stop`.

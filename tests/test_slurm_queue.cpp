@@ -177,6 +177,34 @@ TEST(SlurmArrays, RunScriptResumesWhenACheckpointIsThereAndForwardsTheSignals) {
   EXPECT_EQ(shell_quote("it's"), "'it'\\''s'");
 }
 
+// A packed allocation: nodes x cpus, one pilot per node by srun, the warning passed on to it.
+TEST(SlurmArrays, PilotAllocationScriptStartsOnePilotPerNodeAndForwardsTheWarning) {
+  SlurmOptions o;
+  o.time_limit = "4:00:00";
+  o.signal_seconds = 300;
+  o.pack.cpus = 64;
+  o.pack.nodes = 2;
+  o.pack.idle_seconds = 30;
+  o.pack.start_late = true;
+  const std::string s = slurm_pilot_script(
+      o, {"wetpilot-1234abcd-x", "/opt/wetsweep", "/scratch/st/slurm/pool",
+          "/scratch/st/slurm/pool/logs", 14400});
+  for (const char* line :
+       {"#SBATCH --job-name=wetpilot-1234abcd-x\n", "#SBATCH --output=/scratch/st/slurm/pool/logs/%j.log\n",
+        "#SBATCH --time=4:00:00\n", "#SBATCH --signal=B:USR1@300\n",
+        "#SBATCH --cpus-per-task=64\n", "#SBATCH --ntasks=2\n", "#SBATCH --nodes=2\n",
+        "#SBATCH --ntasks-per-node=1\n", "trap 'forward USR1' USR1\n", "trap 'forward TERM' TERM\n",
+        "srun --ntasks-per-node=1 --cpus-per-task=64 '/opt/wetsweep' 'pilot' '--pool' "
+        "'/scratch/st/slurm/pool' '--cpus' '64' '--walltime' '14400' '--signal-seconds' '300' "
+        "'--idle-seconds' '30' '--start-late' &\n",
+        "exit $rc\n"}) {
+    EXPECT_NE(s.find(line), std::string::npos) << line << "\n" << s;
+  }
+  o.pack.nodes = 1;
+  EXPECT_EQ(slurm_pilot_script(o, {"n", "/w", "/p", "/p/logs", 60}).find("--nodes"),
+            std::string::npos);
+}
+
 TEST(SlurmArrays, SubmissionTagIsTheSameForTheSameFolderAndDiffersOtherwise) {
   EXPECT_EQ(submission_tag("/scratch/a/store"), submission_tag("/scratch/a/store/"));
   EXPECT_NE(submission_tag("/scratch/a/store"), submission_tag("/scratch/b/store"));

@@ -249,6 +249,24 @@ TEST(Study, SlurmBlockIsReadAndEveryBadValueNamed) {
             std::string::npos);
   EXPECT_NE(refusal("extra", json::array({"-x"})).find("slurm.extra[0]"), std::string::npos);
   EXPECT_NE(refusal("partitoin", "x").find("slurm.partitoin: unknown key"), std::string::npos);
+  // Packing: cpus required, each number in its range, late_runs one of two words.
+  EXPECT_NE(refusal("pack", {{"nodes", 2}}).find("slurm.pack.cpus: required"), std::string::npos);
+  EXPECT_NE(refusal("pack", {{"cpus", 0}}).find("slurm.pack.cpus: got 0"), std::string::npos);
+  EXPECT_NE(refusal("pack", {{"cpus", 4}, {"nodes", 5000}}).find("slurm.pack.nodes"),
+            std::string::npos);
+  EXPECT_NE(refusal("pack", {{"cpus", 4}, {"late_runs", "now"}}).find("slurm.pack.late_runs"),
+            std::string::npos);
+  EXPECT_NE(refusal("pack", {{"cpu", 4}}).find("slurm.pack.cpu: unknown key"), std::string::npos);
+  EXPECT_NE(refusal("pack", 4).find("slurm.pack: wrong type"), std::string::npos);
+  json packed = small_study();
+  packed["slurm"] = {{"pack", {{"cpus", 64}, {"nodes", 2}, {"late_runs", "start"}}}};
+  const SlurmPack pack = study_from_json(packed, "t.json").slurm.pack;
+  EXPECT_EQ(pack.cpus, 64);
+  EXPECT_EQ(pack.nodes, 2);
+  EXPECT_EQ(pack.allocations, 1);
+  EXPECT_EQ(pack.idle_seconds, 60);
+  EXPECT_TRUE(pack.start_late);
+  EXPECT_EQ(study_from_json(small_study(), "t.json").slurm.pack.cpus, 0);  // no packing
   // The default warning (300 s) would not come inside a 3-minute allocation.
   EXPECT_NE(refusal("time", "3").find("slurm.signal_seconds: 300 s is not below"),
             std::string::npos);

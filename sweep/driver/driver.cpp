@@ -80,7 +80,7 @@ void choose_backend(Store& store, DrivenStudy& s, const DriverOptions& opt, bool
     options = !launching && last == "slurm" ? json::parse(last_options)
                                             : s.study.definition.value("slurm", json::object());
     const json overrides = json::parse(opt.slurm_overrides);
-    options.update(overrides);
+    options.merge_patch(overrides);  // --slurm-pack K sets pack.cpus, keeping pack's other keys
     s.slurm = read_slurm_options(
         options, overrides.empty() ? s.study.file : s.study.file + " with the command line's");
   }
@@ -106,7 +106,7 @@ int drive_locally(Store& store, const DriverOptions& opt, const std::vector<Driv
       if (!r.job.empty()) on_cluster.push_back(r);
     }
   }
-  const std::vector<std::string> queued = runs_still_queued(on_cluster);
+  const std::vector<std::string> queued = runs_still_queued(store.runs_folder(), on_cluster);
   if (!queued.empty()) {
     throw StudyError(fmt::format(
         "{}: {} runs are still in Slurm jobs ({}{}): let them end (wetsweep sync) or scancel "

@@ -30,6 +30,7 @@ struct WorkerStart {
   std::vector<std::string> fresh_argv, resume_argv;
   bool resume_now = false;
   int slots = 1;  // cores (numerics.threads)
+  double expected_seconds = -1;  // at the store's measured speed (-1: not known); pilots use it
 };
 
 // How a worker ended, by the run it ran.
@@ -91,6 +92,7 @@ class Executor {
 };
 
 // Child processes pinned to the cores of this process's affinity mask (jobs <= 0: all of them).
-std::unique_ptr<Executor> make_local_executor(int jobs);
+// die_with_me: they get SIGTERM when this process dies (a pilot's; worker_pool.h).
+std::unique_ptr<Executor> make_local_executor(int jobs, bool die_with_me = false);
 
 }  // namespace wetsweep

@@ -14,7 +14,7 @@ namespace {
 
 class LocalExecutor final : public Executor {
  public:
-  explicit LocalExecutor(int jobs) : pool_(jobs) {}
+  LocalExecutor(int jobs, bool die_with_me) : pool_(jobs, die_with_me) {}
 
   int capacity() const override { return pool_.capacity(); }
   int free_slots() const override { return pool_.free(); }
@@ -54,8 +54,8 @@ class LocalExecutor final : public Executor {
 
 }  // namespace
 
-std::unique_ptr<Executor> make_local_executor(int jobs) {
-  return std::make_unique<LocalExecutor>(jobs);
+std::unique_ptr<Executor> make_local_executor(int jobs, bool die_with_me) {
+  return std::make_unique<LocalExecutor>(jobs, die_with_me);
 }
 
 }  // namespace wetsweep

@@ -24,6 +24,7 @@
 #include "driver/orphans.h"
 #include "driver/progress_view.h"
 #include "driver/run_label.h"
+#include "driver/work_left.h"
 #include "study/spec_oracle.h"
 
 namespace wetsweep {
@@ -245,6 +246,7 @@ class Session {
         continue;
       }
       batch.push_back(worker_for(wetsim_, r, dir, store_, root_, slots));
+      if (executor_->outlives_driver()) batch.back().expected_seconds = expected_seconds(r);
       starting[r.run_id] = r;
       order.push_back(r);
       taken += slots;
@@ -283,6 +285,14 @@ class Session {
       clear_backoff(store_, BackoffFrom::kSubmit);  // the batch system takes jobs again
       submit_wait_until_ = 0;
     }
+  }
+
+  // How long a run is expected to take at the store's measured speed (-1: no speed measured
+  // yet): a pilot starts it only if it ends before its allocation's warning.
+  double expected_seconds(const RunRecord& r) {
+    if (!speed_) speed_ = measured_speed(store_, std::nullopt).value_or(Speed{});
+    if (speed_->particle_steps_per_second <= 0) return -1;
+    return work_left(r, root_) / speed_->particle_steps_per_second;
   }
 
   // The batch system's queue could not be read: ask again after the back-off.
@@ -458,6 +468,7 @@ class Session {
   std::unique_ptr<Executor> executor_;  // where the workers run
   bool once_;                           // one pass: book the ends, start what is ready, return
   fs::path root_;
+  std::optional<Speed> speed_;   // the store's measured speed, read once a session
   double submit_wait_until_ = 0;  // backing off from a refusing sbatch until then (unix s)
   bool queue_refusals_ = true;    // a queue back-off may be on record: clear it once polled
 };

@@ -30,13 +30,15 @@ std::string command_line(const std::vector<std::string>& argv) {
   return s;
 }
 
-// What an allocation needs, the same for a run's script and an array's.
-std::string resource_lines(const SlurmOptions& o, int cpus) {
+// What an allocation needs, the same for a run's script, an array's and a pilot allocation's
+// (`nodes` nodes with one task of `cpus` CPUs on each).
+std::string resource_lines(const SlurmOptions& o, int cpus, int nodes = 1) {
   std::string s = "#SBATCH --open-mode=append\n";  // every allocation's output in one worker.log
   s += fmt::format("#SBATCH --time={}\n", o.time_limit);
   s += fmt::format("#SBATCH --signal=B:USR1@{}\n", o.signal_seconds);
   s += fmt::format("#SBATCH --cpus-per-task={}\n", cpus);
-  s += "#SBATCH --ntasks=1\n";
+  s += fmt::format("#SBATCH --ntasks={}\n", nodes);
+  if (nodes > 1) s += fmt::format("#SBATCH --nodes={}\n#SBATCH --ntasks-per-node=1\n", nodes);
   if (!o.partition.empty()) s += fmt::format("#SBATCH --partition={}\n", o.partition);
   if (!o.account.empty()) s += fmt::format("#SBATCH --account={}\n", o.account);
   if (!o.qos.empty()) s += fmt::format("#SBATCH --qos={}\n", o.qos);
@@ -87,6 +89,41 @@ std::string slurm_array_script(const SlurmOptions& o, const SlurmArray& a) {
   // exec: the run's script becomes the batch shell, which Slurm's warning signal reaches.
   s += fmt::format("exec /bin/bash {}/tasks/\"$SLURM_ARRAY_TASK_ID\"/{}\n", shell_quote(a.folder),
                    wetcontract::kSlurmScriptFile);
+  return s;
+}
+
+std::string slurm_pilot_script(const SlurmOptions& o, const SlurmPilotAllocation& a) {
+  const SlurmPack& p = o.pack;
+  std::string s = "#!/bin/bash\n";
+  s += fmt::format("#SBATCH --job-name={}\n", a.job_name);
+  s += fmt::format("#SBATCH --output={}/%j.log\n", a.log_folder);
+  s += resource_lines(o, p.cpus, p.nodes);
+  s += "echo \"wetsweep: allocation $SLURM_JOB_ID on $SLURM_JOB_NODELIST started at $(date +%s.%N)\" "
+       ">&2\n";
+  // Slurm's warning goes to this shell (B:), which passes it to srun, which passes it to each
+  // node's pilot; scancel's TERM the same way.
+  s += "forward() {\n  echo \"wetsweep: SIG$1 at $(date +%s.%N)\" >&2\n"
+       "  kill -\"$1\" \"$pid\" 2>/dev/null\n}\n";
+  s += "trap 'forward USR1' USR1\ntrap 'forward TERM' TERM\n";
+  std::vector<std::string> pilot = {a.wetsweep,
+                                    "pilot",
+                                    "--pool",
+                                    a.pool,
+                                    "--cpus",
+                                    std::to_string(p.cpus),
+                                    "--walltime",
+                                    std::to_string(a.walltime_seconds),
+                                    "--signal-seconds",
+                                    std::to_string(o.signal_seconds),
+                                    "--idle-seconds",
+                                    std::to_string(p.idle_seconds)};
+  if (p.start_late) pilot.push_back("--start-late");
+  s += fmt::format("srun --ntasks-per-node=1 --cpus-per-task={} {} &\n", p.cpus,
+                   command_line(pilot));
+  s += "pid=$!\nwhile :; do\n  wait \"$pid\"\n  rc=$?\n  kill -0 \"$pid\" 2>/dev/null || "
+       "break\ndone\n";
+  s += "echo \"wetsweep: allocation $SLURM_JOB_ID: pilots ended ($rc) at $(date +%s.%N)\" >&2\n";
+  s += "exit $rc\n";
   return s;
 }
 

@@ -35,6 +35,19 @@ struct SlurmArray {
 };
 std::string slurm_array_script(const SlurmOptions& options, const SlurmArray& array);
 
+// One packed allocation (study key slurm.pack): pack.nodes nodes with pack.cpus CPUs each, a
+// pilot on each node started by srun (`wetsweep pilot`, driver/pilot.h), taking its runs from
+// the pool. Its log goes to LOG_FOLDER/JOBID.log; every run's output still goes to its own
+// worker.log.
+struct SlurmPilotAllocation {
+  std::string job_name;
+  std::string wetsweep;    // absolute
+  std::string pool;        // absolute: RUNS/slurm/pool
+  std::string log_folder;  // absolute
+  long long walltime_seconds = 0;
+};
+std::string slurm_pilot_script(const SlurmOptions& options, const SlurmPilotAllocation& a);
+
 // A word for the shell: single-quoted, with embedded single quotes escaped.
 std::string shell_quote(const std::string& word);
 

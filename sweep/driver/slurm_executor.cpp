@@ -219,11 +219,13 @@ class SlurmExecutor final : public Executor {
 }  // namespace
 
 std::unique_ptr<Executor> make_slurm_executor(const fs::path& root, const SlurmOptions& options) {
+  if (options.pack.cpus > 0) return make_pack_executor(root, options);
   return std::make_unique<SlurmExecutor>(root, options);
 }
 
-std::vector<std::string> runs_still_queued(const std::vector<RunRecord>& runs) {
-  std::vector<std::string> out;
+std::vector<std::string> runs_still_queued(const fs::path& root,
+                                           const std::vector<RunRecord>& runs) {
+  std::vector<std::string> out = runs_in_pool(root, runs);
   bool any = false;
   for (const RunRecord& r : runs) any = any || !r.job.empty();
   if (!any) return out;

@@ -17,12 +17,19 @@
 
 namespace wetsweep {
 
+// With options.pack set, the packed executor (pack_executor.cpp): pilots in allocations.
 std::unique_ptr<Executor> make_slurm_executor(const std::filesystem::path& root,
                                               const SlurmOptions& options);
+std::unique_ptr<Executor> make_pack_executor(const std::filesystem::path& root,
+                                             const SlurmOptions& options);
 
-// The runs among `runs` (running on Slurm by the store) whose job is still in the queue:
-// another backend must not take them over.
-std::vector<std::string> runs_still_queued(const std::vector<wetstore::RunRecord>& runs);
+// The runs among `runs` (running on Slurm by the store, their folders in `root`) whose job is
+// still in the queue, or whose pilot still runs them: another backend must not take them
+// over. Runs still waiting in the pool are taken back out of it.
+std::vector<std::string> runs_still_queued(const std::filesystem::path& root,
+                                           const std::vector<wetstore::RunRecord>& runs);
+std::vector<std::string> runs_in_pool(const std::filesystem::path& root,
+                                      const std::vector<wetstore::RunRecord>& runs);
 
 // Sizes of the arrays that submit n tasks when an array holds at most max_array_size.
 std::vector<int> array_chunks(int n, int max_array_size);

@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sched.h>
+#include <sys/prctl.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -32,7 +33,7 @@ std::vector<int> affinity_cores() {
 
 int WorkerPool::usable_cores() { return static_cast<int>(affinity_cores().size()); }
 
-WorkerPool::WorkerPool(int jobs) {
+WorkerPool::WorkerPool(int jobs, bool die_with_me) : die_with_me_(die_with_me) {
   ::signal(SIGCHLD, SIG_DFL);
   const std::vector<int> mine = affinity_cores();
   const int n = jobs > 0 ? jobs : static_cast<int>(mine.size());
@@ -59,10 +60,15 @@ struct Exec {
   const cpu_set_t* affinity;  // nullptr: not pinned
   const char* failed;         // the line to write if execv fails
   std::size_t failed_size;
+  pid_t parent;  // > 0: the worker gets SIGTERM when this process dies (a pilot's workers)
 };
 
 [[noreturn]] void exec_worker(const Exec* e) {
   if (e->affinity) sched_setaffinity(0, sizeof *e->affinity, e->affinity);
+  if (e->parent > 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != e->parent) ::_exit(75);  // it died before the line above
+  }
   ::dup2(e->log, STDOUT_FILENO);
   ::dup2(e->log, STDERR_FILENO);
   const int devnull = ::open("/dev/null", O_RDONLY);
@@ -104,7 +110,8 @@ pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string&
   for (std::size_t k : mine)
     if (cores_[k] >= 0) CPU_SET(cores_[k], &set);
   const std::string failed = fmt::format("wetsweep: cannot execute {}\n", argv[0]);
-  const Exec plan{args.data(), log, pinned ? &set : nullptr, failed.c_str(), failed.size()};
+  const Exec plan{args.data(), log,           pinned ? &set : nullptr, failed.c_str(), failed.size(),
+                  die_with_me_ ? ::getpid() : 0};
   const pid_t pid = ::vfork();
   if (pid == 0) exec_worker(&plan);
   if (pid < 0) {

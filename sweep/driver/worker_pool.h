@@ -22,7 +22,9 @@ class WorkerPool {
   // jobs <= 0: the cores in this process's affinity mask. Restores SIGCHLD's default
   // disposition: inherited as ignored, children would be reaped by the kernel and their exit
   // statuses lost.
-  explicit WorkerPool(int jobs);
+  // die_with_me: each worker gets SIGTERM (wetsim checkpoints and exits 75) when this process
+  // dies, even by kill -9: a pilot's workers must not outlive their allocation's pilot.
+  explicit WorkerPool(int jobs, bool die_with_me = false);
   int capacity() const { return static_cast<int>(cores_.size()); }
   int active() const;  // busy slots
   int free() const { return capacity() - active(); }
@@ -36,6 +38,7 @@ class WorkerPool {
 
  private:
   std::vector<int> cores_;   // cpu ids to pin to, one slot each
+  bool die_with_me_ = false;
   std::vector<pid_t> slot_;  // pid in each slot, 0 = free (a threaded worker holds several)
 };
 

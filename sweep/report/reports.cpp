@@ -9,6 +9,7 @@
 #include "driver/backoff.h"
 #include "driver/executor.h"
 #include "driver/ingest.h"
+#include "driver/pack_pool.h"
 #include "driver/progress_view.h"
 #include "driver/run_label.h"
 #include "driver/slurm_queue.h"
@@ -60,6 +61,15 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
   const fs::path root = store->runs_folder();
   // Why runs wait that no study says: the batch system refused, or its limits hold runs back.
   out << describe_waits(*store, now_unix());
+  if (fs::exists(root / "slurm" / "pool")) {  // packed allocations: how full they were
+    if (const auto e = packing_efficiency(PackPool(root / "slurm" / "pool").pilots())) {
+      out << fmt::format(
+          "packed allocations: {} pilot(s), {:.1f} core-hours held, {:.1f} used by runs "
+          "(packing efficiency {:.1f} %)\n",
+          e->allocations, e->held_core_seconds / 3600, e->busy_core_seconds / 3600,
+          100 * e->fraction());
+    }
+  }
   // What the cluster says of the runs in Slurm jobs, asked once: a job that has left the
   // queue ended, and the next sync books how.
   std::optional<std::map<std::string, QueuedTask>> queue;

@@ -9,6 +9,20 @@
 
 namespace wetsweep {
 
+// Packed allocations ("slurm": {"pack": {...}}): instead of one array task per run, the driver
+// submits allocations of `nodes` nodes with `cpus` CPUs each, and a pilot on each node
+// (`wetsweep pilot`) runs ready runs back to back on its CPUs until none is left, none fits
+// the time left, or the allocation ends (driver/pack_pool.h).
+struct SlurmPack {
+  int cpus = 0;                // 0: no packing, one task per run
+  int nodes = 1;               // per allocation, a pilot on each
+  int allocations = 1;         // at most this many queued or running at once
+  int idle_seconds = 60;       // a pilot with nothing to do waits this long for more work
+  bool start_late = false;     // start a run that will not end before the warning (it
+                               // checkpoints at the signal), instead of leaving it
+};
+inline constexpr int kPackCpusMax = 4096, kPackNodesMax = 1024, kPackAllocationsMax = 1000;
+
 struct SlurmOptions {
   std::string partition, account, qos;    // empty: the cluster's defaults
   std::string time_limit = "1-00:00:00";  // sbatch --time, per allocation ("time")
@@ -16,6 +30,7 @@ struct SlurmOptions {
   std::string memory;                     // sbatch --mem; empty: the cluster's default
   int throttle = 100;                     // at most this many of the study's tasks at once (%K)
   std::vector<std::string> extra;         // further sbatch options, each "--name[=value]"
+  SlurmPack pack;
 };
 
 // The forms the reader checks (std::regex, ECMAScript) and the schema states (JSON Schema

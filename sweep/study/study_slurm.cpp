@@ -25,6 +25,50 @@ long long slurm_time_seconds(const std::string& t) {
   return num(2) * 3600 + num(3) * 60 + num(4);  // H:M:S
 }
 
+namespace {
+
+// slurm.pack: {"cpus": K, "nodes": M, "allocations": A, "idle_seconds": S, "late_runs": ...}.
+template <class Fail>
+SlurmPack read_pack(const nlohmann::json& p, const Fail& fail) {
+  if (!p.is_object()) fail("pack", "wrong type (allowed: object)");
+  static const std::vector<std::string> kKeys = {"cpus", "nodes", "allocations", "idle_seconds",
+                                                 "late_runs"};
+  for (const auto& [k, v] : p.items()) {
+    if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) {
+      fail("pack." + k, unknown_key(k, kKeys));
+    }
+  }
+  auto integer = [&](const char* key, int lo, int hi, int fallback) {
+    if (!p.contains(key)) return fallback;
+    const auto& v = p[key];
+    if (!v.is_number_integer() || v.get<long long>() < lo || v.get<long long>() > hi) {
+      fail(std::string("pack.") + key,
+           fmt::format("got {}; allowed: an integer from {} to {}", show_value(v), lo, hi));
+    }
+    return v.get<int>();
+  };
+  if (!p.contains("cpus")) fail("pack.cpus", "required: the CPUs of each pilot (one per node)");
+  SlurmPack pack;
+  pack.cpus = integer("cpus", 1, kPackCpusMax, 0);
+  pack.nodes = integer("nodes", 1, kPackNodesMax, 1);
+  pack.allocations = integer("allocations", 1, kPackAllocationsMax, 1);
+  pack.idle_seconds = integer("idle_seconds", 0, 86400, pack.idle_seconds);
+  if (p.contains("late_runs")) {
+    const auto& v = p["late_runs"];
+    if (!v.is_string() || (v != "wait" && v != "start")) {
+      fail("pack.late_runs",
+           fmt::format("got {}; allowed: \"wait\" (leave a run that would not end before the "
+                       "warning for the next allocation) or \"start\" (start it; it checkpoints "
+                       "at the warning)",
+                       show_value(v)));
+    }
+    pack.start_late = v == "start";
+  }
+  return pack;
+}
+
+}  // namespace
+
 SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file) {
   auto fail = [&](const std::string& key, const std::string& why) {
     throw StudyError(
@@ -32,7 +76,8 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
   };
   if (!b.is_object()) fail("", "wrong type (allowed: object)");
   static const std::vector<std::string> kKeys = {
-      "partition", "account", "qos", "time", "memory", "signal_seconds", "throttle", "extra"};
+      "partition", "account", "qos", "time", "memory", "signal_seconds", "throttle", "extra",
+      "pack"};
   for (const auto& [k, v] : b.items()) {
     if (std::find(kKeys.begin(), kKeys.end(), k) == kKeys.end()) {
       fail(k, unknown_key(k, kKeys));
@@ -109,6 +154,7 @@ SlurmOptions read_slurm_options(const nlohmann::json& b, const std::string& file
       o.extra.push_back(v[i]);
     }
   }
+  if (b.contains("pack") && !b["pack"].is_null()) o.pack = read_pack(b["pack"], fail);
   return o;
 }
 
