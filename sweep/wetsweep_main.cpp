@@ -145,6 +145,8 @@ int main(int argc, char** argv) {
                        "wetsim bench), or at this many particle-steps/s per worker")
           ->expected(0, 1)
           ->default_str("0");
+  launch_cmd->add_flag("--register-only", opt.register_only,
+                       "register the study's runs in the store and return; `resume` runs them");
   app.add_flag("--retry-failed", opt.retry_failed,
                "start failed runs again from scratch (launch and resume)");
   auto* resume_cmd = app.add_subcommand("resume", "continue every unfinished run");

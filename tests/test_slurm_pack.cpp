@@ -152,6 +152,42 @@ TEST(SlurmPack, APilotKilledOrItsAllocationCancelledLosesOnlyTheTimeSinceTheChec
   for (const json& r : table) EXPECT_EQ(r["attempts"], 3) << r.dump();
 }
 
+// An adaptive plan feeds the pilots while they run: a bisection's rounds go to the pilot of the
+// allocation that ran the round before, and the results equal the local backend's.
+TEST(SlurmPack, BisectionRoundsFeedTheRunningPilot) {
+  expect_cluster_up();
+  const std::string dir = wetsim::testing::fresh_test_dir("slurm_pack", "bisection");
+  const json study = {
+      {"name", "bis"},
+      {"measurement", "F_s_bisection"},
+      {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
+      {"bisection",
+       {{"low", 0.004},
+        {"high", 0.032},
+        {"tolerance", 0.004},
+        {"duration", 200},
+        {"arrested_time", 50},
+        {"trials_per_round", 2}}},
+      {"axes", {{"preparation.seed", {1, 2}}}},
+      {"slurm", {{"time", "10"}, {"pack", {{"cpus", 2}, {"idle_seconds", 20}}}}}};
+  fs::create_directories(dir);
+  std::ofstream(dir + "/bis.json") << study.dump(2);
+  std::jthread ref = local_reference(dir + "/local", dir + "/bis.json");
+  const Outcome o = sweep(dir, "--backend slurm --poll-seconds 0.5 launch " + dir + "/bis.json");
+  ref.join();
+  ASSERT_EQ(o.rc, 0) << o.output << pilot_logs(dir);
+  EXPECT_EQ(results_csv(dir, "bis"), results_csv(dir + "/local", "bis"));
+  EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
+  // Every round's trials ran in the one allocation.
+  const auto pilots = pilots_of(dir);
+  ASSERT_EQ(pilots.size(), 1u) << pilot_logs(dir);
+  const Outcome table = sweep(dir, "results bis --runs-table --json");
+  const json runs = json::parse(table.output, nullptr, false);
+  ASSERT_TRUE(runs.is_array()) << table.output;
+  EXPECT_GE(runs.size(), 6u);  // three rounds or more of two chains
+  EXPECT_EQ(pilots[0].runs_started, static_cast<int>(runs.size()));
+}
+
 // A pool of one task, and the pilot run by hand (no Slurm): the task is a shell that, like
 // wetsim, answers TERM and USR1 by exiting 75, writing `marker` first.
 class PilotByHand : public ::testing::Test {

@@ -4,8 +4,12 @@
 # threshold law at once, writing spec.json and a checksummed result.json as wetsim would, and
 # hands every other verb, spec --batch included, to the real wetsim), so that what is timed is
 # the driver and the store, not the physics. Prints wall seconds (and the driver's peak memory)
-# of: launch (registration, N workers started and ingested), status, status STUDY,
-# status STUDY --runs, results (table and --json), verify, and the store's size.
+# of: registration (launch --register-only: planning, wetsim's verdict on every spec, the
+# store's rows), the run (resume: N workers started and ingested), status, status STUDY,
+# status STUDY --runs, results (table and --json), verify, ingest alone (the registered store
+# again, every run folder already finished: resume books them all without a worker), and the
+# store's size. REGISTER_ONLY=1 stops after registration and status (a study of 10^6 runs
+# registered, not run).
 #
 #   bash studies/scale/bench_scale.sh N [WORK] [BUILD]     e.g. 10000 /tmp/scale build
 set -euo pipefail
@@ -31,14 +35,23 @@ timed() {  # label, command...: wall seconds and peak RSS (MB) of the command
   printf '%-22s %9.2f s  %8.1f MB peak\n' "$label" "$secs" "$(echo "$kb / 1024" | bc -l)"
 }
 echo "N = $n runs; store $db; $(nproc) cores"
-timed launch "$S" --db "$db" --wetsim "$fake" launch "$work/scale.json"
+timed register "$S" --db "$db" --wetsim "$fake" launch --register-only "$work/scale.json"
 timed status "$S" --db "$db" status
+echo "store after registration: $(du -k "$db" | cut -f1) kB"
+[ "${REGISTER_ONLY:-0}" = 1 ] && exit 0
+snapshot() { for f in "$1" "$1-wal" "$1-shm"; do [ -f "$f" ] && cp "$f" "$2${f#"$1"}"; done; true; }
+restore() { rm -f "$2" "$2-wal" "$2-shm"; snapshot "$1" "$2"; }
+snapshot "$db" "$work/registered.sqlite"
+timed run "$S" --db "$db" --wetsim "$fake" resume
 timed status_study "$S" --db "$db" status scale
 timed status_runs "$S" --db "$db" status scale --runs
 timed results "$S" --db "$db" --wetsim "$fake" results scale
 timed results_json "$S" --db "$db" --wetsim "$fake" results scale --json
 timed verify "$S" --db "$db" --wetsim "$fake" verify scale
-launch_s=$(grep -c 'finished' "$work/launch.err" || true)
-echo "runs booked as finished in the launch log: $launch_s"
+echo "runs booked as finished in the run's log: $(grep -c 'finished' "$work/run.err" || true)"
+# Ingest alone: every folder holds its result; /bin/false as wetsim proves no worker starts.
+restore "$work/registered.sqlite" "$db"
+timed ingest "$S" --db "$db" --wetsim /bin/false resume
+echo "ingest: $(grep -c 'finished' "$work/ingest.err" || true) booked; $("$S" --db "$db" status | grep -o 'done [0-9]*')"
 echo "store: $(du -k "$db" | cut -f1) kB ($(du -sk "$work/store" | cut -f1) kB with the run folders)"
 tail -1 "$work/verify.out"

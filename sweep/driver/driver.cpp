@@ -139,7 +139,16 @@ int drive_on_slurm(Store& store, const DriverOptions& opt, const std::vector<Dri
       if (rc == wetcontract::kExitInterrupted) return rc;
       if (rc != kSessionInProgress) answer[s.id] = rc;
     }
-    if (answer.size() == all.size()) break;
+    if (answer.size() == all.size()) {
+      // Nothing open anywhere in the store: idle pilots need not wait for more work.
+      const auto c = store.counts(std::nullopt);
+      if (c.at(wetstore::RunState::kPending) + c.at(wetstore::RunState::kRunning) +
+              c.at(wetstore::RunState::kInterrupted) ==
+          0) {
+        close_pool(root);
+      }
+      break;
+    }
     if (single_pass) {
       // Not a silent success: runs wait because the batch system refused; the store keeps the
       // back-off, and the next sync (from cron, say) respects it.
@@ -295,6 +304,12 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     // Registered: the store holds them now. Each plan holds its spec as a JSON tree, which a
     // study of 10^5 runs would otherwise keep through the whole session.
     std::vector<PlannedRun>().swap(planned);
+    if (opt.register_only) {
+      std::cerr << fmt::format("wetsweep: study {} registered; run it with: wetsweep --db {} "
+                               "resume {}\n",
+                               study.name, opt.db, study.name);
+      return 0;
+    }
     if (s.backend == "slurm") return drive_on_slurm(*store, opt, {s}, opt.detach);
     return drive_locally(*store, opt, {s});
   });

@@ -26,7 +26,6 @@ using wetstore::RunRecord;
 namespace {
 
 constexpr int kUnlimited = 1 << 20;
-constexpr const char* kPackJob = "pack";  // the store's job of a run handed to the pool
 constexpr const char* kPackHost = "slurm-pack";
 
 std::string pilot_prefix(const fs::path& root) { return "wetpilot-" + submission_tag(root) + "-"; }
@@ -70,7 +69,7 @@ class PackExecutor final : public Executor {
     for (const WorkerStart& w : batch) {
       pool_.offer({w, w.expected_seconds, ""}, seq++);
       watched_.insert(w.run_id);
-      started.places.push_back({w.run_id, kPackHost, 0, kPackJob});
+      started.places.push_back({w.run_id, kPackHost, 0, kPoolJob});
     }
     try {
       keep_allocations();
@@ -136,9 +135,9 @@ class PackExecutor final : public Executor {
     std::vector<RunRecord> in_arrays;
     std::vector<WorkerPlace> places;
     for (const RunRecord& r : running) {
-      if (r.job == kPackJob) {
+      if (r.job == kPoolJob) {
         watched_.insert(r.run_id);
-        places.push_back({r.run_id, kPackHost, 0, kPackJob});
+        places.push_back({r.run_id, kPackHost, 0, kPoolJob});
       } else {
         in_arrays.push_back(r);
       }
@@ -174,6 +173,9 @@ class PackExecutor final : public Executor {
     SlurmPilotAllocation a;
     a.job_name = pilot_prefix(root_) + name;
     a.wetsweep = fs::read_symlink("/proc/self/exe").string();
+    // Installed again while this driver runs (an upgrade, a rebuild): the path holds the new one.
+    constexpr std::string_view kDeleted = " (deleted)";
+    if (a.wetsweep.ends_with(kDeleted)) a.wetsweep.resize(a.wetsweep.size() - kDeleted.size());
     a.pool = pool_.folder().string();
     a.log_folder = logs.string();
     a.walltime_seconds = slurm_time_seconds(options_.time_limit);
@@ -203,11 +205,16 @@ std::unique_ptr<Executor> make_pack_executor(const fs::path& root, const SlurmOp
   return std::make_unique<PackExecutor>(root, options);
 }
 
+void close_pool(const fs::path& root) {
+  const fs::path folder = root / "slurm" / "pool";
+  if (fs::exists(folder)) PackPool(folder).close();
+}
+
 std::vector<std::string> runs_in_pool(const fs::path& root, const std::vector<RunRecord>& runs) {
   std::vector<std::string> out;
   std::vector<const RunRecord*> pack;
   for (const RunRecord& r : runs) {
-    if (r.job == kPackJob) pack.push_back(&r);
+    if (r.job == kPoolJob) pack.push_back(&r);
   }
   if (pack.empty()) return out;
   PackPool pool(root / "slurm" / "pool");

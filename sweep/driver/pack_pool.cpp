@@ -18,6 +18,7 @@ constexpr const char* kReady = "ready";
 constexpr const char* kClaimed = "claimed";
 constexpr const char* kEnded = "ended";
 constexpr const char* kPilots = "pilots";
+constexpr const char* kClosed = "closed";
 
 // Whole or not at all: a reader never sees half a file, and a full disk leaves the old one.
 void write_whole(const fs::path& path, const std::string& text) {
@@ -96,6 +97,8 @@ PackPool::PackPool(fs::path folder) : folder_(std::move(folder)) {
 }
 
 void PackPool::offer(const PoolTask& task, long long seq) {
+  std::error_code ec;
+  fs::remove(folder_ / kClosed, ec);  // work again: the pilots wait for it
   withdraw(task.worker.run_id);  // one offer per run: an older one (a retry) goes
   write_whole(folder_ / kReady / fmt::format("{:020d}-{}.json", seq, task.worker.run_id),
               task_json(task).dump());
@@ -178,6 +181,10 @@ std::vector<PilotRecord> PackPool::pilots() const {
   }
   return out;
 }
+
+void PackPool::close() { write_whole(folder_ / kClosed, ""); }
+
+bool PackPool::closed() const { return fs::exists(folder_ / kClosed); }
 
 std::vector<std::string> PackPool::ready_files() const { return names_in(folder_ / kReady); }
 

@@ -9,6 +9,8 @@
 //   ended/RUN.json              how its worker ended; written before the claim is removed
 //   pilots/PILOT.json           what a pilot did: its allocation, CPUs, start and end, and the
 //                               core-seconds its runs used (the packing efficiency)
+//   closed                      the driver has no more work: an idle pilot ends at once instead
+//                               of waiting idle_seconds (the next offer removes it)
 //
 // A file moves ready -> claimed -> ended, so a reader that looks in that order never misses a
 // run that is in one of them. A claim of a pilot whose allocation has left the queue is a run
@@ -24,6 +26,10 @@
 #include "driver/executor.h"
 
 namespace wetsweep {
+
+// The job the store records for a run handed to the pool: its pilot is not known until one
+// claims it (the pilot's log and ended/RUN.json name the allocation).
+inline constexpr const char* kPoolJob = "pack";
 
 struct PoolTask {
   WorkerStart worker;
@@ -64,6 +70,7 @@ class PackPool {
   void drop_claim(const std::string& pilot, const std::string& run_id);
   void withdraw(const std::string& run_id);  // out of ready/ (a run that is to run elsewhere)
   std::vector<PilotRecord> pilots() const;
+  void close();  // no run of the store is open: no more work is coming
 
   // The pilot's side.
   std::vector<std::string> ready_files() const;  // in SEQ order
@@ -72,6 +79,7 @@ class PackPool {
   void unclaim(const PoolTask& task, const std::string& pilot);  // back to ready/
   void record_end(const PoolEnd& end, const std::string& claimed_file);
   void record_pilot(const PilotRecord& record);
+  bool closed() const;
 
  private:
   std::filesystem::path folder_;

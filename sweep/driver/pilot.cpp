@@ -81,6 +81,10 @@ class Pilot {
           record_.why_ended = fmt::format("nothing it could start for {:.0f} s", o_.idle_seconds);
           break;
         }
+        if (pool_.closed()) {  // after the scan above: nothing it can start is left
+          record_.why_ended = "the driver has no more work";
+          break;
+        }
       } else {
         idle_since = now;
       }

@@ -28,6 +28,9 @@ std::unique_ptr<Executor> make_pack_executor(const std::filesystem::path& root,
 // over. Runs still waiting in the pool are taken back out of it.
 std::vector<std::string> runs_still_queued(const std::filesystem::path& root,
                                            const std::vector<wetstore::RunRecord>& runs);
+// The store has no open run: the pilots of its packed allocations end once idle, instead of
+// waiting idle_seconds for more work (a no-op without a pool).
+void close_pool(const std::filesystem::path& root);
 std::vector<std::string> runs_in_pool(const std::filesystem::path& root,
                                       const std::vector<wetstore::RunRecord>& runs);
 

@@ -119,7 +119,9 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
                                      wetstore::to_string(r.state), r.attempts);
       if (r.state != RunState::kPending)
         line += fmt::format(", checkpoint at step {}", r.last_checkpoint_step);
-      if (r.state == RunState::kRunning && !r.job.empty()) {
+      if (r.state == RunState::kRunning && r.job == kPoolJob) {
+        line += "  in the pool of the packed allocations' pilots";
+      } else if (r.state == RunState::kRunning && !r.job.empty()) {
         if (queue && queue->contains(r.job)) {
           line += fmt::format("  job {} {}", r.job, queue->at(r.job).state);
         } else if (queue) {
