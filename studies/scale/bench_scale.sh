@@ -19,20 +19,30 @@ build=${3:-build}
 S=$(realpath "$build")/sweep/wetsweep
 fake=$(realpath "$build")/tests/fake_wetsim
 rm -rf "$work" && mkdir -p "$work"
+# One axis holds at most 10^5 values: above that, N/10 seeds at each of 10 forces.
+if [ "$n" -gt 100000 ]; then
+  [ $((n % 10)) -eq 0 ] || { echo "N above 100000 must be a multiple of 10" >&2; exit 2; }
+  axes="\"preparation.seed\": {\"from\": 1, \"to\": $((n / 10)), \"step\": 1},
+          \"forcing.F_e\": [0.005, 0.006, 0.007, 0.008, 0.009, 0.010, 0.011, 0.012, 0.013, 0.014]"
+else
+  axes="\"preparation.seed\": {\"from\": 1, \"to\": $n, \"step\": 1}"
+fi
 cat > "$work/scale.json" <<JSON
 {"name": "scale", "measurement": "fixed",
  "base": {"model": {"L": 12}, "preparation": {"protocol": "I"},
           "forcing": {"schedule": "fixed", "F_e": 0.01, "duration": 100, "early_stop": true,
                       "arrested_time": 20}},
- "axes": {"preparation.seed": {"from": 1, "to": $n, "step": 1}}}
+ "axes": {$axes}}
 JSON
 db="$work/store/w.sqlite"
 export FAKE_FS=0.01 FAKE_SIGMA=0.001 FAKE_SALT=1
 timed() {  # label, command...: wall seconds and peak RSS (MB) of the command
   local label=$1; shift
-  /usr/bin/time -f "%e %M" -o "$work/time.txt" "$@" > "$work/$label.out" 2> "$work/$label.err" || true
-  read -r secs kb < "$work/time.txt"
-  printf '%-22s %9.2f s  %8.1f MB peak\n' "$label" "$secs" "$(echo "$kb / 1024" | bc -l)"
+  local rc=0
+  /usr/bin/time -f "%e %M" -o "$work/time.txt" "$@" > "$work/$label.out" 2> "$work/$label.err" || rc=$?
+  read -r secs kb < <(tail -n 1 "$work/time.txt")  # after "Command exited with ..." if it failed
+  printf '%-22s %9.2f s  %8.1f MB peak%s\n' "$label" "$secs" "$(echo "$kb / 1024" | bc -l)" \
+    "$([ $rc -eq 0 ] || echo "  (exit $rc: $(tail -n 1 "$work/$label.err"))")"
 }
 echo "N = $n runs; store $db; $(nproc) cores"
 timed register "$S" --db "$db" --wetsim "$fake" launch --register-only "$work/scale.json"
