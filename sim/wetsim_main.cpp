@@ -6,6 +6,7 @@
 //   wetsim spec --schema               the JSON Schema of a spec
 //   wetsim formats                     the JSON Schemas of the run-folder documents
 //   wetsim series DIR [--steps]        the time series (or forcing steps) as CSV
+//   wetsim export DIR --format F       snapshots as extended XYZ, LAMMPS dump, VTK; series CSV
 //   wetsim bench                       particle-steps per second
 //   wetsim bench checkpoint            checkpoint write time against run.h5 size
 //   wetsim bench floor                 the pair law's arithmetic alone, per pair and lane group
@@ -32,6 +33,7 @@
 #include "tools/build_info.h"
 #include "tools/checkpoint_bench.h"
 #include "tools/document_schemas.h"
+#include "tools/export_command.h"
 #include "tools/inspect.h"
 #include "tools/series_command.h"
 #include "tools/spec_command.h"
@@ -88,6 +90,26 @@ int main(int argc, char** argv) {
   bool series_steps = false;
   series->add_option("path", series_path, "run folder or run.h5")->required();
   series->add_flag("--steps", series_steps, "the forcing steps instead of the time series");
+
+  auto* export_cmd = app.add_subcommand(
+      "export",
+      "a run's snapshots for OVITO, ParaView, ASE and MDAnalysis (extended XYZ, LAMMPS dump, "
+      "VTK with the capillary bridges as lines) and its time series as CSV, into one folder");
+  ExportOptions eopt;
+  export_cmd->add_option("path", eopt.run, "run folder or run.h5")->required();
+  export_cmd
+      ->add_option("--format", eopt.formats,
+                   "xyz, lammps, vtk, csv or all (repeat it; series.csv comes with each)")
+      ->required()
+      ->check(CLI::IsMember(kExportFormats));
+  auto* frames_opt = export_cmd->add_option(
+      "--frames", eopt.frames,
+      "which snapshot frames: all (default), I, I:J or I:J:K (J excluded; negative from the end)");
+  export_cmd
+      ->add_option("--time", eopt.time_range,
+                   "the frames from time T0 to T1 in tau (both included; T0: or :T1)")
+      ->excludes(frames_opt);
+  export_cmd->add_option("--out", eopt.out, "the folder to write (default: RUN_DIR/export)");
 
   auto* formats = app.add_subcommand(
       "formats",
@@ -178,6 +200,7 @@ int main(int argc, char** argv) {
     }
     if (*insp) return inspect(insp_path, insp_partial);
     if (*series) return print_series(series_path, series_steps, std::cout);
+    if (*export_cmd) return export_run(eopt, std::cerr);
     if (*formats) {
       std::cout << wetsim::document_schemas().dump(2) << std::endl;
       if (std::cout) return kExitOk;

@@ -39,6 +39,7 @@
 #include "report/estimate_command.h"
 #include "report/html_report.h"
 #include "report/reports.h"
+#include "report/run_export.h"
 #include "report/run_history.h"
 #include "report/run_series.h"
 #include "report/studies_list.h"
@@ -196,6 +197,19 @@ int main(int argc, char** argv) {
   series_cmd->add_option("run", series_run, "run id, or its first digits (as status prints them)")
       ->required();
   series_cmd->add_flag("--steps", series_steps, "the forcing steps instead of the time series");
+  auto* export_cmd = app.add_subcommand(
+      "export",
+      "a run's snapshots for OVITO, ParaView, ASE and MDAnalysis and its time series as CSV "
+      "(wetsim export of the run's folder; see wetsim export --help)");
+  std::string export_run;
+  std::vector<std::string> export_formats;
+  std::string export_frames, export_time, export_out;
+  export_cmd->add_option("run", export_run, "run id, or its first digits")->required();
+  export_cmd->add_option("--format", export_formats, "xyz, lammps, vtk, csv or all (repeat it)")
+      ->required();
+  export_cmd->add_option("--frames", export_frames, "all, I, I:J or I:J:K");
+  export_cmd->add_option("--time", export_time, "T0:T1 in tau");
+  export_cmd->add_option("--out", export_out, "the folder to write (default: the run's export/)");
   auto* report_cmd = app.add_subcommand(
       "report", "a self-contained HTML page per study (figures beside it); --all: and an index");
   ReportOptions report;
@@ -252,6 +266,7 @@ int main(int argc, char** argv) {
                       "start a run that will not end before the warning (it checkpoints then)");
   for (auto* sub : {launch_cmd, resume_cmd, sync_cmd, verify_cmd, status_cmd, results_cmd,
                     estimate_cmd, collapse_cmd, plot_cmd, studies_cmd, forget_cmd, series_cmd,
+                    export_cmd,
                     report_cmd, history_cmd, pilot_cmd}) {
     sub->fallthrough();
   }
@@ -324,6 +339,14 @@ int main(int argc, char** argv) {
       report.figure_script = report_script.empty() ? default_figure_script() : report_script;
       report.workers = opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores();
       return printed(write_reports(report, std::cout));
+    }
+    if (*export_cmd) {
+      std::vector<std::string> args;
+      for (const std::string& f : export_formats) args.insert(args.end(), {"--format", f});
+      if (!export_frames.empty()) args.insert(args.end(), {"--frames", export_frames});
+      if (!export_time.empty()) args.insert(args.end(), {"--time", export_time});
+      if (!export_out.empty()) args.insert(args.end(), {"--out", export_out});
+      return export_store_run(opt.db, export_run, args, find_wetsim(opt.wetsim));
     }
     if (*series_cmd) {
       return printed(print_run_series(opt.db, series_run, series_steps, find_wetsim(opt.wetsim),

@@ -534,31 +534,71 @@ RowCounts h5_counts(const std::string& path) {
   return held(path).counts;
 }
 
-StoredSnapshot h5_read_snapshot(const std::string& path, std::int64_t frame) {
+struct SnapshotReader::Impl {
+  explicit Impl(const std::string& path) : f(path, path, h5::File::Mode::kRead) {}
+  h5::File f;
+  RunFileHeader header;
+  std::vector<std::int32_t> ids;
+  std::int64_t frames = 0;
+};
+
+SnapshotReader::SnapshotReader(const std::string& path) {
   h5::quiet();
-  h5::File f(path, path, h5::File::Mode::kRead);
-  const auto frames = std::int64_t(held(f).counts.snapshots);
-  const std::int64_t i = frame == -1 ? frames - 1 : frame;
-  if (i < 0 || i >= frames)
-    fail(path,
-         fmt::format("snapshot frame {} out of range: the file holds {} frames", frame, frames));
-  StoredSnapshot s;
-  s.header.L = f.read_all<double>(kParticles + "box/edges").at(0);
-  s.header.radius = f.read_all<double>(kParticles + "radius");
-  s.header.species = f.read_all<std::int32_t>(kParticles + "species");
-  s.header.bin_centres = f.read_all<double>(kProfiles + "x");
-  s.header.spec_json = f.read_attr("/", "spec");
+  impl_ = std::make_unique<Impl>(path);
+  const h5::File& f = impl_->f;
+  impl_->frames = std::int64_t(held(f).counts.snapshots);
+  RunFileHeader& h = impl_->header;
+  h.L = f.read_all<double>(kParticles + "box/edges").at(0);
+  h.radius = f.read_all<double>(kParticles + "radius");
+  h.species = f.read_all<std::int32_t>(kParticles + "species");
+  h.bin_centres = f.read_all<double>(kProfiles + "x");
+  h.spec_json = f.read_attr("/", "spec");
+  impl_->ids = f.read_all<std::int32_t>(kParticles + "id");
+  if (h.species.size() != h.radius.size() || impl_->ids.size() != h.radius.size()) {
+    f.error(fmt::format("inconsistent file: {} radii, {} species, {} ids", h.radius.size(),
+                        h.species.size(), impl_->ids.size()));
+  }
+}
+
+SnapshotReader::~SnapshotReader() = default;
+
+const RunFileHeader& SnapshotReader::header() const { return impl_->header; }
+const std::vector<std::int32_t>& SnapshotReader::ids() const { return impl_->ids; }
+std::int64_t SnapshotReader::frames() const { return impl_->frames; }
+
+std::vector<double> SnapshotReader::times() const {
+  return impl_->f.read_all<double>(kParticles + "position/time");
+}
+
+SnapshotFrame SnapshotReader::frame(std::int64_t i) const {
+  const h5::File& f = impl_->f;
+  if (i < 0 || i >= impl_->frames)
+    f.error(fmt::format("snapshot frame {} out of range: the file holds {} frames", i,
+                        impl_->frames));
+  SnapshotFrame s;
   const auto row = hsize_t(i);
-  s.frame.step = f.read<std::int64_t>(kParticles + "position/step", row, 1)[0];
-  s.frame.time = f.read<double>(kParticles + "position/time", row, 1)[0];
-  s.frame.position = f.read<double>(kParticles + "position/value", row, 1);
-  s.frame.velocity = f.read<double>(kParticles + "velocity/value", row, 1);
+  s.step = f.read<std::int64_t>(kParticles + "position/step", row, 1)[0];
+  s.time = f.read<double>(kParticles + "position/time", row, 1)[0];
+  s.position = f.read<double>(kParticles + "position/value", row, 1);
+  s.velocity = f.read<double>(kParticles + "velocity/value", row, 1);
   // int64 in memory; HDF5 converts the int32 images of files written before format 3.
-  s.frame.image = f.read<std::int64_t>(kParticles + "image/value", row, 1);
+  s.image = f.read<std::int64_t>(kParticles + "image/value", row, 1);
   const auto off = f.read<std::int64_t>(kBridges + "offset", row, 2);
-  s.frame.bridges =
+  if (off[1] < off[0]) f.error(fmt::format("inconsistent file: bridge offsets of frame {}", i));
+  s.bridges =
       f.read<std::int32_t>(kBridges + "value", hsize_t(off[0]), hsize_t(off[1] - off[0]));
-  f.close();
+  return s;
+}
+
+StoredSnapshot h5_read_snapshot(const std::string& path, std::int64_t frame) {
+  const SnapshotReader r(path);
+  const std::int64_t i = frame == -1 ? r.frames() - 1 : frame;
+  if (i < 0 || i >= r.frames())
+    fail(path,
+         fmt::format("snapshot frame {} out of range: the file holds {} frames", frame, r.frames()));
+  StoredSnapshot s;
+  s.header = r.header();
+  s.frame = r.frame(i);
   return s;
 }
 

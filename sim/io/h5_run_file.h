@@ -12,6 +12,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -55,5 +56,25 @@ struct RunTable {
 RunTable h5_read_table(const std::string& path, bool steps);
 
 StoredSnapshot h5_read_snapshot(const std::string& path, std::int64_t frame /* -1 = last */);
+
+// The snapshots of run.h5, one frame at a time with the file held open, so that an export of
+// a long run never holds more than one frame (wetsim export). The constructor checks the
+// layout as h5_counts does; every failure is an H5Error naming the file.
+class SnapshotReader {
+ public:
+  explicit SnapshotReader(const std::string& path);
+  ~SnapshotReader();
+  SnapshotReader(const SnapshotReader&) = delete;
+  SnapshotReader& operator=(const SnapshotReader&) = delete;
+  const RunFileHeader& header() const;       // L, radius and species by id, spec_json
+  const std::vector<std::int32_t>& ids() const;  // row k of a frame is disk ids()[k]
+  std::int64_t frames() const;
+  std::vector<double> times() const;         // of every frame (tau)
+  SnapshotFrame frame(std::int64_t i) const;  // 0 <= i < frames()
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace wetsim

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <ctime>
+#include <filesystem>
 
 #include "driver/run_label.h"
 #include "driver/store_access.h"
@@ -44,7 +45,9 @@ int print_history(const std::string& db, const std::string& run, bool as_json, s
   const auto record = *store->run(id);
   const auto attempts = store->attempts(id);
   if (as_json) {
-    out << nlohmann::json{{"run_id", id}, {"attempts", record.attempts},
+    out << nlohmann::json{{"run_id", id},
+                          {"folder", (std::filesystem::path(store->runs_folder()) / id).string()},
+                          {"attempts", record.attempts},
                           {"history", attempts_json(attempts)}}
                .dump(2)
         << "\n";

@@ -1,0 +1,58 @@
+#include <fmt/format.h>
+
+#include <fstream>
+#include <stdexcept>
+
+#include "tools/packing_writers.h"
+
+namespace wetsim {
+namespace {
+
+namespace fs = std::filesystem;
+
+class XyzWriter final : public PackingWriter {
+ public:
+  XyzWriter(const fs::path& folder, const PackingRun& run)
+      : path_(folder / "packing.xyz"), run_(run), out_(path_) {
+    if (!out_) throw std::runtime_error(path_.string() + ": cannot create");
+  }
+  void frame(const PackingFrame& f) override {
+    const SnapshotFrame& s = *f.data;
+    const std::size_t n = run_.radius.size();
+    std::string block = fmt::format(
+        "{}\nLattice=\"{:.17g} 0 0 0 {:.17g} 0 0 0 {:.17g}\" "
+        "Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:disk_id:I:1:disk_type:S:1 "
+        "pbc=\"T T F\" "
+        "Time={:.17g} Step={} F_e={:.17g} frame={}\n",
+        n, run_.L, run_.L, run_.thickness, s.time, s.step, f.F_e, f.index);
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::int32_t id = run_.ids[k];
+      const std::int32_t species = run_.species[static_cast<std::size_t>(id)];
+      block += fmt::format("{} {:.17g} {:.17g} 0 {:.17g} {:.17g} 0 {:.17g} {} {}\n",
+                           species == 0 ? "H" : "He", s.position[2 * k], s.position[2 * k + 1],
+                           s.velocity[2 * k], s.velocity[2 * k + 1],
+                           run_.radius[static_cast<std::size_t>(id)], id, species_name(species));
+    }
+    out_ << block;
+    if (!out_) throw std::runtime_error(path_.string() + ": cannot write (disk full?)");
+  }
+  void finish() override {
+    out_.close();
+    if (!out_) throw std::runtime_error(path_.string() + ": cannot write (disk full?)");
+  }
+
+ private:
+  fs::path path_;
+  const PackingRun& run_;
+  std::ofstream out_;
+};
+
+}  // namespace
+
+const char* species_name(std::int32_t code) { return code == 0 ? "small" : "large"; }
+
+std::unique_ptr<PackingWriter> make_xyz_writer(const fs::path& folder, const PackingRun& run) {
+  return std::make_unique<XyzWriter>(folder, run);
+}
+
+}  // namespace wetsim
