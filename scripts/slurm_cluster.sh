@@ -126,16 +126,24 @@ EOF
   done <<< "$EXTRA"
 }
 
+# munged is shared by every cluster on this machine: two starts at once (the test suite starts
+# its two clusters side by side) take turns, and the second finds it answering.
 start_munge() {
-  if [ -r /run/munge/munged.pid ] && alive "$(cat /run/munge/munged.pid)"; then return 0; fi
-  if [ ! -s /etc/munge/munge.key ]; then
-    mungekey --create --keyfile=/etc/munge/munge.key
-    chown munge:munge /etc/munge/munge.key
-    chmod 600 /etc/munge/munge.key
-  fi
-  install -d -o munge -g munge -m 0755 /run/munge
-  runuser -u munge -- /usr/sbin/munged || die "munged did not start"
-  wait_for 10 bash -c 'munge -n | unmunge | grep -q Success' || die "munge does not answer"
+  (
+    flock 9
+    if [ -r /run/munge/munged.pid ] && alive "$(cat /run/munge/munged.pid)" &&
+      munge -n 2>/dev/null | unmunge >/dev/null 2>&1; then
+      exit 0
+    fi
+    if [ ! -s /etc/munge/munge.key ]; then
+      mungekey --create --keyfile=/etc/munge/munge.key
+      chown munge:munge /etc/munge/munge.key
+      chmod 600 /etc/munge/munge.key
+    fi
+    install -d -o munge -g munge -m 0755 /run/munge
+    runuser -u munge -- /usr/sbin/munged || exit 1
+    wait_for 10 bash -c 'munge -n | unmunge | grep -q Success' || exit 2
+  ) 9> /tmp/wetgranular-slurm-munge.lock || die "munged did not start or does not answer"
 }
 
 start() {
@@ -193,6 +201,11 @@ stop() {
   # munged last: slurmctld and slurmd talk to it while they shut down.
   end=$((SECONDS + 20))
   for pid in "${slurm_pids[@]}"; do end_or_kill "$pid"; done
+  # munged serves every cluster on this machine: it stays while another one still runs.
+  if [ -n "$m" ] && pgrep -x 'slurmctld|slurmd' >/dev/null; then
+    log "munged stays: another cluster's daemons still run"
+    m=""
+  fi
   if [ -n "$m" ]; then
     kill -TERM "$m" 2>/dev/null || true
     end_or_kill "$m"
