@@ -41,3 +41,25 @@ endif()
 include(GNUInstallDirs)
 install(TARGETS wetsim wetsweep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES studies/figures.py DESTINATION ${CMAKE_INSTALL_DATADIR}/wetgranular)
+# The Python package `wetgranular` (python/wetgranular: the store as pandas DataFrames, through
+# wetsweep) goes where Debian's python3 finds packages of that prefix (PREFIX/lib/python3.X/
+# dist-packages: /usr/local/lib/python3.11/dist-packages for the default prefix), with the
+# path of the installed wetsweep written beside it. From the source tree it needs no install:
+# PYTHONPATH=python finds build/sweep/wetsweep by itself.
+if(EXISTS /usr/bin/python3 AND NOT Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)  # Debian's, not one a version manager put first
+endif()
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+set(WETGRANULAR_PYTHON_DIR
+    "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "where cmake --install puts the wetgranular package (relative: under PREFIX)")
+install(DIRECTORY python/wetgranular DESTINATION ${WETGRANULAR_PYTHON_DIR}
+        PATTERN __pycache__ EXCLUDE)
+install(CODE "
+  set(dir \"${WETGRANULAR_PYTHON_DIR}\")
+  if(NOT IS_ABSOLUTE \"\${dir}\")
+    set(dir \"\${CMAKE_INSTALL_PREFIX}/\${dir}\")
+  endif()
+  file(WRITE \"\$ENV{DESTDIR}\${dir}/wetgranular/_installed.py\"
+       \"# Written by cmake --install: the wetsweep installed with this package.\\nWETSWEEP = '\${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}/wetsweep'\\n\")
+")

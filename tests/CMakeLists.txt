@@ -13,7 +13,8 @@ set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_session t
     test_study test_study_fuzz test_threshold_estimate test_noisy_likelihood test_fs_coverage
     test_status_pages)
 set(CLI_TESTS test_faults test_wetsweep_cli test_reference_pages test_usage_errors
-    test_study_admin test_physics_output test_html_report test_notify test_export)
+    test_study_admin test_physics_output test_html_report test_notify test_export
+    test_python_package)
 set(SLURM_TESTS test_slurm_cluster test_slurm_driver test_slurm_pack)
 set(SLURM_LIMIT_TESTS test_slurm_limits)
 
