@@ -220,6 +220,9 @@ class Store {
   // store_result close it with the state booked, the exit code, the reason and the step.
   void mark_running(const std::string& run_id, const std::string& host, std::int64_t pid,
                     double started_at, const std::string& job = "");
+  // Where the latest attempt ran, once known after its start: a packed run is handed to a
+  // pool and its pilot's host and allocation are known only at its end.
+  void place_attempt(const std::string& run_id, const std::string& host, const std::string& job);
   // Any other state; pid is cleared; error, exit code, checkpoint step and wall time recorded.
   void mark_state(const std::string& run_id, RunState state, const std::string& error,
                   std::int64_t exit_code, std::int64_t last_checkpoint_step, double wall_seconds,

@@ -191,6 +191,16 @@ void Store::mark_running(const std::string& run_id, const std::string& host, std
   });
 }
 
+void Store::place_attempt(const std::string& run_id, const std::string& host,
+                          const std::string& job) {
+  transaction([&] {
+    Statement st(impl_->db,
+                 "UPDATE attempts SET host = ?2, job = ?3 WHERE run_id = ?1 AND attempt = "
+                 "(SELECT attempts FROM runs WHERE run_id = ?1)");
+    st.bind_all(run_id, host, job).run();
+  });
+}
+
 void close_attempt(const Db& db, const std::string& run_id, RunState state,
                    const std::string& reason, std::int64_t exit_code, std::int64_t step,
                    double ended_at) {

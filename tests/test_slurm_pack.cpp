@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <string>
 
 #include "driver/pack_pool.h"
@@ -149,7 +150,20 @@ TEST(SlurmPack, APilotKilledOrItsAllocationCancelledLosesOnlyTheTimeSinceTheChec
   const Outcome runs = sweep(dir, "results tiny --runs-table --json --history");
   const json table = json::parse(runs.output, nullptr, false);
   ASSERT_TRUE(table.is_array()) << runs.output;
-  for (const json& r : table) EXPECT_EQ(r["attempts"], 3) << r.dump();
+  for (const json& r : table) {
+    EXPECT_EQ(r["attempts"], 3) << r.dump();
+    // Each attempt: the allocation and node that ran it, as its pilot recorded them (the
+    // killed pilot's from its claim and its record).
+    const json& h = r["history"];
+    ASSERT_EQ(h.size(), 3u) << r.dump();
+    EXPECT_EQ(h[0]["job"], first) << r.dump();
+    EXPECT_EQ(h[1]["job"], second) << r.dump();
+    for (int k : {0, 1, 2}) {
+      EXPECT_TRUE(std::regex_match(h[k]["job"].get<std::string>(), std::regex("[0-9]+")))
+          << r.dump();
+      EXPECT_NE(h[k]["host"], "slurm-pack") << r.dump();
+    }
+  }
 }
 
 // An adaptive plan feeds the pilots while they run: a bisection's rounds go to the pilot of the

@@ -41,6 +41,7 @@ struct WorkerEnd {
   bool lost = false;        // status unknown: the run folder tells
   std::string cluster_end;  // the batch system ended it (CANCELLED, TIMEOUT, NODE_FAIL, ...)
   std::string job;          // its batch job, if any
+  std::string host;         // where it ran, when only its end says (a pilot's node)
 };
 
 // Where a started worker runs, as the store records it: a host and pid for a local worker

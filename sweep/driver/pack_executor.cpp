@@ -98,6 +98,7 @@ class PackExecutor final : public Executor {
         w.signaled = e.signaled;
         w.code = e.code;
         w.job = e.job;
+        w.host = e.host;
         out.push_back(w);
         done.insert(e.run_id);
       }
@@ -111,8 +112,13 @@ class PackExecutor final : public Executor {
         WorkerEnd w;
         w.run_id = run;
         w.lost = true;
-        w.job = c != claimed_by.end() ? job_of_pilot(c->second) : "";
-        if (c != claimed_by.end()) pool_.drop_claim(c->second, run);
+        if (c != claimed_by.end()) {
+          w.job = job_of_pilot(c->second);
+          for (const PilotRecord& p : pool_.pilots()) {  // its record names its node
+            if (p.pilot == c->second) w.host = p.host;
+          }
+          pool_.drop_claim(c->second, run);
+        }
         out.push_back(w);
         done.insert(run);
       }

@@ -363,6 +363,7 @@ class Session {
                                     ProgressView& view) {
     const fs::path dir = root_ / r.run_id;
     const double t = now_unix();
+    if (!e.host.empty()) store_.place_attempt(r.run_id, e.host, e.job);  // a pilot's run
     if (e.lost) {  // no exit status: judge by the folder
       if (fs::exists(dir / kResultFile)) {
         ingest(store_, r, dir);
