@@ -262,7 +262,7 @@ int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
 // wetsim's verdict, reported at branches.forcing, and it must ramp up.
 void check_branches(const Study& study, const PlannedRun& parent, const DriverOptions& opt) {
   const PlannedRun b =
-      plan_specs({branch_spec(parent.canonical, parent.run_id, *study.branches, 0)}, {parent.point},
+      plan_specs({branch_spec(parent.canonical(), parent.run_id, *study.branches, 0)}, {parent.point},
                  find_wetsim(opt.wetsim), fmt::format("study {}: branches", study.file))
           .front();
   for (const wetcontract::StageAnswer& st : b.stages) {

@@ -153,7 +153,7 @@ class BisectionPlan final : public AdaptivePlan {
     std::vector<json> specs, points;
     std::vector<BisectionTrial> planned;
     for (double x : next) {
-      json spec = t.canonical;
+      json spec = t.canonical();
       spec["forcing"]["schedule"][0]["F_e"] = x;
       specs.push_back(std::move(spec));
       points.push_back(t.point);
@@ -161,7 +161,7 @@ class BisectionPlan final : public AdaptivePlan {
     }
     std::vector<std::string> sources;
     for (const BisectionTrial* tr : extend) {
-      json spec = t.canonical;
+      json spec = t.canonical();
       spec["forcing"]["schedule"][0]["F_e"] = tr->F_e;
       spec["forcing"]["schedule"][0]["duration"] = b.duration * std::ldexp(1.0, tr->extension + 1);
       specs.push_back(std::move(spec));

@@ -113,7 +113,7 @@ class DesignPlan final : public AdaptivePlan {
     std::vector<json> specs, points;
     for (const PlannedTrial& p : step.next) {  // inside the pool: max_seeds is its size
       const PlannedRun& t = seeds.at(p.seed);
-      json spec = t.canonical;
+      json spec = t.canonical();
       spec["forcing"]["schedule"][0]["F_e"] = p.F;
       specs.push_back(std::move(spec));
       points.push_back(t.point);

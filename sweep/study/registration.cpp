@@ -5,7 +5,7 @@ namespace wetsweep {
 wetstore::RunRecord run_record(const PlannedRun& p) {
   wetstore::RunRecord r;
   r.run_id = p.run_id;
-  r.spec_json = p.canonical.dump();
+  r.spec_json = p.canonical_text;
   r.point_json = p.point.dump();
   r.state_point = p.state_point;
   r.cost = p.cost;

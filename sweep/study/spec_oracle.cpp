@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 
 #include "contract/spec_answer.h"
@@ -36,52 +37,61 @@ std::string where_in_study(const Study& s, const ExpandedRun& run, const std::st
   return path.empty() ? "base" : "base." + path;
 }
 
-std::vector<wetcontract::SpecReply> ask_wetsim(const std::vector<json>& runs,
-                                               const std::string& wetsim) {
+// wetsim spec --batch on the specs that `write` puts out, one JSON line each: its answers,
+// one line each, in `text` (lines index it). Throws StudyError when wetsim fails or answers
+// a different number of lines. Specs go through a file as text, so that no tree of them need
+// be held while wetsim runs.
+struct BatchAnswers {
+  std::string text;
+  std::vector<std::pair<std::size_t, std::size_t>> lines;  // start, length
+  std::string wetsim;
+  wetcontract::SpecReply reply(std::size_t k) const {
+    const std::string where = fmt::format("{} spec --batch, answer {}", wetsim, k + 1);
+    try {
+      return wetcontract::read_spec_reply(
+          json::parse(text.substr(lines[k].first, lines[k].second)), where);
+    } catch (const std::exception& e) {  // not JSON, or not the contract's answer
+      throw StudyError(fmt::format("{}: {}; is --wetsim right?", where, e.what()));
+    }
+  }
+};
+
+BatchAnswers ask_wetsim(const std::function<void(std::ostream&)>& write, std::size_t count,
+                        const std::string& wetsim) {
   const fs::path tmp =
       fs::temp_directory_path() / fmt::format("wetsweep_specs_{}.jsonl", ::getpid());
   {
     std::ofstream out(tmp);
-    for (const json& r : runs) out << r.dump() << "\n";
+    write(out);
     if (!out) throw StudyError(fmt::format("{}: cannot write the expanded specs", tmp.string()));
   }
   const std::string cmd = fmt::format("'{}' spec --batch < '{}'", wetsim, tmp.string());
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw StudyError("cannot run " + wetsim);
-  std::string text;
+  BatchAnswers a;
+  a.wetsim = wetsim;
   char buf[65536];
   std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) text.append(buf, n);
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) a.text.append(buf, n);
   const int rc = pclose(p);
   fs::remove(tmp);
-  std::vector<wetcontract::SpecReply> answers;
-  std::string problem;
-  std::size_t start = 0;
-  while (start < text.size() && problem.empty()) {
-    const std::size_t end = text.find('\n', start);
-    const std::string where = fmt::format("{} spec --batch, answer {}", wetsim, answers.size() + 1);
-    try {
-      answers.push_back(
-          wetcontract::read_spec_reply(json::parse(text.substr(start, end - start)), where));
-    } catch (const std::exception& e) {  // not JSON, or not the contract's answer
-      problem = fmt::format("; {}", e.what());
-    }
-    if (end == std::string::npos) break;
+  for (std::size_t start = 0; start < a.text.size();) {
+    const std::size_t end = std::min(a.text.find('\n', start), a.text.size());
+    a.lines.emplace_back(start, end - start);
     start = end + 1;
   }
-  if (rc != 0 || answers.size() != runs.size() || !problem.empty()) {
-    throw StudyError(
-        fmt::format("{} spec --batch failed (exit status {}, {} of {} answers{}); "
-                    "is --wetsim right?",
-                    wetsim, rc, answers.size(), runs.size(), problem));
+  if (rc != 0 || a.lines.size() != count) {
+    throw StudyError(fmt::format(
+        "{} spec --batch failed (exit status {}, {} of {} answers); is --wetsim right?", wetsim,
+        rc, a.lines.size(), count));
   }
-  return answers;
+  return a;
 }
 
 PlannedRun planned_from(wetcontract::SpecAnswer a, const json& point) {
   PlannedRun r;
   r.run_id = a.hash;
-  r.canonical = std::move(a.spec);
+  r.canonical_text = a.spec.dump();  // as text: a tree costs several times more
   r.point = point;
   r.n_disks = static_cast<int>(a.n_disks);
   r.planned_steps = a.planned_steps;
@@ -109,11 +119,16 @@ json trial_forcing(const BisectionSettings& b, const json& base_forcing, double 
 std::vector<PlannedRun> plan_specs(const std::vector<json>& specs, const std::vector<json>& points,
                                    const std::string& wetsim, const std::string& context) {
   if (specs.empty()) return {};
-  const std::vector<wetcontract::SpecReply> answers = ask_wetsim(specs, wetsim);
+  const BatchAnswers answers = ask_wetsim(
+      [&](std::ostream& out) {
+        for (const json& s : specs) out << s.dump() << "\n";
+      },
+      specs.size(), wetsim);
   std::vector<PlannedRun> out;
   for (std::size_t k = 0; k < specs.size(); ++k) {
-    if (!answers[k].answer) throw StudyError(fmt::format("{}: {}", context, answers[k].error));
-    out.push_back(planned_from(*std::move(answers[k].answer), points[k]));
+    wetcontract::SpecReply reply = answers.reply(k);
+    if (!reply.answer) throw StudyError(fmt::format("{}: {}", context, reply.error));
+    out.push_back(planned_from(std::move(*reply.answer), points[k]));
   }
   return out;
 }
@@ -126,22 +141,27 @@ std::vector<PlannedRun> plan_runs(const Study& study, const std::string& wetsim)
           trial_forcing(*r.bisection, r.spec.value("forcing", json::object()), r.bisection->low);
     }
   }
-  // Each copy of a spec's JSON tree is let go as soon as it has served (with three held at
-  // once, planning a study of 10^5 runs peaked at 1.4 GB; 0.84 GB now).
-  std::vector<json> specs;
-  for (ExpandedRun& r : runs) specs.push_back(std::move(r.spec));
-  std::vector<wetcontract::SpecReply> answers = ask_wetsim(specs, wetsim);
-  std::vector<json>().swap(specs);
+  // No spec is held as a tree longer than it must be: each expanded spec is written out and let
+  // go, and each answer is parsed, kept as text and let go, one at a time (holding the trees, a
+  // study of 10^5 runs peaked at 0.82 GB, and one of 10^6 at 8.3 GB).
+  const BatchAnswers answers = ask_wetsim(
+      [&](std::ostream& out) {
+        for (ExpandedRun& r : runs) {
+          out << r.spec.dump() << "\n";
+          r.spec = json();
+        }
+      },
+      runs.size(), wetsim);
   std::vector<PlannedRun> out;
   std::set<std::string> ids;
   for (std::size_t k = 0; k < runs.size(); ++k) {
-    if (!answers[k].answer) {
-      const auto [path, why] = split_error(answers[k].error);
+    wetcontract::SpecReply reply = answers.reply(k);
+    if (!reply.answer) {
+      const auto [path, why] = split_error(reply.error);
       throw StudyError(
           fmt::format("study {}: {}: {}", study.file, where_in_study(study, runs[k], path), why));
     }
-    PlannedRun r = planned_from(std::move(*answers[k].answer), runs[k].point);
-    answers[k].answer.reset();
+    PlannedRun r = planned_from(std::move(*reply.answer), runs[k].point);
     const std::string mismatch = measurement_mismatch(study.measurement, r.stages);
     if (!mismatch.empty()) throw StudyError(fmt::format("study {}: {}", study.file, mismatch));
     r.bisection = runs[k].bisection;

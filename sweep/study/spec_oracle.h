@@ -18,7 +18,8 @@ namespace wetsweep {
 
 struct PlannedRun {
   std::string run_id;
-  nlohmann::json canonical;
+  std::string canonical_text;  // the canonical spec (what the store keeps and wetsim runs)
+  nlohmann::json canonical() const { return nlohmann::json::parse(canonical_text); }
   nlohmann::json point;
   int n_disks = 0;
   std::uint64_t planned_steps = 0;
