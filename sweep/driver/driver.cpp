@@ -301,7 +301,7 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     choose_backend(*store, s, opt, true);
     std::cerr << fmt::format("wetsweep: study {}: {} {}, {} new\n", study.name, planned.size(),
                              study.bisection ? "bisection chains" : "runs", added);
-    // Registered: the store holds them now. Each plan holds its spec as a JSON tree, which a
+    // Registered: the store holds them now. Each plan holds its canonical spec's text, which a
     // study of 10^5 runs would otherwise keep through the whole session.
     std::vector<PlannedRun>().swap(planned);
     if (opt.register_only) {
