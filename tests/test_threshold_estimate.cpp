@@ -92,6 +92,21 @@ TEST(ThresholdEstimate, SeparatedSingleTrialsGiveNoNarrowInterval) {
   EXPECT_NE(e.note.find("complete separation"), std::string::npos) << e.note;
 }
 
+// Two seeds far apart: the t interval with one degree of freedom reaches below F = 0, which
+// no force amplitude can be; the interval stops at 0 and says so.
+TEST(ThresholdEstimate, AnIntervalNeverReachesBelowZeroForce) {
+  std::vector<ThresholdTrial> t;
+  bisect(t, 1, 0.004, 0.001, 0.02, 1e-4);
+  bisect(t, 2, 0.012, 0.001, 0.02, 1e-4);
+  const ThresholdEstimate e = estimate_threshold(t, 1000);
+  ASSERT_EQ(e.method, "profile likelihood");
+  EXPECT_EQ(e.Fs_low, 0.0);
+  EXPECT_GT(e.Fs_high, 0.012);
+  EXPECT_GT(e.Fs, 0.006);
+  EXPECT_LT(e.Fs, 0.010);
+  EXPECT_NE(e.note.find("cut at F = 0"), std::string::npos) << e.note;
+}
+
 TEST(ThresholdEstimate, IntervalNarrowsWithSeedsNotWithTrialsOfOneSeed) {
   std::mt19937_64 rng(7);
   std::normal_distribution<double> theta(0.009, 0.0005);

@@ -226,7 +226,7 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   }
 
   const double level = ll_max - 0.5 * likelihood_cutoff(e.seeds);
-  const double low = crossing(prof, mu_hat, -1, step, level, halvings);
+  double low = crossing(prof, mu_hat, -1, step, level, halvings);
   const double high = crossing(prof, mu_hat, +1, step, level, halvings);
   if (!std::isfinite(low) || !std::isfinite(high)) {
     fall_back_to_brackets(
@@ -237,6 +237,13 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   e.method = "profile likelihood";
   e.has_estimate = true;
   e.Fs = mu_hat;
+  if (low < 0) {
+    // A force amplitude is not negative; the seeds' normal reaches below 0 where few seeds
+    // leave it wide (two seeds: t with one degree of freedom). Every value cut off is one
+    // that F_s cannot take, so what the interval covers is unchanged.
+    low = 0;
+    e.note = "the interval's lower end is cut at F = 0 (the seeds' normal reaches below it)";
+  }
   e.Fs_low = low;
   e.Fs_high = high;
   profile_mu(p, mu_hat, &e.sigma, &e.noise);
