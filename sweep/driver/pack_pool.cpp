@@ -1,12 +1,13 @@
 #include "driver/pack_pool.h"
 
 #include <fmt/format.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "driver/whole_file.h"
 
 namespace wetsweep {
 namespace {
@@ -19,23 +20,6 @@ constexpr const char* kClaimed = "claimed";
 constexpr const char* kEnded = "ended";
 constexpr const char* kPilots = "pilots";
 constexpr const char* kClosed = "closed";
-
-// Whole or not at all: a reader never sees half a file, and a full disk leaves the old one.
-void write_whole(const fs::path& path, const std::string& text) {
-  const fs::path tmp =
-      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), ::getpid());
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) {
-      std::error_code ec;
-      fs::remove(tmp, ec);
-      throw ExecutorError(fmt::format("{}: cannot write (disk full?)", tmp.string()));
-    }
-  }
-  fs::rename(tmp, path);
-}
 
 std::optional<json> read_json(const fs::path& path) {
   std::ifstream f(path);
@@ -100,7 +84,7 @@ void PackPool::offer(const PoolTask& task, long long seq) {
   std::error_code ec;
   fs::remove(folder_ / kClosed, ec);  // work again: the pilots wait for it
   withdraw(task.worker.run_id);  // one offer per run: an older one (a retry) goes
-  write_whole(folder_ / kReady / fmt::format("{:020d}-{}.json", seq, task.worker.run_id),
+  write_whole_file(folder_ / kReady / fmt::format("{:020d}-{}.json", seq, task.worker.run_id),
               task_json(task).dump());
 }
 
@@ -182,7 +166,7 @@ std::vector<PilotRecord> PackPool::pilots() const {
   return out;
 }
 
-void PackPool::close() { write_whole(folder_ / kClosed, ""); }
+void PackPool::close() { write_whole_file(folder_ / kClosed, ""); }
 
 bool PackPool::closed() const { return fs::exists(folder_ / kClosed); }
 
@@ -208,7 +192,7 @@ void PackPool::unclaim(const PoolTask& task, const std::string& pilot) {
 }
 
 void PackPool::record_end(const PoolEnd& e, const std::string& claimed_file) {
-  write_whole(folder_ / kEnded / (e.run_id + ".json"),
+  write_whole_file(folder_ / kEnded / (e.run_id + ".json"),
               json{{"run_id", e.run_id},
                    {"pilot", e.pilot},
                    {"job", e.job},
@@ -234,7 +218,7 @@ void PackPool::record_pilot(const PilotRecord& p) {
             {"runs_started", p.runs_started},
             {"runs_ended", p.runs_ended},
             {"why_ended", p.why_ended}};
-  write_whole(folder_ / kPilots / (p.pilot + ".json"), j.dump(2));
+  write_whole_file(folder_ / kPilots / (p.pilot + ".json"), j.dump(2));
 }
 
 PilotChoice choose_for_time_left(double expected_seconds, double seconds_to_warning,

@@ -14,6 +14,7 @@
 #include "contract/run_folder_files.h"
 #include "driver/slurm_batch.h"
 #include "driver/slurm_queue.h"
+#include "driver/whole_file.h"
 
 namespace wetsweep {
 namespace {
@@ -25,18 +26,6 @@ constexpr int kUnlimited = 1 << 20;  // the cluster queues what it cannot run ye
 constexpr const char* kHost = "slurm";
 constexpr const char* kRunsList = "runs.txt";  // task i runs the i-th run id
 constexpr const char* kArrayScript = "array.sbatch";
-
-// A file written whole or not at all (a driver killed mid-write leaves the old one).
-void write_file(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::trunc);
-    f << text;
-    f.flush();
-    if (!f) throw ExecutorError(fmt::format("{}: cannot write", tmp.string()));
-  }
-  fs::rename(tmp, path);
-}
 
 // sbatch reads #SBATCH lines word by word and expands % in --output: a run folder path
 // must be plain to appear there.
@@ -176,17 +165,17 @@ class SlurmExecutor final : public Executor {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const WorkerStart& w = *runs[i];
       check_plain_path(w.dir);
-      write_file(fs::path(w.dir) / wetcontract::kSlurmScriptFile,
+      write_whole_file(fs::path(w.dir) / wetcontract::kSlurmScriptFile,
                  slurm_batch_script(
                      options_, {"wetsim-" + w.run_id, w.dir, cpus, w.fresh_argv, w.resume_argv}));
       fs::create_directory_symlink(w.dir, folder / "tasks" / std::to_string(i));
       list += w.run_id + "\n";
     }
     // The list before sbatch: a driver killed right after sbatch finds the tasks through it.
-    write_file(folder / kRunsList, list);
+    write_whole_file(folder / kRunsList, list);
     const SlurmArray array{"wetsweep-" + tag_ + "-" + name, folder.string(),
                            static_cast<int>(runs.size()), cpus};
-    write_file(folder / kArrayScript, slurm_array_script(options_, array));
+    write_whole_file(folder / kArrayScript, slurm_array_script(options_, array));
     std::string id;
     try {
       id = cluster_.submit({}, (folder / kArrayScript).string());
