@@ -9,14 +9,15 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "driver/pack_pool.h"
 #include "driver/slurm_batch.h"
 #include "driver/slurm_executor.h"
 #include "driver/slurm_queue.h"
+#include "driver/whole_file.h"
 
 namespace wetsweep {
 
@@ -72,7 +73,7 @@ class PackExecutor final : public Executor {
       started.places.push_back({w.run_id, kPackHost, 0, kPoolJob});
     }
     try {
-      keep_allocations();
+      keep_allocations(!batch.empty());
     } catch (const SubmitRefused& e) {
       // The runs wait in the pool (their places hold): only the allocation was refused.
       (e.refusal.passes ? started.refused : started.error) =
@@ -83,13 +84,15 @@ class PackExecutor final : public Executor {
 
   std::vector<WorkerEnd> poll() override {
     std::vector<WorkerEnd> out = arrays_->poll();
+    // In the order a run moves (ready -> claimed -> ended), so that none is missed; the queue
+    // once, for this look and for keep_allocations.
+    const auto ready_list = pool_.ready_runs();
+    std::optional<std::map<std::string, std::string>> alive;
     if (!watched_.empty()) {
-      // In the order a run moves (ready -> claimed -> ended), so that none is missed.
-      const auto ready_list = pool_.ready_runs();
       const std::set<std::string> ready(ready_list.begin(), ready_list.end());
       const auto claims = pool_.claims();
       const auto ends = pool_.ends();
-      const auto alive = pilot_jobs(cluster_, root_);
+      alive = pilot_jobs(cluster_, root_);
       std::set<std::string> done;
       for (const PoolEnd& e : ends) {
         if (!watched_.contains(e.run_id)) continue;  // booked before (a driver killed after)
@@ -107,7 +110,7 @@ class PackExecutor final : public Executor {
       for (const std::string& run : watched_) {
         if (done.contains(run) || ready.contains(run)) continue;
         const auto c = claimed_by.find(run);
-        if (c != claimed_by.end() && alive.contains(job_of_pilot(c->second))) continue;
+        if (c != claimed_by.end() && alive->contains(job_of_pilot(c->second))) continue;
         // Its pilot has gone without a word (node failure, kill -9), or it is nowhere.
         WorkerEnd w;
         w.run_id = run;
@@ -128,7 +131,8 @@ class PackExecutor final : public Executor {
       }
     }
     try {
-      keep_allocations();  // runs that wait after an allocation ended get another one
+      // Runs that wait after an allocation ended get another one.
+      keep_allocations(!ready_list.empty(), std::move(alive));
     } catch (const SubmitRefused& e) {
       if (!out.empty()) return out;  // book these first; the next pass asks again
       throw ExecutorError(fmt::format("sbatch refused a pilot allocation: {}: {}", e.refusal.why,
@@ -159,13 +163,14 @@ class PackExecutor final : public Executor {
   }
 
   // While runs wait in the pool: an allocation more if none is pending and fewer than
-  // pack.allocations are queued or running.
-  void keep_allocations() {
-    if (pool_.ready_runs().empty()) return;
-    const auto alive = pilot_jobs(cluster_, root_);
+  // pack.allocations are queued or running (`alive`: the pilots' jobs in the queue, if read).
+  void keep_allocations(bool runs_wait,
+                        std::optional<std::map<std::string, std::string>> alive = std::nullopt) {
+    if (!runs_wait) return;
+    if (!alive) alive = pilot_jobs(cluster_, root_);
     int pending = 0;
-    for (const auto& [job, state] : alive) pending += state == "PENDING";
-    if (pending > 0 || static_cast<int>(alive.size()) >= options_.pack.allocations) return;
+    for (const auto& [job, state] : *alive) pending += state == "PENDING";
+    if (pending > 0 || static_cast<int>(alive->size()) >= options_.pack.allocations) return;
     submit_allocation();
   }
 
@@ -187,12 +192,7 @@ class PackExecutor final : public Executor {
     a.walltime_seconds = slurm_time_seconds(options_.time_limit);
     const fs::path script = pool_.folder() / "allocations" / (name + ".sbatch");
     fs::create_directories(script.parent_path());
-    {
-      std::ofstream f(script);
-      f << slurm_pilot_script(options_, a);
-      f.flush();
-      if (!f) throw ExecutorError(fmt::format("{}: cannot write", script.string()));
-    }
+    write_whole_file(script, slurm_pilot_script(options_, a));
     cluster_.submit({}, script.string());
   }
 
