@@ -1,7 +1,5 @@
 #include <fmt/format.h>
 
-#include <fstream>
-#include <stdexcept>
 
 #include "tools/packing_writers.h"
 
@@ -13,9 +11,7 @@ namespace fs = std::filesystem;
 class LammpsWriter final : public PackingWriter {
  public:
   LammpsWriter(const fs::path& folder, const PackingRun& run)
-      : path_(folder / "packing.dump"), run_(run), out_(path_) {
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot create");
-  }
+      : run_(run), out_(folder / "packing.dump") {}
   void frame(const PackingFrame& f) override {
     const SnapshotFrame& s = *f.data;
     const std::size_t n = run_.radius.size();
@@ -31,18 +27,13 @@ class LammpsWriter final : public PackingWriter {
                            s.position[2 * k + 1], s.velocity[2 * k], s.velocity[2 * k + 1],
                            run_.radius[static_cast<std::size_t>(id)]);
     }
-    out_ << block;
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot write (disk full?)");
+    out_.write(block);
   }
-  void finish() override {
-    out_.close();
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot write (disk full?)");
-  }
+  void finish() override { out_.close(); }
 
  private:
-  fs::path path_;
   const PackingRun& run_;
-  std::ofstream out_;
+  CheckedTextFile out_;
 };
 
 }  // namespace

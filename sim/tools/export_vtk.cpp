@@ -1,8 +1,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
-#include <stdexcept>
 #include <unordered_map>
 
 #include "tools/packing_writers.h"
@@ -114,10 +112,9 @@ class VtkWriter final : public PackingWriter {
 
  private:
   static void write(const fs::path& path, const std::string& text) {
-    std::ofstream out(path);
-    out << text;
+    CheckedTextFile out(path);
+    out.write(text);
     out.close();
-    if (!out) throw std::runtime_error(path.string() + ": cannot write (disk full?)");
   }
 
   fs::path folder_;

@@ -1,8 +1,5 @@
 #include <fmt/format.h>
 
-#include <fstream>
-#include <stdexcept>
-
 #include "tools/packing_writers.h"
 
 namespace wetsim {
@@ -13,9 +10,7 @@ namespace fs = std::filesystem;
 class XyzWriter final : public PackingWriter {
  public:
   XyzWriter(const fs::path& folder, const PackingRun& run)
-      : path_(folder / "packing.xyz"), run_(run), out_(path_) {
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot create");
-  }
+      : run_(run), out_(folder / "packing.xyz") {}
   void frame(const PackingFrame& f) override {
     const SnapshotFrame& s = *f.data;
     const std::size_t n = run_.radius.size();
@@ -33,23 +28,16 @@ class XyzWriter final : public PackingWriter {
                            s.velocity[2 * k], s.velocity[2 * k + 1],
                            run_.radius[static_cast<std::size_t>(id)], id, species_name(species));
     }
-    out_ << block;
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot write (disk full?)");
+    out_.write(block);
   }
-  void finish() override {
-    out_.close();
-    if (!out_) throw std::runtime_error(path_.string() + ": cannot write (disk full?)");
-  }
+  void finish() override { out_.close(); }
 
  private:
-  fs::path path_;
   const PackingRun& run_;
-  std::ofstream out_;
+  CheckedTextFile out_;
 };
 
 }  // namespace
-
-const char* species_name(std::int32_t code) { return code == 0 ? "small" : "large"; }
 
 std::unique_ptr<PackingWriter> make_xyz_writer(const fs::path& folder, const PackingRun& run) {
   return std::make_unique<XyzWriter>(folder, run);

@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,19 @@ class PackingWriter {
   virtual ~PackingWriter() = default;
   virtual void frame(const PackingFrame& f) = 0;
   virtual void finish() = 0;  // flushes and closes; throws naming the file if it cannot
+};
+
+// A text file that names itself when it cannot be written (a full disk): what each writer
+// writes through.
+class CheckedTextFile {
+ public:
+  explicit CheckedTextFile(std::filesystem::path path);
+  void write(const std::string& text);
+  void close();  // throws std::runtime_error naming the file if anything failed
+
+ private:
+  std::filesystem::path path_;
+  std::ofstream out_;
 };
 
 // Into `folder` (made by the caller): packing.xyz, packing.dump, packing.pvd + packing/*.vtu.
