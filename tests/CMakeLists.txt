@@ -60,16 +60,21 @@ add_test(NAME slurm_cluster_stop
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh stop ${SLURM_DIR})
 set_tests_properties(slurm_cluster_start PROPERTIES FIXTURES_SETUP slurm TIMEOUT 180)
 set_tests_properties(slurm_cluster_stop PROPERTIES FIXTURES_CLEANUP slurm TIMEOUT 60)
-foreach(t ${SLURM_TESTS})
-  add_executable(${t} ${t}.cpp)
+# A test of a one-node cluster: the cluster's folder (where its slurm.conf is) and its fixture.
+function(slurm_test name dir fixture)
+  add_executable(${name} ${name}.cpp)
   # The driver's Slurm pieces are in sweep (test_slurm_cluster uses none of them).
-  target_link_libraries(${t} PRIVATE sweep GTest::gtest_main)
-  target_compile_definitions(${t} PRIVATE SLURM_DIR="${SLURM_DIR}"
+  target_link_libraries(${name} PRIVATE sweep GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE SLURM_DIR="${dir}"
+    SLURM_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh"
     TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
     WETSIM_EXE="$<TARGET_FILE:wetsim>" WETSWEEP_EXE="$<TARGET_FILE:wetsweep>")
-  add_dependencies(${t} wetsim wetsweep)
-  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED slurm
-                       ENVIRONMENT "SLURM_CONF=${SLURM_DIR}/slurm.conf")
+  add_dependencies(${name} wetsim wetsweep)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
+                       FIXTURES_REQUIRED ${fixture} ENVIRONMENT "SLURM_CONF=${dir}/slurm.conf")
+endfunction()
+foreach(t ${SLURM_TESTS})
+  slurm_test(${t} ${SLURM_DIR} slurm)
 endforeach()
 
 # The queue's limits are tried on a second one-node cluster beside the first (its own ports and
@@ -85,16 +90,7 @@ add_test(NAME slurm_limited_stop
 set_tests_properties(slurm_limited_start PROPERTIES FIXTURES_SETUP slurm_limited TIMEOUT 180)
 set_tests_properties(slurm_limited_stop PROPERTIES FIXTURES_CLEANUP slurm_limited TIMEOUT 60)
 foreach(t ${SLURM_LIMIT_TESTS})
-  add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE sweep GTest::gtest_main)
-  target_compile_definitions(${t} PRIVATE SLURM_DIR="${SLURM_LIMITED_DIR}"
-    SLURM_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/slurm_cluster.sh"
-    TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
-    WETSIM_EXE="$<TARGET_FILE:wetsim>" WETSWEEP_EXE="$<TARGET_FILE:wetsweep>")
-  add_dependencies(${t} wetsim wetsweep)
-  gtest_discover_tests(${t} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600
-                       FIXTURES_REQUIRED slurm_limited
-                       ENVIRONMENT "SLURM_CONF=${SLURM_LIMITED_DIR}/slurm.conf")
+  slurm_test(${t} ${SLURM_LIMITED_DIR} slurm_limited)
 endforeach()
 
 # The fake worker of the driver-level F_s tests (fake_wetsim.cpp): synthetic verdicts, the spec

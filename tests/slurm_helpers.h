@@ -18,6 +18,7 @@
 
 #include "driver/slurm_executor.h"
 #include "shell.h"
+#include "tiny_study.h"
 
 namespace wetsweep::slurm_testing {
 
@@ -71,23 +72,8 @@ inline pid_t spawn_sweep(const std::string& dir, const std::vector<std::string>&
 // long each lasts (30: ~0.5 s; 400: several seconds, with a checkpoint every 2 s).
 inline std::string write_study(const std::string& dir, double hold, int seeds,
                                const json& slurm = {}) {
-  json j = {
-      {"name", "tiny"},
-      {"measurement", "F_s"},
-      {"base",
-       {{"model", {{"L", 12}}},
-        {"preparation", {{"inflation_time", 5}}},
-        {"checkpoint", {{"every_seconds", 2}}},
-        {"forcing",
-         {{"schedule", "ramp"},
-          {"start", 0.04},
-          {"stop", 0.0},
-          {"stop_at_transition", true},
-          {"step", 0.01},
-          {"hold", hold},
-          {"initial_hold", hold},
-          {"arrest_rupture_rate_per_disk", 1.0 / 128}}}}},
-      {"axes", {{"model.phi", {0.68, 0.72}}, {"preparation.seed", {{"from", 1}, {"to", seeds}}}}}};
+  json j = wetsim::testing::transition_ramp_study("tiny", hold, seeds);
+  j["base"]["checkpoint"] = {{"every_seconds", 2}};
   if (!slurm.is_null()) j["slurm"] = slurm;
   fs::create_directories(dir);
   const std::string path = dir + "/tiny.json";

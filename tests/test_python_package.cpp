@@ -27,23 +27,8 @@ class PythonPackage : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = wetsim::testing::fresh_test_dir("python_package", "store");
-    const json study = {
-        {"name", "ramp"},
-        {"measurement", "F_s"},
-        {"base",
-         {{"model", {{"L", 12}}},
-          {"preparation", {{"inflation_time", 5}}},
-          {"output", {{"snapshot_every", 20}}},
-          {"forcing",
-           {{"schedule", "ramp"},
-            {"start", 0.04},
-            {"stop", 0.0},
-            {"stop_at_transition", true},
-            {"step", 0.01},
-            {"hold", 30},
-            {"initial_hold", 30},
-            {"arrest_rupture_rate_per_disk", 1.0 / 128}}}}},
-        {"axes", {{"model.phi", {0.68, 0.72}}, {"preparation.seed", {{"from", 1}, {"to", 2}}}}}};
+    json study = wetsim::testing::transition_ramp_study("ramp", 30, 2);
+    study["base"]["output"] = {{"snapshot_every", 20}};
     std::ofstream(dir_ + "/ramp.json") << study.dump(2);
     launch_ = sh(kSweep + " --db " + db() + " --jobs 2 launch " + dir_ + "/ramp.json");
   }

@@ -157,18 +157,7 @@ TEST(SlurmDriver, BisectionStudyIsDrivenBySyncCallsAlone) {
   expect_cluster_up();
   const std::string dir = wetsim::testing::fresh_test_dir("slurm_driver", "bisection");
   // Two chains at L = 12 (F_s ~ 0.01), two trials per round, whichever backend.
-  const json study = {
-      {"name", "bis"},
-      {"measurement", "F_s_bisection"},
-      {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
-      {"bisection",
-       {{"low", 0.004},
-        {"high", 0.032},
-        {"tolerance", 0.004},
-        {"duration", 200},
-        {"arrested_time", 50},
-        {"trials_per_round", 2}}},
-      {"axes", {{"preparation.seed", {1, 2}}}}};
+  const json study = wetsim::testing::tiny_bisection_study("bis");
   fs::create_directories(dir);
   std::ofstream(dir + "/bis.json") << study.dump(2);
   std::jthread ref = local_reference(dir + "/local", dir + "/bis.json");

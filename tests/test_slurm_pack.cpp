@@ -171,19 +171,8 @@ TEST(SlurmPack, APilotKilledOrItsAllocationCancelledLosesOnlyTheTimeSinceTheChec
 TEST(SlurmPack, BisectionRoundsFeedTheRunningPilot) {
   expect_cluster_up();
   const std::string dir = wetsim::testing::fresh_test_dir("slurm_pack", "bisection");
-  const json study = {
-      {"name", "bis"},
-      {"measurement", "F_s_bisection"},
-      {"base", {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
-      {"bisection",
-       {{"low", 0.004},
-        {"high", 0.032},
-        {"tolerance", 0.004},
-        {"duration", 200},
-        {"arrested_time", 50},
-        {"trials_per_round", 2}}},
-      {"axes", {{"preparation.seed", {1, 2}}}},
-      {"slurm", {{"time", "10"}, {"pack", {{"cpus", 2}, {"idle_seconds", 20}}}}}};
+  json study = wetsim::testing::tiny_bisection_study("bis");
+  study["slurm"] = {{"time", "10"}, {"pack", {{"cpus", 2}, {"idle_seconds", 20}}}};
   fs::create_directories(dir);
   std::ofstream(dir + "/bis.json") << study.dump(2);
   std::jthread ref = local_reference(dir + "/local", dir + "/bis.json");

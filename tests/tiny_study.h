@@ -22,6 +22,44 @@ inline nlohmann::json tiny_ramp_study(const std::string& name, double hold) {
               {"hold", hold}, {"initial_hold", hold}}}}}};
 }
 
+// A ramp that finds F_s at L = 12: from 0.04 down in steps of 0.01 to the transition, `hold`
+// tau at each force (30: about 0.5 s a run), at phi 0.68 and 0.72 with seeds 1 to `seeds`.
+inline nlohmann::json transition_ramp_study(const std::string& name, double hold,
+                                            int seeds) {
+  return {{"name", name},
+          {"measurement", "F_s"},
+          {"base",
+           {{"model", {{"L", 12}}},
+            {"preparation", {{"inflation_time", 5}}},
+            {"forcing",
+             {{"schedule", "ramp"},
+              {"start", 0.04},
+              {"stop", 0.0},
+              {"stop_at_transition", true},
+              {"step", 0.01},
+              {"hold", hold},
+              {"initial_hold", hold},
+              {"arrest_rupture_rate_per_disk", 1.0 / 128}}}}},
+          {"axes",
+           {{"model.phi", {0.68, 0.72}}, {"preparation.seed", {{"from", 1}, {"to", seeds}}}}}};
+}
+
+// Two bisection chains at L = 12 (F_s ~ 0.01), two trials per round.
+inline nlohmann::json tiny_bisection_study(const std::string& name) {
+  return {{"name", name},
+          {"measurement", "F_s_bisection"},
+          {"base",
+           {{"model", {{"L", 12}, {"phi", 0.7}}}, {"preparation", {{"inflation_time", 5}}}}},
+          {"bisection",
+           {{"low", 0.004},
+            {"high", 0.032},
+            {"tolerance", 0.004},
+            {"duration", 200},
+            {"arrested_time", 50},
+            {"trials_per_round", 2}}},
+          {"axes", {{"preparation.seed", {1, 2}}}}};
+}
+
 inline std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream s;
