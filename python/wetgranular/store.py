@@ -58,7 +58,12 @@ class Store:
         return p.stdout
 
     def _json(self, *args):
-        return json.loads(self._run(*args))
+        text = self._run(*args)
+        try:
+            return json.loads(text)
+        except ValueError as e:  # another program answered where wetsweep should
+            raise WetgranularError(f"{self.wetsweep} {' '.join(args)}: not JSON ({e}); "
+                                   "is it wetsweep?", 4) from None
 
     def studies(self):
         """One row per study: its measurement, runs per state, points."""
