@@ -206,6 +206,9 @@ class Pilot {
   void stop_all(int sig) {
     record_.why_ended = sig == SIGUSR1 ? "the allocation's warning signal (USR1)"
                                        : fmt::format("signal {} (scancel or shutdown)", sig);
+    // A pilot waiting for work when the signal comes checkpoints nothing: its record says so,
+    // so that warnings that cut runs short can be told from those that found it idle.
+    if (running_.empty()) record_.why_ended += ", while idle";
     say(fmt::format("{}: asking {} runs to checkpoint", record_.why_ended, running_.size()));
     executor_->stop_all();
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
