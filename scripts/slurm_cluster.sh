@@ -141,7 +141,9 @@ start_munge() {
       chmod 600 /etc/munge/munge.key
     fi
     install -d -o munge -g munge -m 0755 /run/munge
-    runuser -u munge -- /usr/sbin/munged || exit 1
+    # 9>&-: the daemon must not inherit the lock, or it would hold it for as long as it lives
+    # and every later start would wait on it.
+    runuser -u munge -- /usr/sbin/munged 9>&- || exit 1
     wait_for 10 bash -c 'munge -n | unmunge | grep -q Success' || exit 2
   ) 9> /tmp/wetgranular-slurm-munge.lock || die "munged did not start or does not answer"
 }
