@@ -201,8 +201,9 @@ def versions_page():
     oldest, = constant("contract/checkpoint_header.h", r"kOldestCheckpointVersion = (\d+);")
     schema, = constant("store/schema_version.h", r"kSchemaVersion = (\d+);")
     result, = constant("contract/result_document.h", r"kResultFormat = (\d+);")
-    h5md = constant("sim/io/h5_run_file.cpp",
-                    r'attr\("h5md", "version", std::vector<std::int32_t>\{(\d+), (\d+)\}\)')
+    h5md = (constant("contract/h5md_version.h", r"kH5mdVersionMajor = (\d+);")[0],
+            constant("contract/h5md_version.h", r"kH5mdVersionMinor = (\d+);")[0])
+    archive, = constant("sweep/archive/archive_format.h", r"kArchiveFormat = (\d+);")
     rows = [
         ("run spec", spec, "`kSpecVersion`, `sim/spec/run_spec.h`",
          "part of the canonical spec and so of every run id; a spec of another version is refused "
@@ -213,7 +214,10 @@ def versions_page():
          "SQLite `user_version`; an older store is migrated forward, a newer one refused"),
         ("result.json", result, "`kResultFormat`, `contract/result_document.h`",
          "its `format` member; format 1 (no member) is still read"),
-        ("H5MD", ".".join(h5md), "`sim/io/h5_run_file.cpp`", "the layout of `run.h5`"),
+        ("H5MD", ".".join(h5md), "`kH5mdVersionMajor`, `kH5mdVersionMinor`, `contract/h5md_version.h`",
+         "the layout of `run.h5`"),
+        ("archive", archive, "`kArchiveFormat`, `sweep/archive/archive_format.h`",
+         "the manifest of `wetsweep archive`; `restore` reads this version and names any other"),
     ]
     out = [GENERATED, "# Format versions\n", "| format | version | defined by | note |",
            "|---|---|---|---|"]

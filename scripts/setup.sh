@@ -5,11 +5,11 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 packages=(g++ cmake make pkg-config libeigen3-dev libsqlite3-dev nlohmann-json3-dev libhdf5-dev
-          libgtest-dev libcli11-dev libfmt-dev python3 python3-h5py python3-numpy
+          libgtest-dev libcli11-dev libfmt-dev libarchive-dev libssl-dev python3 python3-h5py python3-numpy
           python3-matplotlib python3-jsonschema procps chromium
           python3-ase python3-mdanalysis python3-vtk9 python3-pandas
           jupyter-nbconvert python3-ipykernel python3-nbclient)
-# procps: pgrep, which the driver tests use; python3-jsonschema: the schema tests
+# libarchive-dev and libssl-dev: wetsweep archive's zstd tar and SHA-256; procps: pgrep, which the driver tests use; python3-jsonschema: the schema tests
 # (test_reference_pages.cpp); chromium: the report's test renders its page headless
 # (test_html_report.cpp); ASE, MDAnalysis and VTK read `wetsim export`'s files back in
 # test_export.cpp; pandas and Jupyter: the wetgranular package and the example notebook.

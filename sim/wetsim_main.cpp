@@ -7,6 +7,7 @@
 //   wetsim formats                     the JSON Schemas of the run-folder documents
 //   wetsim series DIR [--steps]        the time series (or forcing steps) as CSV
 //   wetsim export DIR --format F       snapshots as extended XYZ, LAMMPS dump, VTK; series CSV
+//   wetsim strip RUN.h5 --out FILE     a copy of run.h5 without its snapshot frames
 //   wetsim bench                       particle-steps per second
 //   wetsim bench checkpoint            checkpoint write time against run.h5 size
 //   wetsim bench floor                 the pair law's arithmetic alone, per pair and lane group
@@ -16,6 +17,7 @@
 #include <CLI/CLI.hpp>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -111,6 +113,14 @@ int main(int argc, char** argv) {
       ->excludes(frames_opt);
   export_cmd->add_option("--out", eopt.out, "the folder to write (default: RUN_DIR/export)");
 
+  auto* strip = app.add_subcommand(
+      "strip",
+      "a copy of a finished run's run.h5 without its snapshot frames (time series, steps and "
+      "profiles kept value for value), for small archives (wetsweep archive --without-snapshots)");
+  std::string strip_in, strip_out;
+  strip->add_option("file", strip_in, "the run.h5 to copy")->required();
+  strip->add_option("--out", strip_out, "the file to write (must not exist)")->required();
+
   auto* formats = app.add_subcommand(
       "formats",
       "print the JSON Schemas of result.json, progress.json and spec --batch's answers");
@@ -201,6 +211,14 @@ int main(int argc, char** argv) {
     if (*insp) return inspect(insp_path, insp_partial);
     if (*series) return print_series(series_path, series_steps, std::cout);
     if (*export_cmd) return export_run(eopt, std::cerr);
+    if (*strip) {
+      if (std::filesystem::exists(strip_out)) {
+        std::cerr << "wetsim strip: " << strip_out << ": exists already\n";
+        return kExitBadInput;
+      }
+      h5_copy_without_snapshots(strip_in, strip_out);
+      return kExitOk;
+    }
     if (*formats) {
       std::cout << wetsim::document_schemas().dump(2) << std::endl;
       if (std::cout) return kExitOk;

@@ -253,6 +253,38 @@ class Store {
   // Recomputes the per-state-point table of a study from its runs' results, and from its
   // closed bisection chains (each gives one F_s: the midpoint of its bracket).
   void refresh_points(std::int64_t study);
+  // Moving studies between stores (run_store_move.cpp; wetsweep archive and restore).
+  // snapshot_studies writes to `path` (which must not exist) a store of this schema holding
+  // only the named studies' rows: studies, their links, runs (and the runs they start from),
+  // results, attempts, continuations, branches, bisection chains and trials; not the point
+  // summaries (derived) nor the settings (this store's own). One read transaction: the rows
+  // are those of one instant, while a driver goes on writing.
+  void snapshot_studies(const std::vector<std::string>& names, const std::string& path) const;
+  // What stands in the way of importing `snapshot` (a store file, at this schema): a study of
+  // the same name with another definition, a run or chain both hold at another stage. Each
+  // problem names the study, run or chain; empty: none.
+  std::vector<std::string> import_problems(const std::string& snapshot) const;
+  // The snapshot's runs this store holds already (they are kept as they are here).
+  std::vector<std::string> snapshot_runs_known(const std::string& snapshot) const;
+  struct ImportSummary {
+    int studies_added = 0;
+    std::vector<std::int64_t> studies;       // here: every study the snapshot held
+    std::vector<std::string> runs_added;     // new here
+    std::vector<std::string> runs_interrupted;  // among them: running where the archive was made
+    int runs_skipped = 0;                    // held here already
+  };
+  // Imports the snapshot in one transaction (nothing if it throws): new studies get an id,
+  // one of the same name and definition takes the snapshot's runs and chains beside its own;
+  // runs held already stay as they are; a run that was running comes in as interrupted, its
+  // open attempt closed with `note`; `runs_folder`, if given, is set first (as
+  // set_runs_folder); `then` runs inside the same transaction, after the rows
+  // (what it writes commits or rolls back with them). Throws StoreError on any
+  // import_problems. Not inside another transaction (the snapshot is attached first).
+  ImportSummary import_studies(const std::string& snapshot, const std::string& note,
+                               const std::optional<std::string>& runs_folder = std::nullopt,
+                               const std::function<void(const ImportSummary&)>& then = {});
+  // A result's stamp after its folder moved (restore places the files anew).
+  void set_result_stamp(const std::string& run_id, const std::string& stamp);
   // What PRAGMA integrity_check finds wrong with the database file (empty: nothing).
   std::vector<std::string> integrity_problems() const;
   std::vector<PointSummary> points(std::int64_t study) const;

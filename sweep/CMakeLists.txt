@@ -3,9 +3,10 @@
 # One folder per room, lowest first (docs/architecture.md, "The parts"): study (definitions,
 # expansion, wetsim's verdict on the specs, registration), estimate (F_s from trials: the threshold
 # model, its intervals, survival curves), plans (adaptive plans), driver
-# (launch, resume, the session, workers, ingest), report (results, collapse, figures).
+# (launch, resume, the session, workers, ingest), report (results, collapse, figures), archive
+# (moving a study: archive and restore, above report, whose verification it uses).
 # Includes name the room: "study/study.h".
-set(SWEEP_ROOMS study estimate plans driver report)
+set(SWEEP_ROOMS study estimate plans driver report archive)
 set(SWEEP_SOURCES)
 foreach(room ${SWEEP_ROOMS})
   file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
@@ -13,7 +14,11 @@ foreach(room ${SWEEP_ROOMS})
 endforeach()
 add_library(sweep STATIC ${SWEEP_SOURCES})
 target_include_directories(sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(sweep PUBLIC store contract nlohmann_json::nlohmann_json fmt::fmt PRIVATE Eigen3::Eigen)
+# libarchive writes and reads the archives' zstd-compressed tar, libcrypto their SHA-256.
+find_package(LibArchive 3.3 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+target_link_libraries(sweep PUBLIC store contract nlohmann_json::nlohmann_json fmt::fmt
+                      PRIVATE Eigen3::Eigen LibArchive::LibArchive OpenSSL::Crypto)
 
 add_executable(wetsweep wetsweep_main.cpp)
 target_link_libraries(wetsweep PRIVATE sweep cli)

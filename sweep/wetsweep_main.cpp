@@ -14,6 +14,8 @@
 //   wetsweep history RUN [--json]             every attempt of a run
 //   wetsweep studies [--json]                 the store's studies with their runs per state
 //   wetsweep forget STUDY [--delete-runs]     remove a study (and its run folders)
+//   wetsweep archive STUDY... --out FILE      a study, mid-run too, as one file to go on elsewhere
+//   wetsweep restore FILE                     an archive into this store (--db, --runs); then resume
 // Options: --db PATH (default runs/wetsweep.sqlite; run folders beside it), --jobs N,
 // --wetsim PATH, --backend local|slurm, --slurm-KEY VALUE (the study's "slurm" block).
 #include <fmt/format.h>
@@ -36,6 +38,9 @@
 #include "driver/forget.h"
 #include "driver/worker_pool.h"
 #include "driver/store_access.h"
+#include "archive/archive_command.h"
+#include "archive/archive_error.h"
+#include "archive/restore_command.h"
 #include "report/estimate_command.h"
 #include "report/html_report.h"
 #include "report/reports.h"
@@ -234,6 +239,24 @@ int main(int argc, char** argv) {
   forget_cmd->add_flag("--delete-runs", delete_runs,
                        "also delete the run folders of the runs that go (says how many and "
                        "how large first)");
+  auto* archive_cmd = app.add_subcommand(
+      "archive",
+      "one file holding all that studies need to go on elsewhere, mid-run too: their store rows "
+      "at one instant, every run folder's files verified, checkpoints of unfinished runs "
+      "(zstd tar with a manifest of sizes and SHA-256)");
+  ArchiveOptions archive;
+  archive_cmd->add_option("studies", archive.studies, "studies to archive")->required();
+  archive_cmd->add_option("--out", archive.out, "the archive file to write (replaced if it exists)")
+      ->required();
+  archive_cmd->add_flag("--without-snapshots", archive.without_snapshots,
+                        "leave out the snapshot frames of finished runs (results and time series "
+                        "stay; runs a bisection may extend keep theirs), for a small archive");
+  auto* restore_cmd = app.add_subcommand(
+      "restore",
+      "an archive's studies into the store (--db) and their run folders under --runs (default: "
+      "the store's); every checksum checked before anything is written; then resume goes on");
+  RestoreOptions restore;
+  restore_cmd->add_option("archive", restore.archive, "the archive file")->required();
   auto* schema_cmd =
       app.add_subcommand("schema", "print the JSON Schema (draft 2020-12) of a study definition");
   auto* plot_cmd = app.add_subcommand("plot", "figures (PNG + CSV) of studies, named as written");
@@ -266,8 +289,7 @@ int main(int argc, char** argv) {
                       "start a run that will not end before the warning (it checkpoints then)");
   for (auto* sub : {launch_cmd, resume_cmd, sync_cmd, verify_cmd, status_cmd, results_cmd,
                     estimate_cmd, collapse_cmd, plot_cmd, studies_cmd, forget_cmd, series_cmd,
-                    export_cmd,
-                    report_cmd, history_cmd, pilot_cmd}) {
+                    export_cmd, report_cmd, history_cmd, pilot_cmd, archive_cmd, restore_cmd}) {
     sub->fallthrough();
   }
 
@@ -353,6 +375,18 @@ int main(int argc, char** argv) {
                                       std::cout));
     }
     if (*forget_cmd) return printed(forget(forget_name, delete_runs, opt, std::cout));
+    if (*archive_cmd) {
+      if (!opt.runs_folder.empty()) check_runs_folder(opt.db, opt.runs_folder);
+      archive.db = opt.db;
+      archive.wetsim = find_wetsim(opt.wetsim);
+      archive.version = wetcli::version_text("wetsweep");
+      return printed(write_archive(archive, std::cout));
+    }
+    if (*restore_cmd) {
+      restore.db = opt.db;
+      restore.runs_folder = opt.runs_folder;
+      return printed(restore_archive(restore, std::cout));
+    }
     if (*schema_cmd) {
       std::cout << study_schema().dump(2) << "\n";
       return printed(0);
@@ -371,6 +405,9 @@ int main(int argc, char** argv) {
                                               : (csv ? Format::kCsv : Format::kTable),
                                    find_wetsim(opt.wetsim), std::cout, std::cerr));
     }
+  } catch (const ArchiveError& e) {  // an archive damaged, or a file of it not written
+    std::cerr << "wetsweep: " << e.what() << "\n";
+    return 4;
   } catch (const StudyError& e) {  // bad input: a study, store or run that is not there
     std::cerr << "wetsweep: " << e.what() << "\n";
     return wetcontract::kExitBadInput;

@@ -45,6 +45,11 @@ endforeach()
 foreach(t ${SWEEP_TESTS})
   wet_test(${t} sweep)
 endforeach()
+# The archive test writes lying archives with libarchive itself, reads them back with the
+# driver's reader, and builds an older store schema with a raw SQLite connection.
+set(ARCHIVE_TESTS test_archive)
+find_package(LibArchive REQUIRED)
+wet_test(test_archive sweep LibArchive::LibArchive SQLite::SQLite3)
 foreach(t ${CLI_TESTS})
   wet_test(${t} nlohmann_json::nlohmann_json fmt::fmt)
 endforeach()
@@ -113,7 +118,7 @@ foreach(src ${TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   if(NOT name IN_LIST SIM_TESTS AND NOT name IN_LIST STORE_TESTS AND NOT name IN_LIST SWEEP_TESTS
      AND NOT name IN_LIST CLI_TESTS AND NOT name IN_LIST SLURM_TESTS
-     AND NOT name IN_LIST SLURM_LIMIT_TESTS)
+     AND NOT name IN_LIST SLURM_LIMIT_TESTS AND NOT name IN_LIST ARCHIVE_TESTS)
     message(FATAL_ERROR "tests/${src} is in no list of tests/CMakeLists.txt")
   endif()
 endforeach()

@@ -8,6 +8,7 @@
 #include <type_traits>
 #include <utility>
 
+#include "contract/h5md_version.h"
 #include "engine/forcing_plan.h"
 #include "io/h5_util.h"
 #include "model/disk_species.h"
@@ -255,7 +256,8 @@ void create_root(h5::File& f, const RunFileHeader& h) {
 
 void create_h5md(h5::File& f) {
   group(f, "h5md", Doc{kNone, "H5MD metadata: the version of the H5MD specification followed."});
-  f.attr("h5md", "version", std::vector<std::int32_t>{1, 1});
+  f.attr("h5md", "version", std::vector<std::int32_t>{wetcontract::kH5mdVersionMajor,
+                                                    wetcontract::kH5mdVersionMinor});
   group(f, "h5md/author", Doc{kNone, "H5MD metadata: who wrote the file."});
   f.attr("h5md/author", "name", std::string("wetsim user"));
   group(f, "h5md/creator", Doc{kNone, "H5MD metadata: the program that wrote the file."});
@@ -485,6 +487,46 @@ void h5_continue_run_file(const std::string& source, const std::string& path,
   f.close();
   h5::commit(path, guard.tmp);
   guard.keep = true;
+}
+
+void h5_copy_without_snapshots(const std::string& source, const std::string& dest) {
+  h5::quiet();
+  RunFileHeader header;
+  {
+    const SnapshotReader reader(source);  // checks the layout; reads the per-disk constants
+    header = reader.header();
+    for (std::size_t k = 0; k < reader.ids().size(); ++k)
+      if (reader.ids()[k] != std::int32_t(k)) fail(source, "disk ids are not 0..N-1");
+  }
+  h5::File in(source, source, h5::File::Mode::kRead);
+  const Held h = held(in);
+  // dt_used is written only by runs (synthetic files have none); read it as stored.
+  if (H5Aexists_by_name(in.id(), "/", "dt_used", H5P_DEFAULT) > 0) {
+    h5::Id a(in.check(H5Aopen_by_name(in.id(), "/", "dt_used", H5P_DEFAULT, H5P_DEFAULT),
+                      "cannot open attribute dt_used"),
+             H5Aclose);
+    in.check(H5Aread(a, H5T_NATIVE_DOUBLE, &header.dt), "cannot read attribute dt_used");
+  }
+  h5_create_run_file(dest, header);
+  h5::File out(dest, dest, h5::File::Mode::kWrite);
+  const auto copy = [&](const std::string& name, auto element, hsize_t rows) {
+    using T = decltype(element);
+    if (rows > 0) out.append(name, in.read_all<T>(name), rows);
+  };
+  series_columns([&](const char* c, auto m, const Doc&) {
+    copy(kSeries + c, member_t<decltype(m)>{}, h.counts.series);
+  });
+  step_columns([&](const char* c, auto m, const Doc&) {
+    copy(kSteps + c, member_t<decltype(m)>{}, h.counts.steps);
+  });
+  profile_columns([&](const char* c, auto, const Doc&) { copy(kProfiles + c, 0.0, h.counts.steps); });
+  out.close();
+  in.close();
+  h5::sync(dest, dest, false);
+  const RowCounts copied = held(dest).counts;
+  if (copied.series != h.counts.series || copied.steps != h.counts.steps || copied.snapshots != 0)
+    fail(dest, fmt::format("the copy holds {}, not {} without snapshots", describe(copied),
+                           describe(h.counts)));
 }
 
 RowCounts h5_verify(const std::string& path) {

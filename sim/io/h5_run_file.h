@@ -39,6 +39,12 @@ void h5_truncate(const std::string& path, const RowCounts& counts);
 void h5_continue_run_file(const std::string& source, const std::string& path,
                           const RowCounts& counts, const std::string& spec_json);
 
+// A copy of `source` without its snapshot frames (and their bridge lists): the same header,
+// attributes, time series, steps and profiles, value for value, in a new file at `dest`
+// (atomically). For small archives of finished runs (wetsweep archive --without-snapshots,
+// through wetsim strip): a fresh file, since shrinking datasets in place frees no space.
+void h5_copy_without_snapshots(const std::string& source, const std::string& dest);
+
 // Reads every value of every dataset (so that each chunk's checksum is verified) and returns
 // the counts; H5Error names the dataset that fails.
 RowCounts h5_verify(const std::string& path);
