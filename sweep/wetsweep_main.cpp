@@ -249,8 +249,9 @@ int main(int argc, char** argv) {
   archive_cmd->add_option("--out", archive.out, "the archive file to write (replaced if it exists)")
       ->required();
   archive_cmd->add_flag("--without-snapshots", archive.without_snapshots,
-                        "leave out the snapshot frames of finished runs (results and time series "
-                        "stay; runs a bisection may extend keep theirs), for a small archive");
+                        "leave out the snapshot frames and continuation states of finished runs "
+                        "(results, time series and profiles stay; a bisection extension of such a "
+                        "run starts from the beginning, to the same bits), for a small archive");
   auto* restore_cmd = app.add_subcommand(
       "restore",
       "an archive's studies into the store (--db) and their run folders under --runs (default: "

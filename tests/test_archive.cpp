@@ -386,6 +386,52 @@ TEST(ArchiveRestore, WithoutSnapshotsKeepsResultsAndSeriesAndDropsTheFrames) {
   }
 }
 
+// A bisection archived without snapshots between its rounds: the chains' fluid ends, finished
+// before the move, arrive without their continuation states, so their confirming extensions
+// run from the beginning on the other side, and end in the bits of a straight run.
+TEST(ArchiveRestore, BisectionMovedWithoutSnapshotsExtendsItsTrialsToTheSameBits) {
+  const std::string dir = fresh("thinbisection");
+  json j = wetsim::testing::tiny_bisection_study("moving");
+  j["bisection"]["confirm_extensions"] = 1;
+  std::ofstream(dir + "/bis.json") << j.dump();
+  const std::string ref = dir + "/ref/s.sqlite";
+  ASSERT_EQ(sh(sweep(ref, "--jobs 2 launch " + dir + "/bis.json")).rc, 0);
+  const auto table = [&](const std::string& db, const fs::path& runs) {
+    std::map<std::string, json> out;
+    const json all = json::parse(sh(sweep(db, "results moving --json")).output);
+    for (const auto& r : all["runs"]) {
+      const std::string id = r["run_id"];
+      const json res = json::parse(read_file(runs / id / "result.json"));
+      out[id] = {{"state", r["state"]}, {"steps", res["steps"]}, {"critical", res["critical"]}};
+    }
+    return out;
+  };
+  const auto ref_table = table(ref, dir + "/ref");
+  const std::string db = dir + "/here/s.sqlite";
+  const pid_t driver = spawn({kSweep, "--db", db, "--jobs", "2", "launch", dir + "/bis.json"}, true);
+  // Until round 0's four trials have ended (two chains, two trials a round).
+  for (int ended = 0; ended < 4;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    ended = 0;
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(dir + "/here", ec))
+      ended += fs::exists(e.path() / "result.json");
+  }
+  ::kill(driver, SIGTERM);
+  wait_exit(driver);
+  ASSERT_EQ(sh(sweep(db, "archive moving --without-snapshots --out " + dir + "/thin.wsa")).rc, 0);
+  const std::string there = dir + "/there/s.sqlite";
+  ASSERT_EQ(sh(sweep(there, "restore " + dir + "/thin.wsa")).rc, 0);
+  const Outcome o = sh(sweep(there, "--jobs 2 resume"));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_EQ(table(there, dir + "/there"), ref_table);
+  int from_start = 0;
+  for (const auto& [id, row] : ref_table)
+    from_start += read_file(dir + "/there/" + id + "/worker.log").find("running from the start") !=
+                  std::string::npos;
+  EXPECT_GE(from_start, 1) << "no extension had to start again";
+}
+
 // Copies the rows of every table of `from` into the same tables of `to` (an older schema):
 // the columns both have.
 void copy_rows(const std::string& from, const std::string& to) {

@@ -60,7 +60,7 @@ TEST(UsageErrors, MisspeltCommandsAndOptionsExit2NamingTheNearest) {
   expect_says(sh(kSweep + " staus"), 2, "staus: no such command; did you mean status?");
   expect_says(sh(kSim + " inspct /tmp"), 2, "inspct: no such command; did you mean inspect?");
   expect_says(sh(kSim + " frobnicate"), 2,
-              "frobnicate: no such command (commands: run, inspect, spec, series, export, formats, bench)");
+              "frobnicate: no such command (commands: run, inspect, spec, series, export, strip, formats, bench)");
   expect_says(sh(kSweep + " --jbos 2 status"), 2, "--jbos: no such option; did you mean --jobs?");
   expect_says(sh(kSweep + " results --jsn x"), 2, "--jsn: no such option; did you mean --json?");
   expect_says(sh(kSweep + " --jobs -1 status"), 2, "--jobs: Value -1 not in range 1 to 4096");

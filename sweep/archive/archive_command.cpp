@@ -224,9 +224,12 @@ class ArchiveBuilder {
         throw ArchiveError(fmt::format("run {}: its folder does not verify, so it is not archived: {}",
                                        r.run_id, p));
       for (const std::string& n : carried_in(dir, r.state)) {
-        // A run a bisection may still extend keeps its snapshots: the extension copies them.
-        if (o_.without_snapshots && r.state == RunState::kDone && n == wetcontract::kRunFile &&
-            !fs::exists(dir / wetcontract::kContinuationFile)) {
+        // Without snapshots, a done run leaves its continuation state behind too (it is a
+        // whole packing): a bisection extension of it then runs from the beginning, which
+        // ends in the same bits (wetsim run --continue-from), at the cost of the trial's time.
+        const bool thin = o_.without_snapshots && r.state == RunState::kDone;
+        if (thin && n == wetcontract::kContinuationFile) continue;
+        if (thin && n == wetcontract::kRunFile) {
           add_stripped(tar, r, dir);
         } else {
           add(tar, run_entry_name(r.run_id, n), dir / n, false);

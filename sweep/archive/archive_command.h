@@ -19,7 +19,8 @@ struct ArchiveOptions {
   std::string db;
   std::vector<std::string> studies;
   std::string out;
-  bool without_snapshots = false;  // finished runs' run.h5 without snapshot frames (wetsim strip)
+  // Done runs' run.h5 without snapshot frames (wetsim strip) and without continuation state.
+  bool without_snapshots = false;
   std::string wetsim;
   std::string version;  // wetsweep's, for the manifest
 };
