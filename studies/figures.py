@@ -64,6 +64,7 @@ RUN_KEYS = ("phi", "epsilon", "L", "F_e", "seed")
 POINT_KEYS = ("phi", "epsilon", "L")
 # Where an interval drawn as a bar comes from, as the CSVs say it.
 INTERVAL_FROM = {"model": "threshold model 95 % interval",
+                 "hull": "none: the hull of the seeds' brackets (threshold model fallback)",
                  "mean": "mean +- 1.96 standard errors over runs",
                  "none": "none (one value, no interval)"}
 FS_MARK, FF_MARK = "o", "*"  # F_s and F_f in every figure (the paper's + and *)
@@ -469,7 +470,10 @@ def fs_with_interval(p):
     the data leave open is None."""
     t = p.get("threshold_model") or {}
     if t.get("F_s") is not None:
-        return t["F_s"], t.get("F_s_low"), t.get("F_s_high"), "model"
+        # A fallback's range is the hull of its seeds' brackets, drawn as such (open marker,
+        # dotted bar), never as a 95 % interval.
+        kind = "model" if t.get("statistical", False) else "hull"
+        return t["F_s"], t.get("F_s_low"), t.get("F_s_high"), kind
     se = p.get("Fs_se")
     if se is not None:
         return p["Fs_mean"], p["Fs_mean"] - 1.96 * se, p["Fs_mean"] + 1.96 * se, "mean"
@@ -490,13 +494,16 @@ def has_fs(p):
     return p.get("n_Fs", 0) > 0
 
 
-def bar(ax, x, value, low, high, scale=1.0, **kw):
+def bar(ax, x, value, low, high, scale=1.0, dotted=False, **kw):
     """A point with its interval bar (none where the interval is a single value; an open bound
-    draws no bar on that side)."""
+    draws no bar on that side); dotted: a range that is not a statistical interval."""
     lo = 0.0 if low is None else (value - low) * scale
     hi = 0.0 if high is None else (high - value) * scale
     yerr = [[lo], [hi]] if lo > 0 or hi > 0 else None
-    ax.errorbar([x], [value * scale], yerr=yerr, capsize=3, elinewidth=1.0, ls="none", **kw)
+    drawn = ax.errorbar([x], [value * scale], yerr=yerr, capsize=3, elinewidth=1.0, ls="none", **kw)
+    if dotted and yerr is not None:
+        for line in drawn[2]:
+            line.set_linestyle(":")
 
 
 def scaled(v, s):
@@ -615,7 +622,10 @@ def fig678_dependence(study, out):
             for p in gp:
                 s = p["L"] / (8 * p["epsilon"])
                 if has_fs(p):
-                    bar(ax, xf(p), *fs_with_interval(p)[:3], scale=s, marker=FS_MARK, ms=6, color=c)
+                    fs = fs_with_interval(p)
+                    hull = fs[3] == "hull"
+                    bar(ax, xf(p), *fs[:3], scale=s, marker=FS_MARK, ms=6, color=c,
+                        mfc="white" if hull else c, dotted=hull)
                 ff = ff_with_interval(p)
                 if ff:
                     bar(ax, xf(p), *ff[:3], scale=s, marker=FF_MARK, ms=10, color=c)
@@ -625,6 +635,9 @@ def fig678_dependence(study, out):
                 handles.append((Line2D([], [], color=c, marker="s", ls="none"), fields_text(gf, others)))
         write_csv(base + ".csv", DEPENDENCE_HEADER, [dependence_rows(p) for p in pts])
         handles = interval_handles(any(p.get("n_Ff", 0) for p in pts)) + handles
+        if any(has_fs(p) and fs_with_interval(p)[3] == "hull" for p in pts):
+            handles.append((Line2D([], [], color="0.2", marker=FS_MARK, mfc="white", ls=":"),
+                            "open: seeds' bracket hull,\nno statistical interval"))
         if key in ("phi", "epsilon"):
             handles.append((Line2D([], [], color="0.2", ls="--"), rf"Eq. (15), $B$ = {B_PAPER}"))
         if key == "epsilon" and max(p["epsilon"] for p in pts) / min(p["epsilon"] for p in pts) >= 5:
@@ -756,9 +769,12 @@ def phase_diagram(study, out):
 # --- fig9: the collapse ----------------------------------------------------------------------
 
 def collapse_bar(p):
-    """A collapse point's y interval: its own 95 % [y_low, y_high], else +-1.96 y_se, else none."""
+    """A collapse point's y interval: its own 95 % [y_low, y_high], else +-1.96 y_se, else none;
+    a threshold model's fallback gives its bracket hull, named as no interval."""
     lo, hi = p.get("y_low"), p.get("y_high")
     if lo is not None and hi is not None and hi > lo:
+        if not p.get("statistical", True):
+            return lo, hi, "no statistical interval: bracket hull (" + (p.get("source") or "") + ")"
         return lo, hi, "95 % interval (" + (p.get("source") or "") + ")"
     if p.get("y_se") is not None:
         return p["y"] - 1.96 * p["y_se"], p["y"] + 1.96 * p["y_se"], "+-1.96 y_se"
@@ -789,7 +805,8 @@ def fig9_collapse(manifest, out):
     for p in pts:
         lo, hi, _ = collapse_bar(p)
         bar(ax, p["x"], p["y"], lo, hi, marker=marker[p["epsilon"]], ms=size[p["study"]],
-            mfc="none", mew=1.5, color=colour[p["study"]], zorder=3)
+            mfc="none", mew=1.5, color=colour[p["study"]], zorder=3,
+            dotted=not p.get("statistical", True))
     xs = [0, max(p["x"] for p in pts) * 1.1]
     handles = []
     fb = c.get("fit_B") or {}
@@ -806,6 +823,9 @@ def fig9_collapse(manifest, out):
         handles.append((Line2D([], [], color="g"), text + (f"\n{weighting}, {fb.get('n', len(pts))} points")))
     ax.plot(xs, [B_PAPER * x for x in xs], "k--", lw=1.2)
     handles.append((Line2D([], [], color="k", ls="--"), rf"Eq. (15), paper $B$ = {B_PAPER}"))
+    if any(not p.get("statistical", True) for p in pts):
+        handles.append((Line2D([], [], color="0.3", ls=":"),
+                        "dotted: seeds' bracket hull, no\nstatistical interval; not in the fit"))
     if len(studies) > 1:  # one study, one eps: nothing for a legend entry to tell apart
         handles += [(Line2D([], [], color=colour[s], marker="s", ls="none"), s) for s in studies]
     if len(epss) > 1:

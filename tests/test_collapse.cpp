@@ -74,11 +74,30 @@ TEST(Collapse, PrefactorWeightedByIntervalsPropagatesThem) {
   const LinearFit g = fit_prefactor(pts);
   EXPECT_GT(g.chi2_per_dof, 1.0);
   EXPECT_GT(g.B_se, 1 / std::sqrt(sxx) * 1.5);
-  // One point without an interval: unweighted, and it says so.
+  // One point without an interval (a bracket hull, say): left out of the weights and named,
+  // B from the other two alone; it used to turn the whole fit to the scatter.
+  pts[1].y = 0.89;
   pts[2].y_se = 0;
+  pts[2].study = "demo";
+  pts[2].state_point = {0.7, 0.01, 18};
   const LinearFit h = fit_prefactor(pts);
-  EXPECT_EQ(h.weighting, "scatter");
-  EXPECT_NE(h.note.find("1 of 3 points have no interval"), std::string::npos) << h.note;
+  EXPECT_EQ(h.weighting, "intervals");
+  EXPECT_EQ(h.n, 2);
+  const double b2 = (x[0] * y[0] / (se[0] * se[0]) + x[1] * y[1] / (se[1] * se[1])) /
+                    (x[0] * x[0] / (se[0] * se[0]) + x[1] * x[1] / (se[1] * se[1]));
+  EXPECT_NEAR(h.B, b2, 1e-14);
+  EXPECT_NE(h.note.find("1 of 3 points have no statistical interval and are left out of the fit: "
+                        "demo phi 0.7 eps 0.01 L 18"),
+            std::string::npos)
+      << h.note;
+  EXPECT_TRUE(pts[0].weighted && pts[1].weighted && !pts[2].weighted);
+  EXPECT_NEAR(pts[2].residual, y[2] - h.B * x[2], 1e-14);  // still drawn against the fit
+  // Only one point with an interval: nothing to weigh against; unweighted over all, said so.
+  pts[1].y_se = 0;
+  const LinearFit u = fit_prefactor(pts);
+  EXPECT_EQ(u.weighting, "scatter");
+  EXPECT_EQ(u.n, 3);
+  EXPECT_NE(u.note.find("2 of 3 points have no statistical interval"), std::string::npos) << u.note;
 }
 
 // The weighted B's 95 % interval covers the true B at about the nominal rate when the points

@@ -10,9 +10,12 @@
 #include "estimate/survival.h"
 #include "estimate/threshold_fit.h"
 #include "estimate/threshold_likelihood.h"
+#include "report/threshold_report.h"
 
 namespace wetsweep {
 namespace {
+
+using nlohmann::json;
 
 ThresholdTrial arrested(std::int64_t seed, double F, double at, double length = 1000) {
   return {seed, F, length, true, at};
@@ -51,7 +54,12 @@ TEST(ThresholdEstimate, OneSeedFallsBackToItsBracketAndSaysSo) {
   std::vector<ThresholdTrial> t = {arrested(1, 0.008, 200), fluid(1, 0.010), fluid(1, 0.012)};
   const ThresholdEstimate e = estimate_threshold(t, 1000);
   EXPECT_EQ(e.method, "brackets");
-  EXPECT_NE(e.note.find("one seed"), std::string::npos);
+  // The bracket is that seed's, named, and no interval for the population.
+  EXPECT_NE(e.note.find("one seed (seed 1): its bracket is that packing's threshold, not an "
+                        "interval for the population's F_s"),
+            std::string::npos)
+      << e.note;
+  EXPECT_FALSE(e.statistical);
   EXPECT_TRUE(e.has_estimate);
   EXPECT_DOUBLE_EQ(e.Fs_low, 0.008);
   EXPECT_DOUBLE_EQ(e.Fs_high, 0.010);
@@ -90,6 +98,43 @@ TEST(ThresholdEstimate, SeparatedSingleTrialsGiveNoNarrowInterval) {
   EXPECT_EQ(e.method, "brackets");
   EXPECT_FALSE(e.has_estimate);
   EXPECT_NE(e.note.find("complete separation"), std::string::npos) << e.note;
+}
+
+// Quasi-complete separation: eight single-trial seeds separated but for one arrested and one
+// fluid verdict at the same force. sigma -> 0 with the threshold at that force explains them,
+// and the fit's interval shrank to +-0.9 % around it (F_s = 1 [0.991, 1.009], sigma 5e-6, in
+// the issue that found it); it is caught like complete separation and says so.
+TEST(ThresholdEstimate, QuasiCompleteSeparationIsCaughtAndGivesNoNarrowInterval) {
+  std::vector<ThresholdTrial> t = {arrested(1, 0.90, 100), arrested(2, 0.95, 200),
+                                   arrested(3, 0.98, 300), arrested(4, 1.00, 300),
+                                   fluid(5, 1.00),         fluid(6, 1.02),
+                                   fluid(7, 1.05),         fluid(8, 1.10)};
+  const ThresholdEstimate e = estimate_threshold(t, 1000);
+  EXPECT_EQ(e.method, "brackets") << e.Fs << " [" << e.Fs_low << ", " << e.Fs_high << "]";
+  EXPECT_FALSE(e.statistical);
+  EXPECT_NE(e.note.find("quasi-complete separation (arrested and fluid verdicts meet only at F = 1)"),
+            std::string::npos)
+      << e.note;
+  // Overlap beyond the tie (a fluid verdict below an arrested one) is what the fit can use.
+  t.push_back(fluid(9, 0.97));
+  const ThresholdEstimate f = estimate_threshold(t, 1000);
+  EXPECT_TRUE(f.statistical) << f.note;
+  EXPECT_EQ(f.method, "profile likelihood");
+}
+
+// What results, the report, the figures and pandas read: the point's JSON says whether its
+// interval is a 95 % one; a fallback's is not, and nothing there calls it one.
+TEST(ThresholdEstimate, APointsJsonSaysWhetherItsIntervalIsStatistical) {
+  const json one = threshold_point_json({arrested(1, 0.008, 200), fluid(1, 0.010)});
+  EXPECT_EQ(one["statistical"], false);
+  EXPECT_EQ(one["interval"].get<std::string>().find("95 %"), std::string::npos) << one["interval"];
+  EXPECT_NE(one["interval"].get<std::string>().find("not a statistical interval"), std::string::npos);
+  std::vector<ThresholdTrial> t;
+  for (int s = 1; s <= 6; ++s) bisect(t, s, 0.009 + 0.0004 * s, 0.004, 0.016, 2e-4);
+  const json fit = threshold_point_json(t);
+  EXPECT_EQ(fit["statistical"], true);
+  EXPECT_EQ(fit["interval"].get<std::string>().rfind("95 % profile likelihood", 0), 0u);
+  for (const json& e : fit["by_T"]) EXPECT_TRUE(e.contains("statistical"));
 }
 
 // Two seeds far apart: the t interval with one degree of freedom reaches below F = 0, which

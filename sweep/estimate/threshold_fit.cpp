@@ -162,12 +162,18 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
     return e;
   }
   if (e.seeds == 1) {
-    fall_back_to_brackets(e, "one seed: its bracket (a spread over seeds needs two or more)");
+    fall_back_to_brackets(
+        e, fmt::format("one seed (seed {}): its bracket is that packing's threshold, not an "
+                       "interval for the population's F_s (which needs two or more seeds)",
+                       e.brackets.front().seed));
     return e;
   }
   // Complete separation: every arrested verdict lies below every fluid one, over all seeds.
   // Then sigma -> 0 explains everything and the likelihood cannot bound the seeds' spread;
   // its interval would be the gap, however few the seeds (Neyer's test runs on to overlap).
+  // Quasi-complete separation too: an arrested and a fluid verdict at the same force and none
+  // beyond each other (a tie) is explained by sigma -> 0 with the threshold at that force, and
+  // the fit's interval then shrinks to nothing around it.
   double top_arrested = -kInf, bottom_fluid = kInf;
   for (const ThresholdTrial& t : longest_per_force(trials)) {
     const Outcome o = outcome_at(t, horizon);
@@ -180,6 +186,14 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
                        "from {:.6g}): the spread over seeds is not resolved; the hull of the "
                        "seeds' brackets",
                        top_arrested, bottom_fluid));
+    return e;
+  }
+  if (top_arrested == bottom_fluid) {
+    fall_back_to_brackets(
+        e, fmt::format("quasi-complete separation (arrested and fluid verdicts meet only at F = "
+                       "{:.6g}): the spread over seeds is not resolved; the hull of the seeds' "
+                       "brackets",
+                       top_arrested));
     return e;
   }
   p.scale = std::max(p.hi_force - p.lo_force, 0.05 * std::fabs(p.hi_force));
@@ -236,6 +250,7 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   }
   e.method = "profile likelihood";
   e.has_estimate = true;
+  e.statistical = true;
   e.Fs = mu_hat;
   if (low < 0) {
     // A force amplitude is not negative; the seeds' normal reaches below 0 where few seeds

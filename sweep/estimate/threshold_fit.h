@@ -25,6 +25,10 @@ struct ThresholdEstimate {
   std::string method;
   std::string note;
   bool has_estimate = false;  // false: not even a bracket (note says what is known)
+  // True only for a fitted profile-likelihood interval: a 95 % interval for the population's
+  // F_s. A fallback's [Fs_low, Fs_high] is the hull of the seeds' brackets (one seed: that
+  // packing's bracket), which no consumer may weigh or draw as a 95 % interval.
+  bool statistical = false;
   double Fs = 0, Fs_low = 0, Fs_high = 0;
   bool has_sigma = false;                           // fitted only
   double sigma = 0, sigma_low = 0, sigma_high = 0;  // sigma_high may be +inf (unbounded)

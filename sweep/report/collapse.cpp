@@ -18,38 +18,64 @@ double scaling_variable(double phi, double eps, double phi_rcp, double alpha) {
 
 LinearFit fit_prefactor(std::vector<CollapsePoint>& points) {
   LinearFit f;
-  f.n = static_cast<int>(points.size());
-  if (f.n < 1) return f;
-  int unweighted = 0;
-  for (const CollapsePoint& p : points) unweighted += !(p.y_se > 0);
+  const int all = static_cast<int>(points.size());
+  if (all < 1) return f;
+  std::vector<int> fitted;
+  std::string left_out;
+  for (int i = 0; i < all; ++i) {
+    if (points[i].y_se > 0) {
+      fitted.push_back(i);
+    } else {
+      const wetstore::StatePoint& sp = points[i].state_point;
+      left_out += fmt::format("{}{} phi {:g} eps {:g} L {:g}", left_out.empty() ? "" : ", ",
+                              points[i].study, sp.phi, sp.epsilon, sp.L);
+    }
+  }
+  const bool weighted = fitted.size() >= 2;
+  if (!weighted) {
+    fitted.resize(all);
+    for (int i = 0; i < all; ++i) fitted[i] = i;
+  }
+  f.n = static_cast<int>(fitted.size());
   Eigen::VectorXd x(f.n), y(f.n), w = Eigen::VectorXd::Ones(f.n);
-  for (int i = 0; i < f.n; ++i) {
-    x[i] = points[i].x;
-    y[i] = points[i].y;
-    if (unweighted == 0) w[i] = 1 / (points[i].y_se * points[i].y_se);
+  for (int k = 0; k < f.n; ++k) {
+    const CollapsePoint& p = points[fitted[k]];
+    x[k] = p.x;
+    y[k] = p.y;
+    if (weighted) w[k] = 1 / (p.y_se * p.y_se);
   }
   const double sxx = (w.array() * x.array() * x.array()).sum();
   f.B = (w.array() * x.array() * y.array()).sum() / sxx;
   const Eigen::VectorXd r = y - f.B * x;
   f.rms = std::sqrt(r.squaredNorm() / f.n);
-  if (unweighted == 0) {
+  if (weighted) {
     f.weighting = "intervals";
     const double chi2 = (w.array() * r.array() * r.array()).sum();
     f.chi2_per_dof = f.n > 1 ? chi2 / (f.n - 1) : 0.0;
     f.B_se = std::sqrt(std::max(1.0, f.chi2_per_dof) / sxx);
+    if (f.n < all)
+      f.note = fmt::format("{} of {} points have no statistical interval and are left out of the "
+                           "fit: {}",
+                           all - f.n, all, left_out);
   } else {
     f.weighting = "scatter";
-    f.note = fmt::format("{} of {} points have no interval; unweighted, B's error from the scatter",
-                         unweighted, f.n);
+    f.note = fmt::format("{} of {} points have no statistical interval; unweighted over all, B's "
+                         "error from the scatter",
+                         all - static_cast<int>(std::count_if(points.begin(), points.end(),
+                                                              [](const CollapsePoint& p) { return p.y_se > 0; })),
+                         all);
     f.B_se = f.n > 1 ? std::sqrt(r.squaredNorm() / (f.n - 1) / sxx) : 0.0;
   }
   const double t = f.n > 1 ? student_t975(f.n - 1) : std::numeric_limits<double>::infinity();
   f.B_low = f.B - t * f.B_se;
   f.B_high = f.B + t * f.B_se;
-  for (int i = 0; i < f.n; ++i) {
-    points[i].fit = f.B * x[i];
-    points[i].residual = r[i];
+  for (CollapsePoint& p : points) {
+    p.fit = f.B * p.x;
+    p.residual = p.y - p.fit;
+    p.weighted = false;
   }
+  if (weighted)
+    for (int i : fitted) points[i].weighted = true;
   return f;
 }
 

@@ -25,6 +25,10 @@ struct CollapsePoint {
   // and where y comes from: "threshold model" or "mean over runs".
   double y_low = 0, y_high = 0;
   std::string source = "mean over runs";
+  // Whether [y_low, y_high] (or y_se) is a statistical interval: false for a threshold model's
+  // fallback (the hull of its seeds' brackets) and for a point without an error.
+  bool statistical = false;
+  bool weighted = false;  // whether fit (1) weighed it (set by fit_prefactor)
   double x = 0;         // the scaling variable at phi_rcp = 0.84
   double fit = 0;       // B x of fit (1)
   double residual = 0;  // y - B x
@@ -34,10 +38,12 @@ struct LinearFit {
   double B = 0, B_se = 0, rms = 0;
   double B_low = 0, B_high = 0;  // 95 %: B -+ t_{n-1} B_se
   int n = 0;
-  // "intervals": weights 1 / y_se^2, B_se = sqrt(max(1, chi^2 / (n - 1)) / sum w x^2) (the
-  // intervals propagated, widened by the Birge ratio where the scatter exceeds them);
-  // "scatter": ordinary least squares, B_se from the scatter, because some point has no
-  // interval (`note` names how many).
+  // "intervals": weights 1 / y_se^2 over the points with a statistical interval (at least
+  // two), B_se = sqrt(max(1, chi^2 / (n - 1)) / sum w x^2) (the intervals propagated, widened by
+  // the Birge ratio where the scatter exceeds them); the points without one are left out of the
+  // fit and named in `note` (a bracket hull weighed as an interval would dominate B).
+  // "scatter": ordinary least squares over every point, B_se from the scatter, because fewer
+  // than two points have an interval. n counts the points fitted.
   std::string weighting;
   std::string note;
   double chi2_per_dof = 0;  // weighted only

@@ -32,8 +32,9 @@ void add_collapse_points(const std::string& name, const ReportedPoints& reported
     c.y = p.Fs_mean * scale;
     c.y_se = p.n_Fs > 1 ? p.Fs_se * scale : 0.0;
     c.y_low = c.y_high = c.y;
-    // The threshold model's F_s and interval where it has one: it is what results prints, and
-    // its interval is never a bare 0 (a shared bracket at least).
+    // The threshold model's F_s where it has one: it is what results prints. Only its fitted
+    // interval is a 95 % interval and weighs the point; a fallback's bracket hull is kept as
+    // the point's range but gives it no weight (fit_prefactor leaves it out and names it).
     if (const auto m = models.find(p.point_json);
         m != models.end() && m->second["F_s"].is_number()) {
       const nlohmann::json& t = m->second;
@@ -41,9 +42,12 @@ void add_collapse_points(const std::string& name, const ReportedPoints& reported
       c.y = c.Fs * scale;
       c.y_low = t["F_s_low"].get<double>() * scale;
       c.y_high = t["F_s_high"].get<double>() * scale;
-      c.y_se = (c.y_high - c.y_low) / (2 * kZ975);
+      c.statistical = t.value("statistical", false);
+      c.y_se = c.statistical ? (c.y_high - c.y_low) / (2 * kZ975) : 0.0;
       c.Fs_se = c.y_se / scale;
-      c.source = "threshold model";
+      c.source = c.statistical ? "threshold model" : "threshold model, bracket hull (no interval)";
+    } else {
+      c.statistical = c.y_se > 0;  // mean +- se over the runs
     }
     c.x = scaling_variable(sp.phi, sp.epsilon, kPaperPhiRcp);
     pts.push_back(c);
@@ -69,7 +73,8 @@ nlohmann::json collapse_point_json(const CollapsePoint& p) {
                       {"L", sp.L},         {"n", p.n},         {"Fs", p.Fs},
                       {"y", p.y},          {"y_low", p.y_low}, {"y_high", p.y_high},
                       {"x", p.x},          {"fit", p.fit},     {"residual", p.residual},
-                      {"source", p.source}};
+                      {"source", p.source}, {"statistical", p.statistical},
+                      {"weighted", p.weighted}};
   // No standard error is null, never a bare 0 (one run, or runs that all agree).
   j["Fs_se"] = p.Fs_se > 0 ? nlohmann::json(p.Fs_se) : nlohmann::json(nullptr);
   j["y_se"] = p.y_se > 0 ? nlohmann::json(p.y_se) : nlohmann::json(nullptr);

@@ -88,11 +88,14 @@ std::string points_section(const ResultsView& v) {
       "<h2 id=\"results\">Results per state point</h2>\n<p class=\"note\">F_s and F_f as mean "
       "&plusmn; standard error over the point's runs (- where the runs cannot give one); the "
       "threshold model's F_s with its 95 % interval where the point has protocol-I trials or "
-      "ramp brackets; Eq. (15) with B = 0.45, &phi;<sub>rcp</sub> = 0.84.</p>\n"
+      "ramp brackets (where its fit falls back, the hull of the seeds' brackets, which is no "
+      "statistical interval: column 'interval'); Eq. (15) with B = 0.45, "
+      "&phi;<sub>rcp</sub> = 0.84.</p>\n"
       "<table id=\"points\"><tr><th>&phi;</th><th>&epsilon;</th><th>L</th>"
       "<th class=\"text\">other axes</th><th>n</th>"
       "<th>F_s</th><th>&plusmn;</th><th>F_s L/(8&epsilon;)</th><th>Eq. (15)</th>"
-      "<th>model F_s</th><th>95 % low</th><th>95 % high</th><th>&sigma; over seeds</th>"
+      "<th>model F_s</th><th>low</th><th>high</th><th class=\"text\">interval</th>"
+      "<th>&sigma; over seeds</th>"
       "<th>n</th><th>F_f</th><th>&plusmn;</th></tr>\n";
   for (const json& p : v.points_json) {
     const json t = p.value("threshold_model", json::object());
@@ -101,7 +104,13 @@ std::string points_section(const ResultsView& v) {
     s += "<td class=\"text\">" + escape(other_axes(p["point"])) + "</td>";
     for (const char* k : {"n_Fs", "Fs_mean", "Fs_se", "Fs_L_over_8eps", "Fs_eq15"})
       s += number_cell(p, k);
-    for (const char* k : {"F_s", "F_s_low", "F_s_high", "sigma"}) s += number_cell(t, k);
+    for (const char* k : {"F_s", "F_s_low", "F_s_high"}) s += number_cell(t, k);
+    s += "<td class=\"text\">" +
+         std::string(!t.value("F_s", json()).is_number() ? "-"
+                     : t.value("statistical", false)     ? "95 %"
+                                                         : "none: bracket hull") +
+         "</td>";
+    s += number_cell(t, "sigma");
     for (const char* k : {"n_Ff", "Ff_mean", "Ff_se"}) s += number_cell(p, k);
     s += "</tr>\n";
   }

@@ -18,12 +18,21 @@ using nlohmann::json;
 // A bound as JSON: null where the data leave it open (never a made-up number).
 json bound(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 
+// What [F_s_low, F_s_high] is, said once for every consumer (results, collapse, figures, the
+// report, pandas): only a fitted profile likelihood is a 95 % interval.
+constexpr const char* kStatisticalInterval =
+    "95 % profile likelihood, cutoff calibrated to the seeds (docs/estimating_Fs.md)";
+constexpr const char* kBracketHull =
+    "none: the hull of the seeds' brackets, not a statistical interval (see note)";
+
 json estimate_json(const ThresholdEstimate& e) {
   json j = {{"T", e.horizon}, {"seeds", e.seeds}, {"trials", e.trials}, {"method", e.method}};
+  j["statistical"] = e.statistical;
   if (e.has_estimate) {
     j["F_s"] = e.Fs;
     j["F_s_low"] = e.Fs_low;
     j["F_s_high"] = e.Fs_high;
+    j["interval"] = e.statistical ? kStatisticalInterval : kBracketHull;
   } else {
     j["F_s"] = nullptr;
   }
@@ -82,7 +91,6 @@ std::set<std::string> withheld_ids(const std::map<std::string, std::string>& wit
 json threshold_point_json(const std::vector<ThresholdTrial>& trials) {
   const HorizonEstimates h = estimate_over_horizons(trials);
   json j = estimate_json(h.at.back());
-  j["interval"] = "95 % profile likelihood, cutoff calibrated to the seeds (docs/estimating_Fs.md)";
   j["T_max"] = h.T_max;
   j["converged_in_T"] = h.converged;
   if (!h.converged) j["convergence_note"] = h.convergence_note;
@@ -123,7 +131,6 @@ std::map<std::string, json> threshold_points(const wetstore::Store& store, std::
     json j = estimate_json(e);
     j.erase("T");
     j["source"] = "ramp brackets: each seed's F_s between the step it flowed at and the next";
-    j["interval"] = "95 % profile likelihood over the seeds' ramp brackets (docs/estimating_Fs.md)";
     j["converged_in_T"] = true;
     j["by_T"] = json::array();
     j["seed_brackets"] = brackets_json(e);
@@ -157,8 +164,9 @@ void print_threshold_table(const std::map<std::string, json>& points, std::ostre
   for (const auto& [point, j] : points) {
     const std::string interval =
         j["F_s"].is_number() ? fmt::format("[{}, {}]", num(j["F_s_low"]), num(j["F_s_high"])) : "-";
-    std::string mark =
-        j["method"] == "brackets" ? "brackets: " + j.value("note", std::string()) : "";
+    std::string mark = j.value("statistical", false)
+                           ? ""
+                           : "NO STATISTICAL INTERVAL (brackets): " + j.value("note", std::string());
     if (j.contains("within_seed_noise"))
       mark += fmt::format("within-seed noise w = {:.2g} (seeds contradict themselves)",
                           j["within_seed_noise"].get<double>());
