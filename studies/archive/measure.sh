@@ -3,14 +3,16 @@
 # and without snapshots) for the demo and for about 1 GB of run folders, and the peak memory
 # (maximum resident set size, GNU time) and wall time of archive and restore at a quarter of
 # that gigabyte and at all of it, to show that memory does not grow with the data.
-#   bash studies/archive/measure.sh [WORK_DIR]     (default /tmp/archive_measure; needs ~4 GB)
+#   bash studies/archive/measure.sh [WORK_DIR]     (default /tmp/archive_measure; needs ~4 GB;
+#                                                  the studies there are launched again: nothing new)
 # Prints one table; studies/archive/NOTES.md holds what it printed here.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-S=$PWD/build/sweep/wetsweep
 work=${1:-/tmp/archive_measure}
-rm -rf "$work"
-mkdir -p "$work"
+mkdir -p "$work/bin"
+# The tools copied first: a rebuild of the work tree meanwhile must not change them mid-run.
+cp build/sim/wetsim build/sweep/wetsweep "$work/bin/"
+S=$work/bin/wetsweep
 
 # "peak_kB wall_s" of a command, from GNU time.
 measure() {
