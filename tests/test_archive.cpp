@@ -236,9 +236,15 @@ TEST(ArchiveRestore, KillMinusNineDuringArchiveLeavesNoFileUnderTheFinalName) {
     partial = partial || e.path().filename().string().rfind("moving.wsa.tmp.", 0) == 0;
   EXPECT_TRUE(partial);
   // And a restore of the final name finds nothing to restore.
-  const Outcome o = sh(sweep(dir + "/t/s.sqlite", "restore " + archive));
+  Outcome o = sh(sweep(dir + "/t/s.sqlite", "restore " + archive));
   EXPECT_EQ(o.rc, 4) << o.output;
   EXPECT_NE(o.output.find("no such archive file"), std::string::npos) << o.output;
+  // The next archive to that name takes the dead one's leftovers away and writes the file.
+  o = sh(sweep(db, "archive moving --out " + archive));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  std::vector<std::string> left;
+  for (const auto& e : fs::directory_iterator(dir + "/out")) left.push_back(e.path().filename());
+  EXPECT_EQ(left, std::vector<std::string>{"moving.wsa"});
 }
 
 // What a store holds, as the commands show it: its studies and each study's runs and results.

@@ -17,6 +17,7 @@
 
 #include "archive/archive_error.h"
 #include "archive/archive_format.h"
+#include "archive/leftovers.h"
 #include "archive/tar_stream.h"
 #include "contract/checkpoint_header.h"
 #include "contract/h5md_version.h"
@@ -287,6 +288,8 @@ int write_archive(const ArchiveOptions& o, std::ostream& out) {
     throw ArchiveError(fmt::format("--out {}: a folder (name the archive file)", o.out));
   if (!fs::is_directory(final_path.parent_path()))
     throw ArchiveError(fmt::format("--out {}: no folder {}", o.out, final_path.parent_path().string()));
+  const std::string stem = final_path.filename().string();
+  remove_dead_leftovers(final_path.parent_path(), {stem + ".tmp.", stem + ".stage."});
   ArchiveBuilder b(o, final_path);
   b.build(*source, out);
   return 0;

@@ -14,6 +14,7 @@
 
 #include "archive/archive_error.h"
 #include "archive/archive_format.h"
+#include "archive/leftovers.h"
 #include "archive/sha256.h"
 #include "archive/tar_stream.h"
 #include "contract/checkpoint_header.h"
@@ -196,6 +197,7 @@ int restore_archive(const RestoreOptions& o, std::ostream& out) {
   auto store = wetstore::Store::open(db.string());
   const fs::path root = runs_root(*store, o.runs_folder);
   fs::create_directories(root);
+  remove_dead_leftovers(root, {".restore."});  // of a restore killed earlier
   place.staging = root / fmt::format(".restore.{}", ::getpid());
   fs::remove_all(place.staging);
   fs::create_directories(place.staging);

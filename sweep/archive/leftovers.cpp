@@ -1,0 +1,24 @@
+#include "archive/leftovers.h"
+
+#include <signal.h>
+
+#include <cerrno>
+
+namespace wetsweep {
+
+void remove_dead_leftovers(const std::filesystem::path& dir, const std::vector<std::string>& prefixes) {
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string n = e.path().filename().string();
+    for (const std::string& prefix : prefixes) {
+      if (n.size() <= prefix.size() || n.rfind(prefix, 0) != 0) continue;
+      const std::string pid = n.substr(prefix.size());
+      if (pid.size() > 9 || pid.find_first_not_of("0123456789") != std::string::npos) continue;
+      if (::kill(static_cast<pid_t>(std::stol(pid)), 0) == 0 || errno == EPERM) continue;  // alive
+      std::error_code gone;
+      std::filesystem::remove_all(e.path(), gone);
+    }
+  }
+}
+
+}  // namespace wetsweep
