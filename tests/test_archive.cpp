@@ -352,6 +352,11 @@ TEST(ArchiveRestore, ConflictsAreRefusedByNameAndIdenticalRunsSkipped) {
             std::string::npos)
       << o.output;
   EXPECT_EQ(store_content(other), other_before);
+  // A store another process holds the driver lock of: refused, the store untouched.
+  o = sh("flock " + there + ".lock " + sweep(there, "restore " + archive));
+  EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find("in use by another driver"), std::string::npos) << o.output;
+  EXPECT_EQ(store_content(there), before);
   // --runs elsewhere than where the target store keeps its folders: refused.
   o = sh(sweep(there, "--runs " + dir + "/elsewhere restore " + archive));
   EXPECT_EQ(o.rc, 2) << o.output;
