@@ -65,7 +65,7 @@ POINT_KEYS = ("phi", "epsilon", "L")
 # Where an interval drawn as a bar comes from, as the CSVs say it.
 INTERVAL_FROM = {"model": "threshold model 95 % interval",
                  "hull": "none: the hull of the seeds' brackets (threshold model fallback)",
-                 "mean": "mean +- 1.96 standard errors over runs",
+                 "mean": "mean -+ t_{n-1} standard errors over runs (95 %)",
                  "none": "none (one value, no interval)"}
 FS_MARK, FF_MARK = "o", "*"  # F_s and F_f in every figure (the paper's + and *)
 
@@ -466,27 +466,26 @@ def fig45_loop(study, out):
 
 def fs_with_interval(p):
     """F_s of a point and its 95 % interval [low, high]: the threshold model's where it has one,
-    else the mean over runs with +-1.96 standard errors, else the mean alone (no bar). A bound
-    the data leave open is None."""
+    else the mean over runs with its 95 % interval (mean -+ t_{n-1} se), else the mean alone (no
+    bar). A bound the data leave open is None."""
     t = p.get("threshold_model") or {}
     if t.get("F_s") is not None:
         # A fallback's range is the hull of its seeds' brackets, drawn as such (open marker,
         # dotted bar), never as a 95 % interval.
         kind = "model" if t.get("statistical", False) else "hull"
         return t["F_s"], t.get("F_s_low"), t.get("F_s_high"), kind
-    se = p.get("Fs_se")
-    if se is not None:
-        return p["Fs_mean"], p["Fs_mean"] - 1.96 * se, p["Fs_mean"] + 1.96 * se, "mean"
+    if p.get("Fs_mean_low") is not None:
+        return p["Fs_mean"], p["Fs_mean_low"], p["Fs_mean_high"], "mean"
     return p["Fs_mean"], p["Fs_mean"], p["Fs_mean"], "none"
 
 
 def ff_with_interval(p):
-    """F_f of a point (mean over runs) with +-1.96 standard errors where the runs give one."""
+    """F_f of a point (mean over runs) with its 95 % interval, mean -+ t_{n-1} se, where the runs
+    give one (two ramps: t = 12.7)."""
     if not p.get("n_Ff"):
         return None
-    se = p.get("Ff_se")
-    if se is not None:
-        return p["Ff_mean"], p["Ff_mean"] - 1.96 * se, p["Ff_mean"] + 1.96 * se, "mean"
+    if p.get("Ff_low") is not None:
+        return p["Ff_mean"], p["Ff_low"], p["Ff_high"], "mean"
     return p["Ff_mean"], p["Ff_mean"], p["Ff_mean"], "none"
 
 
@@ -519,7 +518,7 @@ def interval_handles(any_ff):
     h = [(Line2D([], [], color="0.2", marker=FS_MARK, ls="none"), r"$F_s$, 95 % interval")]
     if any_ff:
         h.append((Line2D([], [], color="0.2", marker=FF_MARK, ms=9, ls="none"),
-                  r"$F_f$, mean $\pm$ 1.96 s.e."))
+                  r"$F_f$, mean $\mp$ $t_{n-1}$ s.e. (95 %)"))
     return h
 
 
@@ -759,7 +758,7 @@ def phase_diagram(study, out):
     handles += [(Line2D([], [], color="#08519c", marker=FS_MARK, ls="none"), r"$F_s$, 95 % interval")]
     if any_ff:
         handles += [(Line2D([], [], color="#a50f15", marker=FF_MARK, ms=9, ls="none"),
-                     r"$F_f$, mean $\pm$ 1.96 s.e.")]
+                     r"$F_f$, mean $\mp$ $t_{n-1}$ s.e. (95 %)")]
     handles += [(Line2D([], [], color="0.3", ls="--"), rf"$F_s$ of Eq. (15), $B$ = {B_PAPER}")]
     h, labels = zip(*handles)
     fig.legend(h, labels, loc="center left", bbox_to_anchor=(1.0, 0.5), frameon=False)
@@ -769,8 +768,9 @@ def phase_diagram(study, out):
 # --- fig9: the collapse ----------------------------------------------------------------------
 
 def collapse_bar(p):
-    """A collapse point's y interval: its own 95 % [y_low, y_high], else +-1.96 y_se, else none;
-    a threshold model's fallback gives its bracket hull, named as no interval."""
+    """A collapse point's y interval: its own 95 % [y_low, y_high] (the threshold model's, or
+    the mean's -+ t_{n-1} se), else +-1.96 y_se (a store of before), else none; a threshold
+    model's fallback gives its bracket hull, named as no interval."""
     lo, hi = p.get("y_low"), p.get("y_high")
     if lo is not None and hi is not None and hi > lo:
         if not p.get("statistical", True):

@@ -7,6 +7,7 @@
 
 #include "report/collapse.h"
 #include "report/eq15.h"
+#include "report/reports.h"
 
 namespace wetsweep {
 namespace {
@@ -137,6 +138,31 @@ TEST(Collapse, FreeFitNeedsEnoughPoints) {
   pts.resize(3);
   EXPECT_FALSE(fit_free(pts).converged);
   EXPECT_FALSE(fit_free(pts).note.empty());
+}
+
+// A point's mean over runs comes with its 95 % interval by Student's t over n - 1 degrees of
+// freedom (two ramps: 12.7 standard errors each side), never +-1.96 se; none for one run.
+TEST(Collapse, AMeanOverRunsHasItsStudentTInterval) {
+  wetstore::PointSummary p;
+  p.point_json = "{}";
+  p.state_point = {0.7, 0.01, 18};
+  p.n_Ff = 2;
+  p.Ff_mean = 0.01;
+  p.Ff_se = 0.001;
+  p.n_Fs = 3;
+  p.Fs_mean = 0.008;
+  p.Fs_se = 0.0002;
+  const nlohmann::json j = state_point_json(p);
+  EXPECT_NEAR(j["Ff_low"].get<double>(), 0.01 - 12.706205 * 0.001, 1e-12);
+  EXPECT_NEAR(j["Ff_high"].get<double>(), 0.01 + 12.706205 * 0.001, 1e-12);
+  EXPECT_NEAR(j["Fs_mean_low"].get<double>(), 0.008 - 4.302653 * 0.0002, 1e-12);
+  EXPECT_NE(j["mean_interval"].get<std::string>().find("t_{n-1}"), std::string::npos);
+  p.n_Ff = 1;
+  p.n_Fs = 1;
+  const nlohmann::json one = state_point_json(p);
+  EXPECT_FALSE(one.contains("Ff_low"));
+  EXPECT_FALSE(one.contains("Fs_mean_low"));
+  EXPECT_FALSE(one.contains("mean_interval"));
 }
 
 }  // namespace

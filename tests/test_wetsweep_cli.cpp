@@ -145,12 +145,21 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   EXPECT_NE(o.output.find("B = "), std::string::npos) << o.output;
   o = sh(kSweep + " --db " + db(dir) + " collapse tiny --json");
   ASSERT_EQ(o.rc, 0) << o.output;
-  {  // every point has its ramp interval, so the fit is weighted and B has an interval
+  {  // Both points' two seeds close on one ramp step (complete separation): the threshold
+     // model falls back to the hull of their brackets, which is no statistical interval, so
+     // neither point weighs the fit; B comes from the scatter, with its interval, and says so.
     const json c = json::parse(o.output);
-    EXPECT_EQ(c["fit_B"]["weighting"], "intervals") << c.dump();
+    EXPECT_EQ(c["fit_B"]["weighting"], "scatter") << c.dump();
+    EXPECT_NE(c["fit_B"]["note"].get<std::string>().find("2 of 2 points have no statistical interval"),
+              std::string::npos)
+        << c.dump();
     EXPECT_LT(c["fit_B"]["B_low"].get<double>(), c["fit_B"]["B"].get<double>());
     EXPECT_GT(c["fit_B"]["B_high"].get<double>(), c["fit_B"]["B"].get<double>());
-    for (const auto& p : c["points"]) EXPECT_EQ(p["source"], "threshold model") << p.dump();
+    for (const auto& p : c["points"]) {
+      EXPECT_EQ(p["source"], "threshold model, bracket hull (no interval)") << p.dump();
+      EXPECT_EQ(p["statistical"], false) << p.dump();
+      EXPECT_TRUE(p["y_se"].is_null()) << p.dump();
+    }
     // two points at two phi: the free fit cannot run, and its parameters are null, not 0
     EXPECT_FALSE(c["fit_free"]["converged"].get<bool>());
     EXPECT_TRUE(c["fit_free"]["B"].is_null()) << c["fit_free"].dump();

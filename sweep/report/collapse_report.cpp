@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "driver/store_access.h"
+#include "estimate/threshold_fit.h"
 #include "estimate/threshold_likelihood.h"
 #include "report/collapse.h"
 #include "report/eq15.h"
@@ -32,6 +33,11 @@ void add_collapse_points(const std::string& name, const ReportedPoints& reported
     c.y = p.Fs_mean * scale;
     c.y_se = p.n_Fs > 1 ? p.Fs_se * scale : 0.0;
     c.y_low = c.y_high = c.y;
+    if (c.y_se > 0) {  // the mean's 95 % interval over the runs: t_{n-1}, not 1.96
+      const double t = student_t975(p.n_Fs - 1);
+      c.y_low = c.y - t * c.y_se;
+      c.y_high = c.y + t * c.y_se;
+    }
     // The threshold model's F_s where it has one: it is what results prints. Only its fitted
     // interval is a 95 % interval and weighs the point; a fallback's bracket hull is kept as
     // the point's range but gives it no weight (fit_prefactor leaves it out and names it).
@@ -128,28 +134,33 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
     return 0;
   }
   if (format == Format::kCsv) {
-    out << "study,phi,epsilon,L,n,Fs,Fs_se,Fs_L_over_8eps,se,low,high,x,fit,residual,source\n";
+    out << "study,phi,epsilon,L,n,Fs,Fs_se,Fs_L_over_8eps,se,low,high,statistical,weighted,x,fit,"
+           "residual,source\n";
     const auto se = [](double v) { return v > 0 ? fmt::format("{}", v) : std::string(); };
     for (const auto& p : pts) {
       const wetstore::StatePoint& sp = p.state_point;
-      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.study, sp.phi,
+      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.study, sp.phi,
                          sp.epsilon, sp.L, p.n, p.Fs, se(p.Fs_se), p.y, se(p.y_se), p.y_low,
-                         p.y_high, p.x, p.fit, p.residual, p.source);
+                         p.y_high, p.statistical, p.weighted, p.x, p.fit, p.residual, p.source);
     }
     return 0;
   }
   out << fmt::format(
       "data collapse of Eq. (15): y = F_s L/(8 eps) against x = -ln sqrt(2 eps) "
       "sqrt(phi/(0.84 - phi))\n");
-  out << fmt::format("{:<12} {:>6} {:>7} {:>5} {:>3} {:>8} {:>17} {:>7} {:>7} {:>8}  {}\n", "study",
-                     "phi", "eps", "L", "n", "y", "[95 %]", "x", "B x", "residual", "y from");
+  out << fmt::format("{:<12} {:>6} {:>7} {:>5} {:>3} {:>8} {:>22} {:>7} {:>7} {:>8}  {}\n", "study",
+                     "phi", "eps", "L", "n", "y", "[95 %] or (hull)", "x", "B x", "residual",
+                     "y from");
   for (const auto& p : pts) {
-    const std::string interval = p.y_high > p.y_low
-                                     ? fmt::format("[{:.3f}, {:.3f}]", p.y_low, p.y_high)
-                                 : p.y_se > 0 ? fmt::format("+-{:.3f} (se)", p.y_se)
-                                              : std::string("none");
+    // A fallback's bracket hull in parentheses: a range, not a 95 % interval.
+    const std::string interval =
+        p.y_high > p.y_low
+            ? (p.statistical ? fmt::format("[{:.3f}, {:.3f}]", p.y_low, p.y_high)
+                             : fmt::format("({:.3f}, {:.3f}) hull", p.y_low, p.y_high))
+        : p.y_se > 0 ? fmt::format("+-{:.3f} (se)", p.y_se)
+                     : std::string("none");
     out << fmt::format(
-        "{:<12} {:>6.3f} {:>7.4g} {:>5.4g} {:>3} {:>8.3f} {:>17} {:>7.3f} {:>7.3f} {:>8.3f}  {}\n",
+        "{:<12} {:>6.3f} {:>7.4g} {:>5.4g} {:>3} {:>8.3f} {:>22} {:>7.3f} {:>7.3f} {:>8.3f}  {}\n",
         p.study, p.state_point.phi, p.state_point.epsilon, p.state_point.L, p.n, p.y, interval, p.x,
         p.fit, p.residual, p.source);
   }

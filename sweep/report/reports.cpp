@@ -14,6 +14,7 @@
 #include "driver/run_label.h"
 #include "driver/slurm_queue.h"
 #include "driver/store_access.h"
+#include "estimate/threshold_fit.h"
 #include "report/eq15.h"
 #include "report/study_eta.h"
 #include "report/results_view.h"
@@ -42,15 +43,27 @@ json state_point_json(const wetstore::PointSummary& p) {
   // A standard error of 0 (one run, or runs that all gave the same value) resolves nothing:
   // null, and the threshold model's interval says what the data resolve.
   const auto se = [](int n, double v) { return n > 1 && v > 0 ? json(v) : json(nullptr); };
+  // The mean's 95 % interval over the runs: mean -+ t_{n-1} se (Student: two or three ramps
+  // give t = 12.7 or 4.3, not 1.96); none where the se resolves nothing.
+  const auto interval = [&](const char* low, const char* high, int n, double mean, double v) {
+    if (!(n > 1 && v > 0)) return;
+    const double t = student_t975(n - 1);
+    j[low] = mean - t * v;
+    j[high] = mean + t * v;
+  };
   if (p.n_Fs > 0) {
     j["Fs_mean"] = p.Fs_mean;
     j["Fs_se"] = se(p.n_Fs, p.Fs_se);
     j["Fs_L_over_8eps"] = p.Fs_mean * sp.L / (8.0 * sp.epsilon);
+    interval("Fs_mean_low", "Fs_mean_high", p.n_Fs, p.Fs_mean, p.Fs_se);
   }
   if (p.n_Ff > 0) {
     j["Ff_mean"] = p.Ff_mean;
     j["Ff_se"] = se(p.n_Ff, p.Ff_se);
+    interval("Ff_low", "Ff_high", p.n_Ff, p.Ff_mean, p.Ff_se);
   }
+  if (j.contains("Fs_mean_low") || j.contains("Ff_low"))
+    j["mean_interval"] = "95 %: mean -+ t_{n-1} standard errors over the point's runs";
   return j;
 }
 
