@@ -195,6 +195,12 @@ int main(int argc, char** argv) {
   collapse_cmd->add_option("studies", collapse_studies, "studies to pool")->required();
   collapse_cmd->add_flag("--csv", csv, "CSV of the points");
   collapse_cmd->add_flag("--json", as_json, "JSON of the points and fits");
+  int collapse_bootstrap = 0;
+  collapse_cmd
+      ->add_option("--bootstrap", collapse_bootstrap,
+                   "also B by a bootstrap over each point's seeds, with this many replicates "
+                   "(e.g. 200; each refits every point's threshold model)")
+      ->check(CLI::Range(0, 100000));
   auto* series_cmd =
       app.add_subcommand("series", "a run's time series (or --steps: its forcing steps) as CSV");
   std::string series_run;
@@ -348,7 +354,7 @@ int main(int argc, char** argv) {
     if (*collapse_cmd) {
       return printed(print_collapse(opt.db, collapse_studies,
                                     as_json ? Format::kJson : (csv ? Format::kCsv : Format::kTable),
-                                    find_wetsim(opt.wetsim), std::cout));
+                                    find_wetsim(opt.wetsim), std::cout, collapse_bootstrap));
     }
     if (*studies_cmd) return printed(print_studies(opt.db, as_json, std::cout));
     if (*history_cmd) return printed(print_history(opt.db, history_run, as_json, std::cout));

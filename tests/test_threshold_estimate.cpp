@@ -5,8 +5,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
 #include <random>
+#include <set>
 
+#include "estimate/seed_bootstrap.h"
 #include "estimate/survival.h"
 #include "estimate/threshold_fit.h"
 #include "estimate/threshold_likelihood.h"
@@ -253,6 +256,37 @@ TEST(ThresholdLikelihood, ConditionalThetaOfABracketIsTheTruncatedNormal) {
   EXPECT_NEAR(m.mean, 0.0, 1e-12);
   EXPECT_NEAR(m.variance, 0.2911250, lapse_share * 5);
   EXPECT_NEAR(arrest_probability(seeds[0], 0.0, 0.0, 1.0), 0.5, 1e-12);
+}
+
+// The bootstrap's resample: n seeds drawn with replacement, each draw a seed of its own with
+// all of one original seed's trials, renumbered in order; the same generator state, the same
+// draw.
+TEST(SeedBootstrap, ResampleDrawsWholeSeedsWithReplacement) {
+  std::vector<ThresholdTrial> t;
+  bisect(t, 11, 0.009, 0.004, 0.016, 1e-3);
+  bisect(t, 12, 0.010, 0.004, 0.016, 5e-4);
+  bisect(t, 13, 0.011, 0.004, 0.016, 2e-3);
+  std::map<std::int64_t, std::vector<double>> original;
+  for (const ThresholdTrial& x : t) original[x.seed].push_back(x.F);
+  std::mt19937_64 a(7), b(7);
+  bool repeated = false;
+  for (int r = 0; r < 50; ++r) {
+    const std::vector<ThresholdTrial> s = resample_seeds(t, a);
+    EXPECT_EQ(s.size(), resample_seeds(t, b).size());
+    std::map<std::int64_t, std::vector<double>> drawn;
+    for (const ThresholdTrial& x : s) drawn[x.seed].push_back(x.F);
+    ASSERT_EQ(drawn.size(), 3u);
+    std::set<std::vector<double>> which;
+    for (const auto& [seed, fs] : drawn) {
+      EXPECT_TRUE(seed >= 0 && seed < 3) << seed;
+      bool one_of = false;
+      for (const auto& [o, ofs] : original) one_of = one_of || ofs == fs;
+      EXPECT_TRUE(one_of) << "seed " << seed << " is no original seed's trials";
+      which.insert(fs);
+    }
+    repeated = repeated || which.size() < 3;
+  }
+  EXPECT_TRUE(repeated) << "50 draws of 3 seeds never drew one seed twice";
 }
 
 }  // namespace

@@ -160,6 +160,20 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
       EXPECT_EQ(p["statistical"], false) << p.dump();
       EXPECT_TRUE(p["y_se"].is_null()) << p.dump();
     }
+    // The bootstrap over seeds beside it: reproducible, its replicates accounted for, and
+    // saying what it cannot see.
+    const Outcome b1 = sh(kSweep + " --db " + db(dir) + " collapse tiny --json --bootstrap 40");
+    const Outcome b2 = sh(kSweep + " --db " + db(dir) + " collapse tiny --json --bootstrap 40");
+    ASSERT_EQ(b1.rc, 0) << b1.output;
+    EXPECT_EQ(b1.output, b2.output);
+    const json boot = json::parse(b1.output)["fit_B_bootstrap"];
+    EXPECT_EQ(boot["replicates"].get<int>() + boot["skipped"].get<int>(), 40) << boot.dump();
+    EXPECT_EQ(boot["resampled_points"], 2) << boot.dump();
+    if (boot["replicates"].get<int>() > 0) {
+      EXPECT_LE(boot["B_low"].get<double>(), boot["B_median"].get<double>());
+      EXPECT_LE(boot["B_median"].get<double>(), boot["B_high"].get<double>());
+    }
+    EXPECT_NE(boot["method"].get<std::string>().find("narrower than the truth"), std::string::npos);
     // two points at two phi: the free fit cannot run, and its parameters are null, not 0
     EXPECT_FALSE(c["fit_free"]["converged"].get<bool>());
     EXPECT_TRUE(c["fit_free"]["B"].is_null()) << c["fit_free"].dump();

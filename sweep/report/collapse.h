@@ -17,6 +17,7 @@ namespace wetsweep {
 
 struct CollapsePoint {
   std::string study;
+  std::string point_json;  // the study's label of the point (its threshold model's key)
   wetstore::StatePoint state_point;
   int n = 0;
   double Fs = 0, Fs_se = 0;
@@ -55,6 +56,18 @@ struct FreeFit {
   int n = 0, iterations = 0;
   std::string weighting;  // as LinearFit's
   std::string note;       // why there is no fit, when there is none
+};
+
+// B of fit (1) by a bootstrap over each point's seeds (collapse --bootstrap N): per replicate,
+// every point with a threshold model gets its seeds resampled (seed_bootstrap.h) and its F_s
+// refitted, the others keep their y, and B is the unweighted least-squares slope through the
+// origin; the percentile interval of the replicates. It sees only the seeds each point has:
+// with few (min_seeds) it is narrower than the truth, which is why it stands beside fit (1).
+struct PrefactorBootstrap {
+  int replicates = 0;  // used
+  int skipped = 0;     // where some point's resample gave no estimate
+  int resampled_points = 0, min_seeds = 0;
+  double B_low = 0, B_median = 0, B_high = 0;  // 2.5, 50 and 97.5 percentiles
 };
 
 double scaling_variable(double phi, double eps, double phi_rcp = 0.84, double alpha = 0.5);

@@ -1,11 +1,15 @@
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <random>
+#include <set>
 
 #include "driver/store_access.h"
+#include "estimate/seed_bootstrap.h"
 #include "estimate/threshold_fit.h"
 #include "estimate/threshold_likelihood.h"
 #include "report/collapse.h"
@@ -25,6 +29,7 @@ void add_collapse_points(const std::string& name, const ReportedPoints& reported
     if (p.n_Fs == 0 || !(sp.phi < kPaperPhiRcp)) continue;
     CollapsePoint c;
     c.study = name;
+    c.point_json = p.point_json;
     c.state_point = sp;
     c.n = p.n_Fs;
     c.Fs = p.Fs_mean;
@@ -60,17 +65,76 @@ void add_collapse_points(const std::string& name, const ReportedPoints& reported
   }
 }
 
-std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
-                                           const std::vector<std::string>& studies,
-                                           const std::string& wetsim, std::ostream& err) {
+std::vector<CollapsePoint> collapse_points(
+    const wetstore::Store& store, const std::vector<std::string>& studies, const std::string& wetsim,
+    std::ostream& err, std::map<std::pair<std::string, std::string>, PointModelData>* models) {
   std::vector<CollapsePoint> pts;
   for (const std::string& name : studies) {
     const auto id = std::optional<std::int64_t>(study_or_throw(store, name));
     const ReportedPoints reported = reported_points(store, *id, wetsim);
     print_withheld(name, reported.withheld, err);
     add_collapse_points(name, reported, threshold_points(store, *id, reported.withheld), pts);
+    if (models) {
+      for (auto& [point, d] : point_model_data(store, *id, reported.withheld))
+        (*models)[{name, point}] = std::move(d);
+    }
   }
   return pts;
+}
+
+PrefactorBootstrap bootstrap_prefactor(
+    const std::vector<CollapsePoint>& pts,
+    const std::map<std::pair<std::string, std::string>, PointModelData>& models, int replicates) {
+  PrefactorBootstrap b;
+  std::vector<const PointModelData*> data(pts.size(), nullptr);
+  double sxx = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    sxx += pts[i].x * pts[i].x;
+    const auto m = models.find({pts[i].study, pts[i].point_json});
+    if (m == models.end() || m->second.trials.empty()) continue;
+    data[i] = &m->second;
+    std::set<std::int64_t> seeds;
+    for (const ThresholdTrial& t : m->second.trials) seeds.insert(t.seed);
+    const int n = static_cast<int>(seeds.size());
+    b.min_seeds = b.resampled_points == 0 ? n : std::min(b.min_seeds, n);
+    ++b.resampled_points;
+  }
+  if (pts.empty() || !(sxx > 0)) return b;
+  std::mt19937_64 rng(20261224);  // fixed: the same answer every time
+  FitOptions fast;
+  fast.sigma_interval = false;  // only F_s is needed of each refit
+  std::vector<double> Bs;
+  for (int r = 0; r < replicates; ++r) {
+    double sxy = 0;
+    bool ok = true;
+    for (std::size_t i = 0; i < pts.size() && ok; ++i) {
+      double y = pts[i].y;
+      if (data[i]) {
+        const ThresholdEstimate e =
+            estimate_threshold(resample_seeds(data[i]->trials, rng), data[i]->horizon, fast);
+        ok = e.has_estimate;
+        y = e.Fs * pts[i].state_point.L / (8.0 * pts[i].state_point.epsilon);
+      }
+      sxy += pts[i].x * y;
+    }
+    if (!ok) {
+      ++b.skipped;
+      continue;
+    }
+    Bs.push_back(sxy / sxx);
+  }
+  b.replicates = static_cast<int>(Bs.size());
+  if (Bs.empty()) return b;
+  std::sort(Bs.begin(), Bs.end());
+  const auto quantile = [&](double q) {
+    const double at = q * (Bs.size() - 1);
+    const std::size_t k = static_cast<std::size_t>(at);
+    return k + 1 < Bs.size() ? Bs[k] + (at - k) * (Bs[k + 1] - Bs[k]) : Bs[k];
+  };
+  b.B_low = quantile(0.025);
+  b.B_median = quantile(0.5);
+  b.B_high = quantile(0.975);
+  return b;
 }
 
 nlohmann::json collapse_point_json(const CollapsePoint& p) {
@@ -88,22 +152,33 @@ nlohmann::json collapse_point_json(const CollapsePoint& p) {
 }
 
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
-                   const std::string& wetsim, std::ostream& out) {
+                   const std::string& wetsim, std::ostream& out, int bootstrap) {
   auto store = open_existing(db);
-  std::vector<CollapsePoint> pts = collapse_points(*store, studies, wetsim, std::cerr);
+  std::map<std::pair<std::string, std::string>, PointModelData> models;
+  std::vector<CollapsePoint> pts =
+      collapse_points(*store, studies, wetsim, std::cerr, bootstrap > 0 ? &models : nullptr);
   if (pts.empty()) {
     out << "no state point with an F_s in " << fmt::format("{}", fmt::join(studies, ", ")) << "\n";
     return 1;
   }
   const LinearFit lin = fit_prefactor(pts);
   const FreeFit free = fit_free(pts);
+  const PrefactorBootstrap boot =
+      bootstrap > 0 ? bootstrap_prefactor(pts, models, bootstrap) : PrefactorBootstrap{};
+  const std::string boot_method = fmt::format(
+      "percentile bootstrap over each point's seeds ({} of {} points resampled, the threshold "
+      "model refitted; the others fixed), unweighted fit through the origin; it sees only the "
+      "seeds a point has (at least {} here), so with few it is narrower than the truth",
+      boot.resampled_points, pts.size(), boot.min_seeds);
 
   if (format == Format::kJson) {
     nlohmann::json j;
+    // One point: no scatter, no interval; null, never a bare 0 or NaN.
+    const auto bound = [&](double v) { return lin.n > 1 ? nlohmann::json(v) : nlohmann::json(); };
     j["fit_B"] = {{"B", lin.B},
-                  {"B_se", lin.B_se},
-                  {"B_low", lin.B_low},
-                  {"B_high", lin.B_high},
+                  {"B_se", lin.n > 1 ? nlohmann::json(lin.B_se) : nlohmann::json()},
+                  {"B_low", bound(lin.B_low)},
+                  {"B_high", bound(lin.B_high)},
                   {"interval", "95 %: B -+ t_{n-1} B_se"},
                   {"weighting", lin.weighting},
                   {"rms", lin.rms},
@@ -113,6 +188,18 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
                   {"paper_B", kPaperB}};
     if (lin.weighting == "intervals") j["fit_B"]["chi2_per_dof"] = lin.chi2_per_dof;
     if (!lin.note.empty()) j["fit_B"]["note"] = lin.note;
+    if (bootstrap > 0) {
+      j["fit_B_bootstrap"] = {{"replicates", boot.replicates},
+                              {"skipped", boot.skipped},
+                              {"resampled_points", boot.resampled_points},
+                              {"min_seeds", boot.min_seeds},
+                              {"method", boot_method}};
+      if (boot.replicates > 0) {
+        j["fit_B_bootstrap"]["B_low"] = boot.B_low;
+        j["fit_B_bootstrap"]["B_median"] = boot.B_median;
+        j["fit_B_bootstrap"]["B_high"] = boot.B_high;
+      }
+    }
     j["fit_free"] = {{"converged", free.converged},
                      {"B", free.B},
                      {"B_se", free.B_se},
@@ -165,13 +252,26 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
         p.fit, p.residual, p.source);
   }
   out << fmt::format(
-      "fit y = B x (phi_rcp = 0.84, alpha = 1/2): B = {:.4f} +- {:.4f}, 95 % [{:.4f}, {:.4f}], "
+      "fit y = B x (phi_rcp = 0.84, alpha = 1/2): B = {:.4f} +- {:.4f}, {}, "
       "over {} points, {}, rms residual {:.3f}; paper B = 0.45 +- 0.05\n",
-      lin.B, lin.B_se, lin.B_low, lin.B_high, lin.n,
+      lin.B, lin.B_se,
+      lin.n > 1 ? fmt::format("95 % [{:.4f}, {:.4f}]", lin.B_low, lin.B_high)
+                : std::string("no interval (one point)"),
+      lin.n,
       lin.weighting == "intervals"
           ? fmt::format("weighted by the points' intervals (chi^2/dof {:.2f})", lin.chi2_per_dof)
           : lin.note,
       lin.rms);
+  if (bootstrap > 0) {
+    out << (boot.replicates > 0
+                ? fmt::format("B by bootstrap ({} replicates, {} skipped): median {:.4f}, 95 % "
+                              "[{:.4f}, {:.4f}]; {}\n",
+                              boot.replicates, boot.skipped, boot.B_median, boot.B_low, boot.B_high,
+                              boot_method)
+                : fmt::format("B by bootstrap: no replicate gave every point an estimate ({} "
+                              "skipped)\n",
+                              boot.skipped));
+  }
   if (free.note.empty() || free.converged) {
     out << fmt::format(
         "fit with phi_rcp and alpha free: B = {:.4f} +- {:.4f}, phi_rcp = {:.4f} "

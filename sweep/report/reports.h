@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "report/collapse.h"
+#include "report/threshold_report.h"
 #include "report/verified_points.h"
 #include "run_store.h"
 
@@ -34,9 +35,16 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
 // the scaling variable of Eq. (15), and the two fits of collapse.h.
 // The state points with an F_s of the named studies, as collapse points (collapse.h).
 // Runs whose files fail verification are withheld and named on `err` (verified_points.h).
-std::vector<CollapsePoint> collapse_points(const wetstore::Store& store,
-                                           const std::vector<std::string>& studies,
-                                           const std::string& wetsim, std::ostream& err);
+// `models`, if given, receives each point's threshold-model data by (study, point_json).
+std::vector<CollapsePoint> collapse_points(
+    const wetstore::Store& store, const std::vector<std::string>& studies, const std::string& wetsim,
+    std::ostream& err,
+    std::map<std::pair<std::string, std::string>, PointModelData>* models = nullptr);
+// collapse.h's bootstrap of B over the points' seeds, `replicates` times (fixed RNG seed: the
+// same answer every time).
+PrefactorBootstrap bootstrap_prefactor(
+    const std::vector<CollapsePoint>& pts,
+    const std::map<std::pair<std::string, std::string>, PointModelData>& models, int replicates);
 // The same for one study whose points and threshold models are already at hand (plot).
 void add_collapse_points(const std::string& name, const ReportedPoints& reported,
                          const std::map<std::string, nlohmann::json>& models,
@@ -46,8 +54,9 @@ void add_collapse_points(const std::string& name, const ReportedPoints& reported
 nlohmann::json state_point_json(const wetstore::PointSummary& p);
 // One collapse point as JSON (collapse --json and the plot manifest).
 nlohmann::json collapse_point_json(const CollapsePoint& p);
+// bootstrap > 0: B by bootstrap_prefactor beside the fits.
 int print_collapse(const std::string& db, const std::vector<std::string>& studies, Format format,
-                   const std::string& wetsim, std::ostream& out);
+                   const std::string& wetsim, std::ostream& out, int bootstrap = 0);
 // `wetsweep plot STUDY... --out DIR`: writes DIR/manifest.json (state points, runs and their
 // folders, the collapse fit) and runs the figure script on it (studies/figures.py,
 // matplotlib), which writes every figure as PNG plus CSV and names each file.

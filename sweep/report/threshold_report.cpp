@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -123,24 +124,39 @@ std::map<std::string, std::vector<ThresholdTrial>> ramp_brackets(
   return out;
 }
 
+std::map<std::string, PointModelData> point_model_data(
+    const wetstore::Store& store, std::int64_t study_id,
+    const std::map<std::string, std::string>& withheld) {
+  std::map<std::string, PointModelData> out;
+  for (auto& [point, trials] : ramp_brackets(store, study_id, withheld_ids(withheld)))
+    out[point] = {std::move(trials), 1.0, true};
+  for (const auto& [point, p] : trials_by_point(store, study_id, withheld_ids(withheld))) {
+    if (p.done.empty()) continue;
+    double T_max = 0;
+    for (const ThresholdTrial& t : p.done) T_max = std::max(T_max, t.length);
+    out[point] = {p.done, T_max, false, p.running.size(), p.worker_seconds};
+  }
+  return out;
+}
+
 std::map<std::string, json> threshold_points(const wetstore::Store& store, std::int64_t study_id,
                                              const std::map<std::string, std::string>& withheld) {
   std::map<std::string, json> out;
-  for (const auto& [point, trials] : ramp_brackets(store, study_id, withheld_ids(withheld))) {
-    const ThresholdEstimate e = estimate_threshold(trials, 1);
-    json j = estimate_json(e);
-    j.erase("T");
-    j["source"] = "ramp brackets: each seed's F_s between the step it flowed at and the next";
-    j["converged_in_T"] = true;
-    j["by_T"] = json::array();
-    j["seed_brackets"] = brackets_json(e);
-    out[point] = j;
-  }
-  for (const auto& [point, p] : trials_by_point(store, study_id, withheld_ids(withheld))) {
-    if (p.done.empty()) continue;
-    json j = threshold_point_json(p.done);
-    j["running"] = p.running.size();
-    j["worker_seconds"] = p.worker_seconds;
+  for (const auto& [point, d] : point_model_data(store, study_id, withheld)) {
+    if (d.ramp) {
+      const ThresholdEstimate e = estimate_threshold(d.trials, d.horizon);
+      json j = estimate_json(e);
+      j.erase("T");
+      j["source"] = "ramp brackets: each seed's F_s between the step it flowed at and the next";
+      j["converged_in_T"] = true;
+      j["by_T"] = json::array();
+      j["seed_brackets"] = brackets_json(e);
+      out[point] = j;
+      continue;
+    }
+    json j = threshold_point_json(d.trials);
+    j["running"] = d.running;
+    j["worker_seconds"] = d.worker_seconds;
     out[point] = j;
   }
   return out;

@@ -15,6 +15,20 @@
 
 namespace wetsweep {
 
+// What a point's threshold model is fitted to: its trials and the horizon its estimate is
+// read at (T_max for protocol-I trials; 1 for ramp brackets, whose verdicts have no time).
+struct PointModelData {
+  std::vector<ThresholdTrial> trials;
+  double horizon = 0;
+  bool ramp = false;
+  std::size_t running = 0;    // protocol-I trials registered, not done yet
+  double worker_seconds = 0;  // of the done ones
+};
+// By point_json, withheld runs left out: ramp points first, trials of protocol-I points over them.
+std::map<std::string, PointModelData> point_model_data(
+    const wetstore::Store& store, std::int64_t study_id,
+    const std::map<std::string, std::string>& withheld);
+
 // By point_json; empty for a study without chains. Withheld runs are left out.
 std::map<std::string, nlohmann::json> threshold_points(
     const wetstore::Store& store, std::int64_t study_id,
