@@ -144,8 +144,9 @@ Reference straight_run(const std::string& dir) {
 }
 
 // Archive the study of `db`, restore it into a fresh store with its run folders elsewhere,
-// resume there and compare with the straight run.
-void move_resume_and_compare(const std::string& dir, const std::string& db, const Reference& ref) {
+// go on there (resume, or `launch` of the same study file) and compare with the straight run.
+void move_resume_and_compare(const std::string& dir, const std::string& db, const Reference& ref,
+                             bool by_launch = false) {
   const std::string archive = dir + "/moving.wsa";
   Outcome o = sh(sweep(db, "archive moving --out " + archive));
   ASSERT_EQ(o.rc, 0) << o.output;
@@ -153,8 +154,9 @@ void move_resume_and_compare(const std::string& dir, const std::string& db, cons
   const fs::path runs = dir + "/elsewhere/scratch/runs";
   o = sh(sweep(there, "--runs " + runs.string() + " restore " + archive));
   ASSERT_EQ(o.rc, 0) << o.output;
-  o = sh(sweep(there, "--jobs 2 resume"));
+  o = sh(sweep(there, by_launch ? "--jobs 2 launch " + dir + "/moving.json" : "--jobs 2 resume"));
   ASSERT_EQ(o.rc, 0) << o.output;
+  if (by_launch) EXPECT_NE(o.output.find("4 runs, 0 new"), std::string::npos) << o.output;
   const auto table = run_table(there, runs);
   EXPECT_EQ(table, ref.table);
   expect_same_run_files(ref.runs, runs, table);
@@ -162,7 +164,7 @@ void move_resume_and_compare(const std::string& dir, const std::string& db, cons
   EXPECT_EQ(o.rc, 0) << o.output;
 }
 
-TEST(ArchiveRestore, StudyStoppedBySigtermMovesAndResumesBitForBit) {
+TEST(ArchiveRestore, StudyStoppedBySigtermMovesAndGoesOnByLaunchBitForBit) {
   const std::string dir = fresh("sigterm");
   const Reference ref = straight_run(dir);
   const std::string db = dir + "/here/s.sqlite";
@@ -172,7 +174,7 @@ TEST(ArchiveRestore, StudyStoppedBySigtermMovesAndResumesBitForBit) {
   ASSERT_EQ(wait_exit(driver), 75);  // every worker checkpointed
   const Outcome st = sh(sweep(db, "status moving"));
   EXPECT_NE(st.output.find("interrupted"), std::string::npos) << st.output;
-  move_resume_and_compare(dir, db, ref);
+  move_resume_and_compare(dir, db, ref, /*by_launch=*/true);
 }
 
 TEST(ArchiveRestore, StudyWhoseDriverWasKilledMovesAndResumesBitForBit) {
