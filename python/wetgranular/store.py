@@ -71,7 +71,9 @@ class Store:
 
     def results(self, study):
         """One row per state point (results STUDY --json's points): phi, epsilon, L, the
-        F_s and F_f estimates with their intervals, Eq. (15)'s F_s."""
+        F_s and F_f estimates with their intervals, Eq. (15)'s F_s. Only a
+        threshold_model.statistical of True makes [threshold_model.F_s_low, F_s_high] a 95 %
+        interval; otherwise it is the hull of the seeds' brackets (threshold_model.note)."""
         answer = self._json("results", study, "--json")
         df = pd.json_normalize(answer.get("points", []))
         df.attrs["withheld"] = answer.get("withheld", [])
