@@ -5,7 +5,7 @@
 // identical runs skipped; an archive of an older store schema restores by the migrations; and
 // 1,000 fuzzed archives (flipped bits, truncation, lying manifests, paths with .. or absolute,
 // links) never crash restore, never write outside the target folders and never put a wrong
-// byte in a store.
+// byte in a store; a run that ended between the snapshot and the copy of its folder is booked.
 #include <archive.h>
 #include <archive_entry.h>
 #include <fcntl.h>
@@ -567,8 +567,60 @@ TEST(ArchiveRestore, ArchiveOfAnOlderStoreSchemaRestoresByTheMigrations) {
   const std::string there = dir + "/b/s.sqlite";
   const Outcome o = sh(sweep(there, "restore " + dir + "/old.wsa"));
   ASSERT_EQ(o.rc, 0) << o.output;
-  EXPECT_EQ(json::parse(sh(sweep(there, "results moving --json")).output)["points"],
-            json::parse(sh(sweep(db, "results moving --json")).output)["points"]);
+  EXPECT_EQ(run_table(there, dir + "/b"), run_table(db, dir + "/a"));
+  EXPECT_EQ(sh(sweep(there, "verify")).rc, 0);
+}
+
+// A run the snapshot saw running whose folder, read a moment later, held its result (it ended
+// between the two): it arrives booked as done with that result, not to be run again; one the
+// snapshot saw running without a result arrives interrupted, its attempt closed.
+TEST(ArchiveRestore, ARunThatEndedAfterTheSnapshotIsBookedAndOneStillRunningIsInterrupted) {
+  const std::string dir = fresh("endedmeanwhile");
+  const std::string db = dir + "/a/s.sqlite";
+  ASSERT_EQ(sh(sweep(db, "--jobs 2 launch " + write_study(dir, 10))).rc, 0);
+  ASSERT_EQ(sh(sweep(db, "archive moving --out " + dir + "/done.wsa")).rc, 0);
+  Entries e = read_entries(dir + "/done.wsa");
+  const std::string snap = dir + "/snap.sqlite";
+  std::ofstream(snap, std::ios::binary) << e.files.front().second;
+  // The snapshot as it would have been a moment before two of the runs were booked: one with
+  // its result in its folder, one (its files the same) whose result.json we leave out.
+  std::vector<std::string> ids;
+  for (const auto& [name, bytes] : e.files)
+    if (name.size() > 21 && name.compare(21, std::string::npos, "/result.json") == 0)
+      ids.push_back(name.substr(5, 16));
+  ASSERT_GE(ids.size(), 2u);
+  sqlite3* raw = nullptr;
+  ASSERT_EQ(sqlite3_open(snap.c_str(), &raw), SQLITE_OK);
+  for (const std::string& id : {ids[0], ids[1]}) {
+    const std::string sql =
+        "DELETE FROM results WHERE run_id = '" + id + "'; UPDATE runs SET state = 'running', pid = 4242 "
+        "WHERE run_id = '" + id + "'; UPDATE attempts SET ended_at = NULL, end_state = NULL "
+        "WHERE run_id = '" + id + "';";
+    ASSERT_EQ(sqlite3_exec(raw, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK);
+  }
+  sqlite3_close(raw);
+  e.files.front().second = read_file(snap);
+  std::erase_if(e.files, [&](const auto& f) { return f.first == "runs/" + ids[1] + "/result.json"; });
+  write_entries(dir + "/meanwhile.wsa", relisted(e));
+  const std::string there = dir + "/b/s.sqlite";
+  Outcome o = sh(sweep(there, "restore " + dir + "/meanwhile.wsa"));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("1 ended meanwhile and booked"), std::string::npos) << o.output;
+  const json before = json::parse(sh(sweep(there, "results moving --json")).output);
+  std::map<std::string, std::string> state;
+  for (const auto& r : before["runs"]) state[r["run_id"]] = r["state"];
+  EXPECT_EQ(state[ids[0]], "done");
+  EXPECT_EQ(state[ids[1]], "interrupted");
+  o = sh(sweep(there, "history " + ids[1].substr(0, 8) + " --json"));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const json hist = json::parse(o.output)["history"];
+  EXPECT_EQ(hist.back()["end_state"], "interrupted") << hist.dump();
+  EXPECT_NE(hist.back()["reason"].get<std::string>().find("archived while running"), std::string::npos);
+  // resume runs the interrupted one again (afresh, as its folder has no checkpoint to go on
+  // from), and every result equals the original store's.
+  o = sh(sweep(there, "--jobs 2 resume"));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_EQ(run_table(there, dir + "/b"), run_table(db, dir + "/a"));
   EXPECT_EQ(sh(sweep(there, "verify")).rc, 0);
 }
 
