@@ -135,11 +135,14 @@ class ArchiveBuilder {
     if (fd_ >= 0) ::close(fd_);
     if (!done_) fs::remove(tmp_, ec);
     fs::remove_all(stage_, ec);
+    if (!scratch_.empty()) fs::remove_all(scratch_, ec);
   }
 
   void build(wetstore::Store& source, std::ostream& out) {
     fs::create_directories(stage_);
-    const fs::path snapshot = stage_ / kArchiveStoreEntry;
+    scratch_ = store_scratch(source.path(), "archive");
+    fs::create_directories(scratch_);
+    const fs::path snapshot = scratch_ / kArchiveStoreEntry;
     source.snapshot_studies(o_.studies, snapshot.string());
     fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd_ < 0) throw ArchiveError(fmt::format("{}: cannot create: {}", tmp_.string(), std::strerror(errno)));
@@ -272,6 +275,7 @@ class ArchiveBuilder {
 
   const ArchiveOptions& o_;
   fs::path final_, tmp_, stage_;
+  fs::path scratch_;  // beside the source store: the snapshot (store_scratch)
   int fd_ = -1;
   bool done_ = false;
   Manifest manifest_;

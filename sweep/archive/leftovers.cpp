@@ -2,6 +2,8 @@
 
 #include <signal.h>
 
+#include <unistd.h>
+
 #include <cerrno>
 
 namespace wetsweep {
@@ -19,6 +21,13 @@ void remove_dead_leftovers(const std::filesystem::path& dir, const std::vector<s
       std::filesystem::remove_all(e.path(), gone);
     }
   }
+}
+
+std::filesystem::path store_scratch(const std::filesystem::path& db, const std::string& what) {
+  const std::filesystem::path store = std::filesystem::absolute(db);
+  const std::string prefix = "." + store.filename().string() + "." + what + ".";
+  remove_dead_leftovers(store.parent_path(), {prefix});
+  return store.parent_path() / (prefix + std::to_string(::getpid()));
 }
 
 }  // namespace wetsweep

@@ -12,4 +12,10 @@ namespace wetsweep {
 // Removes every entry of `dir` named P + PID for a P of `prefixes` whose PID is no live process.
 void remove_dead_leftovers(const std::filesystem::path& dir, const std::vector<std::string>& prefixes);
 
+// A scratch folder for this process beside the store `db`, ".<db name>.<what>.PID": where an
+// archive or a restore keeps its SQLite snapshot. Beside the store because the store is on a
+// local disk (Store::open refuses a network file system), where the archive file or the run
+// folders (home, shared scratch) may not be; leftovers of dead processes removed first.
+std::filesystem::path store_scratch(const std::filesystem::path& db, const std::string& what);
+
 }  // namespace wetsweep

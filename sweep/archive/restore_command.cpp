@@ -152,18 +152,19 @@ fs::path runs_root(const wetstore::Store& store, const std::string& given) {
 }
 
 struct Placement {
-  // What this restore created, removed again if it fails.
-  fs::path staging;
+  // What this restore created, removed again if it fails; the scratch folder (the snapshot,
+  // beside the store) always.
+  fs::path staging, scratch;
   std::vector<fs::path> placed;
   std::vector<fs::path> created_store_files;
   bool committed = false;
   ~Placement() {
+    std::error_code ec;
+    if (!scratch.empty()) fs::remove_all(scratch, ec);
     if (committed) {
-      std::error_code ec;
       fs::remove_all(staging, ec);
       return;
     }
-    std::error_code ec;
     for (const fs::path& p : placed) fs::remove_all(p, ec);
     fs::remove_all(staging, ec);
     for (const fs::path& p : created_store_files) fs::remove(p, ec);
@@ -202,6 +203,8 @@ int restore_archive(const RestoreOptions& o, std::ostream& out) {
   fs::remove_all(place.staging);
   fs::create_directories(place.staging);
 
+  place.scratch = store_scratch(db, "restore");
+  fs::create_directories(place.scratch);
   // Step 3's streaming, checked again entry by entry against the verified manifest (the file
   // may have changed since step 1).
   std::map<std::string, std::map<std::string, std::string>> run_files;  // run -> file -> sha256
@@ -220,7 +223,7 @@ int restore_archive(const RestoreOptions& o, std::ostream& out) {
       const ManifestEntry& want = manifest.entries[i++];
       fs::path target;
       if (name->kind == EntryName::Kind::kStore) {
-        target = place.staging / kArchiveStoreEntry;
+        target = place.scratch / kArchiveStoreEntry;
       } else {
         const fs::path dir = place.staging / name->run_id;
         fs::create_directories(dir);
@@ -236,7 +239,7 @@ int restore_archive(const RestoreOptions& o, std::ostream& out) {
     if (i != manifest.entries.size())
       throw ArchiveError(fmt::format("{}: changed since it was verified", o.archive));
   }
-  const fs::path snapshot = place.staging / kArchiveStoreEntry;
+  const fs::path snapshot = place.scratch / kArchiveStoreEntry;
   {
     // An older schema is migrated here. Every run folder in the archive must be a run of its
     // store: files of no run would land in the runs folder with nothing to account for them.
