@@ -25,7 +25,9 @@ void remove_dead_leftovers(const std::filesystem::path& dir, const std::vector<s
 
 std::filesystem::path store_scratch(const std::filesystem::path& db, const std::string& what) {
   const std::filesystem::path store = std::filesystem::absolute(db);
-  const std::string prefix = "." + store.filename().string() + "." + what + ".";
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on the chain of operator+.
+  std::string prefix = ".";
+  prefix.append(store.filename().string()).append(".").append(what).append(".");
   remove_dead_leftovers(store.parent_path(), {prefix});
   return store.parent_path() / (prefix + std::to_string(::getpid()));
 }
