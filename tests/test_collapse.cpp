@@ -7,6 +7,7 @@
 
 #include "report/collapse.h"
 #include "report/eq15.h"
+#include "report/hysteresis.h"
 #include "report/reports.h"
 
 namespace wetsweep {
@@ -163,6 +164,46 @@ TEST(Collapse, AMeanOverRunsHasItsStudentTInterval) {
   EXPECT_FALSE(one.contains("Ff_low"));
   EXPECT_FALSE(one.contains("Fs_mean_low"));
   EXPECT_FALSE(one.contains("mean_interval"));
+}
+
+// The hysteresis width of a point: each run's own F_f - F_s (the same packing), their mean
+// with Student's t interval over n - 1 degrees of freedom; withheld runs and runs without both
+// forces left out; one run, a width and no interval.
+TEST(Hysteresis, EachRunsOwnWidthThenTheMeanWithItsTInterval) {
+  std::vector<wetstore::RunRecord> runs;
+  std::map<std::string, wetstore::RunResult> results;
+  const auto add = [&](const std::string& id, const std::string& point, double Fs, double Ff) {
+    wetstore::RunRecord r;
+    r.run_id = id;
+    r.point_json = point;
+    r.state = wetstore::RunState::kDone;
+    runs.push_back(r);
+    wetstore::RunResult res;
+    res.run_id = id;
+    if (Fs > 0) res.F_s = wetstore::CriticalValue{Fs, Fs, Fs};
+    if (Ff > 0) res.F_f = wetstore::CriticalValue{Ff, Ff, Ff};
+    results[id] = res;
+  };
+  add("a", "P", 0.010, 0.020);
+  add("b", "P", 0.011, 0.022);
+  add("c", "P", 0.012, 0.021);
+  add("d", "P", 0.013, 0.0);    // no F_f: left out
+  add("e", "P", 0.001, 0.100);  // withheld: left out
+  add("f", "Q", 0.010, 0.030);  // one run
+  const auto h = hysteresis_points(runs, results, {{"e", "its files fail verification"}});
+  ASSERT_EQ(h.size(), 2u);
+  const nlohmann::json& p = h.at("P");
+  EXPECT_EQ(p["n"], 3);
+  EXPECT_NEAR(p["width"].get<double>(), 0.010, 1e-15);
+  const double se = 0.001 / std::sqrt(3.0);  // widths 0.010, 0.011, 0.009: sample sd 0.001
+  EXPECT_NEAR(p["se"].get<double>(), se, 1e-15);
+  EXPECT_NEAR(p["low"].get<double>(), 0.010 - 4.302653 * se, 1e-9);
+  EXPECT_NEAR(p["high"].get<double>(), 0.010 + 4.302653 * se, 1e-9);
+  const nlohmann::json& q = h.at("Q");
+  EXPECT_EQ(q["n"], 1);
+  EXPECT_NEAR(q["width"].get<double>(), 0.020, 1e-15);
+  EXPECT_TRUE(q["low"].is_null());
+  EXPECT_EQ(q["interval"], "none: one run");
 }
 
 }  // namespace

@@ -162,6 +162,30 @@ static void print_fixed_force_table(const ResultsView& v, std::ostream& out) {
   }
 }
 
+namespace {
+
+// F_f - F_s per point, where its runs measure both (their "hysteresis" member).
+void print_hysteresis_table(const ResultsView& v, std::ostream& out) {
+  bool header = false;
+  for (const auto& p : v.points_json) {
+    if (!p.contains("hysteresis")) continue;
+    const auto& h = p["hysteresis"];
+    if (!header) {
+      out << "hysteresis F_f - F_s per point (each run's own difference; 95 % interval by "
+             "Student's t over the runs)\n";
+      header = true;
+    }
+    out << fmt::format("  phi {:g} eps {:g} L {:g}: {:.5g} {} over {} run(s)\n", p["phi"].get<double>(),
+                       p["epsilon"].get<double>(), p["L"].get<double>(), h["width"].get<double>(),
+                       h["low"].is_number() ? fmt::format("[{:.5g}, {:.5g}]", h["low"].get<double>(),
+                                                          h["high"].get<double>())
+                                            : "(" + h["interval"].get<std::string>() + ")",
+                       h["n"].get<int>());
+  }
+}
+
+}  // namespace
+
 void print_results_table(const ResultsView& v, std::ostream& out) {
   print_withheld(v.study, v.withheld, out);
   // A study of fixed forces measures no critical force: its table is the outcomes'.
@@ -170,6 +194,7 @@ void print_results_table(const ResultsView& v, std::ostream& out) {
   if (critical || v.fixed_force.empty()) print_points_table(v, out);
   if (!v.fixed_force.empty()) print_fixed_force_table(v, out);
   print_threshold_table(v.threshold, out);
+  print_hysteresis_table(v, out);
   if (!v.chains_json.empty()) print_chains_table(v, out);
   print_runs_table(v, out);
 }

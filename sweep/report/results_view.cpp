@@ -8,6 +8,7 @@
 
 #include <map>
 
+#include "report/hysteresis.h"
 #include "report/reports.h"
 #include "report/threshold_report.h"
 
@@ -119,6 +120,7 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
   v.fixed_force = fixed_force_points(v.rows, trials);
   std::map<std::string, double> wall_of_point;  // what each point cost, in worker seconds
   for (const auto& r : runs) wall_of_point[r.point_json] += r.wall_seconds;
+  const auto hysteresis = hysteresis_points(runs, results, v.withheld);
   v.points_json = json::array();
   for (const auto& p : v.points) {
     json j = state_point_json(p);
@@ -128,6 +130,9 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
     }
     if (const auto f = v.fixed_force.find(p.point_json); f != v.fixed_force.end()) {
       j["fixed_force"] = f->second;
+    }
+    if (const auto h = hysteresis.find(p.point_json); h != hysteresis.end()) {
+      j["hysteresis"] = h->second;
     }
     v.points_json.push_back(j);
   }
