@@ -334,9 +334,20 @@ TEST(ArchiveRestore, ConflictsAreRefusedByNameAndIdenticalRunsSkipped) {
   EXPECT_NE(o.output.find("0 runs added"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("4 already there"), std::string::npos) << o.output;
   EXPECT_EQ(store_content(there), before);
-  // A run folder of the target with other bytes: refused, naming the run and the file.
+  // A run folder the target lost (a scratch purge): the archive puts it back, the rows as
+  // they were, and the store verifies again.
   const json runs = json::parse(sh(sweep(there, "results moving --json")).output)["runs"];
   const std::string id = runs[0]["run_id"];
+  const std::string kept = read_file(dir + "/b/" + id + "/result.json");
+  fs::remove_all(dir + "/b/" + id);
+  EXPECT_NE(sh(sweep(there, "verify")).rc, 0);
+  o = sh(sweep(there, "restore " + archive));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("1 of them had lost their folder: put back"), std::string::npos) << o.output;
+  EXPECT_EQ(read_file(dir + "/b/" + id + "/result.json"), kept);
+  EXPECT_EQ(store_content(there), before);
+  EXPECT_EQ(sh(sweep(there, "verify")).rc, 0);
+  // A run folder of the target with other bytes: refused, naming the run and the file.
   { std::ofstream(dir + "/b/" + id + "/worker.log", std::ios::app) << "edited\n"; }
   o = sh(sweep(there, "restore " + archive));
   EXPECT_EQ(o.rc, 2) << o.output;

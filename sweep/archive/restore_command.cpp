@@ -257,13 +257,15 @@ int restore_archive(const RestoreOptions& o, std::ostream& out) {
   const std::vector<std::string> known = store->snapshot_runs_known(snapshot.string());
   const std::set<std::string> known_set(known.begin(), known.end());
   std::vector<std::string> to_place;
+  int refilled = 0;  // runs the target holds whose folder was gone
   for (const auto& [run, files] : run_files) {
     const fs::path there = root / run;
+    // No folder: placed. For a run the target store holds already, import_problems has
+    // checked that its rows are the archive's (same state, same result), so its files are the
+    // ones that belong there: the folder a scratch purge took comes back.
     if (!fs::exists(there)) {
-      if (known_set.contains(run))
-        problems.push_back(fmt::format("run {}: in the target store without its folder {}", run, there.string()));
-      else
-        to_place.push_back(run);
+      if (known_set.contains(run)) ++refilled;
+      to_place.push_back(run);
       continue;
     }
     for (const auto& [file, sha] : files) {
@@ -318,11 +320,12 @@ int restore_archive(const RestoreOptions& o, std::ostream& out) {
 
   out << fmt::format(
       "wetsweep: restored {} from {} (made {} on {}) into {}: {} new, {} merged; {} runs added "
-      "({} to resume{}), {} already there; run folders in {}\n",
+      "({} to resume{}), {} already there{}; run folders in {}\n",
       fmt::join(manifest.studies, ", "), o.archive, manifest.created_at, manifest.host, db.string(),
       summary.studies_added, static_cast<int>(summary.studies.size()) - summary.studies_added,
       summary.runs_added.size(), summary.runs_interrupted.size() - ingested,
       ingested > 0 ? fmt::format(", {} ended meanwhile and booked", ingested) : "", summary.runs_skipped,
+      refilled > 0 ? fmt::format(" ({} of them had lost their folder: put back)", refilled) : "",
       root.string());
   return 0;
 }
