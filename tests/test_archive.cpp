@@ -249,6 +249,28 @@ TEST(ArchiveRestore, KillMinusNineDuringArchiveLeavesNoFileUnderTheFinalName) {
   EXPECT_EQ(left, std::vector<std::string>{"moving.wsa"});
 }
 
+// Every run folder is verified against the store before it goes in: a done run whose
+// result.json is no longer the one the store ingested stops the archive, named, and no file
+// appears under the final name.
+TEST(ArchiveRestore, ARunFolderThatDoesNotVerifyIsNamedAndNothingIsArchived) {
+  const std::string dir = fresh("damaged");
+  const std::string db = dir + "/here/s.sqlite";
+  ASSERT_EQ(sh(sweep(db, "--jobs 2 launch " + write_study(dir, 10))).rc, 0);
+  const json runs = json::parse(sh(sweep(db, "results moving --json")).output)["runs"];
+  const std::string id = runs[1]["run_id"];
+  const fs::path result = fs::path(dir) / "here" / id / "result.json";
+  std::string text = read_file(result);
+  const auto at = text.find("\"n_disks\": ");
+  ASSERT_NE(at, std::string::npos) << text;
+  text[at + 12] = text[at + 12] == '9' ? '8' : '9';  // still JSON, another number
+  std::ofstream(result, std::ios::binary) << text;
+  const Outcome o = sh(sweep(db, "archive moving --out " + dir + "/moving.wsa"));
+  EXPECT_EQ(o.rc, 4) << o.output;
+  EXPECT_NE(o.output.find("run " + id + ": its folder does not verify"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("result.json"), std::string::npos) << o.output;
+  EXPECT_FALSE(fs::exists(dir + "/moving.wsa"));
+}
+
 // What a store holds, as the commands show it: its studies and each study's runs and results.
 std::string store_content(const std::string& db) {
   std::string all = sh(sweep(db, "studies --json")).output;
