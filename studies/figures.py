@@ -537,18 +537,29 @@ def fig6_fs_against_T(study, pts, out):
         est = [e for e in p["threshold_model"]["by_T"] if e.get("F_s") is not None]
         Ts = [e["T"] for e in est]
         ys = [e["F_s"] * s for e in est]
-        lo = [0 if e.get("F_s_low") is None else (e["F_s"] - e["F_s_low"]) * s for e in est]
-        hi = [0 if e.get("F_s_high") is None else (e["F_s_high"] - e["F_s"]) * s for e in est]
-        ax.errorbar(Ts, ys, yerr=[lo, hi], fmt="o-", ms=4, capsize=3,
-                    label=fields_text(p, ("phi", "epsilon", "L")))
+        stat = [e.get("statistical", True) for e in est]
+        lo = [0 if e.get("F_s_low") is None or not ok else (e["F_s"] - e["F_s_low"]) * s
+              for e, ok in zip(est, stat)]
+        hi = [0 if e.get("F_s_high") is None or not ok else (e["F_s_high"] - e["F_s"]) * s
+              for e, ok in zip(est, stat)]
+        drawn = ax.errorbar(Ts, ys, yerr=[lo, hi], fmt="o-", ms=4, capsize=3,
+                            label=fields_text(p, ("phi", "epsilon", "L")))
+        # A T whose estimate fell back: an open marker and the seeds' bracket hull dotted, no
+        # 95 % bar.
+        for e in (e for e, ok in zip(est, stat) if not ok):
+            colour = drawn[0].get_color()
+            ax.plot([e["T"]], [e["F_s"] * s], "o", ms=6, mfc="white", color=colour, zorder=3)
+            if e.get("F_s_low") is not None and e.get("F_s_high") is not None:
+                ax.plot([e["T"]] * 2, [e["F_s_low"] * s, e["F_s_high"] * s], ls=":", color=colour)
         for e in est:
             rows.append([p["phi"], p["epsilon"], p["L"], e["T"], e["seeds"], e["trials"],
-                         e["F_s"] * s, scaled(e.get("F_s_low"), s), scaled(e.get("F_s_high"), s)])
+                         e["F_s"] * s, scaled(e.get("F_s_low"), s), scaled(e.get("F_s_high"), s),
+                         "95 %" if e.get("statistical", True) else "hull (no interval)"])
     write_csv(base + ".csv", ["phi", "epsilon", "L", "T", "seeds", "trials", "Fs_L_over_8eps",
-                              "low", "high"], rows)
+                              "low", "high", "interval"], rows)
     ax.set_xscale("log")
     ax.set_xlabel(axis_label("T"))
-    ax.set_ylabel(axis_label("Fs_T_scaled") + ", 95 % interval")
+    ax.set_ylabel(axis_label("Fs_T_scaled") + ", 95 % interval\n(open, dotted: bracket hull, none)")
     ax.set_title(study["name"])
     ax.legend(loc="best")
     save(fig, base)
