@@ -835,8 +835,10 @@ def fig9_collapse(manifest, out):
     ax.plot(xs, [B_PAPER * x for x in xs], "k--", lw=1.2)
     handles.append((Line2D([], [], color="k", ls="--"), rf"Eq. (15), paper $B$ = {B_PAPER}"))
     if any(not p.get("statistical", True) for p in pts):
+        # Left out of a fit weighted by the intervals; in an unweighted one, every point counts.
+        left_out = "; not in the fit" if fb.get("weighting") == "intervals" else ""
         handles.append((Line2D([], [], color="0.3", ls=":"),
-                        "dotted: seeds' bracket hull, no\nstatistical interval; not in the fit"))
+                        "dotted: seeds' bracket hull, no\nstatistical interval" + left_out))
     if len(studies) > 1:  # one study, one eps: nothing for a legend entry to tell apart
         handles += [(Line2D([], [], color=colour[s], marker="s", ls="none"), s) for s in studies]
     if len(epss) > 1:
