@@ -54,12 +54,30 @@ INSERT INTO snap.bisection_trials SELECT * FROM main.bisection_trials
   WHERE study_id IN (SELECT id FROM temp.move_studies);
 )sql";
 
-void detach_quietly(Db& db, const char* name) noexcept {
-  try {
-    db.exec(fmt::format("DETACH DATABASE {}", name));
-  } catch (...) {
+// Another database attached to the store's connection for the life of this object (as `snap`
+// or `src`); at the end, whatever happened, the temporary tables of this file dropped and the
+// database detached. Outside a transaction both ways: SQLite attaches and detaches only there.
+class Attached {
+ public:
+  Attached(Db& db, const std::string& path, const char* name) : db_(db), name_(name) {
+    Statement(db_, fmt::format("ATTACH DATABASE ?1 AS {}", name_)).bind(1, path).run();
   }
-}
+  ~Attached() {
+    try {
+      db_.exec(
+          "DROP TABLE IF EXISTS temp.move_runs; DROP TABLE IF EXISTS temp.move_studies; "
+          "DROP TABLE IF EXISTS temp.import_runs; DROP TABLE IF EXISTS temp.import_map;");
+      db_.exec(fmt::format("DETACH DATABASE {}", name_));
+    } catch (...) {  // a cleanup: the connection closes with the store at the latest
+    }
+  }
+  Attached(const Attached&) = delete;
+  Attached& operator=(const Attached&) = delete;
+
+ private:
+  Db& db_;
+  const char* name_;
+};
 
 // The snapshot's studies against this store's: same name, same definition (merged) or
 // another definition (a conflict); each in temp.import_map with its id here (NULL: new).
@@ -80,8 +98,8 @@ std::vector<std::string> problems_attached(Db& db) {
   map_studies(db);
   Statement studies(db, "SELECT name FROM temp.import_map WHERE differs ORDER BY name");
   while (studies.step())
-    problems.push_back(fmt::format(
-        "study '{}' is in the target store with another definition", studies.column_text(0)));
+    problems.push_back(fmt::format("study '{}' is in the target store with another definition",
+                                   studies.column_text(0)));
   // A run both have must be the same run, as far as the store tells: same state and, if
   // done, the same result.json (the files are compared by the caller).
   Statement runs(db, R"sql(
@@ -123,8 +141,8 @@ void Store::snapshot_studies(const std::vector<std::string>& names, const std::s
   // order, so that rows copy with SELECT *.
   Store::open(path);
   Db& db = impl_->db;
-  Statement(db, "ATTACH DATABASE ?1 AS snap").bind(1, path).run();
-  try {
+  {
+    const Attached snap(db, path, "snap");
     db.exec("BEGIN");  // deferred: a read snapshot of main from its first read on
     try {
       db.exec("CREATE TEMP TABLE move_studies(id INTEGER PRIMARY KEY)");
@@ -132,51 +150,28 @@ void Store::snapshot_studies(const std::vector<std::string>& names, const std::s
         Statement(db, "INSERT INTO temp.move_studies VALUES (?1)").bind(1, id).run();
       db.exec(kMoveRuns);
       db.exec(kCopyRows);
-      db.exec("DROP TABLE temp.move_runs; DROP TABLE temp.move_studies;");
       db.exec("COMMIT");
     } catch (...) {
       db.rollback_quietly();
-      db.exec("DROP TABLE IF EXISTS temp.move_runs; DROP TABLE IF EXISTS temp.move_studies;");
       throw;
     }
-  } catch (...) {
-    detach_quietly(db, "snap");
-    throw;
   }
-  detach_quietly(db, "snap");
   // One self-contained file: the copy's WAL folded in and the journal mode a plain file's.
   Db snap(path);
   snap.exec("PRAGMA journal_mode = DELETE");
 }
 
 std::vector<std::string> Store::import_problems(const std::string& snapshot) const {
-  std::vector<std::string> problems;
-  Db& db = impl_->db;
-  Statement(db, "ATTACH DATABASE ?1 AS src").bind(1, snapshot).run();
-  try {
-    problems = problems_attached(db);
-  } catch (...) {
-    db.exec("DROP TABLE IF EXISTS temp.import_map");
-    detach_quietly(db, "src");
-    throw;
-  }
-  db.exec("DROP TABLE IF EXISTS temp.import_map");
-  detach_quietly(db, "src");
-  return problems;
+  const Attached src(impl_->db, snapshot, "src");
+  return problems_attached(impl_->db);
 }
 
 std::vector<std::string> Store::snapshot_runs_known(const std::string& snapshot) const {
   std::vector<std::string> known;
-  Db& db = impl_->db;
-  Statement(db, "ATTACH DATABASE ?1 AS src").bind(1, snapshot).run();
-  try {
-    Statement st(db, "SELECT run_id FROM src.runs WHERE run_id IN (SELECT run_id FROM main.runs)");
-    while (st.step()) known.push_back(st.column_text(0));
-  } catch (...) {
-    detach_quietly(db, "src");
-    throw;
-  }
-  detach_quietly(db, "src");
+  const Attached src(impl_->db, snapshot, "src");
+  Statement st(impl_->db,
+               "SELECT run_id FROM src.runs WHERE run_id IN (SELECT run_id FROM main.runs)");
+  while (st.step()) known.push_back(st.column_text(0));
   return known;
 }
 
@@ -185,36 +180,35 @@ Store::ImportSummary Store::import_studies(const std::string& snapshot, const st
                                            const std::function<void(const ImportSummary&)>& then) {
   ImportSummary summary;
   Db& db = impl_->db;
-  Statement(db, "ATTACH DATABASE ?1 AS src").bind(1, snapshot).run();
-  try {
-    transaction([&] {
-      const std::vector<std::string> problems = problems_attached(db);
-      if (!problems.empty()) throw StoreError(fmt::format("{}: {}", path_, problems.front()));
-      if (runs_folder) set_runs_folder(*runs_folder);  // before the runs: an empty store's choice
-      const double now = unix_now();
-      // New studies get an id here; merged ones keep theirs.
-      Statement(db, R"sql(
+  const Attached src(db, snapshot, "src");
+  transaction([&] {
+    const std::vector<std::string> problems = problems_attached(db);
+    if (!problems.empty()) throw StoreError(fmt::format("{}: {}", path_, problems.front()));
+    if (runs_folder) set_runs_folder(*runs_folder);  // before the runs: an empty store's choice
+    const double now = unix_now();
+    // New studies get an id here; merged ones keep theirs.
+    Statement(db, R"sql(
 INSERT INTO main.studies (name, definition, created_at, updated_at, backend, backend_options)
 SELECT s.name, s.definition, s.created_at, ?1, s.backend, s.backend_options
 FROM src.studies s JOIN temp.import_map m ON m.src_id = s.id WHERE m.dst_id IS NULL)sql")
-          .bind(1, now)
-          .run();
-      summary.studies_added = static_cast<int>(db.changes());
-      db.exec(R"sql(
+        .bind(1, now)
+        .run();
+    summary.studies_added = static_cast<int>(db.changes());
+    db.exec(R"sql(
 UPDATE temp.import_map SET dst_id = (SELECT id FROM main.studies WHERE name = import_map.name)
 WHERE dst_id IS NULL;
 CREATE TEMP TABLE import_runs AS
   SELECT run_id, state FROM src.runs WHERE run_id NOT IN (SELECT run_id FROM main.runs);
 )sql");
-      {
-        Statement st(db, "SELECT count(*) FROM src.runs");
-        st.step();
-        summary.runs_skipped = static_cast<int>(st.column_int64(0));
-      }
-      // A run that was running where the archive was made runs nowhere here: it comes in as
-      // interrupted (its checkpoint travelled with it), its worker's pid and job dropped,
-      // its open attempt closed with the reason.
-      db.exec(R"sql(
+    {
+      Statement st(db, "SELECT count(*) FROM src.runs");
+      st.step();
+      summary.runs_skipped = static_cast<int>(st.column_int64(0));
+    }
+    // A run that was running where the archive was made runs nowhere here: it comes in as
+    // interrupted (its checkpoint travelled with it), its worker's pid and job dropped,
+    // its open attempt closed with the reason.
+    db.exec(R"sql(
 INSERT INTO main.runs SELECT * FROM src.runs WHERE run_id IN (SELECT run_id FROM temp.import_runs);
 UPDATE main.runs SET state = 'interrupted', pid = NULL, job = NULL
   WHERE run_id IN (SELECT run_id FROM temp.import_runs WHERE state = 'running');
@@ -237,30 +231,24 @@ INSERT OR IGNORE INTO main.bisection_trials
   SELECT m.dst_id, t.chain, t.run_id, t.F_e, t.round, t.extension
   FROM src.bisection_trials t JOIN temp.import_map m ON m.src_id = t.study_id;
 )sql");
-      Statement(db, R"sql(
+    Statement(db, R"sql(
 UPDATE main.attempts SET ended_at = ?1, end_state = 'interrupted', reason = ?2
 WHERE ended_at IS NULL
   AND run_id IN (SELECT run_id FROM temp.import_runs WHERE state = 'running'))sql")
-          .bind_all(now, note)
-          .run();
-      Statement added(db, "SELECT run_id, state FROM temp.import_runs ORDER BY run_id");
-      while (added.step()) {
-        summary.runs_added.push_back(added.column_text(0));
-        if (added.column_text(1) == "running") summary.runs_interrupted.push_back(added.column_text(0));
-      }
-      summary.runs_skipped -= static_cast<int>(summary.runs_added.size());
-      Statement mapped(db, "SELECT dst_id FROM temp.import_map ORDER BY dst_id");
-      while (mapped.step()) summary.studies.push_back(mapped.column_int64(0));
-      db.exec("DROP TABLE temp.import_runs; DROP TABLE temp.import_map;");
-      for (std::int64_t study : summary.studies) refresh_points(study);
-      if (then) then(summary);
-    });
-  } catch (...) {
-    db.exec("DROP TABLE IF EXISTS temp.import_runs; DROP TABLE IF EXISTS temp.import_map;");
-    detach_quietly(db, "src");
-    throw;
-  }
-  detach_quietly(db, "src");
+        .bind_all(now, note)
+        .run();
+    Statement added(db, "SELECT run_id, state FROM temp.import_runs ORDER BY run_id");
+    while (added.step()) {
+      summary.runs_added.push_back(added.column_text(0));
+      if (added.column_text(1) == "running")
+        summary.runs_interrupted.push_back(added.column_text(0));
+    }
+    summary.runs_skipped -= static_cast<int>(summary.runs_added.size());
+    Statement mapped(db, "SELECT dst_id FROM temp.import_map ORDER BY dst_id");
+    while (mapped.step()) summary.studies.push_back(mapped.column_int64(0));
+    for (std::int64_t study : summary.studies) refresh_points(study);
+    if (then) then(summary);
+  });
   return summary;
 }
 
