@@ -187,11 +187,7 @@ class ArchiveBuilder {
     fs::rename(tmp_, final_, ec);
     if (ec) throw ArchiveError(fmt::format("{}: cannot rename to {}: {}", tmp_.string(), final_.string(), ec.message()));
     done_ = true;
-    const int dir = ::open(final_.parent_path().c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-    if (dir >= 0) {
-      ::fsync(dir);
-      ::close(dir);
-    }
+    sync_folder(final_.parent_path());
     const auto size = fs::file_size(final_);
     out << fmt::format(
         "wetsweep: archived {} ({} runs with files, {} of them unfinished; {} files, {:.1f} MB "

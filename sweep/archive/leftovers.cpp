@@ -1,5 +1,6 @@
 #include "archive/leftovers.h"
 
+#include <fcntl.h>
 #include <signal.h>
 
 #include <unistd.h>
@@ -30,6 +31,14 @@ std::filesystem::path store_scratch(const std::filesystem::path& db, const std::
   prefix.append(store.filename().string()).append(".").append(what).append(".");
   remove_dead_leftovers(store.parent_path(), {prefix});
   return store.parent_path() / (prefix + std::to_string(::getpid()));
+}
+
+void sync_folder(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
 }
 
 }  // namespace wetsweep

@@ -171,14 +171,6 @@ struct Placement {
   }
 };
 
-void sync_dir(const fs::path& dir) {
-  const int fd = ::open(dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
-  }
-}
-
 }  // namespace
 
 int restore_archive(const RestoreOptions& o, std::ostream& out) {
@@ -292,7 +284,7 @@ int restore_archive(const RestoreOptions& o, std::ostream& out) {
                                      ec.message()));
     place.placed.push_back(root / run);
   }
-  sync_dir(root);
+  sync_folder(root);
 
   wetstore::Store::ImportSummary summary;
   int ingested = 0;
