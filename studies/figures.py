@@ -480,10 +480,16 @@ def fs_with_interval(p):
 
 
 def ff_with_interval(p):
-    """F_f of a point (mean over runs) with its 95 % interval, mean -+ t_{n-1} se, where the runs
-    give one (two ramps: t = 12.7)."""
+    """F_f of a point with its 95 % interval: the threshold model's over the ramps' F_f
+    brackets (one packing's branches one seed) where it has one, its bracket hull (kind
+    "hull": drawn dotted, not a 95 % interval) where it falls back, else the mean over runs
+    with mean -+ t_{n-1} se (a store of before)."""
     if not p.get("n_Ff"):
         return None
+    m = p.get("fluidization_model") or {}
+    if m.get("F_f") is not None:
+        kind = "model" if m.get("statistical", False) else "hull"
+        return m["F_f"], m.get("F_f_low"), m.get("F_f_high"), kind
     if p.get("Ff_low") is not None:
         return p["Ff_mean"], p["Ff_low"], p["Ff_high"], "mean"
     return p["Ff_mean"], p["Ff_mean"], p["Ff_mean"], "none"
@@ -518,7 +524,7 @@ def interval_handles(any_ff):
     h = [(Line2D([], [], color="0.2", marker=FS_MARK, ls="none"), r"$F_s$, 95 % interval")]
     if any_ff:
         h.append((Line2D([], [], color="0.2", marker=FF_MARK, ms=9, ls="none"),
-                  r"$F_f$, mean $\mp$ $t_{n-1}$ s.e. (95 %)"))
+                  r"$F_f$, 95 % interval"))
     return h
 
 
@@ -591,7 +597,7 @@ def dependence_rows(p):
         row += ["", "", "", ""]
     ff = ff_with_interval(p)
     row += [p.get("n_Ff", 0)]
-    row += [ff[0] * s, ff[1] * s, ff[2] * s, INTERVAL_FROM[ff[3]]] if ff else ["", "", "", ""]
+    row += [ff[0] * s, scaled(ff[1], s), scaled(ff[2], s), INTERVAL_FROM[ff[3]]] if ff else ["", "", "", ""]
     row += [blank(p.get("Ff_se") and p["Ff_se"] * s), eq15_scaled(p["phi"], p["epsilon"])]
     return row
 
@@ -638,14 +644,17 @@ def fig678_dependence(study, out):
                         mfc="white" if hull else c, dotted=hull)
                 ff = ff_with_interval(p)
                 if ff:
-                    bar(ax, xf(p), *ff[:3], scale=s, marker=FF_MARK, ms=10, color=c)
+                    hull = ff[3] == "hull"
+                    bar(ax, xf(p), *ff[:3], scale=s, marker=FF_MARK, ms=10, color=c,
+                        mfc="white" if hull else c, dotted=hull)
             if key in ("phi", "epsilon"):
                 draw_eq15(ax, key, [xf(p) for p in gp], gp, c)
             if others:
                 handles.append((Line2D([], [], color=c, marker="s", ls="none"), fields_text(gf, others)))
         write_csv(base + ".csv", DEPENDENCE_HEADER, [dependence_rows(p) for p in pts])
         handles = interval_handles(any(p.get("n_Ff", 0) for p in pts)) + handles
-        if any(has_fs(p) and fs_with_interval(p)[3] == "hull" for p in pts):
+        if any(has_fs(p) and fs_with_interval(p)[3] == "hull" for p in pts) or \
+                any((ff_with_interval(p) or [0, 0, 0, ""])[3] == "hull" for p in pts):
             handles.append((Line2D([], [], color="0.2", marker=FS_MARK, mfc="white", ls=":"),
                             "open: seeds' bracket hull,\nno statistical interval"))
         if key in ("phi", "epsilon"):
@@ -706,7 +715,7 @@ def phase_panel(ax, pts, any_ff):
         ff = ff_with_interval(p)
         if ff:
             bar(ax, p["phi"], *ff[:3], marker=FF_MARK, ms=10, color="#a50f15", zorder=3)
-            highs += list(ff[:3])
+            highs += [v for v in ff[:3] if v is not None]
     phis = [p["phi"] for p in s_pts]
     fs = [fs_with_interval(p)[0] for p in s_pts]
     ffs = [ff_with_interval(p) for p in s_pts]
@@ -769,7 +778,7 @@ def phase_diagram(study, out):
     handles += [(Line2D([], [], color="#08519c", marker=FS_MARK, ls="none"), r"$F_s$, 95 % interval")]
     if any_ff:
         handles += [(Line2D([], [], color="#a50f15", marker=FF_MARK, ms=9, ls="none"),
-                     r"$F_f$, mean $\mp$ $t_{n-1}$ s.e. (95 %)")]
+                     r"$F_f$, 95 % interval")]
     handles += [(Line2D([], [], color="0.3", ls="--"), rf"$F_s$ of Eq. (15), $B$ = {B_PAPER}")]
     h, labels = zip(*handles)
     fig.legend(h, labels, loc="center left", bbox_to_anchor=(1.0, 0.5), frameon=False)

@@ -11,7 +11,7 @@ set(SIM_TESTS test_arrest_and_drift test_checkpoint test_cosine_field test_dynam
 set(STORE_TESTS test_store test_store_schema)
 set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_session test_slurm_queue
     test_study test_study_fuzz test_threshold_estimate test_noisy_likelihood test_fs_coverage
-    test_status_pages)
+    test_status_pages test_fluidization)
 set(CLI_TESTS test_faults test_wetsweep_cli test_reference_pages test_usage_errors
     test_study_admin test_physics_output test_html_report test_notify test_export
     test_python_package)

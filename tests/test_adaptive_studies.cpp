@@ -365,6 +365,17 @@ TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
   EXPECT_EQ(r["points"][0]["n_Ff"], 6);
   // F_f is measured from the solid, so above the force at which the parents solidified.
   EXPECT_GT(r["points"][0]["Ff_mean"].get<double>(), r["points"][0]["Fs_mean"].get<double>());
+  // The threshold model's F_f counts packings, not branches: two seeds, each branch's ramp
+  // bracket two trials of its parent's packing.
+  const json& model = r["points"][0]["fluidization_model"];
+  EXPECT_EQ(model["seeds"], 2) << model.dump();
+  EXPECT_EQ(model["trials"], 12) << model.dump();
+  ASSERT_TRUE(model["F_f"].is_number()) << model.dump();
+  EXPECT_LE(model["F_f_low"].get<double>(), model["F_f"].get<double>());
+  EXPECT_GE(model["F_f_high"].get<double>(), model["F_f"].get<double>());
+  o = sh(kSweep + " --db " + db(dir) + " results br --csv");
+  EXPECT_NE(o.output.find("Ff_model,Ff_model_low,Ff_model_high,Ff_model_method,Ff_packings"),
+            std::string::npos) << o.output;
   o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
   EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
   EXPECT_EQ(results(dir, "br")["runs"].size(), 8u);

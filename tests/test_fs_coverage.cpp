@@ -268,6 +268,75 @@ std::vector<std::tuple<std::int64_t, double, bool>> verdicts(
   return out;
 }
 
+// The design on two workers as the driver runs it: a trial is planned whenever a worker is
+// free, and trials finish in an order set by `finish_time` (seed, F -> when it ends after it
+// starts). Returns the trials; `inversions` counts trials that finished before one of a lower
+// seed still running.
+template <class FinishTime>
+std::vector<ThresholdTrial> run_design_async(const synthetic::Law& law, std::uint64_t study,
+                                             const DesignSettings& s, FinishTime finish_time,
+                                             int* inversions) {
+  constexpr int kWorkers = 2;
+  std::vector<ThresholdTrial> done, planned;
+  std::vector<std::pair<double, PlannedTrial>> running;  // (when it ends, the trial)
+  double now = 0;
+  for (int events = 0; events < 2000; ++events) {
+    std::vector<PlannedTrial> out;
+    for (const auto& [when, p] : running) out.push_back(p);
+    const DesignStep step =
+        next_design_trials(done, out, s, kWorkers - static_cast<int>(running.size()));
+    if (step.finished) break;
+    for (const PlannedTrial& p : step.next) {
+      running.emplace_back(now + finish_time(p.seed, p.F), p);
+      planned.push_back(synthetic::run_trial(law, study, p.seed, p.F, s.duration));
+    }
+    if (running.empty()) break;
+    const auto first = std::min_element(running.begin(), running.end(),
+                                        [](const auto& a, const auto& b) { return a.first < b.first; });
+    now = first->first;
+    const PlannedTrial p = first->second;
+    running.erase(first);
+    for (const auto& [when, q] : running) *inversions += q.seed < p.seed;
+    done.push_back(synthetic::run_trial(law, study, p.seed, p.F, s.duration));
+  }
+  return planned;
+}
+
+// The design's picks are a function of the results alone: on two workers, whether trials
+// finish in the order they started, in a shuffled order, or in synchronous rounds, every study
+// plans the same trials at the same forces and stops at the same N. (Before, each free worker
+// was planned from whatever had finished: three real runs of one L = 18 design on the same
+// packings took 27, 33 and 39 trials, studies/fs_estimate/NOTES.md.)
+TEST(DesignDeterminism, TheSameTrialsWhateverOrderTheyFinishIn) {
+  const synthetic::Law law{1.0, 0.03, 20, 0.015};
+  DesignSettings s;
+  s.low = kLow;
+  s.high = kHigh;
+  s.target = 0.02;
+  s.max_seeds = 400;
+  s.duration = 1000;
+  s.arrested_time = 200;
+  s.preparation_tau = 50;
+  int in_order_inversions = 0, inversions = 0;
+  for (std::uint64_t study = 900; study < 930; ++study) {
+    const auto in_order = run_design_async(
+        law, study, s, [](std::int64_t, double) { return 1.0; }, &in_order_inversions);
+    const auto shuffled = run_design_async(law, study, s, [&](std::int64_t seed, double F) {
+      // Durations from a hash of the trial: later seeds often finish first.
+      return 1.0 + static_cast<double>(
+                       synthetic::mix(study * 7919 + static_cast<std::uint64_t>(seed) +
+                                      static_cast<std::uint64_t>(std::llround(F * 1e6))) %
+                       1000) / 100.0;
+    }, &inversions);
+    const auto rounds = run_design(law, study, s, 2);
+    ASSERT_GT(in_order.size(), 10u);
+    EXPECT_EQ(verdicts(in_order), verdicts(shuffled)) << "study " << study;
+    EXPECT_EQ(verdicts(in_order), verdicts(rounds)) << "study " << study;
+  }
+  EXPECT_EQ(in_order_inversions, 0);
+  EXPECT_GT(inversions, 30);  // the shuffled runs did finish out of order, often
+}
+
 // The real driver, planners and store with the fake worker (fake_wetsim.cpp) in place of
 // wetsim: on one worker each decision sees every earlier result, so the driver must plan exactly
 // the trials that the planner's step functions plan in memory, and the reported estimate must be

@@ -139,7 +139,9 @@ TEST(ThresholdEstimate, QuasiCompleteSeparationIsCaughtAndGivesNoNarrowInterval)
   EXPECT_LT(g.Fs_low, g.Fs);
   EXPECT_GT(g.Fs_high, g.Fs);
   const json point = threshold_point_json(t);
-  EXPECT_EQ(point["interval"].get<std::string>().rfind("95 % reference posterior", 0), 0u);
+  const std::string interval = point["interval"].get<std::string>();
+  EXPECT_EQ(interval.rfind("95 %: the reference posterior", 0), 0u) << interval;
+  EXPECT_NE(interval.find("at 96 %"), std::string::npos) << interval;  // the calibrated level
 }
 
 // What results, the report, the figures and pandas read: the point's JSON says whether its

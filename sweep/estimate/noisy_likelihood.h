@@ -9,7 +9,8 @@
 // likelihood is the integral over theta ~ N(mu, sigma) of the product of its trials' p. The
 // simulation is deterministic: the same packing at the same force repeats its verdict, so
 // only distinct forces count (longest_per_force), and the noise is a seed's non-monotone
-// response to F, not a coin tossed per trial.
+// response to F, not a coin tossed per trial. Distinct trajectories of one packing (F_f
+// branches, kicked by velocity noise) are distinct trials and each counts.
 #pragma once
 
 #include <utility>

@@ -1,4 +1,4 @@
-// F_s's interval where every packing has one trial (the design's data): the equal-tailed 95 %
+// F_s's interval where every packing has one trial (the design's data): an equal-tailed
 // interval of mu's posterior under the reference prior flat in mu and in log s (density 1 / s),
 // with the threshold likelihood (threshold_likelihood.h; for one trial per packing its sigma is
 // s). For exact thresholds this prior gives the Student-t interval exactly; for binary verdicts
@@ -13,6 +13,12 @@
 #include "estimate/threshold_likelihood.h"
 
 namespace wetsweep {
+
+// The posterior level that F_s's 95 % interval is read at, for one trial per packing: 96 %, the
+// level at which the design's interval covers 95 % on the synthetic studies (the 95 % posterior
+// interval covered 93.2 % of 1,000 studies at sigma = 3 %, w = sigma / 2, the 96 % one 94.6 %;
+// studies/fs_estimate/NOTES.md). A calibrated cutoff, as docs/estimating_Fs.md says.
+inline constexpr double kSingleTrialLevel = 0.96;
 
 struct PosteriorInterval {
   double low = 0, high = 0, median = 0;

@@ -177,15 +177,15 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   }
   if (!any_arrested || !any_fluid) {
     e.method = "brackets";
-    e.note = !any_arrested ? fmt::format("every trial flowed: F_s < {:.6g}", p.lo_force)
-                           : fmt::format("every trial arrested: F_s > {:.6g}", p.hi_force);
+    e.note = !any_arrested ? fmt::format("every trial flowed: {} < {:.6g}", options.quantity, p.lo_force)
+                           : fmt::format("every trial arrested: {} > {:.6g}", options.quantity, p.hi_force);
     return e;
   }
   if (e.seeds == 1) {
     fall_back_to_brackets(
         e, fmt::format("one seed (seed {}): its bracket is that packing's threshold, not an "
-                       "interval for the population's F_s (which needs two or more seeds)",
-                       e.brackets.front().seed));
+                       "interval for the population's {} (which needs two or more seeds)",
+                       e.brackets.front().seed, options.quantity));
     return e;
   }
   // Complete separation: every arrested verdict lies below every fluid one, over all seeds.
@@ -273,11 +273,12 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
     if (worth < 2) {
       fall_back_to_brackets(
           e, fmt::format("the {} single trials say too little of the spread over packings "
-                         "(worth {:.2g} exact thresholds, 2 needed) to give F_s an interval",
-                         e.seeds, worth));
+                         "(worth {:.2g} exact thresholds, 2 needed) to give {} an interval",
+                         e.seeds, worth, options.quantity));
       return e;
     }
-    const PosteriorInterval post = reference_posterior_interval(p.seeds, p.lo_force, p.hi_force);
+    const PosteriorInterval post =
+        reference_posterior_interval(p.seeds, p.lo_force, p.hi_force, kSingleTrialLevel);
     low = post.low;
     high = post.high;
     e.method = "reference posterior";
@@ -287,8 +288,8 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
     high = crossing(prof, mu_hat, +1, step, level, halvings);
     if (!std::isfinite(low) || !std::isfinite(high)) {
       fall_back_to_brackets(
-          e, fmt::format("the likelihood leaves F_s open on the {} side; the seeds' brackets",
-                         std::isfinite(low) ? "upper" : "lower"));
+          e, fmt::format("the likelihood leaves {} open on the {} side; the seeds' brackets",
+                         options.quantity, std::isfinite(low) ? "upper" : "lower"));
       return e;
     }
     e.method = "profile likelihood";

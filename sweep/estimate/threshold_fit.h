@@ -43,6 +43,9 @@ struct FitOptions {
   // Fit the within-seed noise where a seed contradicts itself; false: the step model with the
   // constant lapse alone (for comparing the two, studies/fs_estimate/NOTES.md).
   bool within_seed_noise = true;
+  // What the threshold is called in the notes: "F_s", or "F_f" for ramp-up brackets (the same
+  // model: arrested below a packing's threshold, fluid above it).
+  const char* quantity = "F_s";
 };
 
 ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, double horizon,

@@ -2,13 +2,14 @@
 
 #include <algorithm>
 #include <map>
+#include <tuple>
 
 namespace wetsweep {
 
 std::vector<ThresholdTrial> longest_per_force(const std::vector<ThresholdTrial>& trials) {
-  std::map<std::pair<std::int64_t, double>, ThresholdTrial> longest;
+  std::map<std::tuple<std::int64_t, double, int>, ThresholdTrial> longest;
   for (const ThresholdTrial& t : trials) {
-    auto [it, fresh] = longest.try_emplace({t.seed, t.F}, t);
+    auto [it, fresh] = longest.try_emplace({t.seed, t.F, t.trajectory}, t);
     if (!fresh && t.length > it->second.length) it->second = t;
   }
   std::vector<ThresholdTrial> out;

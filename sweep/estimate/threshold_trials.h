@@ -18,6 +18,10 @@ struct ThresholdTrial {
   double length = 0;        // tau it was run for (its duration, extensions included)
   bool arrested = false;    // arrested within `length`
   double arrest_time = -1;  // tau from the start of forcing to the quiet window (arrested only)
+  // Distinct trajectories of one packing (F_f branches, each kicked by its own velocity
+  // noise) are distinct trials even at one force; 0 for a packing's one deterministic
+  // trajectory, where a repeat at one force is an extension of the same trial.
+  int trajectory = 0;
 };
 
 // A trial's outcome at horizon T (tau): arrested by T, fluid at T, or no answer (it ended
@@ -44,11 +48,12 @@ struct SeedBracket {
   }
 };
 
-// Per seed (ordered by seed), from the trials answering at `horizon`. Per seed and force only
-// the longest trial counts (an extension repeats its source's verdicts up to the source's length).
+// Per seed (ordered by seed), from the trials answering at `horizon`. Per seed, force and
+// trajectory only the longest trial counts (an extension repeats its source's verdicts up to
+// the source's length).
 std::vector<SeedBracket> seed_brackets(const std::vector<ThresholdTrial>& trials, double horizon);
 
-// The trials with, per (seed, force), only the longest one kept.
+// The trials with, per (seed, force, trajectory), only the longest one kept.
 std::vector<ThresholdTrial> longest_per_force(const std::vector<ThresholdTrial>& trials);
 
 }  // namespace wetsweep

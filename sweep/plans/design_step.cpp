@@ -155,6 +155,13 @@ DesignStep next_design_trials(const std::vector<ThresholdTrial>& done,
                               const std::vector<PlannedTrial>& running, const DesignSettings& s,
                               int free_slots) {
   DesignStep step;
+  // Rounds are planned whole, once the last one is done: every decision then reads the same
+  // trials whatever the order in which they finished, so a run, a resumed run and a run with
+  // other timings plan the same trials. (Planning each free worker from whatever had finished
+  // made two real runs of one L = 18 design on the same packings take 27, 33 and 39 trials; a
+  // lag rule that kept every worker busy instead lost a third of the design's information at
+  // sigma = 1 %, studies/fs_estimate/NOTES.md.) The cost is wall time, never worker-tau.
+  if (!running.empty()) return step;
   std::set<std::int64_t> seeds_done, seeds_used;
   for (const ThresholdTrial& t : done) {
     step.spent_tau += trial_cost(t, s.arrested_time);

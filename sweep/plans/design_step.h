@@ -17,7 +17,8 @@
 //   - The gain is per expected worker-tau (an arrested trial stops early, a fluid one runs all
 //     of T; each packing's preparation is added to both).
 //   - A round plans as many trials as there are free cores, greedily, each pick counting the
-//     ones before it (information does not depend on the verdicts).
+//     ones before it (information does not depend on the verdicts), and only once the round
+//     before is done: the trials never depend on which one finished first.
 //   - Forces are rounded to a grid so run ids follow from the results.
 //   - Neither paper has a stopping rule for an interval: N is fixed once, fix_after trials after
 //     the first overlap of arrested and fluid verdicts, from the posterior then (its mean mu and
@@ -26,7 +27,9 @@
 //     at the stop honest (a stop at the first crossing covered 86-89 %; a second stage fixed
 //     again where the first N left the interval wider than the target, as in Stein's two-stage
 //     test, covered 88.7 % at sigma = 6 %, studies/fs_estimate/NOTES.md).
-// A pure function of the trials: the same store plans the same next trials.
+// A pure function of the trials, read only between rounds: the same trials are planned
+// whatever the order in which they finish, so a study resumed, moved or rerun with other
+// timings plans the same trials.
 #pragma once
 
 #include <cstdint>

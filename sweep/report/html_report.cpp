@@ -96,7 +96,8 @@ std::string points_section(const ResultsView& v) {
       "<th>F_s</th><th>&plusmn;</th><th>F_s L/(8&epsilon;)</th><th>Eq. (15)</th>"
       "<th>model F_s</th><th>low</th><th>high</th><th class=\"text\">interval</th>"
       "<th>&sigma; over seeds</th>"
-      "<th>n</th><th>F_f</th><th>&plusmn;</th></tr>\n";
+      "<th>n</th><th>F_f</th><th>&plusmn;</th>"
+      "<th>model F_f</th><th>low</th><th>high</th><th class=\"text\">interval</th></tr>\n";
   for (const json& p : v.points_json) {
     const json t = p.value("threshold_model", json::object());
     s += fmt::format("<tr data-point=\"{}\">", escape(p["point"].dump()));
@@ -112,6 +113,13 @@ std::string points_section(const ResultsView& v) {
          "</td>";
     s += number_cell(t, "sigma");
     for (const char* k : {"n_Ff", "Ff_mean", "Ff_se"}) s += number_cell(p, k);
+    const json f = p.value("fluidization_model", json::object());
+    for (const char* k : {"F_f", "F_f_low", "F_f_high"}) s += number_cell(f, k);
+    s += "<td class=\"text\">" +
+         std::string(!f.value("F_f", json()).is_number() ? "-"
+                     : f.value("statistical", false)     ? "95 %"
+                                                         : "none: bracket hull") +
+         "</td>";
     s += "</tr>\n";
   }
   s += "</table>\n";

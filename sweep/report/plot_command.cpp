@@ -9,6 +9,7 @@
 
 #include "driver/store_access.h"
 #include "report/collapse.h"
+#include "report/fluidization.h"
 #include "report/reports.h"
 #include "report/threshold_report.h"
 #include "report/verified_points.h"
@@ -50,12 +51,15 @@ int plot_figures(const std::string& db, const std::vector<std::string>& studies,
     const ReportedPoints reported = reported_points(*store, *id, wetsim);
     print_withheld(name, reported.withheld, std::cerr);
     const auto models = threshold_points(*store, *id, reported.withheld);
+    const auto fluidization = fluidization_points(*store, *id, reported.withheld);
     for (const auto& p : reported.points) {
       json j = state_point_json(p);
       if (const auto m = models.find(p.point_json); m != models.end()) {
         j["threshold_model"] = m->second;
         j["threshold_model"].erase("survival");  // the figures need the estimates only
       }
+      if (const auto f = fluidization.find(p.point_json); f != fluidization.end())
+        j["fluidization_model"] = f->second;
       s["points"].push_back(j);
     }
     add_collapse_points(name, reported, models, collapse);

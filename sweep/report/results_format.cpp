@@ -114,20 +114,24 @@ void print_results_csv(const ResultsView& v, std::ostream& out) {
   out << "phi,epsilon,L,n_Fs,Fs_mean,Fs_se,Fs_L_over_8eps,Fs_eq15,n_Ff,Ff_mean,Ff_se,"
          "Fs_model,Fs_model_low,Fs_model_high,sigma,sigma_low,sigma_high,seeds,trials,T_max,"
          "converged_in_T,Fs_model_method,n_arrested,n_fluid,n_undetermined,dvy_mean,dvy_se,"
-         "arrest_time_median\n";
+         "arrest_time_median,Ff_model,Ff_model_low,Ff_model_high,Ff_model_method,Ff_packings\n";
   for (const auto& p : v.points_json) {
     auto f = [&](const char* k) { return csv_cell(p, k); };
     const json t = p.value("threshold_model", json::object());
     auto g = [&](const char* k) { return csv_cell(t, k); };
     const json x = p.value("fixed_force", json::object());
     auto h = [&](const char* k) { return csv_cell(x, k); };
+    const json m = p.value("fluidization_model", json::object());
+    auto ff = [&](const char* k) { return csv_cell(m, k); };
     out << fmt::format(
-        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+        "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},"
+        "{},{},{},{},{}\n",
         f("phi"), f("epsilon"), f("L"), f("n_Fs"), f("Fs_mean"), f("Fs_se"), f("Fs_L_over_8eps"),
         f("Fs_eq15"), f("n_Ff"), f("Ff_mean"), f("Ff_se"), g("F_s"), g("F_s_low"), g("F_s_high"),
         g("sigma"), g("sigma_low"), g("sigma_high"), g("seeds"), g("trials"), g("T_max"),
         g("converged_in_T"), g("method"), h("arrested"), h("fluid"), h("undetermined"),
-        h("dvy_mean"), h("dvy_se"), h("arrest_time_median"));
+        h("dvy_mean"), h("dvy_se"), h("arrest_time_median"), ff("F_f"), ff("F_f_low"),
+        ff("F_f_high"), ff("method"), ff("seeds"));
   }
 }
 
@@ -184,6 +188,36 @@ void print_hysteresis_table(const ResultsView& v, std::ostream& out) {
   }
 }
 
+// F_f per point by the threshold model over the ramps' F_f brackets (fluidization.h).
+void print_fluidization_table(const ResultsView& v, std::ostream& out) {
+  bool header = false;
+  for (const auto& p : v.points_json) {
+    if (!p.contains("fluidization_model")) continue;
+    const json& m = p["fluidization_model"];
+    if (!header) {
+      out << "F_f by the threshold model over the ramps' F_f brackets (95 % interval; a "
+             "packing's branches are one seed; docs/estimating_Fs.md)\n";
+      header = true;
+    }
+    const std::string interval =
+        m["F_f"].is_number() ? fmt::format("[{}, {}]", num(m["F_f_low"].get<double>()),
+                                           num(m["F_f_high"].get<double>()))
+                             : "-";
+    std::string mark = m.value("statistical", false)
+                           ? ""
+                           : "NO STATISTICAL INTERVAL (brackets): " + m.value("note", std::string());
+    if (m.contains("within_seed_noise"))
+      mark += fmt::format("within-packing noise w = {:.2g} (branches disagree)",
+                          m["within_seed_noise"].get<double>());
+    out << fmt::format("  phi {:g} eps {:g} L {:g}: F_f {} {} sigma {} from {} packing(s), {} "
+                       "bracket(s)  {}\n",
+                       p["phi"].get<double>(), p["epsilon"].get<double>(), p["L"].get<double>(),
+                       m["F_f"].is_number() ? num(m["F_f"].get<double>()) : "-", interval,
+                       m.contains("sigma") ? num(m["sigma"].get<double>(), "{:.2g}") : "-",
+                       m["seeds"].get<int>(), m["trials"].get<int>() / 2, mark);
+  }
+}
+
 }  // namespace
 
 void print_results_table(const ResultsView& v, std::ostream& out) {
@@ -194,6 +228,7 @@ void print_results_table(const ResultsView& v, std::ostream& out) {
   if (critical || v.fixed_force.empty()) print_points_table(v, out);
   if (!v.fixed_force.empty()) print_fixed_force_table(v, out);
   print_threshold_table(v.threshold, out);
+  print_fluidization_table(v, out);
   print_hysteresis_table(v, out);
   if (!v.chains_json.empty()) print_chains_table(v, out);
   print_runs_table(v, out);

@@ -8,6 +8,7 @@
 
 #include <map>
 
+#include "report/fluidization.h"
 #include "report/hysteresis.h"
 #include "report/reports.h"
 #include "report/threshold_report.h"
@@ -114,6 +115,7 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
     v.chains_json.push_back(chain_json(store, study_id, c, results, v.withheld, &trial_of));
   }
   v.threshold = threshold_points(store, study_id, v.withheld);
+  v.fluidization = fluidization_points(store, study_id, v.withheld);
   v.rows = run_rows(runs, results, v.withheld);
   std::set<std::string> trials;
   for (const auto& [id, t] : trial_of) trials.insert(id);
@@ -127,6 +129,9 @@ ResultsView gather_results(const wetstore::Store& store, std::int64_t study_id,
     j["wall_seconds"] = wall_of_point[p.point_json];
     if (const auto t = v.threshold.find(p.point_json); t != v.threshold.end()) {
       j["threshold_model"] = t->second;
+    }
+    if (const auto f = v.fluidization.find(p.point_json); f != v.fluidization.end()) {
+      j["fluidization_model"] = f->second;
     }
     if (const auto f = v.fixed_force.find(p.point_json); f != v.fixed_force.end()) {
       j["fixed_force"] = f->second;

@@ -24,6 +24,8 @@ struct ResultsView {
   nlohmann::json chains_json;  // bisection chains with their trials; empty for other studies
   // F_s per point from the threshold model over the chains' trials (threshold_report.h).
   std::map<std::string, nlohmann::json> threshold;
+  // F_f per point from the same model over the ramps' F_f brackets (fluidization.h).
+  std::map<std::string, nlohmann::json> fluidization;
   std::map<std::string, std::string> withheld;  // runs left out: their files fail verification
   std::vector<RunRow> rows;                      // one per run (run_rows.h)
   // Per point, the runs that end at a fixed force: outcomes, <Delta v_y>, arrest times.

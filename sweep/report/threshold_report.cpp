@@ -24,23 +24,29 @@ json bound(double x) { return std::isfinite(x) ? json(x) : json(nullptr); }
 constexpr const char* kStatisticalInterval =
     "95 % profile likelihood, cutoff calibrated to the seeds (docs/estimating_Fs.md)";
 constexpr const char* kPosteriorInterval =
-    "95 % reference posterior (flat in mu and log s), one trial per packing "
-    "(docs/estimating_Fs.md)";
+    "95 %: the reference posterior (flat in mu and log s) at 96 %, the level calibrated to cover "
+    "95 % with one trial per packing (docs/estimating_Fs.md)";
 constexpr const char* kBracketHull =
     "none: the hull of the seeds' brackets, not a statistical interval (see note)";
 
-json estimate_json(const ThresholdEstimate& e) {
+std::string num(const json& v, const char* f = "{:.5g}") {
+  return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : "-";
+}
+
+}  // namespace
+
+json estimate_json(const ThresholdEstimate& e, const std::string& quantity) {
   json j = {{"T", e.horizon}, {"seeds", e.seeds}, {"trials", e.trials}, {"method", e.method}};
   j["statistical"] = e.statistical;
   if (e.has_estimate) {
-    j["F_s"] = e.Fs;
-    j["F_s_low"] = e.Fs_low;
-    j["F_s_high"] = e.Fs_high;
+    j[quantity] = e.Fs;
+    j[quantity + "_low"] = e.Fs_low;
+    j[quantity + "_high"] = e.Fs_high;
     j["interval"] = !e.statistical                      ? kBracketHull
                     : e.method == "reference posterior" ? kPosteriorInterval
                                                         : kStatisticalInterval;
   } else {
-    j["F_s"] = nullptr;
+    j[quantity] = nullptr;
   }
   if (e.has_sigma) {
     j["sigma"] = e.sigma;
@@ -64,6 +70,8 @@ json brackets_json(const ThresholdEstimate& e) {
   return out;
 }
 
+namespace {
+
 json survival_json(const std::vector<ThresholdTrial>& trials) {
   json out = json::array();
   for (const SurvivalCurve& c : survival_by_force(trials)) {
@@ -82,17 +90,13 @@ json survival_json(const std::vector<ThresholdTrial>& trials) {
   return out;
 }
 
-std::string num(const json& v, const char* f = "{:.5g}") {
-  return v.is_number() ? fmt::format(fmt::runtime(f), v.get<double>()) : "-";
-}
+}  // namespace
 
 std::set<std::string> withheld_ids(const std::map<std::string, std::string>& withheld) {
   std::set<std::string> ids;
   for (const auto& [id, why] : withheld) ids.insert(id);
   return ids;
 }
-
-}  // namespace
 
 json threshold_point_json(const std::vector<ThresholdTrial>& trials) {
   const HorizonEstimates h = estimate_over_horizons(trials);

@@ -8,8 +8,10 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <ostream>
+#include <set>
 #include <string>
 
+#include "estimate/threshold_fit.h"
 #include "estimate/threshold_trials.h"
 #include "run_store.h"
 
@@ -33,6 +35,14 @@ std::map<std::string, PointModelData> point_model_data(
 std::map<std::string, nlohmann::json> threshold_points(
     const wetstore::Store& store, std::int64_t study_id,
     const std::map<std::string, std::string>& withheld);
+
+// A threshold estimate as JSON: `quantity` ("F_s", or "F_f" for fluidization.h) with its
+// _low and _high, what the interval is ("interval"), method, note, sigma, seeds and trials.
+nlohmann::json estimate_json(const ThresholdEstimate& e, const std::string& quantity = "F_s");
+// Each seed's bracket at the estimate's horizon.
+nlohmann::json brackets_json(const ThresholdEstimate& e);
+// The run ids of `withheld` (run id -> why).
+std::set<std::string> withheld_ids(const std::map<std::string, std::string>& withheld);
 
 // One point's threshold model as JSON (what results --json gives under threshold_model).
 nlohmann::json threshold_point_json(const std::vector<ThresholdTrial>& trials);
