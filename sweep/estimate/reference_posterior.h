@@ -19,6 +19,10 @@ namespace wetsweep {
 // interval covered 93.2 % of 1,000 studies at sigma = 3 %, w = sigma / 2, the 96 % one 94.6 %;
 // studies/fs_estimate/NOTES.md). A calibrated cutoff, as docs/estimating_Fs.md says.
 inline constexpr double kSingleTrialLevel = 0.96;
+// How much wider than its 95 % interval that one is, as a likelihood cutoff: the square of the
+// normal's quantiles, (z_0.98 / z_0.975)^2 = (2.053749 / 1.959964)^2, so that the design fixes
+// N for the interval it will report.
+inline constexpr double kSingleTrialCutoffScale = 1.097990;
 
 struct PosteriorInterval {
   double low = 0, high = 0, median = 0;

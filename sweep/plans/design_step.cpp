@@ -10,6 +10,7 @@
 #include "estimate/threshold_fit.h"
 #include "estimate/threshold_likelihood.h"
 #include "estimate/probit_information.h"
+#include "estimate/reference_posterior.h"
 #include "plans/d_optimal.h"
 
 namespace wetsweep {
@@ -113,7 +114,8 @@ Posterior posterior(const std::vector<ThresholdTrial>& trials, double horizon, d
 // trials more (each worth kDOptimalWeight / s^2 of information on mu and a quarter of an exact
 // threshold on s) bring the information on mu, at the posterior's mean mu and median s, to
 // cutoff / (target mu)^2, the cutoff being the estimate's own for single-trial data
-// (threshold_fit.h). 0 without a target.
+// (threshold_fit.h) at the level its interval is read at (reference_posterior.h). 0 without a
+// target.
 int fixed_trials(const std::vector<ThresholdTrial>& prefix, const DesignSettings& s,
                  double grid) {
   if (!(s.target > 0)) return 0;
@@ -126,7 +128,7 @@ int fixed_trials(const std::vector<ThresholdTrial>& prefix, const DesignSettings
   constexpr double kSWorth = 0.253;  // probit_weight(1.138) 1.138^2 / 2
   const int n = static_cast<int>(prefix.size());
   for (int more = 0;; ++more) {
-    const double cutoff = likelihood_cutoff(worth + kSWorth * more);
+    const double cutoff = kSingleTrialCutoffScale * likelihood_cutoff(worth + kSWorth * more);
     if (n + more >= s.max_seeds ||
         (std::isfinite(cutoff) &&
          have + more * kDOptimalWeight / (sd * sd) >= cutoff / (half * half))) {
