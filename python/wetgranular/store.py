@@ -73,7 +73,9 @@ class Store:
         """One row per state point (results STUDY --json's points): phi, epsilon, L, the
         F_s and F_f estimates with their intervals, Eq. (15)'s F_s. Only a
         threshold_model.statistical of True makes [threshold_model.F_s_low, F_s_high] a 95 %
-        interval; otherwise it is the hull of the seeds' brackets (threshold_model.note)."""
+        interval; otherwise it is the hull of the seeds' brackets (threshold_model.note).
+        F_f likewise: fluidization_model.F_f, F_f_low, F_f_high and .statistical, a parent's
+        branches counted as one packing."""
         answer = self._json("results", study, "--json")
         df = pd.json_normalize(answer.get("points", []))
         df.attrs["withheld"] = answer.get("withheld", [])
