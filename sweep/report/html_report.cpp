@@ -79,6 +79,18 @@ std::string fixed_force_section(const ResultsView& v) {
   return s + "</table>\n";
 }
 
+// A threshold model's estimate, its bounds, and what the range is (threshold_report.h).
+std::string model_cells(const json& model, const std::string& quantity) {
+  std::string s;
+  for (const std::string& k : {quantity, quantity + "_low", quantity + "_high"})
+    s += number_cell(model, k.c_str());
+  return s + "<td class=\"text\">" +
+         std::string(!model.value(quantity, json()).is_number() ? "-"
+                     : model.value("statistical", false)         ? "95 %"
+                                                                 : "none: bracket hull") +
+         "</td>";
+}
+
 std::string points_section(const ResultsView& v) {
   bool critical = !v.threshold.empty();
   for (const json& p : v.points_json) critical = critical || p["n_Fs"] > 0 || p["n_Ff"] > 0;
@@ -105,21 +117,11 @@ std::string points_section(const ResultsView& v) {
     s += "<td class=\"text\">" + escape(other_axes(p["point"])) + "</td>";
     for (const char* k : {"n_Fs", "Fs_mean", "Fs_se", "Fs_L_over_8eps", "Fs_eq15"})
       s += number_cell(p, k);
-    for (const char* k : {"F_s", "F_s_low", "F_s_high"}) s += number_cell(t, k);
-    s += "<td class=\"text\">" +
-         std::string(!t.value("F_s", json()).is_number() ? "-"
-                     : t.value("statistical", false)     ? "95 %"
-                                                         : "none: bracket hull") +
-         "</td>";
+    s += model_cells(t, "F_s");
     s += number_cell(t, "sigma");
     for (const char* k : {"n_Ff", "Ff_mean", "Ff_se"}) s += number_cell(p, k);
     const json f = p.value("fluidization_model", json::object());
-    for (const char* k : {"F_f", "F_f_low", "F_f_high"}) s += number_cell(f, k);
-    s += "<td class=\"text\">" +
-         std::string(!f.value("F_f", json()).is_number() ? "-"
-                     : f.value("statistical", false)     ? "95 %"
-                                                         : "none: bracket hull") +
-         "</td>";
+    s += model_cells(f, "F_f");
     s += "</tr>\n";
   }
   s += "</table>\n";

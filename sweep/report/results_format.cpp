@@ -203,9 +203,7 @@ void print_fluidization_table(const ResultsView& v, std::ostream& out) {
         m["F_f"].is_number() ? fmt::format("[{}, {}]", num(m["F_f_low"].get<double>()),
                                            num(m["F_f_high"].get<double>()))
                              : "-";
-    std::string mark = m.value("statistical", false)
-                           ? ""
-                           : "NO STATISTICAL INTERVAL (brackets): " + m.value("note", std::string());
+    std::string mark = fallback_mark(m);
     if (m.contains("within_seed_noise"))
       mark += fmt::format("within-packing noise w = {:.2g} (branches disagree)",
                           m["within_seed_noise"].get<double>());

@@ -98,6 +98,12 @@ std::set<std::string> withheld_ids(const std::map<std::string, std::string>& wit
   return ids;
 }
 
+std::string fallback_mark(const json& model) {
+  return model.value("statistical", false)
+             ? ""
+             : "NO STATISTICAL INTERVAL (brackets): " + model.value("note", std::string());
+}
+
 json threshold_point_json(const std::vector<ThresholdTrial>& trials) {
   const HorizonEstimates h = estimate_over_horizons(trials);
   json j = estimate_json(h.at.back());
@@ -189,9 +195,7 @@ void print_threshold_table(const std::map<std::string, json>& points, std::ostre
   for (const auto& [point, j] : points) {
     const std::string interval =
         j["F_s"].is_number() ? fmt::format("[{}, {}]", num(j["F_s_low"]), num(j["F_s_high"])) : "-";
-    std::string mark = j.value("statistical", false)
-                           ? ""
-                           : "NO STATISTICAL INTERVAL (brackets): " + j.value("note", std::string());
+    std::string mark = fallback_mark(j);
     if (j.contains("within_seed_noise"))
       mark += fmt::format("within-seed noise w = {:.2g} (seeds contradict themselves)",
                           j["within_seed_noise"].get<double>());

@@ -44,6 +44,9 @@ nlohmann::json brackets_json(const ThresholdEstimate& e);
 // The run ids of `withheld` (run id -> why).
 std::set<std::string> withheld_ids(const std::map<std::string, std::string>& withheld);
 
+// What a table prints beside a model without a statistical interval ("" where it has one).
+std::string fallback_mark(const nlohmann::json& model);
+
 // One point's threshold model as JSON (what results --json gives under threshold_model).
 nlohmann::json threshold_point_json(const std::vector<ThresholdTrial>& trials);
 
