@@ -200,6 +200,19 @@ INSTANTIATE_TEST_SUITE_P(SeedsAndSpread, CoverageCase,
                                std::get<1>(info.param) < kTolerance ? "Small" : "Large");
                          });
 
+// Whether the step model's interval (FitOptions::within_seed_noise off, some 50 times cheaper
+// than the fit with w profiled) is within 1.2 x target of F_s: the full fit is asked only then.
+// On monotone bisection chains the two intervals differ by 0.1-12 % (the 12 % narrower with w
+// profiled at w = 2 sigma, studies/fs_estimate/NOTES.md), so the gate never stops a chain of
+// seeds the full fit would have stopped.
+bool near_target(const std::vector<ThresholdTrial>& chains, double horizon, double target) {
+  FitOptions step_only;
+  step_only.sigma_interval = false;
+  step_only.within_seed_noise = false;
+  const ThresholdEstimate e = estimate_threshold(chains, horizon, step_only);
+  return e.statistical && 0.5 * (e.Fs_high - e.Fs_low) <= 1.2 * target * e.Fs;
+}
+
 // The design as it is used (plans/design_step.h): a pool of 400 packings, one trial each, run
 // to its own N for a 2 % interval, against the fake worker with sigma = 3 % of F_s, within-seed
 // noise w = sigma / 2 and arrest times t_a = 20 F / (theta - F) (so some arrests come after T
@@ -241,7 +254,7 @@ TEST(DesignCoverage, FromAPoolToItsTargetCoversFsOfTAndCostsLessThanBisection) {
     std::vector<ThresholdTrial> chains;
     for (int seed = 1; seed <= 400; ++seed) {
       bisection_chain(law, study, seed, {kLow, kHigh, 0.01, kT}, chains);
-      if (seed < 3) continue;
+      if (seed < 3 || !near_target(chains, kT, 0.02)) continue;
       const ThresholdEstimate b = estimate_threshold(chains, kT, fast);
       if (b.statistical && 0.5 * (b.Fs_high - b.Fs_low) <= 0.02 * b.Fs) break;
     }

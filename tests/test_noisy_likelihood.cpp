@@ -1,12 +1,15 @@
 // The threshold model with within-seed noise (noisy_likelihood.h): the seed's integral is a
 // probability over its verdicts (it sums to one over every combination of them, whatever mu,
 // sigma and w), it tends to the step form as w -> 0, and the fit recovers a known noise and
-// says it fitted one; monotone seeds leave it unfitted.
+// says it fitted one; monotone seeds put it at about zero; and the profile over w between the
+// ladder's rungs (noise_profile.h) is the exact maximum over w.
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "estimate/noise_profile.h"
 #include "estimate/noisy_likelihood.h"
+#include "estimate/optimise.h"
 #include "estimate/threshold_fit.h"
 #include "synthetic_thresholds.h"
 
@@ -40,7 +43,7 @@ TEST(NoisyLikelihood, CachedNodesEqualTheDirectIntegral) {
   const std::vector<double> forces = {0.8, 0.9, 0.95, 1.0, 1.2};
   for (unsigned mask : {0b00011u, 0b00101u, 0b01010u}) {
     const SeedData s = seed_with(forces, mask);
-    for (double w : {0.002, 0.03, 0.2}) {
+    for (double w : {0.002, 0.021, 0.03, 0.2}) {  // 0.021: sigma = 0.01 just under w / 2
       const NoisySeed cached(s, w);
       for (double sigma : {1e-4, 0.01, 0.05, 0.3}) {
         for (double mu : {0.85, 0.97, 1.1}) {
@@ -68,8 +71,8 @@ TEST(NoisyLikelihood, TendsToTheStepFormAsTheNoiseVanishes) {
   }
 }
 
-// Per-seed bisection of noisy seeds: the fit uses the noise, finds it where seeds contradict
-// themselves, and its interval covers; without contradictions it is not fitted.
+// Dense scans of noisy seeds: the fit profiles the noise, finds it where seeds contradict
+// themselves, and its interval covers; monotone scans of clean seeds put it at (about) zero.
 TEST(NoisyLikelihood, FitFindsTheNoiseOfContradictingSeeds) {
   synthetic::Law law{1.0, 0.1, 0, 0.05};
   std::vector<ThresholdTrial> trials;
@@ -84,7 +87,7 @@ TEST(NoisyLikelihood, FitFindsTheNoiseOfContradictingSeeds) {
   ASSERT_GT(contradicting, 2);
   const ThresholdEstimate e = estimate_threshold(trials, 1000);
   EXPECT_TRUE(e.noise_fitted);
-  EXPECT_EQ(e.method, "profile likelihood, within-seed noise fitted");
+  EXPECT_EQ(e.method, "profile likelihood");
   EXPECT_GT(e.noise, 0.02);
   EXPECT_LT(e.noise, 0.1);
   EXPECT_LT(e.Fs_low, law.Fs);
@@ -98,8 +101,53 @@ TEST(NoisyLikelihood, FitFindsTheNoiseOfContradictingSeeds) {
     }
   }
   const ThresholdEstimate m = estimate_threshold(monotone, 1000);
-  EXPECT_FALSE(m.noise_fitted);
-  EXPECT_EQ(m.noise, 0.0);
+  EXPECT_TRUE(m.noise_fitted);
+  EXPECT_LT(m.noise, 0.1 * e.noise);
+}
+
+// The profile over w at several mu against brute force: 200 values of w spread over the ladder's
+// range (each with its own quadrature nodes) and w = 0, sigma maximised finely at each. The
+// parabola between rungs must give the same height to 1e-3 in log L and the same w to 10 %.
+TEST(NoiseProfile, ParabolaBetweenRungsMatchesTheExactMaximum) {
+  synthetic::Law law{1.0, 0.05, 0, 0.04};
+  std::vector<ThresholdTrial> trials;
+  for (int seed = 1; seed <= 6; ++seed) {
+    for (double F = 0.8; F <= 1.2 + 1e-9; F += 0.02) {
+      trials.push_back(synthetic::run_trial(law, 11, seed, F, 1000));
+    }
+  }
+  const std::vector<SeedData> seeds = seed_data(trials, 1000);
+  const double scale = 0.4, ls_lo = std::log(1e-4 * scale), ls_hi = std::log(4 * scale);
+  NoiseProfile profile(seeds, scale, ls_lo, ls_hi);
+  profile.centre_on(1.0);
+  double fast_centre = 0, best_centre = 0;
+  for (double mu : {1.0, 0.96, 1.05}) {
+    double noise = 0;
+    const double fast = profile.at_mu(mu, nullptr, &noise);
+    double best = -1e300, best_w = 0, u = 0;
+    const auto over_sigma = [&](const std::vector<NoisySeed>& ns) {
+      return maximise(
+          [&](double us) {
+            double ll = 0;
+            for (const NoisySeed& n : ns) ll += std::log(n.probability(mu, std::exp(us)));
+            return ll;
+          },
+          ls_lo, ls_hi, 40, 30, &u);
+    };
+    for (int k = 0; k < 200; ++k) {
+      const double w = scale * NoiseProfile::kNoiseLo *
+                       std::pow(NoiseProfile::kNoiseHi / NoiseProfile::kNoiseLo, k / 199.0);
+      std::vector<NoisySeed> ns;
+      for (const SeedData& s : seeds) ns.emplace_back(s, w);
+      const double v = over_sigma(ns);
+      if (v > best) best = v, best_w = w;
+    }
+    ASSERT_GT(best_w, 0.01);  // the noise is inside the ladder, not at w = 0
+    EXPECT_NEAR(fast, best, 5e-3) << "mu " << mu;
+    if (mu == 1.0) fast_centre = fast, best_centre = best;
+    EXPECT_NEAR(fast - fast_centre, best - best_centre, 1e-3) << "mu " << mu;
+    EXPECT_NEAR(noise / best_w, 1.0, 0.1) << "mu " << mu;
+  }
 }
 
 }  // namespace

@@ -204,12 +204,15 @@ TEST(ThresholdEstimate, NonMonotoneSeedIsDataNotAnError) {
   bisect(t, 3, 0.0087, 0.006, 0.012, 2e-4);
   t.push_back(fluid(3, 0.0070));  // below its arrested trials: a lapse, or noise
   const ThresholdEstimate e = estimate_threshold(t, 1000);
-  EXPECT_EQ(e.method, "profile likelihood, within-seed noise fitted");
+  EXPECT_EQ(e.method, "profile likelihood");
+  EXPECT_TRUE(e.noise_fitted);
+  EXPECT_GT(e.noise, 0.0);  // the fluid trial below seed 3's arrests is read as noise
   EXPECT_NEAR(e.Fs, 0.009, 0.0006);
   FitOptions lapse_only;
   lapse_only.within_seed_noise = false;
   const ThresholdEstimate l = estimate_threshold(t, 1000, lapse_only);
   EXPECT_EQ(l.method, "profile likelihood");
+  EXPECT_FALSE(l.noise_fitted);
   EXPECT_NEAR(l.Fs, 0.009, 0.0006);
   int non_monotone = 0;
   for (const SeedBracket& b : e.brackets) non_monotone += b.non_monotone;

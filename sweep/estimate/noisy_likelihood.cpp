@@ -39,6 +39,14 @@ double gauss_legendre(double a, double b, int panels, F&& f) {
   return 0.5 * h;
 }
 
+// 10-point Gauss-Hermite (weight exp(-x^2)) on (-inf, inf): nodes +-x_k, weights w_k.
+constexpr std::array<double, 5> kHermiteNode = {0.3429013272237046, 1.0366108297895137,
+                                                1.7566836492998818, 2.5327316742327897,
+                                                3.4361591188377376};
+constexpr std::array<double, 5> kHermiteWeight = {0.6108626337353258, 0.2401386110823147,
+                                                  0.03387439445548106, 0.0013436457467812327,
+                                                  7.640432855232621e-06};
+
 // The product of the trials' p at theta.
 double verdicts_probability(const SeedData& s, double theta, double noise) {
   double p = 1;
@@ -135,14 +143,16 @@ NoisySeed::NoisySeed(const SeedData& seed, double noise) : seed_(seed), noise_(n
 double NoisySeed::probability(double mu, double sigma) const {
   if (sigma <= 0) return verdicts_probability(seed_, mu, noise_);
   if (sigma < 0.5 * noise_) {
-    // The normal is narrower than any step of the product: 4 panels of 4 sigma cover it to
-    // 1e-15 of its mass, and the product barely bends across one.
+    // The normal is narrower than any step of the product, which is smooth on the scale w >
+    // 2 sigma across it: Gauss-Hermite integrates the normal's weight exactly, so 10 nodes do
+    // what 64 Gauss-Legendre nodes did (CachedNodesEqualTheDirectIntegral holds both to 1e-6).
     double sum = 0;
-    const double half =
-        gauss_legendre(mu - 8 * sigma, mu + 8 * sigma, 4, [&](double theta, double w) {
-          sum += w * normal_density(theta, mu, sigma) * verdicts_probability(seed_, theta, noise_);
-        });
-    return half * sum;
+    const double spread = std::numbers::sqrt2 * sigma;
+    for (std::size_t i = 0; i < kHermiteNode.size(); ++i) {
+      sum += kHermiteWeight[i] * (verdicts_probability(seed_, mu + spread * kHermiteNode[i], noise_) +
+                                  verdicts_probability(seed_, mu - spread * kHermiteNode[i], noise_));
+    }
+    return sum / std::sqrt(std::numbers::pi);
   }
   double total = 0;
   for (std::size_t k = 0; k < gaps_.size(); ++k) {

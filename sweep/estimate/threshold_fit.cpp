@@ -12,8 +12,11 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <map>
+#include <memory>
+#include <set>
 
-#include "estimate/noisy_likelihood.h"
+#include "estimate/noise_profile.h"
 #include "estimate/probit_information.h"
 #include "estimate/reference_posterior.h"
 #include "estimate/optimise.h"
@@ -30,42 +33,17 @@ struct Problem {
   double scale = 1;  // of the forces tried
   double lo_force = 0, hi_force = 0;
   double log_sigma_lo = 0, log_sigma_hi = 0;
-  // Within-seed noise w, fitted only where a seed contradicts itself (elsewhere the data do not
-  // identify it: a seed's bracket then bounds theta_s + noise, and sigma absorbs it). It is a
-  // nuisance profiled over a grid of kNoiseGrid values, each with its seeds' quadrature nodes
-  // computed once (noisy_likelihood.h).
-  bool noisy = false;
-  std::vector<std::vector<NoisySeed>> by_noise;
+  // The within-seed noise w, profiled continuously beside sigma wherever a seed has trials at
+  // two forces or more (noise_profile.h); null: the step model alone (single trials, where w
+  // and sigma are one spread s, or FitOptions::within_seed_noise off).
+  std::unique_ptr<NoiseProfile> noise;
 };
 
-constexpr int kNoiseGrid = 9;
-constexpr double kNoiseLo = 3e-3, kNoiseHi = 0.5;  // of the force scale
-
-double noisy_log_likelihood(const std::vector<NoisySeed>& seeds, double mu, double sigma) {
-  double ll = 0;
-  for (const NoisySeed& s : seeds) ll += std::log(std::max(s.probability(mu, sigma), 1e-300));
-  return ll;
-}
-
-// max over the nuisance parameters (sigma, and w when noisy) of log L at mu; *sigma_at and
+// max over the nuisance parameters (sigma, and w when fitted) of log L at mu; *sigma_at and
 // *noise_at receive the maximiser.
 double profile_mu(const Problem& p, double mu, double* sigma_at = nullptr,
                   double* noise_at = nullptr) {
-  if (p.noisy) {
-    double best = -kInf;
-    for (const std::vector<NoisySeed>& seeds : p.by_noise) {
-      double u = 0;
-      const double v =
-          maximise([&](double us) { return noisy_log_likelihood(seeds, mu, std::exp(us)); },
-                   p.log_sigma_lo, p.log_sigma_hi, 8, 12, &u);
-      if (v > best) {
-        best = v;
-        if (sigma_at) *sigma_at = std::exp(u);
-        if (noise_at) *noise_at = seeds.front().noise();
-      }
-    }
-    return best;
-  }
+  if (p.noise) return p.noise->at_mu(mu, sigma_at, noise_at);
   double u = 0;
   const double v = maximise([&](double us) { return log_likelihood(p.seeds, mu, std::exp(us)); },
                             p.log_sigma_lo, p.log_sigma_hi, 12, 16, &u);
@@ -78,17 +56,22 @@ double profile_mu(const Problem& p, double mu, double* sigma_at = nullptr,
 double profile_sigma(const Problem& p, double sigma, double mu_hint) {
   double at = 0;
   const double half = 2 * p.scale;
-  if (p.noisy) {
-    double best = -kInf;
-    for (const std::vector<NoisySeed>& seeds : p.by_noise) {
-      best =
-          std::max(best, maximise([&](double mu) { return noisy_log_likelihood(seeds, mu, sigma); },
-                                  mu_hint - half, mu_hint + half, 9, 16, &at));
-    }
-    return best;
-  }
+  if (p.noise) return p.noise->at_sigma(sigma, mu_hint - half, mu_hint + half);
   return maximise([&](double mu) { return log_likelihood(p.seeds, mu, sigma); }, mu_hint - half,
                   mu_hint + half, 17, 24, &at);
+}
+
+// Whether some seed says more than one thing of its threshold: trials at two forces (each a
+// restart of the packing), or, for ramp brackets, two trajectories.
+bool tried_twice(const std::vector<ThresholdTrial>& trials, double horizon, bool by_trajectory) {
+  std::map<std::int64_t, std::set<double>> seen;
+  for (const ThresholdTrial& t : longest_per_force(trials)) {
+    if (outcome_at(t, horizon) == Outcome::kCensored) continue;
+    std::set<double>& s = seen[t.seed];
+    s.insert(by_trajectory ? t.trajectory : t.F);
+    if (s.size() >= 2) return true;
+  }
+  return false;
 }
 
 void fall_back_to_brackets(ThresholdEstimate& e, const std::string& why) {
@@ -221,32 +204,18 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   p.log_sigma_hi = std::log(4 * p.scale);
   const auto prof = [&](double mu) { return profile_mu(p, mu); };
   double mu_hat = 0;
-  const bool noisy = options.within_seed_noise &&
-                     std::any_of(p.seeds.begin(), p.seeds.end(),
-                                 [](const SeedData& s) { return s.self_contradicting(); });
-  if (noisy) {
-    // Where to look for w: the grid value best at the step model's maximum (cheap), and its
-    // neighbours (the likelihood is one hump in w; a third of the cost of the whole grid).
+  const bool repeated = tried_twice(trials, horizon, options.one_bracket_per_trajectory);
+  if (options.within_seed_noise && repeated) {
+    // Where to start the climbs in w: the rung best at the step model's maximum (cheap).
     maximise(prof, p.lo_force - p.scale, p.hi_force + p.scale, 25, 30, &mu_hat);
-    p.noisy = true;
-    for (int k = 0; k < kNoiseGrid; ++k) {
-      const double w = p.scale * kNoiseLo * std::pow(kNoiseHi / kNoiseLo, k / (kNoiseGrid - 1.0));
-      std::vector<NoisySeed>& seeds = p.by_noise.emplace_back();
-      for (const SeedData& s : p.seeds) seeds.emplace_back(s, w);
-    }
-    double noise_at = 0;
-    profile_mu(p, mu_hat, nullptr, &noise_at);
-    std::size_t k = 0;
-    while (k + 1 < p.by_noise.size() && p.by_noise[k].front().noise() < noise_at) ++k;
-    const std::size_t from = k > 0 ? k - 1 : 0, to = std::min(p.by_noise.size(), k + 2);
-    p.by_noise = {std::make_move_iterator(p.by_noise.begin() + from),
-                  std::make_move_iterator(p.by_noise.begin() + to)};
+    p.noise = std::make_unique<NoiseProfile>(p.seeds, p.scale, p.log_sigma_lo, p.log_sigma_hi);
+    p.noise->centre_on(mu_hat);
   }
-  const int halvings = p.noisy ? 16 : 26;  // the noisy profile is costlier; 2^-16 is plenty
+  const int halvings = p.noise ? 16 : 26;  // the noisy profile is costlier; 2^-16 is plenty
 
   // The maximum over mu, then the plateau around it (flat where sigma -> 0 fits every seed).
   const double ll_max = maximise(prof, p.lo_force - p.scale, p.hi_force + p.scale,
-                                 p.noisy ? 15 : 25, p.noisy ? 20 : 30, &mu_hat);
+                                 p.noise ? 15 : 25, p.noise ? 20 : 30, &mu_hat);
   const double step = 0.05 * p.scale;
   double sigma_hat = 0;
   profile_mu(p, mu_hat, &sigma_hat);
@@ -308,8 +277,7 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   e.Fs_high = high;
   profile_mu(p, mu_hat, &e.sigma, &e.noise);
   e.has_sigma = true;
-  e.noise_fitted = p.noisy;
-  if (p.noisy) e.method = "profile likelihood, within-seed noise fitted";
+  e.noise_fitted = p.noise != nullptr;
   if (options.sigma_interval) {
     // In log sigma; a lower end at the search floor is sigma = 0, an upper one at the ceiling
     // is unbounded.

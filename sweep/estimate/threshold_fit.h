@@ -32,17 +32,24 @@ struct ThresholdEstimate {
   double Fs = 0, Fs_low = 0, Fs_high = 0;
   bool has_sigma = false;                           // fitted only
   double sigma = 0, sigma_low = 0, sigma_high = 0;  // sigma_high may be +inf (unbounded)
-  // The within-seed noise w (noisy_likelihood.h), fitted where a seed contradicts itself;
-  // otherwise 0 and not fitted (monotone seeds do not identify it; sigma absorbs it).
+  // The within-seed noise w (noisy_likelihood.h), profiled wherever a seed was tried more than
+  // once (noise_fitted; w may come out 0, the step model); not fitted for single trials per
+  // packing (one verdict or one ramp bracket each), where w and sigma are one spread.
   bool noise_fitted = false;
   double noise = 0;
 };
 
 struct FitOptions {
   bool sigma_interval = true;  // the design's many fits need only F_s's interval
-  // Fit the within-seed noise where a seed contradicts itself; false: the step model with the
-  // constant lapse alone (for comparing the two, studies/fs_estimate/NOTES.md).
+  // Profile the within-seed noise w wherever the data can tell it from sigma (noise_profile.h);
+  // false: the step model with the constant lapse alone (for comparing the two,
+  // studies/fs_estimate/NOTES.md).
   bool within_seed_noise = true;
+  // Ramp brackets: a trajectory's two trials (the last step it stayed arrested at, the first it
+  // flowed at) are one observation of its threshold, so w is told from sigma only where a
+  // packing has a second trajectory (F_f branches). Otherwise every trial is a restart of its
+  // packing, and a seed with trials at two forces tells it.
+  bool one_bracket_per_trajectory = false;
   // What the threshold is called in the notes: "F_s", or "F_f" for ramp-up brackets (the same
   // model: arrested below a packing's threshold, fluid above it).
   const char* quantity = "F_s";

@@ -39,6 +39,7 @@ std::map<std::string, std::vector<ThresholdTrial>> fluidization_trials(
 json fluidization_point_json(const std::vector<ThresholdTrial>& trials) {
   FitOptions options;
   options.quantity = "F_f";
+  options.one_bracket_per_trajectory = true;
   // The brackets' verdicts have no time: one estimate, at the ramps' own resolution.
   const ThresholdEstimate e = estimate_threshold(trials, 1.0, options);
   json j = estimate_json(e, "F_f");

@@ -204,7 +204,7 @@ void print_fluidization_table(const ResultsView& v, std::ostream& out) {
                                            num(m["F_f_high"].get<double>()))
                              : "-";
     std::string mark = fallback_mark(m);
-    if (m.contains("within_seed_noise"))
+    if (m.value("within_seed_noise", 0.0) > 0)
       mark += fmt::format("within-packing noise w = {:.2g} (branches disagree)",
                           m["within_seed_noise"].get<double>());
     out << fmt::format("  phi {:g} eps {:g} L {:g}: F_f {} {} sigma {} from {} packing(s), {} "

@@ -196,8 +196,8 @@ void print_threshold_table(const std::map<std::string, json>& points, std::ostre
     const std::string interval =
         j["F_s"].is_number() ? fmt::format("[{}, {}]", num(j["F_s_low"]), num(j["F_s_high"])) : "-";
     std::string mark = fallback_mark(j);
-    if (j.contains("within_seed_noise"))
-      mark += fmt::format("within-seed noise w = {:.2g} (seeds contradict themselves)",
+    if (j.value("within_seed_noise", 0.0) > 0)
+      mark += fmt::format("within-seed noise w = {:.2g} (profiled beside sigma)",
                           j["within_seed_noise"].get<double>());
     if (!j["converged_in_T"].get<bool>())
       mark += (mark.empty() ? "" : "; ") + std::string("NOT CONVERGED IN T");
