@@ -22,6 +22,7 @@
 #include "estimate/threshold_fit.h"
 #include "plans/bisection_plan.h"
 #include "plans/design_step.h"
+#include "step_gate.h"
 #include "synthetic_thresholds.h"
 
 namespace {
@@ -60,18 +61,6 @@ struct Tally {
   }
 };
 
-// Whether the step model's interval (w not profiled: some 50 times cheaper) is within 1.2 x
-// the target: only then is the full fit asked whether the chains may stop. The two intervals
-// differ by 0.1-12 % on monotone chains (studies/fs_estimate/NOTES.md), so the gate never stops
-// a chain of seeds the full fit would have stopped.
-bool near_target(const std::vector<ThresholdTrial>& chains) {
-  FitOptions step_only;
-  step_only.sigma_interval = false;
-  step_only.within_seed_noise = false;
-  const ThresholdEstimate e = estimate_threshold(chains, kDuration, step_only);
-  return e.statistical && 0.5 * (e.Fs_high - e.Fs_low) <= 1.2 * kTarget * e.Fs;
-}
-
 std::vector<ThresholdTrial> bisection_to_target(const synthetic::Law& law, std::uint64_t study,
                                                 ThresholdEstimate& e) {
   FitOptions fast;
@@ -90,7 +79,7 @@ std::vector<ThresholdTrial> bisection_to_target(const synthetic::Law& law, std::
       if (s.closed) break;
       next = s.next;
     }
-    if (seed >= 3 && near_target(all)) {
+    if (seed >= 3 && step_model_near_target(all, kDuration, kTarget)) {
       e = estimate_threshold(all, kDuration, fast);
       if (e.statistical && 0.5 * (e.Fs_high - e.Fs_low) <= kTarget * e.Fs) break;
     }

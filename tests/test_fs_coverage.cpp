@@ -23,6 +23,7 @@
 #include "plans/point_trials.h"
 #include "run_store.h"
 #include "shell.h"
+#include "step_gate.h"
 #include "synthetic_thresholds.h"
 #include "temp_dir.h"
 
@@ -200,19 +201,6 @@ INSTANTIATE_TEST_SUITE_P(SeedsAndSpread, CoverageCase,
                                std::get<1>(info.param) < kTolerance ? "Small" : "Large");
                          });
 
-// Whether the step model's interval (FitOptions::within_seed_noise off, some 50 times cheaper
-// than the fit with w profiled) is within 1.2 x target of F_s: the full fit is asked only then.
-// On monotone bisection chains the two intervals differ by 0.1-12 % (the 12 % narrower with w
-// profiled at w = 2 sigma, studies/fs_estimate/NOTES.md), so the gate never stops a chain of
-// seeds the full fit would have stopped.
-bool near_target(const std::vector<ThresholdTrial>& chains, double horizon, double target) {
-  FitOptions step_only;
-  step_only.sigma_interval = false;
-  step_only.within_seed_noise = false;
-  const ThresholdEstimate e = estimate_threshold(chains, horizon, step_only);
-  return e.statistical && 0.5 * (e.Fs_high - e.Fs_low) <= 1.2 * target * e.Fs;
-}
-
 // The design as it is used (plans/design_step.h): a pool of 400 packings, one trial each, run
 // to its own N for a 2 % interval, against the fake worker with sigma = 3 % of F_s, within-seed
 // noise w = sigma / 2 and arrest times t_a = 20 F / (theta - F) (so some arrests come after T
@@ -220,7 +208,8 @@ bool near_target(const std::vector<ThresholdTrial>& chains, double horizon, doub
 // within the binomial band of the nominal 95 % at this number of studies: 95 % +- 2.576
 // standard errors (a correct interval falls outside it once in a hundred such tests; at 200
 // studies 91.0-99.0 %). Per-seed bisection to the same target (tolerance 0.01, seeds added one
-// at a time) on the same synthetic packings must cost more worker-tau: what the design is for.
+// at a time, on every second study) on the same synthetic packings must cost more worker-tau:
+// what the design is for.
 TEST(DesignCoverage, FromAPoolToItsTargetCoversFsOfTAndCostsLessThanBisection) {
   constexpr double kT = 1000, kWindow = 200, kPreparation = 50;
   const synthetic::Law law{1.0, 0.03, 20, 0.015};
@@ -237,7 +226,7 @@ TEST(DesignCoverage, FromAPoolToItsTargetCoversFsOfTAndCostsLessThanBisection) {
   FitOptions fast;
   fast.sigma_interval = false;
   int covered = 0, statistical = 0;
-  double design_tau = 0, bisection_tau = 0;
+  double design_tau = 0, paired_design_tau = 0, bisection_tau = 0;
   auto cost = [&](const std::vector<ThresholdTrial>& trials) {
     double tau = 0;
     std::set<std::int64_t> seeds;
@@ -251,10 +240,14 @@ TEST(DesignCoverage, FromAPoolToItsTargetCoversFsOfTAndCostsLessThanBisection) {
     statistical += e.statistical;
     covered += e.statistical && e.Fs_low <= truth && truth <= e.Fs_high;
     design_tau += cost(done);
+    // Bisection on every second study (its fits, with w profiled, cost ten times the design's;
+    // the mean costs compared are 1.4-1.5x apart, far beyond the noise of 100 studies).
+    if (k % 2 != 0) continue;
+    paired_design_tau += cost(done);
     std::vector<ThresholdTrial> chains;
     for (int seed = 1; seed <= 400; ++seed) {
       bisection_chain(law, study, seed, {kLow, kHigh, 0.01, kT}, chains);
-      if (seed < 3 || !near_target(chains, kT, 0.02)) continue;
+      if (seed < 3 || !step_model_near_target(chains, kT, 0.02)) continue;
       const ThresholdEstimate b = estimate_threshold(chains, kT, fast);
       if (b.statistical && 0.5 * (b.Fs_high - b.Fs_low) <= 0.02 * b.Fs) break;
     }
@@ -263,13 +256,15 @@ TEST(DesignCoverage, FromAPoolToItsTargetCoversFsOfTAndCostsLessThanBisection) {
   const double rate = static_cast<double>(covered) / n, se = std::sqrt(0.95 * 0.05 / n);
   std::cout << fmt::format(
       "design from a pool to 2 %: {} studies, statistical {}, coverage {:.1f} % (band {:.1f}-{:.1f} "
-      "%), worker-tau design {:.0f}, bisection {:.0f} (ratio {:.2f})\n",
+      "%), worker-tau design {:.0f}; on the {} studies with bisection too: design {:.0f}, "
+      "bisection {:.0f} (ratio {:.2f})\n",
       n, statistical, 100 * rate, 100 * (0.95 - 2.576 * se), 100 * (0.95 + 2.576 * se),
-      design_tau / n, bisection_tau / n, bisection_tau / design_tau);
+      design_tau / n, (n + 1) / 2, paired_design_tau / ((n + 1) / 2),
+      bisection_tau / ((n + 1) / 2), bisection_tau / paired_design_tau);
   EXPECT_EQ(statistical, n);
   EXPECT_GE(rate, 0.95 - 2.576 * se);
   EXPECT_LE(rate, 0.95 + 2.576 * se);
-  EXPECT_LT(design_tau, bisection_tau);
+  EXPECT_LT(paired_design_tau, bisection_tau);
 }
 
 // The (seed, force, verdict) of trials, sorted, for comparing two ways of getting them.

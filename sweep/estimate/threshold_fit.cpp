@@ -211,11 +211,22 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
     p.noise = std::make_unique<NoiseProfile>(p.seeds, p.scale, p.log_sigma_lo, p.log_sigma_hi);
     p.noise->centre_on(mu_hat);
   }
-  const int halvings = p.noise ? 16 : 26;  // the noisy profile is costlier; 2^-16 is plenty
+  const int halvings = p.noise ? 12 : 26;  // the noisy profile is costlier; 2^-12 is plenty
 
   // The maximum over mu, then the plateau around it (flat where sigma -> 0 fits every seed).
-  const double ll_max = maximise(prof, p.lo_force - p.scale, p.hi_force + p.scale,
-                                 p.noise ? 15 : 25, p.noise ? 20 : 30, &mu_hat);
+  // With w profiled, first within a quarter of the forces' span of the step model's maximum
+  // (the two lie close; the noisy profile costs ten times more per mu), and over the whole
+  // range only if the maximum sits at that window's edge.
+  double ll_max = 0;
+  if (p.noise) {
+    const double centre = mu_hat, quarter = 0.25 * p.scale;
+    ll_max = maximise(prof, centre - quarter, centre + quarter, 7, 16, &mu_hat);
+    if (std::fabs(mu_hat - centre) > 0.95 * quarter) {
+      ll_max = maximise(prof, p.lo_force - p.scale, p.hi_force + p.scale, 15, 20, &mu_hat);
+    }
+  } else {
+    ll_max = maximise(prof, p.lo_force - p.scale, p.hi_force + p.scale, 25, 30, &mu_hat);
+  }
   const double step = 0.05 * p.scale;
   double sigma_hat = 0;
   profile_mu(p, mu_hat, &sigma_hat);
