@@ -117,6 +117,17 @@ def save(fig, base):
     plt.close(fig)
 
 
+# What each figure draws where it does not draw every finished run: its file stem -> the rule
+# (its CSV still holds every run). main() writes it into the output folder's manifest.json
+# ("figures_shown"); each is also said on stderr and on the figure.
+SHOWN = {}
+
+
+def note_shown(base, text):
+    SHOWN[os.path.basename(base)] = text
+    print(f"figures.py: {os.path.basename(base)}: {text}", file=sys.stderr)
+
+
 def blank(v):
     return "" if v is None else v
 
@@ -326,31 +337,51 @@ def profile_steps(study, runs):
     return [(r, -1) for r in same[:8]]
 
 
+def com_drift(f, k):
+    """The centre of mass's v_y over step k's second half (the window its profile averages),
+    from the series: a packing that arrests as a whole can drift, and its profile then sits at
+    that drift, not at 0."""
+    t0, t1 = f["observables/steps/t_start"][k], f["observables/steps/t_end"][k]
+    t, v = f["observables/series/t"][()], f["observables/series/v_com_y"][()]
+    inside = (t >= 0.5 * (t0 + t1)) & (t <= t1)
+    return float(v[inside].mean()) if inside.any() else 0.0
+
+
 def fig2_profiles(study, out):
-    """As the paper's Fig. 2: v_y(x) and the shear rate of steady states at a few F_e (here
-    stacked, one panel each, rather than on two y axes), coloured by F_e."""
+    """As the paper's Fig. 2: v_y(x) in the centre-of-mass frame and the shear rate of steady
+    states at a few F_e (here stacked, one panel each, rather than on two y axes), coloured by
+    F_e."""
     runs = done_runs(study)
     if not runs:
         return
-    curves = []  # (F_e, arrested, x, v_y, dv_y/dx, run, step)
+    curves = []  # (F_e, arrested, x, v_y - v_com_y, dv_y/dx, run, step)
     for r, k in profile_steps(study, runs):
         with h5(r) as f:
+            k = k if k >= 0 else len(f["observables/steps/F_e"]) - 1
             x = f["observables/profiles/x"][()]
-            vy = f["observables/profiles/v_y"][k]
+            vy = f["observables/profiles/v_y"][k] - com_drift(f, k)
             g = f["observables/profiles/dvy_dx"][k]
             Fe = float(f["observables/steps/F_e"][k])
             arrested = int(f["observables/steps/arrested"][k])
-            k = k if k >= 0 else len(f["observables/steps/F_e"]) - 1
         curves.append((Fe, arrested, x, vy, g, r, k))
     curves.sort(key=lambda c: c[0])
     base = os.path.join(out, f"{study['file_stem']}_fig2_profiles")
-    rows = []
-    for Fe, arrested, x, vy, g, r, k in curves:
+    drawn = {(c[5]["run_id"], c[6]) for c in curves}
+    rows, steps = [], 0  # every step of every finished run, marked where drawn
+    for r in runs:
         fl = run_fields(r)
-        rows += [[r["run_id"], fl["phi"], fl["epsilon"], fl["L"], fl["seed"], k, Fe, arrested,
-                  x[i], vy[i], g[i]] for i in range(len(x))]
+        with h5(r) as f:
+            x = f["observables/profiles/x"][()]
+            vys, gs = f["observables/profiles/v_y"][()], f["observables/profiles/dvy_dx"][()]
+            Fes, verdicts = f["observables/steps/F_e"][()], f["observables/steps/arrested"][()]
+            drifts = [com_drift(f, k) for k in range(len(vys))]
+        for k in range(len(vys)):
+            steps += 1
+            rows += [[r["run_id"], fl["phi"], fl["epsilon"], fl["L"], fl["seed"], k, Fes[k],
+                      verdicts[k], int((r["run_id"], k) in drawn), x[i], vys[k][i],
+                      vys[k][i] - drifts[k], gs[k][i]] for i in range(len(x))]
     write_csv(base + ".csv", ["run_id", "phi", "epsilon", "L", "seed", "step", "F_e", "arrested",
-                              "x", "v_y", "dvy_dx"], rows)
+                              "drawn", "x", "v_y", "v_y_com_frame", "dvy_dx"], rows)
     fig, (ax, ax2) = plt.subplots(2, 1, figsize=(6.4, 6.0), sharex=True)
     palette = colours(len(curves), ordered=True)
     verdict = {1: " (arrested)", -1: " (undetermined)"}
@@ -359,35 +390,79 @@ def fig2_profiles(study, out):
         ax2.plot(x, g, "o-", ms=3.5, color=c)
     for a in (ax, ax2):
         a.axhline(0, color="0.6", lw=0.8, ls=":")
-    ax.set_ylabel(axis_label("v_y"))
+    ax.set_ylabel(axis_label("v_y") + "\n(centre-of-mass frame)")
     ax2.set_ylabel(axis_label("dvy_dx"))
     ax2.set_xlabel(axis_label("x"))
     fl = run_fields(curves[0][5])
     shown = ("phi", "epsilon", "L", "seed")
     what = "steps of one ramp" if len({c[5]["run_id"] for c in curves}) == 1 else "one run per force"
     ax.set_title(f"{study['name']}: {fields_text(fl, shown)}\n{what}, each averaged over its second half")
+    if len(curves) < steps:
+        rule = ("the first stage of the first ramp that arrests, at most six of its steps with the "
+                "first arrested one" if what == "steps of one ramp" else
+                "one run per F_e, of the first state point and seed")
+        note_shown(base, f"{len(curves)} of {steps} profiles drawn ({len(runs)} runs): {rule} "
+                         f"(the CSV holds all {steps})")
+        ax2.set_title(f"{len(curves)} of {steps} profiles drawn; all in the CSV", fontsize=8)
     fig.legend(loc="center left", bbox_to_anchor=(1.0, 0.5), frameon=False)
     save(fig, base)
 
 
+FIG3_CURVES = 24  # more curves than this make Fig. 3's panels unreadable
+
+
+def fig3_selection(runs):
+    """The runs Fig. 3 draws, and the rule when it is not all of them: beyond FIG3_CURVES, per
+    seed of each state point its bracket (the trial at the highest F_e that arrested and the one
+    at the lowest that flowed: the two nearest its threshold), then, if that is still too many,
+    an even spread over those in the order of phi, eps, L, seed, F_e."""
+    if len(runs) <= FIG3_CURVES:
+        return runs, None
+    chains = {}
+    for r in runs:
+        f = run_fields(r)
+        chains.setdefault(tuple(f[k] for k in ("phi", "epsilon", "L", "seed")), []).append((r, f))
+    kept, rule = [], "per seed, its highest arrested and lowest fluid F_e"
+    for members in chains.values():
+        arrested = [m for m in members if m[0].get("outcome") == "arrested"]
+        fluid = [m for m in members if m[0].get("outcome") == "fluid"]
+        pick = []
+        if arrested:
+            pick.append(max(arrested, key=lambda m: -math.inf if m[1]["F_e"] is None else m[1]["F_e"]))
+        if fluid:
+            pick.append(min(fluid, key=lambda m: math.inf if m[1]["F_e"] is None else m[1]["F_e"]))
+        kept += [m[0] for m in (pick or members[-1:])]
+    kept.sort(key=lambda r: sort_key(run_fields(r))[1:] + sort_key(run_fields(r))[:1])
+    if len(kept) > FIG3_CURVES:
+        kept = [kept[round(i * (len(kept) - 1) / (FIG3_CURVES - 1))] for i in range(FIG3_CURVES)]
+        rule += f", then {FIG3_CURVES} spread evenly over them"
+    return kept, f"{len(kept)} of {len(runs)} runs drawn: {rule} (the CSV holds all {len(runs)})"
+
+
 def fig3_series(study, out):
     """Delta v_y(t) per run (the paper's Figs. 3 and 4); for a ramp the force F_e(t) on the
-    right axis, as Fig. 4's thin line."""
-    runs = done_runs(study)[:24]
-    if not runs:
+    right axis, as Fig. 4's thin line. The CSV holds every finished run; the figure at most
+    FIG3_CURVES of them (fig3_selection), and says so."""
+    every = done_runs(study)
+    if not every:
         return
+    runs, shown = fig3_selection(every)
+    drawn = {r["run_id"] for r in runs}
+    base = os.path.join(out, f"{study['file_stem']}_fig3_dvy_vs_t")
+    rows = []
+    for r in every:
+        f = run_fields(r)
+        t, d, Fe = columns(r, "series", "t", "dvy", "F_e")
+        rows += [[r["run_id"], f["phi"], f["epsilon"], f["L"], f["seed"], int(r["run_id"] in drawn),
+                  t[j], Fe[j], d[j]] for j in range(len(t))]
     fields = [run_fields(r) for r in runs]
     style = CurveStyle(fields)
     panels = by_panel(style, runs, fields)
-    base = os.path.join(out, f"{study['file_stem']}_fig3_dvy_vs_t")
-    rows = []
     fig, axes = panel_grid(len(panels))
     for i, (ax, members) in enumerate(zip(axes, panels)):
         force = None  # the longest changing F_e(t) of the panel
         for r, f in members:
             t, d, Fe = columns(r, "series", "t", "dvy", "F_e")
-            rows += [[r["run_id"], f["phi"], f["epsilon"], f["L"], f["seed"], t[j], Fe[j], d[j]]
-                     for j in range(len(t))]
             ax.plot(t, d, lw=1.0, color=style.colour(f), ls=style.dash(f))
             if Fe.min() != Fe.max() and (force is None or len(t) > len(force[0])):
                 force = (t, Fe)
@@ -403,8 +478,11 @@ def fig3_series(study, out):
             if i % 3 == 2 or i == len(panels) - 1:  # the right-hand column only
                 axf.set_ylabel(axis_label("F_e") + " (green)", color="g")
             axf.tick_params(axis="y", colors="g")
-    write_csv(base + ".csv", ["run_id", "phi", "epsilon", "L", "seed", "t", "F_e", "dvy"], rows)
-    fig.suptitle(study_title(study, fields))
+    write_csv(base + ".csv", ["run_id", "phi", "epsilon", "L", "seed", "drawn", "t", "F_e", "dvy"],
+              rows)
+    fig.suptitle(study_title(study, fields) + (f"\n{shown}" if shown else ""))
+    if shown:
+        note_shown(base, shown)
     figure_legend(fig, axes, style.handles())
     save(fig, base)
 
@@ -893,6 +971,9 @@ def main(manifest_path, out):
         fig678_dependence(study, out)  # draws only what the study varies
         phase_diagram(study, out)
     fig9_collapse(manifest, out)
+    manifest["figures_shown"] = SHOWN
+    with open(manifest_path, "w") as f:
+        json.dump(manifest, f, indent=2)
 
 
 if __name__ == "__main__":

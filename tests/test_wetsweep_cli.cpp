@@ -216,6 +216,20 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   EXPECT_EQ(fig7.find(">phi<"), std::string::npos);  // no ASCII symbol names
 }
 
+// A study with more runs than Fig. 3 draws (30 trials of five bisection chains against its cap
+// of 24): every run is in the CSVs of Figs. 2 and 3, Fig. 3 draws each chain's bracket and says
+// so on the figure and in the manifest's note, and Fig. 2's profiles are in the centre-of-mass
+// frame (a packing arrested as a whole while drifting at v_y = 0.34 sits at 0). The runs are
+// written by the script itself with only the datasets the two figures read.
+TEST(Figures, MoreRunsThanFig3DrawsAreAllInTheCsvAndTheFigureSaysWhich) {
+  const std::string dir = fresh("figures_selection");
+  const Outcome o = sh("/usr/bin/python3 " TEST_SOURCE_DIR "/figures_selection_check.py " TEST_SOURCE_DIR
+                       "/../studies/figures.py " + dir);
+  EXPECT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("figures.py: many_fig3_dvy_vs_t: 10 of 30 runs drawn"), std::string::npos)
+      << o.output;
+}
+
 // `cmake --install` gives a prefix that works on its own: the installed wetsweep finds the
 // installed wetsim beside it and the installed figure script (a marker line added to that copy
 // proves which script drew the figures).
