@@ -479,6 +479,14 @@ TEST(AdaptiveStudies, BadDefinitionsExit2NamingTheField) {
   b = bisection_study();
   b["bisection"]["widht"] = 2;
   refused(b, "bisection.widht: unknown key");
+  b = bisection_study();  // a misspelt required key: named as what it probably is
+  b["bisection"]["tolerence"] = b["bisection"]["tolerance"];
+  b["bisection"].erase("tolerance");
+  refused(b, "bisection.tolerance: missing; the study has \"tolerence\": is that \"tolerance\" misspelt?");
+  b = bisection_study();
+  b["bisectoin"] = b["bisection"];
+  b.erase("bisection");
+  refused(b, "bisectoin: unknown key; did you mean bisection?");
   b = bisection_study();
   b["base"]["forcing"] = {{"schedule", "ramp"}};
   refused(b, "base.forcing.schedule: unknown key");

@@ -179,6 +179,19 @@ TEST(Study, HugeRangesBadPathsAndRunawayProductsAreRefusedByName) {
   expect(j, "axes: 2.4e+07 runs in all, more than 1000000 (split the study)");
 }
 
+// An empty file (or one of white space) is named as such, not by the JSON parser's own text.
+TEST(Study, EmptyFileIsNamedAsEmpty) {
+  const std::string file = wetsim::testing::fresh_test_dir("study_empty", "x") + "/empty.json";
+  std::ofstream(file) << " \n";
+  try {
+    (void)read_study(file);
+    ADD_FAILURE() << "accepted";
+  } catch (const StudyError& e) {
+    EXPECT_NE(std::string(e.what()).find("study " + file + ": the file is empty"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(Study, NestingBeyondTheLimitIsRefusedBeforeParsing) {
   const std::string file = wetsim::testing::fresh_test_dir("study_deep", "x") + "/deep.json";
   std::ofstream(file) << R"({"name": "deep", "base": {"a": )" << std::string(100000, '[') << "1"

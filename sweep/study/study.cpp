@@ -113,7 +113,7 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
   }
   if (bis) {
     if (!j.contains("bisection")) {
-      r.fail("bisection", fmt::format("missing (measurement \"{}\")", s.measurement));
+      r.fail("bisection", fmt::format("{} (measurement \"{}\")", missing(j, "bisection"), s.measurement));
     }
     const json& b = j["bisection"];
     BisectionSettings x;
@@ -153,7 +153,8 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
     s.design = d;
   }
   if (br) {
-    if (!j.contains("branches")) r.fail("branches", "missing (measurement \"F_f_branches\")");
+    if (!j.contains("branches"))
+      r.fail("branches", fmt::format("{} (measurement \"F_f_branches\")", missing(j, "branches")));
     const json& b = j["branches"];
     BranchSettings x;
     FieldReader fields(b, "branches", fail);
@@ -183,8 +184,9 @@ Study study_from_json(const json& j, const std::string& file) {
   s.file = file;
   s.definition = j;
   s.definition.erase("$schema");
-  if (!j.contains("name") || !j["name"].is_string() || j["name"].get<std::string>().empty()) {
-    r.fail("name", "missing or not a non-empty string");
+  if (!j.contains("name")) r.fail("name", missing(j, "name"));
+  if (!j["name"].is_string() || j["name"].get<std::string>().empty()) {
+    r.fail("name", "not a non-empty string");
   }
   s.name = j["name"];
   // Any text a line can show: the store binds it as a value, and figure files get a safe stem
@@ -302,6 +304,11 @@ Study read_study(const std::string& file) {
   if (wetcontract::json_nesting_depth(text) > wetcontract::kMaxJsonDepth) {
     throw StudyError(fmt::format("study {}: nests arrays and objects more than {} deep", file,
                                  wetcontract::kMaxJsonDepth));
+  }
+  if (text.find_first_not_of(" \t\r\n") == std::string::npos) {
+    throw StudyError(fmt::format("study {}: the file is empty (a study is a JSON object with "
+                                 "\"name\", \"base\" and \"axes\"; docs/studies.md)",
+                                 file));
   }
   json j;
   try {

@@ -16,6 +16,7 @@
 #include <string_view>
 #include <vector>
 
+#include "contract/nearest_word.h"
 #include "study/study.h"
 
 namespace wetsweep {
@@ -24,6 +25,20 @@ struct FieldDoc {
   std::string_view text;
   std::string_view unit = "";
 };
+
+// "missing", and where the object has a key near the missing one, the typo it probably is:
+// a misspelt required key would otherwise be reported only as missing (and never reach the
+// unknown-key check that names the key meant).
+inline std::string missing(const nlohmann::json& obj, std::string_view key) {
+  std::vector<std::string> present;
+  if (obj.is_object()) {
+    for (auto it = obj.begin(); it != obj.end(); ++it) present.push_back(it.key());
+  }
+  const std::string near = wetcontract::nearest_word(key, present);
+  return near.empty() ? "missing"
+                      : fmt::format("missing; the study has \"{}\": is that \"{}\" misspelt?",
+                                    near, key);
+}
 
 class FieldReader {
  public:
@@ -37,7 +52,7 @@ class FieldReader {
   void positive(const char* key, double& x, bool required, const FieldDoc& = {}) {
     known_.emplace_back(key);
     if (!obj_.contains(key)) {
-      if (required) fail_(at(key), "missing");
+      if (required) fail_(at(key), missing(obj_, key));
       return;
     }
     const nlohmann::json& v = obj_[key];
@@ -72,9 +87,8 @@ class FieldReader {
   // A JSON object, kept as it is (a spec fragment that wetsim judges).
   void object(const char* key, nlohmann::json& x, const FieldDoc& doc = {}) {
     known_.emplace_back(key);
-    if (!obj_.contains(key) || !obj_[key].is_object()) {
-      fail_(at(key), fmt::format("missing or not an object ({})", doc.text));
-    }
+    if (!obj_.contains(key)) fail_(at(key), fmt::format("{} ({})", missing(obj_, key), doc.text));
+    if (!obj_[key].is_object()) fail_(at(key), fmt::format("not an object ({})", doc.text));
     x = obj_[key];
   }
   // Rejects the keys nobody asked for, listing those allowed (sorted).
