@@ -14,6 +14,7 @@
 #include "plans/bisection_plan.h"
 #include "shell.h"
 #include "study/study.h"
+#include "study/study_warnings.h"
 #include "temp_dir.h"
 
 namespace {
@@ -185,6 +186,31 @@ TEST(BisectionStudy, DefaultTrialDurationGrowsWithL) {
     EXPECT_NE(std::string(e.what()).find("bisection.duration"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("model.L"), std::string::npos) << e.what();
   }
+}
+
+// A trial shorter than the default max(1000, 25 L) is warned with the rule, per L, and one at or
+// above it is not; the dry run says it too.
+TEST(BisectionStudy, ShortTrialsAreWarnedWithTheRule) {
+  json def = bisection_study();  // 200 tau at L = 12
+  def["axes"] = {{"model.L", {12, 80}}, {"preparation.seed", {1}}};
+  def["base"]["model"].erase("L");
+  def["bisection"]["duration"] = 1500;
+  const auto w = wetsweep::study_warnings(wetsweep::study_from_json(def, "d.json"));
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_NE(w[0].find("study d.json: bisection.duration = 1500 tau is below the default "
+                      "max(1000, 25 L) = 2000 tau at L = 80"),
+            std::string::npos)
+      << w[0];
+  def["bisection"]["duration"] = 2000;
+  EXPECT_TRUE(wetsweep::study_warnings(wetsweep::study_from_json(def, "d.json")).empty());
+  const std::string dir = fresh("bis_short");
+  const Outcome o =
+      sh(kSweep + " --db " + db(dir) + " launch --dry-run " + write(dir, "short", bisection_study()));
+  EXPECT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("wetsweep: warning: study " + dir + "/short.json: bisection.duration = "
+                          "200 tau is below the default max(1000, 25 L) = 1000 tau at L = 12"),
+            std::string::npos)
+      << o.output;
 }
 
 // A bracket per state point: "bisection.*" axes (here zipped with phi) set the chain's

@@ -30,6 +30,7 @@
 #include "study/registration.h"
 #include "study/spec_oracle.h"
 #include "study/study.h"
+#include "study/study_warnings.h"
 
 namespace wetsweep {
 namespace {
@@ -277,6 +278,7 @@ void check_branches(const Study& study, const PlannedRun& parent, const DriverOp
 int launch(const std::string& study_file, const DriverOptions& opt) {
   return guarded([&] {
     const Study study = read_study(study_file);
+    for (const std::string& w : study_warnings(study)) std::cerr << "wetsweep: warning: " << w << "\n";
     std::vector<PlannedRun> planned = plan_runs(study, find_wetsim(opt.wetsim));
     if (study.branches && !planned.empty()) check_branches(study, planned.front(), opt);
     if (opt.dry_run) return list_runs(study, planned, opt);
