@@ -14,6 +14,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <regex>
+#include <sstream>
 #include <thread>
 
 #include "shell.h"
@@ -162,6 +163,26 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
     }
     // The bootstrap over seeds beside it: reproducible, its replicates accounted for, and
     // saying what it cannot see.
+    // The CSV prints numbers with the digits they carry: none has more than twelve
+    // significant digits (F_s L / (8 eps) came out as 1.9687500000000002 before).
+    const Outcome csv = sh(kSweep + " --db " + db(dir) + " collapse tiny --csv");
+    ASSERT_EQ(csv.rc, 0) << csv.output;
+    std::istringstream lines(csv.output);
+    int data_lines = 0;
+    for (std::string line; std::getline(lines, line);) {
+      if (line.rfind("tiny,", 0) != 0) continue;
+      ++data_lines;
+      std::istringstream cells(line);
+      for (std::string cell; std::getline(cells, cell, ',');) {
+        char* end = nullptr;
+        const double v = std::strtod(cell.c_str(), &end);
+        if (cell.empty() || *end != '\0') continue;  // not a number
+        std::array<char, 64> twelve{};
+        std::snprintf(twelve.data(), twelve.size(), "%.12g", v);
+        EXPECT_EQ(cell, std::string(twelve.data())) << line;
+      }
+    }
+    EXPECT_EQ(data_lines, 2) << csv.output;
     const Outcome b1 = sh(kSweep + " --db " + db(dir) + " collapse tiny --json --bootstrap 40");
     const Outcome b2 = sh(kSweep + " --db " + db(dir) + " collapse tiny --json --bootstrap 40");
     ASSERT_EQ(b1.rc, 0) << b1.output;

@@ -223,12 +223,16 @@ int print_collapse(const std::string& db, const std::vector<std::string>& studie
   if (format == Format::kCsv) {
     out << "study,phi,epsilon,L,n,Fs,Fs_se,Fs_L_over_8eps,se,low,high,statistical,weighted,x,fit,"
            "residual,source\n";
-    const auto se = [](double v) { return v > 0 ? fmt::format("{}", v) : std::string(); };
+    // Numbers with the twelve digits they carry, as every CSV of results prints them: the
+    // arithmetic's last bits (F_s L / (8 eps) = 1.9687500000000002) are not data.
+    const auto num = [](double v) { return fmt::format("{:.12g}", v); };
+    const auto se = [&](double v) { return v > 0 ? num(v) : std::string(); };
     for (const auto& p : pts) {
       const wetstore::StatePoint& sp = p.state_point;
-      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.study, sp.phi,
-                         sp.epsilon, sp.L, p.n, p.Fs, se(p.Fs_se), p.y, se(p.y_se), p.y_low,
-                         p.y_high, p.statistical, p.weighted, p.x, p.fit, p.residual, p.source);
+      out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", p.study,
+                         num(sp.phi), num(sp.epsilon), num(sp.L), p.n, num(p.Fs), se(p.Fs_se),
+                         num(p.y), se(p.y_se), num(p.y_low), num(p.y_high), p.statistical,
+                         p.weighted, num(p.x), num(p.fit), num(p.residual), p.source);
     }
     return 0;
   }
