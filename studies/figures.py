@@ -15,6 +15,7 @@ default those its measurement shows (see figures_of):
   fig8  F L/(8 eps) against eps, with Eq. (15) at the study's phi   (when it varies eps)
   phase_diagram  F_e against phi: arrested, hysteresis and fluid regions (when F_s spans phi)
   fig9  the collapse of Eq. (15) with the fitted B and the paper's B = 0.45
+        (<stems>_fig9_collapse: the stems of the studies it pools, joined by +)
 Units are the simulation's: F_c, tau, R_s + R_l (docs/running_one_simulation.md).
 """
 import csv
@@ -887,7 +888,11 @@ def fig9_collapse(manifest, out):
     if not c or not c.get("points"):
         return
     pts = c["points"]
-    base = os.path.join(out, "fig9_collapse")
+    # Named, as every figure, by its studies (their file stems, in the manifest's order), so
+    # that plots of two studies into one folder do not overwrite each other's collapse.
+    stems = [s["file_stem"] for s in manifest["studies"]
+             if any(p["study"] == s["name"] for p in pts)]
+    base = os.path.join(out, "+".join(stems) + "_fig9_collapse")
     write_csv(base + ".csv", ["study", "phi", "epsilon", "L", "x", "y", "low", "high", "source",
                               "bar_from"],
               [[p["study"], p["phi"], p["epsilon"], p["L"], p["x"], p["y"], *collapse_bar(p)[:2],

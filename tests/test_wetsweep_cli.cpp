@@ -208,7 +208,7 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   // not a snapshot (Fig. 1 belongs to fixed-force studies unless "figures" asks for it).
   EXPECT_EQ(o.output.find("fig1_snapshot"), std::string::npos) << o.output;
   for (const char* f : {"tiny_fig2_profiles.csv", "tiny_fig3_dvy_vs_t.png",
-                        "tiny_fig45_dvy_vs_Fe.png", "tiny_fig7_vs_phi.csv", "fig9_collapse.png",
+                        "tiny_fig45_dvy_vs_Fe.png", "tiny_fig7_vs_phi.csv", "tiny_fig9_collapse.png",
                         "tiny_phase_diagram.png"}) {  // two phi with an F_s: a phase diagram
     EXPECT_NE(o.output.find(f), std::string::npos) << f << " not named in: " << o.output;
     EXPECT_GT(fs::file_size(fs::path(dir) / "fig" / f), 100u) << f;
@@ -233,7 +233,7 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   for (const json& run : results(dir)["runs"])
     EXPECT_EQ(fig3.find(run["run_id"].get<std::string>().substr(0, 8)), std::string::npos);
   EXPECT_NE(fig7.find("Eq. (15)"), std::string::npos);
-  EXPECT_NE(svg("fig9_collapse").find("Eq. (15)"), std::string::npos);
+  EXPECT_NE(svg("tiny_fig9_collapse").find("Eq. (15)"), std::string::npos);
   EXPECT_EQ(fig7.find(">phi<"), std::string::npos);  // no ASCII symbol names
 }
 
