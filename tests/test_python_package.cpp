@@ -53,6 +53,18 @@ TEST_F(PythonPackage, AnswersEqualTheCommandLineAndRunH5) {
   }
 }
 
+// An interpreter without pandas (a pyenv or conda python3 first on PATH): the import says
+// which interpreter lacks what, and the fix, instead of a bare ModuleNotFoundError.
+TEST(PythonPackageImport, AMissingPandasNamesTheInterpreterAndTheFix) {
+  const Outcome o = sh(kPython + "/usr/bin/python3 -c \"import sys; sys.modules['pandas'] = None; "
+                                 "import wetgranular\" 2>&1");
+  EXPECT_NE(o.rc, 0);
+  EXPECT_NE(o.output.find("wetgranular needs pandas, which /usr/bin/python3 (Python 3."),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find("apt-get install python3-pandas"), std::string::npos) << o.output;
+}
+
 TEST_F(PythonPackage, TheExampleNotebookRunsAndDrawsItsThreeFigures) {
   const std::string out = dir_ + "/notebook";
   const Outcome o = sh(kPython + "WETGRANULAR_DB=" + db() + " WETGRANULAR_STUDY=ramp "

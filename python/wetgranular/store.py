@@ -5,8 +5,17 @@ import os
 import shutil
 import subprocess
 
-import numpy as np
-import pandas as pd
+import sys
+
+try:
+    import numpy as np
+    import pandas as pd
+except ModuleNotFoundError as missing:  # name the interpreter and the fix, not a bare traceback
+    raise ModuleNotFoundError(
+        f"wetgranular needs {missing.name}, which {sys.executable} (Python "
+        f"{sys.version.split()[0]}) lacks: run wetgranular with Debian's /usr/bin/python3 "
+        f"(apt-get install python3-pandas python3-h5py; scripts/setup.sh installs them), or "
+        f"install {missing.name} into this interpreter") from None
 
 
 class WetgranularError(RuntimeError):
