@@ -223,6 +223,18 @@ TEST(ReadOnly, FoldersAndStoreOnAReadOnlyFileSystemAreNamed) {
   EXPECT_EQ(o.rc, 4) << o.output;
   EXPECT_NE(o.output.find(disk.dir + "/store/wetsweep.sqlite"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("read"), std::string::npos) << o.output;
+  // A new store in a read-only folder: the folder is named (not the lock file), and the dry
+  // run, which would otherwise pass, says the same.
+  for (const std::string where : {disk.dir, disk.dir + "/store/deeper"}) {
+    for (const std::string dry : {"", " --dry-run"}) {
+      o = sh(kSweep + " --db " + where + "/new.sqlite --jobs 2 launch" + dry + " " + dir + "/ro.json");
+      EXPECT_EQ(o.rc, 4) << dry << " " << o.output;
+      const std::string named = where == disk.dir ? disk.dir : disk.dir + "/store";
+      EXPECT_NE(o.output.find("its folder " + named + " is not writable (Read-only file system)"),
+                std::string::npos)
+          << dry << " " << o.output;
+    }
+  }
   disk.read_only(false);
   o = sh(kSim + " run --resume " + run + " --quiet");
   EXPECT_EQ(o.rc, 0) << o.output;

@@ -281,6 +281,8 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     for (const std::string& w : study_warnings(study)) std::cerr << "wetsweep: warning: " << w << "\n";
     std::vector<PlannedRun> planned = plan_runs(study, find_wetsim(opt.wetsim));
     if (study.branches && !planned.empty()) check_branches(study, planned.front(), opt);
+    // What the launch would meet first, and so the dry run too: a store it cannot write.
+    if (const std::string why = store_folder_problem(opt.db); !why.empty()) throw LockError(why);
     if (opt.dry_run) return list_runs(study, planned, opt);
     fs::create_directories(fs::absolute(opt.db).parent_path());
     DriverLock lock(opt.db);

@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 
 namespace wetsweep {
 
@@ -23,14 +25,30 @@ std::string me() {
 }
 }  // namespace
 
+std::string store_folder_problem(const std::string& db_path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::path folder = fs::absolute(db_path, ec).parent_path();
+  while (!folder.empty() && !fs::exists(folder, ec) && folder != folder.parent_path()) {
+    folder = folder.parent_path();
+  }
+  if (::access(folder.c_str(), W_OK | X_OK) == 0) return "";
+  return fmt::format("the store {}: its folder {} is not writable ({}); give --db a path in a "
+                     "folder you can write",
+                     db_path, folder.string(), std::strerror(errno));
+}
+
 DriverLock::DriverLock(const std::string& db_path) : lock_(db_path + ".lock", me()) {
   using State = wetcontract::FileLock::State;
   switch (lock_.state()) {
     case State::kHeld:
       return;
-    case State::kCannotOpen:
-      throw LockError(
-          fmt::format("{}.lock: cannot open: {}", db_path, std::strerror(lock_.error())));
+    case State::kCannotOpen: {
+      const std::string folder = store_folder_problem(db_path);
+      throw LockError(folder.empty() ? fmt::format("{}.lock: cannot open: {}", db_path,
+                                                   std::strerror(lock_.error()))
+                                     : folder);
+    }
     case State::kBusy:
       throw LockError(fmt::format(
           "the store {} is in use by another driver ({}); wait for it to finish or stop it "

@@ -25,4 +25,10 @@ class DriverLock {
 
 std::string host_name();
 
+// "" when the store's folder (or, where it does not exist yet, the nearest folder above it,
+// which launch would create it in) can be written; otherwise why not, naming that folder. The
+// lock is the store's first write, so this is what a launch would meet first, and a dry run
+// asks it too.
+std::string store_folder_problem(const std::string& db_path);
+
 }  // namespace wetsweep
