@@ -72,6 +72,12 @@ for a, i in zip(atoms, frames):
     same(f"ASE frame {i} pbc", a.pbc, [True, True, False])
     same(f"ASE frame {i} time", a.info["Time"], times[i])
     same(f"ASE frame {i} step", a.info["Step"], steps[i])
+    if a.info.get("time_from") != "forcing_start" or a.info.get("step_from") != "preparation_start":
+        fail(f"ASE frame {i}: Time's and Step's origins not said: {a.info}")
+    # ASE's own accessors: masses pi R^2, and get_velocities() = momenta / masses, not zeros
+    same(f"ASE frame {i} get_masses()", a.get_masses(), np.pi * radius[ids] ** 2)
+    same(f"ASE frame {i} get_velocities()", a.get_velocities()[:, :2], vel[i], rtol=4e-16,
+         atol=1e-300)
 print(f"ASE {ase.__version__}: {len(atoms)} frames of {n} disks equal run.h5")
 
 # MDAnalysis on the LAMMPS dump.
@@ -91,6 +97,13 @@ for ts, i in zip(u.trajectory, frames):
              atol=1e-6)
     if ts.data.get("step", steps[i]) != steps[i]:
         fail(f"MDAnalysis frame {i}: step {ts.data['step']}, run.h5 {steps[i]}")
+# ts.time in tau: where the frames are evenly spaced, dt = their spacing (as `wetsim export`
+# says) and the first frame's time added.
+spacing = np.diff(times[frames])
+if len(frames) >= 2 and np.allclose(spacing, spacing[0], rtol=1e-9, atol=0):
+    ut = mda.Universe(f"{export_dir}/packing.dump", format="LAMMPSDUMP", dt=float(spacing[0]))
+    for ts, i in zip(ut.trajectory, frames):
+        same(f"MDAnalysis frame {i} time with dt", ts.time + times[frames[0]], times[i], rtol=1e-12)
 print(f"MDAnalysis {mda.__version__}: {len(u.trajectory)} frames equal run.h5 to float32 "
       f"(velocities {'read' if u.trajectory.ts.has_velocities else 'not read by this version'})")
 

@@ -55,6 +55,11 @@ TEST_F(Export, EveryFormatIsReadBackByItsToolEqualToRunH5) {
   const std::string out = dir_ + "/all";
   Outcome o = sh(kSim + " export " + dir_ + "/run --format all --out " + out);
   ASSERT_EQ(o.rc, 0) << o.output;
+  // Frames every 10 tau (snapshot_every): the dt that makes MDAnalysis's ts.time tau is said
+  // (export_check.py checks it does).
+  EXPECT_NE(o.output.find("MDAnalysis: Universe(\"packing.dump\", format=\"LAMMPSDUMP\", dt=10)"),
+            std::string::npos)
+      << o.output;
   const int frames = count_of(read_file(out + "/packing.xyz"), "Lattice=");
   ASSERT_GE(frames, 10);
   std::string list;

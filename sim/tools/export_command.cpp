@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -47,6 +48,28 @@ struct FolderGuard {
     if (!keep) fs::remove_all(path, ec);
   }
 };
+
+// MDAnalysis's LAMMPS reader takes no time from the dump: its ts.time is the frame's index
+// times the Universe's dt. Where the exported frames are evenly spaced in time, the dt that makes
+// ts.time tau is that spacing; say it (and where they are not, what to read instead).
+std::string mdanalysis_time_hint(const std::vector<double>& times,
+                                 const std::vector<std::int64_t>& frames) {
+  if (frames.size() < 2) return "";
+  const double first = times[static_cast<std::size_t>(frames[0])];
+  const double spacing = times[static_cast<std::size_t>(frames[1])] - first;
+  bool even = spacing > 0;
+  for (std::size_t k = 2; k < frames.size() && even; ++k) {
+    const double t = times[static_cast<std::size_t>(frames[k])];
+    even = std::fabs(t - (first + static_cast<double>(k) * spacing)) <= 1e-9 * std::fabs(t);
+  }
+  return even ? fmt::format("wetsim export: MDAnalysis: Universe(\"packing.dump\", "
+                            "format=\"LAMMPSDUMP\", dt={:.17g}) gives ts.time in tau from {:.17g} "
+                            "(add that to ts.time); ts.data[\"step\"] is the integration step\n",
+                            spacing, first)
+              : "wetsim export: MDAnalysis: the frames are not evenly spaced in time, so no dt makes "
+                "ts.time tau; the times are packing.xyz's Time and run.h5's "
+                "particles/all/position/time\n";
+}
 
 }  // namespace
 
@@ -121,6 +144,7 @@ int export_run(const ExportOptions& o, std::ostream& log) {
                        fmt::format("{}{}{}", formats.contains("xyz") ? "packing.xyz, " : "",
                                    formats.contains("lammps") ? "packing.dump, " : "",
                                    formats.contains("vtk") ? "packing.pvd (packing/*.vtu), " : ""));
+    if (formats.contains("lammps")) log << mdanalysis_time_hint(reader.times(), frames);
     return kExitOk;
   } catch (const std::exception& e) {
     log << fmt::format("wetsim export: {}\n", e.what());
