@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
                   "or II): start from this spec's if it is there, else prepare and store it");
   run->add_option("--progress-every", ropt.progress_every,
                   "seconds between updates of DIR/progress.json (default 5)");
+  run->add_option("--progress", ropt.progress_lines_every,
+                  "seconds between progress lines on stderr when it is not a terminal (default "
+                  "60; a terminal's line is redrawn every second)");
 
   auto* insp = app.add_subcommand("inspect", "verify and summarise a run folder or file");
   std::string insp_path;

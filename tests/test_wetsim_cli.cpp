@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <thread>
 
 #include "shell.h"
@@ -77,6 +78,33 @@ TEST(WetsimCli, BadSpecNamesTheFieldAndExits2) {
   EXPECT_EQ(o.rc, 2);
   EXPECT_NE(o.output.find("numerics.skni"), std::string::npos) << o.output;
   EXPECT_FALSE(fs::exists(dir + "/r/result.json"));
+}
+
+// Progress from the first look at the clock: outside a terminal a line every --progress
+// seconds (0: every look, so the count does not depend on the machine's speed), naming the
+// phase and, in the forcing, t, F_e and Delta v_y; on a terminal (util-linux `script` gives it
+// one) the line is redrawn in place; --quiet prints none. Either way the run's bits are its own.
+TEST(WetsimCli, ProgressLinesFromTheFirstSecondOnATerminalOrNot) {
+  const std::string dir = fresh_dir("wetsim_progress");
+  const std::string spec = write_spec(dir, long_ramp("verlet", 20));
+  Outcome o = sh(kExe + " run " + spec + " --out " + dir + "/log --progress 0 2>&1");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("wetsim: preparing: inflating, step 0 (measuring the speed)\n"),
+            std::string::npos)
+      << o.output.substr(0, 2000);
+  const std::regex forcing(R"(wetsim: forcing step [0-9]+/[0-9]+, t = [0-9.]+ tau, F_e = [0-9.e-]+, )"
+                           R"(Delta v_y = [-0-9.e+]+, [0-9.e+]+ particle-steps/s, at most [0-9.]+[smh] to go\n)");
+  EXPECT_TRUE(std::regex_search(o.output, forcing)) << o.output.substr(0, 2000);
+  EXPECT_EQ(o.output.find('\r'), std::string::npos);  // not a terminal: whole lines
+  o = sh("script -qec '" + kExe + " run " + spec + " --out " + dir + "/tty' /dev/null");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("\r\033[Kwetsim: preparing: inflating"), std::string::npos)
+      << o.output.substr(0, 2000);
+  o = sh(kExe + " run " + spec + " --out " + dir + "/quiet --quiet --progress 0 2>&1");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_EQ(o.output.find("particle-steps/s"), std::string::npos) << o.output;
+  expect_same_runs(dir + "/log", dir + "/quiet");
+  expect_same_runs(dir + "/log", dir + "/tty");
 }
 
 TEST(WetsimCli, InterruptedAndResumedRunEqualsStraightRun) {

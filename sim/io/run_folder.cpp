@@ -20,6 +20,7 @@
 #include "io/folder_lock.h"
 #include "io/h5_run_file.h"
 #include "io/prepared_state.h"
+#include "io/progress_line.h"
 #include "io/result_json.h"
 #include "spec/spec_json.h"
 
@@ -111,6 +112,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
   };
   const std::uint64_t first_step = e.state().step;
   const std::uint64_t planned = e.planned_steps();
+  ProgressLine line(opt.progress_lines_every, opt.quiet);
   // The state before the last fixed step's verdict, for a longer trial to go on from.
   e.set_before_last_verdict([&](State& s) {
     account();
@@ -119,6 +121,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
   auto should_pause = [&] {
     if (e.state().step % kPauseCheck != 0) return false;  // keeps the clock off the hot path
     if (g_signal.load() != 0) return interrupt = true;
+    line.update(e, first_step, since_start());
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_progress).count() >= opt.progress_every) {
       write_progress(p, e, first_step, planned, since_start());
@@ -138,6 +141,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
       last_save = Clock::now();
       const double save_seconds = std::chrono::duration<double>(last_save - save_start).count();
       write_progress(p, e, first_step, planned, since_start());
+      line.clear();
       if (stop == Engine::Stop::kDone) break;
       if (!opt.quiet) {
         std::cerr << fmt::format("wetsim: checkpoint at step {} in {} ({:.4f} s)\n", e.state().step,
@@ -153,6 +157,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
       }
     }
   } catch (const InstabilityError& err) {
+    line.clear();
     std::cerr << "wetsim: " << err.what() << "\n";
     // Keep what was measured up to here for diagnosis; no checkpoint of a broken state.
     try {

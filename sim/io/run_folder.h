@@ -14,6 +14,9 @@ struct RunOptions {
   std::uint64_t interrupt_after_steps = 0;  // fault injection: act as if signalled at this step
   bool quiet = false;                       // no progress lines on stderr
   double progress_every = 5;                // seconds between progress.json updates
+  // Seconds between progress lines on stderr where it is not a terminal (a terminal's line is
+  // redrawn every second); io/progress_line.h.
+  double progress_lines_every = 60;
   // A run folder whose run ended with a fixed step of at most half this run's final fixed
   // step (and is otherwise the same spec): go on from its continuation.bin, bit for bit what
   // this longer run gives from the start. If that state is missing or corrupt, start afresh.
