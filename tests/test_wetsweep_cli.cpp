@@ -103,6 +103,11 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 2 launch " + study);
   ASSERT_EQ(o.rc, 0) << o.output;
   EXPECT_NE(o.output.find("4 runs, 4 new"), std::string::npos) << o.output;
+  // It ends saying what the study came to and where its answer is.
+  EXPECT_NE(o.output.find("wetsweep: study tiny is done: 4 runs finished; its answer: wetsweep "
+                          "--db " + db(dir) + " results tiny\n"),
+            std::string::npos)
+      << o.output;
   const json r = results(dir);
   ASSERT_EQ(r["runs"].size(), 4u);
   for (const auto& run : r["runs"]) EXPECT_EQ(run["state"], "done") << run.dump();
@@ -235,6 +240,20 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   EXPECT_NE(fig7.find("Eq. (15)"), std::string::npos);
   EXPECT_NE(svg("tiny_fig9_collapse").find("Eq. (15)"), std::string::npos);
   EXPECT_EQ(fig7.find(">phi<"), std::string::npos);  // no ASCII symbol names
+}
+
+// On a terminal (util-linux `script` gives one) the status line opens with the study-wide
+// share done, of how many runs, and its ETA; the end says the study is done.
+TEST(Wetsweep, OnATerminalTheStatusLineSaysTheShareDoneAndItsEta) {
+  const std::string dir = fresh("live_line");
+  const std::string study = write_study(dir, 4);
+  const Outcome o = sh("script -qec '" + kSweep + " --db " + db(dir) + " --jobs 2 launch " + study +
+                       "' /dev/null");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_TRUE(std::regex_search(o.output, std::regex(R"(\r\x1b\[K[0-9]+ % of 4 runs, ETA ~)")))
+      << o.output;
+  EXPECT_NE(o.output.find("wetsweep: study tiny is done: 4 runs finished"), std::string::npos)
+      << o.output;
 }
 
 // A study with more runs than Fig. 3 draws (30 trials of five bisection chains against its cap

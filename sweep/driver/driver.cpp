@@ -188,6 +188,36 @@ void print_summary(Store& store, const DrivenStudy& s) {
                            c[wetstore::RunState::kFailed]);
 }
 
+// The line launch and resume end with: what each study came to, or what is left of it and
+// how it goes on. An interruption has said so already, with its resume command.
+void print_end(Store& store, const std::vector<DrivenStudy>& studies, const DriverOptions& opt,
+               int rc) {
+  if (rc == wetcontract::kExitInterrupted) return;
+  for (const DrivenStudy& s : studies) {
+    auto c = store.counts(s.id);
+    const int done = c[wetstore::RunState::kDone], failed = c[wetstore::RunState::kFailed];
+    const int waiting = c[wetstore::RunState::kPending] + c[wetstore::RunState::kInterrupted];
+    const int running = c[wetstore::RunState::kRunning];
+    if (waiting + running == 0) {
+      std::cerr << fmt::format(
+          "wetsweep: study {} is done: {} runs finished{}; its answer: wetsweep --db {} results "
+          "{}\n",
+          s.study.name, done,
+          failed > 0 ? fmt::format(", {} failed (wetsweep status {} says why; resume "
+                                   "--retry-failed runs them again)",
+                                   failed, s.study.name)
+                     : "",
+          opt.db, s.study.name);
+    } else {
+      std::cerr << fmt::format(
+          "wetsweep: study {}: {} runs done, {} running, {} waiting, {} failed; it goes on with: "
+          "wetsweep --db {} {} {}\n",
+          s.study.name, done, running, waiting, failed, opt.db,
+          s.backend == "slurm" ? "sync" : "resume", s.study.name);
+    }
+  }
+}
+
 // The studies of a store (or the one named), as their definitions were launched.
 std::vector<DrivenStudy> stored_studies(Store& store, const std::optional<std::string>& name,
                                         const DriverOptions& opt) {
@@ -314,8 +344,10 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
                                study.name, opt.db, study.name);
       return 0;
     }
-    if (s.backend == "slurm") return drive_on_slurm(*store, opt, {s}, opt.detach);
-    return drive_locally(*store, opt, {s});
+    const int rc = s.backend == "slurm" ? drive_on_slurm(*store, opt, {s}, opt.detach)
+                                        : drive_locally(*store, opt, {s});
+    print_end(*store, {s}, opt, rc);
+    return rc;
   });
 }
 
@@ -340,8 +372,11 @@ int resume(const std::optional<std::string>& study_name, const DriverOptions& op
           opt.db));
     }
     for (DrivenStudy& s : studies) choose_backend(*store, s, opt, false);
-    if (studies.front().backend == "slurm") return drive_on_slurm(*store, opt, studies, opt.detach);
-    return drive_locally(*store, opt, studies);
+    const int rc = studies.front().backend == "slurm"
+                       ? drive_on_slurm(*store, opt, studies, opt.detach)
+                       : drive_locally(*store, opt, studies);
+    print_end(*store, studies, opt, rc);
+    return rc;
   });
 }
 

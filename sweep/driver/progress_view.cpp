@@ -60,20 +60,34 @@ std::string ProgressView::summary(const wetstore::Store& store,
   for (const auto id : studies_) {
     for (const auto& [state, n] : store.counts(id)) c[state] += n;
   }
-  std::string s = fmt::format("done {}, running {}, waiting {}, failed {}",
-                              c[wetstore::RunState::kDone], running.size(),
-                              c[wetstore::RunState::kPending] + c[wetstore::RunState::kInterrupted],
-                              c[wetstore::RunState::kFailed]);
+  const int waiting = c[wetstore::RunState::kPending] + c[wetstore::RunState::kInterrupted];
+  const int total = c[wetstore::RunState::kDone] + c[wetstore::RunState::kFailed] + waiting +
+                    static_cast<int>(running.size());
+  double finished = c[wetstore::RunState::kDone] + c[wetstore::RunState::kFailed];
+  std::string runs;
   for (const auto& [id, r] : running) {
     const auto p = read_progress(root / r.run_id);
     if (!p) {
-      s += fmt::format(" | {}: starting", run_label(r));
+      runs += fmt::format(" | {}: starting", run_label(r));
       continue;
     }
-    s += fmt::format(" | {}: {}, ETA<{}", run_label(r), progress_label(*p),
-                     format_duration(p->eta_seconds_at_most));
+    finished += p->fraction;
+    runs += fmt::format(" | {}: {}, ETA<{}", run_label(r), progress_label(*p),
+                        format_duration(p->eta_seconds_at_most));
   }
-  return s;
+  // The study-wide share (finished runs, and each running one by its steps) and, once this
+  // session has moved it, the time left at this session's pace. An adaptive study registers
+  // later rounds as it goes, so its share counts the runs registered so far.
+  const double share = total > 0 ? finished / total : 0.0;
+  const auto now = std::chrono::steady_clock::now();
+  if (first_share_ < 0) first_share_ = share, first_at_ = now;
+  const double moved = share - first_share_;
+  const double elapsed = std::chrono::duration<double>(now - first_at_).count();
+  const std::string eta =
+      moved > 0 && elapsed > 0 ? format_duration((1 - share) * elapsed / moved) : "?";
+  return fmt::format("{:.0f} % of {} runs, ETA ~{} | done {}, running {}, waiting {}, failed {}{}",
+                     100 * share, total, eta, c[wetstore::RunState::kDone], running.size(),
+                     waiting, c[wetstore::RunState::kFailed], runs);
 }
 
 void ProgressView::log(const std::string& line) {

@@ -1,6 +1,7 @@
 // What the driver shows while it works: in a terminal one status line redrawn every second
-// (counts per state, and for each running run its simulated time, speed and ETA from the
-// worker's progress.json); otherwise plain log lines, with a summary every 30 seconds.
+// (the study-wide share done and its ETA at this session's pace, counts per state, and for
+// each running run its simulated time, speed and ETA from the worker's progress.json);
+// otherwise plain log lines, with a summary every 30 seconds.
 #pragma once
 
 #include <sys/types.h>
@@ -53,6 +54,9 @@ class ProgressView {
   std::ostream& out_;
   std::vector<std::int64_t> studies_;
   std::string line_;  // the status line now on screen (live mode)
+  // The study-wide share when the view first looked, and when: the ETA's pace.
+  mutable double first_share_ = -1;
+  mutable std::chrono::steady_clock::time_point first_at_{};
   std::chrono::steady_clock::time_point last_{};
 };
 
