@@ -6,7 +6,7 @@
 # `build/sweep/wetsweep resume`) to continue; finished runs are never recomputed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/setup.sh
+bash scripts/setup.sh main
 status=0
 build/sweep/wetsweep --db runs/wetsweep.sqlite launch studies/demo.json || status=$?
 build/sweep/wetsweep --db runs/wetsweep.sqlite results demo
