@@ -188,6 +188,30 @@ TEST(BisectionStudy, DefaultTrialDurationGrowsWithL) {
   }
 }
 
+// launch --register-only of a bisection registers its round 0 (both ends of each chain and the
+// cuts between), so that status shows work left and says the study has not started; resume
+// then runs the bisection to its end.
+TEST(BisectionStudy, RegisterOnlyRegistersRoundZeroAndStatusSaysNotStarted) {
+  const std::string dir = fresh("bis_register");
+  const std::string s = kSweep + " --db " + db(dir) + " --jobs 2 ";
+  Outcome o = sh(s + "launch --register-only " + write(dir, "bis", bisection_study(1)));
+  ASSERT_EQ(o.rc, 0) << o.output;
+  // two chains, each its two ends and one cut (trials_per_round 1)
+  EXPECT_NE(o.output.find("study bis registered: 6 runs (the first round; later rounds as "
+                          "results come)"),
+            std::string::npos)
+      << o.output;
+  o = sh(s + "status bis");
+  EXPECT_NE(o.output.find("study bis: pending 6, running 0, interrupted 0, done 0, failed 0 "
+                          "(not started: "),
+            std::string::npos)
+      << o.output;
+  ASSERT_EQ(sh(s + "resume bis").rc, 0);
+  const json r = results(dir, "bis");
+  ASSERT_EQ(r["bisection_chains"].size(), 2u) << r.dump();
+  for (const auto& c : r["bisection_chains"]) EXPECT_EQ(c["state"], "closed") << c.dump();
+}
+
 // A trial shorter than the default max(1000, 25 L) is warned with the rule, per L, and one at or
 // above it is not; the dry run says it too.
 TEST(BisectionStudy, ShortTrialsAreWarnedWithTheRule) {

@@ -37,16 +37,18 @@ TEST(StudyAdmin, RegisterOnlyRegistersAndRunsNothingUntilResume) {
   const std::string s = kSweep + " --db " + dir + "/store/w.sqlite --jobs 2 ";
   Outcome o = sh(s + "launch --register-only " + study(dir, "reg", {1, 2, 3}));
   ASSERT_EQ(o.rc, 0) << o.output;
-  EXPECT_NE(o.output.find("study reg registered; run it with:"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("study reg registered: 3 runs; run it with:"), std::string::npos)
+      << o.output;
   o = sh(s + "status reg");
-  EXPECT_NE(o.output.find("pending 3, running 0, interrupted 0, done 0"), std::string::npos)
+  EXPECT_NE(o.output.find("pending 3, running 0, interrupted 0, done 0, failed 0 (not started: "),
+            std::string::npos)
       << o.output;
   int folders = 0;
   for (const auto& e : fs::directory_iterator(dir + "/store")) folders += e.is_directory();
   EXPECT_EQ(folders, 0);  // no run folder yet
   ASSERT_EQ(sh(s + "resume reg").rc, 0);
   o = sh(s + "status reg");
-  EXPECT_NE(o.output.find("done 3, failed 0"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("done 3, failed 0\n"), std::string::npos) << o.output;
 }
 
 TEST(StudyAdmin, ForgetRemovesOnlyWhatIsTheStudysAlone) {

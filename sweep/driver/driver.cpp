@@ -339,9 +339,19 @@ int launch(const std::string& study_file, const DriverOptions& opt) {
     // study of 10^5 runs would otherwise keep through the whole session.
     std::vector<PlannedRun>().swap(planned);
     if (opt.register_only) {
-      std::cerr << fmt::format("wetsweep: study {} registered; run it with: wetsweep --db {} "
-                               "resume {}\n",
-                               study.name, opt.db, study.name);
+      // An adaptive study's runs are what its plan registers: its first round (a bisection's
+      // round 0, the design's first packings) is registered now, so that status shows it and
+      // resume runs it; later rounds follow from the results.
+      const auto plans = plans_of(*store, s, opt);
+      for (const auto& p : plans) {
+        p->advance();
+        if (const std::string news = p->news(); !news.empty()) std::cerr << news << "\n";
+      }
+      std::cerr << fmt::format("wetsweep: study {} registered: {} runs{}; run it with: wetsweep "
+                               "--db {} resume {}\n",
+                               study.name, store->runs(id).size(),
+                               plans.empty() ? "" : " (the first round; later rounds as results come)",
+                               opt.db, study.name);
       return 0;
     }
     const int rc = s.backend == "slurm" ? drive_on_slurm(*store, opt, {s}, opt.detach)

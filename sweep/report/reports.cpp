@@ -99,10 +99,17 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
     const std::int64_t id = *store->study_id(name);
     const auto c = store->counts(id);
     const std::string backend = store->study_backend(id).first;
-    out << fmt::format("study {}: pending {}, running {}, interrupted {}, done {}, failed {}{}\n",
+    // A study that never ran says so: registered runs all pending are not "nothing left".
+    const bool unstarted = c.at(RunState::kRunning) + c.at(RunState::kInterrupted) +
+                               c.at(RunState::kDone) + c.at(RunState::kFailed) ==
+                           0;
+    out << fmt::format("study {}: pending {}, running {}, interrupted {}, done {}, failed {}{}{}\n",
                        name, c.at(RunState::kPending), c.at(RunState::kRunning),
                        c.at(RunState::kInterrupted), c.at(RunState::kDone), c.at(RunState::kFailed),
-                       backend == "local" ? "" : " (on " + backend + ")");
+                       backend == "local" ? "" : " (on " + backend + ")",
+                       unstarted ? fmt::format(" (not started: wetsweep --db {} resume {} runs it)",
+                                               db, name)
+                                 : "");
     out << study_eta(*store, id, root, workers) << "\n";
     // By default the runs that need a look (running, interrupted, failed), at most
     // kStatusLines of them; --runs pages through every unfinished run, pending ones too.
