@@ -8,6 +8,7 @@
 #include <map>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "estimate/seed_bootstrap.h"
 #include "estimate/survival.h"
@@ -157,6 +158,38 @@ TEST(ThresholdEstimate, APointsJsonSaysWhetherItsIntervalIsStatistical) {
   EXPECT_EQ(fit["statistical"], true);
   EXPECT_EQ(fit["interval"].get<std::string>().rfind("95 % profile likelihood", 0), 0u);
   for (const json& e : fit["by_T"]) EXPECT_TRUE(e.contains("statistical"));
+}
+
+// The text table: points in the numeric order of their axes (0.65, 0.7, 0.75, not as text),
+// named by their axes ("phi 0.7"), and sigma with its interval, "<= hi" where the data cannot
+// exclude no spread, "unresolved" where they bound it from neither side.
+TEST(ThresholdEstimate, TheTableOrdersPointsByValueNamesThemAndSaysWhatSigmaIs) {
+  std::vector<ThresholdTrial> t;
+  for (int s = 1; s <= 6; ++s) bisect(t, s, 0.009 + 0.0004 * s, 0.004, 0.016, 2e-4);
+  json fit = threshold_point_json(t);
+  fit["sigma_interval"] = true;
+  std::map<std::string, json> points;
+  json bounded = fit, below = fit, open = fit;
+  bounded["sigma"] = 0.0012, bounded["sigma_low"] = 0.0007, bounded["sigma_high"] = 0.0025;
+  below["sigma"] = 4e-7, below["sigma_low"] = 0.0, below["sigma_high"] = 0.00023;
+  open["sigma"] = 4e-7, open["sigma_low"] = 0.0, open["sigma_high"] = nullptr;
+  points[R"({"model.phi":0.75})"] = below;
+  points[R"({"model.phi":0.7})"] = bounded;
+  points[R"({"model.phi":0.65})"] = open;
+  std::ostringstream out;
+  print_threshold_table(points, out);
+  const std::string s = out.str();
+  const std::size_t a = s.find("  phi 0.65 "), b = s.find("  phi 0.7 "), c = s.find("  phi 0.75 ");
+  ASSERT_NE(a, std::string::npos) << s;
+  ASSERT_NE(b, std::string::npos) << s;
+  ASSERT_NE(c, std::string::npos) << s;
+  EXPECT_LT(a, b) << s;
+  EXPECT_LT(b, c) << s;
+  EXPECT_EQ(s.find("model.phi"), std::string::npos) << s;
+  EXPECT_NE(s.find("0.0012 [0.0007, 0.0025]"), std::string::npos) << s;
+  EXPECT_NE(s.find("<= 0.00023"), std::string::npos) << s;
+  EXPECT_NE(s.find("unresolved"), std::string::npos) << s;
+  EXPECT_EQ(s.find("4e-07"), std::string::npos) << s;  // no boundary value printed as a sigma
 }
 
 // Two seeds far apart: the t interval with one degree of freedom reaches below F = 0, which

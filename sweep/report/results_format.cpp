@@ -225,7 +225,18 @@ void print_results_table(const ResultsView& v, std::ostream& out) {
   for (const auto& p : v.points) critical = critical || p.n_Fs > 0 || p.n_Ff > 0;
   if (critical || v.fixed_force.empty()) print_points_table(v, out);
   if (!v.fixed_force.empty()) print_fixed_force_table(v, out);
-  print_threshold_table(v.threshold, out);
+  // The threshold table names each point by its state point and its other axes, as above.
+  std::map<std::string, std::string> labels;
+  for (const auto& p : v.points_json) {
+    std::string label = fmt::format("phi {:g} eps {:g} L {:g}", p["phi"].get<double>(),
+                                    p["epsilon"].get<double>(), p["L"].get<double>());
+    for (const auto& [key, value] : p["point"].items()) {
+      if (key == "model.phi" || key == "model.epsilon" || key == "model.L") continue;
+      label += " " + point_axes_text(json{{key, value}});
+    }
+    labels[p["point"].dump()] = label;
+  }
+  print_threshold_table(v.threshold, out, labels);
   print_fluidization_table(v, out);
   print_hysteresis_table(v, out);
   if (!v.chains_json.empty()) print_chains_table(v, out);

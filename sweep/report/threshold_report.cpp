@@ -186,13 +186,58 @@ void print_trials_csv(const wetstore::Store& store, std::int64_t study_id,
   write_trials_csv(by_point, out);
 }
 
-void print_threshold_table(const std::map<std::string, json>& points, std::ostream& out) {
+std::string point_axes_text(const json& point) {
+  std::string s;
+  if (point.is_object()) {
+    for (const auto& [key, value] : point.items()) {
+      std::string name = key.substr(key.rfind('.') == std::string::npos ? 0 : key.rfind('.') + 1);
+      if (name == "epsilon") name = "eps";
+      s += fmt::format("{}{} {}", s.empty() ? "" : " ", name,
+                       value.is_number() ? fmt::format("{:g}", value.get<double>()) : value.dump());
+    }
+  }
+  return s.empty() ? "-" : s;
+}
+
+namespace {
+
+// sigma with its 95 % profile interval: the data may bound the spread over seeds from both
+// sides, only from above (its interval reaches 0), or not at all.
+std::string sigma_text(const json& j) {
+  if (!j.contains("sigma")) return "-";
+  const bool low = j.contains("sigma_low") && j["sigma_low"].is_number() &&
+                   j["sigma_low"].get<double>() > 0;
+  const bool high = j.contains("sigma_high") && j["sigma_high"].is_number();
+  if (low && high) {
+    return fmt::format("{} [{}, {}]", num(j["sigma"], "{:.2g}"), num(j["sigma_low"], "{:.2g}"),
+                       num(j["sigma_high"], "{:.2g}"));
+  }
+  if (high) return fmt::format("<= {}", num(j["sigma_high"], "{:.2g}"));
+  return "unresolved";
+}
+
+}  // namespace
+
+void print_threshold_table(const std::map<std::string, json>& points, std::ostream& out,
+                           const std::map<std::string, std::string>& labels) {
   if (points.empty()) return;
   out << "F_s by the threshold model over all trials of each point (95 % interval; sigma: the "
-         "spread over seeds; docs/estimating_Fs.md)\n";
-  out << fmt::format("  {:<28} {:>10} {:>23} {:>9} {:>5} {:>6} {:>7}  {}\n", "point", "F_s",
+         "spread over seeds with its 95 % interval; docs/estimating_Fs.md)\n";
+  out << fmt::format("  {:<28} {:>10} {:>23} {:>24} {:>5} {:>6} {:>7}  {}\n", "point", "F_s",
                      "[low, high]", "sigma", "seeds", "trials", "T_max", "");
-  for (const auto& [point, j] : points) {
+  // In the order of the axes' values (JSON objects compare key by key, numbers as numbers),
+  // not of their text (0.65, 0.75, 0.7).
+  std::vector<std::pair<json, const std::pair<const std::string, json>*>> order;
+  for (const auto& entry : points) {
+    order.emplace_back(json::parse(entry.first, nullptr, false), &entry);
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& [parsed, entry] : order) {
+    const std::string& point = entry->first;
+    const json& j = entry->second;
+    const auto named = labels.find(point);
+    const std::string label = named != labels.end() ? named->second : point_axes_text(parsed);
     const std::string interval =
         j["F_s"].is_number() ? fmt::format("[{}, {}]", num(j["F_s_low"]), num(j["F_s_high"])) : "-";
     std::string mark = fallback_mark(j);
@@ -202,10 +247,10 @@ void print_threshold_table(const std::map<std::string, json>& points, std::ostre
     if (!j["converged_in_T"].get<bool>())
       mark += (mark.empty() ? "" : "; ") + std::string("NOT CONVERGED IN T");
     if (j.contains("source")) mark += (mark.empty() ? "" : "; ") + std::string("ramp brackets");
-    out << fmt::format("  {:<28} {:>10} {:>23} {:>9} {:>5} {:>6} {:>7}  {}\n", point, num(j["F_s"]),
-                       interval, j.contains("sigma") ? num(j["sigma"], "{:.2g}") : "-",
-                       j["seeds"].get<int>(), j["trials"].get<int>(),
-                       j.contains("T_max") ? num(j["T_max"], "{:g}") : "-", mark);
+    out << fmt::format("  {:<28} {:>10} {:>23} {:>24} {:>5} {:>6} {:>7}  {}\n", label,
+                       num(j["F_s"]), interval, sigma_text(j), j["seeds"].get<int>(),
+                       j["trials"].get<int>(), j.contains("T_max") ? num(j["T_max"], "{:g}") : "-",
+                       mark);
     if (j["by_T"].empty()) continue;
     std::string by_t;
     for (const auto& e : j["by_T"]) {

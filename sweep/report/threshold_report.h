@@ -56,6 +56,13 @@ void print_trials_csv(const wetstore::Store& store, std::int64_t study_id,
                       const std::map<std::string, std::string>& withheld, std::ostream& out);
 
 // The table's section: one line per point, then F_s(T) per point.
-void print_threshold_table(const std::map<std::string, nlohmann::json>& points, std::ostream& out);
+// Points by their axes as a physicist names them ("phi 0.7 eps 0.01 L 18"), in numeric order;
+// `labels` gives the name of a point's JSON (results: its state point with its other axes),
+// else the point's own axes name it. sigma is shown with its interval, "<= hi" where the data
+// cannot exclude no spread, "unresolved" where they bound it from neither side.
+void print_threshold_table(const std::map<std::string, nlohmann::json>& points, std::ostream& out,
+                           const std::map<std::string, std::string>& labels = {});
+// A point's axes as text: "phi 0.65 L 18 F_e 0.01" (model.phi -> phi, ...); "-" for none.
+std::string point_axes_text(const nlohmann::json& point);
 
 }  // namespace wetsweep
