@@ -13,7 +13,7 @@ worker_tau() {  # trials CSV -> the trials' simulated time
 }
 interval() {  # trials CSV -> "F_s [low, high] +-h %"
   "$build/sweep/wetsweep" estimate "$1" |
-    awk '$1 == "{}" { hull = /NO STATISTICAL/ ? " (no statistical interval: the brackets\x27 hull)" : ""
+    awk '$1 == "-" { hull = /NO STATISTICAL/ ? " (no statistical interval: the brackets\x27 hull)" : ""
                       gsub(/[\[\],]/, " ")
                       printf "%s [%s, %s] +-%.2f %%%s", $2, $3, $4, 50 * ($4 - $3) / $2, hull }'
 }
