@@ -96,6 +96,13 @@ TEST(HtmlReport, PageInChromiumHoldsTheResultsAndEveryFigure) {
   EXPECT_EQ(text.find("https://"), std::string::npos);
   EXPECT_EQ(text.find("<link"), std::string::npos);
   EXPECT_EQ(text.find("<script src"), std::string::npos);
+  // "To reproduce" follows the definition it points to.
+  const std::size_t definition = text.find("id=\"definition\""),
+                    reproduce = text.find("id=\"reproduce\"");
+  ASSERT_NE(definition, std::string::npos);
+  ASSERT_NE(reproduce, std::string::npos);
+  EXPECT_LT(definition, reproduce);
+  EXPECT_NE(text.find("# the definition above, as the store keeps it"), std::string::npos);
 
   const std::string dom = rendered_dom(page, dir + "/page.png");
   EXPECT_GT(fs::file_size(dir + "/page.png"), 20000u);

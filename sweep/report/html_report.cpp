@@ -199,7 +199,7 @@ std::string reproduce_section(const std::string& db, const std::string& name,
                               const std::string& definition_file) {
   const std::string s = "wetsweep --db " + db;
   return "<h2 id=\"reproduce\">To reproduce</h2>\n<pre>" +
-         escape(fmt::format("{} launch {}      # the definition below, as the store keeps it\n"
+         escape(fmt::format("{} launch {}      # the definition above, as the store keeps it\n"
                             "{} status '{}'\n{} results '{}' --json\n{} plot '{}' --out figures\n"
                             "{} report '{}' --out report\n",
                             s, definition_file, s, name, s, name, s, name, s, name)) +
