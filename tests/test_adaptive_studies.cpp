@@ -188,6 +188,26 @@ TEST(BisectionStudy, DefaultTrialDurationGrowsWithL) {
   }
 }
 
+// The dry run of a bisection gives its rounds as the plan runs them: round 0 (both ends and k
+// cuts per chain, k as launch chooses it for the workers), then about log_{k+1}(range /
+// tolerance) - 1 rounds of k; the real launch's chains take that many rounds, extensions aside.
+TEST(BisectionStudy, DryRunGivesRoundZeroAndTheRoundsAfterIt) {
+  const std::string dir = fresh("bis_dry");
+  const std::string s = kSweep + " --db " + db(dir) + " --jobs 2 ";
+  const std::string file = write(dir, "bis", bisection_study());  // range 0.028, tolerance 0.004
+  Outcome o = sh(s + "launch --dry-run " + file);
+  ASSERT_EQ(o.rc, 0) << o.output;
+  EXPECT_NE(o.output.find("bisection: 2 chains; round 0 runs 6 trials (3 per chain: both ends "
+                          "and 1 cut), then about 2 more rounds of 1 trial per chain (log_2 of "
+                          "range / tolerance): about 10 trials"),
+            std::string::npos)
+      << o.output;
+  ASSERT_EQ(sh(s + "launch " + file).rc, 0);
+  const json r = results(dir, "bis");
+  ASSERT_EQ(r["bisection_chains"].size(), 2u) << r.dump();
+  for (const auto& c : r["bisection_chains"]) EXPECT_EQ(c["rounds"], 3) << c.dump();
+}
+
 // launch --register-only of a bisection registers its round 0 (both ends of each chain and the
 // cuts between), so that status shows work left and says the study has not started; resume
 // then runs the bisection to its end.

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -25,6 +26,7 @@
 #include "driver/work_left.h"
 #include "driver/worker_pool.h"
 #include "plans/adaptive_plan.h"
+#include "plans/bisection_plan.h"
 #include "plans/branch_plan.h"
 #include "run_store.h"
 #include "study/registration.h"
@@ -279,13 +281,48 @@ int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
   } else {
     std::cout << "; no speed to time them at (give --dry-run SPEED)";
   }
-  std::cout << (study.bisection  ? " (these are the chains' first trials; later rounds add about "
-                                   "as much per round)"
-                : study.branches ? fmt::format(" (the parents only; their {} branches each come "
-                                               "on top)",
-                                               study.branches->count)
-                                 : std::string())
+  std::cout << (study.design      ? " (one trial per chain listed; the design adds packings "
+                                     "until its N)"
+                : study.bisection ? " (one trial per chain listed; the rounds are below)"
+                : study.branches  ? fmt::format(" (the parents only; their {} branches each come "
+                                                "on top)",
+                                                study.branches->count)
+                                  : std::string())
             << "\n";
+  if (study.bisection && !study.design && !planned.empty()) {
+    // The rounds as the plan will run them: round 0 both ends and k cuts per chain (k as
+    // launch chooses it for these workers), then rounds of k trials each cutting the bracket
+    // into k + 1 parts until it is within the tolerance.
+    const int chosen = study.bisection->trials_per_round;
+    const int k =
+        chosen > 0 ? chosen : std::clamp(workers / std::max<int>(1, planned.size()), 1, 4);
+    long long first = 0, later = 0;
+    int rounds = 0;
+    double cost = 0;
+    for (const PlannedRun& p : planned) {
+      const BisectionSettings& b = p.bisection ? *p.bisection : *study.bisection;
+      const long long n0 = static_cast<long long>(first_trials(b.low, b.high, b.tolerance, k).size());
+      const int r = std::max(
+          0, static_cast<int>(std::ceil(std::log((b.high - b.low) / b.tolerance) / std::log(k + 1.0) -
+                                        1e-9)) -
+                 1);
+      first += n0;
+      later += static_cast<long long>(k) * r;
+      rounds = std::max(rounds, r);
+      cost += p.cost * static_cast<double>(n0 + static_cast<long long>(k) * r);
+    }
+    std::cout << fmt::format(
+        "bisection: {} chains; round 0 runs {} trials ({} per chain: both ends and {} cut{}), "
+        "then about {} more round{} of {} trial{} per chain (log_{} of range / tolerance): "
+        "about {} trials, at most {:.3g} particle-steps{}; fluid trials below an arrest may "
+        "be extended on top\n",
+        planned.size(), first, first / static_cast<long long>(planned.size()), k, k > 1 ? "s" : "",
+        rounds, rounds == 1 ? "" : "s", k, k > 1 ? "s" : "", k + 1, first + later, cost,
+        speed ? fmt::format(", at most {} on {} workers",
+                            format_duration(cost / (speed->particle_steps_per_second * workers)),
+                            workers)
+              : std::string());
+  }
   return 0;
 }
 
