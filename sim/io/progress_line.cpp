@@ -10,22 +10,6 @@
 namespace wetsim {
 namespace {
 
-const char* phase_name(Phase p) {
-  switch (p) {
-    case Phase::kInflate:
-      return "preparing: inflating";
-    case Phase::kRelax:
-      return "preparing: relaxing";
-    case Phase::kTemper:
-      return "preparing: tempering";
-    case Phase::kForcing:
-      return "forcing";
-    case Phase::kDone:
-      return "done";
-  }
-  return "?";
-}
-
 std::string duration_text(double seconds) {
   if (!(seconds >= 0)) return "unknown";
   if (seconds < 60) return fmt::format("{:.0f}s", seconds);
@@ -52,7 +36,7 @@ std::string ProgressLine::text(const Engine& e, std::uint64_t first_step, double
                         static_cast<double>(s.step - s.forcing_start) * e.dt(),
                         e.environment().F_e, dvy);
   } else {
-    where = fmt::format("{}, step {}", phase_name(s.phase), s.step);
+    where = fmt::format("{}, step {}", phase_names(s.phase).doing, s.step);
   }
   if (!(rate > 0)) return fmt::format("wetsim: {} (measuring the speed)", where);
   return fmt::format("wetsim: {}, {:.3g} particle-steps/s, at most {} to go", where,

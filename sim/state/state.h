@@ -15,6 +15,28 @@ namespace wetsim {
 
 enum class Phase : std::uint8_t { kInflate = 0, kRelax = 1, kTemper = 2, kForcing = 3, kDone = 4 };
 
+// The phases' names, written once: as `inspect` shows a checkpoint's phase, and as a progress
+// line says what the run is doing.
+struct PhaseNames {
+  const char* name;
+  const char* doing;
+};
+inline PhaseNames phase_names(Phase p) {
+  switch (p) {
+    case Phase::kInflate:
+      return {"inflate", "preparing: inflating"};
+    case Phase::kRelax:
+      return {"relax", "preparing: relaxing"};
+    case Phase::kTemper:
+      return {"temper", "preparing: tempering"};
+    case Phase::kForcing:
+      return {"forcing", "forcing"};
+    case Phase::kDone:
+      return {"done", "done"};
+  }
+  return {"?", "?"};
+}
+
 // Column-bin sums over a window of samples (docs/architecture.md, "Observables").
 struct BinSums {
   std::vector<double> vy_sum;       // sum over samples of sum over disks in the bin of v_y

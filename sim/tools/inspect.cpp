@@ -20,22 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace wetcontract;  // the run folder's file names
 
-const char* phase_name(Phase p) {
-  switch (p) {
-    case Phase::kInflate:
-      return "inflate";
-    case Phase::kRelax:
-      return "relax";
-    case Phase::kTemper:
-      return "temper";
-    case Phase::kForcing:
-      return "forcing";
-    case Phase::kDone:
-      return "done";
-  }
-  return "?";
-}
-
 bool show_checkpoint(const std::string& path) {
   try {
     const LoadedCheckpoint c = read_checkpoint(path, 0);
@@ -46,7 +30,7 @@ bool show_checkpoint(const std::string& path) {
         "{}: OK (checksum verified)\n  spec hash {:016x}, step {}, phase {}, disks {}, "
         "bridges {}\n  forcing step {} ({} finished), ruptures {}, rows in run.h5: series {}, "
         "steps {}, snapshots {}\n  wall seconds so far {:.1f}, sum v^2/2 {:.6g}\n",
-        path, c.spec_hash, s.step, phase_name(s.phase), s.size(), c.bridges.size(), s.forcing_index,
+        path, c.spec_hash, s.step, phase_names(s.phase).name, s.size(), c.bridges.size(), s.forcing_index,
         s.finished_steps.size(), s.ruptures, s.written.series, s.written.steps, s.written.snapshots,
         s.wall_seconds, ke);
     return true;
