@@ -977,8 +977,10 @@ def main(manifest_path, out):
         phase_diagram(study, out)
     fig9_collapse(manifest, out)
     manifest["figures_shown"] = SHOWN
-    with open(manifest_path, "w") as f:
+    # Whole or not at all: a full disk leaves the manifest wetsweep wrote, not half of it.
+    with open(manifest_path + ".tmp", "w") as f:
         json.dump(manifest, f, indent=2)
+    os.replace(manifest_path + ".tmp", manifest_path)
 
 
 if __name__ == "__main__":
