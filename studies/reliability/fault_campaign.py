@@ -240,7 +240,10 @@ def kill_round(args, rng, studies, got_db, kills, total_before):
                 if not pids:
                     continue
                 pid = rng.choice(sorted(pids))
-                os.kill(pid, signal.SIGKILL)
+                try:
+                    os.kill(pid, signal.SIGKILL)
+                except ProcessLookupError:
+                    continue  # it ended between the listing and the kill: nothing was killed
                 kills["worker"] += 1
                 killed = True
                 log(f"  kill {n:3d} at {time.time() - t0:6.1f} s: SIGKILL worker {pid}")
