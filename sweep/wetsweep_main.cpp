@@ -195,11 +195,14 @@ int main(int argc, char** argv) {
   collapse_cmd->add_option("studies", collapse_studies, "studies to pool")->required();
   collapse_cmd->add_flag("--csv", csv, "CSV of the points");
   collapse_cmd->add_flag("--json", as_json, "JSON of the points and fits");
-  int collapse_bootstrap = 0;
+  // B's bootstrap over the seeds stands beside the weighted fit by default (issue 34): it shows
+  // how far B moves with the packings drawn, whatever the points' intervals say.
+  int collapse_bootstrap = 200;
   collapse_cmd
       ->add_option("--bootstrap", collapse_bootstrap,
-                   "also B by a bootstrap over each point's seeds, with this many replicates "
-                   "(e.g. 200; each refits every point's threshold model)")
+                   "B also by a bootstrap over each point's seeds, with this many replicates "
+                   "(each refits every point's threshold model; 0: none)")
+      ->capture_default_str()
       ->check(CLI::Range(0, 100000));
   auto* series_cmd =
       app.add_subcommand("series", "a run's time series (or --steps: its forcing steps) as CSV");

@@ -8,7 +8,10 @@
 #include "report/collapse.h"
 #include "report/eq15.h"
 #include "report/hysteresis.h"
+#include "estimate/threshold_fit.h"
+#include "estimate/threshold_likelihood.h"
 #include "report/reports.h"
+#include "report/threshold_report.h"
 
 namespace wetsweep {
 namespace {
@@ -122,6 +125,75 @@ TEST(Collapse, WeightedPrefactorIntervalCovers) {
   // Nominal 95 %; the Birge ratio's max(1, .) makes it a little conservative.
   EXPECT_GE(covered, 0.93 * n);
   EXPECT_LE(covered, 0.995 * n);
+}
+
+// The demo's case (issue 34): three packing fractions, two ramp seeds each; at phi 0.70 both
+// seeds closed on one ramp step [0.0085, 0.009]. Read as an interval, that step's hull would
+// carry almost all the weight of B (its standard error 12x smaller than the neighbours'); the
+// bracketed t that replaces it counts the two seeds, so the point weighs no more than what two
+// seeds allow, and B's bootstrap over the seeds stands beside the weighted fit.
+TEST(Collapse, AFallbackOnOneStepDoesNotDominateB) {
+  struct Seeds { double phi; double bracket[2][2]; };
+  const Seeds points[] = {{0.65, {{0.0060, 0.0065}, {0.0070, 0.0075}}},
+                          {0.70, {{0.0085, 0.0090}, {0.0085, 0.0090}}},
+                          {0.75, {{0.0120, 0.0125}, {0.0130, 0.0135}}}};
+  ReportedPoints reported;
+  std::map<std::string, nlohmann::json> models;
+  std::map<std::pair<std::string, std::string>, PointModelData> data;
+  for (const Seeds& p : points) {
+    const std::string key = nlohmann::json{{"model.phi", p.phi}}.dump();
+    PointModelData d;
+    d.ramp = true;
+    d.horizon = 1;
+    double sum = 0;
+    for (int s = 0; s < 2; ++s) {
+      d.trials.push_back({s + 1, p.bracket[s][0], 1, true, 0});
+      d.trials.push_back({s + 1, p.bracket[s][1], 1, false, -1});
+      sum += 0.5 * (p.bracket[s][0] + p.bracket[s][1]);
+    }
+    models[key] = estimate_json(estimate_threshold(d.trials, 1, model_fit_options(d)));
+    data[{"demo", key}] = d;
+    wetstore::PointSummary ps;
+    ps.point_json = key;
+    ps.state_point = {p.phi, 0.01, 18};
+    ps.n_Fs = 2;
+    ps.Fs_mean = sum / 2;
+    reported.points.push_back(ps);
+  }
+  std::vector<CollapsePoint> pts;
+  add_collapse_points("demo", reported, models, pts);
+  ASSERT_EQ(pts.size(), 3u);
+  const double scale = 18 / (8 * 0.01);
+  // What two seeds anywhere in one step of 0.0005 allow: t_1 / sqrt(2) times their standard
+  // deviation 0.0005 / sqrt(2) on each side.
+  const double allowed = student_t975(1) / 2 * 0.0005 * scale;
+  const std::string middle = nlohmann::json{{"model.phi", 0.70}}.dump();
+  EXPECT_EQ(models[middle]["method"], "bracketed t");
+  EXPECT_TRUE(pts[1].statistical);
+  EXPECT_GE(pts[1].y_high - pts[1].y, allowed - 1e-12);
+  // The weight each point has in B: w x^2 over the sum.
+  const auto shares = [](const std::vector<CollapsePoint>& q) {
+    std::vector<double> w;
+    double total = 0;
+    for (const CollapsePoint& p : q) total += p.x * p.x / (p.y_se * p.y_se);
+    for (const CollapsePoint& p : q) w.push_back(p.x * p.x / (p.y_se * p.y_se) / total);
+    return w;
+  };
+  std::vector<CollapsePoint> hull = pts;  // the hull read as an interval, as it once was
+  hull[1].y_se = 0.0005 * scale / (2 * kZ975);
+  EXPECT_GT(shares(hull)[1], 0.9);
+  // Its seeds are at most one step apart, its neighbours' two steps apart: it may weigh more
+  // than each of them, never nearly all.
+  EXPECT_LT(shares(pts)[1], 0.7);
+  const LinearFit f = fit_prefactor(pts);
+  EXPECT_EQ(f.weighting, "intervals");
+  EXPECT_EQ(f.n, 3);
+  const PrefactorBootstrap b = bootstrap_prefactor(pts, data, 200);
+  EXPECT_EQ(b.replicates + b.skipped, 200);
+  EXPECT_EQ(b.resampled_points, 3);
+  EXPECT_LE(b.B_low, b.B_median);
+  EXPECT_LE(b.B_median, b.B_high);
+  EXPECT_LT(b.B_low, b.B_high);  // the seeds of phi 0.65 and 0.75 differ: B moves with them
 }
 
 TEST(Collapse, FreeFitRecoversPhiRcpAndAlpha) {

@@ -121,8 +121,9 @@ TEST(HtmlReport, PageInChromiumHoldsTheResultsAndEveryFigure) {
   int compared = 0;
   for (const json& p : r["points"]) {
     const auto& cells = rows.at(p["point"].dump());
-    for (const char* key : {"phi", "epsilon", "L", "n_Fs", "Fs_mean", "Fs_se", "Fs_L_over_8eps",
-                            "Fs_eq15"}) {
+    // One F_s table (as results prints it): the mean +- se per point is not in it.
+    for (const char* key : {"Fs_mean", "Fs_se", "n_Fs"}) EXPECT_EQ(cells.count(key), 0u) << key;
+    for (const char* key : {"phi", "epsilon", "L", "Fs_eq15"}) {
       if (p[key].is_null()) {
         EXPECT_EQ(cells.count(key), 0u) << key;
         continue;
@@ -131,12 +132,21 @@ TEST(HtmlReport, PageInChromiumHoldsTheResultsAndEveryFigure) {
       ++compared;
     }
     const json& t = p["threshold_model"];
-    for (const char* key : {"F_s", "F_s_low", "F_s_high"}) {
+    for (const char* key : {"F_s", "F_s_low", "F_s_high", "seeds", "trials"}) {
       EXPECT_EQ(json::parse(cells.at(key)), t[key]) << key;
       ++compared;
     }
   }
   EXPECT_GE(compared, 18);
+  // Columns that no point fills are left out: a ramp study has no other axes and no T_max.
+  EXPECT_EQ(dom.find("other axes"), std::string::npos);
+  EXPECT_EQ(dom.find("T_max"), std::string::npos);
+  EXPECT_NE(dom.find("how the interval was made"), std::string::npos);
+  // A run's short id is not printed beside its whole id.
+  for (const json& run : r["runs"]) {
+    const std::string id = run["run_id"];
+    EXPECT_EQ(dom.find("(" + id.substr(0, 8) + ")"), std::string::npos) << id;
+  }
   // The CSV prints the digits a value carries: F_s = 0.0035000000000000005 in JSON (the midpoint
   // of 0.001 and 0.006 in doubles) is 0.0035 there.
   ASSERT_EQ(r["points"][0]["Fs_mean"].dump(), "0.0035000000000000005");
@@ -164,6 +174,55 @@ TEST(HtmlReport, PageInChromiumHoldsTheResultsAndEveryFigure) {
   const auto at = withheld.find("id=\"withheld\"");
   ASSERT_NE(at, std::string::npos);
   EXPECT_NE(withheld.find(victim, at), std::string::npos);
+}
+
+// A bisection study's page draws each point's chains as bracket ladders (one circle per trial,
+// filled where it arrested, open where it flowed) and gives F_s(T), both from the store's data.
+TEST(HtmlReport, ABisectionPageDrawsItsChainsAndFsOfT) {
+  const std::string dir = wetsim::testing::fresh_test_dir("report_test", "bisection");
+  std::ofstream(dir + "/bis.json") << wetsim::testing::tiny_bisection_study("bis").dump(2);
+  const std::string s = kSweep + " --db " + dir + "/store/w.sqlite --jobs 2 ";
+  const Outcome launched = sh(s + "launch " + dir + "/bis.json");
+  ASSERT_EQ(launched.rc, 0) << launched.output;
+  const Outcome rep = sh(s + "report bis --out " + dir + "/report");
+  ASSERT_EQ(rep.rc, 0) << rep.output;
+  const std::string dom = rendered_dom(dir + "/report/bis.html", dir + "/page.png");
+  const json r = json::parse(sh(s + "results bis --json").output);
+  ASSERT_EQ(r["points"].size(), 1u);
+  const json& t = r["points"][0]["threshold_model"];
+  const auto rows = table_rows(dom, "points");
+  ASSERT_EQ(rows.size(), 1u);
+  const auto& cells = rows.begin()->second;
+  for (const char* key : {"F_s", "F_s_low", "F_s_high", "seeds", "trials", "T_max"})
+    EXPECT_EQ(json::parse(cells.at(key)), t[key]) << key;
+  // The ladders: one circle per trial of every chain, filled (the chain's colour) or white.
+  std::size_t trials = 0, arrested = 0;
+  for (const json& c : r["bisection_chains"]) {
+    trials += c["trials"].size();
+    for (const json& trial : c["trials"]) arrested += trial["outcome"] == "arrested";
+  }
+  ASSERT_GE(trials, 4u);
+  const auto svg = dom.find("<svg class=\"ladder\"");
+  ASSERT_NE(svg, std::string::npos);
+  const std::string ladder = dom.substr(svg, dom.find("</svg>", svg) - svg);
+  std::size_t circles = 0, open = 0;
+  for (auto at = ladder.find("<circle"); at != std::string::npos; at = ladder.find("<circle", at + 1)) {
+    ++circles;
+    open += ladder.compare(ladder.find("fill=", at), 12, "fill=\"white\"") == 0;
+  }
+  EXPECT_EQ(circles, trials);
+  std::size_t fluid = 0;
+  for (const json& c : r["bisection_chains"])
+    for (const json& trial : c["trials"]) fluid += trial["outcome"] == "fluid";
+  EXPECT_EQ(open, fluid);
+  EXPECT_GT(arrested, 0u);
+  // F_s(T): a row per horizon of the model's by_T.
+  const auto by_t = dom.find("id=\"by_T\"");
+  ASSERT_NE(by_t, std::string::npos);
+  const std::string table = dom.substr(by_t, dom.find("</table>", by_t) - by_t);
+  std::size_t rows_t = 0;
+  for (auto at = table.find("<tr><td"); at != std::string::npos; at = table.find("<tr><td", at + 1)) ++rows_t;
+  EXPECT_EQ(rows_t, t["by_T"].size());
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "estimate/bracketed_t.h"
 #include "estimate/seed_bootstrap.h"
 #include "estimate/survival.h"
 #include "estimate/threshold_fit.h"
@@ -78,18 +79,96 @@ TEST(ThresholdEstimate, CompleteSeparationOneSidedHasNoEstimate) {
   EXPECT_NE(e.note.find("every trial arrested: F_s > 0.01"), std::string::npos);
 }
 
-TEST(ThresholdEstimate, SeedsSharingOneBracketGiveThatBracket) {
+// Four seeds on one bracket [a, b]: the model cannot be fitted (complete separation), and the
+// interval is Student's t over the four, widened to every placement of each seed's threshold in
+// [a, b]. Its upper end is at a corner with k seeds at b and 4 - k at a: mean a + k d / 4 and
+// sample variance k (4 - k) d^2 / 12 (d = b - a); the largest over k is k = 3, where the mean
+// gains more than the spread loses (a + 1.545 d, against a + 1.419 d with two at each end).
+TEST(ThresholdEstimate, SeedsSharingOneBracketGiveTheTIntervalTheBracketAllows) {
   std::vector<ThresholdTrial> t;
+  const double a = 0.00169, b = 0.00182;
   for (int s = 1; s <= 4; ++s) {
-    t.push_back(arrested(s, 0.00169, 300));
-    t.push_back(fluid(s, 0.00182));
+    t.push_back(arrested(s, a, 300));
+    t.push_back(fluid(s, b));
   }
   const ThresholdEstimate e = estimate_threshold(t, 1000);
-  EXPECT_EQ(e.method, "brackets");
+  EXPECT_EQ(e.method, kBracketedTMethod);
+  EXPECT_TRUE(e.statistical);
   EXPECT_NE(e.note.find("complete separation"), std::string::npos) << e.note;
-  EXPECT_DOUBLE_EQ(e.Fs_low, 0.00169);
-  EXPECT_DOUBLE_EQ(e.Fs_high, 0.00182);
-  EXPECT_NEAR(e.Fs, 0.5 * (0.00169 + 0.00182), 1e-12);
+  const double d = b - a, c = student_t975(3) / 2;
+  double upper = 0;
+  for (int k = 0; k <= 4; ++k) upper = std::max(upper, a + k * d / 4 + c * d * std::sqrt(k * (4 - k) / 12.0));
+  EXPECT_NEAR(upper, a + (0.75 + c * 0.5) * d, 1e-15);  // k = 3
+  EXPECT_NEAR(e.Fs, 0.5 * (a + b), 1e-15);
+  EXPECT_NEAR(e.Fs_high, upper, 1e-15);
+  EXPECT_NEAR(e.Fs_low, a + b - upper, 1e-15);  // the mirror image
+  EXPECT_LT(e.Fs_low, a);  // never narrower than the bracket every seed shares
+  EXPECT_GT(e.Fs_high, b);
+}
+
+// What two seeds on one ramp step allow (the demo's phi 0.70: both seeds in [0.0085, 0.009]):
+// one at each end, t with one degree of freedom, 12.7 / sqrt(2) times their standard deviation
+// (0.0005 / sqrt(2)): +-0.0032 about 0.00875, not the step's +-0.00025. With one seed the hull
+// stays, and says it is no interval; with a seed bracketed on one side only the interval would be
+// open on that side, so there is none, and the note says why.
+TEST(ThresholdEstimate, TwoSeedsOnOneStepCountAsTwoSeeds) {
+  const std::vector<ThresholdTrial> two = {arrested(1, 0.0085, 0), fluid(1, 0.009),
+                                           arrested(2, 0.0085, 0), fluid(2, 0.009)};
+  const ThresholdEstimate e = estimate_threshold(two, 1000);
+  ASSERT_TRUE(e.statistical) << e.note;
+  const double half = student_t975(1) / std::sqrt(2.0) * 0.0005 / std::sqrt(2.0);
+  EXPECT_NEAR(e.Fs_low, 0.00875 - half, 1e-15);
+  EXPECT_NEAR(e.Fs_high, 0.00875 + half, 1e-15);
+  EXPECT_NEAR(e.Fs_high - e.Fs_low, 2 * 0.0031766, 1e-6);
+  const json j = estimate_json(e);
+  EXPECT_EQ(j["method"], "bracketed t");
+  EXPECT_EQ(j["interval"].get<std::string>().rfind("95 % or more: Student's t over the seeds", 0),
+            0u)
+      << j["interval"];
+  std::vector<ThresholdTrial> open = two;
+  open.push_back(fluid(3, 0.0095));  // seed 3: only a fluid verdict, its threshold below 0.0095
+  const ThresholdEstimate o = estimate_threshold(open, 1000);
+  EXPECT_FALSE(o.statistical);
+  EXPECT_EQ(o.method, "brackets");
+  EXPECT_NE(o.note.find("1 seed(s) bracketed on one side only leave it open"), std::string::npos)
+      << o.note;
+}
+
+// Beyond 16 seeds the ends are outer bounds (the mean's extreme plus the largest spread about
+// the hull's centre); they hold every corner's t interval, checked here on random corners.
+TEST(ThresholdEstimate, BracketedTBeyondSixteenSeedsHoldsEveryCorner) {
+  std::vector<SeedBracket> brackets;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int s = 0; s < 20; ++s) {
+    SeedBracket b;
+    b.seed = s;
+    b.low = 1 + 0.1 * u(rng);
+    b.high = b.low + 0.02 + 0.05 * u(rng);
+    brackets.push_back(b);
+  }
+  const BracketedT t = bracketed_t_interval(brackets);
+  ASSERT_TRUE(t.defined);
+  EXPECT_FALSE(t.exact);
+  const double c = student_t975(19) / std::sqrt(20.0);
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<double> x;
+    double sum = 0;
+    for (const SeedBracket& b : brackets) {
+      x.push_back(u(rng) < 0.5 ? b.low : b.high);
+      sum += x.back();
+    }
+    const double mean = sum / 20;
+    double ss = 0;
+    for (double v : x) ss += (v - mean) * (v - mean);
+    const double half = c * std::sqrt(ss / 19);
+    ASSERT_LE(t.low, mean - half);
+    ASSERT_GE(t.high, mean + half);
+  }
+  // Exact at 16: the same brackets' first 16 give an interval inside the bound's.
+  brackets.resize(16);
+  const BracketedT e = bracketed_t_interval(brackets);
+  EXPECT_TRUE(e.exact);
 }
 
 // One trial per seed, every arrested force below every fluid one (what an adaptive staircase

@@ -130,7 +130,13 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   EXPECT_NE(o.output.find("4 runs, 0 new"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
   o = sh(kSweep + " --db " + db(dir) + " results tiny");
-  EXPECT_NE(o.output.find("Eq.15"), std::string::npos) << o.output;
+  // One F_s table: the axes as numbers, how each interval was made, Eq. (15) beside; the mean
+  // +- standard error only where asked (--json, --runs-table).
+  EXPECT_NE(o.output.find("Eq. (15)"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("fallback: t over 2 seeds' brackets, ramp steps"), std::string::npos)
+      << o.output;
+  EXPECT_EQ(o.output.find("mean +- standard error over n runs"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("model.phi"), std::string::npos) << o.output;
   {  // a changed definition: the study holds the new runs only, the old ones stay stored
     const std::string other = fresh("e2e_changed");
     write_study(other, 20, 600, 0.0);
@@ -152,19 +158,21 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
   o = sh(kSweep + " --db " + db(dir) + " collapse tiny --json");
   ASSERT_EQ(o.rc, 0) << o.output;
   {  // Both points' two seeds close on one ramp step (complete separation): the threshold
-     // model falls back to the hull of their brackets, which is no statistical interval, so
-     // neither point weighs the fit; B comes from the scatter, with its interval, and says so.
+     // model cannot be fitted, and the interval is the t over the two seeds widened over the
+     // step (bracketed t): at least t_1 / 2 = 6.35 steps on each side of F_s (0 cuts it
+     // below), a 95 % interval that weighs the fit as what two seeds allow.
     const json c = json::parse(o.output);
-    EXPECT_EQ(c["fit_B"]["weighting"], "scatter") << c.dump();
-    EXPECT_NE(c["fit_B"]["note"].get<std::string>().find("2 of 2 points have no statistical interval"),
-              std::string::npos)
-        << c.dump();
+    EXPECT_EQ(c["fit_B"]["weighting"], "intervals") << c.dump();
     EXPECT_LT(c["fit_B"]["B_low"].get<double>(), c["fit_B"]["B"].get<double>());
     EXPECT_GT(c["fit_B"]["B_high"].get<double>(), c["fit_B"]["B"].get<double>());
     for (const auto& p : c["points"]) {
-      EXPECT_EQ(p["source"], "threshold model, bracket hull (no interval)") << p.dump();
-      EXPECT_EQ(p["statistical"], false) << p.dump();
-      EXPECT_TRUE(p["y_se"].is_null()) << p.dump();
+      EXPECT_EQ(p["source"], "threshold model") << p.dump();
+      EXPECT_EQ(p["statistical"], true) << p.dump();
+      const double scale = 12 / (8 * 0.01);
+      EXPECT_GE(p["y_high"].get<double>() - p["y"].get<double>(), 6.35 * 0.01 * scale) << p.dump();
+    }
+    for (const auto& p : r["points"]) {
+      EXPECT_EQ(p["threshold_model"]["method"], "bracketed t") << p.dump();
     }
     // The bootstrap over seeds beside it: reproducible, its replicates accounted for, and
     // saying what it cannot see.
@@ -188,12 +196,16 @@ TEST(Wetsweep, SmallStudyEndToEndAndRelaunchAddsNothing) {
       }
     }
     EXPECT_EQ(data_lines, 2) << csv.output;
+    // The bootstrap stands beside the fit by default (200 replicates), the same every time.
+    const json boot = c["fit_B_bootstrap"];
+    EXPECT_EQ(boot["replicates"].get<int>() + boot["skipped"].get<int>(), 200) << boot.dump();
     const Outcome b1 = sh(kSweep + " --db " + db(dir) + " collapse tiny --json --bootstrap 40");
     const Outcome b2 = sh(kSweep + " --db " + db(dir) + " collapse tiny --json --bootstrap 40");
     ASSERT_EQ(b1.rc, 0) << b1.output;
     EXPECT_EQ(b1.output, b2.output);
-    const json boot = json::parse(b1.output)["fit_B_bootstrap"];
-    EXPECT_EQ(boot["replicates"].get<int>() + boot["skipped"].get<int>(), 40) << boot.dump();
+    EXPECT_EQ(json::parse(b1.output)["fit_B_bootstrap"]["replicates"].get<int>() +
+                  json::parse(b1.output)["fit_B_bootstrap"]["skipped"].get<int>(),
+              40);
     EXPECT_EQ(boot["resampled_points"], 2) << boot.dump();
     if (boot["replicates"].get<int>() > 0) {
       EXPECT_LE(boot["B_low"].get<double>(), boot["B_median"].get<double>());

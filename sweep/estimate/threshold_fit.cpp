@@ -16,6 +16,7 @@
 #include <memory>
 #include <set>
 
+#include "estimate/bracketed_t.h"
 #include "estimate/noise_profile.h"
 #include "estimate/probit_information.h"
 #include "estimate/reference_posterior.h"
@@ -74,24 +75,50 @@ bool tried_twice(const std::vector<ThresholdTrial>& trials, double horizon, bool
   return false;
 }
 
+// Where the model cannot be fitted: F_s is the mean of the two-sided brackets' midpoints. With
+// two or more seeds, every one bracketed on both sides and none contradicting itself, the
+// interval is Student's t widened over the brackets (bracketed_t.h): a 95 % interval that
+// counts the seeds, as wide as the spread the brackets cannot exclude. Otherwise (one seed, a
+// seed bracketed on one side only, a seed that contradicts itself) the hull of the brackets,
+// which is no statistical interval.
 void fall_back_to_brackets(ThresholdEstimate& e, const std::string& why) {
   e.method = "brackets";
   e.note = why;
   double sum = 0, lo = kInf, hi = -kInf;
-  int n = 0;
+  int n = 0, one_sided = 0, contradicting = 0;
   for (const SeedBracket& b : e.brackets) {
-    if (!b.two_sided()) continue;
+    contradicting += b.non_monotone > 0;
+    if (!b.two_sided()) {
+      one_sided += std::isfinite(b.low) || std::isfinite(b.high);
+      continue;
+    }
     sum += 0.5 * (b.low + b.high);
     lo = std::min(lo, b.low);
     hi = std::max(hi, b.high);
     ++n;
   }
   e.has_estimate = n > 0;
-  if (n > 0) {
-    e.Fs = sum / n;
-    e.Fs_low = lo;
-    e.Fs_high = hi;
+  if (n == 0) return;
+  e.Fs = sum / n;
+  e.Fs_low = lo;
+  e.Fs_high = hi;
+  if (n < 2) return;
+  if (one_sided > 0 || contradicting > 0) {
+    e.note += fmt::format(
+        "; no interval over the seeds: {}", one_sided > 0
+            ? fmt::format("{} seed(s) bracketed on one side only leave it open", one_sided)
+            : fmt::format("{} seed(s) contradict themselves, so a bracket may miss its threshold",
+                          contradicting));
+    return;
   }
+  const BracketedT t = bracketed_t_interval(e.brackets);
+  e.method = kBracketedTMethod;
+  e.statistical = true;
+  e.Fs_low = std::max(0.0, t.low);  // a force amplitude is not negative
+  e.Fs_high = t.high;
+  if (!t.exact)
+    e.note += fmt::format("; over {} seeds the interval's ends are outer bounds (exact up to {})",
+                          t.seeds, kBracketedTExactSeeds);
 }
 
 }  // namespace
@@ -186,16 +213,14 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
   if (top_arrested < bottom_fluid) {
     fall_back_to_brackets(
         e, fmt::format("complete separation (every arrested force <= {:.6g} < every fluid force "
-                       "from {:.6g}): the spread over seeds is not resolved; the hull of the "
-                       "seeds' brackets",
+                       "from {:.6g}): the model cannot resolve the spread over seeds",
                        top_arrested, bottom_fluid));
     return e;
   }
   if (top_arrested == bottom_fluid) {
     fall_back_to_brackets(
         e, fmt::format("quasi-complete separation (arrested and fluid verdicts meet only at F = "
-                       "{:.6g}): the spread over seeds is not resolved; the hull of the seeds' "
-                       "brackets",
+                       "{:.6g}): the model cannot resolve the spread over seeds",
                        top_arrested));
     return e;
   }
@@ -268,7 +293,7 @@ ThresholdEstimate estimate_threshold(const std::vector<ThresholdTrial>& trials, 
     high = crossing(prof, mu_hat, +1, step, level, halvings);
     if (!std::isfinite(low) || !std::isfinite(high)) {
       fall_back_to_brackets(
-          e, fmt::format("the likelihood leaves {} open on the {} side; the seeds' brackets",
+          e, fmt::format("the likelihood leaves {} open on the {} side",
                          options.quantity, std::isfinite(low) ? "upper" : "lower"));
       return e;
     }

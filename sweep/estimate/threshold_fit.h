@@ -18,16 +18,17 @@ struct ThresholdEstimate {
   double horizon = 0;  // tau: verdicts "arrested by T"
   int seeds = 0, trials = 0;
   std::vector<SeedBracket> brackets;
-  // "profile likelihood" when fitted; "brackets" when the fit is degenerate (one seed, no
-  // arrested or no fluid verdict, complete separation, an interval the data leave open): then
-  // F_s is the mean of the two-sided brackets' midpoints, its interval their hull (so never
-  // narrower than a bracket every seed shares), and `note` says why.
+  // "profile likelihood" (or "reference posterior") when fitted. When the fit is degenerate
+  // (one seed, no arrested or no fluid verdict, complete separation, an interval the data leave
+  // open), F_s is the mean of the two-sided brackets' midpoints and `note` says why; its
+  // interval is then "bracketed t" (kBracketedTMethod: Student's t over the seeds widened to
+  // every placement of each threshold in its bracket, bracketed_t.h) where two or more seeds
+  // are bracketed on both sides, else "brackets": their hull (one seed: its bracket).
   std::string method;
   std::string note;
   bool has_estimate = false;  // false: not even a bracket (note says what is known)
-  // True only for a fitted profile-likelihood interval: a 95 % interval for the population's
-  // F_s. A fallback's [Fs_low, Fs_high] is the hull of the seeds' brackets (one seed: that
-  // packing's bracket), which no consumer may weigh or draw as a 95 % interval.
+  // True for a 95 % interval of the population's F_s: a fitted model's, or the bracketed t. A
+  // "brackets" hull is not one, and no consumer may weigh or draw it as one.
   bool statistical = false;
   double Fs = 0, Fs_low = 0, Fs_high = 0;
   bool has_sigma = false;                           // fitted only
@@ -38,6 +39,8 @@ struct ThresholdEstimate {
   bool noise_fitted = false;
   double noise = 0;
 };
+
+inline constexpr const char* kBracketedTMethod = "bracketed t";
 
 struct FitOptions {
   bool sigma_interval = true;  // the design's many fits need only F_s's interval

@@ -101,8 +101,6 @@ PrefactorBootstrap bootstrap_prefactor(
   }
   if (pts.empty() || !(sxx > 0)) return b;
   std::mt19937_64 rng(20261224);  // fixed: the same answer every time
-  FitOptions fast;
-  fast.sigma_interval = false;  // only F_s is needed of each refit
   std::vector<double> Bs;
   for (int r = 0; r < replicates; ++r) {
     double sxy = 0;
@@ -110,6 +108,8 @@ PrefactorBootstrap bootstrap_prefactor(
     for (std::size_t i = 0; i < pts.size() && ok; ++i) {
       double y = pts[i].y;
       if (data[i]) {
+        FitOptions fast = model_fit_options(*data[i]);
+        fast.sigma_interval = false;  // only F_s is needed of each refit
         const ThresholdEstimate e =
             estimate_threshold(resample_seeds(data[i]->trials, rng), data[i]->horizon, fast);
         ok = e.has_estimate;

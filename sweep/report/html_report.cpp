@@ -15,6 +15,7 @@
 #include "driver/run_label.h"
 #include "driver/store_access.h"
 #include "report/html.h"
+#include "report/html_fs_section.h"
 #include "report/reports.h"
 #include "report/results_view.h"
 #include "report/study_eta.h"
@@ -28,6 +29,12 @@ using html::escape;
 using html::number_cell;
 using html::text_cell;
 using nlohmann::json;
+
+// A description is a sentence of its own; the page's sentence goes on after it.
+std::string without_final_stop(std::string s) {
+  while (!s.empty() && (s.back() == '.' || s.back() == ' ')) s.pop_back();
+  return s;
+}
 
 std::string now_utc() {
   const std::time_t t = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
@@ -79,52 +86,8 @@ std::string fixed_force_section(const ResultsView& v) {
   return s + "</table>\n";
 }
 
-// A threshold model's estimate, its bounds, and what the range is (threshold_report.h).
-std::string model_cells(const json& model, const std::string& quantity) {
-  std::string s;
-  for (const std::string& k : {quantity, quantity + "_low", quantity + "_high"})
-    s += number_cell(model, k.c_str());
-  return s + "<td class=\"text\">" +
-         std::string(!model.value(quantity, json()).is_number() ? "-"
-                     : model.value("statistical", false)         ? "95 %"
-                                                                 : "none: bracket hull") +
-         "</td>";
-}
-
 std::string points_section(const ResultsView& v) {
-  bool critical = !v.threshold.empty();
-  for (const json& p : v.points_json) critical = critical || p["n_Fs"] > 0 || p["n_Ff"] > 0;
-  if (!critical && !v.fixed_force.empty())  // a study of fixed forces measures no critical force
-    return "<h2 id=\"results\">Results per state point</h2>\n" + fixed_force_section(v);
-  std::string s =
-      "<h2 id=\"results\">Results per state point</h2>\n<p class=\"note\">F_s and F_f as mean "
-      "&plusmn; standard error over the point's runs (- where the runs cannot give one); the "
-      "threshold model's F_s with its 95 % interval where the point has protocol-I trials or "
-      "ramp brackets (where its fit falls back, the hull of the seeds' brackets, which is no "
-      "statistical interval: column 'interval'); Eq. (15) with B = 0.45, "
-      "&phi;<sub>rcp</sub> = 0.84.</p>\n"
-      "<table id=\"points\"><tr><th>&phi;</th><th>&epsilon;</th><th>L</th>"
-      "<th class=\"text\">other axes</th><th>n</th>"
-      "<th>F_s</th><th>&plusmn;</th><th>F_s L/(8&epsilon;)</th><th>Eq. (15)</th>"
-      "<th>model F_s</th><th>low</th><th>high</th><th class=\"text\">interval</th>"
-      "<th>&sigma; over seeds</th>"
-      "<th>n</th><th>F_f</th><th>&plusmn;</th>"
-      "<th>model F_f</th><th>low</th><th>high</th><th class=\"text\">interval</th></tr>\n";
-  for (const json& p : v.points_json) {
-    const json t = p.value("threshold_model", json::object());
-    s += fmt::format("<tr data-point=\"{}\">", escape(p["point"].dump()));
-    for (const char* k : {"phi", "epsilon", "L"}) s += number_cell(p, k);
-    s += "<td class=\"text\">" + escape(other_axes(p["point"])) + "</td>";
-    for (const char* k : {"n_Fs", "Fs_mean", "Fs_se", "Fs_L_over_8eps", "Fs_eq15"})
-      s += number_cell(p, k);
-    s += model_cells(t, "F_s");
-    s += number_cell(t, "sigma");
-    for (const char* k : {"n_Ff", "Ff_mean", "Ff_se"}) s += number_cell(p, k);
-    const json f = p.value("fluidization_model", json::object());
-    s += model_cells(f, "F_f");
-    s += "</tr>\n";
-  }
-  s += "</table>\n";
+  std::string s = "<h2 id=\"results\">Results per state point</h2>\n" + fs_section_html(v);
   return v.fixed_force.empty() ? s : s + fixed_force_section(v);
 }
 
@@ -172,7 +135,11 @@ std::string runs_section(const ResultsView& v, const fs::path& root, const fs::p
     const fs::path log = root / r.run.run_id / "worker.log";
     s += fmt::format("<tr data-run=\"{}\"{}>", r.run.run_id,
                      r.withheld.empty() ? "" : " class=\"withheld\"");
-    s += "<td class=\"text\">" + escape(run_label(r.run)) + "</td>";
+    // The label without the id's first digits: the next column holds the whole id.
+    std::string label = run_label(r.run);
+    const std::string short_id = " (" + r.run.run_id.substr(0, 8) + ")";
+    if (const auto at = label.find(short_id); at != std::string::npos) label.erase(at, short_id.size());
+    s += "<td class=\"text\">" + escape(label) + "</td>";
     s += "<td class=\"text\"><code>" + r.run.run_id + "</code></td>";
     s += "<td class=\"text\">" + escape(wetstore::to_string(r.run.state)) + "</td>";
     s += "<td class=\"text\">" +
@@ -261,7 +228,7 @@ int write_reports(const ReportOptions& opt, std::ostream& out) {
         "<h1>Study {}</h1>\n<p>measurement <b>{}</b>{}; store <code>{}</code>, run folders "
         "<code>{}</code>; written {}.</p>\n",
         escape(name), escape((def.is_object() ? def.value("measurement", "?") : "?")),
-        def.is_object() && def.contains("description") && def["description"].is_string() ? " &mdash; " + escape(def["description"].get<std::string>()) : "",
+        def.is_object() && def.contains("description") && def["description"].is_string() ? " &mdash; " + escape(without_final_stop(def["description"].get<std::string>())) : "",
         escape(store->path()), escape(root.string()), now_utc());
     if (!v.withheld.empty())
       body += fmt::format("<p class=\"withheld\">{} run(s) withheld: their files do not verify "

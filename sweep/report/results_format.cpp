@@ -6,7 +6,7 @@
 #include <map>
 
 #include "driver/run_label.h"
-#include "report/eq15.h"
+#include "report/fs_table.h"
 #include "report/results_view.h"
 #include "report/threshold_report.h"
 
@@ -17,26 +17,6 @@ using nlohmann::json;
 
 std::string num(double v, const char* f = "{:.5g}") {
   return std::isfinite(v) ? fmt::format(fmt::runtime(f), v) : "-";
-}
-
-void print_points_table(const ResultsView& v, std::ostream& out) {
-  out << fmt::format(
-      "study {}: F_s and F_f per state point (mean +- standard error over n runs; - where the "
-      "runs cannot give one: one run, or all alike; the threshold model's interval below), "
-      "beside Eq. (15) with B = {}, phi_rcp = {}\n",
-      v.study, kPaperB, kPaperPhiRcp);
-  out << fmt::format("{:>6} {:>8} {:>6} {:>3} {:>10} {:>9} {:>11} {:>10} {:>3} {:>10} {:>9}\n",
-                     "phi", "eps", "L", "n", "F_s", "+-", "F_sL/8eps", "Eq.15", "n", "F_f", "+-");
-  for (const auto& p : v.points) {
-    const wetstore::StatePoint& sp = p.state_point;
-    const double eq = eq15_Fs(sp.phi, sp.epsilon, sp.L);
-    out << fmt::format(
-        "{:>6.3f} {:>8.4g} {:>6.4g} {:>3} {:>10} {:>9} {:>11} {:>10} {:>3} {:>10} {:>9}\n", sp.phi,
-        sp.epsilon, sp.L, p.n_Fs, p.n_Fs ? num(p.Fs_mean) : "-",
-        p.n_Fs > 1 && p.Fs_se > 0 ? num(p.Fs_se, "{:.2g}") : "-",
-        p.n_Fs ? num(p.Fs_mean * sp.L / (8 * sp.epsilon), "{:.3f}") : "-", num(eq), p.n_Ff,
-        p.n_Ff ? num(p.Ff_mean) : "-", p.n_Ff > 1 && p.Ff_se > 0 ? num(p.Ff_se, "{:.2g}") : "-");
-  }
 }
 
 void print_chains_table(const ResultsView& v, std::ostream& out) {
@@ -220,23 +200,10 @@ void print_fluidization_table(const ResultsView& v, std::ostream& out) {
 
 void print_results_table(const ResultsView& v, std::ostream& out) {
   print_withheld(v.study, v.withheld, out);
-  // A study of fixed forces measures no critical force: its table is the outcomes'.
-  bool critical = !v.threshold.empty();
-  for (const auto& p : v.points) critical = critical || p.n_Fs > 0 || p.n_Ff > 0;
-  if (critical || v.fixed_force.empty()) print_points_table(v, out);
+  // One F_s table (fs_table.h); a study of fixed forces has none, and its table is the
+  // outcomes'.
+  print_fs_table(v.study, fs_table_rows(v.points_json), out);
   if (!v.fixed_force.empty()) print_fixed_force_table(v, out);
-  // The threshold table names each point by its state point and its other axes, as above.
-  std::map<std::string, std::string> labels;
-  for (const auto& p : v.points_json) {
-    std::string label = fmt::format("phi {:g} eps {:g} L {:g}", p["phi"].get<double>(),
-                                    p["epsilon"].get<double>(), p["L"].get<double>());
-    for (const auto& [key, value] : p["point"].items()) {
-      if (key == "model.phi" || key == "model.epsilon" || key == "model.L") continue;
-      label += " " + point_axes_text(json{{key, value}});
-    }
-    labels[p["point"].dump()] = label;
-  }
-  print_threshold_table(v.threshold, out, labels);
   print_fluidization_table(v, out);
   print_hysteresis_table(v, out);
   if (!v.chains_json.empty()) print_chains_table(v, out);

@@ -9,6 +9,7 @@
 #include "estimate/survival.h"
 #include "estimate/threshold_fit.h"
 #include "plans/point_trials.h"
+#include "report/fs_table.h"
 #include "report/trials_csv.h"
 
 namespace wetsweep {
@@ -26,6 +27,10 @@ constexpr const char* kStatisticalInterval =
 constexpr const char* kPosteriorInterval =
     "95 %: the reference posterior (flat in mu and log s) at 96 %, the level calibrated to cover "
     "95 % with one trial per packing (docs/estimating_Fs.md)";
+constexpr const char* kBracketedT =
+    "95 % or more: Student's t over the seeds, widened to every placement of each seed's "
+    "threshold within its bracket (the model could not be fitted: see note; "
+    "docs/estimating_Fs.md)";
 constexpr const char* kBracketHull =
     "none: the hull of the seeds' brackets, not a statistical interval (see note)";
 
@@ -43,6 +48,7 @@ json estimate_json(const ThresholdEstimate& e, const std::string& quantity) {
     j[quantity + "_low"] = e.Fs_low;
     j[quantity + "_high"] = e.Fs_high;
     j["interval"] = !e.statistical                      ? kBracketHull
+                    : e.method == kBracketedTMethod      ? kBracketedT
                     : e.method == "reference posterior" ? kPosteriorInterval
                                                         : kStatisticalInterval;
   } else {
@@ -139,6 +145,12 @@ std::map<std::string, std::vector<ThresholdTrial>> ramp_brackets(
   return out;
 }
 
+FitOptions model_fit_options(const PointModelData& d) {
+  FitOptions options;
+  options.one_bracket_per_trajectory = d.ramp;
+  return options;
+}
+
 std::map<std::string, PointModelData> point_model_data(
     const wetstore::Store& store, std::int64_t study_id,
     const std::map<std::string, std::string>& withheld) {
@@ -159,7 +171,7 @@ std::map<std::string, json> threshold_points(const wetstore::Store& store, std::
   std::map<std::string, json> out;
   for (const auto& [point, d] : point_model_data(store, study_id, withheld)) {
     if (d.ramp) {
-      const ThresholdEstimate e = estimate_threshold(d.trials, d.horizon);
+      const ThresholdEstimate e = estimate_threshold(d.trials, d.horizon, model_fit_options(d));
       json j = estimate_json(e);
       j.erase("T");
       j["source"] = "ramp brackets: each seed's F_s between the step it flowed at and the next";
@@ -198,25 +210,6 @@ std::string point_axes_text(const json& point) {
   }
   return s.empty() ? "-" : s;
 }
-
-namespace {
-
-// sigma with its 95 % profile interval: the data may bound the spread over seeds from both
-// sides, only from above (its interval reaches 0), or not at all.
-std::string sigma_text(const json& j) {
-  if (!j.contains("sigma")) return "-";
-  const bool low = j.contains("sigma_low") && j["sigma_low"].is_number() &&
-                   j["sigma_low"].get<double>() > 0;
-  const bool high = j.contains("sigma_high") && j["sigma_high"].is_number();
-  if (low && high) {
-    return fmt::format("{} [{}, {}]", num(j["sigma"], "{:.2g}"), num(j["sigma_low"], "{:.2g}"),
-                       num(j["sigma_high"], "{:.2g}"));
-  }
-  if (high) return fmt::format("<= {}", num(j["sigma_high"], "{:.2g}"));
-  return "unresolved";
-}
-
-}  // namespace
 
 void print_threshold_table(const std::map<std::string, json>& points, std::ostream& out,
                            const std::map<std::string, std::string>& labels) {

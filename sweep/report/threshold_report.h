@@ -26,6 +26,10 @@ struct PointModelData {
   std::size_t running = 0;    // protocol-I trials registered, not done yet
   double worker_seconds = 0;  // of the done ones
 };
+// How a point's model is fitted: for ramp brackets, a run's two verdicts (the step it flowed at,
+// the step it arrested at) are one trajectory's, which cannot tell a within-packing noise from
+// the spread over packings (FitOptions::one_bracket_per_trajectory).
+FitOptions model_fit_options(const PointModelData& d);
 // By point_json, withheld runs left out: ramp points first, trials of protocol-I points over them.
 std::map<std::string, PointModelData> point_model_data(
     const wetstore::Store& store, std::int64_t study_id,
