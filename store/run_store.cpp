@@ -68,6 +68,11 @@ void prepare(Db& db, int target) {
   }
   configure(db);
   migrate(db, target);
+  // A new store keeps its run folders in a folder of its own beside it, <store>.runs/ (it
+  // follows the store when both move); one made before this says nothing, and its folders stay
+  // beside it, where they are.
+  if (found == 0 && target == kSchemaVersion)
+    db.exec("INSERT OR IGNORE INTO settings (key, value) VALUES ('runs_layout', 'own_folder')");
 }
 
 }  // namespace
@@ -187,7 +192,10 @@ std::pair<std::string, std::string> Store::study_backend(std::int64_t study) con
 std::string Store::runs_folder() const {
   Statement st(impl_->db, "SELECT value FROM settings WHERE key = 'runs_folder'");
   if (st.step()) return st.column_text(0);
-  return std::filesystem::absolute(path_).parent_path().string();
+  const std::filesystem::path store = std::filesystem::absolute(path_);
+  if (setting("runs_layout") == std::optional<std::string>("own_folder"))
+    return store.string() + kRunsFolderSuffix;
+  return store.parent_path().string();  // a store from before <store>.runs/
 }
 
 void Store::set_runs_folder(const std::string& folder) {
@@ -220,7 +228,8 @@ std::optional<std::string> Store::setting(const std::string& key) const {
 }
 
 void Store::set_setting(const std::string& key, const std::string& value) {
-  if (key == "runs_folder") throw StoreError(path_ + ": runs_folder is set by set_runs_folder");
+  if (key == "runs_folder" || key == "runs_layout")
+    throw StoreError(path_ + ": " + key + " is set by set_runs_folder or the store's creation");
   transaction([&] {
     Statement up(impl_->db,
                  "INSERT INTO settings (key, value) VALUES (?1, ?2) "
@@ -230,7 +239,8 @@ void Store::set_setting(const std::string& key, const std::string& value) {
 }
 
 void Store::erase_setting(const std::string& key) {
-  if (key == "runs_folder") throw StoreError(path_ + ": runs_folder is set by set_runs_folder");
+  if (key == "runs_folder" || key == "runs_layout")
+    throw StoreError(path_ + ": " + key + " is set by set_runs_folder or the store's creation");
   transaction([&] {
     Statement del(impl_->db, "DELETE FROM settings WHERE key = ?1");
     del.bind(1, key).run();

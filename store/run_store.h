@@ -118,6 +118,9 @@ struct BisectionChain {
 // point summaries leave them out (a midpoint per seed would mean nothing for a seed with one
 // trial).
 inline constexpr std::string_view kDesignChainPrefix = "design/";
+// A new store's run folders: <store path> + this ("runs/wetsweep.sqlite.runs/"), so that two
+// stores in one folder never mix their runs and a store's folder holds nothing unexpected.
+inline constexpr const char* kRunsFolderSuffix = ".runs";
 
 struct BisectionTrial {
   std::string run_id;
@@ -155,9 +158,10 @@ class Store {
   Store& operator=(const Store&) = delete;
 
   const std::string& path() const { return path_; }
-  // The folder of the run folders (DIR/<run id>/): the one set, else the store's own folder
-  // (absolute). set_runs_folder records it; a store keeps it for good, since its run folders
-  // are there (a different one throws StoreError naming both).
+  // The folder of the run folders (DIR/<run id>/), absolute: the one set, else <store>.runs/
+  // beside the store (kRunsFolderSuffix), else, for a store made before that default, the
+  // store's own folder. set_runs_folder records it; a store keeps it for good, since its run
+  // folders are there (a different one throws StoreError naming both).
   std::string runs_folder() const;
   void set_runs_folder(const std::string& folder);
   int schema_version() const;
