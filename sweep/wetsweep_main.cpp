@@ -85,9 +85,9 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   DriverOptions opt;
   opt.db = "runs/wetsweep.sqlite";
-  app.add_option("--db", opt.db, "the SQLite store (run folders live beside it)");
+  app.add_option("--db", opt.db, "the SQLite store (its run folders in <store>.runs/ beside it)");
   app.add_option("--runs", opt.runs_folder,
-                 "the folder of the run folders, if not beside the store (on a cluster: the "
+                 "the folder of the run folders, if not <store>.runs/ (on a cluster: the "
                  "shared file system, the store on the driver's local disk); the store keeps it");
   app.add_option("--jobs", opt.jobs, "worker processes (default: the cores this process may use)")
       ->check(CLI::Range(1, 4096));

@@ -92,11 +92,11 @@ inline std::string results_csv(const std::string& dir, const std::string& study)
 inline std::string compare_runs(const std::string& a, const std::string& b) {
   std::string diff;
   int runs = 0;
-  for (const auto& e : fs::directory_iterator(a + "/store")) {
+  for (const auto& e : fs::directory_iterator(a + "/store/wetsweep.sqlite.runs")) {
     const std::string id = e.path().filename();
     if (!std::regex_match(id, std::regex("[0-9a-f]{16}"))) continue;
     ++runs;
-    const fs::path other = fs::path(b) / "store" / id;
+    const fs::path other = fs::path(b) / "store" / "wetsweep.sqlite.runs" / id;
     if (!fs::exists(other / "result.json")) {
       diff += id + ": no result.json in " + b + "\n";
       continue;
@@ -132,7 +132,7 @@ inline void expect_equal_to_local(const std::string& dir, const std::string& nam
 
 // This store's tasks in the queue (its submissions' job names carry its tag).
 inline int tasks_in_queue(const std::string& dir) {
-  const std::string tag = submission_tag(fs::path(dir) / "store");
+  const std::string tag = submission_tag(fs::path(dir) / "store" / "wetsweep.sqlite.runs");
   const Outcome o = sh("squeue -h -r -o %j");
   int n = 0;
   for (std::size_t at = o.output.find(tag); at != std::string::npos;

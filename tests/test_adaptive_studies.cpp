@@ -156,7 +156,7 @@ TEST(BisectionStudy, FluidEndIsExtendedBeforeTheChainCloses) {
                                       u["extension"].get<int>() + 1 == t["extension"].get<int>());
     }
     EXPECT_TRUE(source_found) << t.dump();
-    std::ifstream log(dir + "/store/" + t["run_id"].get<std::string>() + "/worker.log");
+    std::ifstream log(dir + "/store/wetsweep.sqlite.runs/" + t["run_id"].get<std::string>() + "/worker.log");
     const std::string text((std::istreambuf_iterator<char>(log)), {});
     EXPECT_NE(text.find("continues"), std::string::npos) << text;
     if (t["F_e"] == c["high"] && t["outcome"] == "fluid") ++extended_high;
@@ -420,12 +420,12 @@ TEST(BranchStudy, BranchesStartFromTheirParentsSnapshotAndAreAveraged) {
     EXPECT_EQ(run["snapshot_file"], "../" + parent + "/run.h5");
     indices[parent].insert(run["branch"].get<int>());
     // The branch's own spec names the same snapshot, and the file is where it says.
-    std::ifstream in(fs::path(dir) / "store" / run["run_id"].get<std::string>() / "spec.json");
+    std::ifstream in(fs::path(dir) / "store" / "wetsweep.sqlite.runs" / run["run_id"].get<std::string>() / "spec.json");
     const json spec = json::parse(in);
     EXPECT_EQ(spec["preparation"]["protocol"], "snapshot");
     EXPECT_EQ(spec["preparation"]["snapshot_file"], run["snapshot_file"]);
     EXPECT_EQ(spec["preparation"]["velocity_noise"], 1e-3);
-    EXPECT_TRUE(fs::exists(fs::path(dir) / "store" / parent / "run.h5"));
+    EXPECT_TRUE(fs::exists(fs::path(dir) / "store" / "wetsweep.sqlite.runs" / parent / "run.h5"));
   }
   EXPECT_EQ(parents, 2);
   EXPECT_EQ(branches, 6);

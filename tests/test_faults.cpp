@@ -278,7 +278,7 @@ TEST(Corruption, EachDamagedFileIsNamedAndItsRunWithheldFromResults) {
   for (const auto& r : clean["runs"]) ids.push_back(r["run_id"]);
   ASSERT_EQ(ids.size(), 4u);
   for (const auto& p : clean["points"]) ASSERT_EQ(p["n_Fs"], 2) << p.dump();
-  const fs::path store = fs::path(dir) / "store";
+  const fs::path store = fs::path(dir) / "store" / "wetsweep.sqlite.runs";
   // 0: one digit of result.json (it still parses): its checksum fails.
   {
     std::string text = slurp(store / ids[0] / "result.json");
@@ -320,7 +320,7 @@ TEST(Corruption, OneDamagedRunIsLeftOutOfItsPointOnly) {
   const json clean = json::parse(sh(kSweep + " --db " + db + " results c --json").output);
   const std::string victim = clean["runs"][0]["run_id"];
   const json point = clean["runs"][0]["point"];
-  const fs::path h5 = fs::path(dir) / "store" / victim / "run.h5";
+  const fs::path h5 = fs::path(dir) / "store" / "wetsweep.sqlite.runs" / victim / "run.h5";
   flip(h5.string(), long(fs::file_size(h5) / 3));
   const Outcome o = sh(kSweep + " --db " + db + " results c --json 2>/dev/null");
   EXPECT_EQ(o.rc, 1);

@@ -157,17 +157,17 @@ TEST(HtmlReport, PageInChromiumHoldsTheResultsAndEveryFigure) {
   for (const json& run : r["runs"]) {
     const std::string id = run["run_id"];
     EXPECT_NE(dom.find("data-run=\"" + id + "\""), std::string::npos) << id;
-    EXPECT_TRUE(fs::exists(dir + "/store/" + id + "/worker.log")) << id;
+    EXPECT_TRUE(fs::exists(dir + "/store/w.sqlite.runs/" + id + "/worker.log")) << id;
   }
-  EXPECT_NE(text.find("href=\"../store/"), std::string::npos);
+  EXPECT_NE(text.find("href=\"../store/w.sqlite.runs/"), std::string::npos);
   EXPECT_NE(dom.find("seed 2"), std::string::npos);
   EXPECT_NE(read_file(dir + "/report/index.html").find("href=\"tiny.html\""), std::string::npos);
 
   // A damaged result.json: its run is withheld, on the page and in the exit status.
   const std::string victim = r["runs"][0]["run_id"];
-  std::string result = read_file(dir + "/store/" + victim + "/result.json");
+  std::string result = read_file(dir + "/store/w.sqlite.runs/" + victim + "/result.json");
   result.replace(result.find("\"n_disks\": 1"), 12, "\"n_disks\": 9");  // 124 -> 924
-  std::ofstream(dir + "/store/" + victim + "/result.json") << result;
+  std::ofstream(dir + "/store/w.sqlite.runs/" + victim + "/result.json") << result;
   const Outcome again = sh(s + "report tiny --out " + dir + "/report");
   EXPECT_EQ(again.rc, 1) << again.output;
   const std::string withheld = rendered_dom(page, dir + "/page2.png");

@@ -149,7 +149,7 @@ TEST_F(FixedForceStudy, SeriesIsWhatRunH5Holds) {
       "        x = float(row[c])\n"
       "        assert x == d[r] or (math.isnan(x) and math.isnan(d[r])), (name, r, row[c], d[r])\n"
       "print(len(body), \"rows of\", len(head), \"columns equal\")' " +
-      dir_ + "/series.csv " + dir_ + "/store/" + id + "/run.h5");
+      dir_ + "/series.csv " + dir_ + "/store/w.sqlite.runs/" + id + "/run.h5");
   EXPECT_EQ(cmp.rc, 0) << cmp.output;
   const Outcome steps = sh(sweep() + "series " + id + " --steps");
   EXPECT_EQ(steps.rc, 0) << steps.output;

@@ -48,7 +48,7 @@ TEST(SlurmDriver, SmallStudyGivesTheLocalBackendsResults) {
   // One array of four, throttled to three at once, and each run's own script for a
   // resubmission by hand.
   int arrays = 0;
-  for (const auto& e : fs::directory_iterator(dir + "/store/slurm")) {
+  for (const auto& e : fs::directory_iterator(dir + "/store/wetsweep.sqlite.runs/slurm")) {
     ++arrays;
     std::ifstream f(e.path() / "array.sbatch");
     const std::string script((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
@@ -60,7 +60,7 @@ TEST(SlurmDriver, SmallStudyGivesTheLocalBackendsResults) {
   EXPECT_EQ(SlurmCluster().max_array_size(), 1001);
   const Outcome status = sweep(dir, "status");
   EXPECT_NE(status.output.find("done 4, failed 0 (on slurm)"), std::string::npos) << status.output;
-  for (const auto& e : fs::directory_iterator(dir + "/store")) {
+  for (const auto& e : fs::directory_iterator(dir + "/store/wetsweep.sqlite.runs")) {
     if (fs::exists(e.path() / "result.json")) {
       EXPECT_TRUE(fs::exists(e.path() / "wetsim.sbatch")) << e.path();
     }
@@ -94,7 +94,7 @@ TEST(SlurmDriver, RunLongerThanItsAllocationChainsAcrossThreeAndEqualsALocalRun)
   EXPECT_EQ(count_of(o.output, "wetsweep: started"), restarts + 1) << o.output;
   EXPECT_EQ(compare_runs(dir, dir + "/local"), "");
   // Each allocation but the last checkpointed on the warning and exited 75.
-  for (const auto& e : fs::directory_iterator(dir + "/store")) {
+  for (const auto& e : fs::directory_iterator(dir + "/store/wetsweep.sqlite.runs")) {
     if (!fs::exists(e.path() / "result.json")) continue;
     std::ifstream log(e.path() / "worker.log");
     const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
@@ -117,10 +117,10 @@ TEST(SlurmDriver, ScancelMidRunIsResumedBySyncFromItsCheckpoint) {
   ASSERT_TRUE(wait_for(
       [&] {
         const Outcome q = sh("squeue -h -r -t RUNNING -o '%i %j'");
-        if (q.output.find(submission_tag(fs::path(dir) / "store")) == std::string::npos) {
+        if (q.output.find(submission_tag(fs::path(dir) / "store" / "wetsweep.sqlite.runs")) == std::string::npos) {
           return false;
         }
-        for (const auto& e : fs::directory_iterator(dir + "/store")) {
+        for (const auto& e : fs::directory_iterator(dir + "/store/wetsweep.sqlite.runs")) {
           if (fs::exists(e.path() / "checkpoint.bin") && !fs::exists(e.path() / "result.json")) {
             return true;
           }
@@ -130,7 +130,7 @@ TEST(SlurmDriver, ScancelMidRunIsResumedBySyncFromItsCheckpoint) {
       120))
       << sweep(dir, "status").output;
   const std::string array = sh("squeue -h -r -o '%i %j' | grep " +
-                               submission_tag(fs::path(dir) / "store") + " | head -1 | cut -d_ -f1")
+                               submission_tag(fs::path(dir) / "store" / "wetsweep.sqlite.runs") + " | head -1 | cut -d_ -f1")
                                 .output;
   ASSERT_FALSE(array.empty());
   ASSERT_EQ(sh("scancel " + array).rc, 0);
@@ -214,8 +214,8 @@ TEST(SlurmDriver, StudyStartedLocallyGoesOnToSlurmAndBack) {
   // Locally on one worker until a run has a checkpoint, then Ctrl-C.
   const pid_t driver = spawn_sweep(dir, {"--jobs", "1", "launch", study});
   auto any_checkpoint = [&] {
-    if (!fs::exists(dir + "/store")) return false;
-    for (const auto& e : fs::directory_iterator(dir + "/store")) {
+    if (!fs::exists(dir + "/store/wetsweep.sqlite.runs")) return false;
+    for (const auto& e : fs::directory_iterator(dir + "/store/wetsweep.sqlite.runs")) {
       if (fs::exists(e.path() / "checkpoint.bin")) return true;
     }
     return false;
@@ -236,7 +236,7 @@ TEST(SlurmDriver, StudyStartedLocallyGoesOnToSlurmAndBack) {
   EXPECT_NE(o.output.find("still in Slurm jobs"), std::string::npos) << o.output;
   // Cancel them, then local finishes what they left.
   const std::string array = sh("squeue -h -r -o '%i %j' | grep " +
-                               submission_tag(fs::path(dir) / "store") + " | cut -d_ -f1 | sort -u")
+                               submission_tag(fs::path(dir) / "store" / "wetsweep.sqlite.runs") + " | cut -d_ -f1 | sort -u")
                                 .output;
   ASSERT_EQ(sh("scancel " + array).rc, 0);
   ASSERT_TRUE(wait_for([&] { return tasks_in_queue(dir) == 0; }, 60));

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -34,21 +35,32 @@ using wetsim::testing::sh;
 using slurm_testing::kSweep;
 using slurm_testing::wait_for;
 
-// The most job records the controller held at once, as squeue -t all lists them, sampled
-// every 100 ms in a thread until `stop`.
+// The most job records the controller held at once, as squeue -t all lists them (one line per
+// array task, as the driver counts them), sampled every 100 ms in a thread until `stop`; the
+// listing at the most, with each record's state and times, says what made it if it is too many.
 struct RecordWatch {
   std::atomic<bool> stop{false};
   std::atomic<int> most{0};
+  std::mutex mutex;
+  std::string at_most;  // the listing when `most` was reached, with the time it was taken
   std::jthread thread{[this] {
     while (!stop) {
-      const Outcome o = sh("squeue -h -r -t all -o %i 2>/dev/null");
+      const Outcome o = sh("squeue -h -r -t all -o '%i %T %V %S %e' 2>/dev/null");
       if (o.rc == 0) {
         const int n = static_cast<int>(std::count(o.output.begin(), o.output.end(), '\n'));
-        most = std::max(most.load(), n);
+        if (n > most.load()) {
+          const std::lock_guard lock(mutex);
+          at_most = sh("date +%T.%N").output + o.output;
+          most = n;
+        }
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
   }};
+  std::string listing() {
+    const std::lock_guard lock(mutex);
+    return at_most;
+  }
 };
 
 TEST(SlurmLimits, ArraysAndJobsStayWithinTheLimitsAndADeadControllerIsWaitedOut) {
@@ -116,14 +128,17 @@ TEST(SlurmLimits, ArraysAndJobsStayWithinTheLimitsAndADeadControllerIsWaitedOut)
   EXPECT_EQ(o.output.find("could not be read"), std::string::npos) << o.output;
   // Every array within MaxArraySize, every run in one; never MaxJobCount records at once.
   int tasks = 0;
-  for (const auto& e : fs::directory_iterator(dir + "/store/slurm")) {
+  for (const auto& e : fs::directory_iterator(dir + "/store/w.sqlite.runs/slurm")) {
     const std::string list = wetsim::testing::read_file(e.path() / "runs.txt");
     const int n = static_cast<int>(std::count(list.begin(), list.end(), '\n'));
     EXPECT_LE(n, 3) << e.path();
     tasks += n;
   }
   EXPECT_GE(tasks, 8);
-  EXPECT_LT(watch.most.load(), 6);
+  EXPECT_LT(watch.most.load(), 6) << "the queue at its fullest (id state submitted started "
+                                     "ended):\n"
+                                  << watch.listing() << "\nthe driver's log:\n"
+                                  << log;
   EXPECT_GT(watch.most.load(), 0);
 }
 

@@ -31,11 +31,11 @@ using wetsim::testing::sh;
 using namespace slurm_testing;
 
 std::vector<PilotRecord> pilots_of(const std::string& dir) {
-  return PackPool(fs::path(dir) / "store" / "slurm" / "pool").pilots();
+  return PackPool(fs::path(dir) / "store" / "wetsweep.sqlite.runs" / "slurm" / "pool").pilots();
 }
 
 std::string pilot_logs(const std::string& dir) {
-  return sh("cat " + dir + "/store/slurm/pool/logs/*.log").output;
+  return sh("cat " + dir + "/store/wetsweep.sqlite.runs/slurm/pool/logs/*.log").output;
 }
 
 TEST(SlurmPack, PackedStudyEqualsTheLocalBackendInOneAllocation) {
@@ -51,7 +51,7 @@ TEST(SlurmPack, PackedStudyEqualsTheLocalBackendInOneAllocation) {
   // One allocation ran all six, back to back on its two CPUs.
   int allocations = 0;
   for ([[maybe_unused]] const auto& e :
-       fs::directory_iterator(dir + "/store/slurm/pool/allocations")) {
+       fs::directory_iterator(dir + "/store/wetsweep.sqlite.runs/slurm/pool/allocations")) {
     ++allocations;
   }
   EXPECT_EQ(allocations, 1);
@@ -106,7 +106,7 @@ TEST(SlurmPack, APilotKilledOrItsAllocationCancelledLosesOnlyTheTimeSinceTheChec
   std::jthread ref = local_reference(dir + "/local", study);
   const pid_t driver =
       spawn_sweep(dir, {"--backend", "slurm", "--poll-seconds", "0.5", "launch", study});
-  const std::string pool = dir + "/store/slurm/pool";
+  const std::string pool = dir + "/store/wetsweep.sqlite.runs/slurm/pool";
   // Both runs claimed by one pilot (other than `not_this`) and checkpointed at least once;
   // that pilot's allocation job.
   auto both_running_with_checkpoints = [&](const std::string& not_this) -> std::string {
@@ -116,7 +116,7 @@ TEST(SlurmPack, APilotKilledOrItsAllocationCancelledLosesOnlyTheTimeSinceTheChec
       const std::string j = pilot.substr(0, pilot.find('.'));
       if (j == not_this) continue;
       job = j;
-      n += fs::exists(fs::path(dir) / "store" / run / "checkpoint.bin");
+      n += fs::exists(fs::path(dir) / "store" / "wetsweep.sqlite.runs" / run / "checkpoint.bin");
     }
     return n == 2 ? job : "";
   };

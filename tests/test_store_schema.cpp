@@ -34,6 +34,23 @@ TEST_F(StoreTest, OpenCreatesCurrentSchemaInWalMode) {
   EXPECT_EQ(Store::open(path_)->schema_version(), kSchemaVersion);
 }
 
+// A new store's run folders are a folder of its own, <store>.runs/, which follows the store
+// when both move; a store made before that default (migrated from an older schema, as every
+// store of before was) keeps them where they are, loose beside it. --runs still sets either.
+TEST_F(StoreTest, ANewStoreKeepsItsRunFoldersInItsOwnFolderAnOldOneWhereTheyAre) {
+  const std::string absolute = fs::absolute(path_).string();
+  EXPECT_EQ(Store::open(path_)->runs_folder(), absolute + kRunsFolderSuffix);
+  EXPECT_EQ(std::string(kRunsFolderSuffix), ".runs");
+  EXPECT_THROW(Store::open(path_)->set_setting("runs_layout", "beside"), StoreError);
+  const std::string old = (dir_ / "old.sqlite").string();
+  Store::create_at_version(old, kSchemaVersion - 1).reset();
+  EXPECT_EQ(Store::open(old)->runs_folder(), fs::absolute(old).parent_path().string());
+  const std::string chosen = (dir_ / "elsewhere").string();
+  auto store = Store::open((dir_ / "third.sqlite").string());
+  store->set_runs_folder(chosen);
+  EXPECT_EQ(store->runs_folder(), fs::absolute(chosen).lexically_normal().string());
+}
+
 TEST_F(StoreTest, MigratesVersion1WithDataIntact) {
   {
     auto v1 = Store::create_at_version(path_, 1);

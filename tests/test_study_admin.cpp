@@ -44,7 +44,7 @@ TEST(StudyAdmin, RegisterOnlyRegistersAndRunsNothingUntilResume) {
             std::string::npos)
       << o.output;
   int folders = 0;
-  for (const auto& e : fs::directory_iterator(dir + "/store")) folders += e.is_directory();
+  for (const auto& e : fs::directory_iterator(dir + "/store/w.sqlite.runs")) folders += e.is_directory();
   EXPECT_EQ(folders, 0);  // no run folder yet
   ASSERT_EQ(sh(s + "resume reg").rc, 0);
   o = sh(s + "status reg");
@@ -86,7 +86,7 @@ TEST(StudyAdmin, ForgetRemovesOnlyWhatIsTheStudysAlone) {
   EXPECT_NE(f.output.find("forgot study one: 1 of its 2 runs removed"), std::string::npos)
       << f.output;
   EXPECT_NE(f.output.find("their 1 run folders"), std::string::npos) << f.output;
-  EXPECT_TRUE(fs::exists(dir + "/store/" + only_one));  // on disk until --delete-runs
+  EXPECT_TRUE(fs::exists(dir + "/store/w.sqlite.runs/" + only_one));  // on disk until --delete-runs
   EXPECT_EQ(runs_of("two"), two_before);                // the shared run, its result intact
   EXPECT_EQ(sh(s + "verify").rc, 0);
   const Outcome again = sh(s + "forget one");
@@ -97,8 +97,8 @@ TEST(StudyAdmin, ForgetRemovesOnlyWhatIsTheStudysAlone) {
   const Outcome d = sh(s + "forget two --delete-runs");
   EXPECT_EQ(d.rc, 0) << d.output;
   EXPECT_NE(d.output.find("deleting 2 run folders ("), std::string::npos) << d.output;
-  EXPECT_FALSE(fs::exists(dir + "/store/" + shared));
-  EXPECT_TRUE(fs::exists(dir + "/store/" + only_one));  // forgotten without --delete-runs
+  EXPECT_FALSE(fs::exists(dir + "/store/w.sqlite.runs/" + shared));
+  EXPECT_TRUE(fs::exists(dir + "/store/w.sqlite.runs/" + only_one));  // forgotten without --delete-runs
   const Outcome empty = sh(s + "studies");
   EXPECT_EQ(empty.rc, 2);
   EXPECT_NE(empty.output.find("holds no study"), std::string::npos) << empty.output;
@@ -117,7 +117,7 @@ TEST(StudyAdmin, ReportsReadAgainOnlyFoldersThatChanged) {
   const json runs = json::parse(fast.output)["runs"];
   ASSERT_EQ(runs.size(), 2u);
   const std::string touched = runs[0]["run_id"];
-  ASSERT_EQ(sh("touch " + dir + "/store/" + touched + "/run.h5").rc, 0);
+  ASSERT_EQ(sh("touch " + dir + "/store/w.sqlite.runs/" + touched + "/run.h5").rc, 0);
   const Outcome slow = sh(s + "--wetsim /bin/false results one --json");
   EXPECT_EQ(slow.rc, 1) << slow.output;  // that folder is read again, and /bin/false fails it
   const json withheld = json::parse(slow.output.substr(slow.output.find('{')))["withheld"];

@@ -126,9 +126,9 @@ TEST(UsageErrors, RunsFolderElsewhereIsRefusedByReports) {
            "report one --out " + dir + "/r"}) {
     expect_says(sh(kSweep + " --db " + store + " --runs " + dir + "/elsewhere " + cmd), 2,
                 "--runs " + dir + "/elsewhere: the store " + store + " keeps its run folders in " +
-                    dir + "/store");
+                    store + ".runs");
   }
-  const Outcome same = sh(kSweep + " --db " + store + " --runs " + dir + "/store verify");
+  const Outcome same = sh(kSweep + " --db " + store + " --runs " + store + ".runs verify");
   expect_says(same, 0, "1 runs checked");
 }
 

@@ -88,7 +88,7 @@ std::map<std::string, json> run_table(const std::string& dir) {
   const json all = results(dir);
   for (const auto& r : all["runs"]) {
     const std::string id = r["run_id"];
-    std::ifstream in(fs::path(dir) / "store" / id / "result.json");
+    std::ifstream in(fs::path(dir) / "store" / "wetsweep.sqlite.runs" / id / "result.json");
     const json res = json::parse(in);
     out[id] = {{"state", r["state"]}, {"steps", res["steps"]}, {"critical", res["critical"]}};
   }
@@ -335,8 +335,8 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
   bool killed = false;
   for (int i = 0; i < 1200 && !killed; ++i) {  // up to ~30 s on a loaded machine
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
-    if (!fs::exists(fs::path(dir) / "store")) continue;
-    for (const auto& e : fs::directory_iterator(fs::path(dir) / "store")) {
+    if (!fs::exists(fs::path(dir) / "store" / "wetsweep.sqlite.runs")) continue;
+    for (const auto& e : fs::directory_iterator(fs::path(dir) / "store" / "wetsweep.sqlite.runs")) {
       if (!fs::exists(e.path() / "checkpoint.bin") || fs::exists(e.path() / "result.json"))
         continue;
       // pgrep -f would also match the shell that runs it: ask for the wetsim process by name.
@@ -374,7 +374,7 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
     if (run["attempts"] == 2) {
       ++retried;
       const Outcome log =
-          sh("cat " + dir + "/store/" + run["run_id"].get<std::string>() + "/worker.log");
+          sh("cat " + dir + "/store/wetsweep.sqlite.runs/" + run["run_id"].get<std::string>() + "/worker.log");
       EXPECT_NE(log.output.find("resuming"), std::string::npos) << log.output;
       // Both attempts on record: the killed one, ended by a signal with its checkpoint step,
       // and the one that finished.
@@ -464,7 +464,7 @@ TEST(Wetsweep, ThreadedRunsTakeAsManySlotsAsThreads) {
     EXPECT_EQ(run["state"], "done") << run.dump();
     spans.emplace_back(run["started_at"].get<double>(), run["finished_at"].get<double>());
     const json res = json::parse(
-        std::ifstream(fs::path(dir) / "store" / run["run_id"].get<std::string>() / "result.json"));
+        std::ifstream(fs::path(dir) / "store" / "wetsweep.sqlite.runs" / run["run_id"].get<std::string>() / "result.json"));
     EXPECT_EQ(res["performance"]["threads"], 2);
   }
   std::sort(spans.begin(), spans.end());
@@ -663,7 +663,7 @@ TEST(Wetsweep, VerifyNamesEveryRunWhoseFilesDoNotMatchTheStore) {
   const json before = results(dir);
   for (const auto& run : before["runs"]) ids.push_back(run["run_id"]);
   ASSERT_EQ(ids.size(), 4u);
-  const fs::path store = fs::path(dir) / "store";
+  const fs::path store = fs::path(dir) / "store" / "wetsweep.sqlite.runs";
   // 0: result.json edited (still JSON).
   json r0 = json::parse(std::ifstream(store / ids[0] / "result.json"));
   r0["steps_taken"] = r0["steps_taken"].get<long long>() + 1;

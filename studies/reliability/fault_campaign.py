@@ -143,6 +143,11 @@ def wetsweep(args, db, *rest):
     return [args.wetsweep, "--db", db, "--jobs", "2", "--wetsim", args.wetsim, *backend, *rest]
 
 
+def runs_of(db):
+    """The run folders' folder of a store this script made: <store>.runs/ beside it."""
+    return os.path.abspath(db) + ".runs"
+
+
 def processes_under(folder):
     """pids of wetsim processes whose command line names a folder under `folder`."""
     out = subprocess.run(["pgrep", "-f", "wetsim run.*" + re.escape(folder)],
@@ -278,7 +283,7 @@ def check_round(args, names, ref_db, got_db):
     stuck = {k: v for k, v in got.items() if v != ref.get(k)}
     if stuck:
         problems.append(f"runs in another state than the reference's: {stuck}")
-    ref_root, got_root = os.path.dirname(ref_db), os.path.dirname(got_db)
+    ref_root, got_root = runs_of(ref_db), runs_of(got_db)
     compared = 0
     for run_id, state in sorted(ref.items()):
         if state != "done":
@@ -405,7 +410,7 @@ def corrupt(args):
     db = os.path.join(work, "ref", "wetsweep.sqlite")
     if not os.path.exists(db + ".done"):
         sys.exit(f"fault_campaign.py corrupt: {db}: run the kill part with --work {args.work} first")
-    root = os.path.dirname(db)
+    root = runs_of(db)
     con = sqlite3.connect(db)
     runs = con.execute("SELECT s.run_id, t.name FROM study_runs s JOIN studies t ON t.id = s.study_id "
                        "JOIN runs r ON r.run_id = s.run_id WHERE r.state = 'done'").fetchall()

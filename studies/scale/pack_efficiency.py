@@ -123,7 +123,7 @@ def main():
                 held_jobcomp = sum((seconds(r["EndTime"]) - seconds(r["StartTime"])) *
                                    int(r["ProcCnt"]) for r in jobs)
                 runs = run_count(sweep, db, name)
-                held, busy, _ = allocation_seconds(os.path.dirname(db), mode == "packed")
+                held, busy, _ = allocation_seconds(db + ".runs", mode == "packed")
                 whole_nodes = held * (os.cpu_count() if mode == "unpacked" else 1)
                 rows.append((name, mode, runs, len(jobs), wall, busy, held, held_jobcomp,
                              whole_nodes))

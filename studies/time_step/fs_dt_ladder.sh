@@ -29,13 +29,13 @@ rc=0
 "$sweep" --db "$db" --jobs "$jobs" launch studies/time_step/fs_dt_ladder.json || rc=$?
 if [ "$rc" -ne 0 ] && [ "$rc" -ne 1 ]; then exit "$rc"; fi
 "$sweep" --db "$db" results fs_dt_ladder --json > "$csv.json"
-/usr/bin/python3 - "$csv.json" "$(dirname "$db")" > "$csv.tmp" <<'PY'
+/usr/bin/python3 - "$csv.json" "$db.runs" > "$csv.tmp" <<'PY'
 import json, os, sys
 from collections import defaultdict
 import h5py
 import numpy as np
 r = json.load(open(sys.argv[1]))
-runs_dir = sys.argv[2]  # the run folders lie beside the store
+runs_dir = sys.argv[2]  # the store's run folders: <store>.runs/
 key = lambda point: json.dumps(point, sort_keys=True)
 tol = {key(c["point"]): c["tolerance"] for c in r["bisection_chains"]}
 eps = {key(p["point"]): p["epsilon"] for p in r["points"]}  # the N eps of the guard's throughput

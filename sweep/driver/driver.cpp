@@ -19,6 +19,7 @@
 #include "driver/backoff.h"
 #include "driver/driver_lock.h"
 #include "driver/executor.h"
+#include "driver/first_round.h"
 #include "driver/ingest.h"
 #include "driver/progress_view.h"
 #include "driver/session.h"
@@ -28,6 +29,7 @@
 #include "plans/adaptive_plan.h"
 #include "plans/bisection_plan.h"
 #include "plans/branch_plan.h"
+#include "plans/design_step.h"
 #include "run_store.h"
 #include "study/registration.h"
 #include "study/spec_oracle.h"
@@ -281,14 +283,41 @@ int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
   } else {
     std::cout << "; no speed to time them at (give --dry-run SPEED)";
   }
-  std::cout << (study.design      ? " (one trial per chain listed; the design adds packings "
-                                     "until its N)"
-                : study.bisection ? " (one trial per chain listed; the rounds are below)"
+  std::cout << (study.bisection ? " (one line per chain; its first round as launch runs it is "
+                                   "below)"
                 : study.branches  ? fmt::format(" (the parents only; their {} branches each come "
                                                 "on top)",
                                                 study.branches->count)
                                   : std::string())
             << "\n";
+  if (study.bisection && !planned.empty()) {
+    const std::vector<FirstRoundTrial> first = first_round(study, find_wetsim(opt.wetsim), workers);
+    std::cout << fmt::format("{} first: {} trials, as launch would register them in a store "
+                             "that has not begun the study:\n",
+                             study.design ? "the design runs" : "round 0 runs", first.size());
+    for (const FirstRoundTrial& t : first)
+      std::cout << fmt::format("  {} seed {:<4} F_e {:<10.6g} {}\n", t.run_id, t.seed, t.F_e,
+                               t.point_json);
+  }
+  if (study.design && !planned.empty()) {
+    // The design's rule (plans/design_step.h): one trial per packing; N is fixed fix_after
+    // settled trials after the first overlap of verdicts, at least min_seeds packings a point,
+    // at most its pool of seeds (one line above per packing), and the budget stops it earlier.
+    const DesignOptions& d = *study.design;
+    std::cout << fmt::format(
+        "design: one trial per packing; it fixes N {} trials after the first overlap of arrested "
+        "and fluid verdicts and stops there, after at least {} packings a point and at most the "
+        "{} of its seed pool{}: at most {} trials, {:.3g} particle-steps{}; the first overlap "
+        "came after 16 trials on average in the synthetic studies (studies/fs_estimate/NOTES.md)\n",
+        DesignSettings{}.fix_after, d.min_seeds, planned.size(),
+        d.budget_tau > 0 ? fmt::format(", or once {:g} worker-tau a point are spent", d.budget_tau)
+                         : "",
+        planned.size(), total,
+        speed ? fmt::format(", at most {} on {} workers",
+                            format_duration(total / (speed->particle_steps_per_second * workers)),
+                            workers)
+              : std::string());
+  }
   if (study.bisection && !study.design && !planned.empty()) {
     // The rounds as the plan will run them: round 0 both ends and k cuts per chain (k as
     // launch chooses it for these workers), then rounds of k trials each cutting the bracket
