@@ -4,11 +4,13 @@
 // verified bracket, a relaunch adds nothing, kill -9 of the driver mid-bisection and resume
 // ends with the uninterrupted study's chains and trials; branches start from their parent's
 // snapshot and the store keeps where each came from; bad adaptive studies exit 2.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <regex>
 #include <set>
 
 #include "plans/bisection_plan.h"
@@ -498,6 +500,37 @@ json design_study() {
       {"design", {{"target", 0.05}, {"budget_tau", 1000}}},
       {"axes", {{"preparation.seed", {{"from", 1}, {"to", 4}}}}}};
 }
+
+// The first round a dry run lists is the one launch registers: the same run ids, seeds and
+// forces, for a bisection (round 0) and for the design (its first packings); and the dry run
+// writes nothing, not even a store.
+TEST(AdaptiveStudies, TheDryRunsFirstRoundIsTheOneLaunchRegisters) {
+  for (const json& def : {bisection_study(), design_study()}) {
+    const std::string dir = fresh("first_round_" + def["name"].get<std::string>());
+    const std::string s = kSweep + " --db " + db(dir) + " --jobs 2 ";
+    const std::string file = write(dir, def["name"], def);
+    const Outcome dry = sh(s + "launch --dry-run " + file);
+    ASSERT_EQ(dry.rc, 0) << dry.output;
+    EXPECT_FALSE(fs::exists(db(dir)));
+    // "  <run id> seed <s> F_e <f> <point>" under the line that announces the first round
+    std::set<std::pair<std::string, std::string>> listed;  // run id, "seed F_e"
+    const std::regex line(R"re(\n  ([0-9a-f]{16}) seed (\d+) +F_e ([0-9.e-]+) )re");
+    const auto from = dry.output.find(" first: ");
+    ASSERT_NE(from, std::string::npos) << dry.output;
+    const std::string tail = dry.output.substr(from);
+    for (auto m = std::sregex_iterator(tail.begin(), tail.end(), line); m != std::sregex_iterator(); ++m)
+      listed.insert({(*m)[1], std::string((*m)[2]) + " " + std::string((*m)[3])});
+    ASSERT_FALSE(listed.empty()) << dry.output;
+    ASSERT_EQ(sh(s + "launch --register-only " + file).rc, 0);
+    const json r = results(dir, def["name"]);
+    std::set<std::pair<std::string, std::string>> registered;
+    for (const json& c : r["bisection_chains"])
+      for (const json& t : c["trials"])
+        registered.insert({t["run_id"], fmt::format("{} {:g}", c["seed"].get<int>(), t["F_e"].get<double>())});
+    EXPECT_EQ(listed, registered) << dry.output << "\n" << r.dump();
+  }
+}
+
 
 // `launch` of the study `def` in dir exits 2 with a message holding `expect`.
 void expect_refused(const std::string& dir, const json& def, const std::string& expect) {
