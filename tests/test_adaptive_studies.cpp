@@ -512,6 +512,11 @@ TEST(AdaptiveStudies, TheDryRunsFirstRoundIsTheOneLaunchRegisters) {
     const Outcome dry = sh(s + "launch --dry-run " + file);
     ASSERT_EQ(dry.rc, 0) << dry.output;
     EXPECT_FALSE(fs::exists(db(dir)));
+    // Timed at the speed two workers get now: two benches at once, under the current load.
+    EXPECT_NE(dry.output.find("particle-steps/s from 2 wetsim benches run at once now, under "
+                              "this machine's current load"),
+              std::string::npos)
+        << dry.output;
     // "  <run id> seed <s> F_e <f> <point>" under the line that announces the first round
     std::set<std::pair<std::string, std::string>> listed;  // run id, "seed F_e"
     const std::regex line(R"re(\n  ([0-9a-f]{16}) seed (\d+) +F_e ([0-9.e-]+) )re");

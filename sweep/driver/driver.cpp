@@ -265,21 +265,50 @@ int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
     total += p.cost;
     left += rest;
   }
-  std::optional<Speed> speed;
-  if (opt.dry_run_speed > 0) speed = Speed{opt.dry_run_speed, "as given"};
-  if (!speed && store) speed = measured_speed(*store, std::nullopt);
-  if (!speed) speed = benchmark_speed(find_wetsim(opt.wetsim));
   const int workers = opt.jobs > 0 ? opt.jobs : WorkerPool::usable_cores();
+  // The speed each worker would get: measured now, with as many benches at once as workers,
+  // under this machine's current load (a bench alone on a loaded machine promised 1.7x what
+  // the runs then got); beside it the store's own finished runs, timed under whatever load they
+  // met. The time is given from the fastest to the slowest of these.
+  std::optional<Speed> speed, now, past;
+  if (opt.dry_run_speed > 0) {
+    speed = Speed{opt.dry_run_speed, "as given"};
+  } else {
+    now = benchmark_speed(find_wetsim(opt.wetsim), workers);
+    if (store) past = measured_speed(*store, std::nullopt);
+    speed = now ? now : past;
+    if (now && past && past->particle_steps_per_second < now->particle_steps_per_second) speed = past;
+  }
+  double fastest = speed ? speed->particle_steps_per_second : 0;
+  for (const auto& s : {now, past})
+    if (s) fastest = std::max({fastest, s->particle_steps_per_second, s->fastest});
   std::cout << fmt::format("study {}: {} runs, {}; at most {:.3g} of {:.3g} particle-steps left",
                            study.name, planned.size(),
                            store ? fmt::format("{} of them done in {}", done, opt.db)
                                  : fmt::format("none run yet (no store at {})", opt.db),
                            left, total);
-  if (speed) {
-    std::cout << fmt::format("; at {:.3g} particle-steps/s per worker ({}) on {} workers: at "
-                             "most {}",
-                             speed->particle_steps_per_second, speed->source, workers,
-                             format_duration(left / (speed->particle_steps_per_second * workers)));
+  if (opt.dry_run_speed > 0) {
+    std::cout << fmt::format("; at {:.3g} particle-steps/s per worker (as given) on {} workers: "
+                             "at most {}",
+                             opt.dry_run_speed, workers,
+                             format_duration(left / (opt.dry_run_speed * workers)));
+  } else if (speed) {
+    std::string speeds;
+    if (now)
+      speeds = fmt::format("{:.3g}{} particle-steps/s from {}", now->particle_steps_per_second,
+                           now->fastest > now->particle_steps_per_second
+                               ? fmt::format(" to {:.3g}", now->fastest)
+                               : "",
+                           now->source);
+    if (past)
+      speeds += fmt::format("{}{:.3g} {}", speeds.empty() ? "" : ", ",
+                            past->particle_steps_per_second, past->source);
+    const std::string quick = format_duration(left / (fastest * workers)),
+                      slow = format_duration(left / (speed->particle_steps_per_second * workers));
+    std::cout << fmt::format(
+        "; per worker {}; on {} workers: {} (all planned steps, so at most: ramps that stop at "
+        "their transition and trials that arrest end sooner)",
+        speeds, workers, quick == slow ? slow : quick + " to " + slow);
   } else {
     std::cout << "; no speed to time them at (give --dry-run SPEED)";
   }

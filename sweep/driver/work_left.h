@@ -18,15 +18,17 @@ namespace wetsweep {
 struct Speed {
   double particle_steps_per_second = 0;  // per worker
   std::string source;                    // where it comes from, for the reader
+  double fastest = 0;  // the fastest of the measurements, where several were taken (0: one)
 };
 
 // Over the finished runs of `study` (or of the whole store): total particle-steps over total
 // wall seconds; nothing if none has a measured speed.
 std::optional<Speed> measured_speed(const wetstore::Store& store,
                                     std::optional<std::int64_t> study);
-// `wetsim bench` on this machine (the capillary scene at L = 18, about a second); nothing if
-// it cannot run or its table cannot be read.
-std::optional<Speed> benchmark_speed(const std::string& wetsim);
+// `wetsim bench` on this machine (the capillary scene at L = 18, about a second), `workers` of
+// them at once (at most 8): the slowest as the speed, the fastest kept beside it; nothing if
+// none can run or its table cannot be read.
+std::optional<Speed> benchmark_speed(const std::string& wetsim, int workers);
 
 // The particle-steps a run has left: its cost (N x planned steps) for one not started, less the
 // part its progress.json reports done; 0 when done.
