@@ -135,7 +135,7 @@ struct Reference {
 };
 
 Reference straight_run(const std::string& dir) {
-  Reference r{dir + "/ref/s.sqlite", dir + "/ref", {}};
+  Reference r{dir + "/ref/s.sqlite", dir + "/ref/s.sqlite.runs", {}};
   const Outcome o = sh(sweep(r.db, "--jobs 2 launch " + write_study(dir)));
   EXPECT_EQ(o.rc, 0) << o.output;
   r.table = run_table(r.db, r.runs);
@@ -169,7 +169,7 @@ TEST(ArchiveRestore, StudyStoppedBySigtermMovesAndGoesOnByLaunchBitForBit) {
   const Reference ref = straight_run(dir);
   const std::string db = dir + "/here/s.sqlite";
   const pid_t driver = spawn({kSweep, "--db", db, "--jobs", "2", "launch", write_study(dir)});
-  ASSERT_TRUE(wait_mid_study(dir + "/here", false));
+  ASSERT_TRUE(wait_mid_study(dir + "/here/s.sqlite.runs", false));
   ::kill(driver, SIGTERM);
   ASSERT_EQ(wait_exit(driver), 75);  // every worker checkpointed
   const Outcome st = sh(sweep(db, "status moving"));
@@ -182,7 +182,7 @@ TEST(ArchiveRestore, StudyWhoseDriverWasKilledMovesAndResumesBitForBit) {
   const Reference ref = straight_run(dir);
   const std::string db = dir + "/here/s.sqlite";
   const pid_t driver = spawn({kSweep, "--db", db, "--jobs", "2", "launch", write_study(dir)});
-  ASSERT_TRUE(wait_mid_study(dir + "/here", false));
+  ASSERT_TRUE(wait_mid_study(dir + "/here/s.sqlite.runs", false));
   ::kill(driver, SIGKILL);
   EXPECT_EQ(wait_exit(driver), 128 + SIGKILL);
   // The store still says running; its orphaned workers may still be writing their folders
@@ -197,7 +197,7 @@ TEST(ArchiveRestore, ArchiveTakenWhileTheDriverRunsIsTheStateAtOneInstant) {
   const Reference ref = straight_run(dir);
   const std::string db = dir + "/here/s.sqlite";
   const pid_t driver = spawn({kSweep, "--db", db, "--jobs", "1", "launch", write_study(dir)});
-  ASSERT_TRUE(wait_mid_study(dir + "/here", true));
+  ASSERT_TRUE(wait_mid_study(dir + "/here/s.sqlite.runs", true));
   const std::string archive = dir + "/live.wsa";
   Outcome o = sh(sweep(db, "archive moving --out " + archive));
   ASSERT_EQ(o.rc, 0) << o.output;
@@ -209,9 +209,9 @@ TEST(ArchiveRestore, ArchiveTakenWhileTheDriverRunsIsTheStateAtOneInstant) {
   EXPECT_EQ(o.output.find("done 4"), std::string::npos) << "archived after the end: " << o.output;
   o = sh(sweep(there, "--jobs 2 resume"));
   ASSERT_EQ(o.rc, 0) << o.output;
-  const auto table = run_table(there, dir + "/elsewhere");
+  const auto table = run_table(there, dir + "/elsewhere/s.sqlite.runs");
   EXPECT_EQ(table, ref.table);
-  expect_same_run_files(ref.runs, dir + "/elsewhere", table);
+  expect_same_run_files(ref.runs, dir + "/elsewhere/s.sqlite.runs", table);
 }
 
 TEST(ArchiveRestore, KillMinusNineDuringArchiveLeavesNoFileUnderTheFinalName) {
@@ -258,7 +258,7 @@ TEST(ArchiveRestore, ARunFolderThatDoesNotVerifyIsNamedAndNothingIsArchived) {
   ASSERT_EQ(sh(sweep(db, "--jobs 2 launch " + write_study(dir, 10))).rc, 0);
   const json runs = json::parse(sh(sweep(db, "results moving --json")).output)["runs"];
   const std::string id = runs[1]["run_id"];
-  const fs::path result = fs::path(dir) / "here" / id / "result.json";
+  const fs::path result = fs::path(dir) / "here" / "s.sqlite.runs" / id / "result.json";
   std::string text = read_file(result);
   const auto at = text.find("\"n_disks\": ");
   ASSERT_NE(at, std::string::npos) << text;
@@ -360,17 +360,17 @@ TEST(ArchiveRestore, ConflictsAreRefusedByNameAndIdenticalRunsSkipped) {
   // they were, and the store verifies again.
   const json runs = json::parse(sh(sweep(there, "results moving --json")).output)["runs"];
   const std::string id = runs[0]["run_id"];
-  const std::string kept = read_file(dir + "/b/" + id + "/result.json");
-  fs::remove_all(dir + "/b/" + id);
+  const std::string kept = read_file(dir + "/b/s.sqlite.runs/" + id + "/result.json");
+  fs::remove_all(dir + "/b/s.sqlite.runs/" + id);
   EXPECT_NE(sh(sweep(there, "verify")).rc, 0);
   o = sh(sweep(there, "restore " + archive));
   ASSERT_EQ(o.rc, 0) << o.output;
   EXPECT_NE(o.output.find("1 of them had lost their folder: put back"), std::string::npos) << o.output;
-  EXPECT_EQ(read_file(dir + "/b/" + id + "/result.json"), kept);
+  EXPECT_EQ(read_file(dir + "/b/s.sqlite.runs/" + id + "/result.json"), kept);
   EXPECT_EQ(store_content(there), before);
   EXPECT_EQ(sh(sweep(there, "verify")).rc, 0);
   // A run folder of the target with other bytes: refused, naming the run and the file.
-  { std::ofstream(dir + "/b/" + id + "/worker.log", std::ios::app) << "edited\n"; }
+  { std::ofstream(dir + "/b/s.sqlite.runs/" + id + "/worker.log", std::ios::app) << "edited\n"; }
   o = sh(sweep(there, "restore " + archive));
   EXPECT_EQ(o.rc, 2) << o.output;
   EXPECT_NE(o.output.find("run " + id), std::string::npos) << o.output;
@@ -418,14 +418,14 @@ TEST(ArchiveRestore, WithoutSnapshotsKeepsResultsAndSeriesAndDropsTheFrames) {
   EXPECT_EQ(a["points"], b["points"]);
   for (const auto& r : a["runs"]) {
     const std::string id = r["run_id"];
-    EXPECT_EQ(read_file(dir + "/a/" + id + "/result.json"), read_file(dir + "/b/" + id + "/result.json"));
+    EXPECT_EQ(read_file(dir + "/a/s.sqlite.runs/" + id + "/result.json"), read_file(dir + "/b/s.sqlite.runs/" + id + "/result.json"));
     // The series, value for value; no frame left.
     const auto rows = [&](const std::string& side) {  // the CSV below its comment line
-      const std::string csv = sh(kWetsim + " series " + dir + "/" + side + "/" + id).output;
+      const std::string csv = sh(kWetsim + " series " + dir + "/" + side + "/s.sqlite.runs/" + id).output;
       return csv.substr(csv.find('\n') + 1);
     };
     EXPECT_EQ(rows("a"), rows("b"));
-    const Outcome frames = sh("/usr/bin/python3 -c \"import h5py; f = h5py.File('" + dir + "/b/" + id +
+    const Outcome frames = sh("/usr/bin/python3 -c \"import h5py; f = h5py.File('" + dir + "/b/s.sqlite.runs/" + id +
                               "/run.h5'); print(f['particles/all/position/value'].shape[0], "
                               "f['observables/series/t'].shape[0])\"");
     EXPECT_EQ(frames.output.substr(0, 2), "0 ") << frames.output;
@@ -452,7 +452,7 @@ TEST(ArchiveRestore, BisectionMovedWithoutSnapshotsExtendsItsTrialsToTheSameBits
     }
     return out;
   };
-  const auto ref_table = table(ref, dir + "/ref");
+  const auto ref_table = table(ref, dir + "/ref/s.sqlite.runs");
   const std::string db = dir + "/here/s.sqlite";
   const pid_t driver = spawn({kSweep, "--db", db, "--jobs", "2", "launch", dir + "/bis.json"}, true);
   // Until round 0's four trials have ended (two chains, two trials a round).
@@ -460,7 +460,7 @@ TEST(ArchiveRestore, BisectionMovedWithoutSnapshotsExtendsItsTrialsToTheSameBits
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     ended = 0;
     std::error_code ec;
-    for (const auto& e : fs::directory_iterator(dir + "/here", ec))
+    for (const auto& e : fs::directory_iterator(dir + "/here/s.sqlite.runs", ec))
       ended += fs::exists(e.path() / "result.json");
   }
   ::kill(driver, SIGTERM);
@@ -470,10 +470,10 @@ TEST(ArchiveRestore, BisectionMovedWithoutSnapshotsExtendsItsTrialsToTheSameBits
   ASSERT_EQ(sh(sweep(there, "restore " + dir + "/thin.wsa")).rc, 0);
   const Outcome o = sh(sweep(there, "--jobs 2 resume"));
   ASSERT_EQ(o.rc, 0) << o.output;
-  EXPECT_EQ(table(there, dir + "/there"), ref_table);
+  EXPECT_EQ(table(there, dir + "/there/s.sqlite.runs"), ref_table);
   int from_start = 0;
   for (const auto& [id, row] : ref_table)
-    from_start += read_file(dir + "/there/" + id + "/worker.log").find("running from the start") !=
+    from_start += read_file(dir + "/there/s.sqlite.runs/" + id + "/worker.log").find("running from the start") !=
                   std::string::npos;
   EXPECT_GE(from_start, 1) << "no extension had to start again";
 }
@@ -600,7 +600,7 @@ TEST(ArchiveRestore, ArchiveOfAnOlderStoreSchemaRestoresByTheMigrations) {
   const std::string there = dir + "/b/s.sqlite";
   const Outcome o = sh(sweep(there, "restore " + dir + "/old.wsa"));
   ASSERT_EQ(o.rc, 0) << o.output;
-  EXPECT_EQ(run_table(there, dir + "/b"), run_table(db, dir + "/a"));
+  EXPECT_EQ(run_table(there, dir + "/b/s.sqlite.runs"), run_table(db, dir + "/a/s.sqlite.runs"));
   EXPECT_EQ(sh(sweep(there, "verify")).rc, 0);
 }
 
@@ -653,7 +653,7 @@ TEST(ArchiveRestore, ARunThatEndedAfterTheSnapshotIsBookedAndOneStillRunningIsIn
   // from), and every result equals the original store's.
   o = sh(sweep(there, "--jobs 2 resume"));
   ASSERT_EQ(o.rc, 0) << o.output;
-  EXPECT_EQ(run_table(there, dir + "/b"), run_table(db, dir + "/a"));
+  EXPECT_EQ(run_table(there, dir + "/b/s.sqlite.runs"), run_table(db, dir + "/a/s.sqlite.runs"));
   EXPECT_EQ(sh(sweep(there, "verify")).rc, 0);
 }
 

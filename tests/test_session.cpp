@@ -106,7 +106,7 @@ class SessionTest : public wetstore::testing::StoreTest {
     }
     return id;
   }
-  fs::path run_dir() const { return fs::path(path_).parent_path() / "r"; }
+  fs::path run_dir() const { return fs::path(path_ + wetstore::kRunsFolderSuffix) / "r"; }
 };
 
 TEST_F(SessionTest, ATaskCancelledWhileQueuedIsStartedAgainNotIngested) {
