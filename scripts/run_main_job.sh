@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Quick start, command 1: set up, build, then run the main job: the demo study
-# (studies/demo.json: F_s by ramp down at eps = 0.01, L = 18, phi = 0.65, 0.70, 0.75, two
+# (studies/demo.json: F_s by ramp down at eps = 0.01, L = 18, phi = 0.70 and 0.75, four
 # seeds each) on the embedded SQLite store runs/wetsweep.sqlite, using every core, and print
 # its F_s table beside the paper's Eq. (15). Interrupt it with Ctrl-C and run this again (or
 # `build/sweep/wetsweep resume`) to continue; finished runs are never recomputed.
