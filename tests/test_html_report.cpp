@@ -138,9 +138,10 @@ TEST(HtmlReport, PageInChromiumHoldsTheResultsAndEveryFigure) {
     }
   }
   EXPECT_GE(compared, 18);
-  // Columns that no point fills are left out: a ramp study has no other axes and no T_max.
+  // Columns that no point fills are left out: a ramp study has no other axes and no T.
   EXPECT_EQ(dom.find("other axes"), std::string::npos);
-  EXPECT_EQ(dom.find("T_max"), std::string::npos);
+  EXPECT_EQ(dom.find("T (&tau;)"), std::string::npos);
+  EXPECT_EQ(dom.find("T (τ)"), std::string::npos);
   EXPECT_NE(dom.find("how the interval was made"), std::string::npos);
   // A run's short id is not printed beside its whole id.
   for (const json& run : r["runs"]) {
@@ -193,7 +194,7 @@ TEST(HtmlReport, ABisectionPageDrawsItsChainsAndFsOfT) {
   const auto rows = table_rows(dom, "points");
   ASSERT_EQ(rows.size(), 1u);
   const auto& cells = rows.begin()->second;
-  for (const char* key : {"F_s", "F_s_low", "F_s_high", "seeds", "trials", "T_max"})
+  for (const char* key : {"F_s", "F_s_low", "F_s_high", "seeds", "trials", "T"})
     EXPECT_EQ(json::parse(cells.at(key)), t[key]) << key;
   // The ladders: one circle per trial of every chain, filled (the chain's colour) or white.
   std::size_t trials = 0, arrested = 0;

@@ -359,6 +359,34 @@ TEST(ThresholdEstimate, ConvergedWhenArrestsComeEarly) {
   EXPECT_EQ(h.at.size(), 4u);  // T_max/8 ... T_max all answer
 }
 
+// One seed's fluid trial below its arrest was extended to twice the trials' length (as a
+// bisection extends it) and arrested late: only that trial reaches T_max = 2000, where every
+// other fluid verdict is censored and no interval can be had. The point's answer is at
+// T = 1000, the longest T with an interval, over all six seeds, and its convergence is judged
+// there (against T = 500); F_s(T) still lists T_max.
+TEST(ThresholdEstimate, AnExtendedTrialAloneAtTMaxDoesNotTakeTheAnswerAway) {
+  std::vector<ThresholdTrial> t;
+  for (int s = 1; s <= 6; ++s) {
+    t.push_back(arrested(s, 0.0070 + 2e-4 * s, 50));
+    t.push_back(fluid(s, 0.0090 + 2e-4 * s));
+  }
+  t.push_back(arrested(1, 0.0085, 1500, 2000));  // seed 1: fluid at 1000, arrested at 1500
+  const HorizonEstimates h = estimate_over_horizons(t);
+  EXPECT_DOUBLE_EQ(h.T_max, 2000);
+  EXPECT_DOUBLE_EQ(h.at.back().horizon, 2000);
+  EXPECT_FALSE(h.at.back().statistical);
+  const ThresholdEstimate& answer = h.at[h.headline];
+  EXPECT_DOUBLE_EQ(answer.horizon, 1000);
+  EXPECT_EQ(answer.seeds, 6);
+  EXPECT_TRUE(answer.statistical) << answer.note;
+  EXPECT_TRUE(h.converged) << h.convergence_note;
+  const json j = threshold_point_json(t);
+  EXPECT_EQ(j["T"], 1000);
+  EXPECT_EQ(j["T_max"], 2000);
+  EXPECT_EQ(j["seeds"], 6);
+  EXPECT_EQ(j["by_T"].back()["T"], 2000);
+}
+
 TEST(Survival, KaplanMeierByHand) {
   // Arrests at 10, 30, 40; one trial censored (fluid) at 20.
   std::vector<ThresholdTrial> t = {arrested(1, 0.01, 10), fluid(2, 0.01, 20), arrested(3, 0.01, 30),

@@ -14,6 +14,7 @@
 #include <limits>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
 
 #include "estimate/bracketed_t.h"
@@ -341,10 +342,22 @@ HorizonEstimates estimate_over_horizons(const std::vector<ThresholdTrial>& trial
     ThresholdEstimate e = estimate_threshold(trials, h.T_max / div, options);
     if (div == 1.0 || (e.seeds >= 2 && e.has_estimate)) h.at.push_back(std::move(e));
   }
-  const ThresholdEstimate& last = h.at.back();
+  // The longest T with a 95 % interval, else the longest with an estimate, else T_max.
+  h.headline = h.at.size() - 1;
+  const auto longest = [&](auto&& good) {
+    for (std::size_t k = h.at.size(); k-- > 0;)
+      if (good(h.at[k])) return std::optional<std::size_t>(k);
+    return std::optional<std::size_t>();
+  };
+  if (const auto k = longest([](const ThresholdEstimate& e) { return e.statistical; })) {
+    h.headline = *k;
+  } else if (const auto k2 = longest([](const ThresholdEstimate& e) { return e.has_estimate; })) {
+    h.headline = *k2;
+  }
+  const ThresholdEstimate& last = h.at[h.headline];
   const ThresholdEstimate* half = nullptr;
   for (const ThresholdEstimate& e : h.at) {
-    if (e.horizon == h.T_max / 2) half = &e;
+    if (e.horizon == last.horizon / 2) half = &e;
   }
   if (last.has_estimate && half && half->has_estimate) {
     const double moved = last.Fs - half->Fs;
@@ -354,7 +367,7 @@ HorizonEstimates estimate_over_horizons(const std::vector<ThresholdTrial>& trial
       h.convergence_note = fmt::format(
           "not converged in T: F_s moved by {:+.3g} ({:+.1f} %) from T = {:g} to {:g} tau, more "
           "than its half-interval {:.3g}",
-          moved, 100 * moved / last.Fs, h.T_max / 2, h.T_max, half_width);
+          moved, 100 * moved / last.Fs, last.horizon / 2, last.horizon, half_width);
     }
   }
   return h;

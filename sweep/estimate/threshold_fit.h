@@ -80,7 +80,13 @@ double student_t975(int df);
 struct HorizonEstimates {
   double T_max = 0;
   std::vector<ThresholdEstimate> at;  // in increasing T; the last is at T_max if present
-  // False when F_s(T_max) and F_s(T_max/2) differ by more than half F_s(T_max)'s interval.
+  // The estimate a point reports: at the longest T with a 95 % interval (else the longest
+  // with an estimate, else T_max). Where only extended trials reach T_max (a fluid trial below
+  // an arrest, run on at twice its length), every other fluid verdict is censored there and
+  // T_max gives no interval; the study's answer is then at the trials' own length, and the
+  // extensions show in F_s(T).
+  std::size_t headline = 0;
+  // False when F_s(T) and F_s(T/2) differ by more than half F_s(T)'s interval, T the headline's.
   bool converged = true;
   std::string convergence_note;
 };

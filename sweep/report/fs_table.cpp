@@ -82,6 +82,14 @@ std::vector<FsTableRow> fs_table_rows(const json& points_json) {
       const bool fallback = method == "brackets" || method == kBracketedTMethod;
       r.notes.push_back((fallback ? "why the fallback: " : "") + r.model["note"].get<std::string>());
     }
+    if (r.model.contains("T") && r.model.contains("T_max") && r.model["T"].is_number() &&
+        r.model["T"].get<double>() < r.model["T_max"].get<double>())
+      r.notes.push_back(fmt::format(
+          "F_s at T = {:g} tau, the longest T with {}; only extended trials reach "
+          "T_max = {:g} tau (F_s(T) below)",
+          r.model["T"].get<double>(),
+          r.model.value("statistical", false) ? "an interval" : "an estimate",
+          r.model["T_max"].get<double>()));
     if (r.model.contains("convergence_note"))
       r.notes.push_back(r.model["convergence_note"].get<std::string>());
     if (r.model.value("within_seed_noise", 0.0) > 0)
@@ -105,7 +113,7 @@ void print_fs_table(const std::string& study, const std::vector<FsTableRow>& row
   std::vector<std::string> head = {"phi", "eps", "L"};
   if (others) head.push_back("other axes");
   for (const char* h : {"F_s", "[low, high] 95 %", "how the interval was made", "seeds", "trials",
-                        "T_max", "sigma over seeds", "converged", "Eq. (15)"})
+                        "T (tau)", "sigma over seeds", "converged", "Eq. (15)"})
     head.push_back(h);
   cells.push_back(head);
   for (const FsTableRow& r : rows) {
@@ -119,7 +127,7 @@ void print_fs_table(const std::string& study, const std::vector<FsTableRow>& row
     c.push_back(r.how);
     c.push_back(m.contains("seeds") ? std::to_string(m["seeds"].get<int>()) : "-");
     c.push_back(m.contains("trials") ? std::to_string(m["trials"].get<int>()) : "-");
-    c.push_back(m.contains("T_max") ? num(m["T_max"], "{:g}") : m.contains("source") ? "ramp" : "-");
+    c.push_back(m.contains("T") ? num(m["T"], "{:g}") : m.contains("source") ? "ramp" : "-");
     c.push_back(r.sigma);
     c.push_back(r.converged);
     c.push_back(num(r.eq15));

@@ -188,7 +188,7 @@ std::string fs_section_html(const ResultsView& v) {
     Table t;
     t.columns = {{"&phi;"},      {"&epsilon;"},          {"L"},       {"other axes", true},
                  {"F_s"},        {"low"},                {"high"},    {"how the interval was made", true},
-                 {"seeds"},      {"trials"},             {"T_max (&tau;)"},
+                 {"seeds"},      {"trials"},             {"T (&tau;)"},
                  {"&sigma; over seeds", true},           {"converged in T", true},
                  {"Eq. (15)"}};
     for (const FsTableRow& r : rows) {
@@ -200,7 +200,7 @@ std::string fs_section_html(const ResultsView& v) {
       t.text(r.how);
       t.number(r.model, "seeds", "{:g}");
       t.number(r.model, "trials", "{:g}");
-      t.number(r.model, "T_max", "{:g}");
+      t.number(r.model, "T", "{:g}");
       t.text(r.sigma);
       t.text(r.converged);
       t.number(json{{"Fs_eq15", r.eq15}}, "Fs_eq15");

@@ -112,13 +112,13 @@ std::string fallback_mark(const json& model) {
 
 json threshold_point_json(const std::vector<ThresholdTrial>& trials) {
   const HorizonEstimates h = estimate_over_horizons(trials);
-  json j = estimate_json(h.at.back());
+  json j = estimate_json(h.at[h.headline]);
   j["T_max"] = h.T_max;
   j["converged_in_T"] = h.converged;
   if (!h.converged) j["convergence_note"] = h.convergence_note;
   j["by_T"] = json::array();
   for (const ThresholdEstimate& e : h.at) j["by_T"].push_back(estimate_json(e));
-  j["seed_brackets"] = brackets_json(h.at.back());
+  j["seed_brackets"] = brackets_json(h.at[h.headline]);
   j["survival"] = survival_json(trials);
   return j;
 }
