@@ -169,7 +169,11 @@ TEST_F(FixedForceStudy, StatusAndDryRunKnowWhatIsDone) {
   ASSERT_EQ(again.rc, 0) << again.output;
   EXPECT_NE(again.output.find("6 runs, 6 of them done in "), std::string::npos) << again.output;
   EXPECT_NE(again.output.find("at most 0 of "), std::string::npos) << again.output;
-  EXPECT_NE(again.output.find("(measured over 6 finished run(s) of this store)"),
+  // Timed at the speed measured now under the current load, the store's own runs' beside it.
+  EXPECT_NE(again.output.find("wetsim benches run at once now, under this machine's current load"),
+            std::string::npos)
+      << again.output;
+  EXPECT_NE(again.output.find(" measured over 6 finished run(s) of this store; on "),
             std::string::npos)
       << again.output;
   // A new store: everything is left; timed at the speed given, on the workers given.
