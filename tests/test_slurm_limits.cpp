@@ -15,6 +15,8 @@
 #include <functional>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
 
@@ -38,6 +40,9 @@ using slurm_testing::wait_for;
 // The most job records the controller held at once, as squeue -t all lists them (one line per
 // array task, as the driver counts them), sampled every 100 ms in a thread until `stop`; the
 // listing at the most, with each record's state and times, says what made it if it is too many.
+// Only job lines count: while the controller stops, squeue can exit 0 with a line of its own
+// among them ("slurm_load_partitions: Unable to contact slurm controller"), which once made
+// five records read as six; such a listing is no sample of the queue.
 struct RecordWatch {
   std::atomic<bool> stop{false};
   std::atomic<int> most{0};
@@ -46,8 +51,16 @@ struct RecordWatch {
   std::jthread thread{[this] {
     while (!stop) {
       const Outcome o = sh("squeue -h -r -t all -o '%i %T %V %S %e' 2>/dev/null");
-      if (o.rc == 0) {
-        const int n = static_cast<int>(std::count(o.output.begin(), o.output.end(), '\n'));
+      static const std::regex kJob(R"(^[0-9]+(_[0-9]+)? \S+ .*$)");
+      int n = 0;
+      bool listing = o.rc == 0;
+      std::istringstream lines(o.output);
+      for (std::string line; listing && std::getline(lines, line);) {
+        if (line.empty()) continue;
+        listing = std::regex_match(line, kJob);
+        n += listing;
+      }
+      if (listing) {
         if (n > most.load()) {
           const std::lock_guard lock(mutex);
           at_most = sh("date +%T.%N").output + o.output;

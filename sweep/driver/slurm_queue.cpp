@@ -8,6 +8,7 @@
 #include <climits>
 
 #include <fstream>
+#include <regex>
 #include <sstream>
 
 #include "driver/command.h"
@@ -279,7 +280,18 @@ int SlurmCluster::room_in_queue(const std::string& qos, std::string& why) const 
     // Every job record of every user, one line per array task already split off.
     const CommandOutput o = run_command({"squeue", "-h", "-r", "-t", "all", "-o", "%i"});
     if (!o.ok()) throw ExecutorError(o.failure("squeue"));
-    const int records = static_cast<int>(std::count(o.out.begin(), o.out.end(), '\n'));
+    // Only job ids count. squeue may exit 0 having printed what it could not load among them
+    // ("slurm_load_partitions: Unable to contact slurm controller", seen while a controller
+    // stopped): such a listing is not the queue, and the room is not judged from it.
+    static const std::regex kJobId(R"(^[0-9]+(_[0-9]+)?$)");
+    int records = 0;
+    std::istringstream lines(o.out);
+    for (std::string line; std::getline(lines, line);) {
+      if (line.empty()) continue;
+      if (!std::regex_match(line, kJobId))
+        throw ExecutorError("squeue listed something other than job ids: " + line);
+      ++records;
+    }
     // The controller refused the job that would have made the count MaxJobCount - 1 less
     // one on Slurm 22.05 (3 records in, MaxJobCount 4): keep one below that.
     const int limit = std::stoi(*max_jobs);
