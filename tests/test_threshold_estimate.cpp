@@ -165,7 +165,7 @@ TEST(ThresholdEstimate, BracketedTBeyondSixteenSeedsHoldsEveryCorner) {
     ASSERT_LE(t.low, mean - half);
     ASSERT_GE(t.high, mean + half);
   }
-  // Exact at 16: the same brackets' first 16 give an interval inside the bound's.
+  // Up to 16 seeds the ends are found over every corner, not bounded.
   brackets.resize(16);
   const BracketedT e = bracketed_t_interval(brackets);
   EXPECT_TRUE(e.exact);

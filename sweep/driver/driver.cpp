@@ -337,7 +337,8 @@ int list_runs(const Study& study, const std::vector<PlannedRun>& planned,
         "design: one trial per packing; it fixes N {} trials after the first overlap of arrested "
         "and fluid verdicts and stops there, after at least {} packings a point and at most the "
         "{} of its seed pool{}: at most {} trials, {:.3g} particle-steps{}; the first overlap "
-        "came after 16 trials on average in the synthetic studies (studies/fs_estimate/NOTES.md)\n",
+        "came after 15.8 trials on average in 100 synthetic studies at sigma 1 % "
+        "(studies/fs_estimate/NOTES.md)\n",
         DesignSettings{}.fix_after, d.min_seeds, planned.size(),
         d.budget_tau > 0 ? fmt::format(", or once {:g} worker-tau a point are spent", d.budget_tau)
                          : "",

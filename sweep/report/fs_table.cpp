@@ -44,6 +44,17 @@ std::string how_text(const json& m, bool has_runs) {
 
 }  // namespace
 
+std::string by_T_text(const json& model) {
+  std::string s;
+  for (const auto& e : model.value("by_T", json::array())) {
+    s += fmt::format("  T {:g}: {}", e["T"].get<double>(),
+                     e["F_s"].is_number() ? fmt::format("{} [{}, {}]", num(e["F_s"]),
+                                                        num(e["F_s_low"]), num(e["F_s_high"]))
+                                          : "-");
+  }
+  return s;
+}
+
 std::string sigma_text(const json& j) {
   if (!j.contains("sigma")) return j.contains("F_s") && j["F_s"].is_number() ? "unresolved" : "-";
   const bool low = j.contains("sigma_low") && j["sigma_low"].is_number() &&
@@ -156,14 +167,7 @@ void print_fs_table(const std::string& study, const std::vector<FsTableRow>& row
                                           r.other_axes.empty() ? "" : " " + r.other_axes);
     for (const std::string& n : r.notes) out << "  " << label << ": " << n << "\n";
     if (!r.model.contains("by_T") || r.model["by_T"].empty()) continue;
-    std::string by_t;
-    for (const auto& e : r.model["by_T"]) {
-      by_t += fmt::format("  T {:g}: {}", e["T"].get<double>(),
-                          e["F_s"].is_number() ? fmt::format("{} [{}, {}]", num(e["F_s"]),
-                                                             num(e["F_s_low"]), num(e["F_s_high"]))
-                                               : "-");
-    }
-    out << "  " << label << ": F_s(T)" << by_t << "\n";
+    out << "  " << label << ": F_s(T)" << by_T_text(r.model) << "\n";
   }
   out << "  (per run and mean +- standard error per point: results --runs-table, --json)\n";
 }

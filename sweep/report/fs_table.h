@@ -34,6 +34,10 @@ std::vector<FsTableRow> fs_table_rows(const nlohmann::json& points_json);
 void print_fs_table(const std::string& study, const std::vector<FsTableRow>& rows,
                     std::ostream& out);
 
+// "  T 750: 0.0106 [0.0103, 0.0108]  T 1500: ..." from a model's by_T ("-" where a T has no
+// estimate); "" for none.
+std::string by_T_text(const nlohmann::json& model);
+
 // sigma with its 95 % profile interval: the data may bound the spread over seeds from both
 // sides, only from above (its interval reaches 0), or not at all.
 std::string sigma_text(const nlohmann::json& model);

@@ -245,14 +245,7 @@ void print_threshold_table(const std::map<std::string, json>& points, std::ostre
                        j["trials"].get<int>(), j.contains("T_max") ? num(j["T_max"], "{:g}") : "-",
                        mark);
     if (j["by_T"].empty()) continue;
-    std::string by_t;
-    for (const auto& e : j["by_T"]) {
-      by_t += fmt::format("  T {:g}: {}", e["T"].get<double>(),
-                          e["F_s"].is_number() ? fmt::format("{} [{}, {}]", num(e["F_s"]),
-                                                             num(e["F_s_low"]), num(e["F_s_high"]))
-                                               : "-");
-    }
-    out << "    F_s(T):" << by_t << "\n";
+    out << "    F_s(T):" << by_T_text(j) << "\n";
   }
 }
 
