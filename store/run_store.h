@@ -202,6 +202,9 @@ class Store {
   std::vector<RunRecord> runs(std::optional<std::int64_t> study,
                               std::optional<RunState> state = std::nullopt) const;
   std::map<RunState, int> counts(std::optional<std::int64_t> study) const;
+  // The summed cost (N x planned steps) of a study's runs in each state, in SQL: the share of
+  // a study's work done weighs an L = 120 run as the 40 L = 18 runs it costs, not as one.
+  std::map<RunState, double> costs(std::int64_t study) const;
   // A study's wall seconds over all its runs and the cost (N x planned steps) of its pending
   // ones, summed in SQL: status reads them without loading 10^5 runs.
   struct Totals {

@@ -150,6 +150,16 @@ std::map<RunState, int> Store::counts(std::optional<std::int64_t> study) const {
   return out;
 }
 
+std::map<RunState, double> Store::costs(std::int64_t study) const {
+  std::map<RunState, double> out;
+  Statement st(impl_->db,
+               "SELECT r.state, COALESCE(SUM(r.cost), 0) FROM runs r JOIN study_runs s "
+               "ON s.run_id = r.run_id AND s.study_id = ?1 GROUP BY r.state");
+  st.bind(1, study);
+  while (st.step()) out[run_state_from(st.column_text(0))] = st.column_double(1);
+  return out;
+}
+
 Store::Totals Store::totals(std::int64_t study) const {
   Statement st(impl_->db,
                "SELECT COALESCE(SUM(r.wall_seconds), 0), "

@@ -12,6 +12,7 @@
 #include "contract/checkpoint_header.h"
 #include "driver/backoff.h"
 #include "driver/ingest.h"
+#include "driver/progress_view.h"
 #include "driver/session.h"
 #include "store_fixture.h"
 
@@ -253,6 +254,31 @@ TEST_F(SessionTest, AnUnreadableQueueIsLookedAtAgainAfterTheBackOff) {
   EXPECT_TRUE(script.polls.empty());
   EXPECT_EQ(store->run("r")->job, "8_0");  // booked as interrupted, and submitted again
   EXPECT_FALSE(read_backoff(*store, BackoffFrom::kQueue));
+}
+
+// The driver's study-wide share weighs runs by their cost: 20 runs of cost 1 done and one of
+// cost 80 half done is (20 + 40) / 100 of the work, not 20.5 / 21 of the runs; with no cost
+// known it falls back to counting runs.
+using WorkShareTest = wetstore::testing::StoreTest;
+TEST_F(WorkShareTest, TheStudyWideShareWeighsEachRunByItsCost) {
+  auto store = Store::open(path_);
+  const auto study = store->upsert_study("s", "{}");
+  for (int i = 0; i < 20; ++i) {
+    const std::string id = wetstore::testing::numbered("small", i);
+    store->insert_run(wetstore::testing::make_run(id, 1));
+    store->link_run(study, id);
+    store->mark_running(id, "h", 1, 1);
+    store->mark_state(id, RunState::kDone, "", 0, 10, 1, 2);
+  }
+  store->insert_run(wetstore::testing::make_run("big", 80));
+  store->link_run(study, "big");
+  store->mark_running("big", "h", 1, 1);
+  const auto cost = store->costs(study);
+  EXPECT_EQ(cost.at(RunState::kDone), 20);
+  EXPECT_EQ(cost.at(RunState::kRunning), 80);
+  EXPECT_DOUBLE_EQ(work_share(cost, store->counts(study), {{80, 0.5}}), 0.6);
+  EXPECT_DOUBLE_EQ(work_share({}, {{RunState::kDone, 3}, {RunState::kPending, 1}}, {{0, 0.5}}),
+                   3.5 / 4);
 }
 
 }  // namespace

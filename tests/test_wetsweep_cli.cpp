@@ -262,7 +262,7 @@ TEST(Wetsweep, OnATerminalTheStatusLineSaysTheShareDoneAndItsEta) {
   const Outcome o = sh("script -qec '" + kSweep + " --db " + db(dir) + " --jobs 2 launch " + study +
                        "' /dev/null");
   ASSERT_EQ(o.rc, 0) << o.output;
-  EXPECT_TRUE(std::regex_search(o.output, std::regex(R"(\r\x1b\[K[0-9]+ % of 4 runs, ETA ~)")))
+  EXPECT_TRUE(std::regex_search(o.output, std::regex(R"(\r\x1b\[K[0-9]+ % of the work of 4 runs, ETA ~)")))
       << o.output;
   EXPECT_NE(o.output.find("wetsweep: study tiny is done: 4 runs finished"), std::string::npos)
       << o.output;

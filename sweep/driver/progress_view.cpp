@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -53,17 +54,41 @@ std::string format_duration(double s) {
   return fmt::format("{:.1f}h", s / 3600);
 }
 
+double work_share(const std::map<wetstore::RunState, double>& cost_by_state,
+                  const std::map<wetstore::RunState, int>& count_by_state,
+                  const std::vector<RunningShare>& running) {
+  using wetstore::RunState;
+  const auto finished = [](const auto& by_state) {
+    double sum = 0, all = 0;
+    for (const auto& [state, v] : by_state) {
+      all += v;
+      if (state == RunState::kDone || state == RunState::kFailed) sum += v;
+    }
+    return std::pair{sum, all};
+  };
+  auto [done_cost, all_cost] = finished(cost_by_state);
+  if (all_cost > 0) {
+    for (const RunningShare& r : running) done_cost += r.cost * std::clamp(r.fraction, 0.0, 1.0);
+    return std::min(1.0, done_cost / all_cost);
+  }
+  auto [done_runs, all_runs] = finished(count_by_state);
+  for (const RunningShare& r : running) done_runs += std::clamp(r.fraction, 0.0, 1.0);
+  return all_runs > 0 ? std::min(1.0, done_runs / all_runs) : 0.0;
+}
+
 std::string ProgressView::summary(const wetstore::Store& store,
                                   const std::map<std::string, wetstore::RunRecord>& running,
                                   const fs::path& root) const {
   std::map<wetstore::RunState, int> c;
+  std::map<wetstore::RunState, double> cost;
   for (const auto id : studies_) {
     for (const auto& [state, n] : store.counts(id)) c[state] += n;
+    for (const auto& [state, v] : store.costs(id)) cost[state] += v;
   }
   const int waiting = c[wetstore::RunState::kPending] + c[wetstore::RunState::kInterrupted];
   const int total = c[wetstore::RunState::kDone] + c[wetstore::RunState::kFailed] + waiting +
                     static_cast<int>(running.size());
-  double finished = c[wetstore::RunState::kDone] + c[wetstore::RunState::kFailed];
+  std::vector<RunningShare> shares;
   std::string runs;
   for (const auto& [id, r] : running) {
     const auto p = read_progress(root / r.run_id);
@@ -71,21 +96,22 @@ std::string ProgressView::summary(const wetstore::Store& store,
       runs += fmt::format(" | {}: starting", run_label(r));
       continue;
     }
-    finished += p->fraction;
+    shares.push_back({r.cost, p->fraction});
     runs += fmt::format(" | {}: {}, ETA<{}", run_label(r), progress_label(*p),
                         format_duration(p->eta_seconds_at_most));
   }
-  // The study-wide share (finished runs, and each running one by its steps) and, once this
-  // session has moved it, the time left at this session's pace. An adaptive study registers
-  // later rounds as it goes, so its share counts the runs registered so far.
-  const double share = total > 0 ? finished / total : 0.0;
+  // The study-wide share of the work (above) and, once this session has moved it, the time
+  // left at this session's pace. An adaptive study registers later rounds as it goes, so its
+  // share counts the runs registered so far.
+  const double share = work_share(cost, c, shares);
   const auto now = std::chrono::steady_clock::now();
   if (first_share_ < 0) first_share_ = share, first_at_ = now;
   const double moved = share - first_share_;
   const double elapsed = std::chrono::duration<double>(now - first_at_).count();
   const std::string eta =
       moved > 0 && elapsed > 0 ? format_duration((1 - share) * elapsed / moved) : "?";
-  return fmt::format("{:.0f} % of {} runs, ETA ~{} | done {}, running {}, waiting {}, failed {}{}",
+  return fmt::format("{:.0f} % of the work of {} runs, ETA ~{} | done {}, running {}, waiting {}, "
+                     "failed {}{}",
                      100 * share, total, eta, c[wetstore::RunState::kDone], running.size(),
                      waiting, c[wetstore::RunState::kFailed], runs);
 }

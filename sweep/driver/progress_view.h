@@ -35,6 +35,18 @@ std::string progress_label(const RunProgress& p);
 std::optional<RunProgress> read_progress(const std::filesystem::path& dir);
 std::string format_duration(double seconds);
 
+// The share of a study's registered work that is done: the cost (N x planned steps) of its
+// finished and failed runs, and of each running run the part its progress reports, over the
+// cost of them all; by run counts where no run has a cost. Weighed by cost, one L = 120 run
+// half done moves the share as much as the 20 L = 18 runs it equals, and the ETA from its pace
+// agrees with status's (a count of runs made the two differ tenfold on the large-L study).
+struct RunningShare {
+  double cost = 0, fraction = 0;
+};
+double work_share(const std::map<wetstore::RunState, double>& cost_by_state,
+                  const std::map<wetstore::RunState, int>& count_by_state,
+                  const std::vector<RunningShare>& running);
+
 class ProgressView {
  public:
   // Counts are those of the driver's studies (a store may hold others).
