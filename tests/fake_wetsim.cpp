@@ -4,9 +4,15 @@
 // and a checksummed result.json as wetsim would; every other verb (the spec oracle) is handed
 // to the real wetsim (WETSIM_EXE), so the driver plans exactly as with it, but `inspect` of its
 // own folders, which hold no run.h5. FAKE_STOP_AFTER stops the driver midway (below).
+// FAKE_SPEED=S (particle-steps per second) makes the fake a machine of known speed: `bench`
+// prints S for its capillary scene, and each trial reports the wall seconds the real worker
+// would take at S for the particle-steps it would run (N x its planned steps, less the forcing
+// an early-stopping arrest leaves out), so that a dry run's prediction can be held against the
+// launch's worker time with no clock in the verdict.
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +36,27 @@ double env_number(const char* name) {
     std::exit(wetcontract::kExitBadInput);
   }
   return std::atof(v);
+}
+
+// N and the planned steps of a spec, from the real wetsim's `spec` ("hash H, N disks, dt D, at
+// most S steps"): the cost as the driver's plan counts it.
+struct Cost {
+  double n_disks = 0, steps = 0, dt = 0;
+};
+Cost spec_cost(const std::string& request) {
+  Cost c;
+  const std::string cmd = std::string(WETSIM_EXE) + " spec " + request + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return c;
+  char line[4096];
+  while (std::fgets(line, sizeof line, p)) {
+    char hash[64];
+    if (std::sscanf(line, "hash %63[^,], %lf disks, dt %lf, at most %lf steps", hash, &c.n_disks,
+                    &c.dt, &c.steps) == 4)
+      break;
+  }
+  pclose(p);
+  return c;
 }
 
 int run(const std::string& request, const std::string& dir) {
@@ -66,6 +93,16 @@ int run(const std::string& request, const std::string& dir) {
   d.outcome = t.arrested ? wetcontract::kOutcomeArrested : wetcontract::kOutcomeFluid;
   d.steps_taken = 1;
   d.performance.wall_seconds = 0.001;
+  if (const char* speed = std::getenv("FAKE_SPEED")) {
+    const Cost c = spec_cost(request);
+    if (c.steps <= 0 || c.dt <= 0) {
+      std::cerr << "fake_wetsim: the real wetsim's spec gave no cost for " << request << "\n";
+      return wetcontract::kExitIo;
+    }
+    const double unrun = t.arrested ? (stage["duration"].get<double>() - t.arrest_time) / c.dt : 0;
+    d.performance.particle_steps_per_second = std::atof(speed);
+    d.performance.wall_seconds = c.n_disks * (c.steps - unrun) / std::atof(speed);
+  }
   wetcontract::StepRecord step;
   step.kind = "fixed";
   step.F_e = t.F;
@@ -109,6 +146,11 @@ int main(int argc, char** argv) {
     return run(args[1], args[3]);
   }
   if (args.size() >= 2 && args[0] == "inspect") return inspect(args[1]);
+  if (!args.empty() && args[0] == "bench" && std::getenv("FAKE_SPEED")) {
+    std::cout << "scene L N threads particle-steps/s\ncapillary 18 280 1 " << std::getenv("FAKE_SPEED")
+              << "\n";
+    return wetcontract::kExitOk;
+  }
   execv(WETSIM_EXE, argv);  // the spec oracle and everything else: the real wetsim
   std::cerr << "fake_wetsim: cannot execute " << WETSIM_EXE << "\n";
   return wetcontract::kExitIo;

@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <regex>
 #include <set>
 #include <string>
 #include <tuple>
@@ -411,6 +412,72 @@ TEST_F(DriverWithFakeWorker, DesignStudyPlansWhatTheDesignStepPlans) {
   ASSERT_EQ(o.rc, 0) << o.output;
   EXPECT_NE(o.output.find("0 runs to do"), std::string::npos) << o.output;
   EXPECT_EQ(stored_trials("fake_design").size(), stored.size());
+}
+
+// A dry run's prediction held against the launch it predicts (issue: dry runs that hold), on
+// the fake worker as a machine of known speed (FAKE_SPEED: its bench reports the speed, and each
+// trial the wall seconds its particle-steps take at it), so the verdict reads no clock: the
+// dry run must time this machine at that speed, the bisection must run exactly the trials it
+// announces (both ends and a cut per chain, then log2(range / tolerance) - 1 rounds of one),
+// the design no more than its pool, and the launch's worker time must stay within the time
+// the dry run gives for two workers (the particle-steps it prints, rounded to three digits).
+TEST_F(DriverWithFakeWorker, TheDryRunsTrialsAndWorkerTimeHoldForTheLaunch) {
+  constexpr double kSpeed = 2e7;
+  const auto wetsweep = [&](const std::string& db, const std::string& path,
+                            const std::string& args) {
+    return wetsim::testing::sh(fmt::format(
+        "FAKE_SPEED={} FAKE_FS={} FAKE_SIGMA={} FAKE_SALT={} {} --db {} --jobs 2 --wetsim {} "
+        "launch {} {}",
+        kSpeed, kFs, kSigma, kSalt, WETSWEEP_EXE, db, FAKE_WETSIM_EXE, path, args));
+  };
+  const nlohmann::json bisection = {
+      {"name", "fake_bisection"},
+      {"measurement", "F_s_bisection"},
+      {"base", base()},
+      {"axes", {{"preparation.seed", {1, 2, 3, 4}}}},
+      {"bisection",
+       {{"low", 0.006}, {"high", 0.016}, {"tolerance", 0.001}, {"duration", 200},
+        {"arrested_time", 50}}}};
+  nlohmann::json design = bisection;
+  design["name"] = "fake_design_timed";
+  design["measurement"] = "F_s_design";
+  design["axes"] = {{"preparation.seed", {{"from", 1}, {"to", 12}}}};
+  design["bisection"].erase("tolerance");
+  design["design"] = {{"target", 0.02}, {"min_seeds", 3}};
+  for (const nlohmann::json& study : {bisection, design}) {
+    const std::string name = study["name"], path = dir_ + "/" + name + ".json",
+                      db = dir_ + "/" + name + ".sqlite";  // a store each: no run shared
+    std::ofstream(path) << study.dump(2);
+    const wetsim::testing::Outcome dry = wetsweep(db, path, "--dry-run");
+    ASSERT_EQ(dry.rc, 0) << dry.output;
+    EXPECT_NE(dry.output.find("per worker 2e+07 particle-steps/s from 2 wetsim benches run at "
+                              "once now"),
+              std::string::npos)
+        << dry.output;
+    std::smatch m;
+    const bool is_design = study["measurement"] == "F_s_design";
+    const std::regex said(is_design ? R"(at most (\d+) trials, ([0-9.e+]+) particle-steps)"
+                                    : R"(about (\d+) trials, at most ([0-9.e+]+) particle-steps)");
+    ASSERT_TRUE(std::regex_search(dry.output, m, said)) << dry.output;
+    const int trials = std::stoi(m[1]);
+    const double particle_steps = std::stod(m[2]);
+    EXPECT_EQ(trials, is_design ? 12 : 4 * 3 + 4 * 3) << dry.output;
+
+    const wetsim::testing::Outcome run = wetsweep(db, path, "");
+    ASSERT_EQ(run.rc, 0) << run.output;
+    const auto store = wetstore::Store::open(db);
+    const std::int64_t id = *store->study_id(name);
+    const int ran = store->counts(id).at(wetstore::RunState::kDone);
+    if (is_design) {
+      EXPECT_LE(ran, trials);
+      EXPECT_GE(ran, 3);
+    } else {
+      EXPECT_EQ(ran, trials) << run.output;
+    }
+    const double worker_seconds = store->totals(id).wall_seconds;
+    EXPECT_GT(worker_seconds, 0);
+    EXPECT_LE(worker_seconds, particle_steps * 1.005 / kSpeed) << dry.output;
+  }
 }
 
 // The design as the driver runs it, measured: 50 studies (the fake worker with F_s = 0.01,
