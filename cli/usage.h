@@ -9,18 +9,33 @@
 #include <string>
 #include <vector>
 
+#include "contract/build_record.h"
 #include "contract/exit_codes.h"
 #include "contract/nearest_word.h"
 #include "version.h"
 
 namespace wetcli {
 
-// "wetsim 1.0.0 (commit 3f2a..., Release build)" and `extra` on the lines after.
+// "wetsim 1.0.0 (commit 3f2a..., Release build)", the compiler and its flags, and `extra` on
+// the lines after.
 inline std::string version_text(const std::string& tool, const std::string& extra = "") {
   std::string s = tool + " " WETGRANULAR_VERSION " (commit " WETGRANULAR_COMMIT
-                  ", " WETGRANULAR_BUILD_TYPE " build)";
+                  ", " WETGRANULAR_BUILD_TYPE " build)\ncompiler " WETGRANULAR_COMPILER
+                  ", flags " WETGRANULAR_CXX_FLAGS;
   if (!extra.empty()) s += "\n" + extra;
   return s;
+}
+
+// The build as a result records it (contract/build_record.h); the run adds its pair kernel
+// and host.
+inline wetcontract::BuildRecord this_build() {
+  wetcontract::BuildRecord b;
+  b.version = WETGRANULAR_VERSION;
+  b.commit = WETGRANULAR_COMMIT;
+  b.build_type = WETGRANULAR_BUILD_TYPE;
+  b.compiler = WETGRANULAR_COMPILER;
+  b.flags = WETGRANULAR_CXX_FLAGS;
+  return b;
 }
 
 namespace detail {

@@ -4,7 +4,9 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 
+#include "contract/build_record.h"
 #include "contract/document_fields.h"
 
 namespace wetcontract {
@@ -18,6 +20,7 @@ struct ProgressDocument {
   double forcing_time = 0;
   std::int64_t forcing_step = 0, forcing_steps = 0;
   double F_e = 0, particle_steps_per_second = 0, eta_seconds_at_most = -1, updated = 0;
+  std::optional<BuildRecord> build;
   template <class V, class Self>
   static void fields(V& v, Self& s) {
     v("step", s.step, "Integration steps taken so far.");
@@ -33,6 +36,9 @@ struct ProgressDocument {
     v("eta_seconds_at_most", s.eta_seconds_at_most,
       "Seconds left if every planned step runs (an early stop ends sooner); -1 unknown.");
     v("updated", s.updated, "Unix time of this file.");
+    v("build", s.build,
+      "What runs this session: wetsim's build, its pair kernel and the host (null from "
+      "builds before it was recorded).");
   }
 };
 

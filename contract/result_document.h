@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "contract/build_record.h"
 #include "contract/document_fields.h"
 
 namespace wetcontract {
@@ -115,6 +116,7 @@ struct ResultDocument {
   std::vector<StepRecord> steps;
   CriticalForces critical;
   std::optional<double> max_overlap;
+  std::optional<BuildRecord> build;  // absent in files written before it was recorded
   template <class V, class Self>
   static void fields(V& v, Self& s) {
     v("format", s.format, "The format of this file (2; files without it are format 1).");
@@ -134,6 +136,9 @@ struct ResultDocument {
     v("steps", s.steps, "The finished forcing steps, in order (empty for a failure).");
     v("critical", s.critical, CriticalForces::kDescription);
     v("max_overlap", s.max_overlap, "Largest overlap seen, in units of the small radius.");
+    v("build", s.build,
+      "What made the session that ended the run: wetsim's build, the pair kernel that ran and "
+      "the host (null in files written before it was recorded).");
   }
 };
 

@@ -53,6 +53,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a spec into a folder, or resume a folder");
   std::string spec_path, out_dir, resume_dir;
   RunOptions ropt;
+  ropt.build = wetcli::this_build();
   run->add_option("spec", spec_path, "run specification (JSON)");
   run->add_option("--out", out_dir, "run folder to create");
   run->add_option("--resume", resume_dir, "run folder to continue from its last checkpoint");

@@ -69,6 +69,7 @@ struct Attempt {
   std::int64_t exit_code = 0;
   std::string reason;  // why it ended so (empty for done)
   std::int64_t step = 0;  // the checkpoint step reached
+  std::string build;      // what made it, as JSON (contract/build_record.h); "" if not reported
 };
 
 struct CriticalValue {
@@ -230,6 +231,8 @@ class Store {
   // Where the latest attempt ran, once known after its start: a packed run is handed to a
   // pool and its pilot's host and allocation are known only at its end.
   void place_attempt(const std::string& run_id, const std::string& host, const std::string& job);
+  // What made the latest attempt (a BuildRecord as JSON text), as its worker reported it.
+  void record_attempt_build(const std::string& run_id, const std::string& build_json);
   // Any other state; pid is cleared; error, exit code, checkpoint step and wall time recorded.
   void mark_state(const std::string& run_id, RunState state, const std::string& error,
                   std::int64_t exit_code, std::int64_t last_checkpoint_step, double wall_seconds,

@@ -211,6 +211,15 @@ void Store::place_attempt(const std::string& run_id, const std::string& host,
   });
 }
 
+void Store::record_attempt_build(const std::string& run_id, const std::string& build_json) {
+  transaction([&] {
+    Statement st(impl_->db,
+                 "UPDATE attempts SET build = ?2 WHERE run_id = ?1 AND attempt = "
+                 "(SELECT attempts FROM runs WHERE run_id = ?1)");
+    st.bind_all(run_id, build_json).run();
+  });
+}
+
 void close_attempt(const Db& db, const std::string& run_id, RunState state,
                    const std::string& reason, std::int64_t exit_code, std::int64_t step,
                    double ended_at) {
@@ -226,7 +235,8 @@ void close_attempt(const Db& db, const std::string& run_id, RunState state,
 std::vector<Attempt> Store::attempts(const std::string& run_id) const {
   Statement st(impl_->db,
                "SELECT attempt, backend, host, pid, job, started_at, ended_at, end_state, "
-               "exit_code, reason, step FROM attempts WHERE run_id = ?1 ORDER BY attempt");
+               "exit_code, reason, step, COALESCE(build, '') FROM attempts WHERE run_id = ?1 "
+               "ORDER BY attempt");
   st.bind(1, run_id);
   std::vector<Attempt> out;
   while (st.step()) {
@@ -242,6 +252,7 @@ std::vector<Attempt> Store::attempts(const std::string& run_id) const {
     a.exit_code = st.column_int64(8);
     a.reason = st.column_text(9);
     a.step = st.column_int64(10);
+    a.build = st.column_text(11);
     out.push_back(a);
   }
   return out;

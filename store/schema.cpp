@@ -231,7 +231,15 @@ CREATE INDEX runs_summary ON runs(run_id, state, cost, wall_seconds);
 CREATE INDEX results_speed ON results(run_id, particle_steps_per_second);
 )sql";
 
-constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7, kV8, kV9, kV10, kV11};
+// Version 12: each attempt keeps what made it (contract/build_record.h, as JSON: wetsim's
+// version, commit, build type, compiler and flags, the pair kernel that ran and the host), as
+// the worker reported it in result.json or progress.json; NULL where it did not (attempts
+// before this version, workers of older builds, a session that died before reporting).
+constexpr std::string_view kV12 = R"sql(
+ALTER TABLE attempts ADD COLUMN build TEXT;
+)sql";
+
+constexpr std::array kMigrations = {kV1, kV2, kV3, kV4, kV5, kV6, kV7, kV8, kV9, kV10, kV11, kV12};
 static_assert(kMigrations.size() == kSchemaVersion,
               "kSchemaVersion and the list of migrations disagree");
 

@@ -5,6 +5,6 @@
 
 namespace wetstore {
 
-inline constexpr int kSchemaVersion = 11;
+inline constexpr int kSchemaVersion = 12;
 
 }  // namespace wetstore

@@ -14,7 +14,7 @@ set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_session t
     test_status_pages test_fluidization)
 set(CLI_TESTS test_faults test_wetsweep_cli test_reference_pages test_usage_errors
     test_study_admin test_physics_output test_html_report test_notify test_export
-    test_python_package)
+    test_python_package test_house_rules)
 set(SLURM_TESTS test_slurm_cluster test_slurm_driver test_slurm_pack)
 set(SLURM_LIMIT_TESTS test_slurm_limits)
 

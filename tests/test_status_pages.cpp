@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "report/build_provenance.h"
 #include "report/reports.h"
 #include "store_fixture.h"
 
@@ -81,6 +82,26 @@ TEST_F(StoreTest, ARunningRunsStoredNoteIsCalledThePreviousAttempts) {
   const std::string s = out.str();
   EXPECT_NE(s.find("running, attempts 2"), std::string::npos) << s;
   EXPECT_NE(s.find("previous attempt: its driver stopped without it"), std::string::npos) << s;
+}
+
+// A study whose runs come from more than one build says so, with how many runs each made and
+// those with none recorded counted apart; one build says nothing.
+TEST(BuildsNote, NamesEachBuildAndItsRunsAndSaysNothingForOne) {
+  wetcontract::BuildRecord a{"1.0.0", "aaaaaaaaaaaa", "Release", "GNU 12.2.0", "-O3 -DNDEBUG",
+                             "half", "node1"};
+  wetcontract::BuildRecord b = a;
+  b.commit = "bbbbbbbbbbbb";
+  wetcontract::BuildRecord a_elsewhere = a;  // the same build on another host and kernel
+  a_elsewhere.host = "node2";
+  a_elsewhere.pair_kernel = "full-avx2";
+  EXPECT_EQ(wetsweep::builds_note({a, a_elsewhere, a}), "");
+  EXPECT_EQ(wetsweep::builds_note({a, b, a, std::nullopt}),
+            "the 4 runs were made by 3 builds: wetsim 1.0.0 aaaaaaaaaaaa (Release, GNU 12.2.0, -O3 "
+            "-DNDEBUG) (2 runs); wetsim 1.0.0 bbbbbbbbbbbb (Release, GNU 12.2.0, -O3 -DNDEBUG) (1 "
+            "run); a build not recorded (1 run, written before builds were recorded)");
+  EXPECT_EQ(wetsweep::build_cell(a_elsewhere), "aaaaaaaaaaaa full-avx2");
+  EXPECT_EQ(wetsweep::parse_build(wetcontract::write_document(b).dump())->commit, b.commit);
+  EXPECT_FALSE(wetsweep::parse_build("{\"commit\": 3}"));
 }
 
 }  // namespace

@@ -50,6 +50,8 @@ TEST(UsageErrors, VersionSaysWhatWasBuilt) {
     EXPECT_TRUE(std::regex_search(o.output, std::regex(R"(commit ([0-9a-f]{12}(-dirty)?|unknown))")))
         << o.output;
     EXPECT_NE(o.output.find(" build)"), std::string::npos) << o.output;
+    EXPECT_TRUE(std::regex_search(o.output, std::regex(R"(\ncompiler GNU \d+\.\d+\.\d+, flags .*-O)")))
+        << o.output;
   }
   const Outcome sim = sh(kSim + " --version");
   EXPECT_TRUE(std::regex_search(sim.output, std::regex(R"(scalar yes; a run uses (avx512|avx2|scalar))")))

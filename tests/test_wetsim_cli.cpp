@@ -67,6 +67,46 @@ void expect_same_runs(const std::string& a, const std::string& b) {
   EXPECT_EQ(cmp.rc, 0) << cmp.output;
 }
 
+// A result says what made it: result.json's "build" (and progress.json's) names the version,
+// the commit and build type `wetsim --version` prints, its compiler and flags, the pair kernel
+// that ran (the full kernel with the lanes --version says a run uses) and this host; inspect
+// prints it.
+TEST(WetsimCli, AResultSaysWhatBuildKernelAndHostMadeIt) {
+  const Outcome version = sh(kExe + " --version");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(version.output, m, std::regex(R"(^wetsim (\S+) \(commit (.+), (\w+) build\))")))
+      << version.output;
+  const std::string number = m[1], commit = m[2], type = m[3];
+  ASSERT_TRUE(std::regex_search(version.output, m, std::regex(R"(\ncompiler (.+), flags (.*)\n)")))
+      << version.output;
+  const std::string compiler = m[1], flags = m[2];
+  ASSERT_TRUE(std::regex_search(version.output, m, std::regex(R"(a run uses (avx512|avx2|scalar))")))
+      << version.output;
+  const std::string lanes = m[1];
+  std::array<char, 256> host{};
+  ASSERT_EQ(gethostname(host.data(), host.size() - 1), 0);
+  for (const std::string kernel : {"half", "full"}) {
+    const std::string dir = fresh_dir("cli_build_" + kernel);
+    RunSpec s = small_trial(0.03, 20);
+    s.numerics.pair_kernel = kernel;
+    const Outcome o = sh(kExe + " run " + write_spec(dir, spec_to_json(s)) + " --out " + dir + "/r");
+    ASSERT_EQ(o.rc, 0) << o.output;
+    for (const char* file : {"result.json", "progress.json"}) {
+      const auto b = nlohmann::json::parse(std::ifstream(dir + "/r/" + file))["build"];
+      EXPECT_EQ(b["version"], number) << file;
+      EXPECT_EQ(b["commit"], commit) << file;
+      EXPECT_EQ(b["build_type"], type) << file;
+      EXPECT_EQ(b["compiler"], compiler) << file;
+      EXPECT_EQ(b["flags"], flags) << file;
+      EXPECT_EQ(b["pair_kernel"], kernel == "half" ? "half" : "full-" + lanes) << file;
+      EXPECT_EQ(b["host"], std::string(host.data())) << file;
+    }
+    const Outcome inspect = sh(kExe + " inspect " + dir + "/r");
+    EXPECT_NE(inspect.output.find("made by: wetsim " + number + " " + commit), std::string::npos)
+        << inspect.output;
+  }
+}
+
 TEST(WetsimCli, BadSpecNamesTheFieldAndExits2) {
   const std::string dir = fresh_dir("cli_bad");
   nlohmann::json j = {{"model", {{"phi", 0.95}}}};

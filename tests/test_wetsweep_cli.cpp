@@ -392,6 +392,15 @@ TEST(Wetsweep, WorkerKilledMidRunIsRetriedFromItsCheckpoint) {
       EXPECT_EQ(hist[1]["end_state"], "done");
       EXPECT_EQ(hist[1]["exit_code"], 0);
       EXPECT_LE(hist[0]["ended_at"].get<double>(), hist[1]["started_at"].get<double>());
+      // What made each attempt: the killed one as its progress.json said, the last as its
+      // result.json says; one build, so the same record.
+      ASSERT_TRUE(hist[0]["build"].is_object()) << hist[0];
+      EXPECT_EQ(hist[0]["build"], hist[1]["build"]);
+      EXPECT_EQ(hist[1]["build"], json::parse(std::ifstream(dir + "/store/wetsweep.sqlite.runs/" +
+                                                            id + "/result.json"))["build"]);
+      const Outcome text = sh(kSweep + " --db " + db(dir) + " history " + id.substr(0, 8));
+      EXPECT_EQ(std::regex_search(text.output, std::regex("made by: wetsim \\S+ \\S+ \\(")), true)
+          << text.output;
     }
   }
   EXPECT_EQ(retried, 1);

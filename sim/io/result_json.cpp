@@ -1,9 +1,12 @@
 #include "io/result_json.h"
 
+#include <unistd.h>
+
 #include <cmath>
 
 #include "contract/result_checksum.h"
 #include "engine/critical_forces.h"
+#include "forces/full_pair_kernel.h"
 
 namespace wetsim {
 namespace {
@@ -19,7 +22,8 @@ std::optional<wetcontract::CriticalForce> critical_force(const std::optional<Cri
   return wetcontract::CriticalForce{b->estimate, b->low, b->high};
 }
 
-ResultDocument common(const Engine& e, const std::string& hash) {
+ResultDocument common(const Engine& e, const std::string& hash,
+                      const wetcontract::BuildRecord& build) {
   const State& s = e.state();
   ResultDocument d;
   d.spec_hash = hash;
@@ -28,6 +32,7 @@ ResultDocument common(const Engine& e, const std::string& hash) {
   d.dt = e.dt();
   d.integrator = e.spec().numerics.integrator;
   d.steps_taken = s.step;
+  d.build = build;
   const double ps = static_cast<double>(s.step) * static_cast<double>(s.size());
   d.performance = {s.wall_seconds, s.wall_seconds > 0 ? ps / s.wall_seconds : 0,
                    static_cast<std::int64_t>(e.forces().rebuilds()), e.forces().threads()};
@@ -43,9 +48,19 @@ nlohmann::json checksummed(const ResultDocument& d) {
 
 }  // namespace
 
-nlohmann::json result_json(const Engine& e, const std::string& hash) {
+wetcontract::BuildRecord session_build(const Engine& e, wetcontract::BuildRecord tool) {
+  tool.pair_kernel = e.spec().numerics.pair_kernel == "full"
+                         ? std::string("full-") + lanes_name(e.forces().lanes())
+                         : e.spec().numerics.pair_kernel;
+  char host[256] = {};
+  tool.host = gethostname(host, sizeof host - 1) == 0 ? host : "unknown";
+  return tool;
+}
+
+nlohmann::json result_json(const Engine& e, const std::string& hash,
+                           const wetcontract::BuildRecord& build) {
   const State& s = e.state();
-  ResultDocument d = common(e, hash);
+  ResultDocument d = common(e, hash, build);
   for (const StepSummary& st : s.finished_steps) {
     d.steps.push_back({st.stage, step_kind_name(static_cast<StepKind>(st.kind)), st.F_e,
                        st.t_start, st.t_end, defined(st.dvy), defined(st.dvy_harmonic),
@@ -63,8 +78,8 @@ nlohmann::json result_json(const Engine& e, const std::string& hash) {
 }
 
 nlohmann::json failure_json(const Engine& e, const std::string& hash, const std::string& error,
-                            int exit_code) {
-  ResultDocument d = common(e, hash);
+                            int exit_code, const wetcontract::BuildRecord& build) {
+  ResultDocument d = common(e, hash, build);
   d.status = wetcontract::kStatusFailed;
   d.error = error;
   d.exit_code = exit_code;

@@ -11,8 +11,15 @@
 
 namespace wetsim {
 
-nlohmann::json result_json(const Engine& e, const std::string& spec_hash_hex);
+// `build` is what made this session (session_build below), recorded as the result's "build".
+nlohmann::json result_json(const Engine& e, const std::string& spec_hash_hex,
+                           const wetcontract::BuildRecord& build);
 nlohmann::json failure_json(const Engine& e, const std::string& spec_hash_hex,
-                            const std::string& error, int exit_code);
+                            const std::string& error, int exit_code,
+                            const wetcontract::BuildRecord& build);
+
+// The tool's build completed with what this engine runs: its pair kernel ("half", or "full-"
+// and the lanes the CPU gave the full-list kernel) and this host's name.
+wetcontract::BuildRecord session_build(const Engine& e, wetcontract::BuildRecord tool);
 
 }  // namespace wetsim

@@ -63,7 +63,8 @@ void save(State& s, const Paths& p, std::uint64_t hash, double& session_wall,
 
 // Advisory, so not fsynced: a torn or stale progress.json costs nothing.
 void write_progress(const Paths& p, const Engine& e, std::uint64_t first_step,
-                    std::uint64_t planned, double session_seconds) {
+                    std::uint64_t planned, double session_seconds,
+                    const wetcontract::BuildRecord& build) {
   const State& s = e.state();
   const double rate =
       session_seconds > 0 ? static_cast<double>(s.step - first_step) / session_seconds : 0.0;
@@ -81,6 +82,7 @@ void write_progress(const Paths& p, const Engine& e, std::uint64_t first_step,
   d.eta_seconds_at_most = rate > 0 ? left / rate : -1.0;
   d.updated =
       std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  d.build = build;
   const nlohmann::json j = wetcontract::write_document(d);
   const std::string tmp = p.progress + ".tmp";
   {
@@ -112,6 +114,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
   };
   const std::uint64_t first_step = e.state().step;
   const std::uint64_t planned = e.planned_steps();
+  const wetcontract::BuildRecord build = session_build(e, opt.build);
   ProgressLine line(opt.progress_lines_every, opt.quiet);
   // The state before the last fixed step's verdict, for a longer trial to go on from.
   e.set_before_last_verdict([&](State& s) {
@@ -124,7 +127,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
     line.update(e, first_step, since_start());
     const auto now = Clock::now();
     if (std::chrono::duration<double>(now - last_progress).count() >= opt.progress_every) {
-      write_progress(p, e, first_step, planned, since_start());
+      write_progress(p, e, first_step, planned, since_start(), build);
       last_progress = now;
     }
     if (opt.interrupt_after_steps > 0 && e.state().step >= opt.interrupt_after_steps) {
@@ -140,7 +143,7 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
       save(e.state(), p, hash, session_wall);
       last_save = Clock::now();
       const double save_seconds = std::chrono::duration<double>(last_save - save_start).count();
-      write_progress(p, e, first_step, planned, since_start());
+      write_progress(p, e, first_step, planned, since_start(), build);
       line.clear();
       if (stop == Engine::Stop::kDone) break;
       if (!opt.quiet) {
@@ -164,10 +167,10 @@ int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t 
       e.state().written = h5_append(p.h5, e.state().pending, e.state().written);
     } catch (const std::exception&) {
     }
-    write_file_atomically(p.result, failure_json(e, hash_hex, err.what(), kExitUnstable).dump(2));
+    write_file_atomically(p.result, failure_json(e, hash_hex, err.what(), kExitUnstable, build).dump(2));
     return kExitUnstable;
   }
-  const nlohmann::json result = result_json(e, hash_hex);
+  const nlohmann::json result = result_json(e, hash_hex, build);
   write_file_atomically(p.result, result.dump(2));
   if (!opt.quiet) {
     std::cerr << fmt::format("wetsim: finished: {}; {}\n",

@@ -8,6 +8,8 @@
 #include <cstdint>
 #include <string>
 
+#include "contract/build_record.h"
+
 namespace wetsim {
 
 struct RunOptions {
@@ -24,6 +26,10 @@ struct RunOptions {
   // Protocol I or II: the folder of prepared packings (prepared_state.h). The run starts from
   // its preparation's packing there if it verifies, else prepares and stores it.
   std::string prepared_dir;
+  // The build that runs (version, commit, build type, compiler, flags: what wetsim's main
+  // knows from version.h); the run folder adds the pair kernel that ran and the host, and
+  // writes it into progress.json and result.json.
+  wetcontract::BuildRecord build;
 };
 
 // Both return one of contract/exit_codes.h.

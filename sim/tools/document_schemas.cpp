@@ -2,6 +2,7 @@
 
 #include "contract/progress_document.h"
 #include "contract/result_document.h"
+#include "contract/run_folder_files.h"
 #include "contract/spec_answer.h"
 
 namespace wetsim {
@@ -13,8 +14,8 @@ nlohmann::json document_schemas() {
     s["title"] = title;
     return s;
   };
-  return {{"result.json", with_header(document_schema<ResultDocument>(""), "result.json")},
-          {"progress.json", with_header(document_schema<ProgressDocument>(""), "progress.json")},
+  return {{kResultFile, with_header(document_schema<ResultDocument>(""), kResultFile)},
+          {kProgressFile, with_header(document_schema<ProgressDocument>(""), kProgressFile)},
           {"spec --batch",
            with_header(document_schema<SpecAnswer>(""), "an answer of wetsim spec --batch")}};
 }

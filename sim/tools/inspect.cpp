@@ -69,8 +69,9 @@ bool show_result(const fs::path& file, const std::string& run_id) {
                                file.string(), d.spec_hash, run_id);
       return false;
     }
-    std::cout << fmt::format("{}: OK (checksum verified): {}, outcome {}\n", file.string(),
-                             d.status, describe_outcome(d));
+    std::cout << fmt::format("{}: OK (checksum verified): {}, outcome {}\n  made by: {}\n",
+                             file.string(), d.status, describe_outcome(d),
+                             describe_build(d.build));
     return true;
   } catch (const std::exception& e) {
     std::cout << file.string() << ": unreadable: " << e.what() << "\n";

@@ -94,6 +94,20 @@ wetstore::RunResult result_row(const std::string& run_id, const wetcontract::Res
   return res;
 }
 
+std::string attempt_build(const fs::path& dir, double started_at) {
+  const auto read = [](const fs::path& file) {
+    std::ifstream in(file);
+    return in ? json::parse(in, nullptr, false) : json();
+  };
+  const json r = read(dir / wetcontract::kResultFile);
+  if (r.is_object() && r.contains("build") && r["build"].is_object()) return r["build"].dump();
+  const json p = read(dir / wetcontract::kProgressFile);
+  if (p.is_object() && p.contains("build") && p["build"].is_object() &&
+      p.value("updated", 0.0) >= started_at - 1)  // the clocks of one host, to the second
+    return p["build"].dump();
+  return "";
+}
+
 // Takes a finished run folder's result.json into the store.
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run, const fs::path& dir) {
   const fs::path file = dir / wetcontract::kResultFile;

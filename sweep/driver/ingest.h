@@ -32,5 +32,9 @@ std::string folder_stamp(const std::filesystem::path& dir);
 std::string result_stamp(const wetstore::RunResult& row, const std::filesystem::path& dir);
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run,
             const std::filesystem::path& dir);
+// What made the attempt that just ended (contract/build_record.h, as JSON text): result.json's
+// record if the run ended, else progress.json's if that session wrote it (updated at or after
+// `started_at`); "" where the worker reported none (an older build, a session that died first).
+std::string attempt_build(const std::filesystem::path& dir, double started_at);
 
 }  // namespace wetsweep

@@ -364,6 +364,8 @@ class Session {
     const fs::path dir = root_ / r.run_id;
     const double t = now_unix();
     if (!e.host.empty()) store_.place_attempt(r.run_id, e.host, e.job);  // a pilot's run
+    if (const std::string build = attempt_build(dir, r.started_at); !build.empty())
+      store_.record_attempt_build(r.run_id, build);
     if (e.lost) {  // no exit status: judge by the folder
       if (fs::exists(dir / kResultFile)) {
         ingest(store_, r, dir);

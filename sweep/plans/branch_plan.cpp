@@ -6,6 +6,7 @@
 #include <set>
 
 #include "contract/result_document.h"
+#include "contract/run_folder_files.h"
 #include "study/registration.h"
 #include "study/spec_oracle.h"
 
@@ -15,7 +16,9 @@ namespace {
 using nlohmann::json;
 using wetstore::RunState;
 
-std::string snapshot_of(const std::string& parent_id) { return "../" + parent_id + "/run.h5"; }
+std::string snapshot_of(const std::string& parent_id) {
+  return "../" + parent_id + "/" + wetcontract::kRunFile;
+}
 
 class BranchPlan final : public AdaptivePlan {
  public:

@@ -11,9 +11,11 @@
 #include <fstream>
 #include <sstream>
 
+#include "contract/run_folder_files.h"
 #include "driver/progress_view.h"
 #include "driver/run_label.h"
 #include "driver/store_access.h"
+#include "report/build_provenance.h"
 #include "report/html.h"
 #include "report/html_fs_section.h"
 #include "report/reports.h"
@@ -122,7 +124,8 @@ std::string runs_section(const ResultsView& v, const fs::path& root, const fs::p
       "<h2 id=\"runs\">Runs ({})</h2>\n<table id=\"runs_table\"><tr><th class=\"text\">run</th>"
       "<th class=\"text\">id</th><th class=\"text\">state</th><th class=\"text\">outcome</th>"
       "<th>F_e</th><th>&lt;&Delta;v_y&gt;</th><th>arrest time</th><th>F_s</th><th>F_f</th>"
-      "<th>attempts</th><th>wall s</th><th class=\"text\">log</th></tr>\n",
+      "<th>attempts</th><th>wall s</th><th class=\"text\">build</th><th class=\"text\">log</th>"
+      "</tr>\n",
       v.rows.size());
   for (const RunRow& r : v.rows) {
     const json n = {{"F_e", r.F_e ? json(*r.F_e) : json()},
@@ -132,7 +135,7 @@ std::string runs_section(const ResultsView& v, const fs::path& root, const fs::p
                     {"F_f", r.F_f ? json(r.F_f->estimate) : json()},
                     {"attempts", r.run.attempts},
                     {"wall_seconds", r.run.wall_seconds}};
-    const fs::path log = root / r.run.run_id / "worker.log";
+    const fs::path log = root / r.run.run_id / wetcontract::kWorkerLog;
     s += fmt::format("<tr data-run=\"{}\"{}>", r.run.run_id,
                      r.withheld.empty() ? "" : " class=\"withheld\"");
     // The label without the id's first digits: the next column holds the whole id.
@@ -147,12 +150,18 @@ std::string runs_section(const ResultsView& v, const fs::path& root, const fs::p
     for (const char* k : {"F_e", "dvy", "arrest_time", "F_s", "F_f", "attempts"})
       s += number_cell(n, k);
     s += number_cell(n, "wall_seconds", "{:.1f}");
+    // The commit and kernel in the cell, the whole record (compiler, flags, host) on hover.
+    s += fmt::format("<td class=\"text\" title=\"{}\">{}</td>",
+                     escape(r.build ? r.build->describe() : "not recorded"),
+                     escape(build_cell(r.build)));
     s += fs::exists(log) ? fmt::format("<td class=\"text\"><a href=\"{}\">worker.log</a></td>",
                                        escape(fs::proximate(log, out_dir).string()))
                          : "<td class=\"text\">-</td>";
     s += "</tr>\n";
   }
   s += "</table>\n";
+  if (const std::string note = builds_note(v.builds()); !note.empty())
+    s += "<p id=\"builds\" class=\"note\">Note: " + escape(note) + "</p>\n";
   if (!v.withheld.empty()) {
     s += "<h3 class=\"withheld\">Withheld runs: their files do not verify</h3>\n<ul id=\"withheld\">";
     for (const auto& [id, why] : v.withheld)

@@ -6,6 +6,7 @@
 #include <map>
 
 #include "driver/run_label.h"
+#include "report/build_provenance.h"
 #include "report/fs_table.h"
 #include "report/results_view.h"
 #include "report/threshold_report.h"
@@ -76,6 +77,7 @@ void print_runs_table(const ResultsView& v, std::ostream& out) {
 
 void print_results_json(const ResultsView& v, std::ostream& out) {
   json all = {{"study", v.study}, {"points", v.points_json}, {"runs", v.runs_json}};
+  if (const std::string note = builds_note(v.builds()); !note.empty()) all["builds"] = note;
   if (!v.withheld.empty()) all["withheld"] = v.withheld;
   if (!v.chains_json.empty()) all["bisection_chains"] = v.chains_json;
   out << all.dump(2) << "\n";
@@ -203,6 +205,8 @@ void print_results_table(const ResultsView& v, std::ostream& out) {
   // One F_s table (fs_table.h); a study of fixed forces has none, and its table is the
   // outcomes'.
   print_fs_table(v.study, fs_table_rows(v.points_json), out);
+  if (const std::string note = builds_note(v.builds()); !note.empty())
+    out << "note: " << note << "\n";
   if (!v.fixed_force.empty()) print_fixed_force_table(v, out);
   print_fluidization_table(v, out);
   print_hysteresis_table(v, out);

@@ -30,6 +30,13 @@ struct ResultsView {
   std::vector<RunRow> rows;                      // one per run (run_rows.h)
   // Per point, the runs that end at a fixed force: outcomes, <Delta v_y>, arrest times.
   std::map<std::string, nlohmann::json> fixed_force;
+  // What made each finished run's last session (done and failed runs, none withheld).
+  std::vector<std::optional<wetcontract::BuildRecord>> builds() const {
+    std::vector<std::optional<wetcontract::BuildRecord>> out;
+    for (const RunRow& r : rows)
+      if (r.outcome && r.withheld.empty()) out.push_back(r.build);
+    return out;
+  }
 };
 
 // `reported` gives the points and the withheld runs (verified_points.h).

@@ -7,6 +7,7 @@
 
 #include "driver/run_label.h"
 #include "driver/store_access.h"
+#include "report/build_provenance.h"
 
 namespace wetsweep {
 namespace {
@@ -34,7 +35,9 @@ nlohmann::json attempts_json(const std::vector<wetstore::Attempt>& attempts) {
                    {"end_state", a.end_state.empty() ? nlohmann::json() : nlohmann::json(a.end_state)},
                    {"exit_code", a.exit_code},
                    {"reason", a.reason},
-                   {"step", a.step}});
+                   {"step", a.step},
+                   {"build", a.build.empty() ? nlohmann::json()
+                                             : nlohmann::json::parse(a.build, nullptr, false)}});
   }
   return all;
 }
@@ -67,6 +70,12 @@ int print_history(const std::string& db, const std::string& run, bool as_json, s
                        a.end_state.empty() ? "running" : a.end_state,
                        a.end_state.empty() ? "" : fmt::format(" (exit {})", a.exit_code), a.step,
                        a.reason.empty() ? "" : ": " + a.reason.substr(0, 300));
+    // What made it, as its worker reported it (schema 12; older builds reported nothing).
+    out << "     made by: "
+        << (a.build.empty() ? std::string("not reported (a worker of an older build, or one that "
+                                          "died before it reported)")
+                            : wetcontract::describe_build(parse_build(a.build)))
+        << "\n";
   }
   return 0;
 }

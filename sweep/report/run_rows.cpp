@@ -55,6 +55,7 @@ std::vector<RunRow> run_rows(const std::vector<wetstore::RunRecord>& runs,
         row.phi_actual = d.phi_actual;
         row.dt = d.dt;
         row.n_disks = d.n_disks;
+        row.build = d.build;
         if (!d.steps.empty() && d.steps.back().kind == "fixed") {
           const wetcontract::StepRecord& st = d.steps.back();
           row.F_e = st.F_e;
@@ -72,19 +73,22 @@ std::vector<RunRow> run_rows(const std::vector<wetstore::RunRecord>& runs,
 
 void print_runs_csv(const std::vector<RunRow>& rows, std::ostream& out) {
   out << "run_id,phi,epsilon,L,seed,point,state,outcome,F_e,dvy,arrest_time,F_s,F_s_low,"
-         "F_s_high,F_f,F_f_low,F_f_high,phi_actual,dt,n_disks,attempts,wall_seconds,withheld\n";
+         "F_s_high,F_f,F_f_low,F_f_high,phi_actual,dt,n_disks,attempts,wall_seconds,withheld,"
+         "build,pair_kernel,host\n";
   for (const RunRow& r : rows) {
     const auto bracket = [](const std::optional<wetstore::CriticalValue>& c) {
       return c ? fmt::format("{},{},{}", cell(c->estimate), cell(c->low), cell(c->high)) : ",,";
     };
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                        r.run.run_id, cell(r.run.state_point.phi), cell(r.run.state_point.epsilon),
                        cell(r.run.state_point.L), r.run.seed, quoted(r.run.point_json),
                        wetstore::to_string(r.run.state), r.outcome.value_or(""), cell(r.F_e),
                        cell(r.dvy), cell(r.arrest_time), bracket(r.F_s), bracket(r.F_f),
                        cell(r.phi_actual), cell(r.dt),
                        r.n_disks ? std::to_string(*r.n_disks) : "", r.run.attempts,
-                       cell(r.run.wall_seconds), r.withheld.empty() ? "" : quoted(r.withheld));
+                       cell(r.run.wall_seconds), r.withheld.empty() ? "" : quoted(r.withheld),
+                       r.build ? quoted(r.build->build_label()) : "",
+                       r.build ? r.build->pair_kernel : "", r.build ? quoted(r.build->host) : "");
   }
 }
 
@@ -112,6 +116,7 @@ json runs_table_json(const std::vector<RunRow>& rows, const wetstore::Store* sto
               {"n_disks", r.n_disks ? json(*r.n_disks) : json()},
               {"attempts", r.run.attempts},
               {"wall_seconds", r.run.wall_seconds}};
+    j["build"] = r.build ? wetcontract::write_document(*r.build) : json();
     if (!r.withheld.empty()) j["withheld"] = r.withheld;
     if (store) j["history"] = attempts_json(store->attempts(r.run.run_id));
     all.push_back(j);

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "contract/build_record.h"
 #include "run_store.h"
 
 namespace wetsweep {
@@ -24,6 +25,7 @@ struct RunRow {
   std::optional<wetstore::CriticalValue> F_s, F_f;
   std::optional<double> phi_actual, dt;
   std::optional<std::int64_t> n_disks;
+  std::optional<wetcontract::BuildRecord> build;  // what made its last session (result.json)
 };
 
 std::vector<RunRow> run_rows(const std::vector<wetstore::RunRecord>& runs,
