@@ -1,12 +1,16 @@
 # The driver: studies -> runs, local workers, resume, reports. It uses the store and launches
 # wetsim as separate processes; it links nothing of sim/.
 # One folder per room, lowest first (docs/architecture.md, "The parts"): study (definitions,
-# expansion, wetsim's verdict on the specs, registration), estimate (F_s from trials: the threshold
-# model, its intervals, survival curves), plans (adaptive plans), driver
-# (launch, resume, the session, workers, ingest), report (results, collapse, figures), archive
-# (moving a study: archive and restore, above report, whose verification it uses).
-# Includes name the room: "study/study.h".
-set(SWEEP_ROOMS study estimate plans driver report archive)
+# expansion, wetsim's verdict on the specs, registration), common (what the driver, the reports
+# and the archive share: the child-process runner, the store access, run labels, the whole-file
+# writer, a result's row and stamp), estimate (F_s from trials: the threshold model, its
+# intervals, survival curves), plans (adaptive plans), driver (launch, resume, the session,
+# ingest) with its backends beside it in driver/local, driver/slurm and driver/pack, report
+# (results, collapse, figures, the commands that read a store), archive (moving a study: archive
+# and restore, above report, whose verification it uses).
+# Includes name the room: "study/study.h", "driver/slurm/slurm_queue.h".
+set(SWEEP_ROOMS study common estimate plans driver driver/local driver/slurm driver/pack report
+    archive)
 set(SWEEP_SOURCES)
 foreach(room ${SWEEP_ROOMS})
   file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)

@@ -16,7 +16,7 @@
 #include <thread>
 #include <vector>
 
-#include "driver/slurm_executor.h"
+#include "driver/slurm/slurm_executor.h"
 #include "shell.h"
 #include "tiny_study.h"
 

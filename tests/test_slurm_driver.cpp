@@ -18,8 +18,8 @@
 #include <thread>
 #include <vector>
 
-#include "driver/slurm_executor.h"
-#include "driver/slurm_queue.h"
+#include "driver/slurm/slurm_executor.h"
+#include "driver/slurm/slurm_queue.h"
 #include "shell.h"
 #include "slurm_helpers.h"
 #include "temp_dir.h"

@@ -16,7 +16,7 @@
 #include <regex>
 #include <string>
 
-#include "driver/pack_pool.h"
+#include "driver/pack/pack_pool.h"
 #include "shell.h"
 #include "slurm_helpers.h"
 #include "temp_dir.h"

@@ -6,9 +6,9 @@
 
 #include <regex>
 
-#include "driver/slurm_batch.h"
-#include "driver/slurm_executor.h"
-#include "driver/slurm_queue.h"
+#include "driver/slurm/slurm_batch.h"
+#include "driver/slurm/slurm_executor.h"
+#include "driver/slurm/slurm_queue.h"
 
 namespace wetsweep {
 namespace {

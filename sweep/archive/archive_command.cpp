@@ -19,13 +19,13 @@
 #include "archive/archive_format.h"
 #include "archive/leftovers.h"
 #include "archive/tar_stream.h"
+#include "common/child_process.h"
+#include "common/store_access.h"
 #include "contract/checkpoint_header.h"
 #include "contract/h5md_version.h"
 #include "contract/result_document.h"
 #include "contract/run_folder_files.h"
-#include "driver/command.h"
 #include "driver/driver_lock.h"
-#include "driver/store_access.h"
 #include "report/verify.h"
 
 namespace wetsweep {

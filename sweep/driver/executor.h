@@ -6,11 +6,13 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "common/whole_file.h"
 #include "run_store.h"
 
 namespace wetsweep {
@@ -20,6 +22,16 @@ class ExecutorError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// A file a backend writes (a batch script, a pilot's task or its end): whole or not at all
+// (common/whole_file.h), and a failure an ExecutorError like the backend's others.
+inline void write_backend_file(const std::filesystem::path& path, const std::string& text) {
+  try {
+    write_whole_file(path, text);
+  } catch (const WholeFileError& e) {
+    throw ExecutorError(e.what());
+  }
+}
 
 // A worker to start: a fresh start, or a resume from the folder's checkpoint. The folder is
 // ready for either (session.cpp); resume_now says which applies at this moment (a batch

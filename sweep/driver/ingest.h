@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "common/result_row.h"
 #include "contract/result_document.h"
 #include "run_store.h"
 
@@ -20,16 +21,6 @@ bool has_checkpoint(const std::filesystem::path& dir);
 // The checksum is wetsim's to verify; this only reports progress.
 std::int64_t checkpoint_step(const std::filesystem::path& dir);
 std::string log_tail(const std::filesystem::path& log, std::size_t max_chars = 600);
-// The store's row for a done run's result.json (outcome, F_s, F_f, speed, the file's JSON).
-wetstore::RunResult result_row(const std::string& run_id, const wetcontract::ResultDocument& d,
-                               const nlohmann::json& file);
-// "spec.json 812 1703412345123456789;run.h5 ...;result.json ...": each file of a finished run
-// folder with its size and modification time (ns), "name -" for one that is missing.
-std::string folder_stamp(const std::filesystem::path& dir);
-// What the store keeps as a result's stamp: its folder's stamp and the FNV-1a of the row itself
-// (outcome, F_s, F_f and the stored result.json), so that a report can trust a result whose
-// folder and row are both as they were at ingest without parsing anything.
-std::string result_stamp(const wetstore::RunResult& row, const std::filesystem::path& dir);
 void ingest(wetstore::Store& store, const wetstore::RunRecord& run,
             const std::filesystem::path& dir);
 // What made the attempt that just ended (contract/build_record.h, as JSON text): result.json's

@@ -4,7 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "driver/command.h"
+#include "common/child_process.h"
 
 namespace wetsweep {
 

@@ -6,10 +6,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "common/run_label.h"
 #include "contract/progress_document.h"
 #include "contract/run_folder_files.h"
 #include "driver/ingest.h"
-#include "driver/run_label.h"
 
 namespace wetsweep {
 

@@ -14,6 +14,7 @@
 #include <map>
 #include <thread>
 
+#include "common/run_label.h"
 #include "contract/exit_codes.h"
 #include "contract/run_folder_files.h"
 #include "driver/backoff.h"
@@ -23,7 +24,6 @@
 #include "driver/notifier.h"
 #include "driver/orphans.h"
 #include "driver/progress_view.h"
-#include "driver/run_label.h"
 #include "driver/work_left.h"
 #include "study/spec_oracle.h"
 

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <vector>
 
-#include "driver/command.h"
+#include "common/child_process.h"
 #include "driver/progress_view.h"
 
 namespace wetsweep {

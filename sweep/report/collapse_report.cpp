@@ -8,7 +8,7 @@
 #include <random>
 #include <set>
 
-#include "driver/store_access.h"
+#include "common/store_access.h"
 #include "estimate/seed_bootstrap.h"
 #include "estimate/threshold_fit.h"
 #include "estimate/threshold_likelihood.h"

@@ -11,10 +11,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "common/run_label.h"
+#include "common/store_access.h"
 #include "contract/run_folder_files.h"
 #include "driver/progress_view.h"
-#include "driver/run_label.h"
-#include "driver/store_access.h"
 #include "report/build_provenance.h"
 #include "report/html.h"
 #include "report/html_fs_section.h"

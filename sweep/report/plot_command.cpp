@@ -7,7 +7,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
-#include "driver/store_access.h"
+#include "common/store_access.h"
 #include "report/collapse.h"
 #include "report/fluidization.h"
 #include "report/reports.h"

@@ -6,18 +6,18 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "common/run_label.h"
+#include "common/store_access.h"
 #include "driver/backoff.h"
 #include "driver/executor.h"
 #include "driver/ingest.h"
-#include "driver/pack_pool.h"
+#include "driver/pack/pack_pool.h"
 #include "driver/progress_view.h"
-#include "driver/run_label.h"
-#include "driver/slurm_queue.h"
-#include "driver/store_access.h"
+#include "driver/slurm/slurm_queue.h"
 #include "estimate/threshold_fit.h"
 #include "report/eq15.h"
-#include "report/study_eta.h"
 #include "report/results_view.h"
+#include "report/study_eta.h"
 #include "report/threshold_report.h"
 #include "run_store.h"
 

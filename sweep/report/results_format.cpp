@@ -5,7 +5,7 @@
 #include <cmath>
 #include <map>
 
-#include "driver/run_label.h"
+#include "common/run_label.h"
 #include "report/build_provenance.h"
 #include "report/fs_table.h"
 #include "report/results_view.h"

@@ -5,8 +5,8 @@
 #include <filesystem>
 #include <iostream>
 
-#include "driver/command.h"
-#include "driver/store_access.h"
+#include "common/child_process.h"
+#include "common/store_access.h"
 
 namespace wetsweep {
 

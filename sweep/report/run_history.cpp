@@ -5,8 +5,8 @@
 #include <ctime>
 #include <filesystem>
 
-#include "driver/run_label.h"
-#include "driver/store_access.h"
+#include "common/run_label.h"
+#include "common/store_access.h"
 #include "report/build_provenance.h"
 
 namespace wetsweep {

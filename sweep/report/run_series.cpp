@@ -6,8 +6,8 @@
 #include <iostream>
 #include <vector>
 
-#include "driver/command.h"
-#include "driver/store_access.h"
+#include "common/child_process.h"
+#include "common/store_access.h"
 
 namespace wetsweep {
 int print_run_series(const std::string& db, const std::string& run, bool steps,

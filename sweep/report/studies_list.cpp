@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
-#include "driver/store_access.h"
+#include "common/store_access.h"
 
 namespace wetsweep {
 

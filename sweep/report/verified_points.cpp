@@ -5,7 +5,7 @@
 #include <map>
 #include <set>
 
-#include "driver/ingest.h"
+#include "common/result_row.h"
 #include "report/verify.h"
 
 namespace wetsweep {

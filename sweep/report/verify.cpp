@@ -8,10 +8,10 @@
 #include <set>
 #include <sstream>
 
+#include "common/child_process.h"
+#include "common/result_row.h"
+#include "common/store_access.h"
 #include "contract/run_folder_files.h"
-#include "driver/command.h"
-#include "driver/ingest.h"
-#include "driver/store_access.h"
 
 namespace wetsweep {
 namespace {

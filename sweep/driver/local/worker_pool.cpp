@@ -1,4 +1,4 @@
-#include "driver/worker_pool.h"
+#include "driver/local/worker_pool.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>

@@ -1,4 +1,4 @@
-#include "driver/run_label.h"
+#include "common/run_label.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "driver/store_access.h"
+#include "common/store_access.h"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "driver/pack_pool.h"
+#include "driver/pack/pack_pool.h"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "driver/whole_file.h"
+#include "driver/executor.h"
 
 namespace wetsweep {
 namespace {
@@ -84,7 +84,7 @@ void PackPool::offer(const PoolTask& task, long long seq) {
   std::error_code ec;
   fs::remove(folder_ / kClosed, ec);  // work again: the pilots wait for it
   withdraw(task.worker.run_id);  // one offer per run: an older one (a retry) goes
-  write_whole_file(folder_ / kReady / fmt::format("{:020d}-{}.json", seq, task.worker.run_id),
+  write_backend_file(folder_ / kReady / fmt::format("{:020d}-{}.json", seq, task.worker.run_id),
               task_json(task).dump());
 }
 
@@ -166,7 +166,7 @@ std::vector<PilotRecord> PackPool::pilots() const {
   return out;
 }
 
-void PackPool::close() { write_whole_file(folder_ / kClosed, ""); }
+void PackPool::close() { write_backend_file(folder_ / kClosed, ""); }
 
 bool PackPool::closed() const { return fs::exists(folder_ / kClosed); }
 
@@ -192,7 +192,7 @@ void PackPool::unclaim(const PoolTask& task, const std::string& pilot) {
 }
 
 void PackPool::record_end(const PoolEnd& e, const std::string& claimed_file) {
-  write_whole_file(folder_ / kEnded / (e.run_id + ".json"),
+  write_backend_file(folder_ / kEnded / (e.run_id + ".json"),
               json{{"run_id", e.run_id},
                    {"pilot", e.pilot},
                    {"job", e.job},
@@ -218,7 +218,7 @@ void PackPool::record_pilot(const PilotRecord& p) {
             {"runs_started", p.runs_started},
             {"runs_ended", p.runs_ended},
             {"why_ended", p.why_ended}};
-  write_whole_file(folder_ / kPilots / (p.pilot + ".json"), j.dump(2));
+  write_backend_file(folder_ / kPilots / (p.pilot + ".json"), j.dump(2));
 }
 
 PilotChoice choose_for_time_left(double expected_seconds, double seconds_to_warning,

@@ -1,4 +1,4 @@
-#include "driver/pilot.h"
+#include "driver/pack/pilot.h"
 
 #include <fmt/format.h>
 #include <signal.h>
@@ -13,10 +13,10 @@
 #include <thread>
 
 #include "contract/run_folder_files.h"
+#include "driver/driver_lock.h"
 #include "driver/executor.h"
 #include "driver/ingest.h"
-#include "driver/driver_lock.h"
-#include "driver/pack_pool.h"
+#include "driver/pack/pack_pool.h"
 
 namespace wetsweep {
 namespace {

@@ -1,12 +1,12 @@
-#include "driver/forget.h"
+#include "report/forget.h"
 
 #include <fmt/format.h>
 
 #include <filesystem>
 #include <system_error>
 
+#include "common/store_access.h"
 #include "driver/driver_lock.h"
-#include "driver/store_access.h"
 
 namespace wetsweep {
 namespace {

@@ -1,6 +1,7 @@
-// Running a cluster's command-line tool (sbatch, squeue, scontrol, sacct) and reading what it
-// printed. The tools talk to a controller over the network: a dead or hung one must give an
-// error the driver can report, not a driver that waits for ever, so every call has a time limit.
+// Running a child process (no shell) and reading what it printed, within a time limit: a
+// cluster's tools (sbatch, squeue, scontrol, sacct), which talk to a controller over the network
+// (a dead or hung one must give an error the driver can report, not a driver that waits for
+// ever), and wetsim's own verbs (bench, inspect, strip, export) that the reports call.
 #pragma once
 
 #include <string>

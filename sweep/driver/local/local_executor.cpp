@@ -7,7 +7,7 @@
 #include "contract/run_folder_files.h"
 #include "driver/driver_lock.h"
 #include "driver/executor.h"
-#include "driver/worker_pool.h"
+#include "driver/local/worker_pool.h"
 
 namespace wetsweep {
 namespace {

@@ -1,4 +1,4 @@
-#include "driver/slurm_batch.h"
+#include "driver/slurm/slurm_batch.h"
 
 #include <fmt/format.h>
 

@@ -1,11 +1,10 @@
-#include "driver/whole_file.h"
+#include "common/whole_file.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
 
 #include <fstream>
 
-#include "driver/executor.h"
 
 namespace wetsweep {
 
@@ -21,7 +20,7 @@ void write_whole_file(const fs::path& path, const std::string& text) {
     if (!f) {
       std::error_code ec;
       fs::remove(tmp, ec);
-      throw ExecutorError(fmt::format("{}: cannot write (disk full?)", path.string()));
+      throw WholeFileError(fmt::format("{}: cannot write (disk full?)", path.string()));
     }
   }
   fs::rename(tmp, path);

@@ -1,4 +1,4 @@
-#include "driver/slurm_executor.h"
+#include "driver/slurm/slurm_executor.h"
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
@@ -12,9 +12,9 @@
 
 #include "contract/fnv_hash.h"
 #include "contract/run_folder_files.h"
-#include "driver/slurm_batch.h"
-#include "driver/slurm_queue.h"
-#include "driver/whole_file.h"
+#include "driver/executor.h"
+#include "driver/slurm/slurm_batch.h"
+#include "driver/slurm/slurm_queue.h"
 
 namespace wetsweep {
 namespace {
@@ -165,17 +165,17 @@ class SlurmExecutor final : public Executor {
     for (std::size_t i = 0; i < runs.size(); ++i) {
       const WorkerStart& w = *runs[i];
       check_plain_path(w.dir);
-      write_whole_file(fs::path(w.dir) / wetcontract::kSlurmScriptFile,
+      write_backend_file(fs::path(w.dir) / wetcontract::kSlurmScriptFile,
                  slurm_batch_script(
                      options_, {"wetsim-" + w.run_id, w.dir, cpus, w.fresh_argv, w.resume_argv}));
       fs::create_directory_symlink(w.dir, folder / "tasks" / std::to_string(i));
       list += w.run_id + "\n";
     }
     // The list before sbatch: a driver killed right after sbatch finds the tasks through it.
-    write_whole_file(folder / kRunsList, list);
+    write_backend_file(folder / kRunsList, list);
     const SlurmArray array{"wetsweep-" + tag_ + "-" + name, folder.string(),
                            static_cast<int>(runs.size()), cpus};
-    write_whole_file(folder / kArrayScript, slurm_array_script(options_, array));
+    write_backend_file(folder / kArrayScript, slurm_array_script(options_, array));
     std::string id;
     try {
       id = cluster_.submit({}, (folder / kArrayScript).string());

@@ -13,11 +13,11 @@
 #include <optional>
 #include <set>
 
-#include "driver/pack_pool.h"
-#include "driver/slurm_batch.h"
-#include "driver/slurm_executor.h"
-#include "driver/slurm_queue.h"
-#include "driver/whole_file.h"
+#include "driver/executor.h"
+#include "driver/pack/pack_pool.h"
+#include "driver/slurm/slurm_batch.h"
+#include "driver/slurm/slurm_executor.h"
+#include "driver/slurm/slurm_queue.h"
 
 namespace wetsweep {
 
@@ -192,7 +192,7 @@ class PackExecutor final : public Executor {
     a.walltime_seconds = slurm_time_seconds(options_.time_limit);
     const fs::path script = pool_.folder() / "allocations" / (name + ".sbatch");
     fs::create_directories(script.parent_path());
-    write_whole_file(script, slurm_pilot_script(options_, a));
+    write_backend_file(script, slurm_pilot_script(options_, a));
     cluster_.submit({}, script.string());
   }
 

@@ -1,4 +1,4 @@
-#include "driver/command.h"
+#include "common/child_process.h"
 
 #include <fcntl.h>
 #include <fmt/format.h>

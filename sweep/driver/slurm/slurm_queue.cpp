@@ -1,4 +1,4 @@
-#include "driver/slurm_queue.h"
+#include "driver/slurm/slurm_queue.h"
 
 #include <fmt/format.h>
 #include <pwd.h>
@@ -11,7 +11,7 @@
 #include <regex>
 #include <sstream>
 
-#include "driver/command.h"
+#include "common/child_process.h"
 #include "driver/executor.h"
 
 namespace wetsweep {
