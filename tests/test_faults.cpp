@@ -386,7 +386,10 @@ TEST(Corruption, DamagedStoreIsNamedAndDetected) {
   fs::copy_file(dir + "/copy.sqlite", db, fs::copy_options::overwrite_existing);
   {
     const std::string bytes = slurp(db);
-    const auto at = bytes.find("{\"checksum\":");
+    // The document's first member, sorted by name as the store keeps it: "build" since
+    // results record their build, "checksum" before.
+    auto at = bytes.find("{\"build\":{");
+    if (at == std::string::npos) at = bytes.find("{\"checksum\":");
     ASSERT_NE(at, std::string::npos);
     std::fstream f(db, std::ios::in | std::ios::out | std::ios::binary);
     f.seekp(long(at));
