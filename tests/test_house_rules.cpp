@@ -1,8 +1,10 @@
 // The house's rules, checked on its own sources: the run folder's file names are the contract's
 // (contract/run_folder_files.h) and no C++ source of the engine, the store or the driver spells
-// one itself. Tests and scripts are left out: they read the files as a user does, by name.
+// one itself (tests and scripts are left out: they read the files as a user does, by name);
+// and every source file is named in docs/layout.md, the one map of the files.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -110,6 +112,27 @@ TEST(HouseRules, RunFolderNamesAreSpeltOnlyInTheContract) {
   for (const std::string& f : found) list += "\n  " + f;
   EXPECT_TRUE(found.empty()) << "run-folder names spelt outside contract/run_folder_files.h:"
                              << list;
+}
+
+// docs/layout.md names every source file of the engine, the store, the driver, the contract and
+// the command lines: by its stem (`pair_forces.*`), its name (`box.h`) or its path.
+TEST(HouseRules, EverySourceFileIsNamedInTheLayout) {
+  const std::string layout = read(kRoot / "docs/layout.md");
+  ASSERT_GT(layout.size(), 1000u);
+  std::vector<std::string> unnamed;
+  for (const fs::path& p : sources({"sim", "sweep", "store", "contract", "cli"})) {
+    const std::string rel = fs::relative(p, kRoot).string();
+    const std::string stem = p.stem().string(), name = p.filename().string();
+    const std::string rel_stem = fs::relative(p.parent_path() / stem, kRoot).string();
+    bool named = false;
+    for (const std::string& form : {stem + ".*", name, rel, rel_stem + ".*"})
+      named = named || layout.find("`" + form + "`") != std::string::npos;
+    if (!named) unnamed.push_back(rel);
+  }
+  std::sort(unnamed.begin(), unnamed.end());
+  std::string list;
+  for (const std::string& f : unnamed) list += "\n  " + f;
+  EXPECT_TRUE(unnamed.empty()) << "source files docs/layout.md does not name:" << list;
 }
 
 // The checker itself: it finds a spelt name in code and passes it in a comment.
