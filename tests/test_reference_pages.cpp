@@ -5,6 +5,7 @@
 // schema and validate against it, and a broken spec must be refused by field.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -235,6 +236,41 @@ TEST(ReferencePages, EveryStudyNamesAndValidatesAgainstTheSchema) {
       sh(std::string(WETSWEEP_EXE) + " --db " + dir + "/s.sqlite --wetsim " + WETSIM_EXE +
          " launch " + (kSource / "studies/demo.json").string() + " --dry-run 1e7");
   EXPECT_EQ(demo.rc, 0) << demo.output;
+}
+
+// The guide's complete spec (docs/running_one_simulation.md, "The run specification") names
+// every key the schema has in every section of fixed keys (the forcing's forms are listed
+// after it), and is the defaults: as a spec it has the run id of an empty one.
+TEST(ReferencePages, TheGuidesCompleteSpecIsEveryKeyAtItsDefault) {
+  const std::string guide = read_file((kSource / "docs/running_one_simulation.md").string());
+  const auto at = guide.find("### The run specification");
+  ASSERT_NE(at, std::string::npos);
+  const auto open = guide.find("```json\n", at), close = guide.find("```\n", open + 8);
+  ASSERT_NE(open, std::string::npos);
+  const json block = json::parse(guide.substr(open + 8, close - open - 8), nullptr, false);
+  ASSERT_TRUE(block.is_object()) << "the guide's spec block is not JSON";
+  const json schema = spec_schema();
+  for (const auto& [section, sub] : schema["properties"].items()) {
+    if (!sub.is_object() || !sub.contains("properties") || sub["properties"].empty()) continue;
+    ASSERT_TRUE(block.contains(section)) << section;
+    std::vector<std::string> want, have;
+    for (const auto& [k, v] : sub["properties"].items()) want.push_back(k);
+    for (const auto& [k, v] : block[section].items()) have.push_back(k);
+    std::sort(want.begin(), want.end());
+    std::sort(have.begin(), have.end());
+    EXPECT_EQ(have, want) << "the guide's \"" << section << "\" against the schema";
+  }
+  const std::string dir = wetsim::testing::fresh_test_dir("reference", "guide_spec");
+  std::ofstream(dir + "/guide.json") << block.dump();
+  std::ofstream(dir + "/empty.json") << "{}";
+  const auto hash = [&](const std::string& file) {
+    const auto o = sh(std::string(WETSIM_EXE) + " spec " + dir + "/" + file);
+    EXPECT_EQ(o.rc, 0) << o.output;
+    std::smatch m;
+    return std::regex_search(o.output, m, std::regex("\nhash ([0-9a-f]{16})")) ? m.str(1) : "";
+  };
+  EXPECT_EQ(hash("guide.json"), hash("empty.json"));
+  EXPECT_FALSE(hash("empty.json").empty());
 }
 
 }  // namespace
