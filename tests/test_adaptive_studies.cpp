@@ -259,6 +259,37 @@ TEST(BisectionStudy, ShortTrialsAreWarnedWithTheRule) {
       << o.output;
 }
 
+// The bracket's settings are checked once, by one reader with one set of messages: a bad value
+// given as an axis is told as the same bad value in the study's "bisection" section is, and a
+// relation between keys broken by an axis as the section's would be, at its state point.
+TEST(BisectionStudy, AnAxisValueMeetsTheSectionsOwnChecksAndMessages) {
+  const auto message = [](const json& def) {
+    try {
+      wetsweep::expand(wetsweep::study_from_json(def, "one.json"));
+    } catch (const wetsweep::StudyError& e) {
+      const std::string m = e.what();
+      return m.substr(m.find(": ", m.find(": ") + 2) + 2);  // after "study F: WHERE: "
+    }
+    return std::string("accepted");
+  };
+  for (const auto& [key, bad] : std::vector<std::pair<std::string, json>>{
+           {"low", -1}, {"duration", "long"}, {"max_extensions", 11}, {"max_rounds", 1}}) {
+    json in_section = bisection_study();
+    in_section["bisection"][key] = bad;
+    json as_axis = bisection_study();
+    as_axis["axes"]["bisection." + key] = {bad};
+    EXPECT_NE(message(in_section), "accepted") << key;
+    EXPECT_EQ(message(as_axis), message(in_section)) << key;
+  }
+  json def = bisection_study();
+  def["axes"]["bisection.confirm_extensions"] = {3};  // max_extensions stays 2
+  EXPECT_EQ(message(def).rfind("must not exceed max_extensions = 2 (got 3) at ", 0), 0u)
+      << message(def);
+  def = bisection_study();
+  def["bisection"]["confirm_extensions"] = 3;
+  EXPECT_EQ(message(def), "must not exceed max_extensions = 2 (got 3)");
+}
+
 // A bracket per state point: "bisection.*" axes (here zipped with phi) set the chain's
 // settings and stay out of the spec and the state point; elsewhere they are refused.
 TEST(BisectionStudy, BracketPerStatePointFromZippedAxes) {
@@ -293,7 +324,9 @@ TEST(BisectionStudy, BracketPerStatePointFromZippedAxes) {
     wetsweep::expand(wetsweep::study_from_json(def, "zip.json"));
     ADD_FAILURE() << "unknown bisection setting accepted";
   } catch (const wetsweep::StudyError& e) {
-    EXPECT_NE(std::string(e.what()).find("zip[0].bisection.width: unknown bisection setting"),
+    // Read by the section's own reader: its message, with the keys an axis may set.
+    EXPECT_NE(std::string(e.what()).find("zip[0].bisection.width[0]: unknown key (allowed: "
+                                         "arrested_time, confirm_extensions, duration, high, low,"),
               std::string::npos)
         << e.what();
   }

@@ -153,18 +153,13 @@ class BisectionPlan final : public AdaptivePlan {
     std::vector<json> specs, points;
     std::vector<BisectionTrial> planned;
     for (double x : next) {
-      json spec = t.canonical();
-      spec["forcing"]["schedule"][0]["F_e"] = x;
-      specs.push_back(std::move(spec));
+      specs.push_back(trial_spec(t, x));
       points.push_back(t.point);
       planned.push_back({"", x, c.rounds, 0});
     }
     std::vector<std::string> sources;
     for (const BisectionTrial* tr : extend) {
-      json spec = t.canonical();
-      spec["forcing"]["schedule"][0]["F_e"] = tr->F_e;
-      spec["forcing"]["schedule"][0]["duration"] = b.duration * std::ldexp(1.0, tr->extension + 1);
-      specs.push_back(std::move(spec));
+      specs.push_back(trial_spec(t, tr->F_e, b.duration * std::ldexp(1.0, tr->extension + 1)));
       points.push_back(t.point);
       planned.push_back({"", tr->F_e, c.rounds, tr->extension + 1});
       sources.push_back(tr->run_id);

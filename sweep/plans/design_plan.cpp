@@ -113,9 +113,7 @@ class DesignPlan final : public AdaptivePlan {
     std::vector<json> specs, points;
     for (const PlannedTrial& p : step.next) {  // inside the pool: max_seeds is its size
       const PlannedRun& t = seeds.at(p.seed);
-      json spec = t.canonical();
-      spec["forcing"]["schedule"][0]["F_e"] = p.F;
-      specs.push_back(std::move(spec));
+      specs.push_back(trial_spec(t, p.F));
       points.push_back(t.point);
     }
     const std::vector<PlannedRun> runs =

@@ -116,6 +116,20 @@ json trial_forcing(const BisectionSettings& b, const json& base_forcing, double 
   return f;
 }
 
+json trial_spec(const PlannedRun& trial_template, double F_e, std::optional<double> duration) {
+  json spec = trial_template.canonical();
+  json* stages = spec.contains("forcing") ? &spec["forcing"]["schedule"] : nullptr;
+  if (!stages || !stages->is_array() || stages->size() != 1 ||
+      (*stages)[0].value("schedule", "") != "fixed") {
+    throw StudyError(fmt::format("run {}: a trial template must force one fixed stage",
+                                 trial_template.run_id));
+  }
+  json& stage = (*stages)[0];
+  stage["F_e"] = F_e;
+  if (duration) stage["duration"] = *duration;
+  return spec;
+}
+
 std::vector<PlannedRun> plan_specs(const std::vector<json>& specs, const std::vector<json>& points,
                                    const std::string& wetsim, const std::string& context) {
   if (specs.empty()) return {};

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -43,9 +44,18 @@ std::vector<PlannedRun> plan_specs(const std::vector<nlohmann::json>& specs,
                                    const std::vector<nlohmann::json>& points,
                                    const std::string& wetsim, const std::string& context);
 
+// Where a trial's force and length sit in a spec is known here and nowhere else: the user form
+// a study's template is written in (trial_forcing) and wetsim's canonical form a planned trial
+// is made from (trial_spec). The plans ask for a trial by force and length only.
+//
 // The forcing of one bisection trial at F_e, keeping the base's arrest thresholds.
 nlohmann::json trial_forcing(const BisectionSettings& b, const nlohmann::json& base_forcing,
                              double F_e);
+// A trial of `trial_template` (a bisection or design template: its canonical spec has one fixed
+// stage) at force F_e and, if given, another length (tau). Throws StudyError if the template
+// is not one fixed stage.
+nlohmann::json trial_spec(const PlannedRun& trial_template, double F_e,
+                          std::optional<double> duration = std::nullopt);
 
 // wetsim beside this executable (build/sweep/../sim/wetsim), or on PATH.
 std::string find_wetsim(const std::string& override_path);

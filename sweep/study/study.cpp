@@ -120,20 +120,7 @@ void read_adaptive(const StudyReader& r, const json& j, Study& s) {
     FieldReader fields(b, "bisection", fail);
     visit_bisection(fields, x, design);
     fields.finish();
-    if (!(x.high > x.low)) {
-      r.fail("bisection.high", fmt::format("must exceed low = {} (got {})", x.low, x.high));
-    }
-    // Without a duration, each L gets default_trial_duration(L), at least 1000 tau.
-    const double shortest = x.duration > 0 ? x.duration : default_trial_duration(0);
-    if (x.arrested_time >= shortest) {
-      r.fail("bisection.arrested_time",
-             fmt::format("must be below duration = {} (got {})", shortest, x.arrested_time));
-    }
-    if (x.confirm_extensions > x.max_extensions) {
-      r.fail("bisection.confirm_extensions",
-             fmt::format("must not exceed max_extensions = {} (got {})", x.max_extensions,
-                         x.confirm_extensions));
-    }
+    if (const auto p = bisection_relation_problem(x)) r.fail("bisection." + p->first, p->second);
     // The planner writes each trial's forcing; only the arrest thresholds may come from base.
     // Spec version 1's arrest_rupture_rate passes here so that wetsim, the one judge of a
     // spec, refuses it with the key that replaced it.

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "study/study.h"
+#include "study/study_fields.h"
 
 namespace wetsweep {
 namespace {
@@ -64,9 +65,11 @@ void set_path(json& j, const std::string& dotted, const json& value) {
 
 namespace {
 
-// An axis over a bisection setting: "bisection.low", "high", "tolerance", "duration" or
-// "arrested_time", a number > 0, or "max_extensions", "confirm_extensions", an integer
-// 0 .. 10, in an "F_s_bisection" study only.
+// An axis over a bisection setting ("bisection.low", "bisection.max_extensions", ...), in an
+// "F_s_bisection" study only: the value is read by the section's own reader against the
+// settings as they stand (study_fields.h, visit_bisection), so that it meets the same checks
+// and messages as the study's "bisection" keys; the relations between keys are checked once
+// the run's axes are all applied (expand, below).
 void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const json& v,
                    std::size_t index) {
   const std::string where = fmt::format("{}[{}]", a.where, index);
@@ -77,40 +80,16 @@ void set_bisection(const Study& s, BisectionSettings& b, const Axis& a, const js
                     "\"F_s_bisection\"",
                     s.file, a.where));
   }
-  if (key == "max_extensions" || key == "confirm_extensions") {  // integers 0 .. 10
-    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 10) {
-      throw StudyError(fmt::format("study {}: {}: must be an integer 0 .. 10 (got {})", s.file,
-                                   where, show_value(v)));
-    }
-    (key == "max_extensions" ? b.max_extensions : b.confirm_extensions) = v.get<int>();
-    if (b.confirm_extensions > b.max_extensions) {
-      throw StudyError(
-          fmt::format("study {}: {}: confirm_extensions ({}) must not exceed max_extensions ({})",
-                      s.file, where, b.confirm_extensions, b.max_extensions));
-    }
-    return;
-  }
-  if (!v.is_number() || !(v.get<double>() > 0)) {
-    throw StudyError(
-        fmt::format("study {}: {}: must be a number > 0 (got {})", s.file, where, show_value(v)));
-  }
-  const double x = v.get<double>();
-  if (key == "low") {
-    b.low = x;
-  } else if (key == "high") {
-    b.high = x;
-  } else if (key == "tolerance") {
-    b.tolerance = x;
-  } else if (key == "duration") {
-    b.duration = x;
-  } else if (key == "arrested_time") {
-    b.arrested_time = x;
-  } else {
-    throw StudyError(
-        fmt::format("study {}: {}: unknown bisection setting (allowed: low, high, "
-                    "tolerance, duration, arrested_time, max_extensions, confirm_extensions)",
-                    s.file, a.where));
-  }
+  FieldWriter now;
+  visit_bisection(now, b, false);
+  json section = now.take();
+  section[key] = v;
+  const FieldReader::Fail fail = [&](const std::string&, const std::string& why) {
+    throw StudyError(fmt::format("study {}: {}: {}", s.file, where, why));
+  };
+  FieldReader fields(section, "bisection", fail);
+  visit_bisection(fields, b, false);
+  fields.finish();
 }
 
 }  // namespace
@@ -153,10 +132,11 @@ std::vector<ExpandedRun> expand(const Study& s) {
       }
       run.bisection->duration = default_trial_duration(L->get<double>());
     }
-    if (run.bisection && !(run.bisection->high > run.bisection->low)) {
-      throw StudyError(fmt::format("study {}: bisection: high = {} must exceed low = {} at {}",
-                                   s.file, run.bisection->high, run.bisection->low,
-                                   show_value(run.point)));
+    if (run.bisection) {
+      if (const auto p = bisection_relation_problem(*run.bisection)) {
+        throw StudyError(fmt::format("study {}: bisection.{}: {} at {}", s.file, p->first,
+                                     p->second, show_value(run.point)));
+      }
     }
     out.push_back(std::move(run));
     // Odometer over the factors, the last one fastest.

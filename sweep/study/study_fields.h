@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "contract/nearest_word.h"
@@ -154,6 +155,30 @@ class FieldSchema {
   nlohmann::json required_ = nlohmann::json::array();
 };
 
+// The settings a section holds now, as the JSON the reader would take back (a value the reader
+// would refuse can only be a "not given" mark, such as a duration of 0 or trials_per_round 0,
+// and is left out): what an axis over one key is read against, so that an axis value is
+// checked by the same reader and messages as the section's own keys.
+class FieldWriter {
+ public:
+  void positive(const char* key, double& x, bool, const FieldDoc& = {}) {
+    if (x > 0) j_[key] = x;
+  }
+  void non_negative(const char* key, double& x, const FieldDoc& = {}) {
+    if (x >= 0) j_[key] = x;
+  }
+  template <class Int>
+  void integer(const char* key, Int& x, long long lo, std::optional<long long> hi,
+               const FieldDoc& = {}) {
+    if (x >= lo && (!hi || x <= *hi)) j_[key] = x;
+  }
+  void object(const char* key, nlohmann::json& x, const FieldDoc& = {}) { j_[key] = x; }
+  nlohmann::json take() { return std::move(j_); }
+
+ private:
+  nlohmann::json j_ = nlohmann::json::object();
+};
+
 // ---- The sections, described once ----
 
 // "bisection": the trials of F_s_bisection, and of F_s_design (which chooses its own forces,
@@ -183,6 +208,22 @@ void visit_bisection(V& v, BisectionSettings& x, bool design) {
               {"Extensions of the bracket's fluid end before a chain closes (at most "
                "max_extensions)."});
   }
+}
+
+// What relates several bracket settings, which no schema says: the key at fault and why, or
+// nothing. Checked where the section is read and again on each run once its axes are applied.
+inline std::optional<std::pair<std::string, std::string>> bisection_relation_problem(
+    const BisectionSettings& x) {
+  if (!(x.high > x.low)) return {{"high", fmt::format("must exceed low = {} (got {})", x.low, x.high)}};
+  // Without a duration, each L gets default_trial_duration(L), at least 1000 tau.
+  const double shortest = x.duration > 0 ? x.duration : default_trial_duration(0);
+  if (x.arrested_time >= shortest)
+    return {{"arrested_time",
+             fmt::format("must be below duration = {} (got {})", shortest, x.arrested_time)}};
+  if (x.confirm_extensions > x.max_extensions)
+    return {{"confirm_extensions", fmt::format("must not exceed max_extensions = {} (got {})",
+                                               x.max_extensions, x.confirm_extensions)}};
+  return std::nullopt;
 }
 
 template <class V>
