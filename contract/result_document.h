@@ -17,6 +17,7 @@
 
 #include "contract/build_record.h"
 #include "contract/document_fields.h"
+#include "contract/shared_fields.h"
 
 namespace wetcontract {
 
@@ -120,16 +121,16 @@ struct ResultDocument {
   template <class V, class Self>
   static void fields(V& v, Self& s) {
     v("format", s.format, "The format of this file (2; files without it are format 1).");
-    v("spec_hash", s.spec_hash, "The run id: the hash of the canonical spec, 16 hex digits.");
+    v("spec_hash", s.spec_hash, shared_fields::kRunId);
     v("status", s.status, "done (the run ended) or failed (error and exit_code say why).");
     v("outcome", s.outcome,
       "A finished run's verdict, that of its last forcing step: fluid, arrested or "
       "undetermined (Delta v_y not defined; never counted as fluid). null when failed.");
     v("error", s.error, "Why the run failed; null when done.");
     v("exit_code", s.exit_code, "wetsim's exit status for the failure; null when done.");
-    v("n_disks", s.n_disks, "Number of disks.");
+    v("n_disks", s.n_disks, shared_fields::kDisks);
     v("phi_actual", s.phi_actual, "Packing fraction of the disks as placed.");
-    v("dt", s.dt, "Time step (tau).");
+    v("dt", s.dt, shared_fields::kTimeStep);
     v("integrator", s.integrator, "The integrator that ran.");
     v("steps_taken", s.steps_taken, "Integration steps taken (where it failed, for a failure).");
     v("performance", s.performance, RunPerformance::kDescription);

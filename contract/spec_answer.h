@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "contract/document_fields.h"
+#include "contract/shared_fields.h"
 
 namespace wetcontract {
 
@@ -48,10 +49,10 @@ struct SpecAnswer {
   std::vector<StageAnswer> stages;  // in order
   template <class V, class Self>
   static void fields(V& v, Self& s) {
-    v("hash", s.hash, "The run id: the hash of the canonical spec, 16 hex digits.");
+    v("hash", s.hash, shared_fields::kRunId);
     v("spec", s.spec, "The canonical spec: every default filled in, keys sorted.");
-    v("n_disks", s.n_disks, "Number of disks.");
-    v("dt", s.dt, "Time step (tau).");
+    v("n_disks", s.n_disks, shared_fields::kDisks);
+    v("dt", s.dt, shared_fields::kTimeStep);
     v("planned_steps", s.planned_steps, "Integration steps the run takes at most.");
     v("threads", s.threads, "Cores the run occupies (numerics.threads).");
     v("phi", s.phi, "Packing fraction of the state point (model.phi).");

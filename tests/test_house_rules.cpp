@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -133,6 +134,27 @@ TEST(HouseRules, EverySourceFileIsNamedInTheLayout) {
   std::string list;
   for (const std::string& f : unnamed) list += "\n  " + f;
   EXPECT_TRUE(unnamed.empty()) << "source files docs/layout.md does not name:" << list;
+}
+
+// No member description is written twice in the run-folder documents (contract/*.h): one that
+// two documents share is a constant of contract/shared_fields.h.
+TEST(HouseRules, NoDocumentMemberIsDescribedTwice) {
+  std::map<std::string, std::string> first_seen;
+  std::vector<std::string> twice;
+  const std::regex described(R"re(v\("(\w+)",\s*s\.\w+,\s*"((?:[^"\\]|\\.)*)")re");
+  for (const fs::path& p : sources({"contract"})) {
+    const std::string code = read(p);
+    for (auto it = std::sregex_iterator(code.begin(), code.end(), described);
+         it != std::sregex_iterator(); ++it) {
+      const std::string text = (*it)[2], where = p.filename().string() + ": " + (*it)[1].str();
+      const auto [at, fresh] = first_seen.emplace(text, where);
+      if (!fresh) twice.push_back("\"" + text + "\": " + at->second + " and " + where);
+    }
+  }
+  EXPECT_GT(first_seen.size(), 30u);  // the checker reads the documents
+  std::string list;
+  for (const std::string& t : twice) list += "\n  " + t;
+  EXPECT_TRUE(twice.empty()) << "descriptions written twice:" << list;
 }
 
 // The checker itself: it finds a spelt name in code and passes it in a comment.
