@@ -7,10 +7,11 @@
 # intervals, survival curves), plans (adaptive plans), driver (launch, resume, the session,
 # ingest) with its backends beside it in driver/local, driver/slurm and driver/pack, report
 # (results, collapse, figures, the commands that read a store), archive (moving a study: archive
-# and restore, above report, whose verification it uses).
+# and restore, above report, whose verification it uses), commands (the command line: each
+# command with its options beside what it does, and the table of them that main runs).
 # Includes name the room: "study/study.h", "driver/slurm/slurm_queue.h".
 set(SWEEP_ROOMS study common estimate plans driver driver/local driver/slurm driver/pack report
-    archive)
+    archive commands)
 set(SWEEP_SOURCES)
 foreach(room ${SWEEP_ROOMS})
   file(GLOB room_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${room}/*.cpp)
@@ -21,7 +22,7 @@ target_include_directories(sweep PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # libarchive writes and reads the archives' zstd-compressed tar, libcrypto their SHA-256.
 find_package(LibArchive 3.3 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
-target_link_libraries(sweep PUBLIC store contract nlohmann_json::nlohmann_json fmt::fmt
+target_link_libraries(sweep PUBLIC store contract cli nlohmann_json::nlohmann_json fmt::fmt
                       PRIVATE Eigen3::Eigen LibArchive::LibArchive OpenSSL::Crypto)
 
 add_executable(wetsweep wetsweep_main.cpp)

@@ -14,8 +14,8 @@ struct DriverOptions {
   bool live = false;          // a terminal: redraw a progress line instead of logging lines
   bool retry_failed = false;  // start failed runs again from scratch (after fixing the cause)
   bool dry_run = false;       // launch only lists the runs, what is done and what the rest costs,
-  double dry_run_speed = 0;
-  bool register_only = false;  // launch registers the study's runs and returns (resume runs them)   // timed at this many particle-steps/s per worker (0: measured)
+  double dry_run_speed = 0;   // timed at this many particle-steps/s per worker (0: measured)
+  bool register_only = false;  // launch registers the study's runs and returns (resume runs them)
   std::string backend;        // "local" or "slurm"; "": the one the study last ran on (local)
   std::string slurm_overrides =
       "{}";                 // JSON object: keys of the "slurm" block from the command line
