@@ -110,4 +110,9 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except subprocess.CalledProcessError as e:  # not a git checkout, or no such revision
+        print(f"house_metrics: {' '.join(e.cmd)} failed (exit {e.returncode}): "
+              "run it in a git checkout, with --rev naming a revision it has", file=sys.stderr)
+        sys.exit(2)
