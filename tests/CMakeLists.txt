@@ -7,7 +7,8 @@ include(GoogleTest)
 set(SIM_TESTS test_arrest_and_drift test_checkpoint test_cosine_field test_dynamics
     test_h5_run_file test_hard_cases test_ladder_verdict test_neighbour_list test_pair_forces
     test_physics_smoke test_protocols test_spec_errors test_spec_fuzz test_spec_json test_wetsim_cli
-    test_bridge_events test_full_pair_kernel test_arithmetic_floor test_run_documents)
+    test_bridge_events test_full_pair_kernel test_arithmetic_floor test_run_documents
+    test_trajectory_bits)
 set(STORE_TESTS test_store test_store_schema)
 set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_session test_slurm_queue
     test_study test_study_fuzz test_threshold_estimate test_noisy_likelihood test_fs_coverage
