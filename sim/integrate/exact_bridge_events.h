@@ -9,7 +9,8 @@
 // For each event the pair's surface separation is followed through the step in the relative
 // coordinate along the centre line, as Verlet moved it: s0 before the step is recovered
 // exactly from the half-step velocities (x1 = x0 + dt v_half), and under the bridge's own
-// constant pull a = F_c (1/m_i + 1/m_j) the separation is quadratic in time, which gives
+// pull a = F_c (1/m_i + 1/m_j) (the bridge law's at the crossing, bridge_law.h; constant for
+// the paper's law) the separation is quadratic in time, which gives
 // the instant tau of the crossing (s = s_c for a rupture, s = 0 for a touch). Verlet gave the
 // pair the bridge's displacement -a dt^2 / 2 and velocity change -a dt / 2 over a rupture
 // step (0 and -a dt / 2 over a formation step); the exact ones are those of a pull acting
@@ -20,6 +21,8 @@
 // placement second order in dt, and with it the energy balance.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -36,6 +39,10 @@ class ExactBridgeEvents {
   // event's energy at its instant minus what the pair loop booked at the step's end).
   double place(const BridgeEvents& events, const State& s, const ForceField& ff, double dt,
                double radius_scale);
+  // place() under bridge law Bridge (bridge_law.h); place() is place_with<BridgeLaw>.
+  template <class Bridge>
+  double place_with(const BridgeEvents& events, const State& s, const ForceField& ff, double dt,
+                    double radius_scale);
   // After the closing kick: moves and kicks each pair by its correction, in event order.
   void apply(State& s, const double* inv_mass) const;
 
@@ -47,5 +54,55 @@ class ExactBridgeEvents {
   };
   std::vector<Correction> corrections_;
 };
+
+template <class Bridge>
+double ExactBridgeEvents::place_with(const BridgeEvents& events, const State& s,
+                                     const ForceField& ff, double dt, double radius_scale) {
+  corrections_.clear();
+  const Box& box = ff.box();
+  const double* im = ff.inv_mass();
+  const double s_c = ff.bridge().s_c;
+  double loss_change = 0.0;
+  for (const BridgeEvent& e : events) {
+    const std::size_t i = static_cast<std::size_t>(e.i), j = static_cast<std::size_t>(e.j);
+    const double dx1 = box.min_image(s.x[j] - s.x[i]);
+    const double dy1 = box.min_image(s.y[j] - s.y[i]);
+    const double r1 = std::sqrt(dx1 * dx1 + dy1 * dy1);
+    const double sigma = radius_scale * ff.species().pair_by_index(e.kind).sigma;
+    const double dx0 = dx1 - dt * (s.vx[j] - s.vx[i]);
+    const double dy0 = dy1 - dt * (s.vy[j] - s.vy[i]);
+    const double s0 = std::sqrt(dx0 * dx0 + dy0 * dy0) - sigma;
+    const double s1 = e.s;
+    // The pull's acceleration of the separation, taken constant at the crossing (bridge_law.h).
+    const double a = Bridge::pull(e.ruptured ? s_c : 0.0, s_c) * (im[i] + im[j]);
+    double tau = 0.0, ds = 0.0, du = 0.0;
+    if (e.ruptured) {
+      // s(t) = s0 + u0 t - a t^2 / 2 through s(dt) = s1; the first t with s = s_c.
+      double loss = Bridge::potential(s0, s_c);  // already past s_c at the start: no pull
+      if (s0 < s_c) {
+        const double u0 = (s1 - s0) / dt + 0.5 * a * dt;
+        const double d = s_c - s0;
+        const double root = std::sqrt(std::max(0.0, u0 * u0 - 2.0 * a * d));
+        tau = std::clamp(2.0 * d / (u0 + root), 0.0, dt);  // the small root, without cancellation
+        loss = Bridge::potential(s_c, s_c);
+      }
+      ds = 0.5 * a * (dt - tau) * (dt - tau);
+      du = a * (0.5 * dt - tau);
+      loss_change += loss - Bridge::potential(s1, s_c);
+    } else {
+      // No bridge before: s moved linearly, s(t) = s0 + (s1 - s0) t / dt; touch at s = 0.
+      double loss = -Bridge::potential(s0, s_c);  // touching at the start: pulled all step
+      if (s0 > 0.0) {
+        tau = std::clamp(dt * s0 / (s0 - s1), 0.0, dt);
+        loss = 0.0;
+      }
+      ds = -0.5 * a * (dt - tau) * (dt - tau);
+      du = a * (tau - 0.5 * dt);
+      loss_change += loss + Bridge::potential(s1, s_c);
+    }
+    corrections_.push_back({e.i, e.j, dx1 / r1, dy1 / r1, ds, du});
+  }
+  return loss_change;
+}
 
 }  // namespace wetsim
