@@ -8,7 +8,7 @@ set(SIM_TESTS test_arrest_and_drift test_checkpoint test_cosine_field test_dynam
     test_h5_run_file test_hard_cases test_ladder_verdict test_neighbour_list test_pair_forces
     test_physics_smoke test_protocols test_spec_errors test_spec_fuzz test_spec_json test_wetsim_cli
     test_bridge_events test_full_pair_kernel test_arithmetic_floor test_run_documents
-    test_trajectory_bits)
+    test_trajectory_bits test_bridge_law)
 set(STORE_TESTS test_store test_store_schema)
 set(SWEEP_TESTS test_adaptive_studies test_collapse test_executor test_session test_slurm_queue
     test_study test_study_fuzz test_threshold_estimate test_noisy_likelihood test_fs_coverage
@@ -29,6 +29,15 @@ function(wet_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# The tests' own bridge law is built into the full kernel's SIMD rows in files compiled as the
+# engine's rows are (sim/CMakeLists.txt).
+set(BRIDGE_LAW_ROWS ${CMAKE_CURRENT_SOURCE_DIR}/bridge_law_rows_avx2.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/bridge_law_rows_avx512.cpp)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bridge_law_rows_avx512.cpp
+  PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx512bw;-mavx512vl;-mavx512dq;-ffp-contract=off;-Wno-maybe-uninitialized")
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/bridge_law_rows_avx2.cpp
+  PROPERTIES COMPILE_OPTIONS "-mavx2;-ffp-contract=off;-Wno-maybe-uninitialized")
+
 # The benchmarks' own tests (their arithmetic, the ladders' verdicts) link the tools library;
 # every other engine test links the engine alone.
 set(SIM_TOOLS_TESTS test_arithmetic_floor test_ladder_verdict)
@@ -39,6 +48,9 @@ foreach(t ${SIM_TESTS})
     wet_test(${t} sim)
   endif()
 endforeach()
+# It builds the half loop (a template) itself, with its OpenMP parts.
+target_sources(test_bridge_law PRIVATE ${BRIDGE_LAW_ROWS})
+target_link_libraries(test_bridge_law PRIVATE OpenMP::OpenMP_CXX)
 # The store test opens a second, raw connection to check what the store wrote.
 foreach(t ${STORE_TESTS})
   wet_test(${t} store SQLite::SQLite3)

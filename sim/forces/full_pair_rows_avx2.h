@@ -65,6 +65,7 @@ void rows_avx2(const Rows& r, std::size_t begin, std::size_t end, PairForceSums&
   const __m256d L = _mm256_set1_pd(r.L), neg_L = _mm256_set1_pd(-r.L);
   const __m256d half_L = _mm256_set1_pd(r.half_L), neg_half_L = _mm256_set1_pd(-r.half_L);
   const __m256d s_c = _mm256_set1_pd(r.s_c), zero = _mm256_setzero_pd();
+  const Lanes s_rupture = Bridge::rupture_distance(Lanes{s_c});
   const __m256d neg_zero = _mm256_set1_pd(-0.0);
   const __m256i one = _mm256_set1_epi64x(1), two = _mm256_set1_epi64x(2);
   const __m256i lane_index = _mm256_setr_epi64x(0, 1, 2, 3);
@@ -110,7 +111,7 @@ void rows_avx2(const Rows& r, std::size_t begin, std::size_t end, PairForceSums&
       const __m256d s = _mm256_sub_pd(dist, t_sigma(is1, is2));
       __m256d f = zero;
       if (kBridges) {
-        const __m256d stretched = Bridge::ruptures(Lanes{s}, Lanes{s_c}).v;
+        const __m256d stretched = stretched_past(Lanes{s}, s_rupture).v;
         const __m256d bridged = _mm256_or_pd(_mm256_andnot_pd(stretched, was_bridged),
                                              _mm256_andnot_pd(was_bridged, touching));
         const int changed =

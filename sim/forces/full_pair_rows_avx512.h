@@ -47,6 +47,7 @@ void rows_avx512(const Rows& r, std::size_t begin, std::size_t end, PairForceSum
   const __m512d L = _mm512_set1_pd(r.L), neg_L = _mm512_set1_pd(-r.L);
   const __m512d half_L = _mm512_set1_pd(r.half_L), neg_half_L = _mm512_set1_pd(-r.half_L);
   const __m512d s_c = _mm512_set1_pd(r.s_c), zero = _mm512_setzero_pd();
+  const Lanes s_rupture = Bridge::rupture_distance(Lanes{s_c});
   const __m512d neg_zero = _mm512_set1_pd(-0.0);
   const __m512d t_sigma = _mm512_load_pd(r.sigma), t_inv_sigma = _mm512_load_pd(r.inv_sigma);
   const __m512d t_sigma2 = _mm512_load_pd(r.sigma2), t_C = _mm512_load_pd(r.C);
@@ -91,7 +92,7 @@ void rows_avx512(const Rows& r, std::size_t begin, std::size_t end, PairForceSum
       const __m512d s = _mm512_sub_pd(dist, _mm512_permutexvar_pd(kk, t_sigma));
       __m512d f = zero;
       if (kBridges) {
-        const __mmask8 stretched = Bridge::ruptures(Lanes{s}, Lanes{s_c});
+        const __mmask8 stretched = stretched_past(Lanes{s}, s_rupture);
         const __mmask8 bridged =
             static_cast<__mmask8>((was_bridged & ~stretched) | (~was_bridged & touching));
         const __mmask8 changed = static_cast<__mmask8>((bridged ^ was_bridged) & active);

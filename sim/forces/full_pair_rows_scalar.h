@@ -22,6 +22,7 @@ template <class Law, class Bridge, bool kBridges>
 void rows_scalar(const Rows& r, std::size_t begin, std::size_t end, PairForceSums& sums,
                  BridgeEvents* events) {
   const double L = r.L, half_L = r.half_L, s_c = r.s_c;
+  const double s_rupture = Bridge::rupture_distance(s_c);
   double max_overlap = sums.max_overlap;
   for (std::size_t i = begin; i < end; ++i) {
     const double xi = r.x[i], yi = r.y[i];
@@ -45,7 +46,7 @@ void rows_scalar(const Rows& r, std::size_t begin, std::size_t end, PairForceSum
       const double s = dist - r.sigma[kk];
       double f = 0.0;
       if (kBridges) {
-        const bool bridged = was_bridged ? !Bridge::ruptures(s, s_c) : touching;
+        const bool bridged = was_bridged ? !stretched_past(s, s_rupture) : touching;
         if (bridged != was_bridged) {
           book_change(r, i, k, bridged, s, Bridge::potential(s, s_c), sums, events);
         }

@@ -10,15 +10,16 @@
 // coordinate along the centre line, as Verlet moved it: s0 before the step is recovered
 // exactly from the half-step velocities (x1 = x0 + dt v_half), and under the bridge's own
 // pull a = F_c (1/m_i + 1/m_j) (the bridge law's at the crossing, bridge_law.h; constant for
-// the paper's law) the separation is quadratic in time, which gives
-// the instant tau of the crossing (s = s_c for a rupture, s = 0 for a touch). Verlet gave the
-// pair the bridge's displacement -a dt^2 / 2 and velocity change -a dt / 2 over a rupture
-// step (0 and -a dt / 2 over a formation step); the exact ones are those of a pull acting
-// over [0, tau] (rupture) or [tau, dt] (formation). The difference is applied along the
-// centre line, split by the masses, so momentum is conserved exactly, and the energy booked
-// is that of the event at its instant: eps per rupture, 0 per touch. For a pair alone the
-// correction is exact to rounding; in a packing the other forces on the pair make the
-// placement second order in dt, and with it the energy balance.
+// the paper's law) the separation is quadratic in time, which gives the instant tau of the
+// crossing (the law's rupture distance, s_c for the paper's, for a rupture; s = 0 for a
+// touch). Verlet gave the pair the bridge's displacement -a dt^2 / 2 and velocity change
+// -a dt / 2 over a rupture step (0 and -a dt / 2 over a formation step); the exact ones are
+// those of a pull acting over [0, tau] (rupture) or [tau, dt] (formation). The difference is
+// applied along the centre line, split by the masses, so momentum is conserved exactly, and
+// the energy booked is that of the event at its instant: the law's potential at rupture (eps
+// for the paper's), 0 per touch. For a pair alone the correction is exact to rounding; in a
+// packing the other forces on the pair make the placement second order in dt, and with it
+// the energy balance.
 #pragma once
 
 #include <algorithm>
@@ -62,6 +63,7 @@ double ExactBridgeEvents::place_with(const BridgeEvents& events, const State& s,
   const Box& box = ff.box();
   const double* im = ff.inv_mass();
   const double s_c = ff.bridge().s_c;
+  const double s_r = Bridge::rupture_distance(s_c);
   double loss_change = 0.0;
   for (const BridgeEvent& e : events) {
     const std::size_t i = static_cast<std::size_t>(e.i), j = static_cast<std::size_t>(e.j);
@@ -74,17 +76,17 @@ double ExactBridgeEvents::place_with(const BridgeEvents& events, const State& s,
     const double s0 = std::sqrt(dx0 * dx0 + dy0 * dy0) - sigma;
     const double s1 = e.s;
     // The pull's acceleration of the separation, taken constant at the crossing (bridge_law.h).
-    const double a = Bridge::pull(e.ruptured ? s_c : 0.0, s_c) * (im[i] + im[j]);
+    const double a = Bridge::pull(e.ruptured ? s_r : 0.0, s_c) * (im[i] + im[j]);
     double tau = 0.0, ds = 0.0, du = 0.0;
     if (e.ruptured) {
-      // s(t) = s0 + u0 t - a t^2 / 2 through s(dt) = s1; the first t with s = s_c.
-      double loss = Bridge::potential(s0, s_c);  // already past s_c at the start: no pull
-      if (s0 < s_c) {
+      // s(t) = s0 + u0 t - a t^2 / 2 through s(dt) = s1; the first t with s = s_r.
+      double loss = Bridge::potential(s0, s_c);  // already past s_r at the start: no pull
+      if (s0 < s_r) {
         const double u0 = (s1 - s0) / dt + 0.5 * a * dt;
-        const double d = s_c - s0;
+        const double d = s_r - s0;
         const double root = std::sqrt(std::max(0.0, u0 * u0 - 2.0 * a * d));
         tau = std::clamp(2.0 * d / (u0 + root), 0.0, dt);  // the small root, without cancellation
-        loss = Bridge::potential(s_c, s_c);
+        loss = Bridge::potential(s_r, s_c);
       }
       ds = 0.5 * a * (dt - tau) * (dt - tau);
       du = a * (0.5 * dt - tau);

@@ -4,14 +4,15 @@
 // inside the step (integrate/exact_bridge_events.h). A law is a type with three members,
 // templated on T, which is double or a lane group of a SIMD build (the same operations, so the
 // same bits on every build, as the repulsion laws of repulsion_law.h):
-//   ruptures(s, s_c)  where a held bridge at surface separation s ends (a bool or a lane mask)
-//   pull(s, s_c)      the attraction it exerts while it exists, >= 0 (force units, F_c = 1)
-//   potential(s, s_c) its potential, zero at touch (s = 0), with d potential / ds = pull
+//   rupture_distance(s_c)  the surface separation beyond which a held bridge ends; at most s_c,
+//                          the reach the neighbour list is built for (model_constants.h)
+//   pull(s, s_c)           the attraction while the bridge exists, >= 0 (force units, F_c = 1)
+//   potential(s, s_c)      its potential, zero at touch (s = 0), d potential / ds = pull
 // T offers T(double) (a broadcast), + - * /, sqrt and >. A bridge forms at touch whatever the
-// law (r^2 <= (R_i + R_j)^2, capillary_bridge.h): that is the model's hysteresis. The events
-// take the pull as constant over the fraction of a step they correct, at its value at the
-// crossing: exact for a constant pull, second order in dt for one that varies with s.
-// Adding a law: docs/architecture.md, "Adding a bridge law".
+// law (r^2 <= (R_i + R_j)^2), and ends where stretched_past() (capillary_bridge.h): that is
+// the model's hysteresis. The events take the pull as constant over the fraction of a step they
+// correct, at its value at the crossing: exact for a constant pull, second order in dt for one
+// that varies with s. Adding a law: docs/architecture.md, "Adding a bridge law".
 #pragma once
 
 #include "model/capillary_bridge.h"
@@ -22,8 +23,8 @@ namespace wetsim {
 // stretched from touch to rupture dissipates eps = F_c s_c.
 struct ConstantPull {
   template <class T>
-  static auto ruptures(T s, T s_c) {
-    return s > s_c;
+  static T rupture_distance(T s_c) {
+    return s_c;
   }
   template <class T>
   static T pull(T /*s*/, T /*s_c*/) {
