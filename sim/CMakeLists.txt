@@ -3,8 +3,9 @@
 # One folder per room, lowest first (docs/architecture.md): spec (the run's definition), model
 # (species, laws, bridge, field), neighbours, forces, integrate, engine (one run in memory),
 # io (files of a run folder); tools (benchmarks, inspection, the spec command) are a library of
-# their own that only wetsim links, so that the tests' library holds no benchmark. Includes
-# name the room: "model/box.h".
+# their own that only wetsim links, so that the tests' library holds no benchmark, and
+# commands (wetsim's command line) belong to the executable. Includes name the room:
+# "model/box.h".
 set(SIM_ROOMS spec model neighbours state forces integrate engine io)
 set(SIM_SOURCES)
 foreach(room ${SIM_ROOMS})
@@ -22,7 +23,11 @@ add_library(sim_tools STATIC ${SIM_TOOLS_SOURCES})
 target_include_directories(sim_tools SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(sim_tools PUBLIC sim PRIVATE ${HDF5_C_LIBRARIES} OpenMP::OpenMP_CXX)
 
-add_executable(wetsim wetsim_main.cpp)
+# wetsim's commands (commands/: each registered with its options beside its handler), the
+# executable's own: the libraries hold no command line.
+file(GLOB SIM_COMMAND_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/commands/*.cpp)
+add_executable(wetsim wetsim_main.cpp ${SIM_COMMAND_SOURCES})
+target_include_directories(wetsim PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(wetsim PRIVATE sim_tools cli)
 
 # The full-list kernel's AVX-512 rows: this file alone, called only where the CPU has AVX-512

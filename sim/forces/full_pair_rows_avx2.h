@@ -127,7 +127,9 @@ void rows_avx2(const Rows& r, std::size_t begin, std::size_t end, PairForceSums&
           }
         }
         const __m256d pull = Bridge::pull(Lanes{s}, Lanes{s_c}).v;
-        f = _mm256_and_pd(bridged, _mm256_xor_pd(pull, neg_zero));  // -pull, exactly
+        // 0 - pull, as the half loop's f -= pull: a plain subtraction, which the compiler folds
+        // for a constant pull.
+        f = _mm256_and_pd(bridged, _mm256_sub_pd(zero, pull));
       }
       const __m256d delta = _mm256_xor_pd(s, neg_zero);  // -s, exactly
       const __m256d overlapping = _mm256_and_pd(active, _mm256_cmp_pd(delta, zero, _CMP_GT_OQ));

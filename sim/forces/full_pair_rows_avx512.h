@@ -106,7 +106,9 @@ void rows_avx512(const Rows& r, std::size_t begin, std::size_t end, PairForceSum
           }
         }
         const __m512d pull = Bridge::pull(Lanes{s}, Lanes{s_c}).v;
-        f = _mm512_mask_mov_pd(f, bridged, _mm512_xor_pd(pull, neg_zero));  // -pull, exactly
+        // 0 - pull, as the half loop's f -= pull: a plain subtraction, which the compiler folds
+        // for a constant pull.
+        f = _mm512_mask_mov_pd(f, bridged, _mm512_sub_pd(zero, pull));
       }
       const __m512d delta = _mm512_xor_pd(s, neg_zero);  // -s, exactly
       const __mmask8 overlapping = _mm512_mask_cmp_pd_mask(active, delta, zero, _CMP_GT_OQ);

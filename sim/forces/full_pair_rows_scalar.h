@@ -50,7 +50,7 @@ void rows_scalar(const Rows& r, std::size_t begin, std::size_t end, PairForceSum
         if (bridged != was_bridged) {
           book_change(r, i, k, bridged, s, Bridge::potential(s, s_c), sums, events);
         }
-        if (bridged) f = -Bridge::pull(s, s_c);
+        if (bridged) f = 0.0 - Bridge::pull(s, s_c);  // as the half loop's f -= pull
       }
       const double delta = -s;
       if (delta > 0.0) {

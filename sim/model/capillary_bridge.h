@@ -26,9 +26,11 @@ struct CapillaryBridge {
   // `touching` is r^2 <= sigma^2 (decided on squares so the list's fast path agrees exactly).
   template <class Law>
   BridgeTransition next(bool bridged, bool touching, double s) const {
-    if (!bridged) return touching ? BridgeTransition::kFormed : BridgeTransition::kNone;
-    return stretched_past(s, Law::rupture_distance(s_c)) ? BridgeTransition::kRuptured
-                                                         : BridgeTransition::kHeld;
+    if (bridged) {
+      return stretched_past(s, Law::rupture_distance(s_c)) ? BridgeTransition::kRuptured
+                                                           : BridgeTransition::kHeld;
+    }
+    return touching ? BridgeTransition::kFormed : BridgeTransition::kNone;
   }
   static bool exists_after(BridgeTransition t) {
     return t == BridgeTransition::kFormed || t == BridgeTransition::kHeld;
