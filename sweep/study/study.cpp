@@ -269,16 +269,6 @@ Study study_from_json(const json& j, const std::string& file) {
   return s;
 }
 
-std::string unknown_key(const std::string& key, const std::vector<std::string>& allowed) {
-  return fmt::format("unknown key{} (allowed: {})", wetcontract::did_you_mean(key, allowed),
-                     fmt::join(allowed, ", "));
-}
-
-std::string show_value(const json& v) {
-  std::string s = v.dump(-1, ' ', false, json::error_handler_t::replace);
-  return s.size() > 60 ? s.substr(0, 57) + "..." : s;
-}
-
 Study read_study(const std::string& file) {
   // The reason, not only the fact: a typo in the path, a folder, a file without read permission.
   if (std::filesystem::is_directory(file))

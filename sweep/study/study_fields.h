@@ -18,7 +18,8 @@
 #include <vector>
 
 #include "contract/nearest_word.h"
-#include "study/study.h"
+#include "study/study_messages.h"
+#include "study/study_settings.h"
 
 namespace wetsweep {
 
