@@ -10,10 +10,16 @@ lines. Per forcing stage (each its own time window) this prints and writes:
   maximum, per band, averaged over the two bands; and that width over L. For a Newtonian
   fluid (dv_y/dx ~ sin(2 pi x / L)) the width is L/3; an arrested stage's width is noise.
   central_share: the share of |dv_y/dx| (each half of the box around its band's line) that lies
-  within L/8 of the line: 0.707 for the Newtonian sine, towards 1 as the shear localises
-  (less noisy than the width, which one spiky bin can halve).
+  within L/8 of the line: 0.707 for the Newtonian sine in the continuum, less on the one-diameter
+  bins (0.651 at L = 40, 0.689 at L = 120: the summary prints the sine on the run's own bins),
+  towards 1 as the shear localises (less noisy than the width, which one spiky bin can halve).
 A width that stays at a few diameters while L grows means the flow is localised in bands
 whose width does not scale with L.
+
+Last it prints a summary per (L, F_e): per run, the means over its flowing stages after the
+first (the first 100 tau start from rest and are broad whatever the state), and over the runs
+their mean with a 95 % t interval over runs (seeds are the independent samples; the stages of
+one run are not), or the runs' range where there is one run.
 
 Usage: flow_profiles.py OUT_PREFIX RUN_DIR...   (writes OUT_PREFIX.csv and OUT_PREFIX.png)
 """
@@ -53,6 +59,46 @@ def central_share(x, rate, L):
         total += a[np.abs(d) < 0.25 * L].sum()
         inner += a[np.abs(d) < 0.125 * L].sum()
     return float(inner / total) if total > 0 else float("nan")
+
+
+T975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262}
+
+
+def mean_interval(values):
+    """Mean with its 95 % t interval over independent values; None where there are fewer than 2."""
+    v = np.asarray(values, dtype=float)
+    if len(v) < 2:
+        return float(v.mean()) if len(v) else float("nan"), None
+    half = T975.get(len(v) - 1, 1.96) * v.std(ddof=1) / np.sqrt(len(v))
+    return float(v.mean()), (float(v.mean() - half), float(v.mean() + half))
+
+
+def summary(rows):
+    """Per (L, F_e): each run's flowing-stage means, then their mean over runs."""
+    runs = {}
+    for r in rows:
+        runs.setdefault((r[1], r[2]), {}).setdefault(r[0], []).append(r)
+    print("\nsummary per (L, F_e): flowing stages after the first; over runs, mean [95 % t interval]")
+    print("L F_e runs flowing_tau(per run) band_width band_width/L central_share sine_share_on_these_bins")
+    for (L, F), by_run in sorted(runs.items()):
+        life, width, ratio, share = [], [], [], []
+        for stages in by_run.values():
+            flowing = [s for s in stages[1:] if s[5] == 0]
+            life.append(100.0 * sum(1 for s in stages if s[5] == 0))
+            if not flowing:
+                continue
+            width.append(np.mean([s[9] for s in flowing]))
+            ratio.append(np.mean([s[10] for s in flowing]))
+            share.append(np.mean([s[11] for s in flowing]))
+
+        def fmt(values):
+            m, ci = mean_interval(values)
+            return f"{m:.3g} [{ci[0]:.3g}, {ci[1]:.3g}]" if ci else f"{m:.3g} (one run)"
+        n = 2 * int(round(L / 2))  # the engine's bins of output.bin_width 1, centred at k L / n
+        bins = np.arange(n) * (L / n)
+        sine = np.sin(2 * np.pi * bins / L)
+        print(f"{L:g} {F:.6g} {len(by_run)} {','.join(f'{t:g}' for t in life)} | {fmt(width)} | "
+              f"{fmt(ratio)} | {fmt(share)} | {central_share(bins, sine, L):.3f}")
 
 
 def main():
@@ -108,6 +154,7 @@ def main():
     print(" ".join(header))
     for r in rows:
         print(" ".join(f"{v:.4g}" if isinstance(v, float) else str(v) for v in r))
+    summary(rows)
 
 
 if __name__ == "__main__":
