@@ -4,7 +4,9 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <thread>
 
 #include "driver/executor.h"
@@ -14,11 +16,26 @@ namespace wetsweep {
 namespace {
 
 // Polls until `n` workers have ended (at most ~30 s), by run id.
-// One worker of a batch: `argv` run in `dir` (its log is dir/worker.log).
+// One worker of a batch: `argv` run in `dir` (its log is dir/worker.log), on `slots` cores.
 WorkerStart one(const std::string& run_id, const std::string& dir,
-                const std::vector<std::string>& argv) {
+                const std::vector<std::string>& argv, int slots = 1) {
   std::filesystem::create_directories(dir);
-  return {run_id, dir, argv, {"/bin/false"}, false, 1};
+  return {run_id, dir, argv, {"/bin/false"}, false, slots};
+}
+
+// The CPUs a process may run on, as /proc/<pid>/status lists them ("0-1", "0").
+std::string cpus_allowed(const std::string& status_file) {
+  std::ifstream in(status_file);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("Cpus_allowed_list:", 0) == 0) {
+      std::istringstream words(line.substr(18));
+      std::string list;
+      words >> list;
+      return list;
+    }
+  }
+  return "";
 }
 
 std::map<std::string, WorkerEnd> wait_for_ends(Executor& ex, std::size_t n) {
@@ -54,6 +71,26 @@ TEST(LocalExecutor, EndsComeBackByRunWithStatusOrSignal) {
   EXPECT_EQ(ends.at("killed").code, 9);
   EXPECT_EQ(ex->free_slots(), 2);
   EXPECT_TRUE(ex->poll().empty());  // each end once
+}
+
+// A worker is pinned to as many cores as its run has threads; a run with more threads than the
+// pool has slots (--jobs 1, numerics.threads 2) is not pinned to one core, where its threads
+// would share it, but keeps every core the driver may use.
+TEST(LocalExecutor, ARunWithMoreThreadsThanSlotsKeepsEveryCore) {
+  const std::string dir = wetsim::testing::fresh_test_dir("executor", "pinning");
+  const std::string mine = cpus_allowed("/proc/self/status");
+  ASSERT_FALSE(mine.empty());
+  auto mask_of = [&](const std::string& name, int slots) {
+    auto ex = make_local_executor(1);
+    const std::string out = dir + "/" + name + ".mask";
+    ex->start({one(name, dir + "/" + name,
+                   {"/bin/sh", "-c", "grep Cpus_allowed_list /proc/self/status > " + out}, slots)});
+    EXPECT_EQ(wait_for_ends(*ex, 1).at(name).code, 0);
+    return cpus_allowed(out);
+  };
+  const std::string pinned = mask_of("one_thread", 1);
+  EXPECT_EQ(pinned.find_first_of(",-"), std::string::npos) << pinned << ": not one core";
+  EXPECT_EQ(mask_of("two_threads", 2), mine);
 }
 
 TEST(LocalExecutor, StopAllSignalsEveryWorker) {

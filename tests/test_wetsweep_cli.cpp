@@ -3,6 +3,7 @@
 // with the results of an uninterrupted study; a worker killed mid-run is retried from its
 // checkpoint; Ctrl-C checkpoints and says how to resume; a second driver is refused.
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -478,6 +479,30 @@ TEST(Wetsweep, ThreadedRunsTakeAsManySlotsAsThreads) {
   }
   std::sort(spans.begin(), spans.end());
   EXPECT_GE(spans[1].first, spans[0].second) << "the two 2-thread runs overlapped";
+}
+
+// With --jobs 1 a two-thread run takes the one slot but is not pinned to one core: wetsim says
+// when it may run on fewer cores than its threads, and here it may not (on a machine of two
+// cores or more; on one core the warning is right, and expected).
+TEST(Wetsweep, ATwoThreadRunUnderJobsOneIsNotHeldToOneCore) {
+  const std::string dir = fresh("threads_jobs1");
+  json j = json::parse(std::ifstream(write_study(dir, 4)));
+  j["base"]["numerics"] = {{"threads", 2}};
+  j["axes"] = {{"model.phi", {0.7}}, {"preparation.seed", {1}}};
+  std::ofstream(dir + "/tiny.json") << j.dump();
+  const Outcome o = sh(kSweep + " --db " + db(dir) + " --jobs 1 launch " + dir + "/tiny.json");
+  ASSERT_EQ(o.rc, 0) << o.output;
+  const json r = results(dir);
+  ASSERT_EQ(r["runs"].size(), 1u);
+  std::ifstream in(fs::path(dir) / "store" / "wetsweep.sqlite.runs" /
+                   r["runs"][0]["run_id"].get<std::string>() / "worker.log");
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const bool warned = log.find("numerics.threads is 2 but this process may run on 1 core") !=
+                      std::string::npos;
+  cpu_set_t mine;
+  CPU_ZERO(&mine);
+  ASSERT_EQ(sched_getaffinity(0, sizeof mine, &mine), 0);
+  EXPECT_EQ(warned, CPU_COUNT(&mine) < 2) << log;
 }
 
 TEST(Wetsweep, NumericalInstabilityFailsOnceWithTheEnginesMessage) {

@@ -1,6 +1,7 @@
 #include "io/run_folder.h"
 
 #include <fmt/format.h>
+#include <sched.h>
 
 #include <atomic>
 #include <chrono>
@@ -94,8 +95,25 @@ void write_progress(const Paths& p, const Engine& e, std::uint64_t first_step,
   fs::rename(tmp, p.progress, ec);
 }
 
+// Said even with --quiet: a run held to fewer cores than its threads (taskset, a Slurm task
+// with fewer CPUs, an old driver's --jobs 1) is slow for its whole life: its threads share a
+// core, and OpenMP, seeing fewer cores than threads when it starts, throttles its spin-waits.
+void warn_if_threads_exceed_cores(int threads) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return;
+  const int cores = CPU_COUNT(&set);
+  if (threads > cores) {
+    std::cerr << fmt::format(
+        "wetsim: numerics.threads is {} but this process may run on {} core(s) (its affinity "
+        "mask): its threads share them, and the run is slower than on {} threads' cores\n",
+        threads, cores, threads);
+  }
+}
+
 int drive(Engine& e, const Paths& p, const std::string& hash_hex, std::uint64_t hash,
           const RunOptions& opt) {
+  warn_if_threads_exceed_cores(e.spec().numerics.threads);
   using Clock = std::chrono::steady_clock;
   const double every = e.spec().checkpoint.every_seconds;
   auto session_start = Clock::now();

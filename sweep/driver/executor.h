@@ -41,7 +41,7 @@ struct WorkerStart {
   std::string dir;  // absolute
   std::vector<std::string> fresh_argv, resume_argv;
   bool resume_now = false;
-  int slots = 1;  // cores (numerics.threads)
+  int slots = 1;  // cores: the run's numerics.threads (a smaller local pool gives it all, unpinned)
   double expected_seconds = -1;  // at the store's measured speed (-1: not known); pilots use it
 };
 

@@ -245,7 +245,8 @@ class Session {
         ingest(store_, r, dir);
         continue;
       }
-      batch.push_back(worker_for(wetsim_, r, dir, store_, root_, slots));
+      // The worker asks for all its threads' cores: a pool with fewer leaves it unpinned.
+      batch.push_back(worker_for(wetsim_, r, dir, store_, root_, threads_of(r)));
       if (executor_->outlives_driver()) batch.back().expected_seconds = expected_seconds(r);
       starting[r.run_id] = r;
       order.push_back(r);

@@ -38,7 +38,7 @@ class LocalExecutor final : public Executor {
     for (const WorkerExit& e : pool_.reap()) {
       const auto it = run_of_.find(e.pid);
       if (it == run_of_.end()) continue;  // not a worker of this executor
-      ended.push_back({it->second, e.signaled, e.code, e.lost, "", ""});
+      ended.push_back({it->second, e.signaled, e.code, e.lost, "", "", ""});
       run_of_.erase(it);
     }
     return ended;

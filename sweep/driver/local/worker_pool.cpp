@@ -86,14 +86,15 @@ struct Exec {
 
 pid_t WorkerPool::start(const std::vector<std::string>& argv, const std::string& log_path,
                         int slots) {
+  const bool fits = slots <= capacity();  // else every slot, unpinned (worker_pool.h)
   slots = std::clamp(slots, 1, capacity());
   std::vector<std::size_t> mine;
   for (std::size_t k = 0; k < slot_.size() && static_cast<int>(mine.size()) < slots; ++k) {
     if (slot_[k] == 0) mine.push_back(k);
   }
   if (static_cast<int>(mine.size()) < slots) throw std::logic_error("worker pool: no free slot");
-  const bool pinned =
-      std::all_of(mine.begin(), mine.end(), [&](std::size_t k) { return cores_[k] >= 0; });
+  const bool pinned = fits && std::all_of(mine.begin(), mine.end(),
+                                          [&](std::size_t k) { return cores_[k] >= 0; });
   const int log = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (log < 0) {
     throw std::runtime_error(

@@ -1,6 +1,11 @@
 // Local worker processes: one slot per core this process may use (its affinity mask); a
 // worker takes as many slots as its run has threads (numerics.threads) and is pinned to their
-// cores; its output is appended to a log in its run folder.
+// cores; its output is appended to a log in its run folder. A run with more threads than the
+// pool has slots (--jobs 1 and numerics.threads 2) takes every slot and is not pinned: pinned to
+// fewer cores than threads, its threads would share one core, and OpenMP, seeing fewer cores
+// than threads at its start, throttles its spin-waits for the run's whole life (GOMP_SPINCOUNT
+// in libgomp's manual): a two-thread L = 120 run went at 2.2e7 particle-steps/s so, against
+// 4.0e7 on two cores, and widening its mask later did not bring the speed back.
 #pragma once
 
 #include <sys/types.h>
@@ -28,8 +33,8 @@ class WorkerPool {
   int capacity() const { return static_cast<int>(cores_.size()); }
   int active() const;  // busy slots
   int free() const { return capacity() - active(); }
-  // Starts argv[0] with argv on `slots` free slots (at most the capacity), stdout and stderr
-  // appended to log_path; returns its pid.
+  // Starts argv[0] with argv on `slots` free slots, stdout and stderr appended to log_path;
+  // returns its pid. More slots than the capacity: all of them, the worker not pinned.
   pid_t start(const std::vector<std::string>& argv, const std::string& log_path, int slots = 1);
   std::vector<WorkerExit> reap();  // children that ended since the last call (no waiting)
   void signal_all(int sig) const;

@@ -141,8 +141,7 @@ class Pilot {
         continue;
       }
       if (!pool_.claim(*task, record_.pilot)) continue;  // another pilot took it
-      WorkerStart w = task->worker;
-      w.slots = slots;
+      WorkerStart w = task->worker;  // slots = its threads: an allocation with fewer CPUs leaves it unpinned
       const fs::path dir = w.dir;
       w.resume_now = has_checkpoint(dir);
       if (!w.resume_now) {
