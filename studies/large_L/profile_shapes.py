@@ -4,7 +4,7 @@
 
 Each run's flowing stages after the first (as in studies/fs_estimate/flow_profiles.py) give
 v_y(x) and dv_y/dx; each stage is scaled by its own amplitude (v_y by half its range, dv_y/dx by
-its largest |value|) so that a decaying flow keeps its shape, then averaged over the run's
+its mean |value|, which one spiky bin moves little) so that a decaying flow keeps its shape, then averaged over the run's
 stages and over the runs of one L. Drawn against x / L beside the Newtonian response to the
 cosine force (v_y ~ cos(2 pi x / L)): a plug flow is flat around x = 0 and L/2 and shears only
 near L/4 and 3L/4, where the stress of the cosine force is largest.
@@ -45,7 +45,7 @@ def run_shape(d):
     if not stages:
         sys.exit(f"profile_shapes.py: {d}: no flowing stage after the first")
     v = [(vy[i] - vy[i].mean()) / (0.5 * np.ptp(vy[i])) for i in stages]
-    r = [rate[i] / np.abs(rate[i]).max() for i in stages]
+    r = [rate[i] / np.abs(rate[i]).mean() for i in stages]
     return x / L, np.mean(v, axis=0), np.mean(r, axis=0), L
 
 
@@ -85,7 +85,7 @@ def main():
     fig, (ax_v, ax_r) = plt.subplots(1, 2, figsize=(9, 3.4))
     grid = np.linspace(0, 1, 400)
     ax_v.plot(grid, np.cos(2 * np.pi * grid), color="grey", ls="--", lw=1, label="Newtonian (cosine)")
-    ax_r.plot(grid, -np.sin(2 * np.pi * grid), color="grey", ls="--", lw=1)
+    ax_r.plot(grid, -0.5 * np.pi * np.sin(2 * np.pi * grid), color="grey", ls="--", lw=1)  # mean |.| 1
     rows = []
     print("label L runs central_share(range) width80/L(range) cosine_on_these_bins(share, width80/L)")
     for arg in sys.argv[2:]:
@@ -109,7 +109,7 @@ def main():
         for line in (0.25, 0.75):
             ax.axvline(line, color="grey", lw=0.5, ls=":")
     ax_v.set_ylabel(r"$v_y(x)$ / half its range")
-    ax_r.set_ylabel(r"$dv_y/dx$ / its largest $|value|$")
+    ax_r.set_ylabel(r"$dv_y/dx$ / its mean $|value|$")
     ax_v.legend(fontsize=7)
     fig.suptitle("flowing stages after the first, each scaled by its own amplitude, averaged", fontsize=8)
     fig.tight_layout()
