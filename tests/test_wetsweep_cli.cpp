@@ -423,7 +423,22 @@ TEST(Wetsweep, CtrlCCheckpointsAndSecondDriverIsRefused) {
       break;
     }
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // let the workers get going
+  // Until a worker has written a checkpoint (every 0.1 s here): status then says how old it is,
+  // from the run folder; the store's step is the previous attempt's until this one ends.
+  auto checkpointed = [&] {
+    std::error_code ec;
+    for (const auto& e : fs::directory_iterator(db(dir) + ".runs", ec))
+      if (fs::exists(e.path() / "checkpoint.bin")) return true;
+    return false;
+  };
+  for (int i = 0; i < 2000 && !checkpointed(); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(checkpointed());
+  const Outcome live = sh(kSweep + " --db " + db(dir) + " status");
+  EXPECT_TRUE(std::regex_search(live.output, std::regex("running, attempts 1, checkpointed \\d+(\\.\\d)?[smh] ago")))
+      << live.output;
+  EXPECT_EQ(live.output.find("running, attempts 1, checkpoint at step"), std::string::npos)
+      << live.output;
   const Outcome second = sh(kSweep + " --db " + db(dir) + " resume");
   EXPECT_EQ(second.rc, 4) << second.output;
   EXPECT_NE(second.output.find("in use by another driver"), std::string::npos) << second.output;

@@ -1,12 +1,14 @@
 #include "report/reports.h"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
 #include "common/run_label.h"
+#include "contract/run_folder_files.h"
 #include "common/store_access.h"
 #include "driver/backoff.h"
 #include "driver/executor.h"
@@ -23,6 +25,16 @@
 
 namespace wetsweep {
 namespace {
+
+// The store learns a checkpoint's step only when an attempt ends (workers never write it), so
+// for a running run it holds the previous attempt's: the run folder says what is newer, by the
+// age of its newest checkpoint file.
+std::string running_checkpoint(const std::filesystem::path& dir) {
+  struct stat st {};
+  if (::stat((dir / wetcontract::kCheckpointFile).c_str(), &st) != 0) return ", no checkpoint yet";
+  return fmt::format(", checkpointed {} ago",
+                     format_duration(std::max(0.0, now_unix() - static_cast<double>(st.st_mtime))));
+}
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -137,8 +149,11 @@ int print_status(const std::string& db, const std::optional<std::string>& study,
     for (const auto& r : listed) {
       std::string line = fmt::format("  {} {}, attempts {}", run_label(r),
                                      wetstore::to_string(r.state), r.attempts);
-      if (r.state != RunState::kPending)
+      if (r.state == RunState::kRunning) {
+        line += running_checkpoint(root / r.run_id);
+      } else if (r.state != RunState::kPending) {
         line += fmt::format(", checkpoint at step {}", r.last_checkpoint_step);
+      }
       if (r.state == RunState::kRunning && r.job == kPoolJob) {
         line += "  in the pool of the packed allocations' pilots";
       } else if (r.state == RunState::kRunning && !r.job.empty()) {
