@@ -35,6 +35,19 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+def read_profiles(run_dir, who):
+    """A run's per-stage profiles and verdicts from its run.h5; a clear exit naming the file."""
+    path = os.path.join(run_dir, "run.h5")
+    try:
+        with h5py.File(path, "r") as f:
+            r = {k: f["observables/profiles/" + k][:] for k in ("x", "v_y", "dvy_dx")}
+            r.update({k: f["observables/steps/" + k][:] for k in ("t_end", "dvy", "arrested", "F_e")})
+            r["L"] = float(f["particles/all/box/edges"][0])
+    except (OSError, KeyError) as e:
+        sys.exit(f"{who}: {path}: cannot read the stage profiles: {e}")
+    return r
+
+
 def band_width(x, rate, L):
     """Half-maximum width of |rate| around L/4 and 3L/4 (periodic in x), and each band's."""
     a = np.abs(rate)
@@ -108,20 +121,9 @@ def main():
     rows = []
     fig, axes = plt.subplots(len(dirs), 2, figsize=(9, 2.6 * len(dirs)), squeeze=False)
     for k, d in enumerate(dirs):
-        path = os.path.join(d, "run.h5")
-        try:
-            f = h5py.File(path, "r")
-        except OSError as e:
-            sys.exit(f"flow_profiles.py: {path}: cannot read: {e}")
-        with f:
-            x = f["observables/profiles/x"][:]
-            vy = f["observables/profiles/v_y"][:]
-            rate = f["observables/profiles/dvy_dx"][:]
-            t_end = f["observables/steps/t_end"][:]
-            dvy = f["observables/steps/dvy"][:]
-            arrested = f["observables/steps/arrested"][:]
-            F = f["observables/steps/F_e"][:]
-            L = float(f["particles/all/box/edges"][0])
+        r = read_profiles(d, "flow_profiles.py")
+        x, vy, rate, L = r["x"], r["v_y"], r["dvy_dx"], r["L"]
+        t_end, dvy, arrested, F = r["t_end"], r["dvy"], r["arrested"], r["F_e"]
         n = len(t_end)
         cmap = plt.get_cmap("viridis")
         for i in range(n):

@@ -20,27 +20,20 @@ import csv
 import os
 import sys
 
-import h5py
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "fs_estimate"))
+from flow_profiles import read_profiles  # noqa: E402  (the one reader of a run's stage profiles)
+
 
 def run_shape(d):
     """(x/L, mean scaled v_y, mean scaled dv_y/dx, L) over a run's flowing stages after the first."""
-    path = os.path.join(d, "run.h5")
-    try:
-        f = h5py.File(path, "r")
-    except OSError as e:
-        sys.exit(f"profile_shapes.py: {path}: cannot read: {e}")
-    with f:
-        x = f["observables/profiles/x"][:]
-        vy = f["observables/profiles/v_y"][:]
-        rate = f["observables/profiles/dvy_dx"][:]
-        arrested = f["observables/steps/arrested"][:]
-        L = float(f["particles/all/box/edges"][0])
+    r = read_profiles(d, "profile_shapes.py")
+    x, vy, rate, arrested, L = r["x"], r["v_y"], r["dvy_dx"], r["arrested"], r["L"]
     stages = [i for i in range(1, len(arrested)) if arrested[i] == 0]
     if not stages:
         sys.exit(f"profile_shapes.py: {d}: no flowing stage after the first")
